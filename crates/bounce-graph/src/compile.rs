@@ -1,0 +1,138 @@
+//! The compiler: the phases in order, from a resolved graph and a frame's inputs to a [`Plan`].
+//!
+//! Pure: the same graph and options give the same plan.
+
+use crate::conditions::{Features, enabled_passes};
+use crate::cull::cull;
+use crate::graph::{Graph, ResourceKind};
+use crate::lifetime::lifetimes;
+use crate::order::order;
+use crate::plan::{Plan, PlanParts};
+use crate::pool::{TextureDesc, assign};
+use crate::{GraphError, ParamValues, Size};
+
+/// What one frame asks of the pipeline.
+#[derive(Debug, Clone)]
+pub struct CompileOptions {
+    /// The view to produce; `None` is the pipeline's first view.
+    pub view: Option<String>,
+    pub params: ParamValues,
+    pub features: Features,
+    pub output_size: (u32, u32),
+    /// Reuse textures whose lifetimes do not overlap (off to measure what pooling saves).
+    pub pooling: bool,
+    /// Keep every texture alive to the end of the frame, unshared, so all can be read back
+    /// (tests that scan every resource).
+    pub keep_all: bool,
+}
+
+impl CompileOptions {
+    pub fn new(graph: &Graph, output_size: (u32, u32)) -> Self {
+        CompileOptions {
+            view: None,
+            params: ParamValues::defaults(&graph.loaded.pipeline.parameters),
+            features: Features::new(),
+            output_size,
+            pooling: true,
+            keep_all: false,
+        }
+    }
+}
+
+pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphError> {
+    let views = &graph.loaded.pipeline.views;
+    let view_name = match &options.view {
+        Some(v) => v.clone(),
+        None => graph.default_view().unwrap_or_default().to_owned(),
+    };
+    let view = graph
+        .view(&view_name)
+        .ok_or_else(|| GraphError::UnknownView {
+            location: graph.loaded.source.location(None),
+            view: view_name.clone(),
+            known: views.keys().map(str::to_owned).collect(),
+        })?;
+    let view_resource =
+        graph
+            .resource_id(&view.resource)
+            .ok_or_else(|| GraphError::UnknownView {
+                location: graph.loaded.source.location(None),
+                view: view_name.clone(),
+                known: views.keys().map(str::to_owned).collect(),
+            })?;
+
+    let enabled = enabled_passes(graph, &options.params, &options.features);
+    let culled = cull(graph, &enabled, &view_name, view_resource)?;
+    let ordered = order(graph, &culled.steps, &culled.alias, view_resource)?;
+    let descs = texture_descs(graph, options)?;
+    let mut exported = vec![graph.output, view_resource];
+    if options.keep_all {
+        exported.extend(0..graph.resources.len());
+    }
+    let lifetimes = lifetimes(graph, &ordered, &culled.alias, view_resource, &exported);
+    let requests: Vec<_> = descs
+        .iter()
+        .zip(&lifetimes)
+        .map(|(d, l)| d.zip(*l))
+        .collect();
+    let (assignment, physical) = assign(&requests, options.pooling && !options.keep_all);
+
+    Ok(PlanParts {
+        graph,
+        view: view_name,
+        view_mode: view.mode,
+        view_resource,
+        output_size: options.output_size,
+        ordered,
+        reasons: culled.reasons,
+        alias: culled.alias,
+        descs,
+        lifetimes,
+        assignment,
+        physical,
+        exported,
+    }
+    .build())
+}
+
+/// The concrete descriptor of every texture for this output size and these parameters.
+pub fn texture_descs(
+    graph: &Graph,
+    options: &CompileOptions,
+) -> Result<Vec<Option<TextureDesc>>, GraphError> {
+    let (ow, oh) = options.output_size;
+    graph
+        .resources
+        .iter()
+        .map(|r| {
+            let ResourceKind::Texture { format, size, .. } = &r.kind else {
+                return Ok(None);
+            };
+            let (width, height) = match size {
+                Size::Output(f) => (scaled(ow, *f), scaled(oh, *f)),
+                Size::Absolute(w, h) => (*w, *h),
+                Size::Param(p) => {
+                    let side = options.params.int(p).unwrap_or(0);
+                    let side = u32::try_from(side)
+                        .ok()
+                        .filter(|s| *s >= 1)
+                        .ok_or_else(|| GraphError::BadResource {
+                            location: graph.loaded.source.locate(&r.name, None),
+                            resource: r.name.clone(),
+                            problem: format!("its size `{p}` = {side} is not a positive size"),
+                        })?;
+                    (side, side)
+                }
+            };
+            Ok(Some(TextureDesc {
+                format: *format,
+                width,
+                height,
+            }))
+        })
+        .collect()
+}
+
+fn scaled(extent: u32, factor: f64) -> u32 {
+    ((f64::from(extent) * factor).round() as u32).max(1)
+}

@@ -1,0 +1,79 @@
+//! Phase 3: evaluate `enabled_if` against parameter values and the scene's features.
+
+use crate::{Condition, Graph, ParamValues};
+use std::collections::BTreeSet;
+use std::fmt;
+
+/// What the scene offers to conditions: the names in [`crate::SCENE_FEATURES`] it has.
+pub type Features = BTreeSet<String>;
+
+pub fn evaluate(c: &Condition, params: &ParamValues, features: &Features) -> bool {
+    match c {
+        Condition::Param(p) => params.bool(p).unwrap_or(false),
+        Condition::Is(p, v) => params.enum_value(p) == Some(v.as_str()),
+        Condition::Feature(f) => features.contains(f),
+        Condition::Not(inner) => !evaluate(inner, params, features),
+        Condition::All(list) => list.iter().all(|c| evaluate(c, params, features)),
+        Condition::Any(list) => list.iter().any(|c| evaluate(c, params, features)),
+    }
+}
+
+/// Whether each pass of the graph is enabled for this frame.
+pub fn enabled_passes(graph: &Graph, params: &ParamValues, features: &Features) -> Vec<bool> {
+    graph
+        .passes
+        .iter()
+        .map(|p| {
+            p.condition
+                .as_ref()
+                .is_none_or(|c| evaluate(c, params, features))
+        })
+        .collect()
+}
+
+impl fmt::Display for Condition {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let join = |f: &mut fmt::Formatter<'_>, list: &[Condition], op: &str| {
+            write!(f, "(")?;
+            for (i, c) in list.iter().enumerate() {
+                if i > 0 {
+                    write!(f, " {op} ")?;
+                }
+                write!(f, "{c}")?;
+            }
+            write!(f, ")")
+        };
+        match self {
+            Condition::Param(p) => write!(f, "`{p}`"),
+            Condition::Is(p, v) => write!(f, "`{p}` is `{v}`"),
+            Condition::Feature(x) => write!(f, "the scene has a {}", x.replace('_', " ")),
+            Condition::Not(inner) => write!(f, "not {inner}"),
+            Condition::All(list) => join(f, list, "and"),
+            Condition::Any(list) => join(f, list, "or"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{OrderedMap, Parameter};
+
+    #[test]
+    fn conditions_combine_params_and_features() {
+        let decls: OrderedMap<Parameter> = ron::from_str(
+            r#"{"on": Bool(default: true, label: ""), "s": Enum(default: "a", options: ["a", "b"], label: "")}"#,
+        )
+        .expect("parameters parse");
+        let params = ParamValues::defaults(&decls);
+        let features: Features = ["spot_light".to_owned()].into();
+        let c: Condition =
+            ron::from_str(r#"All([Param("on"), Is("s", "a"), Not(Feature("point_light"))])"#)
+                .expect("condition parses");
+        assert!(evaluate(&c, &params, &features));
+        let c: Condition = ron::from_str(r#"Any([Is("s", "b"), Feature("point_light")])"#)
+            .expect("condition parses");
+        assert!(!evaluate(&c, &params, &features));
+        assert_eq!(c.to_string(), "(`s` is `b` or the scene has a point light)");
+    }
+}

@@ -1,0 +1,181 @@
+//! Phase 4: walk back from the output and keep only the passes the requested view needs.
+//!
+//! A disabled pass is replaced by its fallback (a clear, or its input forwarded to its output);
+//! a pass nobody reads is dropped. Each dropped pass gets the reason, for the plan dump.
+
+use crate::GraphError;
+use crate::graph::{BindTarget, Graph, PassId, ResolvedFallback, ResourceId};
+
+/// A node of the frame: a pass, or the clear that stands in for a disabled pass's output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Step {
+    Pass(PassId),
+    /// Clears `resource` in place of the disabled pass `instead_of`.
+    Clear {
+        resource: ResourceId,
+        instead_of: PassId,
+    },
+}
+
+impl Step {
+    /// The declaration index this step sorts by when the order leaves a choice.
+    pub fn declaration_index(self) -> PassId {
+        match self {
+            Step::Pass(p) | Step::Clear { instead_of: p, .. } => p,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct CullResult {
+    /// The steps the frame runs, unordered.
+    pub steps: Vec<Step>,
+    /// `alias[r]` is the resource readers of `r` actually get (differs when a fallback forwards).
+    pub alias: Vec<ResourceId>,
+    /// For every pass that does not run, why not.
+    pub reasons: Vec<Option<String>>,
+}
+
+/// `view_resource` is the texture bound to `@view` bindings.
+pub fn cull(
+    graph: &Graph,
+    enabled: &[bool],
+    view_name: &str,
+    view_resource: ResourceId,
+) -> Result<CullResult, GraphError> {
+    let alias = forward_aliases(graph, enabled);
+    let mut steps: Vec<Step> = Vec::new();
+    let mut visited = vec![false; graph.passes.len()];
+    let mut stack: Vec<ResourceId> = vec![graph.output];
+    for (id, pass) in graph.passes.iter().enumerate() {
+        if pass.side_effect && enabled[id] {
+            stack.extend(pass.all_writes());
+        }
+    }
+    // Whoever needed a resource, for the error message when its producer is disabled.
+    let mut needed_by: Vec<Option<PassId>> = vec![None; graph.resources.len()];
+
+    while let Some(resource) = stack.pop() {
+        let resource = alias[resource];
+        let Some(writer) = graph.writer[resource] else {
+            continue; // builtins, uniforms, samplers: provided by the engine
+        };
+        if visited[writer] {
+            continue;
+        }
+        if !enabled[writer] {
+            match &graph.passes[writer].fallback {
+                Some(ResolvedFallback::Clear(r)) if *r == resource => {
+                    let step = Step::Clear {
+                        resource,
+                        instead_of: writer,
+                    };
+                    if !steps.contains(&step) {
+                        steps.push(step);
+                    }
+                    continue;
+                }
+                _ => {
+                    let reader = needed_by[resource]
+                        .map(|p| format!("pass `{}`", graph.passes[p].name))
+                        .unwrap_or_else(|| format!("view `{view_name}`"));
+                    let pass = &graph.passes[writer];
+                    return Err(GraphError::BadPass {
+                        location: graph.loaded.source.locate(&pass.name, None),
+                        pass: pass.name.clone(),
+                        problem: format!(
+                            "is disabled ({} is false) and has no fallback for `{}`, which {reader} needs",
+                            pass.condition
+                                .as_ref()
+                                .map(|c| c.to_string())
+                                .unwrap_or_default(),
+                            graph.resources[resource].name
+                        ),
+                    });
+                }
+            }
+        }
+        visited[writer] = true;
+        steps.push(Step::Pass(writer));
+        let pass = &graph.passes[writer];
+        let reads = pass.reads.iter().copied().chain(
+            pass.bindings
+                .iter()
+                .filter(|b| b.target == BindTarget::View)
+                .map(|_| view_resource),
+        );
+        for r in reads {
+            needed_by[alias[r]].get_or_insert(writer);
+            stack.push(r);
+        }
+    }
+
+    let reasons = graph
+        .passes
+        .iter()
+        .enumerate()
+        .map(|(id, pass)| {
+            if visited[id] {
+                return None;
+            }
+            if !enabled[id] {
+                let cond = pass
+                    .condition
+                    .as_ref()
+                    .map(|c| c.to_string())
+                    .unwrap_or_default();
+                let instead = match &pass.fallback {
+                    Some(ResolvedFallback::Clear(r))
+                        if steps.iter().any(
+                            |s| matches!(s, Step::Clear { resource, .. } if resource == r),
+                        ) =>
+                    {
+                        format!("; `{}` is cleared instead", graph.resources[*r].name)
+                    }
+                    Some(ResolvedFallback::Forward { from, to }) => format!(
+                        "; readers of `{}` read `{}`",
+                        graph.resources[*to].name, graph.resources[*from].name
+                    ),
+                    _ => String::new(),
+                };
+                return Some(format!("disabled: {cond} is false{instead}"));
+            }
+            let outputs: Vec<String> = pass
+                .all_writes()
+                .map(|r| format!("`{}`", graph.resources[r].name))
+                .collect();
+            Some(format!(
+                "not needed for view `{view_name}`: no pass on the way to `{}` reads {}",
+                graph.resources[graph.output].name,
+                outputs.join(", ")
+            ))
+        })
+        .collect();
+
+    Ok(CullResult {
+        steps,
+        alias,
+        reasons,
+    })
+}
+
+/// Follows `Forward` fallbacks of disabled passes to the resource readers really get.
+fn forward_aliases(graph: &Graph, enabled: &[bool]) -> Vec<ResourceId> {
+    let mut alias: Vec<ResourceId> = (0..graph.resources.len()).collect();
+    for (id, pass) in graph.passes.iter().enumerate() {
+        if let (false, Some(ResolvedFallback::Forward { from, to })) = (enabled[id], &pass.fallback)
+        {
+            alias[*to] = *from;
+        }
+    }
+    // Chains (a forwarded input that is itself forwarded) are short; cycles were rejected by
+    // validation, so this settles in at most one round per resource.
+    for _ in 0..alias.len() {
+        let next: Vec<ResourceId> = alias.iter().map(|&a| alias[a]).collect();
+        if next == alias {
+            break;
+        }
+        alias = next;
+    }
+    alias
+}

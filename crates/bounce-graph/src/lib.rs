@@ -1,0 +1,51 @@
+//! The render graph of bounce: the pipeline format, its validation and its compiler.
+//!
+//! Pure CPU: nothing here knows wgpu or RSM. A pipeline file is parsed ([`load`]), resolved and
+//! checked ([`resolve`]), then compiled for one frame's request ([`compile`]) into a [`Plan`]:
+//! the passes to run in order, the reasons the others are culled, texture lifetimes, and the
+//! physical textures they share.
+
+pub mod compile;
+pub mod conditions;
+pub mod cull;
+pub mod dot;
+pub mod error;
+pub mod graph;
+pub mod lifetime;
+pub mod load;
+pub mod order;
+pub mod ordered_map;
+pub mod params;
+pub mod plan;
+pub mod pool;
+pub mod resolve;
+pub mod schema;
+pub mod source;
+
+pub use compile::{CompileOptions, compile};
+pub use conditions::Features;
+pub use dot::to_dot;
+pub use error::{GraphError, GraphErrors};
+pub use graph::{Graph, PassId, ResourceId};
+pub use load::{LoadedPipeline, load, parse};
+pub use ordered_map::OrderedMap;
+pub use params::{ParamValue, ParamValues, SetError};
+pub use plan::Plan;
+pub use pool::TextureDesc;
+pub use resolve::resolve;
+pub use schema::*;
+pub use source::{LineCol, Location, SourceFile};
+
+/// The scene features a condition may test (`Feature("...")`).
+pub const SCENE_FEATURES: &[&str] = &[
+    "directional_light",
+    "spot_light",
+    "point_light",
+    "textured_materials",
+];
+
+/// Loads and resolves a pipeline file: every error of the file, or a graph ready to compile.
+pub fn load_graph(path: &std::path::Path) -> Result<Graph, GraphErrors> {
+    let loaded = load(path)?;
+    resolve(&loaded)
+}

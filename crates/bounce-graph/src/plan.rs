@@ -1,0 +1,467 @@
+//! Phase 8: the compiled plan — what a frame runs, in order, on which physical textures.
+
+use crate::cull::Step;
+use crate::graph::{BindTarget, Graph, PassId, PassKind, ResourceId, ResourceKind};
+use crate::lifetime::Lifetime;
+use crate::pool::TextureDesc;
+use crate::{Builtin, Filter, ViewMode};
+use std::fmt::Write;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub view: String,
+    pub view_mode: ViewMode,
+    /// The texture the view shows (after fallbacks forwarded it).
+    pub view_resource: ResourceId,
+    pub output: ResourceId,
+    pub output_size: (u32, u32),
+    pub steps: Vec<PlannedStep>,
+    /// Passes that do not run, with the reason, in declaration order.
+    pub culled: Vec<(PassId, String)>,
+    pub textures: Vec<PlannedTexture>,
+    pub physical: Vec<PhysicalTexture>,
+    /// `alias[r]`: the resource a reader of `r` gets.
+    pub alias: Vec<ResourceId>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlannedStep {
+    Pass {
+        pass: PassId,
+        /// Colour targets in location order, then storage targets for compute.
+        targets: Vec<Target>,
+        depth: Option<Target>,
+        bindings: Vec<PlannedBinding>,
+        /// For compute: the texture whose texels set the invocation count, or fixed workgroups.
+        dispatch: Option<PlannedDispatch>,
+    },
+    Clear {
+        resource: ResourceId,
+        physical: usize,
+        instead_of: PassId,
+    },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlannedDispatch {
+    /// One invocation per texel of this extent.
+    Texels(u32, u32),
+    Workgroups(u32, u32, u32),
+}
+
+/// A texture a pass writes, and what to do with its old and new contents.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Target {
+    pub resource: ResourceId,
+    pub physical: usize,
+    /// The first write of the frame: clear (raster) rather than load.
+    pub clear: bool,
+    /// Nothing reads it later and it is not exported: its contents may be discarded.
+    pub discard: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedBinding {
+    pub variable: String,
+    pub resource: BoundResource,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BoundResource {
+    Texture {
+        resource: ResourceId,
+        physical: usize,
+        /// Whether this pass writes it (a storage binding) or reads it.
+        written: bool,
+    },
+    Uniform(ResourceId),
+    Builtin(Builtin),
+    Sampler(Filter),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedTexture {
+    pub resource: ResourceId,
+    pub desc: TextureDesc,
+    pub lifetime: Lifetime,
+    pub physical: usize,
+}
+
+/// How a physical texture is used over the frame: the GPU crate turns this into usage flags.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Usage {
+    pub render_target: bool,
+    pub storage_write: bool,
+    pub read: bool,
+    pub cleared: bool,
+    /// Outlives the frame: copied out for display, files, or tests.
+    pub exported: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhysicalTexture {
+    pub desc: TextureDesc,
+    pub usage: Usage,
+    /// The logical textures that live in it, in order of first use.
+    pub residents: Vec<ResourceId>,
+}
+
+impl Plan {
+    pub fn bytes_pooled(&self) -> u64 {
+        self.physical.iter().map(|p| p.desc.bytes()).sum()
+    }
+
+    pub fn bytes_unpooled(&self) -> u64 {
+        self.textures.iter().map(|t| t.desc.bytes()).sum()
+    }
+
+    /// The physical texture holding `resource` as readers see it, if it is part of this frame.
+    pub fn physical_of(&self, resource: ResourceId) -> Option<usize> {
+        let r = self.alias.get(resource).copied()?;
+        self.textures
+            .iter()
+            .find(|t| t.resource == r)
+            .map(|t| t.physical)
+    }
+
+    pub fn texture(&self, resource: ResourceId) -> Option<&PlannedTexture> {
+        let r = self.alias.get(resource).copied()?;
+        self.textures.iter().find(|t| t.resource == r)
+    }
+
+    /// The passes that run, in order.
+    pub fn pass_names<'g>(&self, graph: &'g Graph) -> Vec<&'g str> {
+        self.steps
+            .iter()
+            .filter_map(|s| match s {
+                PlannedStep::Pass { pass, .. } => Some(graph.passes[*pass].name.as_str()),
+                PlannedStep::Clear { .. } => None,
+            })
+            .collect()
+    }
+
+    /// A stable, human-readable dump (what `bounce plan` prints; snapshot-tested).
+    pub fn dump(&self, graph: &Graph) -> String {
+        let name = |r: ResourceId| graph.resources[r].name.as_str();
+        let mut out = String::new();
+        let (w, h) = self.output_size;
+        let _ = writeln!(
+            out,
+            "plan of {} for view `{}` ({:?}) at {w}x{h}",
+            graph.loaded.source.path.display(),
+            self.view,
+            self.view_mode
+        );
+        let _ = writeln!(out, "\norder:");
+        for (i, step) in self.steps.iter().enumerate() {
+            match step {
+                PlannedStep::Pass {
+                    pass,
+                    targets,
+                    depth,
+                    bindings,
+                    dispatch,
+                } => {
+                    let p = &graph.passes[*pass];
+                    let _ = writeln!(
+                        out,
+                        "  {i}. {} [{}] {}",
+                        p.name,
+                        p.kind.describe(),
+                        p.shader
+                    );
+                    let is_compute = matches!(p.kind, PassKind::Compute { .. });
+                    let target_text = |t: &Target| {
+                        let ops = match (t.clear, t.discard) {
+                            _ if is_compute => "storage",
+                            (true, true) => "clear, discard",
+                            (true, false) => "clear, store",
+                            (false, true) => "load, discard",
+                            (false, false) => "load, store",
+                        };
+                        format!("{} -> t{} ({ops})", name(t.resource), t.physical)
+                    };
+                    for t in targets {
+                        let _ = writeln!(out, "       writes {}", target_text(t));
+                    }
+                    if let Some(d) = depth {
+                        let _ = writeln!(out, "       depth  {}", target_text(d));
+                    }
+                    for b in bindings {
+                        let what = match b.resource {
+                            BoundResource::Texture {
+                                resource,
+                                physical,
+                                written,
+                            } => format!(
+                                "{} {} (t{physical})",
+                                if written { "storage" } else { "texture" },
+                                name(resource)
+                            ),
+                            BoundResource::Uniform(r) => format!("uniform {}", name(r)),
+                            BoundResource::Builtin(b) => format!("builtin {b:?}"),
+                            BoundResource::Sampler(f) => format!("sampler {f:?}"),
+                        };
+                        let _ = writeln!(out, "       bind   {} = {what}", b.variable);
+                    }
+                    match dispatch {
+                        Some(PlannedDispatch::Texels(x, y)) => {
+                            let _ = writeln!(
+                                out,
+                                "       dispatch one invocation per texel of {x}x{y}"
+                            );
+                        }
+                        Some(PlannedDispatch::Workgroups(x, y, z)) => {
+                            let _ = writeln!(out, "       dispatch {x}x{y}x{z} workgroups");
+                        }
+                        None => {}
+                    }
+                }
+                PlannedStep::Clear {
+                    resource,
+                    physical,
+                    instead_of,
+                } => {
+                    let _ = writeln!(
+                        out,
+                        "  {i}. clear {} -> t{physical} (fallback of `{}`)",
+                        name(*resource),
+                        graph.passes[*instead_of].name
+                    );
+                }
+            }
+        }
+        let _ = writeln!(out, "\nculled:");
+        if self.culled.is_empty() {
+            let _ = writeln!(out, "  (none)");
+        }
+        for (pass, reason) in &self.culled {
+            let _ = writeln!(out, "  {}: {reason}", graph.passes[*pass].name);
+        }
+        let _ = writeln!(
+            out,
+            "\ntextures (lifetime in steps; `end` = read after the frame):"
+        );
+        for t in &self.textures {
+            let last = if t.lifetime.last == self.steps.len() {
+                "end".to_owned()
+            } else {
+                t.lifetime.last.to_string()
+            };
+            let _ = writeln!(
+                out,
+                "  {:<20} {:?} {}x{}  {}..{last}  -> t{}",
+                name(t.resource),
+                t.desc.format,
+                t.desc.width,
+                t.desc.height,
+                t.lifetime.first,
+                t.physical
+            );
+        }
+        let _ = writeln!(out, "\nphysical textures:");
+        for (i, p) in self.physical.iter().enumerate() {
+            let residents: Vec<&str> = p.residents.iter().map(|&r| name(r)).collect();
+            let _ = writeln!(
+                out,
+                "  t{i} {:?} {}x{} {}: {}",
+                p.desc.format,
+                p.desc.width,
+                p.desc.height,
+                format_bytes(p.desc.bytes()),
+                residents.join(", ")
+            );
+        }
+        let (pooled, unpooled) = (self.bytes_pooled(), self.bytes_unpooled());
+        let saved = if unpooled > 0 {
+            100.0 * (unpooled - pooled) as f64 / unpooled as f64
+        } else {
+            0.0
+        };
+        let _ = writeln!(
+            out,
+            "\nmemory: {} with pooling, {} without ({saved:.0}% saved)",
+            format_bytes(pooled),
+            format_bytes(unpooled)
+        );
+        out
+    }
+}
+
+pub fn format_bytes(bytes: u64) -> String {
+    const MIB: f64 = 1024.0 * 1024.0;
+    if bytes as f64 >= MIB / 10.0 {
+        format!("{:.2} MiB", bytes as f64 / MIB)
+    } else {
+        format!("{:.1} KiB", bytes as f64 / 1024.0)
+    }
+}
+
+/// Builds the plan from the ordered steps, lifetimes and physical assignment.
+pub(crate) struct PlanParts<'a> {
+    pub graph: &'a Graph,
+    pub view: String,
+    pub view_mode: ViewMode,
+    pub view_resource: ResourceId,
+    pub output_size: (u32, u32),
+    pub ordered: Vec<Step>,
+    pub reasons: Vec<Option<String>>,
+    pub alias: Vec<ResourceId>,
+    pub descs: Vec<Option<TextureDesc>>,
+    pub lifetimes: Vec<Option<Lifetime>>,
+    pub assignment: Vec<Option<usize>>,
+    pub physical: Vec<TextureDesc>,
+    pub exported: Vec<ResourceId>,
+}
+
+impl PlanParts<'_> {
+    pub fn build(self) -> Plan {
+        let graph = self.graph;
+        let alias = &self.alias;
+        let phys = |r: ResourceId| self.assignment[alias[r]].unwrap_or(0);
+        let lifetime = |r: ResourceId| self.lifetimes[alias[r]];
+        let n = self.ordered.len();
+        let exported: Vec<ResourceId> = self.exported.iter().map(|&r| alias[r]).collect();
+        let target = |r: ResourceId, step: usize| Target {
+            resource: r,
+            physical: phys(r),
+            clear: lifetime(r).is_some_and(|l| l.first == step),
+            discard: lifetime(r).is_some_and(|l| l.last == step) && !exported.contains(&r),
+        };
+
+        let mut usage = vec![Usage::default(); self.physical.len()];
+        let mut steps = Vec::with_capacity(n);
+        for (i, step) in self.ordered.iter().enumerate() {
+            match *step {
+                Step::Clear {
+                    resource,
+                    instead_of,
+                } => {
+                    usage[phys(resource)].cleared = true;
+                    steps.push(PlannedStep::Clear {
+                        resource,
+                        physical: phys(resource),
+                        instead_of,
+                    });
+                }
+                Step::Pass(p) => {
+                    let pass = &graph.passes[p];
+                    let is_compute = matches!(pass.kind, PassKind::Compute { .. });
+                    let targets: Vec<Target> = pass.writes.iter().map(|&r| target(r, i)).collect();
+                    for t in &targets {
+                        let u = &mut usage[t.physical];
+                        if is_compute {
+                            u.storage_write = true;
+                        } else {
+                            u.render_target = true;
+                        }
+                    }
+                    let depth = pass.depth.map(|d| target(d, i));
+                    if let Some(d) = depth {
+                        usage[d.physical].render_target = true;
+                    }
+                    let bindings = pass
+                        .bindings
+                        .iter()
+                        .map(|b| {
+                            let r = match b.target {
+                                BindTarget::View => alias[self.view_resource],
+                                BindTarget::Resource(r) => r,
+                            };
+                            let resource = match &graph.resources[r].kind {
+                                ResourceKind::Texture { .. } => {
+                                    let written = pass.writes.contains(&r);
+                                    let r = if written { r } else { alias[r] };
+                                    if !written {
+                                        usage[phys(r)].read = true;
+                                    }
+                                    BoundResource::Texture {
+                                        resource: r,
+                                        physical: phys(r),
+                                        written,
+                                    }
+                                }
+                                ResourceKind::Uniform { .. } => BoundResource::Uniform(r),
+                                ResourceKind::Builtin(b) => BoundResource::Builtin(*b),
+                                ResourceKind::Sampler(f) => BoundResource::Sampler(*f),
+                            };
+                            PlannedBinding {
+                                variable: b.variable.clone(),
+                                resource,
+                            }
+                        })
+                        .collect();
+                    let dispatch = match &pass.kind {
+                        PassKind::Compute { dispatch, .. } => Some(match dispatch {
+                            crate::graph::ResolvedDispatch::PerTexel(r) => {
+                                let d = self.descs[*r].or(self.descs[alias[*r]]);
+                                let (w, h) = d.map_or((1, 1), |d| (d.width, d.height));
+                                PlannedDispatch::Texels(w, h)
+                            }
+                            crate::graph::ResolvedDispatch::Workgroups(x, y, z) => {
+                                PlannedDispatch::Workgroups(*x, *y, *z)
+                            }
+                        }),
+                        _ => None,
+                    };
+                    steps.push(PlannedStep::Pass {
+                        pass: p,
+                        targets,
+                        depth,
+                        bindings,
+                        dispatch,
+                    });
+                }
+            }
+        }
+        for &r in &exported {
+            if let Some(p) = self.assignment[r] {
+                usage[p].exported = true;
+            }
+        }
+
+        let mut textures: Vec<PlannedTexture> = (0..graph.resources.len())
+            .filter_map(|r| {
+                Some(PlannedTexture {
+                    resource: r,
+                    desc: self.descs[r]?,
+                    lifetime: self.lifetimes[r]?,
+                    physical: self.assignment[r]?,
+                })
+            })
+            .collect();
+        textures.sort_by_key(|t| (t.lifetime.first, t.resource));
+        let physical = self
+            .physical
+            .iter()
+            .enumerate()
+            .map(|(i, &desc)| PhysicalTexture {
+                desc,
+                usage: usage[i],
+                residents: textures
+                    .iter()
+                    .filter(|t| t.physical == i)
+                    .map(|t| t.resource)
+                    .collect(),
+            })
+            .collect();
+        let culled = self
+            .reasons
+            .iter()
+            .enumerate()
+            .filter_map(|(p, r)| r.clone().map(|r| (p, r)))
+            .collect();
+        Plan {
+            view: self.view,
+            view_mode: self.view_mode,
+            view_resource: alias[self.view_resource],
+            output: graph.output,
+            output_size: self.output_size,
+            steps,
+            culled,
+            textures,
+            physical,
+            alias: self.alias,
+        }
+    }
+}

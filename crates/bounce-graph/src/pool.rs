@@ -1,0 +1,99 @@
+//! Phase 7: map logical textures onto physical ones, reusing a texture whose last use is over.
+//!
+//! wgpu has no memory aliasing, so reuse is of whole textures with equal descriptors.
+
+use crate::Format;
+use crate::lifetime::Lifetime;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TextureDesc {
+    pub format: Format,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl TextureDesc {
+    pub fn bytes(&self) -> u64 {
+        u64::from(self.width) * u64::from(self.height) * self.format.bytes_per_texel()
+    }
+}
+
+/// `requests[i]` is the descriptor and lifetime of a logical texture (or `None` if unused);
+/// returns the physical index of each and the physical descriptors. Textures are placed in order of
+/// first use; ties by their index, so the assignment is deterministic.
+pub fn assign(
+    requests: &[Option<(TextureDesc, Lifetime)>],
+    reuse: bool,
+) -> (Vec<Option<usize>>, Vec<TextureDesc>) {
+    let mut order: Vec<usize> = (0..requests.len())
+        .filter(|&i| requests[i].is_some())
+        .collect();
+    order.sort_by_key(|&i| requests[i].map(|(_, l)| (l.first, i)));
+
+    let mut physical: Vec<(TextureDesc, usize)> = Vec::new(); // descriptor, last use so far
+    let mut assignment = vec![None; requests.len()];
+    for i in order {
+        let Some((desc, life)) = requests[i] else {
+            continue;
+        };
+        let free = reuse
+            .then(|| {
+                physical
+                    .iter()
+                    .position(|(d, last)| *d == desc && *last < life.first)
+            })
+            .flatten();
+        let slot = match free {
+            Some(slot) => {
+                physical[slot].1 = life.last;
+                slot
+            }
+            None => {
+                physical.push((desc, life.last));
+                physical.len() - 1
+            }
+        };
+        assignment[i] = Some(slot);
+    }
+    (assignment, physical.into_iter().map(|(d, _)| d).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tex(format: Format, first: usize, last: usize) -> Option<(TextureDesc, Lifetime)> {
+        Some((
+            TextureDesc {
+                format,
+                width: 4,
+                height: 4,
+            },
+            Lifetime { first, last },
+        ))
+    }
+
+    #[test]
+    fn reuses_only_equal_descriptors_after_the_last_use() {
+        let requests = [
+            tex(Format::Rgba16Float, 0, 1), // a
+            tex(Format::Rgba16Float, 1, 2), // b overlaps a at step 1: new texture
+            tex(Format::Rgba16Float, 2, 3), // c starts after a ended: takes a's texture
+            tex(Format::Rgba8Unorm, 3, 4),  // d: other format, new texture
+            None,
+            tex(Format::Rgba16Float, 4, 4), // e: both free again; the first one is taken
+        ];
+        let (assignment, physical) = assign(&requests, true);
+        assert_eq!(
+            assignment,
+            vec![Some(0), Some(1), Some(0), Some(2), None, Some(0)]
+        );
+        assert_eq!(physical.len(), 3);
+        let (assignment, physical) = assign(&requests, false);
+        assert_eq!(
+            assignment,
+            vec![Some(0), Some(1), Some(2), Some(3), None, Some(4)]
+        );
+        assert_eq!(physical.len(), 5);
+    }
+}

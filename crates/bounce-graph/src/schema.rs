@@ -1,0 +1,449 @@
+//! The pipeline file format, exactly as a user writes it in RON.
+//!
+//! These types mirror the file one-to-one; nothing here is resolved or checked beyond what serde
+//! does. `resolve` turns them into the checked form the compiler works on.
+
+use crate::OrderedMap;
+use serde::Deserialize;
+
+/// A whole pipeline file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pipeline {
+    #[serde(default)]
+    pub description: String,
+    #[serde(default)]
+    pub parameters: OrderedMap<Parameter>,
+    pub resources: OrderedMap<Resource>,
+    pub passes: Vec<Pass>,
+    /// The named outputs a user can ask for (`--view NAME`). The first one is the default.
+    pub views: OrderedMap<View>,
+    /// The texture the frame ends in; culling walks back from it.
+    #[serde(default = "default_output")]
+    pub output: String,
+}
+
+fn default_output() -> String {
+    "output".to_owned()
+}
+
+/// A typed, user-facing knob: the viewer makes a widget of each, `--set name=value` changes it.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Parameter {
+    Bool {
+        default: bool,
+        label: String,
+        #[serde(default)]
+        group: String,
+        #[serde(default)]
+        active_if: Option<Condition>,
+    },
+    Int {
+        default: i64,
+        range: (i64, i64),
+        label: String,
+        #[serde(default)]
+        group: String,
+        #[serde(default)]
+        active_if: Option<Condition>,
+    },
+    Float {
+        default: f64,
+        range: (f64, f64),
+        label: String,
+        #[serde(default)]
+        group: String,
+        #[serde(default)]
+        active_if: Option<Condition>,
+        /// Show the slider on a logarithmic scale (exposure, clamp distances).
+        #[serde(default)]
+        logarithmic: bool,
+    },
+    Color {
+        default: (f32, f32, f32),
+        label: String,
+        #[serde(default)]
+        group: String,
+        #[serde(default)]
+        active_if: Option<Condition>,
+    },
+    Vec3 {
+        default: (f32, f32, f32),
+        label: String,
+        #[serde(default)]
+        group: String,
+        #[serde(default)]
+        active_if: Option<Condition>,
+    },
+    Enum {
+        default: String,
+        options: Vec<String>,
+        label: String,
+        #[serde(default)]
+        group: String,
+        #[serde(default)]
+        active_if: Option<Condition>,
+    },
+}
+
+impl Parameter {
+    pub fn label(&self) -> &str {
+        match self {
+            Parameter::Bool { label, .. }
+            | Parameter::Int { label, .. }
+            | Parameter::Float { label, .. }
+            | Parameter::Color { label, .. }
+            | Parameter::Vec3 { label, .. }
+            | Parameter::Enum { label, .. } => label,
+        }
+    }
+
+    pub fn group(&self) -> &str {
+        match self {
+            Parameter::Bool { group, .. }
+            | Parameter::Int { group, .. }
+            | Parameter::Float { group, .. }
+            | Parameter::Color { group, .. }
+            | Parameter::Vec3 { group, .. }
+            | Parameter::Enum { group, .. } => group,
+        }
+    }
+
+    /// When this condition is false the widget is greyed out (and the passes that read the
+    /// parameter are culled by their own conditions).
+    pub fn active_if(&self) -> Option<&Condition> {
+        match self {
+            Parameter::Bool { active_if, .. }
+            | Parameter::Int { active_if, .. }
+            | Parameter::Float { active_if, .. }
+            | Parameter::Color { active_if, .. }
+            | Parameter::Vec3 { active_if, .. }
+            | Parameter::Enum { active_if, .. } => active_if.as_ref(),
+        }
+    }
+
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Parameter::Bool { .. } => "bool",
+            Parameter::Int { .. } => "int",
+            Parameter::Float { .. } => "float",
+            Parameter::Color { .. } => "color",
+            Parameter::Vec3 { .. } => "vec3",
+            Parameter::Enum { .. } => "enum",
+        }
+    }
+}
+
+/// Something a pass reads or writes.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Resource {
+    Texture {
+        format: Format,
+        size: Size,
+        /// Clear to this value before the first pass that renders to it (raster targets only).
+        #[serde(default)]
+        clear: Option<(f64, f64, f64, f64)>,
+    },
+    /// A uniform buffer packed from parameters, in this order (checked against the shader struct).
+    Uniform {
+        params: Vec<String>,
+    },
+    /// A uniform buffer the engine fills from the scene each frame.
+    Builtin(Builtin),
+    Sampler(Filter),
+}
+
+/// Engine-provided uniform blocks. Their layouts are fixed and checked by the shader crate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+pub enum Builtin {
+    /// The camera's matrices and position.
+    Camera,
+    /// The light the pass renders from or shades with: matrices, direction, irradiance, texel area.
+    Light,
+    /// How the display pass should show the requested view (mode, exposure, scene bounds).
+    View,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+pub enum Filter {
+    Nearest,
+    Linear,
+    /// A depth comparison sampler (`sampler_comparison`), for filtered shadow lookups.
+    Compare,
+}
+
+/// Texture formats a pipeline may declare: the subset every wgpu backend we target can store.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Deserialize)]
+pub enum Format {
+    Rgba8Unorm,
+    Rgba16Float,
+    Rgba32Float,
+    Rg16Float,
+    R16Float,
+    R32Float,
+    Depth32Float,
+}
+
+impl Format {
+    pub fn bytes_per_texel(self) -> u64 {
+        match self {
+            Format::R16Float => 2,
+            Format::Rgba8Unorm | Format::Rg16Float | Format::R32Float | Format::Depth32Float => 4,
+            Format::Rgba16Float => 8,
+            Format::Rgba32Float => 16,
+        }
+    }
+
+    pub fn is_depth(self) -> bool {
+        self == Format::Depth32Float
+    }
+
+    /// The spelling WGSL uses for the format of a storage texture.
+    pub fn wgsl_name(self) -> &'static str {
+        match self {
+            Format::Rgba8Unorm => "rgba8unorm",
+            Format::Rgba16Float => "rgba16float",
+            Format::Rgba32Float => "rgba32float",
+            Format::Rg16Float => "rg16float",
+            Format::R16Float => "r16float",
+            Format::R32Float => "r32float",
+            Format::Depth32Float => "depth32float",
+        }
+    }
+}
+
+/// How big a texture is.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub enum Size {
+    /// A fraction of the output size on both axes (`Output(0.25)` is a quarter-resolution grid).
+    Output(f64),
+    Absolute(u32, u32),
+    /// A square whose side is an integer parameter (the RSM resolution).
+    Param(String),
+}
+
+/// A pass, as declared. All kinds share `name`, `shader`, `writes`, `bind` and the conditions.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Pass {
+    /// Draws the scene's geometry from a view into colour targets (in location order) and depth.
+    Raster {
+        name: String,
+        view: RasterView,
+        shader: String,
+        #[serde(default = "default_vertex")]
+        vertex: String,
+        #[serde(default = "default_fragment")]
+        fragment: String,
+        writes: Vec<String>,
+        #[serde(default)]
+        depth: Option<String>,
+        #[serde(default)]
+        reads: Vec<String>,
+        #[serde(default)]
+        bind: OrderedMap<String>,
+        #[serde(default)]
+        enabled_if: Option<Condition>,
+        #[serde(default)]
+        fallback: Option<Fallback>,
+        #[serde(default)]
+        side_effect: bool,
+    },
+    /// One full-screen triangle into colour targets.
+    Fullscreen {
+        name: String,
+        shader: String,
+        #[serde(default = "default_vertex")]
+        vertex: String,
+        #[serde(default = "default_fragment")]
+        fragment: String,
+        writes: Vec<String>,
+        #[serde(default)]
+        reads: Vec<String>,
+        #[serde(default)]
+        bind: OrderedMap<String>,
+        #[serde(default)]
+        enabled_if: Option<Condition>,
+        #[serde(default)]
+        fallback: Option<Fallback>,
+        #[serde(default)]
+        side_effect: bool,
+    },
+    /// A compute dispatch; its storage-texture bindings are what it writes.
+    Compute {
+        name: String,
+        shader: String,
+        #[serde(default = "default_entry")]
+        entry: String,
+        dispatch: Dispatch,
+        writes: Vec<String>,
+        #[serde(default)]
+        reads: Vec<String>,
+        #[serde(default)]
+        bind: OrderedMap<String>,
+        #[serde(default)]
+        enabled_if: Option<Condition>,
+        #[serde(default)]
+        fallback: Option<Fallback>,
+        #[serde(default)]
+        side_effect: bool,
+    },
+}
+
+/// The fields every kind of pass has, borrowed.
+#[derive(Debug, Clone, Copy)]
+pub struct PassCommon<'a> {
+    pub name: &'a String,
+    pub shader: &'a String,
+    pub writes: &'a [String],
+    pub reads: &'a [String],
+    pub bind: &'a OrderedMap<String>,
+    pub enabled_if: &'a Option<Condition>,
+    pub fallback: &'a Option<Fallback>,
+    pub side_effect: bool,
+}
+
+impl Pass {
+    pub fn common(&self) -> PassCommon<'_> {
+        match self {
+            Pass::Raster {
+                name,
+                shader,
+                writes,
+                reads,
+                bind,
+                enabled_if,
+                fallback,
+                side_effect,
+                ..
+            }
+            | Pass::Fullscreen {
+                name,
+                shader,
+                writes,
+                reads,
+                bind,
+                enabled_if,
+                fallback,
+                side_effect,
+                ..
+            }
+            | Pass::Compute {
+                name,
+                shader,
+                writes,
+                reads,
+                bind,
+                enabled_if,
+                fallback,
+                side_effect,
+                ..
+            } => PassCommon {
+                name,
+                shader,
+                writes,
+                reads,
+                bind,
+                enabled_if,
+                fallback,
+                side_effect: *side_effect,
+            },
+        }
+    }
+}
+
+fn default_vertex() -> String {
+    "vs_main".to_owned()
+}
+fn default_fragment() -> String {
+    "fs_main".to_owned()
+}
+fn default_entry() -> String {
+    "main".to_owned()
+}
+
+/// Where a raster pass looks from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+pub enum RasterView {
+    Camera,
+    Light(LightKind),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+pub enum LightKind {
+    Directional,
+}
+
+/// How many invocations a compute pass launches.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+pub enum Dispatch {
+    /// One invocation per texel of this texture (rounded up to whole workgroups).
+    PerTexel(String),
+    /// This many workgroups.
+    Workgroups(u32, u32, u32),
+}
+
+/// What a disabled pass leaves behind for its readers.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+pub enum Fallback {
+    /// The output is cleared to zero: "no indirect light" costs a clear, not a gather.
+    Clear(String),
+    /// Readers of `to` read `from` instead (an optional pass between two resources).
+    Forward { from: String, to: String },
+}
+
+/// A condition on parameters and scene features, evaluated at compile time.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+pub enum Condition {
+    /// A bool parameter is true.
+    Param(String),
+    /// An enum parameter has this value.
+    Is(String, String),
+    /// The scene has this feature (see [`crate::SCENE_FEATURES`]).
+    Feature(String),
+    Not(Box<Condition>),
+    All(Vec<Condition>),
+    Any(Vec<Condition>),
+}
+
+/// A named output: which texture, and how the display pass should map it to the screen.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct View {
+    pub resource: String,
+    #[serde(default)]
+    pub mode: ViewMode,
+    #[serde(default)]
+    pub label: String,
+}
+
+/// The mapping from a texture's values to display colours, passed to the display pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Deserialize)]
+pub enum ViewMode {
+    /// Linear radiance: exposure, then sRGB encoding.
+    #[default]
+    Radiance,
+    /// Linear reflectance in 0..1: sRGB encoding only.
+    Color,
+    /// A unit vector: `0.5 + 0.5 * v`.
+    Signed,
+    /// A world position: mapped through the scene bounds to 0..1.
+    Position,
+}
+
+impl ViewMode {
+    /// The value the display shader receives for this mode.
+    pub fn index(self) -> u32 {
+        match self {
+            ViewMode::Radiance => 0,
+            ViewMode::Color => 1,
+            ViewMode::Signed => 2,
+            ViewMode::Position => 3,
+        }
+    }
+}
+
+/// Binding a variable to this name binds the texture of the requested view.
+pub const VIEW_BINDING: &str = "@view";

@@ -1,0 +1,44 @@
+//! The one error type of the crate: every failure is a malformed input, named precisely enough that
+//! the caller can see which image or parameter to fix.
+
+use thiserror::Error;
+
+/// Why the reference refused its inputs.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ReferenceError {
+    /// An image's `data` does not hold `width * height` texels.
+    #[error("{image}: {width}x{height} needs {expected} texels, but its data holds {actual}")]
+    DataLength {
+        image: &'static str,
+        width: u32,
+        height: u32,
+        expected: usize,
+        actual: usize,
+    },
+    /// Two images that must cover the same texels have different sizes.
+    #[error("{image} is {width}x{height}, but {other} is {other_width}x{other_height}")]
+    SizeMismatch {
+        image: &'static str,
+        width: u32,
+        height: u32,
+        other: &'static str,
+        other_width: u32,
+        other_height: u32,
+    },
+    /// A pixel mask whose length is not the image's pixel count.
+    #[error("the mask has {actual} entries, but the image has {expected} pixels")]
+    MaskLength { expected: usize, actual: usize },
+    /// A mean over a mask that selects nothing is undefined.
+    #[error("the mask selects no pixel")]
+    EmptyMask,
+    /// A sampler name that [`crate::Sampler::from_name`] does not know.
+    #[error("unknown sampler {name:?}; known samplers: {known}")]
+    UnknownSampler { name: String, known: String },
+    /// A parameter outside the range where the computation means anything.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
+}

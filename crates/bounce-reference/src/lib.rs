@@ -1,0 +1,112 @@
+//! CPU reference of the RSM indirect gather (Dachsbacher & Stamminger 2005, calibrated as in
+//! `RADIOMETRY.md`), closed forms to check it against, and image error metrics.
+//!
+//! It takes the images the GPU read back (plain f32 RGBA arrays) and computes what the indirect
+//! compute shader computes, so tests can compare the two. **This comment is the contract between
+//! the shader and this crate**: the shader follows it to the letter, and so does the code.
+//!
+//! # Specification of the gather
+//!
+//! ## Inputs
+//! - Images are row-major, y down: texel `(x, y)` is at index `y * width + x`. Texel `i` covers
+//!   the continuous coordinates `[i, i + 1)`, its centre is `i + 0.5`.
+//! - G-buffer (camera view, world space): `albedo.rgb` = linear albedo `rho`, `normal.xyz` = unit
+//!   normal `n`, `position.xyz` = world position `x`; `position.w` is 1 on geometry, 0 on the
+//!   background.
+//! - RSM (light view, world space, any `W x H`): `flux.rgb` = reflected flux `Phi_p` of the texel
+//!   in W, `normal.xyz` = `n_p`, `position.xyz` = `x_p`; `position.w` is 1 where a surface was hit,
+//!   0 where the texel is empty. Texels are read with `textureLoad` (nearest), never filtered.
+//!   Normals are used as stored, not renormalised.
+//! - Light space: `VP` (world to clip, the matrix that rendered the RSM, wgpu conventions: NDC y
+//!   up, z in [0, 1]) and `texel_area` = `A_t`, the world area of one texel perpendicular to the
+//!   light.
+//! - Parameters: `sampler`, `N` = `vpl_count` (>= 1 for paper and unbiased), `r` =
+//!   `radius_texels` (>= 0), `strength`, `k` = `clamp_k` (>= 0; 0 turns the clamp off).
+//!
+//! ## Per G-buffer pixel
+//! If `!(position.w > 0.5)` the output is `(0, 0, 0, 0)`. Otherwise, with `x`, `n`, `rho` as above:
+//!
+//! 1. **RSM coordinate** (f32): `clip = VP * vec4(x, 1)`. If `!(clip.w > 0)` there is no
+//!    coordinate. Else `ndc = clip.xyz / clip.w`, `uv = (ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5)`,
+//!    `st = uv * vec2(W, H)`; if `st` is not finite there is no coordinate. Without a coordinate
+//!    the Paper, Unbiased and Full samplers give `S = 0` (Whole does not use `st`).
+//! 2. **Clamp**: `c2 = k^2 * texel_area` (a squared world distance).
+//! 3. **Contribution of RSM texel `p`** at integer coordinates `(i, j)`: 0 if `(i, j)` is outside
+//!    the RSM or `position_p.w < 0.5`. Else
+//!    `d = x - x_p`, `d2 = dot(d, d)`,
+//!    `num = max(0, dot(n_p, d)) * max(0, dot(n, -d))`, `denom = PI * max(d2, c2)^2`,
+//!    `E_p = Phi_p * (num / denom)` if `denom > 0`, else 0.
+//!    (Back-facing and coplanar pairs give `num = 0` exactly; for `c2 > 0` this is never `0/0`.)
+//! 4. **Sequence** (u32 arithmetic wraps):
+//!    ```text
+//!    pcg_hash(v) { state = v * 747796405 + 2891336453;
+//!                  word = ((state >> ((state >> 28) + 4)) ^ state) * 277803737;
+//!                  return (word >> 22) ^ word; }
+//!    xi(i, dim) = f32(pcg_hash(2 * i + dim) >> 8) * (1.0 / 16777216.0)   // exact in f32
+//!    xi1_i = xi(i, 0), xi2_i = xi(i, 1)
+//!    ```
+//!    The same pattern serves every pixel.
+//! 5. **Sample `i`** (f32, in this order): `angle = 6.2831855 * xi2_i`,
+//!    `offset = (r * xi1_i) * vec2(sin(angle), cos(angle))`, `p = st + offset`,
+//!    `texel_i = vec2<i32>(floor(p))`.
+//! 6. **Samplers**, `S` = irradiance (rgb):
+//!    - `paper`: `S = (3 * PI * r^2 / N) * sum_{i<N} xi1_i^2 * E_p(texel_i)`
+//!    - `unbiased`: `S = (1 / N) * sum_{i<N} (2 * PI * r^2 * xi1_i) * E_p(texel_i)`
+//!    - `full`: `S = sum of E_p` over the texels `(i, j)` with
+//!      `i` in `max(0, floor(st.x - r)) ..= min(W - 1, floor(st.x + r))`, `j` likewise with `st.y`
+//!      and `H`, kept when `(i + 0.5 - st.x)^2 + (j + 0.5 - st.y)^2 <= r^2` (f32).
+//!    - `whole`: `S = sum of E_p` over every texel of the RSM.
+//! 7. **Output**: `L_ind = strength * rho / PI * S` (rgb), alpha 1.
+//!
+//! ## Precision, and what to expect when comparing
+//! Steps 1 and 5 choose the texels, so this crate does them in f32 in the order written. Everything
+//! after the texel choice (`E_p`, the weights, the sums) is f64 here and f32 on the GPU, so the two
+//! agree to f32 rounding. The GPU's `sin`, `cos`, division and possible FMA contraction are not
+//! correctly rounded, so a sample within an ulp of a texel edge can land in the neighbouring texel
+//! on one side only: compare with [`relative_rmse`] and [`max_relative_error`] under a tolerance,
+//! not bit for bit.
+//!
+//! ## Conventions worth knowing
+//! - The validity tests are `position.w > 0.5` (G-buffer) and `position_p.w < 0.5` rejects (RSM),
+//!   both as written: a NaN `w` is background in the G-buffer, but counts as a texel in the RSM,
+//!   so corrupt RSM data shows up as NaN instead of being hidden.
+//! - `full` with a radius covering the RSM visits the same texels in the same order as `whole`.
+//! - [`clamp_energy_loss`] measures the share of the whole-RSM irradiance the clamp removes
+//!   (clamped vs `c2 = 0` sums over the geometry pixels; `d2 = 0` pairs add 0 to both).
+//! - Entry points check sizes and parameters and return [`ReferenceError`]; nothing panics on
+//!   malformed readbacks (a lookup past a short buffer reads as an empty texel).
+//!
+//! # Map of the crate
+//! - [`image`](Image4), [`inputs`](GBuffer): the data; [`sampler`](Sampler): samplers and parameters.
+//! - [`sequence`], [`pattern`]: the sample sequence and the weighted pattern built from it.
+//! - [`projection`](rsm_coordinate), [`vpl`](PixelLight), [`footprint`](Footprint): steps 1, 3, 6.
+//! - [`gather`](mod@gather): the whole computation; [`clamp_loss`](clamp_energy_loss).
+//! - [`closed_form`]: analytic irradiance of lit disks and squares; [`metrics`]: image errors.
+
+pub mod clamp_loss;
+pub mod closed_form;
+mod error;
+pub mod footprint;
+pub mod gather;
+mod image;
+mod inputs;
+pub mod metrics;
+pub mod pattern;
+pub mod projection;
+mod sampler;
+pub mod sequence;
+pub mod vpl;
+
+pub use clamp_loss::{ClampEnergyLoss, clamp_energy_loss};
+pub use closed_form::{disk_irradiance, square_irradiance};
+pub use error::ReferenceError;
+pub use footprint::Footprint;
+pub use gather::{Gatherer, gather, gather_irradiance_at, gather_radiance_at};
+pub use image::Image4;
+pub use inputs::{GBuffer, LightSpace, Rsm, is_geometry};
+pub use metrics::{geometry_mask, has_non_finite, max_relative_error, mean_rgb, relative_rmse};
+pub use pattern::WeightedSample;
+pub use projection::rsm_coordinate;
+pub use sampler::{GatherParams, Sampler};
+pub use sequence::{pcg_hash, xi};
+pub use vpl::PixelLight;

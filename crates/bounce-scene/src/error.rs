@@ -1,0 +1,103 @@
+//! The one error type of the crate. Every variant that comes from a file names that file first,
+//! so a message can be read without its context ("assets/x.obj: vertex 12 has ...").
+
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum SceneError {
+    #[error("{}: cannot read: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+
+    #[error(
+        "{}: unsupported scene file: expected a .ron scene file or a bare .obj mesh",
+        path.display()
+    )]
+    UnsupportedExtension { path: PathBuf },
+
+    #[error("{}: cannot parse OBJ: {reason}", path.display())]
+    ObjParse { path: PathBuf, reason: String },
+
+    /// `index` is the index as written in the file (1-based, or negative for relative indices);
+    /// `count` is how many elements of that kind it could refer to.
+    #[error(
+        "{}:{line}: face refers to {kind} {index}, but there are only {count}",
+        path.display()
+    )]
+    IndexOutOfRange {
+        path: PathBuf,
+        line: usize,
+        kind: &'static str,
+        index: i64,
+        count: usize,
+    },
+
+    /// `vertex` is the 1-based `v` number of the OBJ file (the number a face uses to refer to it).
+    #[error(
+        "{}: vertex {vertex} has a non-finite position ({}, {}, {})",
+        path.display(), position[0], position[1], position[2]
+    )]
+    NonFinitePosition {
+        path: PathBuf,
+        vertex: usize,
+        position: [f32; 3],
+    },
+
+    #[error("{}: {count} vertices do not fit 32-bit indices", path.display())]
+    TooManyVertices { path: PathBuf, count: usize },
+
+    /// An error in a material library; `path` is the .mtl, `obj` the file that uses it.
+    #[error("{}: {reason} (material library of {})", path.display(), obj.display())]
+    Material {
+        path: PathBuf,
+        obj: PathBuf,
+        reason: String,
+    },
+
+    /// `texture` is the path that was tried (resolved against the OBJ's folder).
+    #[error(
+        "{}: cannot load texture (map_Kd of material '{material}' in {}, used by {}): {reason}",
+        texture.display(), mtl.display(), obj.display()
+    )]
+    Texture {
+        texture: PathBuf,
+        material: String,
+        mtl: PathBuf,
+        obj: PathBuf,
+        reason: String,
+    },
+
+    #[error(
+        "{}: material '{material}' has a texture, but some of its faces have no texture coordinates",
+        path.display()
+    )]
+    MissingTexcoords { path: PathBuf, material: String },
+
+    /// A syntax or schema error in a scene file, with the position RON reports.
+    #[error("{}:{line}:{col}: {reason}", path.display())]
+    SceneSyntax {
+        path: PathBuf,
+        line: usize,
+        col: usize,
+        reason: String,
+    },
+
+    /// A scene file that parses but describes something unusable (a degenerate camera, a zero
+    /// light direction, ...).
+    #[error("{}: {reason}", path.display())]
+    InvalidScene { path: PathBuf, reason: String },
+
+    #[error("invalid camera: {0}")]
+    InvalidCamera(&'static str),
+
+    #[error("invalid light: {0}")]
+    InvalidLight(String),
+
+    #[error("cannot fit the light view: {0}")]
+    LightFit(&'static str),
+}

@@ -1,0 +1,37 @@
+//! Everything about the scene on the CPU: meshes, materials, textures, camera, lights, bounds and
+//! the light-space math the renderer needs. This crate never sees wgpu: it hands the GPU crate
+//! plain arrays and matrices.
+//!
+//! Conventions (shared with the shaders, see `shared/design/RADIOMETRY.md`):
+//! - right-handed world space; clip depth 0..1 (WebGPU), clip y up;
+//! - a directional light's `direction` is the direction in which its light travels;
+//! - material albedo is linear; textures are sRGB-encoded and decoded on sampling / upload.
+
+mod basis;
+mod bounds;
+mod camera;
+mod error;
+mod light;
+mod material;
+mod mesh;
+mod obj;
+mod orbit;
+mod scene;
+mod scene_file;
+mod texture;
+
+pub use bounds::Bounds;
+pub use camera::Camera;
+pub use error::SceneError;
+pub use light::{DirectionalLight, Light, LightView};
+pub use material::Material;
+pub use mesh::{Draw, LoadStats, Mesh};
+pub use obj::{LoadedObj, load_obj};
+pub use orbit::Orbit;
+pub use scene::{FEATURE_VOCABULARY, Scene};
+pub use scene_file::SceneFile;
+pub use texture::{TextureImage, srgb_to_linear};
+
+/// glam is part of this crate's API (`Vec3`, `Mat4` in public fields); re-exported so that
+/// users get the same version.
+pub use glam;

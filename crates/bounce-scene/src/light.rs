@@ -1,0 +1,291 @@
+//! Lights, and the light-space view a shadow map / RSM is rendered from.
+
+use glam::camera::rh::{proj::directx, view::look_to_mat4};
+use glam::{Mat4, Vec2, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::basis::robust_up;
+use crate::bounds::Bounds;
+use crate::error::SceneError;
+
+/// An enum from the start: spot and point lights come later and the pipeline culls by kind.
+///
+/// In RON a light is written as a struct variant, `Directional(direction: .., irradiance: ..)`,
+/// which plain RON reads without extensions (a newtype variant would need
+/// `Directional((direction: ..))` or the `unwrap_variant_newtypes` extension, which in turn breaks
+/// `Some((..))`). Hence the serde representation below instead of deriving on `Light`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "LightRepr", into = "LightRepr")]
+pub enum Light {
+    Directional(DirectionalLight),
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(rename = "Light", deny_unknown_fields)]
+enum LightRepr {
+    Directional {
+        direction: Vec3,
+        irradiance: Vec3,
+        #[serde(default = "yes")]
+        indirect: bool,
+    },
+}
+
+impl From<LightRepr> for Light {
+    fn from(repr: LightRepr) -> Self {
+        match repr {
+            LightRepr::Directional {
+                direction,
+                irradiance,
+                indirect,
+            } => Light::Directional(DirectionalLight {
+                direction,
+                irradiance,
+                indirect,
+            }),
+        }
+    }
+}
+
+impl From<Light> for LightRepr {
+    fn from(light: Light) -> Self {
+        match light {
+            Light::Directional(d) => LightRepr::Directional {
+                direction: d.direction,
+                irradiance: d.irradiance,
+                indirect: d.indirect,
+            },
+        }
+    }
+}
+
+impl Light {
+    /// The scene-feature name the pipeline's conditions test for.
+    pub fn feature(&self) -> &'static str {
+        match self {
+            Light::Directional(_) => "directional_light",
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), SceneError> {
+        match self {
+            Light::Directional(light) => light.validate(),
+        }
+    }
+}
+
+fn yes() -> bool {
+    true
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DirectionalLight {
+    /// The direction in which the light travels (any length; the loader stores it normalised).
+    pub direction: Vec3,
+    /// Irradiance in W/m^2 (RGB) on a plane perpendicular to the light.
+    pub irradiance: Vec3,
+    /// Whether this light takes part in the indirect (RSM) bounce.
+    #[serde(default = "yes")]
+    pub indirect: bool,
+}
+
+/// Depth padding of the light's orthographic volume, as a fraction of the scene's diagonal, so
+/// that surfaces on the bounds are not clipped by rounding.
+const DEPTH_PAD: f32 = 0.01;
+
+/// The ortho rectangle never gets narrower than this fraction of the diagonal (a scene that is a
+/// line seen end-on would otherwise give a zero-width, infinite projection).
+const MIN_RECT: f32 = 1e-4;
+
+impl DirectionalLight {
+    /// The light a bare OBJ gets: the Cornell scene's light (mostly down, a little towards +X and
+    /// towards -Z), white, irradiance 1.
+    pub fn default_light() -> Self {
+        Self {
+            direction: Vec3::new(0.3, -1.0, -0.06).normalize(),
+            irradiance: Vec3::ONE,
+            indirect: true,
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), SceneError> {
+        unit_direction(self.direction)?;
+        if !(self.irradiance.is_finite() && self.irradiance.min_element() >= 0.0) {
+            return Err(SceneError::InvalidLight(format!(
+                "irradiance {} must be finite and non-negative",
+                self.irradiance
+            )));
+        }
+        Ok(())
+    }
+
+    /// The orthographic light view fitted tightly to `bounds`: every corner of the bounds lands in
+    /// clip space [-1, 1] x [-1, 1] x [0, 1].
+    ///
+    /// The view looks along `direction` from behind the scene; the bounds' corners, taken into
+    /// light space, give the rectangle (x, y) and the depth range (z). Every length is a multiple
+    /// of the scene's size, so the fit is the same at any scale.
+    pub fn fit(&self, bounds: &Bounds) -> Result<LightView, SceneError> {
+        let forward = unit_direction(self.direction)?;
+        if !bounds.is_finite() {
+            return Err(SceneError::LightFit("the scene bounds are not finite"));
+        }
+        let diagonal = bounds.diagonal();
+        if !(diagonal > 0.0 && diagonal.is_finite()) {
+            return Err(SceneError::LightFit("the scene bounds have no size"));
+        }
+        // Robust up: world Y unless the light travels (anti)parallel to it, then Z.
+        let up = robust_up(forward, Vec3::Y);
+        // A diagonal behind the centre: every corner is then in front, at depth 0.5..1.5 diagonals.
+        let eye = bounds.center() - forward * diagonal;
+        let view = look_to_mat4(eye, forward, up);
+
+        let corners = bounds.corners().map(|c| view.transform_point3(c));
+        let lo = corners.iter().copied().fold(Vec3::INFINITY, Vec3::min);
+        let hi = corners.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max);
+        let (left, right) = widen(lo.x, hi.x, MIN_RECT * diagonal);
+        let (bottom, top) = widen(lo.y, hi.y, MIN_RECT * diagonal);
+        // View space looks down -Z: depth is -z.
+        let pad = DEPTH_PAD * diagonal;
+        let near = -hi.z - pad;
+        let far = -lo.z + pad;
+
+        let projection = directx::orthographic(left, right, bottom, top, near, far);
+        let light_view = LightView {
+            view,
+            projection,
+            view_projection: projection * view,
+            extent: Vec2::new(right - left, top - bottom),
+            direction_to_light: -forward,
+            depth_range: Vec2::new(near, far),
+        };
+        if light_view.is_finite() {
+            Ok(light_view)
+        } else {
+            Err(SceneError::LightFit(
+                "the scene is too large for f32 light-space math",
+            ))
+        }
+    }
+}
+
+/// `(lo, hi)` grown symmetrically to at least `min` wide.
+fn widen(lo: f32, hi: f32, min: f32) -> (f32, f32) {
+    let missing = min - (hi - lo);
+    if missing > 0.0 {
+        (lo - missing * 0.5, hi + missing * 0.5)
+    } else {
+        (lo, hi)
+    }
+}
+
+fn unit_direction(direction: Vec3) -> Result<Vec3, SceneError> {
+    direction
+        .try_normalize()
+        .filter(|d| d.is_finite())
+        .ok_or_else(|| {
+            SceneError::InvalidLight(format!("direction {direction} must be finite and non-zero"))
+        })
+}
+
+/// The orthographic view of a directional light, as the RSM pass renders it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightView {
+    pub view: Mat4,
+    pub projection: Mat4,
+    pub view_projection: Mat4,
+    /// W_x, W_y: the size of the ortho rectangle in world units, perpendicular to the light.
+    pub extent: Vec2,
+    /// w_L: unit vector from surfaces towards the light (the negated travel direction).
+    pub direction_to_light: Vec3,
+    /// (near, far) depths of the volume along the light, world units (for depth-bias scaling).
+    pub depth_range: Vec2,
+}
+
+impl LightView {
+    /// A_t = W_x * W_y / (res_x * res_y): the area one RSM texel covers perpendicular to the
+    /// light (RADIOMETRY.md); the flux of a texel is rho * E_L * A_t. A zero resolution is
+    /// treated as 1.
+    pub fn texel_area(&self, resolution_x: u32, resolution_y: u32) -> f32 {
+        let texels = f64::from(resolution_x.max(1)) * f64::from(resolution_y.max(1));
+        (f64::from(self.extent.x) * f64::from(self.extent.y) / texels) as f32
+    }
+
+    fn is_finite(&self) -> bool {
+        self.view.is_finite()
+            && self.projection.is_finite()
+            && self.view_projection.is_finite()
+            && self.extent.is_finite()
+            && self.depth_range.is_finite()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit_box() -> Bounds {
+        Bounds::new(Vec3::ZERO, Vec3::ONE)
+    }
+
+    #[test]
+    fn straight_down_covers_the_footprint() {
+        let light = DirectionalLight {
+            direction: -Vec3::Y,
+            ..DirectionalLight::default_light()
+        };
+        let v = light
+            .fit(&Bounds::new(Vec3::ZERO, Vec3::new(2.0, 1.0, 3.0)))
+            .unwrap();
+        let mut extent = [v.extent.x, v.extent.y];
+        extent.sort_by(f32::total_cmp);
+        assert!(
+            (extent[0] - 2.0).abs() < 1e-5 && (extent[1] - 3.0).abs() < 1e-5,
+            "{extent:?}"
+        );
+        assert!((v.texel_area(2, 3) - 1.0).abs() < 1e-5);
+        assert_eq!(v.direction_to_light, Vec3::Y);
+    }
+
+    #[test]
+    fn closer_to_the_light_is_shallower() {
+        let light = DirectionalLight {
+            direction: -Vec3::Y,
+            ..DirectionalLight::default_light()
+        };
+        let v = light.fit(&unit_box()).unwrap();
+        let top = v.view_projection.project_point3(Vec3::new(0.5, 1.0, 0.5));
+        let bottom = v.view_projection.project_point3(Vec3::new(0.5, 0.0, 0.5));
+        assert!(top.z < bottom.z, "{top} {bottom}");
+    }
+
+    #[test]
+    fn rejects_bad_directions_and_bounds() {
+        for direction in [Vec3::ZERO, Vec3::NAN, Vec3::new(f32::INFINITY, 0.0, 0.0)] {
+            let light = DirectionalLight {
+                direction,
+                ..DirectionalLight::default_light()
+            };
+            assert!(light.fit(&unit_box()).is_err(), "{direction}");
+            assert!(light.validate().is_err());
+        }
+        let light = DirectionalLight::default_light();
+        assert!(light.fit(&Bounds::new(Vec3::ONE, Vec3::ONE)).is_err());
+        let bad = DirectionalLight {
+            irradiance: Vec3::new(-1.0, 0.0, 0.0),
+            ..light
+        };
+        assert!(bad.validate().is_err());
+    }
+
+    #[test]
+    fn a_line_seen_end_on_still_fits() {
+        let light = DirectionalLight {
+            direction: -Vec3::Y,
+            ..DirectionalLight::default_light()
+        };
+        let v = light.fit(&Bounds::new(Vec3::ZERO, Vec3::Y)).unwrap();
+        assert!(v.extent.min_element() > 0.0);
+    }
+}

@@ -1,0 +1,43 @@
+//! Lambertian materials as the renderer sees them: a linear albedo, optionally modulated by an
+//! sRGB texture.
+
+use crate::texture::TextureImage;
+
+/// The albedo of a material that has no `Kd` (and of the default material): the 0.8 grey most OBJ
+/// tools assume.
+pub const DEFAULT_ALBEDO: [f32; 3] = [0.8; 3];
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub name: String,
+    /// Linear diffuse reflectance (MTL `Kd`), each channel in [0, 1].
+    pub albedo: [f32; 3],
+    pub albedo_texture: Option<TextureImage>,
+}
+
+impl Material {
+    /// What faces without a material (or all faces, when the MTL is missing) are drawn with.
+    pub fn default_material() -> Self {
+        Self {
+            name: "default".into(),
+            albedo: DEFAULT_ALBEDO,
+            albedo_texture: None,
+        }
+    }
+
+    /// Linear albedo at `uv`: `Kd` times the decoded texture, as the MTL specification defines
+    /// `map_Kd` (a multiplier of `Kd`).
+    pub fn albedo_at(&self, uv: [f32; 2]) -> [f32; 3] {
+        match &self.albedo_texture {
+            None => self.albedo,
+            Some(texture) => {
+                let t = texture.sample_linear_nearest(uv);
+                [
+                    self.albedo[0] * t[0],
+                    self.albedo[1] * t[1],
+                    self.albedo[2] * t[2],
+                ]
+            }
+        }
+    }
+}

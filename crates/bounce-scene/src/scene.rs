@@ -1,0 +1,137 @@
+//! A loaded scene: mesh, materials, camera and lights, from a scene file or a bare OBJ.
+
+use std::path::{Path, PathBuf};
+
+use crate::bounds::Bounds;
+use crate::camera::Camera;
+use crate::error::SceneError;
+use crate::light::{DirectionalLight, Light};
+use crate::material::Material;
+use crate::mesh::{LoadStats, Mesh};
+use crate::obj::load_obj;
+use crate::scene_file::SceneFile;
+
+/// Every name [`Scene::features`] can return; pipelines condition passes on these.
+pub const FEATURE_VOCABULARY: [&str; 4] = [
+    "directional_light",
+    "spot_light",
+    "point_light",
+    "textured_materials",
+];
+
+/// Vertical field of view of the camera a bare OBJ gets (that of the Cornell box camera).
+const BARE_OBJ_FOV_DEGREES: f32 = 39.3;
+
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub mesh: Mesh,
+    pub materials: Vec<Material>,
+    pub stats: LoadStats,
+    /// `None` when the mesh has no triangles.
+    pub bounds: Option<Bounds>,
+    pub camera: Camera,
+    /// Directions are unit length.
+    pub lights: Vec<Light>,
+    /// The file the scene was loaded from (the .ron, or the .obj for a bare mesh).
+    pub source: PathBuf,
+}
+
+impl Scene {
+    /// `.ron`: a scene file; `.obj`: a bare mesh, framed by [`Camera::framing`] and lit by
+    /// [`DirectionalLight::default_light`]. Anything else is an error.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let extension = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match extension.as_deref() {
+            Some("ron") => Self::load_scene_file(path),
+            Some("obj") => Self::load_bare_obj(path),
+            _ => Err(SceneError::UnsupportedExtension {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+
+    fn load_bare_obj(path: &Path) -> Result<Scene, SceneError> {
+        let obj = load_obj(path)?;
+        Ok(Scene {
+            camera: Camera::framing(obj.bounds.as_ref(), BARE_OBJ_FOV_DEGREES),
+            lights: vec![Light::Directional(DirectionalLight::default_light())],
+            mesh: obj.mesh,
+            materials: obj.materials,
+            stats: obj.stats,
+            bounds: obj.bounds,
+            source: path.to_path_buf(),
+        })
+    }
+
+    fn load_scene_file(path: &Path) -> Result<Scene, SceneError> {
+        let file = SceneFile::read(path)?;
+        let invalid = |e: SceneError| SceneError::InvalidScene {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        };
+        if let Some(camera) = &file.camera {
+            camera.validate().map_err(invalid)?;
+        }
+        let lights = file
+            .lights
+            .iter()
+            .enumerate()
+            .map(|(i, light)| {
+                light.validate().map_err(|e| SceneError::InvalidScene {
+                    path: path.to_path_buf(),
+                    reason: format!("lights[{i}]: {e}"),
+                })?;
+                Ok(normalised(*light))
+            })
+            .collect::<Result<Vec<_>, SceneError>>()?;
+
+        let mesh_path = path.parent().unwrap_or(Path::new("")).join(&file.mesh);
+        let obj = load_obj(&mesh_path)?;
+        let camera = file
+            .camera
+            .unwrap_or_else(|| Camera::framing(obj.bounds.as_ref(), BARE_OBJ_FOV_DEGREES));
+        Ok(Scene {
+            mesh: obj.mesh,
+            materials: obj.materials,
+            stats: obj.stats,
+            bounds: obj.bounds,
+            camera,
+            lights,
+            source: path.to_path_buf(),
+        })
+    }
+
+    /// The names (from [`FEATURE_VOCABULARY`], in its order) of what this scene has, so the
+    /// pipeline compiler can cull passes for effects the scene does not call for.
+    pub fn features(&self) -> Vec<&'static str> {
+        let textured = self.mesh.draws.iter().any(|d| {
+            self.materials
+                .get(d.material)
+                .is_some_and(|m| m.albedo_texture.is_some())
+        });
+        FEATURE_VOCABULARY
+            .into_iter()
+            .filter(|&feature| match feature {
+                "textured_materials" => textured,
+                light => self.lights.iter().any(|l| l.feature() == light),
+            })
+            .collect()
+    }
+
+    pub fn has_feature(&self, feature: &str) -> bool {
+        self.features().contains(&feature)
+    }
+}
+
+/// Lights with unit directions, so shaders need not normalise. Only called on validated lights.
+fn normalised(light: Light) -> Light {
+    match light {
+        Light::Directional(mut d) => {
+            d.direction = d.direction.normalize_or(d.direction);
+            Light::Directional(d)
+        }
+    }
+}

@@ -1,0 +1,526 @@
+//! Checks a shader's reflection against the pass that uses it.
+//!
+//! Every mismatch that wgpu would reject at pipeline or bind-group creation, and several it would
+//! not (a format that silently converts, a parameter bound to the wrong member), is caught here
+//! with the location of the shader declaration or of the pipeline's binding.
+
+use crate::contract::{
+    MATERIAL_GROUP, MATERIAL_SAMPLER, MATERIAL_TEXTURE, MATERIAL_UNIFORM, VERTEX_ATTRIBUTES,
+    builtin_fields, member_name, parameter_fits, parameter_types,
+};
+use crate::{BindingError, BindingKind, FieldType, Shader, ShaderError, TextureSample};
+use bounce_graph::graph::{BindTarget, Graph, PassId, PassKind, ResourceKind};
+use bounce_graph::{Filter, Format};
+use naga::ShaderStage;
+
+/// The naga spelling of a pipeline format, for storage textures.
+pub fn storage_format(format: Format) -> Option<naga::StorageFormat> {
+    use naga::StorageFormat as S;
+    Some(match format {
+        Format::Rgba8Unorm => S::Rgba8Unorm,
+        Format::Rgba16Float => S::Rgba16Float,
+        Format::Rgba32Float => S::Rgba32Float,
+        Format::Rg16Float => S::Rg16Float,
+        Format::R16Float => S::R16Float,
+        Format::R32Float => S::R32Float,
+        Format::Depth32Float => return None,
+    })
+}
+
+struct Checker<'a> {
+    graph: &'a Graph,
+    pass: PassId,
+    shader: &'a Shader,
+    errors: Vec<ShaderError>,
+}
+
+impl Checker<'_> {
+    fn pass_name(&self) -> &str {
+        &self.graph.passes[self.pass].name
+    }
+
+    /// An error at a place in the shader.
+    fn in_shader(&mut self, offset: u32, message: String) {
+        let (line, col, text) = self.shader.line_col(offset);
+        self.errors.push(ShaderError::binding(BindingError {
+            path: self.shader.path.clone(),
+            line: Some(line),
+            col: Some(col),
+            source_line: Some(text),
+            pass: self.pass_name().to_owned(),
+            message,
+        }));
+    }
+
+    /// An error at a place in the pipeline file (`name` quoted, searched after the pass name).
+    fn in_pipeline(&mut self, name: &str, message: String) {
+        let source = &self.graph.loaded.source;
+        let location = source.locate(name, Some(self.pass_name()));
+        let line_text = location
+            .at
+            .and_then(|at| source.text.lines().nth(at.line - 1))
+            .map(str::to_owned);
+        self.errors.push(ShaderError::binding(BindingError {
+            path: location.path,
+            line: location.at.map(|a| a.line as u32),
+            col: location.at.map(|a| a.col as u32),
+            source_line: line_text,
+            pass: self.pass_name().to_owned(),
+            message,
+        }));
+    }
+
+    fn entry(&mut self, name: &str, stage: ShaderStage, required: bool) -> bool {
+        match self.shader.entry_stage(name) {
+            Some(s) if s == stage => true,
+            Some(s) => {
+                let offset = self.shader.source.find(&format!("fn {name}")).unwrap_or(0) as u32;
+                self.in_shader(
+                    offset,
+                    format!(
+                        "entry point `{name}` is a {s:?} shader, the pass needs a {stage:?} one"
+                    ),
+                );
+                false
+            }
+            None if required => {
+                let names: Vec<&str> = self
+                    .shader
+                    .module
+                    .entry_points
+                    .iter()
+                    .map(|e| e.name.as_str())
+                    .collect();
+                self.in_pipeline(
+                    &self.graph.passes[self.pass].shader.clone(),
+                    format!(
+                        "{} has no {stage:?} entry point `{name}` (it has: {})",
+                        self.shader.path.display(),
+                        names.join(", ")
+                    ),
+                );
+                false
+            }
+            None => false,
+        }
+    }
+
+    fn check(&mut self) {
+        let pass = &self.graph.passes[self.pass];
+        match &pass.kind {
+            PassKind::Raster {
+                vertex, fragment, ..
+            } => {
+                if self.entry(vertex, ShaderStage::Vertex, true) {
+                    self.check_vertex_inputs(vertex, true);
+                }
+                let needs_fragment = !pass.writes.is_empty();
+                if self.entry(fragment, ShaderStage::Fragment, needs_fragment) {
+                    self.check_fragment_outputs(fragment);
+                }
+            }
+            PassKind::Fullscreen { vertex, fragment } => {
+                if self.entry(vertex, ShaderStage::Vertex, true) {
+                    self.check_vertex_inputs(vertex, false);
+                }
+                if self.entry(fragment, ShaderStage::Fragment, true) {
+                    self.check_fragment_outputs(fragment);
+                }
+            }
+            PassKind::Compute { entry, .. } => {
+                self.entry(entry, ShaderStage::Compute, true);
+            }
+        }
+        self.check_bindings();
+    }
+
+    fn check_vertex_inputs(&mut self, entry: &str, scene_geometry: bool) {
+        let offset = self.shader.source.find(&format!("fn {entry}")).unwrap_or(0) as u32;
+        for (location, ty) in self.shader.vertex_inputs(entry) {
+            let expected = VERTEX_ATTRIBUTES.iter().find(|(l, _, _)| *l == location);
+            match expected {
+                Some((_, _, t)) if scene_geometry && *t == ty => {}
+                Some((_, name, t)) if scene_geometry => self.in_shader(
+                    offset,
+                    format!(
+                        "vertex input @location({location}) is {}, but the scene's {name} is {}",
+                        ty.wgsl(),
+                        t.wgsl()
+                    ),
+                ),
+                _ if !scene_geometry => self.in_shader(
+                    offset,
+                    format!(
+                        "a fullscreen pass has no vertex buffers, but `{entry}` reads @location({location})"
+                    ),
+                ),
+                _ => self.in_shader(
+                    offset,
+                    format!(
+                        "vertex input @location({location}) does not exist (scene vertices have: {})",
+                        VERTEX_ATTRIBUTES
+                            .iter()
+                            .map(|(l, n, t)| format!("{l} {n}: {}", t.wgsl()))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ),
+            }
+        }
+    }
+
+    fn check_fragment_outputs(&mut self, entry: &str) {
+        let pass = &self.graph.passes[self.pass];
+        let outputs = self.shader.fragment_outputs(entry);
+        let offset = self.shader.source.find(&format!("fn {entry}")).unwrap_or(0) as u32;
+        let targets: Vec<String> = pass
+            .writes
+            .iter()
+            .map(|&r| self.graph.resources[r].name.clone())
+            .collect();
+        for (i, target) in targets.iter().enumerate() {
+            match outputs.iter().find(|(l, _)| *l as usize == i) {
+                Some((_, FieldType::Vec4)) => {}
+                Some((_, ty)) => self.in_shader(
+                    offset,
+                    format!(
+                        "output @location({i}) is {}, but target `{target}` needs vec4<f32>",
+                        ty.wgsl()
+                    ),
+                ),
+                None => self.in_shader(
+                    offset,
+                    format!("the pass writes `{target}` as target {i}, but `{entry}` has no @location({i}) output"),
+                ),
+            }
+        }
+        for (l, _) in outputs {
+            if l as usize >= targets.len() {
+                self.in_shader(
+                    offset,
+                    format!(
+                        "`{entry}` writes @location({l}), but the pass has only {} colour target(s)",
+                        targets.len()
+                    ),
+                );
+            }
+        }
+    }
+
+    fn check_bindings(&mut self) {
+        let pass = self.graph.passes[self.pass].clone();
+        let is_raster = matches!(pass.kind, PassKind::Raster { .. });
+        for b in self.shader.bindings.clone() {
+            if b.group == MATERIAL_GROUP && is_raster {
+                self.check_material(&b);
+                continue;
+            }
+            if b.group != 0 {
+                let allowed = if is_raster {
+                    "0 (pass) or 1 (material)"
+                } else {
+                    "0"
+                };
+                self.in_shader(
+                    b.offset,
+                    format!(
+                        "`{}` is in group {}, but this pass uses group {allowed}",
+                        b.name, b.group
+                    ),
+                );
+                continue;
+            }
+            if !pass.bindings.iter().any(|pb| pb.variable == b.name) {
+                self.in_shader(
+                    b.offset,
+                    format!(
+                        "`{}` (group 0, binding {}) is not bound by the pipeline: add \"{}\": \"<resource>\" to the pass's `bind`",
+                        b.name, b.binding, b.name
+                    ),
+                );
+            }
+        }
+        for pb in &pass.bindings {
+            let Some(b) = self
+                .shader
+                .bindings
+                .iter()
+                .find(|b| b.name == pb.variable && b.group == 0)
+                .cloned()
+            else {
+                self.in_pipeline(
+                    &pb.variable,
+                    format!(
+                        "binds `{}`, but {} has no group-0 variable of that name",
+                        pb.variable,
+                        self.shader.path.display()
+                    ),
+                );
+                continue;
+            };
+            match pb.target {
+                BindTarget::View => self.check_view_binding(&b),
+                BindTarget::Resource(r) => self.check_resource_binding(&b, r),
+            }
+        }
+        if matches!(pass.kind, PassKind::Compute { .. }) {
+            for &w in &pass.writes {
+                let bound_as_storage = pass.bindings.iter().any(|pb| {
+                    pb.target == BindTarget::Resource(w)
+                        && self.shader.binding(&pb.variable).is_some_and(|b| {
+                            matches!(b.kind, BindingKind::StorageTexture { write: true, .. })
+                        })
+                });
+                if !bound_as_storage {
+                    let name = self.graph.resources[w].name.clone();
+                    self.in_pipeline(
+                        &name,
+                        format!("writes `{name}`, but binds no writable storage texture to it"),
+                    );
+                }
+            }
+        }
+    }
+
+    fn check_view_binding(&mut self, b: &crate::ReflectedBinding) {
+        if !matches!(
+            b.kind,
+            BindingKind::Texture {
+                sample: TextureSample::Float
+            }
+        ) {
+            self.in_shader(
+                b.offset,
+                format!(
+                    "`{}` is bound to the requested view, so it must be a texture_2d<f32>",
+                    b.name
+                ),
+            );
+            return;
+        }
+        for (view, decl) in self.graph.loaded.pipeline.views.iter() {
+            let depth = self.graph.resource_id(&decl.resource).is_some_and(|r| {
+                matches!(self.graph.resources[r].kind, ResourceKind::Texture { format, .. } if format.is_depth())
+            });
+            if depth {
+                self.in_pipeline(
+                    &decl.resource,
+                    format!("view `{view}` shows a depth texture, which `{}` cannot read as texture_2d<f32>", b.name),
+                );
+            }
+        }
+    }
+
+    fn check_resource_binding(&mut self, b: &crate::ReflectedBinding, r: usize) {
+        let pass = self.graph.passes[self.pass].clone();
+        let resource = self.graph.resources[r].clone();
+        let written = pass.writes.contains(&r);
+        match (&resource.kind, &b.kind) {
+            (ResourceKind::Texture { format, .. }, BindingKind::Texture { sample }) => {
+                if written {
+                    self.in_shader(
+                        b.offset,
+                        format!("`{}` is a sampled texture, but the pass writes `{}` (use texture_storage_2d)", b.name, resource.name),
+                    );
+                }
+                let ok = match sample {
+                    TextureSample::Depth => format.is_depth(),
+                    TextureSample::Float => !format.is_depth(),
+                    TextureSample::Sint | TextureSample::Uint => false,
+                };
+                if !ok {
+                    let wanted = if format.is_depth() {
+                        "texture_depth_2d"
+                    } else {
+                        "texture_2d<f32>"
+                    };
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "`{}` does not match `{}` ({format:?}): declare it as {wanted}",
+                            b.name, resource.name
+                        ),
+                    );
+                }
+            }
+            (
+                ResourceKind::Texture { format, .. },
+                BindingKind::StorageTexture {
+                    format: sf, write, ..
+                },
+            ) => {
+                match storage_format(*format) {
+                    Some(expected) if expected == *sf => {}
+                    Some(expected) => self.in_shader(
+                        b.offset,
+                        format!(
+                            "storage texture `{}` is declared {}, but `{}` is {format:?} ({}): the formats differ",
+                            b.name, storage_name(*sf), resource.name, storage_name(expected)
+                        ),
+                    ),
+                    None => self.in_shader(
+                        b.offset,
+                        format!("`{}` ({format:?}) cannot be a storage texture", resource.name),
+                    ),
+                }
+                if *write && !written {
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "storage texture `{}` is written, but the pass declares `{}` as read (add it to `writes`)",
+                            b.name, resource.name
+                        ),
+                    );
+                }
+            }
+            (ResourceKind::Uniform { params }, BindingKind::Uniform { members, .. }) => {
+                for m in members {
+                    let param = params.iter().find(|p| member_name(p) == m.name);
+                    let decl = param.and_then(|p| self.graph.loaded.pipeline.parameters.get(p));
+                    match (param, decl) {
+                        (Some(p), Some(decl)) if !parameter_fits(decl, m.ty) => self.in_shader(
+                            b.offset,
+                            format!(
+                                "member `{}` is {}, but parameter `{p}` ({}) needs {}",
+                                m.name,
+                                m.ty.wgsl(),
+                                decl.kind_name(),
+                                parameter_types(decl)
+                            ),
+                        ),
+                        (Some(_), Some(_)) => {}
+                        _ => self.in_shader(
+                            b.offset,
+                            format!(
+                                "member `{}` of `{}` is none of the block `{}`'s parameters ({})",
+                                m.name,
+                                b.name,
+                                resource.name,
+                                params
+                                    .iter()
+                                    .map(|p| member_name(p))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                        ),
+                    }
+                }
+            }
+            (ResourceKind::Builtin(builtin), BindingKind::Uniform { members, .. }) => {
+                let fields = builtin_fields(*builtin);
+                for m in members {
+                    match fields.iter().find(|(n, _)| *n == m.name) {
+                        Some((_, ty)) if *ty == m.ty => {}
+                        Some((_, ty)) => self.in_shader(
+                            b.offset,
+                            format!(
+                                "member `{}` of builtin {builtin:?} is {}, not {}",
+                                m.name,
+                                ty.wgsl(),
+                                m.ty.wgsl()
+                            ),
+                        ),
+                        None => self.in_shader(
+                            b.offset,
+                            format!(
+                                "builtin {builtin:?} has no field `{}` (fields: {})",
+                                m.name,
+                                fields
+                                    .iter()
+                                    .map(|(n, t)| format!("{n}: {}", t.wgsl()))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                        ),
+                    }
+                }
+            }
+            (ResourceKind::Sampler(filter), BindingKind::Sampler { comparison }) => {
+                if (*filter == Filter::Compare) != *comparison {
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "`{}` and sampler `{}` ({filter:?}) disagree on depth comparison",
+                            b.name, resource.name
+                        ),
+                    );
+                }
+            }
+            (kind, shader_kind) => self.in_shader(
+                b.offset,
+                format!(
+                    "`{}` is {}, but it is bound to `{}`, which is {}",
+                    b.name,
+                    describe_binding(shader_kind),
+                    resource.name,
+                    describe_resource(kind)
+                ),
+            ),
+        }
+    }
+
+    fn check_material(&mut self, b: &crate::ReflectedBinding) {
+        let ok = match (b.binding, &b.kind) {
+            (MATERIAL_UNIFORM, BindingKind::Uniform { members, .. }) => members
+                .iter()
+                .all(|m| m.name == "albedo" && m.ty == FieldType::Vec4),
+            (
+                MATERIAL_TEXTURE,
+                BindingKind::Texture {
+                    sample: TextureSample::Float,
+                },
+            ) => true,
+            (MATERIAL_SAMPLER, BindingKind::Sampler { comparison: false }) => true,
+            _ => false,
+        };
+        if !ok {
+            self.in_shader(
+                b.offset,
+                format!(
+                    "group 1 is the material: binding 0 a uniform {{ albedo: vec4<f32> }}, 1 a texture_2d<f32>, 2 a sampler; `{}` (binding {}) is {}",
+                    b.name,
+                    b.binding,
+                    describe_binding(&b.kind)
+                ),
+            );
+        }
+    }
+}
+
+fn storage_name(f: naga::StorageFormat) -> String {
+    format!("{f:?}").to_lowercase()
+}
+
+fn describe_binding(kind: &BindingKind) -> String {
+    match kind {
+        BindingKind::Uniform { .. } => "a uniform block".to_owned(),
+        BindingKind::Texture {
+            sample: TextureSample::Depth,
+        } => "a depth texture".to_owned(),
+        BindingKind::Texture { .. } => "a sampled texture".to_owned(),
+        BindingKind::StorageTexture { .. } => "a storage texture".to_owned(),
+        BindingKind::Sampler { .. } => "a sampler".to_owned(),
+        BindingKind::Other(what) => format!("an unsupported binding ({what})"),
+    }
+}
+
+fn describe_resource(kind: &ResourceKind) -> String {
+    match kind {
+        ResourceKind::Texture { format, .. } => format!("a {format:?} texture"),
+        ResourceKind::Uniform { .. } => "a parameter block".to_owned(),
+        ResourceKind::Builtin(b) => format!("the builtin {b:?} block"),
+        ResourceKind::Sampler(f) => format!("a {f:?} sampler"),
+    }
+}
+
+/// All mismatches between `shader` and pass `pass` of `graph`.
+pub fn check_pass(graph: &Graph, pass: PassId, shader: &Shader) -> Vec<ShaderError> {
+    let mut checker = Checker {
+        graph,
+        pass,
+        shader,
+        errors: Vec::new(),
+    };
+    checker.check();
+    checker.errors
+}

@@ -1,0 +1,93 @@
+//! What the engine provides to shaders: the fields of each builtin uniform block, the material
+//! group of raster passes and the vertex layout. The GPU crate fills exactly these by name, so a
+//! shader may declare any subset of a block's fields, in any order.
+
+use crate::FieldType;
+use bounce_graph::{Builtin, Parameter};
+
+/// The fields of a builtin uniform block, with the one type each must have.
+pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] {
+    use FieldType::*;
+    match builtin {
+        Builtin::Camera => &[
+            ("view_proj", Mat4),
+            ("inv_view_proj", Mat4),
+            ("view", Mat4),
+            // xyz, w = 1
+            ("position", Vec4),
+            // (width, height, 1 / width, 1 / height) of the camera's target
+            ("viewport", Vec4),
+            // length of the scene bounds' diagonal: the unit every epsilon is relative to
+            ("scene_diagonal", F32),
+        ],
+        Builtin::Light => &[
+            ("view_proj", Mat4),
+            ("inv_view_proj", Mat4),
+            // towards the light, w = 0
+            ("direction", Vec4),
+            // E_L in rgb, w = 0
+            ("irradiance", Vec4),
+            // max component of E_L: RSM flux is stored divided by it
+            ("flux_scale", F32),
+            // world area one light texel covers, perpendicular to the light
+            ("texel_area", F32),
+            // sqrt(texel_area)
+            ("texel_size", F32),
+            // world depth covered by the light's projection
+            ("depth_range", F32),
+            // (width, height, 1 / width, 1 / height) of the light's maps
+            ("resolution", Vec4),
+        ],
+        Builtin::View => &[
+            ("bounds_min", Vec4),
+            ("bounds_max", Vec4),
+            ("output_size", Vec4),
+            ("mode", U32),
+        ],
+    }
+}
+
+/// The WGSL member name of a parameter in a `Uniform(params: [...])` block: dots become
+/// underscores (`rsm.vpl_count` -> `rsm_vpl_count`).
+pub fn member_name(parameter: &str) -> String {
+    parameter.replace(['.', '-'], "_")
+}
+
+/// Whether a uniform member of type `ty` can hold this parameter.
+pub fn parameter_fits(p: &Parameter, ty: FieldType) -> bool {
+    match p {
+        Parameter::Bool { .. } | Parameter::Enum { .. } => ty == FieldType::U32,
+        Parameter::Int { range, .. } => {
+            ty == FieldType::I32 || (ty == FieldType::U32 && range.0 >= 0)
+        }
+        Parameter::Float { .. } => ty == FieldType::F32,
+        Parameter::Color { .. } | Parameter::Vec3 { .. } => {
+            matches!(ty, FieldType::Vec3 | FieldType::Vec4)
+        }
+    }
+}
+
+/// The types parameter kinds map to, for error messages.
+pub fn parameter_types(p: &Parameter) -> &'static str {
+    match p {
+        Parameter::Bool { .. } | Parameter::Enum { .. } => "u32",
+        Parameter::Int { .. } => "i32 (or u32 if its range is non-negative)",
+        Parameter::Float { .. } => "f32",
+        Parameter::Color { .. } | Parameter::Vec3 { .. } => "vec3<f32> or vec4<f32>",
+    }
+}
+
+/// Group 1 of a raster pass is the material, bound per draw by the engine.
+pub const MATERIAL_GROUP: u32 = 1;
+/// binding 0: uniform with `albedo: vec4<f32>` (linear Kd); 1: the albedo map (an sRGB texture
+/// read as linear); 2: its sampler.
+pub const MATERIAL_UNIFORM: u32 = 0;
+pub const MATERIAL_TEXTURE: u32 = 1;
+pub const MATERIAL_SAMPLER: u32 = 2;
+
+/// Vertex attributes of scene geometry, by location.
+pub const VERTEX_ATTRIBUTES: &[(u32, &str, FieldType)] = &[
+    (0, "position", FieldType::Vec3),
+    (1, "normal", FieldType::Vec3),
+    (2, "uv", FieldType::Vec2),
+];

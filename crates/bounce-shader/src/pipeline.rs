@@ -1,0 +1,51 @@
+//! Loads and checks every shader of a pipeline.
+
+use crate::{Shader, ShaderError, check_pass};
+use bounce_graph::Graph;
+use naga::valid::Capabilities;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The validated shader of every pass, in pass order (passes sharing a file share one module).
+#[derive(Debug, Clone)]
+pub struct PipelineShaders {
+    pub by_pass: Vec<Arc<Shader>>,
+}
+
+/// Where the shader of a pass lives: relative paths are relative to the pipeline file.
+pub fn shader_path(graph: &Graph, pass: usize) -> PathBuf {
+    graph.loaded.source.dir().join(&graph.passes[pass].shader)
+}
+
+pub fn load_pipeline_shaders(
+    graph: &Graph,
+    caps: Capabilities,
+) -> Result<PipelineShaders, Vec<ShaderError>> {
+    let mut cache: BTreeMap<PathBuf, Result<Arc<Shader>, ShaderError>> = BTreeMap::new();
+    let mut errors = Vec::new();
+    let mut by_pass = Vec::new();
+    for (id, pass) in graph.passes.iter().enumerate() {
+        let path = shader_path(graph, id);
+        let loaded = cache
+            .entry(path.clone())
+            .or_insert_with(|| Shader::load(&path, &pass.name, caps).map(Arc::new));
+        match loaded {
+            Ok(shader) => {
+                errors.extend(check_pass(graph, id, shader));
+                by_pass.push(shader.clone());
+            }
+            Err(e) => {
+                // A broken file is reported once, however many passes use it.
+                if !errors.contains(e) {
+                    errors.push(e.clone());
+                }
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(PipelineShaders { by_pass })
+    } else {
+        Err(errors)
+    }
+}

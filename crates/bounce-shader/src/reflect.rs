@@ -1,0 +1,300 @@
+//! Parse and validate WGSL with naga, then reflect what a pipeline needs to know about it.
+
+use crate::ShaderError;
+use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
+use naga::{AddressSpace, ImageClass, ScalarKind, ShaderStage, TypeInner};
+use std::path::{Path, PathBuf};
+
+/// A validated shader and its reflection.
+#[derive(Debug, Clone)]
+pub struct Shader {
+    pub path: PathBuf,
+    pub source: String,
+    pub module: naga::Module,
+    pub info: ModuleInfo,
+    pub bindings: Vec<ReflectedBinding>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReflectedBinding {
+    pub name: String,
+    pub group: u32,
+    pub binding: u32,
+    pub kind: BindingKind,
+    /// Byte offset of the declaration in the source (for error locations).
+    pub offset: u32,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum BindingKind {
+    Uniform {
+        members: Vec<Member>,
+        size: u32,
+    },
+    Texture {
+        sample: TextureSample,
+    },
+    StorageTexture {
+        format: naga::StorageFormat,
+        write: bool,
+        read: bool,
+    },
+    Sampler {
+        comparison: bool,
+    },
+    /// Anything else (storage buffers, arrays): reported as unsupported by the checks.
+    Other(String),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TextureSample {
+    Float,
+    Depth,
+    Sint,
+    Uint,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Member {
+    pub name: String,
+    pub ty: FieldType,
+    pub offset: u32,
+}
+
+/// The types a uniform member may have: what the engine knows how to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldType {
+    F32,
+    I32,
+    U32,
+    Vec2,
+    Vec3,
+    Vec4,
+    Mat4,
+    Unsupported,
+}
+
+impl FieldType {
+    pub fn wgsl(self) -> &'static str {
+        match self {
+            FieldType::F32 => "f32",
+            FieldType::I32 => "i32",
+            FieldType::U32 => "u32",
+            FieldType::Vec2 => "vec2<f32>",
+            FieldType::Vec3 => "vec3<f32>",
+            FieldType::Vec4 => "vec4<f32>",
+            FieldType::Mat4 => "mat4x4<f32>",
+            FieldType::Unsupported => "an unsupported type",
+        }
+    }
+}
+
+/// The capabilities naga validates with: those wgpu grants for these features, through wgpu's
+/// own bridge, so that naga never accepts what the device then rejects.
+pub fn capabilities(
+    features: wgpu_types::Features,
+    downlevel: wgpu_types::DownlevelFlags,
+) -> Capabilities {
+    wgpu_naga_bridge::features_to_naga_capabilities(features, downlevel)
+}
+
+/// The capabilities for checking without a device: no optional features, a compliant device.
+pub fn baseline_capabilities() -> Capabilities {
+    capabilities(
+        wgpu_types::Features::empty(),
+        wgpu_types::DownlevelFlags::compliant(),
+    )
+}
+
+impl Shader {
+    pub fn load(path: &Path, pass: &str, caps: Capabilities) -> Result<Shader, ShaderError> {
+        let source = std::fs::read_to_string(path).map_err(|e| ShaderError::Io {
+            path: path.to_owned(),
+            pass: pass.to_owned(),
+            reason: e.to_string(),
+        })?;
+        Shader::from_source(path, source, caps)
+    }
+
+    pub fn from_source(
+        path: &Path,
+        source: String,
+        caps: Capabilities,
+    ) -> Result<Shader, ShaderError> {
+        let shown = path.display().to_string();
+        let module = naga::front::wgsl::parse_str(&source).map_err(|e| ShaderError::Naga {
+            rendered: e.emit_to_string_with_path(&source, &shown),
+        })?;
+        let info = Validator::new(ValidationFlags::all(), caps)
+            .validate(&module)
+            .map_err(|e| ShaderError::Naga {
+                rendered: e.emit_to_string_with_path(&source, &shown),
+            })?;
+        let bindings = reflect_bindings(&module);
+        Ok(Shader {
+            path: path.to_owned(),
+            source,
+            module,
+            info,
+            bindings,
+        })
+    }
+
+    pub fn binding(&self, name: &str) -> Option<&ReflectedBinding> {
+        self.bindings.iter().find(|b| b.name == name)
+    }
+
+    pub fn entry_point(&self, name: &str) -> Option<&naga::EntryPoint> {
+        self.module.entry_points.iter().find(|e| e.name == name)
+    }
+
+    pub fn entry_stage(&self, name: &str) -> Option<ShaderStage> {
+        self.entry_point(name).map(|e| e.stage)
+    }
+
+    pub fn workgroup_size(&self, entry: &str) -> Option<[u32; 3]> {
+        self.entry_point(entry).map(|e| e.workgroup_size)
+    }
+
+    /// 1-based line and column of a byte offset, and the text of that line.
+    pub fn line_col(&self, offset: u32) -> (u32, u32, String) {
+        let offset = (offset as usize).min(self.source.len());
+        let before = &self.source[..offset];
+        let line = before.matches('\n').count() as u32 + 1;
+        let start = before.rfind('\n').map_or(0, |i| i + 1);
+        let end = self.source[offset..]
+            .find('\n')
+            .map_or(self.source.len(), |i| i + offset);
+        let col = before[start..].chars().count() as u32 + 1;
+        (line, col, self.source[start..end].to_owned())
+    }
+
+    /// Vertex inputs of an entry point: (location, type).
+    pub fn vertex_inputs(&self, entry: &str) -> Vec<(u32, FieldType)> {
+        let Some(ep) = self.entry_point(entry) else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        for arg in &ep.function.arguments {
+            collect_locations(&self.module, arg.ty, arg.binding.as_ref(), &mut out);
+        }
+        out
+    }
+
+    /// Fragment outputs of an entry point: (location, type).
+    pub fn fragment_outputs(&self, entry: &str) -> Vec<(u32, FieldType)> {
+        let Some(result) = self
+            .entry_point(entry)
+            .and_then(|e| e.function.result.as_ref())
+        else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        collect_locations(&self.module, result.ty, result.binding.as_ref(), &mut out);
+        out
+    }
+}
+
+fn collect_locations(
+    module: &naga::Module,
+    ty: naga::Handle<naga::Type>,
+    binding: Option<&naga::Binding>,
+    out: &mut Vec<(u32, FieldType)>,
+) {
+    match binding {
+        Some(naga::Binding::Location { location, .. }) => {
+            out.push((*location, field_type(module, ty)));
+        }
+        Some(naga::Binding::BuiltIn(_)) => {}
+        None => {
+            if let TypeInner::Struct { members, .. } = &module.types[ty].inner {
+                for m in members {
+                    collect_locations(module, m.ty, m.binding.as_ref(), out);
+                }
+            }
+        }
+    }
+}
+
+pub(crate) fn field_type(module: &naga::Module, ty: naga::Handle<naga::Type>) -> FieldType {
+    use naga::VectorSize::{Bi, Quad, Tri};
+    let f32_scalar = naga::Scalar::F32;
+    match &module.types[ty].inner {
+        TypeInner::Scalar(s) if *s == f32_scalar => FieldType::F32,
+        TypeInner::Scalar(s) if *s == naga::Scalar::I32 => FieldType::I32,
+        TypeInner::Scalar(s) if *s == naga::Scalar::U32 => FieldType::U32,
+        TypeInner::Vector { size: Bi, scalar } if *scalar == f32_scalar => FieldType::Vec2,
+        TypeInner::Vector { size: Tri, scalar } if *scalar == f32_scalar => FieldType::Vec3,
+        TypeInner::Vector { size: Quad, scalar } if *scalar == f32_scalar => FieldType::Vec4,
+        TypeInner::Matrix {
+            columns: Quad,
+            rows: Quad,
+            scalar,
+        } if *scalar == f32_scalar => FieldType::Mat4,
+        _ => FieldType::Unsupported,
+    }
+}
+
+fn reflect_bindings(module: &naga::Module) -> Vec<ReflectedBinding> {
+    let mut out = Vec::new();
+    for (handle, var) in module.global_variables.iter() {
+        let Some(rb) = &var.binding else { continue };
+        let ty = &module.types[var.ty];
+        let kind = match (&var.space, &ty.inner) {
+            (AddressSpace::Uniform, TypeInner::Struct { members, span }) => BindingKind::Uniform {
+                members: members
+                    .iter()
+                    .map(|m| Member {
+                        name: m.name.clone().unwrap_or_default(),
+                        ty: field_type(module, m.ty),
+                        offset: m.offset,
+                    })
+                    .collect(),
+                size: *span,
+            },
+            (
+                _,
+                TypeInner::Image {
+                    class,
+                    dim,
+                    arrayed,
+                    ..
+                },
+            ) if *dim == naga::ImageDimension::D2 && !arrayed => match class {
+                ImageClass::Sampled { kind, multi: false } => BindingKind::Texture {
+                    sample: match kind {
+                        ScalarKind::Sint => TextureSample::Sint,
+                        ScalarKind::Uint => TextureSample::Uint,
+                        _ => TextureSample::Float,
+                    },
+                },
+                ImageClass::Depth { multi: false } => BindingKind::Texture {
+                    sample: TextureSample::Depth,
+                },
+                ImageClass::Storage { format, access } => BindingKind::StorageTexture {
+                    format: *format,
+                    write: access.contains(naga::StorageAccess::STORE),
+                    read: access.contains(naga::StorageAccess::LOAD),
+                },
+                other => BindingKind::Other(format!("{other:?}")),
+            },
+            (_, TypeInner::Sampler { comparison }) => BindingKind::Sampler {
+                comparison: *comparison,
+            },
+            (space, inner) => BindingKind::Other(format!("{space:?} {inner:?}")),
+        };
+        out.push(ReflectedBinding {
+            name: var.name.clone().unwrap_or_default(),
+            group: rb.group,
+            binding: rb.binding,
+            kind,
+            offset: module
+                .global_variables
+                .get_span(handle)
+                .to_range()
+                .map_or(0, |r| r.start as u32),
+        });
+    }
+    out.sort_by_key(|b| (b.group, b.binding));
+    out
+}

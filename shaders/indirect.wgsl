@@ -1,0 +1,131 @@
+// One-bounce indirect light gathered from the reflective shadow map.
+//
+// The estimator is specified in crates/bounce-reference (lib.rs), which computes the same thing
+// on the CPU; keep the two identical. For a receiver x with normal n and albedo rho:
+//   E_p = Phi_p * max(0, n_p . (x - x_p)) * max(0, n . (x_p - x)) / (pi * max(d^2, c^2)^2)
+//   L_ind = strength * rho / pi * S, where S estimates the sum of E_p over the texels within
+//   `radius` texels of x's RSM coordinate, c = clamp_k * texel size (RADIOMETRY.md).
+
+struct Light {
+    view_proj: mat4x4<f32>,
+    flux_scale: f32,
+    texel_area: f32,
+}
+
+struct RsmParams {
+    rsm_vpl_count: i32,
+    rsm_radius: f32,
+    rsm_strength: f32,
+    rsm_sampler: u32,
+    rsm_clamp_k: f32,
+}
+
+@group(0) @binding(0) var g_albedo: texture_2d<f32>;
+@group(0) @binding(1) var g_normal: texture_2d<f32>;
+@group(0) @binding(2) var g_position: texture_2d<f32>;
+@group(0) @binding(3) var rsm_flux: texture_2d<f32>;
+@group(0) @binding(4) var rsm_normal: texture_2d<f32>;
+@group(0) @binding(5) var rsm_position: texture_2d<f32>;
+@group(0) @binding(6) var<uniform> light: Light;
+@group(0) @binding(7) var<uniform> params: RsmParams;
+@group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
+
+const PI: f32 = 3.14159265358979;
+const SAMPLER_PAPER: u32 = 0u;
+const SAMPLER_UNBIASED: u32 = 1u;
+const SAMPLER_FULL: u32 = 2u;
+
+// PCG hash (Jarzynski & Olano 2020); the CPU reference uses the same, bit for bit.
+fn pcg_hash(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// A uniform number in [0, 1) with 24 bits, exactly representable in f32.
+fn xi(i: u32, dim: u32) -> f32 {
+    return f32(pcg_hash(2u * i + dim) >> 8u) * (1.0 / 16777216.0);
+}
+
+// Irradiance at (x, n) from the RSM texel p, with the 1/d^2 singularity clamped.
+fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c2: f32) -> vec3<f32> {
+    if any(p < vec2<i32>(0)) || any(p >= size) {
+        return vec3<f32>(0.0);
+    }
+    let xp = textureLoad(rsm_position, p, 0);
+    if xp.w < 0.5 {
+        return vec3<f32>(0.0);
+    }
+    let np = textureLoad(rsm_normal, p, 0).xyz;
+    let d = x - xp.xyz;
+    let d2 = dot(d, d);
+    let num = max(0.0, dot(np, d)) * max(0.0, dot(n, -d));
+    let m = max(d2, c2);
+    let denom = PI * m * m;
+    if !(denom > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    // Phi_p = stored * A_t * flux_scale (see rsm.wgsl).
+    let phi = textureLoad(rsm_flux, p, 0).rgb * (light.texel_area * light.flux_scale);
+    return phi * (num / denom);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(out_indirect);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let pixel = vec2<i32>(id.xy);
+    let position = textureLoad(g_position, pixel, 0);
+    if position.w < 0.5 {
+        textureStore(out_indirect, pixel, vec4<f32>(0.0));
+        return;
+    }
+    let x = position.xyz;
+    let n = normalize(textureLoad(g_normal, pixel, 0).xyz);
+    let rho = textureLoad(g_albedo, pixel, 0).rgb;
+
+    let rsm_size = vec2<i32>(textureDimensions(rsm_position));
+    let clip = light.view_proj * vec4<f32>(x, 1.0);
+    let ndc = clip.xyz / clip.w;
+    let st = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * vec2<f32>(rsm_size);
+    let c2 = params.rsm_clamp_k * params.rsm_clamp_k * light.texel_area;
+    let r = params.rsm_radius;
+    let count = u32(max(params.rsm_vpl_count, 1));
+
+    var sum = vec3<f32>(0.0);
+    switch params.rsm_sampler {
+        case SAMPLER_FULL: {
+            let lo = max(vec2<i32>(floor(st - vec2<f32>(r + 0.5))), vec2<i32>(0));
+            let hi = min(vec2<i32>(ceil(st + vec2<f32>(r + 0.5))), rsm_size - 1);
+            for (var ty = lo.y; ty <= hi.y; ty++) {
+                for (var tx = lo.x; tx <= hi.x; tx++) {
+                    let centre = vec2<f32>(f32(tx), f32(ty)) + 0.5;
+                    if distance(centre, st) <= r {
+                        sum += texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2);
+                    }
+                }
+            }
+        }
+        default: {
+            let unbiased = params.rsm_sampler == SAMPLER_UNBIASED;
+            for (var i = 0u; i < count; i++) {
+                let xi1 = xi(i, 0u);
+                let angle = 2.0 * PI * xi(i, 1u);
+                let offset = r * xi1 * vec2<f32>(sin(angle), cos(angle));
+                let p = vec2<i32>(floor(st + offset));
+                let weight = select(xi1 * xi1, 2.0 * PI * r * r * xi1, unbiased);
+                sum += weight * texel_irradiance(x, n, p, rsm_size, c2);
+            }
+            if unbiased {
+                sum /= f32(count);
+            } else {
+                // The paper's xi1^2 weights, normalised to be exact for a constant integrand.
+                sum *= 3.0 * PI * r * r / f32(count);
+            }
+        }
+    }
+    let radiance = params.rsm_strength * rho / PI * sum;
+    textureStore(out_indirect, pixel, vec4<f32>(radiance, 1.0));
+}

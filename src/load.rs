@@ -1,0 +1,87 @@
+//! Loading a pipeline for a command: parse, resolve, check shaders, apply `--set` values.
+
+use anyhow::{Context, Result, bail};
+use bounce_graph::{CompileOptions, Graph, ParamValues};
+use bounce_shader::PipelineShaders;
+use std::path::Path;
+
+/// A pipeline that passed every check, with its shaders.
+pub struct CheckedPipeline {
+    pub graph: Graph,
+    pub shaders: PipelineShaders,
+}
+
+/// Every error of the pipeline and its shaders, one per entry, already rendered.
+pub fn check_pipeline(path: &Path) -> Result<CheckedPipeline, Vec<String>> {
+    if path.extension().and_then(|e| e.to_str()) != Some("ron") {
+        return Err(vec![format!(
+            "{}: a pipeline is a .ron file",
+            path.display()
+        )]);
+    }
+    let graph = bounce_graph::load_graph(path)
+        .map_err(|e| e.0.iter().map(|e| e.to_string()).collect::<Vec<_>>())?;
+    let shaders =
+        bounce_shader::load_pipeline_shaders(&graph, bounce_shader::baseline_capabilities())
+            .map_err(|e| e.iter().map(|e| e.to_string()).collect::<Vec<_>>())?;
+    Ok(CheckedPipeline { graph, shaders })
+}
+
+/// Like [`check_pipeline`], for commands that stop at the first failing file.
+pub fn load_pipeline(path: &Path) -> Result<CheckedPipeline> {
+    check_pipeline(path).map_err(|errors| anyhow::anyhow!(errors.join("\n")))
+}
+
+/// Parses `--set name=value` arguments against the pipeline's parameters.
+pub fn params(graph: &Graph, sets: &[String]) -> Result<ParamValues> {
+    let decls = &graph.loaded.pipeline.parameters;
+    let mut values = ParamValues::defaults(decls);
+    for arg in sets {
+        values
+            .set_assignment(decls, arg)
+            .with_context(|| format!("--set {arg}"))?;
+    }
+    Ok(values)
+}
+
+/// Parses `WxH`.
+pub fn parse_size(text: &str) -> Result<(u32, u32)> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .with_context(|| format!("--size {text}: expected WIDTHxHEIGHT, e.g. 1280x720"))?;
+    let w: u32 = w
+        .trim()
+        .parse()
+        .with_context(|| format!("--size {text}: `{w}` is not a width"))?;
+    let h: u32 = h
+        .trim()
+        .parse()
+        .with_context(|| format!("--size {text}: `{h}` is not a height"))?;
+    if w == 0 || h == 0 {
+        bail!("--size {text}: width and height must be at least 1");
+    }
+    Ok((w, h))
+}
+
+/// Compile options from the common command-line arguments.
+pub fn compile_options(
+    graph: &Graph,
+    view: Option<&str>,
+    sets: &[String],
+    size: (u32, u32),
+    features: &[String],
+) -> Result<CompileOptions> {
+    let mut options = CompileOptions::new(graph, size);
+    options.view = view.map(str::to_owned);
+    options.params = params(graph, sets)?;
+    for f in features {
+        if !bounce_graph::SCENE_FEATURES.contains(&f.as_str()) {
+            bail!(
+                "--feature {f}: not a scene feature (known: {})",
+                bounce_graph::SCENE_FEATURES.join(", ")
+            );
+        }
+        options.features.insert(f.clone());
+    }
+    Ok(options)
+}

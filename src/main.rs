@@ -1,0 +1,44 @@
+//! `bounce`: render, check, plan and export pipelines of the bounce render graph.
+
+mod commands;
+mod load;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "bounce",
+    version,
+    about = "Render-graph engine for one-bounce GI with Reflective Shadow Maps"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate pipelines and every shader they name; exit non-zero listing every error.
+    Check(commands::check::CheckArgs),
+    /// Print the compiled plan of a pipeline: order, culled passes, lifetimes, pooling.
+    Plan(commands::plan::PlanArgs),
+    /// Print the pipeline's graph (Graphviz DOT with --dot).
+    Graph(commands::graph::GraphArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check(args) => commands::check::run(args),
+        Command::Plan(args) => commands::plan::run(args),
+        Command::Graph(args) => commands::graph::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -83,7 +83,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let x = position.xyz;
-    let n = normalize(textureLoad(g_normal, pixel, 0).xyz);
+    // Normals are used as stored (unit length from the G-buffer and RSM passes), as the reference does.
+    let n = textureLoad(g_normal, pixel, 0).xyz;
     let rho = textureLoad(g_albedo, pixel, 0).rgb;
 
     let rsm_size = vec2<i32>(textureDimensions(rsm_position));
@@ -95,35 +96,35 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let count = u32(max(params.rsm_vpl_count, 1));
 
     var sum = vec3<f32>(0.0);
-    switch params.rsm_sampler {
-        case SAMPLER_FULL: {
-            let lo = max(vec2<i32>(floor(st - vec2<f32>(r + 0.5))), vec2<i32>(0));
-            let hi = min(vec2<i32>(ceil(st + vec2<f32>(r + 0.5))), rsm_size - 1);
-            for (var ty = lo.y; ty <= hi.y; ty++) {
-                for (var tx = lo.x; tx <= hi.x; tx++) {
-                    let centre = vec2<f32>(f32(tx), f32(ty)) + 0.5;
-                    if distance(centre, st) <= r {
-                        sum += texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2);
-                    }
+    // Behind the light, or a projection that overflowed: no RSM coordinate, no indirect light.
+    let has_coordinate = clip.w > 0.0 && all(abs(st) < vec2<f32>(3.0e38));
+    if has_coordinate && params.rsm_sampler == SAMPLER_FULL {
+        let lo = max(vec2<i32>(floor(st - vec2<f32>(r))), vec2<i32>(0));
+        let hi = min(vec2<i32>(floor(st + vec2<f32>(r))), rsm_size - 1);
+        for (var ty = lo.y; ty <= hi.y; ty++) {
+            for (var tx = lo.x; tx <= hi.x; tx++) {
+                let dx = f32(tx) + 0.5 - st.x;
+                let dy = f32(ty) + 0.5 - st.y;
+                if dx * dx + dy * dy <= r * r {
+                    sum += texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2);
                 }
             }
         }
-        default: {
-            let unbiased = params.rsm_sampler == SAMPLER_UNBIASED;
-            for (var i = 0u; i < count; i++) {
-                let xi1 = xi(i, 0u);
-                let angle = 2.0 * PI * xi(i, 1u);
-                let offset = r * xi1 * vec2<f32>(sin(angle), cos(angle));
-                let p = vec2<i32>(floor(st + offset));
-                let weight = select(xi1 * xi1, 2.0 * PI * r * r * xi1, unbiased);
-                sum += weight * texel_irradiance(x, n, p, rsm_size, c2);
-            }
-            if unbiased {
-                sum /= f32(count);
-            } else {
-                // The paper's xi1^2 weights, normalised to be exact for a constant integrand.
-                sum *= 3.0 * PI * r * r / f32(count);
-            }
+    } else if has_coordinate {
+        let unbiased = params.rsm_sampler == SAMPLER_UNBIASED;
+        for (var i = 0u; i < count; i++) {
+            let xi1 = xi(i, 0u);
+            let angle = 6.2831855 * xi(i, 1u);
+            let offset = (r * xi1) * vec2<f32>(sin(angle), cos(angle));
+            let p = vec2<i32>(floor(st + offset));
+            let weight = select(xi1 * xi1, 2.0 * PI * r * r * xi1, unbiased);
+            sum += weight * texel_irradiance(x, n, p, rsm_size, c2);
+        }
+        if unbiased {
+            sum /= f32(count);
+        } else {
+            // The paper's xi1^2 weights, normalised to be exact for a constant integrand.
+            sum *= 3.0 * PI * r * r / f32(count);
         }
     }
     let radiance = params.rsm_strength * rho / PI * sum;

@@ -8,6 +8,8 @@ use std::path::Path;
 /// A pipeline that passed every check, with its shaders.
 pub struct CheckedPipeline {
     pub graph: Graph,
+    /// Validated shaders, kept so a caller can inspect their reflection.
+    #[allow(dead_code)]
     pub shaders: PipelineShaders,
 }
 

@@ -25,6 +25,8 @@ enum Command {
     Plan(commands::plan::PlanArgs),
     /// Print the pipeline's graph (Graphviz DOT with --dot).
     Graph(commands::graph::GraphArgs),
+    /// Render a scene through a pipeline to PNG or EXR (no arguments: the default scene).
+    Render(commands::render::RenderArgs),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
         Command::Check(args) => commands::check::run(args),
         Command::Plan(args) => commands::plan::run(args),
         Command::Graph(args) => commands::graph::run(args),
+        Command::Render(args) => commands::render::run(args),
     };
     match result {
         Ok(code) => code,

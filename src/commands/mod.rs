@@ -1,3 +1,4 @@
 pub mod check;
 pub mod graph;
 pub mod plan;
+pub mod render;

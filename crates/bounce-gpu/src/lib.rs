@@ -1,1 +1,21 @@
+//! The GPU runtime of bounce: realises a compiled [`bounce_graph::Plan`] with wgpu.
+//!
+//! It knows passes, textures, pipelines and the scene's geometry, not RSM: what a pass computes is
+//! in its WGSL, what it binds is in the pipeline file.
 
+pub mod context;
+pub mod error;
+pub mod executor;
+pub mod formats;
+pub mod frame;
+pub mod geometry;
+pub mod layout;
+pub mod readback;
+pub mod timing;
+pub mod uniforms;
+
+pub use context::{Gpu, GpuOptions};
+pub use error::GpuError;
+pub use executor::{FrameReport, Renderer};
+pub use frame::{CameraInput, FrameInputs, LightInput};
+pub use readback::ImageF32;

@@ -3,7 +3,7 @@
 //! Pure: the same graph and options give the same plan.
 
 use crate::conditions::{Features, enabled_passes};
-use crate::cull::cull;
+use crate::cull::{Step, cull};
 use crate::graph::{Graph, ResourceKind};
 use crate::lifetime::lifetimes;
 use crate::order::order;
@@ -66,6 +66,15 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
     let ordered = order(graph, &culled.steps, &culled.alias, view_resource)?;
     let descs = texture_descs(graph, options)?;
     let mut exported = vec![graph.output, view_resource];
+    // A side-effect pass runs for what it leaves behind, which no pass of the frame reads: its
+    // outputs outlive the frame, so pooling never hands their textures to a later pass.
+    for step in &culled.steps {
+        if let Step::Pass(p) = *step
+            && graph.passes[p].side_effect
+        {
+            exported.extend(graph.passes[p].all_writes());
+        }
+    }
     if options.keep_all {
         exported.extend(0..graph.resources.len());
     }
@@ -117,7 +126,7 @@ pub fn texture_descs(
                         .ok()
                         .filter(|s| *s >= 1)
                         .ok_or_else(|| GraphError::BadResource {
-                            location: graph.loaded.source.locate(&r.name, None),
+                            location: graph.loaded.source.locate_key("resources", &r.name),
                             resource: r.name.clone(),
                             problem: format!("its size `{p}` = {side} is not a positive size"),
                         })?;

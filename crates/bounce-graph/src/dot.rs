@@ -6,7 +6,14 @@ use std::fmt::Write;
 
 pub fn to_dot(graph: &Graph, plan: &Plan) -> String {
     let mut out = String::new();
-    let quote = |s: &str| format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""));
+    // Graphviz breaks label lines at the escape `\n`; a raw newline would split the statement.
+    let quote = |s: &str| {
+        let escaped = s
+            .replace('\\', "\\\\")
+            .replace('"', "\\\"")
+            .replace('\n', "\\n");
+        format!("\"{escaped}\"")
+    };
     let _ = writeln!(out, "digraph pipeline {{");
     let _ = writeln!(out, "  rankdir=LR;");
     let _ = writeln!(out, "  node [fontname=\"Helvetica\"];");

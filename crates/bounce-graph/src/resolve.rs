@@ -48,9 +48,43 @@ struct Resolver<'a> {
     errors: Vec<GraphError>,
 }
 
+/// The declaration an error is about: a name is searched for inside it, since one name may be a
+/// resource, a pass and a view at once (`direct` in rsm.ron).
+#[derive(Debug, Clone, Copy)]
+enum Owner<'a> {
+    Pass(&'a str),
+    Parameter(&'a str),
+    Resource(&'a str),
+    View(&'a str),
+}
+
+impl Owner<'_> {
+    fn name(&self) -> &str {
+        match self {
+            Owner::Pass(n) | Owner::Parameter(n) | Owner::Resource(n) | Owner::View(n) => n,
+        }
+    }
+}
+
 impl Resolver<'_> {
-    fn at(&self, name: &str, after: Option<&str>) -> Location {
-        self.loaded.source.locate(name, after)
+    /// Where `name` is written inside `owner`'s declaration.
+    fn at(&self, name: &str, owner: Owner<'_>) -> Location {
+        let source = &self.loaded.source;
+        match owner {
+            Owner::Pass(pass) => source.locate_in_pass(name, pass, None),
+            Owner::Parameter(p) => source.locate_in_key("parameters", p, name),
+            Owner::Resource(r) => source.locate_in_key("resources", r, name),
+            Owner::View(v) => source.locate_in_key("views", v, name),
+        }
+    }
+
+    /// Where `name` is written in the field `field` of pass `pass` (`writes`, `fallback`).
+    fn in_field(&self, name: &str, pass: &str, field: &str) -> Location {
+        self.loaded.source.locate_in_pass(name, pass, Some(field))
+    }
+
+    fn pass_at(&self, pass: &str) -> Location {
+        self.loaded.source.locate_pass(pass)
     }
 
     fn param(&self, name: &str) -> Option<&Parameter> {
@@ -92,26 +126,26 @@ impl Resolver<'_> {
             };
             if let Some(problem) = problem {
                 errors.push(GraphError::BadParameter {
-                    location: self.at(name, None),
+                    location: self.loaded.source.locate_key("parameters", name),
                     name: name.to_owned(),
                     problem,
                 });
             }
             if let Some(c) = p.active_if() {
-                self.condition_errors(c, name, &mut errors);
+                self.condition_errors(c, Owner::Parameter(name), &mut errors);
             }
         }
         self.errors.extend(errors);
     }
 
     /// Checks a condition's names and types. `owner` locates the error (a pass or parameter).
-    fn condition_errors(&self, c: &Condition, owner: &str, out: &mut Vec<GraphError>) {
+    fn condition_errors(&self, c: &Condition, owner: Owner<'_>, out: &mut Vec<GraphError>) {
         match c {
             Condition::Param(name) => match self.param(name) {
                 None => out.push(self.unknown_param(name, owner, "in a condition")),
                 Some(Parameter::Bool { .. }) => {}
                 Some(p) => out.push(GraphError::BadParameter {
-                    location: self.at(name, Some(owner)),
+                    location: self.at(name, owner),
                     name: name.clone(),
                     problem: format!("is a {}, but `Param(..)` needs a bool", p.kind_name()),
                 }),
@@ -120,12 +154,12 @@ impl Resolver<'_> {
                 None => out.push(self.unknown_param(name, owner, "in a condition")),
                 Some(Parameter::Enum { options, .. }) if options.contains(value) => {}
                 Some(Parameter::Enum { options, .. }) => out.push(GraphError::BadParameter {
-                    location: self.at(value, Some(owner)),
+                    location: self.at(value, owner),
                     name: name.clone(),
                     problem: format!("has no option `{value}` (options: {})", options.join(", ")),
                 }),
                 Some(p) => out.push(GraphError::BadParameter {
-                    location: self.at(name, Some(owner)),
+                    location: self.at(name, owner),
                     name: name.clone(),
                     problem: format!("is a {}, but `Is(..)` needs an enum", p.kind_name()),
                 }),
@@ -133,7 +167,7 @@ impl Resolver<'_> {
             Condition::Feature(f) => {
                 if !SCENE_FEATURES.contains(&f.as_str()) {
                     out.push(GraphError::UnknownFeature {
-                        location: self.at(f, Some(owner)),
+                        location: self.at(f, owner),
                         feature: f.clone(),
                     });
                 }
@@ -147,11 +181,11 @@ impl Resolver<'_> {
         }
     }
 
-    fn unknown_param(&self, name: &str, owner: &str, context: &str) -> GraphError {
+    fn unknown_param(&self, name: &str, owner: Owner<'_>, context: &str) -> GraphError {
         GraphError::UnknownParameter {
-            location: self.at(name, Some(owner)),
+            location: self.at(name, owner),
             name: name.to_owned(),
-            context: format!(" ({context} of `{owner}`)"),
+            context: format!(" ({context} of `{}`)", owner.name()),
         }
     }
 
@@ -174,7 +208,7 @@ impl Resolver<'_> {
                 Resource::Uniform { params } => {
                     for p in params {
                         if self.param(p).is_none() {
-                            let e = self.unknown_param(p, name, "in the uniform block");
+                            let e = self.unknown_param(p, Owner::Resource(name), "in the uniform block");
                             self.errors.push(e);
                         }
                     }
@@ -203,7 +237,7 @@ impl Resolver<'_> {
             }
             Size::Param(p) => match self.param(p) {
                 None => {
-                    let e = self.unknown_param(p, name, "as the size");
+                    let e = self.unknown_param(p, Owner::Resource(name), "as the size");
                     self.errors.push(e);
                     None
                 }
@@ -221,7 +255,7 @@ impl Resolver<'_> {
         };
         if let Some(problem) = problem {
             self.errors.push(GraphError::BadResource {
-                location: self.at(name, None),
+                location: self.loaded.source.locate_key("resources", name),
                 resource: name.to_owned(),
                 problem,
             });
@@ -305,7 +339,7 @@ impl Resolver<'_> {
                     }
                     None => {
                         self.errors.push(GraphError::UnknownResource {
-                            location: self.at(target, Some(name)),
+                            location: self.at(target, Owner::Pass(name)),
                             pass: name.clone(),
                             resource: target.clone(),
                         });
@@ -322,7 +356,7 @@ impl Resolver<'_> {
         self.check_targets(name, decl, &writes, depth, resources);
         if let Some(c) = condition {
             let mut errs = Vec::new();
-            self.condition_errors(c, name, &mut errs);
+            self.condition_errors(c, Owner::Pass(name), &mut errs);
             self.errors.extend(errs);
         }
         let fallback = fallback.as_ref().and_then(|f| {
@@ -338,7 +372,7 @@ impl Resolver<'_> {
         });
         if fallback.is_some() && condition.is_none() {
             self.errors.push(GraphError::BadPass {
-                location: self.at(name, None),
+                location: self.pass_at(name),
                 pass: name.clone(),
                 problem: "has a fallback but no `enabled_if`, so the fallback can never apply"
                     .to_owned(),
@@ -373,7 +407,7 @@ impl Resolver<'_> {
             Some(id) if resources[id].kind.is_texture() => Some(id),
             Some(_) => {
                 self.errors.push(GraphError::BadPass {
-                    location: self.at(name, Some(pass)),
+                    location: self.at(name, Owner::Pass(pass)),
                     pass: pass.to_owned(),
                     problem: format!("`{name}` is used as a texture, but it is not one"),
                 });
@@ -381,7 +415,7 @@ impl Resolver<'_> {
             }
             None => {
                 self.errors.push(GraphError::UnknownResource {
-                    location: self.at(name, Some(pass)),
+                    location: self.at(name, Owner::Pass(pass)),
                     pass: pass.to_owned(),
                     resource: name.to_owned(),
                 });
@@ -408,7 +442,7 @@ impl Resolver<'_> {
                 && format.is_depth()
             {
                 self.errors.push(GraphError::BadPass {
-                    location: self.at(&resources[w].name, Some(pass)),
+                    location: self.in_field(&resources[w].name, pass, "writes"),
                     pass: pass.to_owned(),
                     problem: format!(
                         "writes the depth texture `{}` as a colour target (use `depth:`)",
@@ -422,7 +456,7 @@ impl Resolver<'_> {
             && !format.is_depth()
         {
             self.errors.push(GraphError::BadPass {
-                location: self.at(&resources[d].name, Some(pass)),
+                location: self.in_field(&resources[d].name, pass, "depth"),
                 pass: pass.to_owned(),
                 problem: format!(
                     "its depth target `{}` has the colour format {format:?}",
@@ -440,8 +474,9 @@ impl Resolver<'_> {
                 if let (Some((_, sa)), Some((_, sb))) = (a, b)
                     && sa != sb
                 {
+                    let field = if Some(other) == depth { "depth" } else { "writes" };
                     self.errors.push(GraphError::Mismatch {
-                        location: self.at(&resources[other].name, Some(pass)),
+                        location: self.in_field(&resources[other].name, pass, field),
                         what: format!("the targets of pass `{pass}` differ in size"),
                         a: resources[first].name.clone(),
                         a_desc: format!("{sa:?}"),
@@ -456,12 +491,12 @@ impl Resolver<'_> {
     fn check_duplicate_pass_names(&mut self) {
         let passes = &self.loaded.pipeline.passes;
         for (i, p) in passes.iter().enumerate() {
-            if passes[..i].iter().any(|q| pass_name(q) == pass_name(p)) {
-                let offset = self
-                    .loaded
-                    .source
-                    .find_quoted_from(pass_name(p), 0)
-                    .and_then(|first| self.loaded.source.find_quoted_from(pass_name(p), first + 1));
+            let earlier = passes[..i]
+                .iter()
+                .filter(|q| pass_name(q) == pass_name(p))
+                .count();
+            if earlier > 0 {
+                let offset = self.loaded.source.pass_offset(pass_name(p), earlier);
                 self.errors.push(GraphError::BadPass {
                     location: self
                         .loaded
@@ -480,7 +515,11 @@ impl Resolver<'_> {
             for w in pass.all_writes() {
                 match writer[w] {
                     Some(first) if first != id => self.errors.push(GraphError::DuplicateWriter {
-                        location: self.at(&resources[w].name, Some(&pass.name)),
+                        location: self.in_field(
+                            &resources[w].name,
+                            &pass.name,
+                            if Some(w) == pass.depth { "depth" } else { "writes" },
+                        ),
                         resource: resources[w].name.clone(),
                         first: passes[first].name.clone(),
                         second: pass.name.clone(),
@@ -502,7 +541,7 @@ impl Resolver<'_> {
             for &r in &pass.reads {
                 if writer[r].is_none() {
                     self.errors.push(GraphError::NoProducer {
-                        location: self.at(&resources[r].name, Some(&pass.name)),
+                        location: self.at(&resources[r].name, Owner::Pass(&pass.name)),
                         pass: pass.name.clone(),
                         resource: resources[r].name.clone(),
                     });
@@ -540,7 +579,7 @@ impl Resolver<'_> {
                         other => format!("{other:?}"),
                     };
                     self.errors.push(GraphError::Mismatch {
-                        location: self.at(&resources[*from].name, Some(&pass.name)),
+                        location: self.in_field(&resources[*from].name, &pass.name, "fallback"),
                         what: format!(
                             "the fallback of `{}` forwards a texture its readers cannot take",
                             pass.name
@@ -556,7 +595,7 @@ impl Resolver<'_> {
             };
             if let Some(problem) = problem {
                 self.errors.push(GraphError::BadPass {
-                    location: self.at(&pass.name, None),
+                    location: self.pass_at(&pass.name),
                     pass: pass.name.clone(),
                     problem,
                 });
@@ -583,7 +622,7 @@ impl Resolver<'_> {
                 let mut names: Vec<String> = ids.iter().map(|&i| passes[i].name.clone()).collect();
                 names.push(names[0].clone());
                 self.errors.push(GraphError::Cycle {
-                    location: self.at(&passes[ids[0]].name, None),
+                    location: self.pass_at(&passes[ids[0]].name),
                     passes: names,
                 });
             }
@@ -608,13 +647,13 @@ impl Resolver<'_> {
                 Some(id) if resources[id].kind.is_texture() && writer[id].is_some() => {}
                 Some(id) if resources[id].kind.is_texture() => {
                     self.errors.push(GraphError::NoProducer {
-                        location: self.at(&decl.resource, Some(view)),
+                        location: self.at(&decl.resource, Owner::View(view)),
                         pass: format!("view {view}"),
                         resource: decl.resource.clone(),
                     })
                 }
                 _ => self.errors.push(GraphError::BadResource {
-                    location: self.at(&decl.resource, Some(view)),
+                    location: self.at(&decl.resource, Owner::View(view)),
                     resource: decl.resource.clone(),
                     problem: format!("view `{view}` shows it, but it is not a declared texture"),
                 }),
@@ -627,7 +666,7 @@ impl Resolver<'_> {
             Some(id) if writer[id].is_some() => Some(id),
             _ => {
                 self.errors.push(GraphError::BadResource {
-                    location: self.at(&pipeline.output, None),
+                    location: self.loaded.source.locate(&pipeline.output, None),
                     resource: pipeline.output.clone(),
                     problem: "is the pipeline's output, but it is not a texture some pass writes"
                         .to_owned(),

@@ -76,6 +76,147 @@ impl SourceFile {
         self.location(offset.map(|o| self.line_col(o)))
     }
 
+    /// Locates the declaration of pass `pass` (its `name: "pass"`), or nothing.
+    ///
+    /// A pass may share its name with a resource, a view or a binding (`direct` in rsm.ron), so
+    /// the first quoted occurrence of the name is not necessarily the pass.
+    pub fn locate_pass(&self, pass: &str) -> Location {
+        self.location(self.pass_offset(pass, 0).map(|o| self.line_col(o)))
+    }
+
+    /// Locates `"name"` inside the declaration of pass `pass`; with `field`, preferably inside
+    /// that field of the pass (`writes`, `fallback`, ...). Falls back to the first occurrence of
+    /// `name` anywhere, then to the pass itself.
+    pub fn locate_in_pass(&self, name: &str, pass: &str, field: Option<&str>) -> Location {
+        let offset = self.pass_offset(pass, 0).and_then(|anchor| {
+            let end = self
+                .string_fields("name")
+                .find(|&q| q > anchor)
+                .unwrap_or(self.text.len());
+            let in_field = field
+                .and_then(|f| self.find_field(f, anchor, end))
+                .and_then(|from| self.find_quoted_from(name, from));
+            in_field
+                .or_else(|| self.find_quoted_from(name, anchor + 1))
+                .filter(|&o| o < end)
+        });
+        match offset.or_else(|| self.find_quoted_from(name, 0)) {
+            Some(o) => self.location(Some(self.line_col(o))),
+            None => self.locate_pass(pass),
+        }
+    }
+
+    /// Locates the key `"key"` of the top-level map `section` (`parameters`, `resources`,
+    /// `views`); falls back to the first occurrence of `key` anywhere.
+    pub fn locate_key(&self, section: &str, key: &str) -> Location {
+        let offset = self
+            .key_offset(section, key)
+            .or_else(|| self.find_quoted_from(key, 0));
+        self.location(offset.map(|o| self.line_col(o)))
+    }
+
+    /// Locates `"name"` in the entry `key` of the top-level map `section` (a parameter named in a
+    /// resource's uniform block, the texture a view shows).
+    pub fn locate_in_key(&self, section: &str, key: &str, name: &str) -> Location {
+        let offset = self
+            .key_offset(section, key)
+            .and_then(|k| self.find_quoted_from(name, k + key.len() + 2))
+            .or_else(|| self.find_quoted_from(name, 0));
+        self.location(offset.map(|o| self.line_col(o)))
+    }
+
+    /// The offset of the opening quote of the `nth` (0-based) declaration `name: "pass"`.
+    pub fn pass_offset(&self, pass: &str, nth: usize) -> Option<usize> {
+        let quoted = format!("\"{pass}\"");
+        self.string_fields("name")
+            .filter(|&q| self.text[q..].starts_with(&quoted))
+            .nth(nth)
+    }
+
+    /// The opening quote of the string value of every `field: "..."`, in order.
+    fn string_fields<'s>(&'s self, field: &'s str) -> impl Iterator<Item = usize> + 's {
+        self.text.match_indices(field).filter_map(move |(i, _)| {
+            let after = self.after_field_colon(i, field)?;
+            let value = self.text[after..].trim_start();
+            value.starts_with('"').then(|| self.text.len() - value.len())
+        })
+    }
+
+    /// The offset just past `field:` when an identifier `field` starts at `i` and a colon
+    /// follows it.
+    fn after_field_colon(&self, i: usize, field: &str) -> Option<usize> {
+        let ident = |c: char| c.is_alphanumeric() || c == '_';
+        if self.text[..i].chars().next_back().is_some_and(ident)
+            || self.text[i + field.len()..].chars().next().is_some_and(ident)
+        {
+            return None;
+        }
+        let rest = self.text[i + field.len()..].trim_start();
+        rest.strip_prefix(':').map(|r| self.text.len() - r.len())
+    }
+
+    /// The offset just past the first `field:` in `from..to`.
+    fn find_field(&self, field: &str, from: usize, to: usize) -> Option<usize> {
+        self.text
+            .get(from..to)?
+            .match_indices(field)
+            .find_map(|(i, _)| self.after_field_colon(from + i, field))
+    }
+
+    /// The offset of `"key"` used as a key (followed by a colon) in the top-level map `section`.
+    fn key_offset(&self, section: &str, key: &str) -> Option<usize> {
+        let start = self.top_level_field(section)?;
+        let needle = format!("\"{key}\"");
+        self.text[start..].match_indices(&needle).find_map(|(i, _)| {
+            let at = start + i;
+            let rest = self.text[at + needle.len()..].trim_start();
+            rest.starts_with(':').then_some(at)
+        })
+    }
+
+    /// The offset just past `field:` directly inside `Pipeline(...)`, skipping strings and
+    /// comments, so a section is found whatever order the file declares them in.
+    fn top_level_field(&self, field: &str) -> Option<usize> {
+        let bytes = self.text.as_bytes();
+        let ident = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+        let (mut i, mut depth) = (0, 0usize);
+        while i < bytes.len() {
+            match bytes[i] {
+                b'"' => {
+                    i += 1;
+                    while i < bytes.len() && bytes[i] != b'"' {
+                        i += if bytes[i] == b'\\' { 2 } else { 1 };
+                    }
+                }
+                b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                    while i < bytes.len() && bytes[i] != b'\n' {
+                        i += 1;
+                    }
+                }
+                b'/' if bytes.get(i + 1) == Some(&b'*') => {
+                    i = self.text[i + 2..].find("*/").map_or(bytes.len(), |e| i + 2 + e + 1);
+                }
+                b'(' | b'[' | b'{' => depth += 1,
+                b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+                b if depth == 1 && ident(b) && (i == 0 || !ident(bytes[i - 1])) => {
+                    let start = i;
+                    while i < bytes.len() && ident(bytes[i]) {
+                        i += 1;
+                    }
+                    if &self.text[start..i] == field
+                        && let Some(after) = self.after_field_colon(start, field)
+                    {
+                        return Some(after);
+                    }
+                    continue;
+                }
+                _ => {}
+            }
+            i += 1;
+        }
+        None
+    }
+
     /// Converts a byte offset into a 1-based line and a 1-based column counted in characters.
     pub fn line_col(&self, offset: usize) -> LineCol {
         let offset = offset.min(self.text.len());
@@ -99,5 +240,31 @@ mod tests {
         assert_eq!(src.locate("x", None).to_string(), "p.ron:1:4");
         assert_eq!(src.locate("x", Some("pass")).to_string(), "p.ron:2:15");
         assert_eq!(src.locate("nowhere", None).to_string(), "p.ron");
+    }
+
+    #[test]
+    fn locates_a_pass_that_shares_its_name_with_a_resource() {
+        let text = r#"// passes: "b" is named in a comment
+Pipeline(
+    resources: { "b": Texture(format: R16Float, size: Output(1.0)) },
+    passes: [
+        Compute(name: "a", writes: ["x"], bind: { "v": "b" }),
+        Compute(name: "b", dispatch: PerTexel("b"),
+            writes: ["b"], bind: { "v": "b" }),
+    ],
+    views: { "b": (resource: "b") },
+)"#;
+        let src = SourceFile::new("p.ron", text);
+        assert_eq!(src.locate_pass("b").to_string(), "p.ron:6:23");
+        assert_eq!(src.locate_in_pass("v", "b", None).to_string(), "p.ron:7:36");
+        assert_eq!(src.locate_in_pass("b", "b", Some("writes")).to_string(), "p.ron:7:22");
+        assert_eq!(src.locate_in_pass("b", "b", None).to_string(), "p.ron:6:47");
+        // Not in the pass: the first occurrence anywhere, then the pass itself.
+        assert_eq!(src.locate_in_pass("x", "b", None).to_string(), "p.ron:5:37");
+        assert_eq!(src.locate_in_pass("zz", "b", None).to_string(), "p.ron:6:23");
+        assert_eq!(src.locate_key("resources", "b").to_string(), "p.ron:3:18");
+        assert_eq!(src.locate_key("views", "b").to_string(), "p.ron:9:14");
+        assert_eq!(src.locate_in_key("views", "b", "b").to_string(), "p.ron:9:30");
+        assert_eq!(src.pass_offset("b", 1), None);
     }
 }

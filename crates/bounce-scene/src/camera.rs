@@ -58,7 +58,7 @@ impl Camera {
             .max_element()
             .max(self.target.abs().max_element());
         let distance = (self.target - self.position).length();
-        if !(distance > 4.0 * f32::EPSILON * scale) || distance == 0.0 {
+        if distance <= 4.0 * f32::EPSILON * scale {
             return Err(SceneError::InvalidCamera("position and target coincide"));
         }
         Ok(())

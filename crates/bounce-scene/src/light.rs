@@ -94,6 +94,9 @@ pub struct DirectionalLight {
 /// that surfaces on the bounds are not clipped by rounding.
 const DEPTH_PAD: f32 = 0.01;
 
+/// How many ulps of the scene's coordinates the rectangle is grown by to absorb rounding.
+const ROUNDING_MARGIN_ULPS: f32 = 32.0;
+
 /// The ortho rectangle never gets narrower than this fraction of the diagonal (a scene that is a
 /// line seen end-on would otherwise give a zero-width, infinite projection).
 const MIN_RECT: f32 = 1e-4;
@@ -144,8 +147,14 @@ impl DirectionalLight {
         let corners = bounds.corners().map(|c| view.transform_point3(c));
         let lo = corners.iter().copied().fold(Vec3::INFINITY, Vec3::min);
         let hi = corners.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max);
-        let (left, right) = widen(lo.x, hi.x, MIN_RECT * diagonal);
-        let (bottom, top) = widen(lo.y, hi.y, MIN_RECT * diagonal);
+        // A matrix applied to a point in f32 (here, and again on the GPU) is off by a few ulps of
+        // the point's coordinates, which can be large next to a thin rectangle (a flat scene far
+        // from the origin). This margin keeps the corners inside clip space anyway; for ordinary
+        // scenes it is a millionth of the rectangle.
+        let magnitude = bounds.min.abs().max(bounds.max.abs()).max_element() + diagonal;
+        let margin = ROUNDING_MARGIN_ULPS * f32::EPSILON * magnitude;
+        let (left, right) = widen(lo.x - margin, hi.x + margin, MIN_RECT * diagonal);
+        let (bottom, top) = widen(lo.y - margin, hi.y + margin, MIN_RECT * diagonal);
         // View space looks down -Z: depth is -z.
         let pad = DEPTH_PAD * diagonal;
         let near = -hi.z - pad;
@@ -240,11 +249,12 @@ mod tests {
             .unwrap();
         let mut extent = [v.extent.x, v.extent.y];
         extent.sort_by(f32::total_cmp);
+        // Tight up to the rounding margin (a few ulps of the coordinates).
         assert!(
-            (extent[0] - 2.0).abs() < 1e-5 && (extent[1] - 3.0).abs() < 1e-5,
+            (extent[0] - 2.0).abs() < 1e-4 && (extent[1] - 3.0).abs() < 1e-4,
             "{extent:?}"
         );
-        assert!((v.texel_area(2, 3) - 1.0).abs() < 1e-5);
+        assert!((v.texel_area(2, 3) - 1.0).abs() < 1e-4);
         assert_eq!(v.direction_to_light, Vec3::Y);
     }
 

@@ -14,7 +14,7 @@ pub struct TextureImage {
 impl TextureImage {
     /// Decodes an image file (PNG or EXR, the formats this workspace enables). The error is the
     /// reason only; the caller knows which material and file it belongs to.
-    pub fn load(path: &Path) -> Result<Self, String> {
+    pub(crate) fn load(path: &Path) -> Result<Self, String> {
         let reader = image::ImageReader::open(path)
             .map_err(|e| e.to_string())?
             .with_guessed_format()

@@ -52,10 +52,18 @@ impl Checker<'_> {
         }));
     }
 
-    /// An error at a place in the pipeline file (`name` quoted, searched after the pass name).
+    /// An error at a place in the pipeline file (`name` quoted, searched in the pass).
     fn in_pipeline(&mut self, name: &str, message: String) {
+        let location = self
+            .graph
+            .loaded
+            .source
+            .locate_in_pass(name, self.pass_name(), None);
+        self.in_pipeline_at(location, message);
+    }
+
+    fn in_pipeline_at(&mut self, location: bounce_graph::Location, message: String) {
         let source = &self.graph.loaded.source;
-        let location = source.locate(name, Some(self.pass_name()));
         let line_text = location
             .at
             .and_then(|at| source.text.lines().nth(at.line - 1))
@@ -303,8 +311,13 @@ impl Checker<'_> {
                 matches!(self.graph.resources[r].kind, ResourceKind::Texture { format, .. } if format.is_depth())
             });
             if depth {
-                self.in_pipeline(
+                let location = self.graph.loaded.source.locate_in_key(
+                    "views",
+                    view,
                     &decl.resource,
+                );
+                self.in_pipeline_at(
+                    location,
                     format!("view `{view}` shows a depth texture, which `{}` cannot read as texture_2d<f32>", b.name),
                 );
             }

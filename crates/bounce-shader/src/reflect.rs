@@ -123,12 +123,32 @@ impl Shader {
     ) -> Result<Shader, ShaderError> {
         let shown = path.display().to_string();
         let module = naga::front::wgsl::parse_str(&source).map_err(|e| ShaderError::Naga {
-            rendered: e.emit_to_string_with_path(&source, &shown),
+            rendered: with_header(
+                &shown,
+                e.location(&source),
+                e.message(),
+                &e.emit_to_string_with_path(&source, &shown),
+            ),
         })?;
         let info = Validator::new(ValidationFlags::all(), caps)
             .validate(&module)
-            .map_err(|e| ShaderError::Naga {
-                rendered: e.emit_to_string_with_path(&source, &shown),
+            .map_err(|e| {
+                // The headline ("Function [0] 'main' is invalid") and its causes, on one line.
+                let mut message = e.as_inner().to_string();
+                let mut cause: Option<&dyn std::error::Error> =
+                    std::error::Error::source(e.as_inner());
+                while let Some(c) = cause {
+                    message = format!("{message}: {c}");
+                    cause = c.source();
+                }
+                ShaderError::Naga {
+                    rendered: with_header(
+                        &shown,
+                        e.location(&source),
+                        &message,
+                        &e.emit_to_string_with_path(&source, &shown),
+                    ),
+                }
             })?;
         let bindings = reflect_bindings(&module);
         Ok(Shader {
@@ -193,6 +213,25 @@ impl Shader {
         collect_locations(&self.module, result.ty, result.binding.as_ref(), &mut out);
         out
     }
+}
+
+/// naga's report starts with `error: MESSAGE`; a tool reading the first line of stderr needs the
+/// file there, so that line becomes `path:line:col: MESSAGE` and naga's source excerpt follows.
+fn with_header(
+    path: &str,
+    at: Option<naga::SourceLocation>,
+    message: &str,
+    report: &str,
+) -> String {
+    let header = match at {
+        Some(at) => format!("{path}:{}:{}: {message}", at.line_number, at.line_position),
+        None => format!("{path}: {message}"),
+    };
+    let excerpt = report
+        .split_once('\n')
+        .filter(|(first, _)| first.starts_with("error"))
+        .map_or(report, |(_, rest)| rest);
+    format!("{header}\n{}", excerpt.trim_end())
 }
 
 fn collect_locations(

@@ -1,6 +1,7 @@
 //! Turning tobj's per-object meshes into one vertex buffer and one index buffer grouped by
 //! material, rejecting what cannot be drawn and dropping what need not be.
 
+use std::cmp::Ordering;
 use std::path::Path;
 
 use glam::{DVec3, Vec3};
@@ -193,8 +194,8 @@ fn obj_error(path: &Path, model: &tobj::Model, reason: &str) -> SceneError {
 }
 
 /// Zero area, or so thin that f32 cannot resolve its orientation: twice the area below
-/// f32::EPSILON times the longest edge squared. Relative, so it means the same at any scale. The
-/// negated comparison also catches NaN.
+/// f32::EPSILON times the longest edge squared. Relative, so it means the same at any scale.
+/// Anything not clearly above the threshold (NaN included) is degenerate.
 fn is_degenerate(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> bool {
     let (a, b, c) = (to_f64(a), to_f64(b), to_f64(c));
     let (ab, ac, bc) = (b - a, c - a, c - b);
@@ -203,7 +204,8 @@ fn is_degenerate(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> bool {
         .length_squared()
         .max(ac.length_squared())
         .max(bc.length_squared());
-    !(twice_area > f64::from(f32::EPSILON) * longest_squared)
+    let threshold = f64::from(f32::EPSILON) * longest_squared;
+    !matches!(twice_area.partial_cmp(&threshold), Some(Ordering::Greater))
 }
 
 fn to_f64(p: [f32; 3]) -> DVec3 {

@@ -29,6 +29,9 @@ pub struct LoadedObj {
     pub bounds: Option<Bounds>,
 }
 
+// tobj has feature-gated option fields; should another crate of the workspace enable those
+// features (Cargo unifies them), the struct update is what keeps this compiling.
+#[allow(clippy::needless_update)]
 fn load_options() -> tobj::LoadOptions {
     tobj::LoadOptions {
         // One index for all attributes: the GPU's vertex buffers cannot index them separately.

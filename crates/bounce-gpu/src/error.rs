@@ -1,0 +1,24 @@
+//! GPU errors: each says what the engine was doing when the device refused.
+
+use thiserror::Error;
+
+#[derive(Debug, Clone, Error)]
+pub enum GpuError {
+    #[error("no GPU adapter found ({reason}); on a machine without a GPU install Mesa's lavapipe (Debian: mesa-vulkan-drivers)")]
+    NoAdapter { reason: String },
+    #[error("cannot open the device on {adapter}: {reason}")]
+    Device { adapter: String, reason: String },
+    #[error("GPU validation error while {context}: {message}")]
+    Validation { context: String, message: String },
+    #[error("texture `{resource}` is {width}x{height}, beyond this device's limit of {limit} texels per side")]
+    TooLarge {
+        resource: String,
+        width: u32,
+        height: u32,
+        limit: u32,
+    },
+    #[error("cannot read back `{resource}`: {reason}")]
+    Readback { resource: String, reason: String },
+    #[error("the frame's input is not usable: {0}")]
+    Input(String),
+}

@@ -1,0 +1,747 @@
+//! Realises a compiled plan on the device and runs it frame after frame.
+//!
+//! Textures, pipelines, bind groups and uniform buffers are made once per plan; a frame only
+//! writes uniforms and encodes the steps in plan order.
+
+use crate::frame::{FrameInputs, FrameSizes, builtin_value};
+use crate::geometry::SceneBuffers;
+use crate::layout::layout_entry;
+use crate::readback::{ImageF32, read_texture};
+use crate::timing::Timestamps;
+use crate::uniforms::{fill_block, parameter_value};
+use crate::{Gpu, GpuError, formats};
+use bounce_graph::graph::{PassKind, ResourceKind};
+use bounce_graph::plan::{BoundResource, PlannedDispatch, PlannedStep, Target};
+use bounce_graph::{Builtin, Filter, Graph, Plan, RasterView};
+use bounce_scene::{Material, Mesh};
+use bounce_shader::{BindingKind, FieldType, Member, PipelineShaders, Shader};
+use std::sync::Arc;
+
+enum UniformSource {
+    Params(Vec<String>),
+    Builtin(Builtin),
+}
+
+struct UniformSlot {
+    buffer: wgpu::Buffer,
+    size: u32,
+    members: Vec<Member>,
+    source: UniformSource,
+}
+
+enum Prepared {
+    Render {
+        pipeline: wgpu::RenderPipeline,
+        bind_group: Option<wgpu::BindGroup>,
+        /// Scene attribute index bound at each vertex buffer slot; `None` for fullscreen passes.
+        geometry: Option<Vec<usize>>,
+        material: bool,
+    },
+    Compute {
+        pipeline: wgpu::ComputePipeline,
+        bind_group: Option<wgpu::BindGroup>,
+        workgroups: [u32; 3],
+    },
+    Clear,
+}
+
+/// What one frame did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameReport {
+    /// Step names in order (passes, and `clear <resource>` steps).
+    pub steps: Vec<String>,
+    /// GPU milliseconds per step, from timestamp queries; `None` without them.
+    pub gpu_ms: Option<Vec<f64>>,
+    /// Wall-clock milliseconds from submission to completion of the frame's commands.
+    pub wall_ms: f64,
+}
+
+pub struct Renderer {
+    graph: Arc<Graph>,
+    plan: Plan,
+    textures: Vec<wgpu::Texture>,
+    views: Vec<wgpu::TextureView>,
+    steps: Vec<Prepared>,
+    uniforms: Vec<Vec<UniformSlot>>,
+    scene: SceneBuffers,
+    timestamps: Option<Timestamps>,
+    sizes: FrameSizes,
+}
+
+impl Renderer {
+    pub fn new(
+        gpu: &Gpu,
+        graph: Arc<Graph>,
+        shaders: &PipelineShaders,
+        plan: Plan,
+        mesh: &Mesh,
+        materials: &[Material],
+    ) -> Result<Renderer, GpuError> {
+        let limit = gpu.max_texture_side();
+        for p in &plan.physical {
+            if p.desc.width > limit || p.desc.height > limit {
+                let names: Vec<&str> = p
+                    .residents
+                    .iter()
+                    .map(|&r| graph.resources[r].name.as_str())
+                    .collect();
+                return Err(GpuError::TooLarge {
+                    resource: names.join(", "),
+                    width: p.desc.width,
+                    height: p.desc.height,
+                    limit,
+                });
+            }
+        }
+        let (textures, views) = gpu.scoped("creating the plan's textures", || {
+            let textures: Vec<wgpu::Texture> = plan
+                .physical
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    gpu.device.create_texture(&wgpu::TextureDescriptor {
+                        label: Some(&format!("t{i}")),
+                        size: wgpu::Extent3d {
+                            width: p.desc.width,
+                            height: p.desc.height,
+                            depth_or_array_layers: 1,
+                        },
+                        mip_level_count: 1,
+                        sample_count: 1,
+                        dimension: wgpu::TextureDimension::D2,
+                        format: formats::texture_format(p.desc.format),
+                        usage: formats::texture_usage(p.usage),
+                        view_formats: &[],
+                    })
+                })
+                .collect();
+            let views: Vec<wgpu::TextureView> = textures
+                .iter()
+                .map(|t| t.create_view(&Default::default()))
+                .collect();
+            (textures, views)
+        })?;
+        let scene = gpu.scoped("uploading the scene", || SceneBuffers::new(gpu, mesh, materials))?;
+        let samplers = Samplers::new(gpu);
+
+        let mut steps = Vec::new();
+        let mut uniforms = Vec::new();
+        for step in &plan.steps {
+            match step {
+                PlannedStep::Clear { .. } => {
+                    steps.push(Prepared::Clear);
+                    uniforms.push(Vec::new());
+                }
+                PlannedStep::Pass { pass, .. } => {
+                    let name = &graph.passes[*pass].name;
+                    let shader = &shaders.by_pass[*pass];
+                    let (prepared, slots) = gpu.scoped(&format!("creating pass `{name}`"), || {
+                        prepare_pass(gpu, &graph, &plan, step, shader, &views, &samplers, &scene)
+                    })??;
+                    steps.push(prepared);
+                    uniforms.push(slots);
+                }
+            }
+        }
+        let light = light_resolution(&graph, &plan);
+        let sizes = FrameSizes {
+            output: plan.output_size,
+            light,
+            view_mode: plan.view_mode.index(),
+        };
+        let timestamps = Timestamps::new(gpu, plan.steps.len());
+        Ok(Renderer {
+            graph,
+            plan,
+            textures,
+            views,
+            steps,
+            uniforms,
+            scene,
+            timestamps,
+            sizes,
+        })
+    }
+
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    pub fn graph(&self) -> &Graph {
+        &self.graph
+    }
+
+    /// Writes this frame's uniforms, encodes every step in plan order, submits and waits.
+    pub fn render(&self, gpu: &Gpu, frame: &FrameInputs) -> Result<FrameReport, GpuError> {
+        let decls = &self.graph.loaded.pipeline.parameters;
+        for slots in &self.uniforms {
+            for slot in slots {
+                let data = fill_block(slot.size, &slot.members, |member| match &slot.source {
+                    UniformSource::Params(list) => {
+                        parameter_value(&frame.params, decls, list, member)
+                    }
+                    UniformSource::Builtin(b) => builtin_value(*b, member, frame, &self.sizes),
+                });
+                gpu.queue.write_buffer(&slot.buffer, 0, &data);
+            }
+        }
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        let mut names = Vec::with_capacity(self.steps.len());
+        for (i, (step, prepared)) in self.plan.steps.iter().zip(&self.steps).enumerate() {
+            let ts = self.timestamps.as_ref().map(|t| (&t.set, i as u32 * 2));
+            names.push(self.encode_step(&mut encoder, step, prepared, ts));
+        }
+        if let Some(t) = &self.timestamps {
+            t.resolve(&mut encoder);
+        }
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let submitted = std::time::Instant::now();
+        gpu.queue.submit([encoder.finish()]);
+        let error = pollster::block_on(scope.pop());
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::Validation {
+                context: "waiting for the frame".to_owned(),
+                message: e.to_string(),
+            })?;
+        let wall_ms = submitted.elapsed().as_secs_f64() * 1e3;
+        if let Some(e) = error {
+            return Err(GpuError::Validation {
+                context: "rendering the frame".to_owned(),
+                message: e.to_string(),
+            });
+        }
+        gpu.take_uncaptured("rendering the frame")?;
+        let gpu_ms = self.timestamps.as_ref().and_then(|t| t.read(gpu));
+        Ok(FrameReport {
+            steps: names,
+            gpu_ms,
+            wall_ms,
+        })
+    }
+
+    fn encode_step(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        step: &PlannedStep,
+        prepared: &Prepared,
+        ts: Option<(&wgpu::QuerySet, u32)>,
+    ) -> String {
+        let render_ts = ts.map(|(set, i)| wgpu::RenderPassTimestampWrites {
+            query_set: set,
+            beginning_of_pass_write_index: Some(i),
+            end_of_pass_write_index: Some(i + 1),
+        });
+        match (step, prepared) {
+            (
+                PlannedStep::Clear {
+                    resource, physical, ..
+                },
+                _,
+            ) => {
+                let name = format!("clear {}", self.graph.resources[*resource].name);
+                let _pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some(&name),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &self.views[*physical],
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: render_ts,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+                name
+            }
+            (
+                PlannedStep::Pass {
+                    pass,
+                    targets,
+                    depth,
+                    ..
+                },
+                Prepared::Render {
+                    pipeline,
+                    bind_group,
+                    geometry,
+                    material,
+                },
+            ) => {
+                let name = self.graph.passes[*pass].name.clone();
+                let colour: Vec<Option<wgpu::RenderPassColorAttachment>> = targets
+                    .iter()
+                    .map(|t| {
+                        Some(wgpu::RenderPassColorAttachment {
+                            view: &self.views[t.physical],
+                            depth_slice: None,
+                            resolve_target: None,
+                            ops: wgpu::Operations {
+                                load: self.colour_load(t),
+                                store: store_op(t),
+                            },
+                        })
+                    })
+                    .collect();
+                let depth = depth.map(|d| wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.views[d.physical],
+                    depth_ops: Some(wgpu::Operations {
+                        load: if d.clear {
+                            wgpu::LoadOp::Clear(1.0)
+                        } else {
+                            wgpu::LoadOp::Load
+                        },
+                        store: store_op(&d),
+                    }),
+                    stencil_ops: None,
+                });
+                let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some(&name),
+                    color_attachments: &colour,
+                    depth_stencil_attachment: depth,
+                    timestamp_writes: render_ts,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+                rp.set_pipeline(pipeline);
+                if let Some(bg) = bind_group {
+                    rp.set_bind_group(0, bg, &[]);
+                }
+                match geometry {
+                    None => rp.draw(0..3, 0..1),
+                    Some(slots) => {
+                        for (slot, &attribute) in slots.iter().enumerate() {
+                            rp.set_vertex_buffer(
+                                slot as u32,
+                                self.scene.attributes[attribute].slice(..),
+                            );
+                        }
+                        rp.set_index_buffer(self.scene.indices.slice(..), wgpu::IndexFormat::Uint32);
+                        for (range, m) in &self.scene.draws {
+                            if *material {
+                                let Some(group) = self.scene.materials.get(*m) else {
+                                    continue;
+                                };
+                                rp.set_bind_group(1, group, &[]);
+                            }
+                            rp.draw_indexed(range.clone(), 0, 0..1);
+                        }
+                    }
+                }
+                name
+            }
+            (
+                PlannedStep::Pass { pass, .. },
+                Prepared::Compute {
+                    pipeline,
+                    bind_group,
+                    workgroups,
+                },
+            ) => {
+                let name = self.graph.passes[*pass].name.clone();
+                let mut cp = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some(&name),
+                    timestamp_writes: ts.map(|(set, i)| wgpu::ComputePassTimestampWrites {
+                        query_set: set,
+                        beginning_of_pass_write_index: Some(i),
+                        end_of_pass_write_index: Some(i + 1),
+                    }),
+                });
+                cp.set_pipeline(pipeline);
+                if let Some(bg) = bind_group {
+                    cp.set_bind_group(0, bg, &[]);
+                }
+                cp.dispatch_workgroups(workgroups[0], workgroups[1], workgroups[2]);
+                name
+            }
+            (PlannedStep::Pass { pass, .. }, Prepared::Clear) => {
+                // prepare_pass never makes a Clear for a pass; keep the frame going regardless.
+                self.graph.passes[*pass].name.clone()
+            }
+        }
+    }
+
+    fn colour_load(&self, t: &Target) -> wgpu::LoadOp<wgpu::Color> {
+        if !t.clear {
+            return wgpu::LoadOp::Load;
+        }
+        let value = match &self.graph.resources[t.resource].kind {
+            ResourceKind::Texture { clear: Some(c), .. } => wgpu::Color {
+                r: c[0],
+                g: c[1],
+                b: c[2],
+                a: c[3],
+            },
+            _ => wgpu::Color::TRANSPARENT,
+        };
+        wgpu::LoadOp::Clear(value)
+    }
+
+    /// Reads back a resource by name, as readers of it see it (after fallbacks).
+    pub fn read(&self, gpu: &Gpu, resource: &str) -> Result<ImageF32, GpuError> {
+        let failed = |reason: &str| GpuError::Readback {
+            resource: resource.to_owned(),
+            reason: reason.to_owned(),
+        };
+        let id = self
+            .graph
+            .resource_id(resource)
+            .ok_or_else(|| failed("no such resource"))?;
+        let texture = self
+            .plan
+            .texture(id)
+            .ok_or_else(|| failed("it is not part of this frame's plan"))?;
+        read_texture(
+            gpu,
+            &self.textures[texture.physical],
+            texture.desc.format,
+            resource,
+        )
+    }
+
+    /// The output texture (display-ready, sRGB-encoded RGBA8).
+    pub fn output_texture(&self) -> Option<&wgpu::Texture> {
+        self.plan
+            .physical_of(self.plan.output)
+            .map(|p| &self.textures[p])
+    }
+}
+
+fn store_op(t: &Target) -> wgpu::StoreOp {
+    if t.discard {
+        wgpu::StoreOp::Discard
+    } else {
+        wgpu::StoreOp::Store
+    }
+}
+
+struct Samplers {
+    linear: wgpu::Sampler,
+    nearest: wgpu::Sampler,
+    compare: wgpu::Sampler,
+}
+
+impl Samplers {
+    fn new(gpu: &Gpu) -> Samplers {
+        let make = |filter: wgpu::FilterMode, compare: Option<wgpu::CompareFunction>| {
+            gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+                mag_filter: filter,
+                min_filter: filter,
+                compare,
+                ..Default::default()
+            })
+        };
+        Samplers {
+            linear: make(wgpu::FilterMode::Linear, None),
+            nearest: make(wgpu::FilterMode::Nearest, None),
+            compare: make(wgpu::FilterMode::Linear, Some(wgpu::CompareFunction::LessEqual)),
+        }
+    }
+
+    fn get(&self, filter: Filter) -> &wgpu::Sampler {
+        match filter {
+            Filter::Linear => &self.linear,
+            Filter::Nearest => &self.nearest,
+            Filter::Compare => &self.compare,
+        }
+    }
+}
+
+/// The resolution of the light's maps: the targets of the first light-view raster pass.
+fn light_resolution(graph: &Graph, plan: &Plan) -> (u32, u32) {
+    plan.steps
+        .iter()
+        .find_map(|s| match s {
+            PlannedStep::Pass {
+                pass,
+                targets,
+                depth,
+                ..
+            } if matches!(
+                graph.passes[*pass].kind,
+                PassKind::Raster {
+                    view: RasterView::Light(_),
+                    ..
+                }
+            ) =>
+            {
+                let t = depth.or_else(|| targets.first().copied())?;
+                plan.texture(t.resource).map(|t| (t.desc.width, t.desc.height))
+            }
+            _ => None,
+        })
+        .unwrap_or((1, 1))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn prepare_pass(
+    gpu: &Gpu,
+    graph: &Graph,
+    plan: &Plan,
+    step: &PlannedStep,
+    shader: &Shader,
+    views: &[wgpu::TextureView],
+    samplers: &Samplers,
+    scene: &SceneBuffers,
+) -> Result<(Prepared, Vec<UniformSlot>), GpuError> {
+    let PlannedStep::Pass {
+        pass,
+        targets,
+        depth,
+        bindings,
+        dispatch,
+    } = step
+    else {
+        return Ok((Prepared::Clear, Vec::new()));
+    };
+    let node = &graph.passes[*pass];
+    let visibility = match node.kind {
+        PassKind::Compute { .. } => wgpu::ShaderStages::COMPUTE,
+        _ => wgpu::ShaderStages::VERTEX_FRAGMENT,
+    };
+    let texture_format = |r: &BoundResource| match r {
+        BoundResource::Texture { resource, .. } => plan.texture(*resource).map(|t| t.desc.format),
+        _ => None,
+    };
+
+    // Group 0: the pass's own bindings, in reflection order.
+    let mut entries = Vec::new();
+    let mut slots = Vec::new();
+    let mut resources: Vec<(u32, BindingSource)> = Vec::new();
+    for b in shader.bindings.iter().filter(|b| b.group == 0) {
+        let Some(planned) = bindings.iter().find(|pb| pb.variable == b.name) else {
+            return Err(GpuError::Input(format!(
+                "pass `{}`: shader variable `{}` has no binding (the shader check should have said so)",
+                node.name, b.name
+            )));
+        };
+        let Some(entry) = layout_entry(b, &planned.resource, texture_format(&planned.resource), visibility)
+        else {
+            return Err(GpuError::Input(format!(
+                "pass `{}`: `{}` cannot be bound to its resource",
+                node.name, b.name
+            )));
+        };
+        entries.push(entry);
+        match (&planned.resource, &b.kind) {
+            (BoundResource::Texture { physical, .. }, _) => {
+                resources.push((b.binding, BindingSource::View(*physical)));
+            }
+            (BoundResource::Sampler(f), _) => resources.push((b.binding, BindingSource::Sampler(*f))),
+            (resource, BindingKind::Uniform { members, size }) => {
+                let source = match resource {
+                    BoundResource::Builtin(builtin) => UniformSource::Builtin(*builtin),
+                    BoundResource::Uniform(r) => match &graph.resources[*r].kind {
+                        ResourceKind::Uniform { params } => UniformSource::Params(params.clone()),
+                        _ => UniformSource::Params(Vec::new()),
+                    },
+                    _ => UniformSource::Params(Vec::new()),
+                };
+                let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(&format!("{}.{}", node.name, b.name)),
+                    size: u64::from(*size).max(16),
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                resources.push((b.binding, BindingSource::Uniform(slots.len())));
+                slots.push(UniformSlot {
+                    buffer,
+                    size: *size,
+                    members: members.clone(),
+                    source,
+                });
+            }
+            _ => {
+                return Err(GpuError::Input(format!(
+                    "pass `{}`: `{}` is a uniform bound to a non-uniform resource",
+                    node.name, b.name
+                )));
+            }
+        }
+    }
+    let layout0 = gpu
+        .device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some(&node.name),
+            entries: &entries,
+        });
+    let bind_group = (!entries.is_empty()).then(|| {
+        let group_entries: Vec<wgpu::BindGroupEntry> = resources
+            .iter()
+            .map(|(binding, source)| wgpu::BindGroupEntry {
+                binding: *binding,
+                resource: match source {
+                    BindingSource::View(p) => wgpu::BindingResource::TextureView(&views[*p]),
+                    BindingSource::Sampler(f) => wgpu::BindingResource::Sampler(samplers.get(*f)),
+                    BindingSource::Uniform(i) => slots[*i].buffer.as_entire_binding(),
+                },
+            })
+            .collect();
+        gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(&node.name),
+            layout: &layout0,
+            entries: &group_entries,
+        })
+    });
+    let material = shader
+        .bindings
+        .iter()
+        .any(|b| b.group == bounce_shader::contract::MATERIAL_GROUP);
+    let mut layouts: Vec<Option<&wgpu::BindGroupLayout>> = vec![Some(&layout0)];
+    if material {
+        layouts.push(Some(&scene.material_layout));
+    }
+    let pipeline_layout = gpu
+        .device
+        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(&node.name),
+            bind_group_layouts: &layouts,
+            immediate_size: 0,
+        });
+    let module = gpu
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(&shader.path.display().to_string()),
+            source: wgpu::ShaderSource::Wgsl(shader.source.as_str().into()),
+        });
+
+    let prepared = match (&node.kind, dispatch) {
+        (PassKind::Compute { entry, .. }, Some(dispatch)) => {
+            let size = shader.workgroup_size(entry).unwrap_or([1, 1, 1]);
+            let workgroups = match *dispatch {
+                PlannedDispatch::Texels(w, h) => {
+                    [w.div_ceil(size[0].max(1)), h.div_ceil(size[1].max(1)), 1]
+                }
+                PlannedDispatch::Workgroups(x, y, z) => [x, y, z],
+            };
+            let pipeline = gpu
+                .device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(&node.name),
+                    layout: Some(&pipeline_layout),
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                });
+            Prepared::Compute {
+                pipeline,
+                bind_group,
+                workgroups,
+            }
+        }
+        (PassKind::Raster { vertex, fragment, .. } | PassKind::Fullscreen { vertex, fragment }, _) => {
+            let geometry = matches!(node.kind, PassKind::Raster { .. });
+            let inputs = if geometry {
+                shader.vertex_inputs(vertex)
+            } else {
+                Vec::new()
+            };
+            let attributes: Vec<[wgpu::VertexAttribute; 1]> = inputs
+                .iter()
+                .map(|(location, ty)| {
+                    [wgpu::VertexAttribute {
+                        format: if *ty == FieldType::Vec2 {
+                            wgpu::VertexFormat::Float32x2
+                        } else {
+                            wgpu::VertexFormat::Float32x3
+                        },
+                        offset: 0,
+                        shader_location: *location,
+                    }]
+                })
+                .collect();
+            let buffers: Vec<Option<wgpu::VertexBufferLayout>> = inputs
+                .iter()
+                .zip(&attributes)
+                .map(|((_, ty), attrs)| {
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: if *ty == FieldType::Vec2 { 8 } else { 12 },
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: attrs,
+                    })
+                })
+                .collect();
+            let colour_targets: Vec<Option<wgpu::ColorTargetState>> = targets
+                .iter()
+                .map(|t| {
+                    let format = plan
+                        .texture(t.resource)
+                        .map(|t| formats::texture_format(t.desc.format))
+                        .unwrap_or(wgpu::TextureFormat::Rgba8Unorm);
+                    Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })
+                })
+                .collect();
+            let has_fragment = shader.entry_point(fragment).is_some();
+            let pipeline = gpu
+                .device
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(&node.name),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some(vertex),
+                        compilation_options: Default::default(),
+                        buffers: &buffers,
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology: wgpu::PrimitiveTopology::TriangleList,
+                        // Two-sided: shaders face normals towards the viewer or the light.
+                        cull_mode: None,
+                        ..Default::default()
+                    },
+                    depth_stencil: depth.map(|_| wgpu::DepthStencilState {
+                        format: wgpu::TextureFormat::Depth32Float,
+                        depth_write_enabled: Some(true),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: Default::default(),
+                    fragment: has_fragment.then(|| wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some(fragment),
+                        compilation_options: Default::default(),
+                        targets: &colour_targets,
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                });
+            let slots_of_attributes = geometry.then(|| {
+                inputs
+                    .iter()
+                    .map(|(location, _)| *location as usize)
+                    .collect()
+            });
+            Prepared::Render {
+                pipeline,
+                bind_group,
+                geometry: slots_of_attributes,
+                material,
+            }
+        }
+        (PassKind::Compute { .. }, None) => {
+            return Err(GpuError::Input(format!(
+                "compute pass `{}` has no dispatch size",
+                node.name
+            )));
+        }
+    };
+    Ok((prepared, slots))
+}
+
+enum BindingSource {
+    View(usize),
+    Sampler(Filter),
+    Uniform(usize),
+}

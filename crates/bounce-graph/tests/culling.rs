@@ -1,0 +1,256 @@
+//! Culling: what a frame runs depends on the parameters, the scene's features and the view.
+
+mod common;
+
+use bounce_graph::plan::{BoundResource, PlannedStep};
+use bounce_graph::{GraphError, compile};
+use common::{culled_reason, pass_at, graph, graph_from_text, options, pass, plan, resource, text};
+
+const RSM: &str = "pipelines/rsm.ron";
+
+#[test]
+fn rsm_enabled_runs_every_pass() {
+    let g = graph(RSM);
+    let p = plan(&g, None, &[]);
+    assert_eq!(
+        p.pass_names(&g),
+        [
+            "gbuffer",
+            "shadow",
+            "rsm",
+            "direct",
+            "indirect",
+            "composite",
+            "display"
+        ]
+    );
+    assert!(p.culled.is_empty(), "{:?}", p.culled);
+}
+
+#[test]
+fn rsm_disabled_culls_the_rsm_and_indirect_work() {
+    let g = graph(RSM);
+    let p = plan(&g, None, &["rsm.enabled=false"]);
+    let names = p.pass_names(&g);
+    assert!(!names.contains(&"rsm"), "{names:?}");
+    assert!(!names.contains(&"indirect"), "{names:?}");
+    // The shadow map is still needed by the direct light.
+    assert_eq!(names, ["gbuffer", "shadow", "direct", "composite", "display"]);
+
+    // `indirect` is replaced by a clear of its output, in its place in the order.
+    let indirect = resource(&g, "indirect");
+    let clears: Vec<(usize, usize)> = p
+        .steps
+        .iter()
+        .filter_map(|s| match s {
+            PlannedStep::Clear {
+                resource,
+                instead_of,
+                ..
+            } => Some((*resource, *instead_of)),
+            PlannedStep::Pass { .. } => None,
+        })
+        .collect();
+    assert_eq!(clears, [(indirect, pass(&g, "indirect"))]);
+    let clear_at = p
+        .steps
+        .iter()
+        .position(|s| matches!(s, PlannedStep::Clear { .. }))
+        .expect("a clear step");
+    let composite_at = p
+        .steps
+        .iter()
+        .position(|s| matches!(s, PlannedStep::Pass { pass: id, .. } if *id == pass(&g, "composite")))
+        .expect("composite runs");
+    assert!(clear_at < composite_at, "the clear comes before its reader");
+
+    let rsm = culled_reason(&g, &p, "rsm").expect("rsm is culled");
+    assert_eq!(rsm, "disabled: `rsm.enabled` is false");
+    let reason = culled_reason(&g, &p, "indirect").expect("indirect is culled");
+    assert_eq!(
+        reason,
+        "disabled: `rsm.enabled` is false; `indirect` is cleared instead"
+    );
+    // No RSM texture is allocated.
+    for name in ["rsm.flux", "rsm.normal", "rsm.position", "rsm.depth"] {
+        assert!(p.texture(resource(&g, name)).is_none(), "{name} is allocated");
+    }
+    assert_eq!(p.culled.len(), 2, "{:?}", p.culled);
+}
+
+#[test]
+fn the_albedo_view_runs_only_the_gbuffer_and_display() {
+    let g = graph(RSM);
+    let p = plan(&g, Some("albedo"), &[]);
+    assert_eq!(p.pass_names(&g), ["gbuffer", "display"]);
+    assert_eq!(p.steps.len(), 2, "no clears either");
+    assert_eq!(p.view_resource, resource(&g, "gbuffer.albedo"));
+    for name in ["shadow", "rsm", "direct", "indirect", "composite"] {
+        let reason = culled_reason(&g, &p, name).unwrap_or_else(|| panic!("{name} runs"));
+        assert!(
+            reason.starts_with("not needed for view `albedo`"),
+            "{name}: {reason}"
+        );
+    }
+    // display's `@view` binding takes the albedo.
+    let PlannedStep::Pass { bindings, .. } = &p.steps[1] else {
+        panic!("display is a pass");
+    };
+    let src = bindings
+        .iter()
+        .find(|b| b.variable == "src")
+        .expect("src bound");
+    assert!(matches!(src.resource,
+        BoundResource::Texture { resource: r, written: false, .. } if r == resource(&g, "gbuffer.albedo")));
+}
+
+#[test]
+fn a_view_of_a_disabled_pass_without_fallback_is_an_error() {
+    let g = graph(RSM);
+    let mut o = options(&g, &["rsm.enabled=false"]);
+    o.view = Some("rsm-flux".to_owned());
+    let e = compile(&g, &o).expect_err("rsm is off, so there is no flux to show");
+    assert!(matches!(&e, GraphError::BadPass { pass, .. } if pass == "rsm"));
+    let text = text(RSM);
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "{}: pass `rsm`: is disabled (`rsm.enabled` is false) and has no fallback for `rsm.flux`, which pass `display` needs",
+            pass_at(RSM, &text, "rsm")
+        )
+    );
+}
+
+#[test]
+fn an_unknown_view_is_an_error() {
+    let g = graph(RSM);
+    let mut o = options(&g, &[]);
+    o.view = Some("nope".to_owned());
+    let message = compile(&g, &o).expect_err("no such view").to_string();
+    assert!(
+        message.starts_with("pipelines/rsm.ron: view `nope` is not declared (views: final, albedo"),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_disabled_optional_pass_forwards_its_input() {
+    let rel = "tests/fixtures/valid/forward_fallback.ron";
+    let g = graph(rel);
+    let (color, blurred) = (resource(&g, "color"), resource(&g, "blurred"));
+
+    let on = plan(&g, None, &[]);
+    assert_eq!(on.pass_names(&g), ["fill", "blur", "grade", "display"]);
+    assert_eq!(on.alias[blurred], blurred);
+
+    let off = plan(&g, None, &["blur.enabled=false"]);
+    assert_eq!(off.pass_names(&g), ["fill", "grade", "display"]);
+    assert_eq!(off.alias[blurred], color);
+    assert_eq!(
+        culled_reason(&g, &off, "blur"),
+        Some("disabled: `blur.enabled` is false; readers of `blurred` read `color`")
+    );
+    // `grade` binds `blurred`, and gets `color`'s texture.
+    let grade = off
+        .steps
+        .iter()
+        .find_map(|s| match s {
+            PlannedStep::Pass { pass: id, bindings, .. } if *id == pass(&g, "grade") => {
+                Some(bindings)
+            }
+            _ => None,
+        })
+        .expect("grade runs");
+    let src = grade.iter().find(|b| b.variable == "src").expect("src");
+    let color_physical = off.physical_of(color).expect("color is allocated");
+    assert_eq!(
+        src.resource,
+        BoundResource::Texture {
+            resource: color,
+            physical: color_physical,
+            written: false
+        }
+    );
+    assert!(off.texture(blurred).is_some_and(|t| t.resource == color));
+    // `color` lives until its forwarded reader.
+    assert_eq!(off.texture(color).map(|t| t.lifetime.last), Some(1));
+
+    // Viewing the forwarded texture shows its source.
+    let view = plan(&g, Some("blurred"), &["blur.enabled=false"]);
+    assert_eq!(view.pass_names(&g), ["fill", "display"]);
+    assert_eq!(view.view_resource, color);
+}
+
+#[test]
+fn side_effect_passes_are_kept_and_their_outputs_survive() {
+    let rel = "tests/fixtures/valid/side_effect.ron";
+    let g = graph(rel);
+    let p = plan(&g, None, &[]);
+    assert_eq!(p.pass_names(&g), ["fill", "capture", "grade", "display"]);
+    assert_eq!(
+        culled_reason(&g, &p, "unused"),
+        Some("not needed for view `final`: no pass on the way to `output` reads `scratch`")
+    );
+    assert_eq!(culled_reason(&g, &p, "capture"), None);
+    // Nobody in the frame reads `stats`: it is what the pass is run for, so no later pass may
+    // be pooled onto its texture.
+    let stats = p.texture(resource(&g, "stats")).expect("stats allocated");
+    assert_eq!(stats.lifetime.last, p.steps.len(), "lives to the end");
+    let graded = p.texture(resource(&g, "graded")).expect("graded allocated");
+    assert_ne!(stats.physical, graded.physical);
+    assert!(p.physical[stats.physical].usage.exported);
+
+    // Without the flag, `capture` is culled like `unused`.
+    let g = graph_from_text(rel, &text(rel).replace(", side_effect: true", ""));
+    let p = plan(&g, None, &[]);
+    assert_eq!(p.pass_names(&g), ["fill", "grade", "display"]);
+}
+
+#[test]
+fn a_disabled_side_effect_pass_does_not_run() {
+    let rel = "tests/fixtures/valid/side_effect.ron";
+    let text = text(rel)
+        .replace(
+            "Pipeline(\n",
+            "Pipeline(\n    parameters: { \"capture\": Bool(default: false, label: \"Capture\") },\n",
+        )
+        .replace(
+            ", side_effect: true",
+            ", side_effect: true, enabled_if: Param(\"capture\")",
+        );
+    let g = graph_from_text(rel, &text);
+    let p = plan(&g, None, &[]);
+    assert_eq!(p.pass_names(&g), ["fill", "grade", "display"]);
+    assert_eq!(
+        culled_reason(&g, &p, "capture"),
+        Some("disabled: `capture` is false")
+    );
+    let p = plan(&g, None, &["capture=true"]);
+    assert_eq!(p.pass_names(&g), ["fill", "capture", "grade", "display"]);
+}
+
+#[test]
+fn a_pass_conditioned_on_a_scene_feature() {
+    let rel = "tests/fixtures/valid/forward_fallback.ron";
+    let text = text(rel).replace("Param(\"blur.enabled\")", "Feature(\"spot_light\")");
+    let g = graph_from_text(rel, &text);
+    let without = plan(&g, None, &[]);
+    assert_eq!(without.pass_names(&g), ["fill", "grade", "display"]);
+    assert_eq!(
+        culled_reason(&g, &without, "blur"),
+        Some("disabled: the scene has a spot light is false; readers of `blurred` read `color`")
+    );
+    let mut o = options(&g, &[]);
+    o.features.insert("spot_light".to_owned());
+    let with = compile(&g, &o).expect("compiles");
+    assert_eq!(with.pass_names(&g), ["fill", "blur", "grade", "display"]);
+}
+
+#[test]
+fn direct_only_runs_without_any_rsm_pass() {
+    let g = graph("pipelines/direct_only.ron");
+    let p = plan(&g, None, &[]);
+    assert_eq!(p.pass_names(&g), ["gbuffer", "shadow", "direct", "display"]);
+    let p = plan(&g, Some("albedo"), &[]);
+    assert_eq!(p.pass_names(&g), ["gbuffer", "display"]);
+}

@@ -1,0 +1,115 @@
+//! The plan dump of every shipped pipeline, snapshot-tested; its determinism; the DOT export.
+
+mod common;
+
+use bounce_graph::to_dot;
+use common::{graph, plan, root};
+
+/// Every `pipelines/*.ron`, by its path from the repository root, in name order.
+fn shipped_pipelines() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(root().join("pipelines"))
+        .expect("pipelines/ exists")
+        .map(|e| e.expect("a directory entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".ron"))
+        .map(|n| format!("pipelines/{n}"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 2, "{names:?}");
+    names
+}
+
+fn stem(rel: &str) -> &str {
+    rel.trim_start_matches("pipelines/").trim_end_matches(".ron")
+}
+
+#[test]
+fn snapshot_of_every_shipped_pipeline_at_defaults() {
+    // A new pipeline without a snapshot fails here until its snapshot is accepted.
+    for rel in shipped_pipelines() {
+        let g = graph(&rel);
+        let dump = plan(&g, None, &[]).dump(&g);
+        insta::assert_snapshot!(stem(&rel).to_owned(), dump);
+    }
+}
+
+#[test]
+fn snapshot_of_rsm_disabled() {
+    let g = graph("pipelines/rsm.ron");
+    insta::assert_snapshot!(
+        "rsm_disabled",
+        plan(&g, None, &["rsm.enabled=false"]).dump(&g)
+    );
+}
+
+#[test]
+fn snapshot_of_the_albedo_view() {
+    let g = graph("pipelines/rsm.ron");
+    insta::assert_snapshot!("rsm_albedo", plan(&g, Some("albedo"), &[]).dump(&g));
+}
+
+#[test]
+fn the_dump_is_deterministic() {
+    for rel in shipped_pipelines() {
+        // Two independent loads and compiles give the same plan and the same text.
+        let (g1, g2) = (graph(&rel), graph(&rel));
+        for view in g1.loaded.pipeline.views.keys() {
+            let (a, b) = (plan(&g1, Some(view), &[]), plan(&g2, Some(view), &[]));
+            assert_eq!(a, b, "{rel} view {view}");
+            assert_eq!(a.dump(&g1), b.dump(&g2), "{rel} view {view}");
+            // Compiling again from the same graph changes nothing either.
+            assert_eq!(plan(&g1, Some(view), &[]).dump(&g1), a.dump(&g1));
+        }
+    }
+}
+
+#[test]
+fn dot_contains_every_pass_and_marks_the_culled_ones() {
+    let g = graph("pipelines/rsm.ron");
+    let p = plan(&g, None, &["rsm.enabled=false"]);
+    let dot = to_dot(&g, &p);
+    assert!(dot.starts_with("digraph pipeline {\n"), "{dot}");
+    assert!(dot.trim_end().ends_with('}'), "{dot}");
+    for pass in &g.passes {
+        let node = format!("\"pass:{}\" [", pass.name);
+        let line = dot
+            .lines()
+            .find(|l| l.trim_start().starts_with(&node))
+            .unwrap_or_else(|| panic!("no node for {}:\n{dot}", pass.name));
+        let culled = matches!(pass.name.as_str(), "rsm" | "indirect");
+        assert_eq!(line.contains("style=dashed"), culled, "{line}");
+        if culled {
+            assert!(line.contains("tooltip=\"disabled: `rsm.enabled` is false"), "{line}");
+        } else {
+            assert!(line.contains("fillcolor=lightblue"), "{line}");
+        }
+    }
+    // Every texture is a node, and the edges follow the reads and writes.
+    for r in &g.resources {
+        if r.kind.is_texture() {
+            assert!(dot.contains(&format!("\"res:{}\" [", r.name)), "{}", r.name);
+        }
+    }
+    assert!(dot.contains("\"pass:gbuffer\" -> \"res:gbuffer.albedo\";"));
+    assert!(dot.contains("\"res:rsm.flux\" -> \"pass:indirect\";"));
+    assert!(dot.contains("\"res:hdr\" -> \"pass:display\" [style=bold, label=\"view final\"];"));
+    // Unused RSM textures are dashed.
+    let flux = dot
+        .lines()
+        .find(|l| l.trim_start().starts_with("\"res:rsm.flux\" ["))
+        .expect("rsm.flux node");
+    assert!(flux.contains("style=dashed"), "{flux}");
+}
+
+#[test]
+fn dot_of_the_albedo_view() {
+    let g = graph("pipelines/rsm.ron");
+    let p = plan(&g, Some("albedo"), &[]);
+    let dot = to_dot(&g, &p);
+    let running: Vec<&str> = dot
+        .lines()
+        .filter(|l| l.contains("fillcolor=lightblue"))
+        .collect();
+    assert_eq!(running.len(), 2, "{running:#?}");
+    assert!(running[0].contains("label=\"0. gbuffer\\nraster(camera)\""));
+    assert!(running[1].contains("label=\"1. display\\nfullscreen\""));
+}

@@ -1,0 +1,255 @@
+//! Every shipped shader validates with naga, every shipped pipeline's shaders agree with it, and
+//! each broken shader fixture is reported with file:line:col and the source line.
+
+use bounce_graph::{Graph, SourceFile, load_graph, parse, resolve};
+use bounce_shader::{
+    PipelineShaders, Shader, ShaderError, baseline_capabilities, load_pipeline_shaders,
+};
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .expect("the repository root exists")
+}
+
+/// The files of `dir` (under the root) ending in `ext`, sorted.
+fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
+        .unwrap_or_else(|e| panic!("{dir}: {e}"))
+        .map(|e| e.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == ext))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "no .{ext} in {dir}");
+    files
+}
+
+fn graph(path: &Path) -> Graph {
+    load_graph(path).unwrap_or_else(|e| panic!("{} should resolve: {e}", path.display()))
+}
+
+fn shaders(path: &Path) -> Result<PipelineShaders, Vec<ShaderError>> {
+    load_pipeline_shaders(&graph(path), baseline_capabilities())
+}
+
+/// The one shader error of a fixture whose graph is valid.
+fn the_error(fixture: &str) -> (ShaderError, String) {
+    let path = root().join("tests/fixtures").join(fixture);
+    let mut errors = match shaders(&path) {
+        Ok(_) => panic!("{fixture} should fail its shader checks"),
+        Err(errors) => errors,
+    };
+    assert_eq!(
+        errors.len(),
+        1,
+        "{fixture} should fail for exactly one reason: {errors:#?}"
+    );
+    let e = errors.remove(0);
+    let message = e.to_string();
+    assert!(!message.contains("panicked"), "{message}");
+    (e, message)
+}
+
+/// 1-based line and column of `needle` in the line that contains `line_marker`, and that line.
+fn position(text: &str, line_marker: &str, needle: &str) -> (usize, usize, String) {
+    let (index, line) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.contains(line_marker))
+        .unwrap_or_else(|| panic!("no line with `{line_marker}`"));
+    let col = line.find(needle).unwrap_or_else(|| panic!("no `{needle}`")) + 1;
+    (index + 1, col, line.to_owned())
+}
+
+fn shader_text(name: &str) -> (PathBuf, String) {
+    let path = root().join("tests/fixtures/shaders").join(name);
+    let text = std::fs::read_to_string(&path).expect("fixture shader");
+    (path, text)
+}
+
+/// The message starts with `path:line:col: ` and shows the source line under it.
+fn assert_located(message: &str, path: &Path, (line, col, source): (usize, usize, String)) {
+    let first = message.lines().next().expect("a message");
+    let prefix = format!("{}:{line}:{col}: ", path.display());
+    assert!(first.starts_with(&prefix), "expected `{prefix}`, got:\n{message}");
+    let shown = message
+        .lines()
+        .skip(1)
+        .any(|l| l.trim_end().ends_with(source.trim_end()) && l.contains(&line.to_string()));
+    assert!(shown, "expected line {line} `{source}` in:\n{message}");
+}
+
+#[test]
+fn every_shipped_shader_parses_and_validates() {
+    for path in files("shaders", "wgsl") {
+        let shader = Shader::load(&path, "test", baseline_capabilities())
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            !shader.module.entry_points.is_empty(),
+            "{} has no entry point",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn every_shipped_pipeline_passes_its_shader_checks() {
+    for path in files("pipelines", "ron") {
+        let g = graph(&path);
+        let checked = load_pipeline_shaders(&g, baseline_capabilities()).unwrap_or_else(|errors| {
+            let text: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+            panic!("{}:\n{}", path.display(), text.join("\n"))
+        });
+        assert_eq!(checked.by_pass.len(), g.passes.len());
+        // Compute passes have the workgroup size the executor dispatches by.
+        for (id, pass) in g.passes.iter().enumerate() {
+            if let bounce_graph::graph::PassKind::Compute { entry, .. } = &pass.kind {
+                let size = checked.by_pass[id].workgroup_size(entry);
+                assert!(
+                    size.is_some_and(|s| s.iter().all(|&n| n >= 1)),
+                    "{}: {size:?}",
+                    pass.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn every_valid_fixture_passes_its_shader_checks() {
+    for path in files("tests/fixtures/valid", "ron") {
+        if let Err(errors) = shaders(&path) {
+            let text: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+            panic!("{}:\n{}", path.display(), text.join("\n"));
+        }
+    }
+}
+
+#[test]
+fn a_wgsl_parse_error() {
+    let (e, message) = the_error("wgsl_parse_error.ron");
+    assert!(matches!(e, ShaderError::Naga { .. }), "{message}");
+    let (path, text) = shader_text("parse_error.wgsl");
+    // naga reports the token where the `;` was expected: the start of the next statement.
+    assert_located(&message, &path, position(&text, "textureStore", "textureStore"));
+    assert!(message.lines().next().is_some_and(|l| l.contains("expected `;`")), "{message}");
+}
+
+#[test]
+fn wgsl_that_parses_but_fails_validation() {
+    let (e, message) = the_error("wgsl_invalid.ron");
+    assert!(matches!(e, ShaderError::Naga { .. }), "{message}");
+    let (path, text) = shader_text("invalid.wgsl");
+    assert_located(&message, &path, position(&text, "var<uniform> flag", "var"));
+    let first = message.lines().next().expect("a line");
+    assert!(first.contains("'flag' is invalid"), "{message}");
+    assert!(first.contains("HOST_SHAREABLE"), "the cause is on the first line: {message}");
+}
+
+#[test]
+fn a_shader_variable_the_pipeline_does_not_bind() {
+    let (e, message) = the_error("unbound_shader_variable.ron");
+    assert!(matches!(e, ShaderError::Binding(_)), "{message}");
+    let (path, text) = shader_text("unbound.wgsl");
+    assert_located(&message, &path, position(&text, "var extra", "var"));
+    assert!(message.contains("pass `fill`: `extra` (group 0, binding 1) is not bound"), "{message}");
+}
+
+#[test]
+fn a_binding_the_shader_lacks() {
+    let (e, message) = the_error("binding_not_in_shader.ron");
+    assert!(matches!(e, ShaderError::Binding(_)), "{message}");
+    // Located in the pipeline file, at the binding.
+    let ron = root().join("tests/fixtures/binding_not_in_shader.ron");
+    let text = std::fs::read_to_string(&ron).expect("fixture");
+    assert_located(&message, &ron, position(&text, "\"smp\"", "\"smp\""));
+    assert!(message.contains("binds `smp`"), "{message}");
+    assert!(message.contains("fill.wgsl has no group-0 variable of that name"), "{message}");
+}
+
+#[test]
+fn a_storage_texture_of_another_format() {
+    let (e, message) = the_error("storage_format_mismatch.ron");
+    assert!(matches!(e, ShaderError::Binding(_)), "{message}");
+    let (path, text) = shader_text("fill_rgba8.wgsl");
+    assert_located(&message, &path, position(&text, "var dst", "var"));
+    assert!(
+        message.contains("storage texture `dst` is declared rgba8unorm, but `color` is Rgba16Float"),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_storage_texture_written_by_a_pass_that_reads_it() {
+    let (e, message) = the_error("storage_write_of_read.ron");
+    assert!(matches!(e, ShaderError::Binding(_)), "{message}");
+    let (path, text) = shader_text("tint.wgsl");
+    assert_located(&message, &path, position(&text, "var src", "var"));
+    assert!(
+        message.contains("pass `tint`: storage texture `src` is written, but the pass declares `color` as read"),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_missing_shader_file() {
+    let (e, message) = the_error("missing_shader.ron");
+    assert!(matches!(e, ShaderError::Io { .. }), "{message}");
+    let missing = root().join("tests/fixtures/shaders/no_such_shader.wgsl");
+    assert!(
+        message.starts_with(&format!(
+            "{}: cannot read the shader (named by pass `fill`)",
+            missing.display()
+        )),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_broken_shader_shared_by_two_passes_is_reported_once() {
+    let path = root().join("tests/fixtures/wgsl_parse_error.ron");
+    let text = std::fs::read_to_string(&path)
+        .expect("fixture")
+        .replace(
+            "views: {",
+            "views: { \"again\": (resource: \"again\"),",
+        )
+        .replace(
+            "\"output\": Texture(",
+            "\"again\": Texture(format: Rgba16Float, size: Output(1.0)),\n        \"output\": Texture(",
+        )
+        .replace(
+            "        Fullscreen(",
+            "        Compute(name: \"refill\", shader: \"shaders/parse_error.wgsl\", dispatch: PerTexel(\"again\"),\n            writes: [\"again\"], bind: { \"dst\": \"again\" }),\n        Fullscreen(",
+        );
+    let loaded = parse(SourceFile::new(&path, text)).expect("parses");
+    let g = resolve(&loaded).expect("resolves");
+    assert_eq!(g.passes.len(), 3);
+    let errors = load_pipeline_shaders(&g, baseline_capabilities()).expect_err("broken");
+    assert_eq!(errors.len(), 1, "{errors:#?}");
+}
+
+#[test]
+fn a_binding_error_of_a_pass_named_like_a_resource_points_into_that_pass() {
+    // In rsm.ron `indirect` is declared as a resource before the pass, and the `direct` pass
+    // before it binds `shadow_map`: an error about indirect's `shadow_map` must point at
+    // indirect's own binding.
+    let path = root().join("pipelines/rsm.ron");
+    let original = std::fs::read_to_string(&path).expect("rsm.ron");
+    let edited_line = "\"light\": \"light\", \"params\": \"rsm.params\", \"out_indirect\": \"indirect\",";
+    assert!(original.contains(edited_line));
+    let text = original.replace(
+        edited_line,
+        "\"light\": \"light\", \"params\": \"rsm.params\", \"out_indirect\": \"indirect\", \"shadow_map\": \"shadow.depth\",",
+    );
+    let loaded = parse(SourceFile::new(&path, text.clone())).expect("parses");
+    let g = resolve(&loaded).expect("resolves");
+    let errors = load_pipeline_shaders(&g, baseline_capabilities()).expect_err("no such variable");
+    assert_eq!(errors.len(), 1, "{errors:#?}");
+    let message = errors[0].to_string();
+    let (line, col, source) = position(&text, "\"out_indirect\"", "\"shadow_map\"");
+    assert_located(&message, &path, (line, col, source));
+    assert!(message.contains("pass `indirect`: binds `shadow_map`"), "{message}");
+}

@@ -50,6 +50,7 @@ pub fn params(graph: &Graph, sets: &[String]) -> Result<ParamValues> {
 pub fn parse_size(text: &str) -> Result<(u32, u32)> {
     let (w, h) = text
         .split_once(['x', 'X'])
+        .filter(|(w, h)| !w.trim().is_empty() && !h.trim().is_empty())
         .with_context(|| format!("--size {text}: expected WIDTHxHEIGHT, e.g. 1280x720"))?;
     let w: u32 = w
         .trim()

@@ -10,7 +10,12 @@ pub enum OutputKind {
 }
 
 pub fn output_kind(path: &Path) -> Result<OutputKind> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_lowercase).as_deref() {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_lowercase)
+        .as_deref()
+    {
         Some("png") => Ok(OutputKind::Png),
         Some("exr") => Ok(OutputKind::Exr),
         _ => bail!(

@@ -90,7 +90,8 @@ impl Session {
                 }
             },
         };
-        let (bounds_min, bounds_max) = bounds.map_or((glam::Vec3::ZERO, glam::Vec3::ONE), |b| (b.min, b.max));
+        let (bounds_min, bounds_max) =
+            bounds.map_or((glam::Vec3::ZERO, glam::Vec3::ONE), |b| (b.min, b.max));
         Ok(FrameInputs {
             camera: CameraInput {
                 view: camera.view(),

@@ -24,7 +24,12 @@ fn stderr(o: &Output) -> String {
 /// Exit status 1 (not clap's 2 for usage, not 101 for a panic) and no panic message.
 fn assert_fails(o: &Output, what: &str) {
     let err = stderr(o);
-    assert_eq!(o.status.code(), Some(1), "{what}: status {:?}\n{err}", o.status);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{what}: status {:?}\n{err}",
+        o.status
+    );
     assert!(!err.contains("panicked"), "{what} panicked:\n{err}");
 }
 
@@ -36,7 +41,12 @@ fn first_line(o: &Output) -> String {
 fn ron_files(dir: &str) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join(dir))
         .expect("a fixture folder")
-        .map(|e| e.expect("an entry").file_name().to_string_lossy().into_owned())
+        .map(|e| {
+            e.expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
         .filter(|n| n.ends_with(".ron"))
         .map(|n| format!("{dir}/{n}"))
         .collect();
@@ -72,30 +82,101 @@ fn check_with_timings() {
     let o = bounce(&["check", "--timings", "pipelines/rsm.ron"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
-    assert!(out.starts_with("pipelines/rsm.ron: ok (load + shaders "), "{out}");
+    assert!(
+        out.starts_with("pipelines/rsm.ron: ok (load + shaders "),
+        "{out}"
+    );
     assert!(out.contains(" ms, compile "), "{out}");
 }
 
 /// Every broken fixture, the file its first line of stderr names, and what else it must say.
 const BROKEN: &[(&str, &str, &[&str])] = &[
-    ("binding_not_in_shader.ron", "binding_not_in_shader.ron:", &["`smp`"]),
-    ("cycle.ron", "cycle.ron:", &["cycle detected: ping -> pong -> ping"]),
-    ("duplicate_writer.ron", "duplicate_writer.ron:", &["`color`", "`fill`", "`refill`"]),
-    ("forward_format_mismatch.ron", "forward_format_mismatch.ron:", &["`blur`", "`color`", "`blurred`"]),
-    ("malformed_ron.ron", "malformed_ron.ron:9:13:", &["malformed pipeline", "comma"]),
-    ("missing_shader.ron", "shaders/no_such_shader.wgsl:", &["cannot read the shader", "`fill`"]),
-    ("no_producer.ron", "no_producer.ron:", &["`blur`", "`history`"]),
-    ("param_out_of_range.ron", "param_out_of_range.ron:", &["`blur.radius`", "64"]),
-    ("size_mismatch.ron", "size_mismatch.ron:", &["`split`", "`full`", "`half`"]),
-    ("storage_format_mismatch.ron", "shaders/fill_rgba8.wgsl:2:", &["`dst`", "rgba8unorm", "`color`"]),
-    ("storage_write_of_read.ron", "shaders/tint.wgsl:2:", &["`src`", "`color`", "as read"]),
-    ("unbound_shader_variable.ron", "shaders/unbound.wgsl:3:", &["`extra`"]),
-    ("unknown_feature.ron", "unknown_feature.ron:", &["`area_light`"]),
-    ("unknown_format.ron", "unknown_format.ron:4:", &["`Rgba8Snorm`"]),
-    ("unknown_parameter.ron", "unknown_parameter.ron:", &["`blur.on`"]),
-    ("unknown_resource.ron", "unknown_resource.ron:", &["`display`", "`colour`"]),
+    (
+        "binding_not_in_shader.ron",
+        "binding_not_in_shader.ron:",
+        &["`smp`"],
+    ),
+    (
+        "cycle.ron",
+        "cycle.ron:",
+        &["cycle detected: ping -> pong -> ping"],
+    ),
+    (
+        "duplicate_writer.ron",
+        "duplicate_writer.ron:",
+        &["`color`", "`fill`", "`refill`"],
+    ),
+    (
+        "forward_format_mismatch.ron",
+        "forward_format_mismatch.ron:",
+        &["`blur`", "`color`", "`blurred`"],
+    ),
+    (
+        "malformed_ron.ron",
+        "malformed_ron.ron:9:13:",
+        &["malformed pipeline", "comma"],
+    ),
+    (
+        "missing_shader.ron",
+        "shaders/no_such_shader.wgsl:",
+        &["cannot read the shader", "`fill`"],
+    ),
+    (
+        "no_producer.ron",
+        "no_producer.ron:",
+        &["`blur`", "`history`"],
+    ),
+    (
+        "param_out_of_range.ron",
+        "param_out_of_range.ron:",
+        &["`blur.radius`", "64"],
+    ),
+    (
+        "size_mismatch.ron",
+        "size_mismatch.ron:",
+        &["`split`", "`full`", "`half`"],
+    ),
+    (
+        "storage_format_mismatch.ron",
+        "shaders/fill_rgba8.wgsl:2:",
+        &["`dst`", "rgba8unorm", "`color`"],
+    ),
+    (
+        "storage_write_of_read.ron",
+        "shaders/tint.wgsl:2:",
+        &["`src`", "`color`", "as read"],
+    ),
+    (
+        "unbound_shader_variable.ron",
+        "shaders/unbound.wgsl:3:",
+        &["`extra`"],
+    ),
+    (
+        "unknown_feature.ron",
+        "unknown_feature.ron:",
+        &["`area_light`"],
+    ),
+    (
+        "unknown_format.ron",
+        "unknown_format.ron:4:",
+        &["`Rgba8Snorm`"],
+    ),
+    (
+        "unknown_parameter.ron",
+        "unknown_parameter.ron:",
+        &["`blur.on`"],
+    ),
+    (
+        "unknown_resource.ron",
+        "unknown_resource.ron:",
+        &["`display`", "`colour`"],
+    ),
     ("wgsl_invalid.ron", "shaders/invalid.wgsl:3:", &["'flag'"]),
-    ("wgsl_parse_error.ron", "shaders/parse_error.wgsl:7:5:", &["expected `;`"]),
+    (
+        "wgsl_parse_error.ron",
+        "shaders/parse_error.wgsl:7:5:",
+        &["expected `;`"],
+    ),
 ];
 
 #[test]
@@ -147,10 +228,16 @@ fn check_of_a_missing_file_or_another_extension() {
     let o = bounce(&["check", "tests/fixtures/no_such.ron"]);
     assert_fails(&o, "missing");
     let first = first_line(&o);
-    assert!(first.starts_with("tests/fixtures/no_such.ron: cannot read the pipeline file"), "{first}");
+    assert!(
+        first.starts_with("tests/fixtures/no_such.ron: cannot read the pipeline file"),
+        "{first}"
+    );
     let o = bounce(&["check", "shaders/display.wgsl"]);
     assert_fails(&o, "extension");
-    assert_eq!(first_line(&o), "shaders/display.wgsl: a pipeline is a .ron file");
+    assert_eq!(
+        first_line(&o),
+        "shaders/display.wgsl: a pipeline is a .ron file"
+    );
 }
 
 #[test]
@@ -158,20 +245,42 @@ fn plan_prints_the_dump() {
     let o = bounce(&["plan", "pipelines/rsm.ron"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
-    assert!(out.starts_with("plan of pipelines/rsm.ron for view `final` (Radiance) at 1280x720\n"), "{out}");
+    assert!(
+        out.starts_with("plan of pipelines/rsm.ron for view `final` (Radiance) at 1280x720\n"),
+        "{out}"
+    );
     assert!(out.contains("culled:\n  (none)\n"), "{out}");
 
-    let o = bounce(&["plan", "pipelines/rsm.ron", "--set", "rsm.enabled=false", "--size", "640x360"]);
+    let o = bounce(&[
+        "plan",
+        "pipelines/rsm.ron",
+        "--set",
+        "rsm.enabled=false",
+        "--size",
+        "640x360",
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains("at 640x360"), "{out}");
-    assert!(out.contains("  rsm: disabled: `rsm.enabled` is false\n"), "{out}");
+    assert!(
+        out.contains("  rsm: disabled: `rsm.enabled` is false\n"),
+        "{out}"
+    );
     assert!(out.contains("clear indirect -> t"), "{out}");
 
-    let o = bounce(&["plan", "pipelines/rsm.ron", "--view", "albedo", "--no-pooling"]);
+    let o = bounce(&[
+        "plan",
+        "pipelines/rsm.ron",
+        "--view",
+        "albedo",
+        "--no-pooling",
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
-    assert!(out.contains("  0. gbuffer ") && out.contains("  1. display "), "{out}");
+    assert!(
+        out.contains("  0. gbuffer ") && out.contains("  1. display "),
+        "{out}"
+    );
     assert!(!out.contains("  2. "), "{out}");
 }
 
@@ -201,9 +310,18 @@ const BAD_PLANS: &[(&[&str], &str)] = &[
         &["--set", "rsm.sampler=best"],
         "error: --set rsm.sampler=best: `rsm.sampler`: `best` is not a valid choice of paper/unbiased/full",
     ),
-    (&["--size", "big"], "error: --size big: expected WIDTHxHEIGHT, e.g. 1280x720"),
-    (&["--size", "12x"], "error: --size 12x: expected WIDTHxHEIGHT, e.g. 1280x720"),
-    (&["--size", "0x10"], "error: --size 0x10: width and height must be at least 1"),
+    (
+        &["--size", "big"],
+        "error: --size big: expected WIDTHxHEIGHT, e.g. 1280x720",
+    ),
+    (
+        &["--size", "12x"],
+        "error: --size 12x: expected WIDTHxHEIGHT, e.g. 1280x720",
+    ),
+    (
+        &["--size", "0x10"],
+        "error: --size 0x10: width and height must be at least 1",
+    ),
     (&["--size", "axb"], "error: --size axb: `a` is not a width"),
     (
         &["--view", "nope"],
@@ -244,10 +362,22 @@ fn plan_of_a_missing_file_a_wrong_extension_or_a_broken_pipeline() {
             "tests/fixtures/no_such.ron",
             "error: tests/fixtures/no_such.ron: cannot read the pipeline file",
         ),
-        ("shaders/display.wgsl", "error: shaders/display.wgsl: a pipeline is a .ron file"),
-        ("tests/fixtures/cycle.ron", "error: tests/fixtures/cycle.ron:"),
-        ("tests/fixtures/malformed_ron.ron", "error: tests/fixtures/malformed_ron.ron:9:13: malformed pipeline"),
-        ("tests/fixtures/wgsl_parse_error.ron", "error: tests/fixtures/shaders/parse_error.wgsl:7:5:"),
+        (
+            "shaders/display.wgsl",
+            "error: shaders/display.wgsl: a pipeline is a .ron file",
+        ),
+        (
+            "tests/fixtures/cycle.ron",
+            "error: tests/fixtures/cycle.ron:",
+        ),
+        (
+            "tests/fixtures/malformed_ron.ron",
+            "error: tests/fixtures/malformed_ron.ron:9:13: malformed pipeline",
+        ),
+        (
+            "tests/fixtures/wgsl_parse_error.ron",
+            "error: tests/fixtures/shaders/parse_error.wgsl:7:5:",
+        ),
     ];
     for (file, expected) in cases {
         let o = bounce(&["plan", file]);
@@ -259,22 +389,45 @@ fn plan_of_a_missing_file_a_wrong_extension_or_a_broken_pipeline() {
 
 #[test]
 fn graph_dot_prints_a_digraph() {
-    let o = bounce(&["graph", "--dot", "pipelines/rsm.ron", "--set", "rsm.enabled=false"]);
+    let o = bounce(&[
+        "graph",
+        "--dot",
+        "pipelines/rsm.ron",
+        "--set",
+        "rsm.enabled=false",
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.starts_with("digraph pipeline {\n"), "{out}");
     assert!(out.trim_end().ends_with('}'), "{out}");
-    for pass in ["gbuffer", "shadow", "rsm", "direct", "indirect", "composite", "display"] {
-        assert!(out.contains(&format!("\"pass:{pass}\" [")), "{pass}:\n{out}");
+    for pass in [
+        "gbuffer",
+        "shadow",
+        "rsm",
+        "direct",
+        "indirect",
+        "composite",
+        "display",
+    ] {
+        assert!(
+            out.contains(&format!("\"pass:{pass}\" [")),
+            "{pass}:\n{out}"
+        );
     }
-    assert!(out.contains("\"pass:rsm\" [shape=box, style=dashed"), "{out}");
+    assert!(
+        out.contains("\"pass:rsm\" [shape=box, style=dashed"),
+        "{out}"
+    );
 }
 
 #[test]
 fn graph_needs_a_format_and_good_arguments() {
     let o = bounce(&["graph", "pipelines/rsm.ron"]);
     assert_fails(&o, "graph without --dot");
-    assert_eq!(first_line(&o), "error: bounce graph: choose an output format (--dot)");
+    assert_eq!(
+        first_line(&o),
+        "error: bounce graph: choose an output format (--dot)"
+    );
     let o = bounce(&["graph", "--dot", "pipelines/rsm.ron", "--view", "nope"]);
     assert_fails(&o, "graph --view nope");
     assert!(first_line(&o).starts_with("error: pipelines/rsm.ron: view `nope` is not declared"));

@@ -16,12 +16,18 @@ const SCENE: &str = "assets/scenes/cornell_box.ron";
 /// GPU indirect equals the CPU reference gather on the very textures the GPU read, per sampler.
 #[test]
 fn gpu_indirect_matches_cpu_reference_per_sampler() {
-    let Some(s) = session(PIPELINE, SCENE) else { return };
+    let Some(s) = session(PIPELINE, SCENE) else {
+        return;
+    };
     for sampler in ["paper", "unbiased", "full"] {
         let req = request(
             &s,
             SIZE,
-            &[&format!("rsm.sampler={sampler}"), "rsm.size=128", "rsm.vpl_count=64"],
+            &[
+                &format!("rsm.sampler={sampler}"),
+                "rsm.size=128",
+                "rsm.vpl_count=64",
+            ],
         );
         let (renderer, _) = s.render(&req).expect("frame renders");
         let inputs = s.frame_inputs(&req).expect("inputs");
@@ -67,11 +73,17 @@ fn gpu_indirect_matches_cpu_reference_per_sampler() {
             .iter()
             .flat_map(|p| p[..3].iter().copied())
             .fold(0.0f32, f32::max);
-        assert!(peak > 0.0, "{sampler}: the reference indirect image is black");
+        assert!(
+            peak > 0.0,
+            "{sampler}: the reference indirect image is black"
+        );
         let max = max_relative_error(&gpu, &cpu, &mask, 1e-3 * f64::from(peak)).expect("sizes");
         // f32 targets on both sides: the two agree to rounding except where a sample lands
         // within an ulp of a texel edge (see bounce-reference's precision notes).
-        assert!(rmse < 1e-3, "{sampler}: relative RMSE {rmse:e} against the CPU reference");
+        assert!(
+            rmse < 1e-3,
+            "{sampler}: relative RMSE {rmse:e} against the CPU reference"
+        );
         assert!(max < 0.05, "{sampler}: max relative error {max:e}");
     }
 }
@@ -79,7 +91,9 @@ fn gpu_indirect_matches_cpu_reference_per_sampler() {
 /// Every resource of a frame is finite, with RSM on and off.
 #[test]
 fn no_resource_holds_nan_or_inf() {
-    let Some(s) = session(PIPELINE, SCENE) else { return };
+    let Some(s) = session(PIPELINE, SCENE) else {
+        return;
+    };
     for enabled in ["true", "false"] {
         let req = request(&s, SIZE, &[&format!("rsm.enabled={enabled}")]);
         let (renderer, _) = s.render(&req).expect("frame renders");
@@ -88,7 +102,11 @@ fn no_resource_holds_nan_or_inf() {
         for t in &plan.textures {
             let name = &s.graph.resources[t.resource].name;
             let image = read(&s, &renderer, name);
-            assert_eq!(image.first_non_finite(), None, "`{name}` (rsm.enabled={enabled})");
+            assert_eq!(
+                image.first_non_finite(),
+                None,
+                "`{name}` (rsm.enabled={enabled})"
+            );
         }
     }
 }
@@ -96,7 +114,9 @@ fn no_resource_holds_nan_or_inf() {
 /// Red bleeds onto the floor next to the red wall, and RSM lifts shadowed regions off black.
 #[test]
 fn red_wall_bleeds_and_shadows_are_not_black() {
-    let Some(s) = session(PIPELINE, SCENE) else { return };
+    let Some(s) = session(PIPELINE, SCENE) else {
+        return;
+    };
     let req = request(&s, SIZE, &["rsm.sampler=full"]);
     let (renderer, _) = s.render(&req).expect("frame renders");
     let position = read(&s, &renderer, "gbuffer.position");
@@ -111,9 +131,16 @@ fn red_wall_bleeds_and_shadows_are_not_black() {
             p[3] > 0.5 && n[1] > 0.9 && p[1] < 1.0 && p[0] > 490.0
         })
         .collect();
-    let mean = mean_rgb(&indirect, &floor_near_red).expect("there are floor pixels near the red wall");
-    assert!(mean[0] > 0.0, "no indirect light on the floor near the red wall");
-    assert!(mean[0] > 3.0 * mean[1], "floor near the red wall is not red: {mean:?}");
+    let mean =
+        mean_rgb(&indirect, &floor_near_red).expect("there are floor pixels near the red wall");
+    assert!(
+        mean[0] > 0.0,
+        "no indirect light on the floor near the red wall"
+    );
+    assert!(
+        mean[0] > 3.0 * mean[1],
+        "floor near the red wall is not red: {mean:?}"
+    );
 
     // Pixels in shadow (no direct light) that face upward: indirect light reaches some of them.
     let shadowed: Vec<bool> = (0..position.data.len())
@@ -135,15 +162,34 @@ fn red_wall_bleeds_and_shadows_are_not_black() {
 /// Disabling RSM runs no RSM pass and no gather; the indirect texture is cleared to zero.
 #[test]
 fn rsm_disabled_runs_a_clear_instead_of_the_gather() {
-    let Some(s) = session(PIPELINE, SCENE) else { return };
+    let Some(s) = session(PIPELINE, SCENE) else {
+        return;
+    };
     let req = request(&s, SIZE, &["rsm.enabled=false"]);
     let (renderer, report) = s.render(&req).expect("frame renders");
-    assert!(!report.steps.iter().any(|n| n == "rsm" || n == "indirect"), "{:?}", report.steps);
-    assert!(report.steps.iter().any(|n| n == "clear indirect"), "{:?}", report.steps);
-    assert!(renderer.plan().steps.iter().any(|s| matches!(s, PlannedStep::Clear { .. })));
+    assert!(
+        !report.steps.iter().any(|n| n == "rsm" || n == "indirect"),
+        "{:?}",
+        report.steps
+    );
+    assert!(
+        report.steps.iter().any(|n| n == "clear indirect"),
+        "{:?}",
+        report.steps
+    );
+    assert!(
+        renderer
+            .plan()
+            .steps
+            .iter()
+            .any(|s| matches!(s, PlannedStep::Clear { .. }))
+    );
     let indirect = read(&s, &renderer, "indirect");
     assert!(indirect.data.iter().all(|p| p[..3] == [0.0; 3]));
     let hdr = read(&s, &renderer, "hdr");
     let direct = read(&s, &renderer, "direct");
-    assert_eq!(hdr.data.iter().map(|p| p[0]).sum::<f32>(), direct.data.iter().map(|p| p[0]).sum::<f32>());
+    assert_eq!(
+        hdr.data.iter().map(|p| p[0]).sum::<f32>(),
+        direct.data.iter().map(|p| p[0]).sum::<f32>()
+    );
 }

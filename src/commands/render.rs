@@ -54,7 +54,11 @@ fn existing(path: &Path) -> PathBuf {
         return path.to_owned();
     }
     let in_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    if in_repo.exists() { in_repo } else { path.to_owned() }
+    if in_repo.exists() {
+        in_repo
+    } else {
+        path.to_owned()
+    }
 }
 
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
@@ -128,10 +132,17 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
 /// Median GPU time per step over the frames after the first (lavapipe compiles shaders lazily,
 /// so the first frame is slower); all frames when there is only one.
 fn print_timings(reports: &[bounce_gpu::FrameReport]) {
-    let warm = if reports.len() > 1 { &reports[1..] } else { reports };
+    let warm = if reports.len() > 1 {
+        &reports[1..]
+    } else {
+        reports
+    };
     let Some(first) = warm.first() else { return };
     if warm.iter().any(|r| r.gpu_ms.is_none()) {
-        eprintln!("passes: {} (no timestamp queries on this device)", first.steps.join(", "));
+        eprintln!(
+            "passes: {} (no timestamp queries on this device)",
+            first.steps.join(", ")
+        );
     }
     let mut total = 0.0;
     let timed = warm.iter().all(|r| r.gpu_ms.is_some());
@@ -145,8 +156,16 @@ fn print_timings(reports: &[bounce_gpu::FrameReport]) {
         total += median;
         eprintln!("  {name:<12} {median:9.3} ms");
     }
-    eprintln!("  {:<12} {total:9.3} ms (sum of medians over {} frame(s))", "total", warm.len());
+    eprintln!(
+        "  {:<12} {total:9.3} ms (sum of medians over {} frame(s))",
+        "total",
+        warm.len()
+    );
     let mut wall: Vec<f64> = warm.iter().map(|r| r.wall_ms).collect();
     wall.sort_by(f64::total_cmp);
-    eprintln!("  {:<12} {:9.3} ms (median wall clock, submit to completion)", "frame", wall[wall.len() / 2]);
+    eprintln!(
+        "  {:<12} {:9.3} ms (median wall clock, submit to completion)",
+        "frame",
+        wall[wall.len() / 2]
+    );
 }

@@ -20,7 +20,9 @@ pub fn session(pipeline: &str, scene: &str) -> Option<Session> {
         Err(e) => {
             let required = std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1");
             assert!(!required, "BOUNCE_REQUIRE_GPU=1 but no GPU session: {e:#}");
-            eprintln!("SKIPPED GPU TEST: no adapter ({e:#}); set BOUNCE_REQUIRE_GPU=1 to fail instead");
+            eprintln!(
+                "SKIPPED GPU TEST: no adapter ({e:#}); set BOUNCE_REQUIRE_GPU=1 to fail instead"
+            );
             None
         }
     }
@@ -30,7 +32,9 @@ pub fn request(session: &Session, size: (u32, u32), sets: &[&str]) -> FrameReque
     let decls = &session.graph.loaded.pipeline.parameters;
     let mut params = session.default_params();
     for s in sets {
-        params.set_assignment(decls, s).expect("test parameter is valid");
+        params
+            .set_assignment(decls, s)
+            .expect("test parameter is valid");
     }
     FrameRequest {
         view: None,

@@ -112,13 +112,10 @@ impl Gpu {
 
     /// Fails with the first uncaptured error since the last call, if any.
     pub fn take_uncaptured(&self, context: &str) -> Result<(), GpuError> {
-        let mut list = self
-            .uncaptured
-            .lock()
-            .map_err(|_| GpuError::Validation {
-                context: context.to_owned(),
-                message: "the error handler panicked".to_owned(),
-            })?;
+        let mut list = self.uncaptured.lock().map_err(|_| GpuError::Validation {
+            context: context.to_owned(),
+            message: "the error handler panicked".to_owned(),
+        })?;
         match list.drain(..).next() {
             None => Ok(()),
             Some(message) => Err(GpuError::Validation {

@@ -4,13 +4,17 @@ use thiserror::Error;
 
 #[derive(Debug, Clone, Error)]
 pub enum GpuError {
-    #[error("no GPU adapter found ({reason}); on a machine without a GPU install Mesa's lavapipe (Debian: mesa-vulkan-drivers)")]
+    #[error(
+        "no GPU adapter found ({reason}); on a machine without a GPU install Mesa's lavapipe (Debian: mesa-vulkan-drivers)"
+    )]
     NoAdapter { reason: String },
     #[error("cannot open the device on {adapter}: {reason}")]
     Device { adapter: String, reason: String },
     #[error("GPU validation error while {context}: {message}")]
     Validation { context: String, message: String },
-    #[error("texture `{resource}` is {width}x{height}, beyond this device's limit of {limit} texels per side")]
+    #[error(
+        "texture `{resource}` is {width}x{height}, beyond this device's limit of {limit} texels per side"
+    )]
     TooLarge {
         resource: String,
         width: u32,

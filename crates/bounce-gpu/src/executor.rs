@@ -121,7 +121,9 @@ impl Renderer {
                 .collect();
             (textures, views)
         })?;
-        let scene = gpu.scoped("uploading the scene", || SceneBuffers::new(gpu, mesh, materials))?;
+        let scene = gpu.scoped("uploading the scene", || {
+            SceneBuffers::new(gpu, mesh, materials)
+        })?;
         let samplers = Samplers::new(gpu);
 
         let mut steps = Vec::new();
@@ -135,9 +137,12 @@ impl Renderer {
                 PlannedStep::Pass { pass, .. } => {
                     let name = &graph.passes[*pass].name;
                     let shader = &shaders.by_pass[*pass];
-                    let (prepared, slots) = gpu.scoped(&format!("creating pass `{name}`"), || {
-                        prepare_pass(gpu, &graph, &plan, step, shader, &views, &samplers, &scene)
-                    })??;
+                    let (prepared, slots) =
+                        gpu.scoped(&format!("creating pass `{name}`"), || {
+                            prepare_pass(
+                                gpu, &graph, &plan, step, shader, &views, &samplers, &scene,
+                            )
+                        })??;
                     steps.push(prepared);
                     uniforms.push(slots);
                 }
@@ -187,7 +192,9 @@ impl Renderer {
         }
         let mut encoder = gpu
             .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
         let mut names = Vec::with_capacity(self.steps.len());
         for (i, (step, prepared)) in self.plan.steps.iter().zip(&self.steps).enumerate() {
             let ts = self.timestamps.as_ref().map(|t| (&t.set, i as u32 * 2));
@@ -322,7 +329,10 @@ impl Renderer {
                                 self.scene.attributes[attribute].slice(..),
                             );
                         }
-                        rp.set_index_buffer(self.scene.indices.slice(..), wgpu::IndexFormat::Uint32);
+                        rp.set_index_buffer(
+                            self.scene.indices.slice(..),
+                            wgpu::IndexFormat::Uint32,
+                        );
                         for (range, m) in &self.scene.draws {
                             if *material {
                                 let Some(group) = self.scene.materials.get(*m) else {
@@ -440,7 +450,10 @@ impl Samplers {
         Samplers {
             linear: make(wgpu::FilterMode::Linear, None),
             nearest: make(wgpu::FilterMode::Nearest, None),
-            compare: make(wgpu::FilterMode::Linear, Some(wgpu::CompareFunction::LessEqual)),
+            compare: make(
+                wgpu::FilterMode::Linear,
+                Some(wgpu::CompareFunction::LessEqual),
+            ),
         }
     }
 
@@ -472,7 +485,8 @@ fn light_resolution(graph: &Graph, plan: &Plan) -> (u32, u32) {
             ) =>
             {
                 let t = depth.or_else(|| targets.first().copied())?;
-                plan.texture(t.resource).map(|t| (t.desc.width, t.desc.height))
+                plan.texture(t.resource)
+                    .map(|t| (t.desc.width, t.desc.height))
             }
             _ => None,
         })
@@ -521,8 +535,12 @@ fn prepare_pass(
                 node.name, b.name
             )));
         };
-        let Some(entry) = layout_entry(b, &planned.resource, texture_format(&planned.resource), visibility)
-        else {
+        let Some(entry) = layout_entry(
+            b,
+            &planned.resource,
+            texture_format(&planned.resource),
+            visibility,
+        ) else {
             return Err(GpuError::Input(format!(
                 "pass `{}`: `{}` cannot be bound to its resource",
                 node.name, b.name
@@ -533,7 +551,9 @@ fn prepare_pass(
             (BoundResource::Texture { physical, .. }, _) => {
                 resources.push((b.binding, BindingSource::View(*physical)));
             }
-            (BoundResource::Sampler(f), _) => resources.push((b.binding, BindingSource::Sampler(*f))),
+            (BoundResource::Sampler(f), _) => {
+                resources.push((b.binding, BindingSource::Sampler(*f)))
+            }
             (resource, BindingKind::Uniform { members, size }) => {
                 let source = match resource {
                     BoundResource::Builtin(builtin) => UniformSource::Builtin(*builtin),
@@ -636,7 +656,13 @@ fn prepare_pass(
                 workgroups,
             }
         }
-        (PassKind::Raster { vertex, fragment, .. } | PassKind::Fullscreen { vertex, fragment }, _) => {
+        (
+            PassKind::Raster {
+                vertex, fragment, ..
+            }
+            | PassKind::Fullscreen { vertex, fragment },
+            _,
+        ) => {
             let geometry = matches!(node.kind, PassKind::Raster { .. });
             let inputs = if geometry {
                 shader.vertex_inputs(vertex)

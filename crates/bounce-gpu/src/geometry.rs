@@ -72,7 +72,12 @@ impl SceneBuffers {
     pub fn new(gpu: &Gpu, mesh: &Mesh, materials: &[Material]) -> SceneBuffers {
         let vertex = wgpu::BufferUsages::VERTEX;
         let attributes = [
-            buffer(gpu, "positions", bytemuck::cast_slice(&mesh.positions), vertex),
+            buffer(
+                gpu,
+                "positions",
+                bytemuck::cast_slice(&mesh.positions),
+                vertex,
+            ),
             buffer(gpu, "normals", bytemuck::cast_slice(&mesh.normals), vertex),
             buffer(gpu, "uvs", bytemuck::cast_slice(&mesh.uvs), vertex),
         ];

@@ -20,7 +20,10 @@ impl ImageF32 {
 
     /// The first texel holding a NaN or infinity, if any.
     pub fn first_non_finite(&self) -> Option<(u32, u32)> {
-        let i = self.data.iter().position(|p| p.iter().any(|c| !c.is_finite()))?;
+        let i = self
+            .data
+            .iter()
+            .position(|p| p.iter().any(|c| !c.is_finite()))?;
         Some((i as u32 % self.width, i as u32 / self.width))
     }
 }
@@ -34,7 +37,8 @@ pub fn read_texture(
     let (width, height) = (texture.width(), texture.height());
     let texel = format.bytes_per_texel() as u32;
     let row = width * texel;
-    let padded = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded =
+        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size: u64::from(padded) * u64::from(height),
@@ -43,7 +47,9 @@ pub fn read_texture(
     });
     let mut encoder = gpu
         .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("readback"),
+        });
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -81,7 +87,9 @@ pub fn read_texture(
     rx.recv()
         .map_err(|e| failed(e.to_string()))?
         .map_err(|e| failed(e.to_string()))?;
-    let mapped = slice.get_mapped_range().map_err(|e| failed(e.to_string()))?;
+    let mapped = slice
+        .get_mapped_range()
+        .map_err(|e| failed(e.to_string()))?;
     let mut data = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
         let start = (y * padded) as usize;

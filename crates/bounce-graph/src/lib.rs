@@ -5,6 +5,10 @@
 //! the passes to run in order, the reasons the others are culled, texture lifetimes, and the
 //! physical textures they share.
 
+// Errors carry the file location and the names involved; they are built once, on the cold path of a
+// failed load, so their size does not matter and boxing them would only obscure matching on them.
+#![allow(clippy::result_large_err)]
+
 pub mod compile;
 pub mod conditions;
 pub mod cull;

@@ -208,7 +208,11 @@ impl Resolver<'_> {
                 Resource::Uniform { params } => {
                     for p in params {
                         if self.param(p).is_none() {
-                            let e = self.unknown_param(p, Owner::Resource(name), "in the uniform block");
+                            let e = self.unknown_param(
+                                p,
+                                Owner::Resource(name),
+                                "in the uniform block",
+                            );
                             self.errors.push(e);
                         }
                     }
@@ -474,7 +478,11 @@ impl Resolver<'_> {
                 if let (Some((_, sa)), Some((_, sb))) = (a, b)
                     && sa != sb
                 {
-                    let field = if Some(other) == depth { "depth" } else { "writes" };
+                    let field = if Some(other) == depth {
+                        "depth"
+                    } else {
+                        "writes"
+                    };
                     self.errors.push(GraphError::Mismatch {
                         location: self.in_field(&resources[other].name, pass, field),
                         what: format!("the targets of pass `{pass}` differ in size"),
@@ -518,7 +526,11 @@ impl Resolver<'_> {
                         location: self.in_field(
                             &resources[w].name,
                             &pass.name,
-                            if Some(w) == pass.depth { "depth" } else { "writes" },
+                            if Some(w) == pass.depth {
+                                "depth"
+                            } else {
+                                "writes"
+                            },
                         ),
                         resource: resources[w].name.clone(),
                         first: passes[first].name.clone(),

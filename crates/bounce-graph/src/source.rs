@@ -138,7 +138,9 @@ impl SourceFile {
         self.text.match_indices(field).filter_map(move |(i, _)| {
             let after = self.after_field_colon(i, field)?;
             let value = self.text[after..].trim_start();
-            value.starts_with('"').then(|| self.text.len() - value.len())
+            value
+                .starts_with('"')
+                .then(|| self.text.len() - value.len())
         })
     }
 
@@ -147,7 +149,10 @@ impl SourceFile {
     fn after_field_colon(&self, i: usize, field: &str) -> Option<usize> {
         let ident = |c: char| c.is_alphanumeric() || c == '_';
         if self.text[..i].chars().next_back().is_some_and(ident)
-            || self.text[i + field.len()..].chars().next().is_some_and(ident)
+            || self.text[i + field.len()..]
+                .chars()
+                .next()
+                .is_some_and(ident)
         {
             return None;
         }
@@ -167,11 +172,13 @@ impl SourceFile {
     fn key_offset(&self, section: &str, key: &str) -> Option<usize> {
         let start = self.top_level_field(section)?;
         let needle = format!("\"{key}\"");
-        self.text[start..].match_indices(&needle).find_map(|(i, _)| {
-            let at = start + i;
-            let rest = self.text[at + needle.len()..].trim_start();
-            rest.starts_with(':').then_some(at)
-        })
+        self.text[start..]
+            .match_indices(&needle)
+            .find_map(|(i, _)| {
+                let at = start + i;
+                let rest = self.text[at + needle.len()..].trim_start();
+                rest.starts_with(':').then_some(at)
+            })
     }
 
     /// The offset just past `field:` directly inside `Pipeline(...)`, skipping strings and
@@ -194,7 +201,9 @@ impl SourceFile {
                     }
                 }
                 b'/' if bytes.get(i + 1) == Some(&b'*') => {
-                    i = self.text[i + 2..].find("*/").map_or(bytes.len(), |e| i + 2 + e + 1);
+                    i = self.text[i + 2..]
+                        .find("*/")
+                        .map_or(bytes.len(), |e| i + 2 + e + 1);
                 }
                 b'(' | b'[' | b'{' => depth += 1,
                 b')' | b']' | b'}' => depth = depth.saturating_sub(1),
@@ -257,14 +266,23 @@ Pipeline(
         let src = SourceFile::new("p.ron", text);
         assert_eq!(src.locate_pass("b").to_string(), "p.ron:6:23");
         assert_eq!(src.locate_in_pass("v", "b", None).to_string(), "p.ron:7:36");
-        assert_eq!(src.locate_in_pass("b", "b", Some("writes")).to_string(), "p.ron:7:22");
+        assert_eq!(
+            src.locate_in_pass("b", "b", Some("writes")).to_string(),
+            "p.ron:7:22"
+        );
         assert_eq!(src.locate_in_pass("b", "b", None).to_string(), "p.ron:6:47");
         // Not in the pass: the first occurrence anywhere, then the pass itself.
         assert_eq!(src.locate_in_pass("x", "b", None).to_string(), "p.ron:5:37");
-        assert_eq!(src.locate_in_pass("zz", "b", None).to_string(), "p.ron:6:23");
+        assert_eq!(
+            src.locate_in_pass("zz", "b", None).to_string(),
+            "p.ron:6:23"
+        );
         assert_eq!(src.locate_key("resources", "b").to_string(), "p.ron:3:18");
         assert_eq!(src.locate_key("views", "b").to_string(), "p.ron:9:14");
-        assert_eq!(src.locate_in_key("views", "b", "b").to_string(), "p.ron:9:30");
+        assert_eq!(
+            src.locate_in_key("views", "b", "b").to_string(),
+            "p.ron:9:30"
+        );
         assert_eq!(src.pass_offset("b", 1), None);
     }
 }

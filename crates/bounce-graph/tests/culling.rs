@@ -4,7 +4,7 @@ mod common;
 
 use bounce_graph::plan::{BoundResource, PlannedStep};
 use bounce_graph::{GraphError, compile};
-use common::{culled_reason, pass_at, graph, graph_from_text, options, pass, plan, resource, text};
+use common::{culled_reason, graph, graph_from_text, options, pass, pass_at, plan, resource, text};
 
 const RSM: &str = "pipelines/rsm.ron";
 
@@ -35,7 +35,10 @@ fn rsm_disabled_culls_the_rsm_and_indirect_work() {
     assert!(!names.contains(&"rsm"), "{names:?}");
     assert!(!names.contains(&"indirect"), "{names:?}");
     // The shadow map is still needed by the direct light.
-    assert_eq!(names, ["gbuffer", "shadow", "direct", "composite", "display"]);
+    assert_eq!(
+        names,
+        ["gbuffer", "shadow", "direct", "composite", "display"]
+    );
 
     // `indirect` is replaced by a clear of its output, in its place in the order.
     let indirect = resource(&g, "indirect");
@@ -60,7 +63,9 @@ fn rsm_disabled_culls_the_rsm_and_indirect_work() {
     let composite_at = p
         .steps
         .iter()
-        .position(|s| matches!(s, PlannedStep::Pass { pass: id, .. } if *id == pass(&g, "composite")))
+        .position(
+            |s| matches!(s, PlannedStep::Pass { pass: id, .. } if *id == pass(&g, "composite")),
+        )
         .expect("composite runs");
     assert!(clear_at < composite_at, "the clear comes before its reader");
 
@@ -73,7 +78,10 @@ fn rsm_disabled_culls_the_rsm_and_indirect_work() {
     );
     // No RSM texture is allocated.
     for name in ["rsm.flux", "rsm.normal", "rsm.position", "rsm.depth"] {
-        assert!(p.texture(resource(&g, name)).is_none(), "{name} is allocated");
+        assert!(
+            p.texture(resource(&g, name)).is_none(),
+            "{name} is allocated"
+        );
     }
     assert_eq!(p.culled.len(), 2, "{:?}", p.culled);
 }
@@ -155,9 +163,9 @@ fn a_disabled_optional_pass_forwards_its_input() {
         .steps
         .iter()
         .find_map(|s| match s {
-            PlannedStep::Pass { pass: id, bindings, .. } if *id == pass(&g, "grade") => {
-                Some(bindings)
-            }
+            PlannedStep::Pass {
+                pass: id, bindings, ..
+            } if *id == pass(&g, "grade") => Some(bindings),
             _ => None,
         })
         .expect("grade runs");

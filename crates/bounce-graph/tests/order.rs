@@ -74,7 +74,9 @@ fn independent_passes_keep_the_file_order() {
             .find("        Compute(name: \"direct\"")
             .expect("direct follows rsm");
     let rsm_pass = &text[start..end];
-    let gbuffer = text.find("        Raster(name: \"gbuffer\"").expect("gbuffer pass");
+    let gbuffer = text
+        .find("        Raster(name: \"gbuffer\"")
+        .expect("gbuffer pass");
     let moved = format!(
         "{}{}{}{}",
         &text[..gbuffer],
@@ -111,7 +113,11 @@ fn every_step_runs_after_the_producers_of_what_it_reads() {
                 if let Some(w) = g.writer[p.alias[r]]
                     && let Some(j) = position(&g.passes[w].name)
                 {
-                    assert!(j < i, "{name} runs before its producer {}", g.passes[w].name);
+                    assert!(
+                        j < i,
+                        "{name} runs before its producer {}",
+                        g.passes[w].name
+                    );
                 }
             }
         }

@@ -9,7 +9,12 @@ use common::{graph, plan, root};
 fn shipped_pipelines() -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(root().join("pipelines"))
         .expect("pipelines/ exists")
-        .map(|e| e.expect("a directory entry").file_name().to_string_lossy().into_owned())
+        .map(|e| {
+            e.expect("a directory entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
         .filter(|n| n.ends_with(".ron"))
         .map(|n| format!("pipelines/{n}"))
         .collect();
@@ -19,7 +24,8 @@ fn shipped_pipelines() -> Vec<String> {
 }
 
 fn stem(rel: &str) -> &str {
-    rel.trim_start_matches("pipelines/").trim_end_matches(".ron")
+    rel.trim_start_matches("pipelines/")
+        .trim_end_matches(".ron")
 }
 
 #[test]
@@ -78,7 +84,10 @@ fn dot_contains_every_pass_and_marks_the_culled_ones() {
         let culled = matches!(pass.name.as_str(), "rsm" | "indirect");
         assert_eq!(line.contains("style=dashed"), culled, "{line}");
         if culled {
-            assert!(line.contains("tooltip=\"disabled: `rsm.enabled` is false"), "{line}");
+            assert!(
+                line.contains("tooltip=\"disabled: `rsm.enabled` is false"),
+                "{line}"
+            );
         } else {
             assert!(line.contains("fillcolor=lightblue"), "{line}");
         }

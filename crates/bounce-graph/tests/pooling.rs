@@ -90,7 +90,13 @@ fn textures_are_reused_once_their_last_use_is_over() {
         .collect();
     assert_eq!(
         residents,
-        [vec!["a", "c", "e"], vec!["b"], vec!["d"], vec!["h"], vec!["output"]]
+        [
+            vec!["a", "c", "e"],
+            vec!["b"],
+            vec!["d"],
+            vec!["h"],
+            vec!["output"]
+        ]
     );
     assert_eq!(
         p.bytes_pooled(),
@@ -133,7 +139,12 @@ fn keep_all_keeps_every_texture_to_the_end_unshared() {
     let p = compile(&g, &o).expect("compiles");
     assert_eq!(p.physical.len(), 7);
     for t in &p.textures {
-        assert_eq!(t.lifetime.last, p.steps.len(), "{}", g.resources[t.resource].name);
+        assert_eq!(
+            t.lifetime.last,
+            p.steps.len(),
+            "{}",
+            g.resources[t.resource].name
+        );
         assert!(p.physical[t.physical].usage.exported);
     }
 }
@@ -192,10 +203,7 @@ fn the_rsm_pipeline_pools_the_gbuffer_position_into_hdr() {
 fn load_and_store_ops_follow_the_lifetimes() {
     let g = graph("pipelines/rsm.ron");
     let p = plan(&g, None, &[]);
-    let PlannedStep::Pass {
-        targets, depth, ..
-    } = &p.steps[0]
-    else {
+    let PlannedStep::Pass { targets, depth, .. } = &p.steps[0] else {
         panic!("gbuffer is a pass");
     };
     // The G-buffer colour targets are read later: cleared, then stored. Its depth is not: discard.

@@ -33,8 +33,10 @@ fn the_base_fixture_is_valid() {
 fn unknown_resource() {
     let rel = "tests/fixtures/unknown_resource.ron";
     let e = the_error(rel);
-    assert!(matches!(&e, GraphError::UnknownResource { pass, resource, .. }
-        if pass == "display" && resource == "colour"));
+    assert!(
+        matches!(&e, GraphError::UnknownResource { pass, resource, .. }
+        if pass == "display" && resource == "colour")
+    );
     assert_message(
         &e,
         &at(rel, &text(rel), &["\"colour\""]),
@@ -50,19 +52,17 @@ fn read_with_no_producer() {
         if pass == "blur" && resource == "history"));
     // The read in `blur`'s bindings, not the declaration of `history`.
     let location = at(rel, &text(rel), &["name: \"blur\"", "\"history\""]);
-    assert_message(
-        &e,
-        &location,
-        &["`blur`", "`history`", "no pass writes it"],
-    );
+    assert_message(&e, &location, &["`blur`", "`history`", "no pass writes it"]);
 }
 
 #[test]
 fn two_writers_of_one_resource() {
     let rel = "tests/fixtures/duplicate_writer.ron";
     let e = the_error(rel);
-    assert!(matches!(&e, GraphError::DuplicateWriter { resource, first, second, .. }
-        if resource == "color" && first == "fill" && second == "refill"));
+    assert!(
+        matches!(&e, GraphError::DuplicateWriter { resource, first, second, .. }
+        if resource == "color" && first == "fill" && second == "refill")
+    );
     // The second writer's `writes` entry, not its `dispatch: PerTexel("color")` before it.
     let location = at(
         rel,
@@ -125,7 +125,12 @@ fn attachments_of_different_sizes() {
     assert_message(
         &e,
         &location,
-        &["`split`", "differ in size", "`full` is Output(1.0)", "`half` is Output(0.5)"],
+        &[
+            "`split`",
+            "differ in size",
+            "`full` is Output(1.0)",
+            "`half` is Output(0.5)",
+        ],
     );
 }
 
@@ -134,11 +139,19 @@ fn a_forward_fallback_between_formats() {
     let rel = "tests/fixtures/forward_format_mismatch.ron";
     let e = the_error(rel);
     assert!(matches!(&e, GraphError::Mismatch { a, b, .. } if a == "color" && b == "blurred"));
-    let location = at(rel, &text(rel), &["name: \"blur\"", "fallback:", "\"color\""]);
+    let location = at(
+        rel,
+        &text(rel),
+        &["name: \"blur\"", "fallback:", "\"color\""],
+    );
     assert_message(
         &e,
         &location,
-        &["`blur`", "`color` is Rgba16Float", "`blurred` is Rgba32Float"],
+        &[
+            "`blur`",
+            "`color` is Rgba16Float",
+            "`blurred` is Rgba32Float",
+        ],
     );
 }
 
@@ -151,7 +164,10 @@ fn a_condition_on_an_unknown_parameter() {
     assert_message(
         &e,
         &location,
-        &["`blur.on` is not a declared parameter", "condition of `blur`"],
+        &[
+            "`blur.on` is not a declared parameter",
+            "condition of `blur`",
+        ],
     );
 }
 
@@ -198,18 +214,27 @@ fn an_unknown_texture_format() {
     let e = the_error(rel);
     assert!(matches!(&e, GraphError::Parse { .. }), "{e}");
     let location = at(rel, &text(rel), &["resources:", "Rgba8Snorm"]);
-    assert_message(&e, &location, &["`Rgba8Snorm`", "`Format`", "`Rgba16Float`"]);
+    assert_message(
+        &e,
+        &location,
+        &["`Rgba8Snorm`", "`Format`", "`Rgba16Float`"],
+    );
 }
 
 #[test]
 fn a_missing_pipeline_file_is_an_io_error() {
     let missing = common::root().join("tests/fixtures/no_such_pipeline.ron");
-    let e = bounce_graph::load_graph(&missing).expect_err("no such file").0;
+    let e = bounce_graph::load_graph(&missing)
+        .expect_err("no such file")
+        .0;
     assert_eq!(e.len(), 1);
     assert!(matches!(e[0], GraphError::Io { .. }));
     let message = e[0].to_string();
     assert!(message.contains("no_such_pipeline.ron"), "{message}");
-    assert!(message.contains("cannot read the pipeline file"), "{message}");
+    assert!(
+        message.contains("cannot read the pipeline file"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -253,7 +278,9 @@ fn a_pass_declared_twice_is_located_at_the_second() {
     let text = text(rel).replace("name: \"display\"", "name: \"fill\"");
     let loaded =
         bounce_graph::parse(bounce_graph::SourceFile::new(rel, text.as_str())).expect("parses");
-    let errors = bounce_graph::resolve(&loaded).expect_err("two passes named fill").0;
+    let errors = bounce_graph::resolve(&loaded)
+        .expect_err("two passes named fill")
+        .0;
     assert_eq!(errors.len(), 1, "{errors:#?}");
     assert_eq!(
         errors[0].to_string(),
@@ -276,7 +303,9 @@ fn errors_about_a_pass_named_like_a_resource_point_at_the_pass() {
     assert_ne!(text, common::text(rel), "the edit applies");
     let loaded =
         bounce_graph::parse(bounce_graph::SourceFile::new(rel, text.as_str())).expect("parses");
-    let errors = bounce_graph::resolve(&loaded).expect_err("fallback without condition").0;
+    let errors = bounce_graph::resolve(&loaded)
+        .expect_err("fallback without condition")
+        .0;
     assert_eq!(errors.len(), 1, "{errors:#?}");
     let location = pass_at(rel, &text, "direct");
     assert!(

@@ -311,11 +311,11 @@ impl Checker<'_> {
                 matches!(self.graph.resources[r].kind, ResourceKind::Texture { format, .. } if format.is_depth())
             });
             if depth {
-                let location = self.graph.loaded.source.locate_in_key(
-                    "views",
-                    view,
-                    &decl.resource,
-                );
+                let location =
+                    self.graph
+                        .loaded
+                        .source
+                        .locate_in_key("views", view, &decl.resource);
                 self.in_pipeline_at(
                     location,
                     format!("view `{view}` shows a depth texture, which `{}` cannot read as texture_2d<f32>", b.name),

@@ -73,7 +73,10 @@ fn shader_text(name: &str) -> (PathBuf, String) {
 fn assert_located(message: &str, path: &Path, (line, col, source): (usize, usize, String)) {
     let first = message.lines().next().expect("a message");
     let prefix = format!("{}:{line}:{col}: ", path.display());
-    assert!(first.starts_with(&prefix), "expected `{prefix}`, got:\n{message}");
+    assert!(
+        first.starts_with(&prefix),
+        "expected `{prefix}`, got:\n{message}"
+    );
     let shown = message
         .lines()
         .skip(1)
@@ -84,8 +87,8 @@ fn assert_located(message: &str, path: &Path, (line, col, source): (usize, usize
 #[test]
 fn every_shipped_shader_parses_and_validates() {
     for path in files("shaders", "wgsl") {
-        let shader = Shader::load(&path, "test", baseline_capabilities())
-            .unwrap_or_else(|e| panic!("{e}"));
+        let shader =
+            Shader::load(&path, "test", baseline_capabilities()).unwrap_or_else(|e| panic!("{e}"));
         assert!(
             !shader.module.entry_points.is_empty(),
             "{} has no entry point",
@@ -133,8 +136,18 @@ fn a_wgsl_parse_error() {
     assert!(matches!(e, ShaderError::Naga { .. }), "{message}");
     let (path, text) = shader_text("parse_error.wgsl");
     // naga reports the token where the `;` was expected: the start of the next statement.
-    assert_located(&message, &path, position(&text, "textureStore", "textureStore"));
-    assert!(message.lines().next().is_some_and(|l| l.contains("expected `;`")), "{message}");
+    assert_located(
+        &message,
+        &path,
+        position(&text, "textureStore", "textureStore"),
+    );
+    assert!(
+        message
+            .lines()
+            .next()
+            .is_some_and(|l| l.contains("expected `;`")),
+        "{message}"
+    );
 }
 
 #[test]
@@ -145,7 +158,10 @@ fn wgsl_that_parses_but_fails_validation() {
     assert_located(&message, &path, position(&text, "var<uniform> flag", "var"));
     let first = message.lines().next().expect("a line");
     assert!(first.contains("'flag' is invalid"), "{message}");
-    assert!(first.contains("HOST_SHAREABLE"), "the cause is on the first line: {message}");
+    assert!(
+        first.contains("HOST_SHAREABLE"),
+        "the cause is on the first line: {message}"
+    );
 }
 
 #[test]
@@ -154,7 +170,10 @@ fn a_shader_variable_the_pipeline_does_not_bind() {
     assert!(matches!(e, ShaderError::Binding(_)), "{message}");
     let (path, text) = shader_text("unbound.wgsl");
     assert_located(&message, &path, position(&text, "var extra", "var"));
-    assert!(message.contains("pass `fill`: `extra` (group 0, binding 1) is not bound"), "{message}");
+    assert!(
+        message.contains("pass `fill`: `extra` (group 0, binding 1) is not bound"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -166,7 +185,10 @@ fn a_binding_the_shader_lacks() {
     let text = std::fs::read_to_string(&ron).expect("fixture");
     assert_located(&message, &ron, position(&text, "\"smp\"", "\"smp\""));
     assert!(message.contains("binds `smp`"), "{message}");
-    assert!(message.contains("fill.wgsl has no group-0 variable of that name"), "{message}");
+    assert!(
+        message.contains("fill.wgsl has no group-0 variable of that name"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -176,7 +198,8 @@ fn a_storage_texture_of_another_format() {
     let (path, text) = shader_text("fill_rgba8.wgsl");
     assert_located(&message, &path, position(&text, "var dst", "var"));
     assert!(
-        message.contains("storage texture `dst` is declared rgba8unorm, but `color` is Rgba16Float"),
+        message
+            .contains("storage texture `dst` is declared rgba8unorm, but `color` is Rgba16Float"),
         "{message}"
     );
 }
@@ -188,7 +211,9 @@ fn a_storage_texture_written_by_a_pass_that_reads_it() {
     let (path, text) = shader_text("tint.wgsl");
     assert_located(&message, &path, position(&text, "var src", "var"));
     assert!(
-        message.contains("pass `tint`: storage texture `src` is written, but the pass declares `color` as read"),
+        message.contains(
+            "pass `tint`: storage texture `src` is written, but the pass declares `color` as read"
+        ),
         "{message}"
     );
 }
@@ -238,7 +263,8 @@ fn a_binding_error_of_a_pass_named_like_a_resource_points_into_that_pass() {
     // indirect's own binding.
     let path = root().join("pipelines/rsm.ron");
     let original = std::fs::read_to_string(&path).expect("rsm.ron");
-    let edited_line = "\"light\": \"light\", \"params\": \"rsm.params\", \"out_indirect\": \"indirect\",";
+    let edited_line =
+        "\"light\": \"light\", \"params\": \"rsm.params\", \"out_indirect\": \"indirect\",";
     assert!(original.contains(edited_line));
     let text = original.replace(
         edited_line,
@@ -251,5 +277,8 @@ fn a_binding_error_of_a_pass_named_like_a_resource_points_into_that_pass() {
     let message = errors[0].to_string();
     let (line, col, source) = position(&text, "\"out_indirect\"", "\"shadow_map\"");
     assert_located(&message, &path, (line, col, source));
-    assert!(message.contains("pass `indirect`: binds `shadow_map`"), "{message}");
+    assert!(
+        message.contains("pass `indirect`: binds `shadow_map`"),
+        "{message}"
+    );
 }

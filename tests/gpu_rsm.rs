@@ -111,6 +111,36 @@ fn no_resource_holds_nan_or_inf() {
     }
 }
 
+/// Block faces that look at the red wall (normal towards +x, away from the room's walls) receive
+/// red indirect light when the gather radius reaches the wall.
+#[test]
+fn red_wall_bleeds_onto_the_blocks() {
+    let Some(s) = session(PIPELINE, SCENE) else {
+        return;
+    };
+    let req = request(&s, SIZE, &["rsm.sampler=full", "rsm.radius=128"]);
+    let (renderer, _) = s.render(&req).expect("frame renders");
+    let position = read(&s, &renderer, "gbuffer.position");
+    let normal = read(&s, &renderer, "gbuffer.normal");
+    let indirect = image4(read(&s, &renderer, "indirect"));
+    // Blocks span x in 82..472 (assets/cornell_box.obj); the red wall is at x = 553.
+    let block_faces_towards_red: Vec<bool> = (0..position.data.len())
+        .map(|i| {
+            let (p, n) = (position.data[i], normal.data[i]);
+            p[3] > 0.5 && n[0] > 0.5 && p[0] > 80.0 && p[0] < 475.0 && p[1] > 5.0
+        })
+        .collect();
+    let count = block_faces_towards_red.iter().filter(|b| **b).count();
+    assert!(count > 20, "only {count} block pixels face the red wall");
+    let mean = mean_rgb(&indirect, &block_faces_towards_red).expect("block pixels");
+    eprintln!("indirect on {count} block pixels facing the red wall: {mean:?}");
+    assert!(mean[0] > 0.0, "no indirect light on the blocks");
+    assert!(
+        mean[0] > 1.5 * mean[1],
+        "block faces towards the red wall are not reddish: {mean:?}"
+    );
+}
+
 /// Red bleeds onto the floor next to the red wall, and RSM lifts shadowed regions off black.
 #[test]
 fn red_wall_bleeds_and_shadows_are_not_black() {

@@ -1,0 +1,66 @@
+//! Golden images of the default scene (final, direct, indirect), compared with a relative
+//! tolerance. Regenerate after an intended change with `BOUNCE_UPDATE_GOLDEN=1 cargo test --test golden`
+//! and look at the new images before committing them.
+
+mod common;
+
+use bounce_reference::{Image4, mean_rgb, relative_rmse};
+use common::{image4, read, repo, request, session};
+
+const SIZE: (u32, u32) = (160, 120);
+
+fn load_golden(name: &str) -> Option<Image4> {
+    let path = repo(&format!("tests/golden/{name}.exr"));
+    let image = image::open(&path).ok()?.into_rgba32f();
+    let (width, height) = image.dimensions();
+    let data = image.pixels().map(|p| p.0).collect();
+    Some(Image4 {
+        width,
+        height,
+        data,
+    })
+}
+
+fn save_golden(name: &str, image: &Image4) {
+    let floats: Vec<f32> = image.data.iter().flatten().copied().collect();
+    let buffer = image::Rgba32FImage::from_raw(image.width, image.height, floats)
+        .expect("image size matches its data");
+    let path = repo(&format!("tests/golden/{name}.exr"));
+    std::fs::create_dir_all(path.parent().expect("golden folder")).expect("create tests/golden");
+    image::DynamicImage::ImageRgba32F(buffer)
+        .save(&path)
+        .expect("write the golden image");
+}
+
+#[test]
+fn default_scene_matches_its_golden_images() {
+    let Some(s) = session("pipelines/rsm.ron", "assets/scenes/cornell_box.ron") else {
+        return;
+    };
+    let (renderer, _) = s.render(&request(&s, SIZE, &[])).expect("frame renders");
+    let update = std::env::var("BOUNCE_UPDATE_GOLDEN").is_ok_and(|v| v == "1");
+    for name in ["hdr", "direct", "indirect"] {
+        let image = image4(read(&s, &renderer, name));
+        let everything = vec![true; image.data.len()];
+        // Not blank: a golden of a black frame would pass against a black frame.
+        let mean = mean_rgb(&image, &everything).expect("non-empty image");
+        assert!(
+            mean.iter().all(|c| *c > 1e-4),
+            "`{name}` is (nearly) black: {mean:?}"
+        );
+        if update {
+            save_golden(name, &image);
+            continue;
+        }
+        let golden = load_golden(name).unwrap_or_else(|| {
+            panic!("tests/golden/{name}.exr is missing: run with BOUNCE_UPDATE_GOLDEN=1")
+        });
+        let error = relative_rmse(&image, &golden, &everything).expect("same size as the golden");
+        // Same shaders on the same device give the same image up to float reordering; 1% leaves
+        // room for another driver's transcendental functions, not for a changed estimator.
+        assert!(
+            error < 0.01,
+            "`{name}` differs from its golden image: relative RMSE {error:.4}"
+        );
+    }
+}

@@ -1,0 +1,156 @@
+//! End-to-end calibration on the GPU: a receiver above the centre of a lit square gets the
+//! irradiance of the closed form (RADIOMETRY.md, "Closed forms for tests") from the whole RSM.
+//!
+//! This exercises everything between the light and the number: the orthographic fit, the RSM
+//! raster, the flux normalisation (`rho * E_L / max E_L`, times `A_t * max E_L` in the gather),
+//! the 1/pi of the Lambertian emitter and the receiver's rho/pi.
+
+mod common;
+
+use bounce::session::{FrameRequest, Session};
+use bounce_gpu::GpuOptions;
+use bounce_reference::square_irradiance;
+use bounce_scene::glam::Vec3;
+use bounce_scene::{
+    Bounds, Camera, DirectionalLight, Draw, Light, LoadStats, Material, Mesh, Scene,
+};
+use common::{read, repo};
+
+const HALF_SIDE: f32 = 1.0;
+const FLOOR_ALBEDO: f32 = 0.5;
+/// Half the side of the receiver: small, so the patch it hides from the light is negligible
+/// (about 0.02% of the irradiance at the heights below).
+const RECEIVER: f32 = 0.01;
+
+fn quad(positions: &mut Vec<[f32; 3]>, normals: &mut Vec<[f32; 3]>, y: f32, half: f32, n: f32) {
+    for (x, z) in [
+        (-half, -half),
+        (half, -half),
+        (half, half),
+        (-half, -half),
+        (half, half),
+        (-half, half),
+    ] {
+        positions.push([x, y, z]);
+        normals.push([0.0, n, 0.0]);
+    }
+}
+
+fn square_scene(height: f32) -> Scene {
+    let (mut positions, mut normals) = (Vec::new(), Vec::new());
+    quad(&mut positions, &mut normals, 0.0, HALF_SIDE, 1.0);
+    quad(&mut positions, &mut normals, height, RECEIVER, -1.0);
+    let count = positions.len() as u32;
+    let mesh = Mesh {
+        uvs: vec![[0.0, 0.0]; positions.len()],
+        indices: (0..count).collect(),
+        draws: vec![
+            Draw {
+                first_index: 0,
+                index_count: 6,
+                material: 0,
+            },
+            Draw {
+                first_index: 6,
+                index_count: 6,
+                material: 1,
+            },
+        ],
+        positions,
+        normals,
+    };
+    let material = |name: &str, rho: f32| Material {
+        name: name.to_owned(),
+        albedo: [rho; 3],
+        albedo_texture: None,
+    };
+    let bounds = Bounds::new(
+        Vec3::new(-HALF_SIDE, 0.0, -HALF_SIDE),
+        Vec3::new(HALF_SIDE, height, HALF_SIDE),
+    );
+    Scene {
+        mesh,
+        materials: vec![material("floor", FLOOR_ALBEDO), material("receiver", 1.0)],
+        stats: LoadStats::default(),
+        bounds: Some(bounds),
+        // From below the receiver and to the side, looking up at its downward face.
+        camera: Camera {
+            position: Vec3::new(1.5, 0.3 * height, 0.0),
+            target: Vec3::new(0.0, height, 0.0),
+            up: Vec3::Y,
+            fov_y_degrees: 2.0,
+        },
+        lights: vec![Light::Directional(DirectionalLight {
+            direction: Vec3::new(0.0, -1.0, 0.0),
+            irradiance: Vec3::ONE,
+            indirect: true,
+        })],
+        source: repo("tests/gpu_closed_form.rs"),
+    }
+}
+
+#[test]
+fn receiver_above_a_lit_square_matches_the_closed_form() {
+    for height in [0.5f32, 1.0] {
+        let session = match Session::new(
+            &repo("pipelines/rsm.ron"),
+            square_scene(height),
+            &GpuOptions::default(),
+        ) {
+            Ok(s) => s,
+            Err(e) => {
+                assert!(
+                    std::env::var("BOUNCE_REQUIRE_GPU").as_deref() != Ok("1"),
+                    "BOUNCE_REQUIRE_GPU=1 but no GPU session: {e:#}"
+                );
+                eprintln!("SKIPPED GPU TEST: {e:#}");
+                return;
+            }
+        };
+        let decls = &session.graph.loaded.pipeline.parameters;
+        let mut params = session.default_params();
+        // "full" with a radius beyond the RSM's diagonal: every texel, the whole-RSM sum.
+        for set in ["rsm.sampler=full", "rsm.radius=200", "rsm.size=128"] {
+            params.set_assignment(decls, set).expect("valid parameter");
+        }
+        let request = FrameRequest {
+            view: None,
+            size: (48, 48),
+            params,
+            keep_all: true,
+        };
+        let (renderer, _) = session.render(&request).expect("frame renders");
+        let normal = read(&session, &renderer, "gbuffer.normal");
+        let position = read(&session, &renderer, "gbuffer.position");
+        let indirect = read(&session, &renderer, "indirect");
+        let receiver: Vec<usize> = (0..normal.data.len())
+            .filter(|&i| position.data[i][3] > 0.5 && normal.data[i][1] < -0.9)
+            .collect();
+        assert!(
+            receiver.len() > 20,
+            "the camera sees only {} receiver pixels",
+            receiver.len()
+        );
+        // L = rho / pi * E with the receiver's rho = 1 and strength 1.
+        let measured = receiver
+            .iter()
+            .map(|&i| f64::from(indirect.data[i][0]) * std::f64::consts::PI)
+            .sum::<f64>()
+            / receiver.len() as f64;
+        let expected = square_irradiance(
+            f64::from(FLOOR_ALBEDO),
+            1.0,
+            f64::from(HALF_SIDE),
+            f64::from(height),
+        );
+        let error = (measured - expected).abs() / expected;
+        eprintln!(
+            "h = {height}: E = {measured:.5}, closed form {expected:.5}, error {:.3}%",
+            error * 100.0
+        );
+        assert!(
+            error < 0.02,
+            "h = {height}: E = {measured} against the closed form {expected}"
+        );
+    }
+}

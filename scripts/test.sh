@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The whole test suite. Installs what the tests need where it is missing (Debian, as root):
-# Mesa's lavapipe, a Vulkan device on the CPU, so the GPU tests run on any machine.
+# Mesa's lavapipe, a Vulkan device on the CPU, so the GPU tests run on any machine, and Xvfb,
+# the X server the viewer tests start when DISPLAY is unset.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 missing=()
-for pkg in mesa-vulkan-drivers; do
+for pkg in mesa-vulkan-drivers xvfb; do
     dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 if [ ${#missing[@]} -gt 0 ]; then

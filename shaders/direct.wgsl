@@ -25,18 +25,35 @@ struct ShadowParams {
 
 const PI: f32 = 3.14159265358979;
 
-// Fraction of the PCF footprint that sees the light. Biases are in texels of the shadow map,
-// converted to light-space depth, so they scale with the scene and the map resolution.
+// Fraction of the PCF footprint that sees the light.
+//
+// The receiver is looked up at x + delta * n (normal offset), not at x. A plane tilted by theta
+// from the light gets deeper by tan(theta) texels of depth per texel across the map, so the PCF
+// taps r + 1/2 texels away see the receiver's own surface that much deeper than x; a fixed depth
+// bias large enough for grazing light would detach every shadow from its caster, and one capped
+// below it leaves acne on every grazing surface. Offsetting by delta along n moves the lookup
+// delta cos(theta) towards the light and delta sin(theta) sideways, a margin of delta / cos(theta)
+// at the centre and delta / cos(theta) - (r + 1/2) t tan(theta) at the outermost tap, which is
+// positive for delta > (r + 1/2) t sin(theta) at every angle: delta = (r + 1/2 + slope_bias) t
+// sin(theta), t the larger side of a texel. The constant bias (texels of depth) covers rounding.
+// Every length is a texel of this map, so the tests scale with the scene and the resolution.
 fn visibility(x: vec3<f32>, n: vec3<f32>, cos_theta: f32) -> f32 {
-    let clip = light.view_proj * vec4<f32>(x, 1.0);
-    let ndc = clip.xyz / clip.w;
     let size = vec2<i32>(textureDimensions(shadow_map));
-    let st = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * vec2<f32>(size);
-    let tan_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0)) / max(cos_theta, 0.1);
-    let bias_texels = params.shadow_bias + params.shadow_slope_bias * tan_theta;
-    let depth = ndc.z - bias_texels * light.texel_size / light.depth_range;
-    let centre = vec2<i32>(floor(st));
+    let fsize = vec2<f32>(size);
+    // The world size of a texel: the light's projection is orthographic, ndc = M x + b, and
+    // a texel spans 2 / size of NDC along rows 0 and 1 of M.
+    let vp = light.view_proj;
+    let row_x = length(vec3<f32>(vp[0].x, vp[1].x, vp[2].x));
+    let row_y = length(vec3<f32>(vp[0].y, vp[1].y, vp[2].y));
+    let texel = max(2.0 / (row_x * fsize.x), 2.0 / (row_y * fsize.y));
+    let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
     let r = params.shadow_pcf_radius;
+    let offset = (f32(r) + 0.5 + params.shadow_slope_bias) * texel * sin_theta;
+    let clip = vp * vec4<f32>(x + offset * n, 1.0);
+    let ndc = clip.xyz / clip.w;
+    let st = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * fsize;
+    let depth = ndc.z - params.shadow_bias * light.texel_size / light.depth_range;
+    let centre = vec2<i32>(floor(st));
     var lit = 0.0;
     var taps = 0.0;
     for (var dy = -r; dy <= r; dy++) {

@@ -2,6 +2,7 @@
 
 struct Camera {
     view_proj: mat4x4<f32>,
+    position: vec4<f32>,
 }
 @group(0) @binding(0) var<uniform> camera: Camera;
 
@@ -46,10 +47,22 @@ struct GBuffer {
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> GBuffer {
     // The albedo map is an sRGB texture: sampling returns linear reflectance.
     let albedo = material.albedo.rgb * textureSample(albedo_map, albedo_sampler, in.uv).rgb;
-    // Surfaces are two-sided: a single-sided quad seen from behind still shades sensibly.
-    var n = normalize(in.normal);
-    if !front {
-        n = -n;
+    // The interpolated normal, or the triangle's own where it has no direction: vertex normals
+    // can be zero or NaN in a mesh built in code, and opposite vertex normals interpolate through
+    // zero. The geometric normal is taken in uniform control flow (derivatives need it), oriented
+    // like the interpolated one would be: towards the front side.
+    let geometric = cross(dpdx(in.world), dpdy(in.world));
+    let to_eye = camera.position.xyz - in.world;
+    let n_geo = normalize(select(geometric, -geometric, dot(geometric, to_eye) < 0.0));
+    let len2 = dot(in.normal, in.normal);
+    // Normals are unit length (or nearly) when valid: 1e-12 is a dimensionless threshold.
+    var n = n_geo;
+    if len2 > 1e-12 && len2 < 3.0e38 {
+        n = in.normal * inverseSqrt(len2);
+        // Surfaces are two-sided: a single-sided quad seen from behind still shades sensibly.
+        if !front {
+            n = -n;
+        }
     }
     var out: GBuffer;
     out.albedo = vec4<f32>(albedo, 1.0);

@@ -5,6 +5,9 @@
 //   E_p = Phi_p * max(0, n_p . (x - x_p)) * max(0, n . (x_p - x)) / (pi * max(d^2, c^2)^2)
 //   L_ind = strength * rho / pi * S, where S estimates the sum of E_p over the texels within
 //   `radius` texels of x's RSM coordinate, c = clamp_k * texel size (RADIOMETRY.md).
+// Samplers: paper (0), unbiased (1), full (2), whole (3, every texel: a reference, slow),
+// rotated (4, unbiased with a per-pixel Cranley-Patterson rotation), hammersley (5, the N-point
+// Hammersley set with the unbiased weights, rotated per pixel). The pixel is the invocation's id.
 
 struct Light {
     view_proj: mat4x4<f32>,
@@ -31,9 +34,14 @@ struct RsmParams {
 @group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
 
 const PI: f32 = 3.14159265358979;
+// The option indices of `rsm.sampler` (bounce_reference::Sampler::ALL, in that order).
 const SAMPLER_PAPER: u32 = 0u;
 const SAMPLER_UNBIASED: u32 = 1u;
 const SAMPLER_FULL: u32 = 2u;
+const SAMPLER_WHOLE: u32 = 3u;
+const SAMPLER_ROTATED: u32 = 4u;
+const SAMPLER_HAMMERSLEY: u32 = 5u;
+const MASK_24: u32 = 0xFFFFFFu;
 
 // PCG hash (Jarzynski & Olano 2020); the CPU reference uses the same, bit for bit.
 fn pcg_hash(v: u32) -> u32 {
@@ -42,9 +50,27 @@ fn pcg_hash(v: u32) -> u32 {
     return (word >> 22u) ^ word;
 }
 
-// A uniform number in [0, 1) with 24 bits, exactly representable in f32.
-fn xi(i: u32, dim: u32) -> f32 {
-    return f32(pcg_hash(2u * i + dim) >> 8u) * (1.0 / 16777216.0);
+// A 24-bit integer as a number in [0, 1), exactly representable in f32.
+fn unit(bits: u32) -> f32 {
+    return f32(bits) * (1.0 / 16777216.0);
+}
+
+// The sequence's 24-bit values: xi(i, dim) = unit(pcg_hash(2i + dim) >> 8).
+fn sequence_bits(i: u32) -> vec2<u32> {
+    return vec2<u32>(pcg_hash(2u * i) >> 8u, pcg_hash(2u * i + 1u) >> 8u);
+}
+
+// Cranley-Patterson rotation of the pixel (rotated, hammersley), 24 bits per dimension.
+fn pixel_rotation(pixel: vec2<u32>) -> vec2<u32> {
+    let seed = pcg_hash(pixel.x + pcg_hash(pixel.y));
+    return vec2<u32>(pcg_hash(seed) >> 8u, pcg_hash(seed + 1u) >> 8u);
+}
+
+// Point i of the N-point Hammersley set: floor((i + 0.5) / N * 2^24) exactly, with q = 2^23 / N
+// and m = 2^23 % N, and the base-2 radical inverse of i.
+fn hammersley_bits(i: u32, count: u32, q: u32, m: u32) -> vec2<u32> {
+    let odd = 2u * i + 1u;
+    return vec2<u32>(odd * q + (odd * m) / count, reverseBits(i) >> 8u);
 }
 
 // Irradiance at (x, n) from the RSM texel p, with the 1/d^2 singularity clamped.
@@ -61,26 +87,22 @@ fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c
     let d2 = dot(d, d);
     let num = max(0.0, dot(np, d)) * max(0.0, dot(n, -d));
     let m = max(d2, c2);
-    let denom = PI * m * m;
-    if !(denom > 0.0) {
+    if !(m > 0.0) {
         return vec3<f32>(0.0);
     }
     // Phi_p = stored * A_t * flux_scale (see rsm.wgsl).
     let phi = textureLoad(rsm_flux, p, 0).rgb * (light.texel_area * light.flux_scale);
-    return phi * (num / denom);
+    // (num / m) / (pi m), never m^2: num <= d2 <= m, so no intermediate leaves f32's range for
+    // any distance whose square is finite (m^2 overflows beyond 1.8e9 units, underflows below 3e-10).
+    return phi * ((num / m) / (PI * m));
 }
 
-@compute @workgroup_size(8, 8, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = textureDimensions(out_indirect);
-    if id.x >= size.x || id.y >= size.y {
-        return;
-    }
-    let pixel = vec2<i32>(id.xy);
+// The gather at G-buffer pixel `id` (inside the image): (L_ind, 1), or 0 on the background.
+fn gather(id: vec2<u32>) -> vec4<f32> {
+    let pixel = vec2<i32>(id);
     let position = textureLoad(g_position, pixel, 0);
     if position.w < 0.5 {
-        textureStore(out_indirect, pixel, vec4<f32>(0.0));
-        return;
+        return vec4<f32>(0.0);
     }
     let x = position.xyz;
     // Normals are used as stored (unit length from the G-buffer and RSM passes), as the reference does.
@@ -98,7 +120,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     var sum = vec3<f32>(0.0);
     // Behind the light, or a projection that overflowed: no RSM coordinate, no indirect light.
     let has_coordinate = clip.w > 0.0 && all(abs(st) < vec2<f32>(3.0e38));
-    if has_coordinate && params.rsm_sampler == SAMPLER_FULL {
+    let sampler = params.rsm_sampler;
+    if sampler == SAMPLER_WHOLE {
+        // Every texel of the map, row by row: the converged reference (slow: reference only).
+        for (var ty = 0; ty < rsm_size.y; ty++) {
+            for (var tx = 0; tx < rsm_size.x; tx++) {
+                sum += texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2);
+            }
+        }
+    } else if has_coordinate && sampler == SAMPLER_FULL {
         let lo = max(vec2<i32>(floor(st - vec2<f32>(r))), vec2<i32>(0));
         let hi = min(vec2<i32>(floor(st + vec2<f32>(r))), rsm_size - 1);
         for (var ty = lo.y; ty <= hi.y; ty++) {
@@ -111,10 +141,22 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             }
         }
     } else if has_coordinate {
-        let unbiased = params.rsm_sampler == SAMPLER_UNBIASED;
+        // Paper and unbiased share one pattern for all pixels (no rotation); rotated and
+        // hammersley rotate theirs by a hash of the pixel. All but paper use the unbiased weights.
+        let unbiased = sampler != SAMPLER_PAPER;
+        let hammersley = sampler == SAMPLER_HAMMERSLEY;
+        let per_pixel = sampler == SAMPLER_ROTATED || hammersley;
+        let rotation = select(vec2<u32>(0u), pixel_rotation(id), per_pixel);
+        let q = 8388608u / count;
+        let m = 8388608u % count;
         for (var i = 0u; i < count; i++) {
-            let xi1 = xi(i, 0u);
-            let angle = 6.2831855 * xi(i, 1u);
+            var bits = sequence_bits(i);
+            if hammersley {
+                bits = hammersley_bits(i, count, q, m);
+            }
+            bits = (bits + rotation) & vec2<u32>(MASK_24);
+            let xi1 = unit(bits.x);
+            let angle = 6.2831855 * unit(bits.y);
             let offset = (r * xi1) * vec2<f32>(sin(angle), cos(angle));
             let p = vec2<i32>(floor(st + offset));
             let weight = select(xi1 * xi1, 2.0 * PI * r * r * xi1, unbiased);
@@ -128,5 +170,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     let radiance = params.rsm_strength * rho / PI * sum;
-    textureStore(out_indirect, pixel, vec4<f32>(radiance, 1.0));
+    return vec4<f32>(radiance, 1.0);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = textureDimensions(out_indirect);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    textureStore(out_indirect, vec2<i32>(id.xy), gather(id.xy));
 }

@@ -52,8 +52,15 @@ struct RsmTexel {
 @fragment
 fn fs_main(in: VertexOut) -> RsmTexel {
     let albedo = material.albedo.rgb * textureSample(albedo_map, albedo_sampler, in.uv).rgb;
+    // The interpolated normal, or the triangle's own where it has no direction (zero or NaN
+    // vertex normals, opposite ones interpolating through zero; see gbuffer.wgsl).
+    let geometric = cross(dpdx(in.world), dpdy(in.world));
+    let len2 = dot(in.normal, in.normal);
+    var n = normalize(geometric);
+    if len2 > 1e-12 && len2 < 3.0e38 {
+        n = in.normal * inverseSqrt(len2);
+    }
     // The lit side is the side facing the light, whatever the winding.
-    var n = normalize(in.normal);
     if dot(n, light.direction.xyz) < 0.0 {
         n = -n;
     }

@@ -27,6 +27,11 @@ enum Command {
     Graph(commands::graph::GraphArgs),
     /// Render a scene through a pipeline to PNG or EXR (no arguments: the default scene).
     Render(commands::render::RenderArgs),
+    /// Measure what accuracy costs in time: a grid of settings, timed and compared with
+    /// references; writes CSV, Markdown and a PNG plot with the Pareto front.
+    Sweep(commands::sweep::SweepArgs),
+    /// Open the interactive viewer: the pipeline's panel, debug views, hot reload.
+    View(commands::view::ViewArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +41,8 @@ fn main() -> ExitCode {
         Command::Plan(args) => commands::plan::run(args),
         Command::Graph(args) => commands::graph::run(args),
         Command::Render(args) => commands::render::run(args),
+        Command::Sweep(args) => commands::sweep::run(args),
+        Command::View(args) => commands::view::run(args),
     };
     match result {
         Ok(code) => code,

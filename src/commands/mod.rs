@@ -2,3 +2,7 @@ pub mod check;
 pub mod graph;
 pub mod plan;
 pub mod render;
+// The sweep keys its caches by tuples of settings; naming each tuple type would not make it clearer.
+#[allow(clippy::type_complexity, clippy::map_entry)]
+pub mod sweep;
+pub mod view;

@@ -81,6 +81,10 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
         bail!("{}: a pipeline is a .ron file", pipeline.display());
     }
+    // The pipeline and the `--set` values are checked before the device is opened, so a typo is
+    // reported as itself on any machine, with or without a GPU.
+    let graph = bounce_graph::load_graph(&pipeline).map_err(|e| anyhow::anyhow!("{e}"))?;
+    crate::load::params(&graph, &args.sets)?;
     let session = Session::new(
         &pipeline,
         scene,

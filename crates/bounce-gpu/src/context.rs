@@ -97,11 +97,22 @@ impl Gpu {
         )
     }
 
-    /// Runs `f` inside a validation error scope and reports any error it raised.
+    /// Runs `f` inside a validation and an out-of-memory error scope and reports any error it
+    /// raised. Without the second scope an allocation failure would only surface later, as a
+    /// validation error on whatever used the invalid object.
     pub fn scoped<T>(&self, context: &str, f: impl FnOnce() -> T) -> Result<T, GpuError> {
-        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = f();
-        match pollster::block_on(scope.pop()) {
+        let invalid = pollster::block_on(validation.pop());
+        let out_of_memory = pollster::block_on(memory.pop());
+        if let Some(e) = out_of_memory {
+            return Err(GpuError::OutOfMemory {
+                context: context.to_owned(),
+                message: e.to_string(),
+            });
+        }
+        match invalid {
             None => Ok(value),
             Some(e) => Err(GpuError::Validation {
                 context: context.to_owned(),

@@ -21,6 +21,10 @@ pub enum GpuError {
         height: u32,
         limit: u32,
     },
+    /// The device could not allocate memory (a texture of a size the device accepts, but too
+    /// large for the memory it has).
+    #[error("out of GPU memory while {context}: {message}")]
+    OutOfMemory { context: String, message: String },
     #[error("cannot read back `{resource}`: {reason}")]
     Readback { resource: String, reason: String },
     #[error("the frame's input is not usable: {0}")]

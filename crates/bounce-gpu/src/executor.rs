@@ -93,33 +93,46 @@ impl Renderer {
                 });
             }
         }
-        let (textures, views) = gpu.scoped("creating the plan's textures", || {
-            let textures: Vec<wgpu::Texture> = plan
-                .physical
+        // One texture at a time, each in its own error scope, so that a refusal (most often
+        // memory: a map the device accepts by size but cannot hold) names the texture.
+        let mut textures = Vec::with_capacity(plan.physical.len());
+        for (i, p) in plan.physical.iter().enumerate() {
+            let names: Vec<&str> = p
+                .residents
                 .iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    gpu.device.create_texture(&wgpu::TextureDescriptor {
-                        label: Some(&format!("t{i}")),
-                        size: wgpu::Extent3d {
-                            width: p.desc.width,
-                            height: p.desc.height,
-                            depth_or_array_layers: 1,
-                        },
-                        mip_level_count: 1,
-                        sample_count: 1,
-                        dimension: wgpu::TextureDimension::D2,
-                        format: formats::texture_format(p.desc.format),
-                        usage: formats::texture_usage(p.usage),
-                        view_formats: &[],
-                    })
-                })
+                .map(|&r| graph.resources[r].name.as_str())
                 .collect();
-            let views: Vec<wgpu::TextureView> = textures
+            let context = format!(
+                "allocating texture `{}` ({}x{} {:?}, {})",
+                names.join(", "),
+                p.desc.width,
+                p.desc.height,
+                p.desc.format,
+                bounce_graph::plan::format_bytes(p.desc.bytes()),
+            );
+            let texture = gpu.scoped(&context, || {
+                gpu.device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(&format!("t{i} {}", names.join(", "))),
+                    size: wgpu::Extent3d {
+                        width: p.desc.width,
+                        height: p.desc.height,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: formats::texture_format(p.desc.format),
+                    usage: formats::texture_usage(p.usage),
+                    view_formats: &[],
+                })
+            })?;
+            textures.push(texture);
+        }
+        let views = gpu.scoped("creating the plan's texture views", || {
+            textures
                 .iter()
                 .map(|t| t.create_view(&Default::default()))
-                .collect();
-            (textures, views)
+                .collect::<Vec<wgpu::TextureView>>()
         })?;
         let scene = gpu.scoped("uploading the scene", || {
             SceneBuffers::new(gpu, mesh, materials)

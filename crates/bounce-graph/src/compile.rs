@@ -132,6 +132,21 @@ pub fn texture_descs(
                         })?;
                     (side, side)
                 }
+                Size::OutputDiv(p) => {
+                    let divisor = options.params.int(p).unwrap_or(0);
+                    let divisor =
+                        u32::try_from(divisor)
+                            .ok()
+                            .filter(|d| *d >= 1)
+                            .ok_or_else(|| GraphError::BadResource {
+                                location: graph.loaded.source.locate_key("resources", &r.name),
+                                resource: r.name.clone(),
+                                problem: format!(
+                                    "its size divisor `{p}` = {divisor} is not at least 1"
+                                ),
+                            })?;
+                    (ow.div_ceil(divisor).max(1), oh.div_ceil(divisor).max(1))
+                }
             };
             Ok(Some(TextureDesc {
                 format: *format,

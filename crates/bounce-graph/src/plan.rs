@@ -107,12 +107,17 @@ pub struct PhysicalTexture {
 }
 
 impl Plan {
+    /// Saturating, like [`TextureDesc::bytes`].
     pub fn bytes_pooled(&self) -> u64 {
-        self.physical.iter().map(|p| p.desc.bytes()).sum()
+        self.physical
+            .iter()
+            .fold(0, |sum, p| sum.saturating_add(p.desc.bytes()))
     }
 
     pub fn bytes_unpooled(&self) -> u64 {
-        self.textures.iter().map(|t| t.desc.bytes()).sum()
+        self.textures
+            .iter()
+            .fold(0, |sum, t| sum.saturating_add(t.desc.bytes()))
     }
 
     /// The physical texture holding `resource` as readers see it, if it is part of this frame.

@@ -13,8 +13,12 @@ pub struct TextureDesc {
 }
 
 impl TextureDesc {
+    /// Saturating: two u32 sides of 16-byte texels can exceed u64 (`--size 4294967295x4294967295`
+    /// panicked with an overflow here); such a texture is refused by the device anyway.
     pub fn bytes(&self) -> u64 {
-        u64::from(self.width) * u64::from(self.height) * self.format.bytes_per_texel()
+        u64::from(self.width)
+            .saturating_mul(u64::from(self.height))
+            .saturating_mul(self.format.bytes_per_texel())
     }
 }
 

@@ -239,16 +239,22 @@ impl Resolver<'_> {
             Size::Absolute(w, h) if *w == 0 || *h == 0 => {
                 Some(format!("size Absolute({w}, {h}) must not be zero"))
             }
-            Size::Param(p) => match self.param(p) {
+            Size::Param(p) | Size::OutputDiv(p) => match self.param(p) {
                 None => {
                     let e = self.unknown_param(p, Owner::Resource(name), "as the size");
                     self.errors.push(e);
                     None
                 }
-                Some(Parameter::Int { range, .. }) if range.0 < 1 => Some(format!(
-                    "its size parameter `{p}` may be {}, but a texture needs at least 1 texel",
-                    range.0
-                )),
+                Some(Parameter::Int { range, .. }) if range.0 < 1 => Some(match size {
+                    Size::OutputDiv(_) => format!(
+                        "its size divisor `{p}` may be {}, but it must be at least 1",
+                        range.0
+                    ),
+                    _ => format!(
+                        "its size parameter `{p}` may be {}, but a texture needs at least 1 texel",
+                        range.0
+                    ),
+                }),
                 Some(Parameter::Int { .. }) => None,
                 Some(other) => Some(format!(
                     "its size parameter `{p}` is a {}, not an int",

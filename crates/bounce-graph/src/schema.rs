@@ -222,6 +222,9 @@ pub enum Size {
     Absolute(u32, u32),
     /// A square whose side is an integer parameter (the RSM resolution).
     Param(String),
+    /// The output size divided by an integer parameter, rounded up on each axis, so the grid still
+    /// covers every output pixel: `OutputDiv("interp.factor")` at 4 is 320x180 for 1280x720.
+    OutputDiv(String),
 }
 
 /// A pass, as declared. All kinds share `name`, `shader`, `writes`, `bind` and the conditions.

@@ -5,7 +5,7 @@
 
 use glam::{DVec3, Vec2};
 
-use crate::pattern::{WeightedSample, stochastic_pattern};
+use crate::pattern::{PerPixelPattern, WeightedSample, stochastic_pattern};
 use crate::{GatherParams, Sampler};
 
 /// The texels a sampler sums over, fixed for a whole gather.
@@ -13,6 +13,8 @@ use crate::{GatherParams, Sampler};
 pub enum Footprint {
     /// Texel `floor(st + offset_i)` with weight `weight_i`.
     Samples(Vec<WeightedSample>),
+    /// Like `Samples`, with the samples of the pixel being gathered (a per-pixel rotation).
+    PerPixel(PerPixelPattern),
     /// Every texel whose centre lies within `radius` texels of `st`, weight 1.
     Disk { radius: f32 },
     /// Every texel of the map, weight 1; `st` is not used.
@@ -26,6 +28,14 @@ impl Footprint {
             Sampler::Paper | Sampler::Unbiased => Footprint::Samples(
                 stochastic_pattern(params.sampler, params.vpl_count, params.radius_texels)
                     .unwrap_or_default(),
+            ),
+            Sampler::Rotated | Sampler::Hammersley => Footprint::PerPixel(
+                PerPixelPattern::new(params.sampler, params.vpl_count, params.radius_texels)
+                    .unwrap_or_else(|| PerPixelPattern {
+                        base: Vec::new(),
+                        radius_texels: params.radius_texels,
+                        scale: 0.0,
+                    }),
             ),
             Sampler::Full => Footprint::Disk {
                 radius: params.radius_texels,
@@ -42,8 +52,23 @@ impl Footprint {
     /// - Disk: texels `i` in `max(0, floor(st.x - r)) ..= min(width - 1, floor(st.x + r))` (likewise
     ///   `j`), row by row, kept when `(i + 0.5 - st.x)^2 + (j + 0.5 - st.y)^2 <= r^2` in f32.
     /// - Whole: all texels, row by row.
+    ///
+    /// A per-pixel footprint uses the samples of pixel `(0, 0)` here; see [`Footprint::sum_at`].
     pub fn sum(
         &self,
+        st: Option<Vec2>,
+        width: u32,
+        height: u32,
+        integrand: impl FnMut(i64, i64) -> DVec3,
+    ) -> DVec3 {
+        self.sum_at([0, 0], st, width, height, integrand)
+    }
+
+    /// [`Footprint::sum`] for the receiver seen by G-buffer pixel `pixel` (which only the per-pixel
+    /// footprints look at).
+    pub fn sum_at(
+        &self,
+        pixel: [u32; 2],
         st: Option<Vec2>,
         width: u32,
         height: u32,
@@ -53,9 +78,13 @@ impl Footprint {
         match (self, st) {
             (Footprint::Samples(samples), Some(st)) => {
                 for sample in samples {
-                    let p = st + sample.offset;
-                    // `as` saturates like WGSL's f32 -> i32; a saturated texel is off the map.
-                    let (tx, ty) = (p.x.floor() as i64, p.y.floor() as i64);
+                    let (tx, ty) = sample_texel(st, sample.offset);
+                    total += sample.weight * integrand(tx, ty);
+                }
+            }
+            (Footprint::PerPixel(pattern), Some(st)) => {
+                for sample in pattern.samples(pixel[0], pixel[1]) {
+                    let (tx, ty) = sample_texel(st, sample.offset);
                     total += sample.weight * integrand(tx, ty);
                 }
             }
@@ -80,10 +109,17 @@ impl Footprint {
                     }
                 }
             }
-            (Footprint::Samples(_) | Footprint::Disk { .. }, None) => {}
+            (Footprint::Samples(_) | Footprint::PerPixel(_) | Footprint::Disk { .. }, None) => {}
         }
         total
     }
+}
+
+/// `floor(st + offset)` in f32, as integer texel coordinates. `as` saturates like WGSL's
+/// f32 -> i32; a saturated texel is off the map.
+fn sample_texel(st: Vec2, offset: Vec2) -> (i64, i64) {
+    let p = st + offset;
+    (p.x.floor() as i64, p.y.floor() as i64)
 }
 
 /// `max(0, floor(c - r)) ..= min(size - 1, floor(c + r))`; empty (`lo > hi`) when the disk misses

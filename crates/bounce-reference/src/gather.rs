@@ -64,14 +64,26 @@ impl<'a> Gatherer<'a> {
         self.c2
     }
 
-    /// `S`, the irradiance (W/m^2, rgb) at world point `x` with normal `n`.
+    /// `S`, the irradiance (W/m^2, rgb) at world point `x` with normal `n`. A per-pixel sampler
+    /// (rotated, hammersley) uses the pattern of pixel `(0, 0)`: see [`Self::irradiance_at_pixel`].
     pub fn irradiance_at(&self, x: Vec3, n: Vec3) -> [f64; 3] {
-        self.irradiance(x, n).to_array()
+        self.irradiance([0, 0], x, n).to_array()
     }
 
-    /// `L_ind = strength * rho / pi * S` for a receiver of albedo `rho`.
+    /// `S` at world point `x` with normal `n`, seen by G-buffer pixel `pixel` (the pixel sets the
+    /// rotation of the per-pixel samplers; the others ignore it).
+    pub fn irradiance_at_pixel(&self, pixel: [u32; 2], x: Vec3, n: Vec3) -> [f64; 3] {
+        self.irradiance(pixel, x, n).to_array()
+    }
+
+    /// `L_ind = strength * rho / pi * S` for a receiver of albedo `rho` (pixel `(0, 0)`).
     pub fn radiance_at(&self, rho: Vec3, x: Vec3, n: Vec3) -> [f64; 3] {
-        self.radiance(rho, x, n).to_array()
+        self.radiance([0, 0], rho, x, n).to_array()
+    }
+
+    /// `L_ind` for a receiver of albedo `rho` seen by G-buffer pixel `pixel`.
+    pub fn radiance_at_pixel(&self, pixel: [u32; 2], rho: Vec3, x: Vec3, n: Vec3) -> [f64; 3] {
+        self.radiance(pixel, rho, x, n).to_array()
     }
 
     /// The output texel for G-buffer texel `(px, py)`: `(L_ind, 1)` on geometry
@@ -88,7 +100,7 @@ impl<'a> Gatherer<'a> {
         if !is_geometry(position.w) {
             return [0.0; 4];
         }
-        let l = self.radiance(albedo.xyz(), position.xyz(), normal.xyz());
+        let l = self.radiance([px, py], albedo.xyz(), position.xyz(), normal.xyz());
         [l.x as f32, l.y as f32, l.z as f32, 1.0]
     }
 
@@ -102,17 +114,17 @@ impl<'a> Gatherer<'a> {
         ))
     }
 
-    fn irradiance(&self, x: Vec3, n: Vec3) -> DVec3 {
+    fn irradiance(&self, pixel: [u32; 2], x: Vec3, n: Vec3) -> DVec3 {
         let (width, height) = (self.rsm.width(), self.rsm.height());
         let st = rsm_coordinate(&self.light, width, height, x);
-        self.footprint.sum(st, width, height, |tx, ty| {
+        self.footprint.sum_at(pixel, st, width, height, |tx, ty| {
             PixelLight::from_rsm(self.rsm, tx, ty)
                 .map_or(DVec3::ZERO, |vpl| vpl.irradiance_at(x, n, self.c2))
         })
     }
 
-    fn radiance(&self, rho: Vec3, x: Vec3, n: Vec3) -> DVec3 {
-        f64::from(self.params.strength) * rho.as_dvec3() / PI * self.irradiance(x, n)
+    fn radiance(&self, pixel: [u32; 2], rho: Vec3, x: Vec3, n: Vec3) -> DVec3 {
+        f64::from(self.params.strength) * rho.as_dvec3() / PI * self.irradiance(pixel, x, n)
     }
 }
 
@@ -127,7 +139,7 @@ pub fn gather(
 }
 
 /// `S` at a single receiver (world position `x`, normal `n`); for many receivers build a
-/// [`Gatherer`] once instead.
+/// [`Gatherer`] once instead. Per-pixel samplers use pixel `(0, 0)`'s rotation.
 pub fn gather_irradiance_at(
     rsm: &Rsm,
     light: &LightSpace,
@@ -138,7 +150,7 @@ pub fn gather_irradiance_at(
     Ok(Gatherer::new(rsm, light, params)?.irradiance_at(x, n))
 }
 
-/// `L_ind` at a single receiver of albedo `rho`.
+/// `L_ind` at a single receiver of albedo `rho` (per-pixel samplers: pixel `(0, 0)`).
 pub fn gather_radiance_at(
     rsm: &Rsm,
     light: &LightSpace,

@@ -20,8 +20,11 @@
 //! - Light space: `VP` (world to clip, the matrix that rendered the RSM, wgpu conventions: NDC y
 //!   up, z in [0, 1]) and `texel_area` = `A_t`, the world area of one texel perpendicular to the
 //!   light.
-//! - Parameters: `sampler`, `N` = `vpl_count` (>= 1 for paper and unbiased), `r` =
-//!   `radius_texels` (>= 0), `strength`, `k` = `clamp_k` (>= 0; 0 turns the clamp off).
+//! - Parameters: `sampler`, `N` = `vpl_count` (>= 1 for the stochastic samplers paper, unbiased,
+//!   rotated and hammersley; <= 46340 for hammersley), `r` = `radius_texels` (>= 0), `strength`,
+//!   `k` = `clamp_k` (>= 0; 0 turns the clamp off).
+//! - The pixel `(px, py)`: the G-buffer texel's integer coordinates (the shader's
+//!   `global_invocation_id.xy`). Only the per-pixel samplers (rotated, hammersley) use it.
 //!
 //! ## Per G-buffer pixel
 //! If `!(position.w > 0.5)` the output is `(0, 0, 0, 0)`. Otherwise, with `x`, `n`, `rho` as above:
@@ -29,29 +32,48 @@
 //! 1. **RSM coordinate** (f32): `clip = VP * vec4(x, 1)`. If `!(clip.w > 0)` there is no
 //!    coordinate. Else `ndc = clip.xyz / clip.w`, `uv = (ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5)`,
 //!    `st = uv * vec2(W, H)`; if `st` is not finite there is no coordinate. Without a coordinate
-//!    the Paper, Unbiased and Full samplers give `S = 0` (Whole does not use `st`).
+//!    the samplers give `S = 0`, except Whole, which does not use `st`.
 //! 2. **Clamp**: `c2 = k^2 * texel_area` (a squared world distance).
 //! 3. **Contribution of RSM texel `p`** at integer coordinates `(i, j)`: 0 if `(i, j)` is outside
 //!    the RSM or `position_p.w < 0.5`. Else
 //!    `d = x - x_p`, `d2 = dot(d, d)`,
-//!    `num = max(0, dot(n_p, d)) * max(0, dot(n, -d))`, `denom = PI * max(d2, c2)^2`,
-//!    `E_p = Phi_p * (num / denom)` if `denom > 0`, else 0.
-//!    (Back-facing and coplanar pairs give `num = 0` exactly; for `c2 > 0` this is never `0/0`.)
-//! 4. **Sequence** (u32 arithmetic wraps):
+//!    `num = max(0, dot(n_p, d)) * max(0, dot(n, -d))`, `m = max(d2, c2)`,
+//!    `E_p = Phi_p * ((num / m) / (PI * m))` if `m > 0`, else 0, in that order: `m^2` is never
+//!    formed (it overflows f32 for distances beyond 1.8e9, where `num / m <= 1` does not).
+//!    (Back-facing pairs give `num = 0` exactly, coplanar ones 0 or a product of two rounding
+//!    errors, about `1e-13 d2`; for `c2 > 0` this is never `0/0`.)
+//! 4. **Sequence** (u32 arithmetic wraps; every value is a 24-bit integer `b`, used as
+//!    `unit(b) = f32(b) * (1.0 / 16777216.0)`, exact in f32):
 //!    ```text
 //!    pcg_hash(v) { state = v * 747796405 + 2891336453;
 //!                  word = ((state >> ((state >> 28) + 4)) ^ state) * 277803737;
 //!                  return (word >> 22) ^ word; }
-//!    xi(i, dim) = f32(pcg_hash(2 * i + dim) >> 8) * (1.0 / 16777216.0)   // exact in f32
-//!    xi1_i = xi(i, 0), xi2_i = xi(i, 1)
+//!    bits(i, dim) = pcg_hash(2 * i + dim) >> 8
+//!    xi(i, dim) = unit(bits(i, dim))
 //!    ```
-//!    The same pattern serves every pixel.
+//!    - paper, unbiased: `xi1_i = xi(i, 0)`, `xi2_i = xi(i, 1)`: the same pattern serves every
+//!      pixel.
+//!    - rotated: the same base points, rotated per pixel (Cranley-Patterson):
+//!      `b_d = (bits(i, d) + rot_d) & 0xFFFFFF`, `xi1_i = unit(b_0)`, `xi2_i = unit(b_1)`, with
+//!      ```text
+//!      seed  = pcg_hash(px + pcg_hash(py))
+//!      rot_d = pcg_hash(seed + d) >> 8          // d = 0, 1
+//!      ```
+//!    - hammersley: the `N`-point Hammersley set, rotated per pixel the same way:
+//!      `b_d = (h_d(i) + rot_d) & 0xFFFFFF` with
+//!      ```text
+//!      q = 8388608 / N, m = 8388608 % N        // 2^23, integer division
+//!      h_0(i) = (2i + 1) * q + ((2i + 1) * m) / N   // = floor((i + 0.5) / N * 2^24), exact
+//!      h_1(i) = reverseBits(i) >> 8            // the base-2 radical inverse of i, 24 bits
+//!      ```
 //! 5. **Sample `i`** (f32, in this order): `angle = 6.2831855 * xi2_i`,
 //!    `offset = (r * xi1_i) * vec2(sin(angle), cos(angle))`, `p = st + offset`,
 //!    `texel_i = vec2<i32>(floor(p))`.
 //! 6. **Samplers**, `S` = irradiance (rgb):
 //!    - `paper`: `S = (3 * PI * r^2 / N) * sum_{i<N} xi1_i^2 * E_p(texel_i)`
-//!    - `unbiased`: `S = (1 / N) * sum_{i<N} (2 * PI * r^2 * xi1_i) * E_p(texel_i)`
+//!    - `unbiased`, `rotated`, `hammersley`:
+//!      `S = (1 / N) * sum_{i<N} (2 * PI * r^2 * xi1_i) * E_p(texel_i)` (the inverse density of
+//!      the polar mapping: unbiased for the disk sum whatever the rotation)
 //!    - `full`: `S = sum of E_p` over the texels `(i, j)` with
 //!      `i` in `max(0, floor(st.x - r)) ..= min(W - 1, floor(st.x + r))`, `j` likewise with `st.y`
 //!      and `H`, kept when `(i + 0.5 - st.x)^2 + (j + 0.5 - st.y)^2 <= r^2` (f32).
@@ -64,7 +86,8 @@
 //! agree to f32 rounding. The GPU's `sin`, `cos`, division and possible FMA contraction are not
 //! correctly rounded, so a sample within an ulp of a texel edge can land in the neighbouring texel
 //! on one side only: compare with [`relative_rmse`] and [`max_relative_error`] under a tolerance,
-//! not bit for bit.
+//! not bit for bit. The sequences and rotations of step 4 are integer arithmetic: the `xi` values
+//! are the same bits on both sides.
 //!
 //! ## Conventions worth knowing
 //! - The validity tests are `position.w > 0.5` (G-buffer) and `position_p.w < 0.5` rejects (RSM),
@@ -78,7 +101,8 @@
 //!
 //! # Map of the crate
 //! - [`image`](Image4), [`inputs`](GBuffer): the data; [`sampler`](Sampler): samplers and parameters.
-//! - [`sequence`], [`pattern`]: the sample sequence and the weighted pattern built from it.
+//! - [`sequence`], [`pattern`]: the sample sequences, the per-pixel rotation, and the weighted
+//!   patterns built from them.
 //! - [`projection`](rsm_coordinate), [`vpl`](PixelLight), [`footprint`](Footprint): steps 1, 3, 6.
 //! - [`gather`](mod@gather): the whole computation; [`clamp_loss`](clamp_energy_loss).
 //! - [`closed_form`]: analytic irradiance of lit disks and squares; [`metrics`]: image errors.
@@ -105,8 +129,8 @@ pub use gather::{Gatherer, gather, gather_irradiance_at, gather_radiance_at};
 pub use image::Image4;
 pub use inputs::{GBuffer, LightSpace, Rsm, is_geometry};
 pub use metrics::{geometry_mask, has_non_finite, max_relative_error, mean_rgb, relative_rmse};
-pub use pattern::WeightedSample;
+pub use pattern::{PerPixelPattern, WeightedSample};
 pub use projection::rsm_coordinate;
 pub use sampler::{GatherParams, Sampler};
-pub use sequence::{pcg_hash, xi};
+pub use sequence::{hammersley_bits, pcg_hash, pixel_rotation, xi};
 pub use vpl::PixelLight;

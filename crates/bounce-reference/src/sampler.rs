@@ -20,15 +20,24 @@ pub enum Sampler {
     Full,
     /// Every texel of the RSM: no radius bias either.
     Whole,
+    /// The unbiased estimator with the sequence rotated per pixel (Cranley-Patterson, by a hash
+    /// of the pixel): the same cost, the paper's structured artifacts traded for noise.
+    Rotated,
+    /// The unbiased estimator on the `N`-point Hammersley set (stratified radius, radical-inverse
+    /// angle), rotated per pixel like `Rotated`: randomised quasi-Monte Carlo.
+    Hammersley,
 }
 
 impl Sampler {
-    /// Every sampler, in the order of the docs.
-    pub const ALL: [Sampler; 4] = [
+    /// Every sampler, in the order of the docs; the index in this list is the option index of
+    /// `rsm.sampler` in the shipped pipelines (the shader's `SAMPLER_*` constants).
+    pub const ALL: [Sampler; 6] = [
         Sampler::Paper,
         Sampler::Unbiased,
         Sampler::Full,
         Sampler::Whole,
+        Sampler::Rotated,
+        Sampler::Hammersley,
     ];
 
     /// The name used on the command line, in pipeline files and in reports.
@@ -38,6 +47,20 @@ impl Sampler {
             Sampler::Unbiased => "unbiased",
             Sampler::Full => "full",
             Sampler::Whole => "whole",
+            Sampler::Rotated => "rotated",
+            Sampler::Hammersley => "hammersley",
+        }
+    }
+
+    /// The index of the sampler in [`Sampler::ALL`]: the value of the shader's `rsm_sampler`.
+    pub fn index(self) -> u32 {
+        match self {
+            Sampler::Paper => 0,
+            Sampler::Unbiased => 1,
+            Sampler::Full => 2,
+            Sampler::Whole => 3,
+            Sampler::Rotated => 4,
+            Sampler::Hammersley => 5,
         }
     }
 
@@ -55,15 +78,28 @@ impl Sampler {
     /// Whether the sampler draws `vpl_count` samples (and so needs `vpl_count > 0`).
     pub fn is_stochastic(self) -> bool {
         match self {
-            Sampler::Paper | Sampler::Unbiased => true,
+            Sampler::Paper | Sampler::Unbiased | Sampler::Rotated | Sampler::Hammersley => true,
             Sampler::Full | Sampler::Whole => false,
+        }
+    }
+
+    /// Whether the sample pattern depends on the pixel (a per-pixel rotation), so that the
+    /// estimate at a receiver depends on which G-buffer pixel it is.
+    pub fn is_per_pixel(self) -> bool {
+        match self {
+            Sampler::Rotated | Sampler::Hammersley => true,
+            Sampler::Paper | Sampler::Unbiased | Sampler::Full | Sampler::Whole => false,
         }
     }
 
     /// Whether the sampler looks only at a disk of `radius_texels` around the receiver.
     pub fn uses_radius(self) -> bool {
         match self {
-            Sampler::Paper | Sampler::Unbiased | Sampler::Full => true,
+            Sampler::Paper
+            | Sampler::Unbiased
+            | Sampler::Full
+            | Sampler::Rotated
+            | Sampler::Hammersley => true,
             Sampler::Whole => false,
         }
     }
@@ -112,6 +148,15 @@ impl GatherParams {
                 "a stochastic sampler needs >= 1 sample",
             ));
         }
+        if self.sampler == Sampler::Hammersley
+            && self.vpl_count > crate::sequence::HAMMERSLEY_MAX_COUNT
+        {
+            return Err(invalid(
+                "vpl_count",
+                f64::from(self.vpl_count),
+                "the Hammersley points are exact for at most 46340 samples",
+            ));
+        }
         let r = self.radius_texels;
         if self.sampler.uses_radius() && !(r.is_finite() && r >= 0.0) {
             return Err(invalid(
@@ -150,8 +195,18 @@ mod tests {
         }
         assert_eq!(
             Sampler::ALL.map(Sampler::name),
-            ["paper", "unbiased", "full", "whole"]
+            [
+                "paper",
+                "unbiased",
+                "full",
+                "whole",
+                "rotated",
+                "hammersley"
+            ]
         );
+        for (i, sampler) in Sampler::ALL.into_iter().enumerate() {
+            assert_eq!(sampler.index() as usize, i);
+        }
     }
 
     #[test]
@@ -159,7 +214,7 @@ mod tests {
         let err = Sampler::from_name("Paper").unwrap_err();
         assert_eq!(
             err.to_string(),
-            "unknown sampler \"Paper\"; known samplers: paper, unbiased, full, whole"
+            "unknown sampler \"Paper\"; known samplers: paper, unbiased, full, whole, rotated, hammersley"
         );
     }
 
@@ -191,6 +246,21 @@ mod tests {
             }
             .validate(),
             Ok(())
+        );
+        let hammersley = GatherParams {
+            sampler: Sampler::Hammersley,
+            radius_texels: 4.0,
+            vpl_count: 46_340,
+            ..base
+        };
+        assert_eq!(hammersley.validate(), Ok(()));
+        assert!(
+            GatherParams {
+                vpl_count: 46_341,
+                ..hammersley
+            }
+            .validate()
+            .is_err()
         );
         assert!(
             GatherParams {

@@ -50,18 +50,21 @@ pub fn clamp_distance_sq(clamp_k: f32, texel_area: f32) -> f64 {
     k * k * f64::from(texel_area)
 }
 
-/// `num / denom` with `d = x - x_p`, `num = max(0, n_p . d) * max(0, n . -d)` and
-/// `denom = pi * max(d . d, c2)^2`; 0 when `denom` is 0.
+/// `(num / m) / (pi * m)` with `d = x - x_p`, `num = max(0, n_p . d) * max(0, n . -d)` and
+/// `m = max(d . d, c2)`; 0 when `m` is 0.
 ///
-/// The vectors are not normalised, hence the fourth power. Back-facing and coplanar pairs make `num`
-/// exactly 0 (`max` clamps), and `d = 0` makes it 0 too, so for `c2 > 0` this is never `0/0`; with
-/// `c2 = 0` the `denom > 0` test turns `d = 0` into 0 instead of NaN.
+/// The vectors are not normalised, hence the fourth power `m^2`. It is never formed: `num <= d^2
+/// <= m` keeps `num / m` in `[0, 1]` (for unit normals), which the shader's f32 needs (`m^2`
+/// overflows f32 for distances beyond 1.8e9 and underflows below 3e-10). Back-facing and coplanar
+/// pairs make `num` 0 or a product of rounding errors (`max` clamps), and `d = 0` makes it 0 too,
+/// so for `c2 > 0` this is never `0/0`; with `c2 = 0` the `m > 0` test turns `d = 0` into 0
+/// instead of NaN.
 pub fn geometric_factor(x_p: Vec3, n_p: Vec3, x: Vec3, n: Vec3, c2: f64) -> f64 {
     let d = x.as_dvec3() - x_p.as_dvec3();
     let d2 = d.dot(d);
     let num = n_p.as_dvec3().dot(d).max(0.0) * n.as_dvec3().dot(-d).max(0.0);
-    let denom = PI * d2.max(c2).powi(2);
-    if denom > 0.0 { num / denom } else { 0.0 }
+    let m = d2.max(c2);
+    if m > 0.0 { num / m / (PI * m) } else { 0.0 }
 }
 
 #[cfg(test)]

@@ -34,13 +34,25 @@ fn output_is_strength_rho_over_pi_times_irradiance_with_alpha_one() {
         p.strength = 2.5;
         let image = gather(&gbuffer, &rsm, &light, &p).unwrap();
         assert_eq!((image.width, image.height), (5, 1));
+        let gatherer = Gatherer::new(&rsm, &light, &p).unwrap();
         for px in 0..3 {
             let at = |image: &Image4, c: usize| image.data[px][c];
             let x = Vec3::from_slice(&gbuffer.position.data[px][..3]);
             let n = Vec3::from_slice(&gbuffer.normal.data[px][..3]);
             let rho = Vec3::from_slice(&gbuffer.albedo.data[px][..3]);
-            let s = gather_irradiance_at(&rsm, &light, &p, x, n).unwrap();
-            let l = gather_radiance_at(&rsm, &light, &p, rho, x, n).unwrap();
+            // The free functions see pixel (0, 0); the per-pixel samplers need the real pixel.
+            let (s, l) = if px == 0 || !sampler.is_per_pixel() {
+                (
+                    gather_irradiance_at(&rsm, &light, &p, x, n).unwrap(),
+                    gather_radiance_at(&rsm, &light, &p, rho, x, n).unwrap(),
+                )
+            } else {
+                let pixel = [px as u32, 0];
+                (
+                    gatherer.irradiance_at_pixel(pixel, x, n),
+                    gatherer.radiance_at_pixel(pixel, rho, x, n),
+                )
+            };
             for c in 0..3 {
                 let expected = 2.5 * f64::from(rho[c]) / PI * s[c];
                 assert!(
@@ -84,7 +96,13 @@ fn receivers_whose_disk_misses_the_map_get_nothing_from_the_local_samplers() {
     // 3 world units right of the map's edge, 10 texels' radius: no sample lands on the map.
     let x = Vec3::new(4.0, 0.0, 0.5);
     let n = Vec3::new(-1.0, 0.0, -1.0).normalize();
-    for sampler in [Sampler::Paper, Sampler::Unbiased, Sampler::Full] {
+    for sampler in [
+        Sampler::Paper,
+        Sampler::Unbiased,
+        Sampler::Full,
+        Sampler::Rotated,
+        Sampler::Hammersley,
+    ] {
         let s = gather_irradiance_at(&rsm, &light, &params(sampler, 64, 10.0), x, n).unwrap();
         assert_eq!(s, [0.0; 3], "{sampler}");
     }
@@ -103,7 +121,7 @@ fn receivers_behind_a_perspective_light_get_nothing_from_the_local_samplers() {
     };
     // Above the light (behind it): clip.w < 0.
     let x = Vec3::new(0.0, 0.0, 5.0);
-    for sampler in [Sampler::Paper, Sampler::Unbiased, Sampler::Full] {
+    for sampler in Sampler::ALL.into_iter().filter(|s| s.uses_radius()) {
         let s = gather_irradiance_at(&rsm, &light, &params(sampler, 64, 50.0), x, Vec3::NEG_Z);
         assert_eq!(s, Ok([0.0; 3]), "{sampler}");
     }

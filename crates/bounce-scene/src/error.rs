@@ -7,11 +7,12 @@ use thiserror::Error;
 
 #[derive(Debug, Error)]
 pub enum SceneError {
-    #[error("{}: cannot read: {source}", path.display())]
+    /// The reason is part of the message and deliberately not an error `source`: printed with its
+    /// chain (anyhow's `{:#}`) it would appear twice.
+    #[error("{}: cannot read: {error}", path.display())]
     Io {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
 
     #[error(

@@ -135,7 +135,13 @@ impl DirectionalLight {
             return Err(SceneError::LightFit("the scene bounds are not finite"));
         }
         let diagonal = bounds.diagonal();
-        if !(diagonal > 0.0 && diagonal.is_finite()) {
+        if diagonal.is_infinite() {
+            // Finite coordinates whose extent squared overflows (beyond about 1e19).
+            return Err(SceneError::LightFit(
+                "the scene is too large for f32 light-space math",
+            ));
+        }
+        if diagonal.is_nan() || diagonal <= 0.0 {
             return Err(SceneError::LightFit("the scene bounds have no size"));
         }
         // Robust up: world Y unless the light travels (anti)parallel to it, then Z.
@@ -287,6 +293,14 @@ mod tests {
             ..light
         };
         assert!(bad.validate().is_err());
+    }
+
+    #[test]
+    fn a_scene_too_large_for_f32_is_named_so() {
+        let light = DirectionalLight::default_light();
+        let huge = Bounds::new(Vec3::splat(-1e38), Vec3::splat(1e38));
+        let message = light.fit(&huge).unwrap_err().to_string();
+        assert!(message.contains("too large"), "{message}");
     }
 
     #[test]

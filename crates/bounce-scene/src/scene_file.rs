@@ -41,9 +41,9 @@ fn options() -> ron::Options {
 
 impl SceneFile {
     pub fn read(path: &Path) -> Result<Self, SceneError> {
-        let text = fs::read_to_string(path).map_err(|source| SceneError::Io {
+        let text = fs::read_to_string(path).map_err(|error| SceneError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         })?;
         Self::parse(&text, path)
     }

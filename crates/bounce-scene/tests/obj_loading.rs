@@ -336,3 +336,29 @@ fn objects_and_groups_merge_into_one_vertex_buffer() {
     let max = *obj.mesh.indices.iter().max().unwrap() as usize;
     assert!(max < obj.mesh.positions.len());
 }
+
+/// tobj 4.0.5 computes `index * 3` before its bounds check: indices near 2^63 overflowed (a
+/// panic in debug builds). Found by tests/hard_fuzz.rs; the loader now refuses them first.
+#[test]
+fn huge_texcoord_and_normal_indices_are_refused_not_overflowed() {
+    let dir = std::env::temp_dir().join(format!("bounce-obj-huge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, face) in [
+        ("normal", "f 1//6148914691236517206 2//1 3//1"),
+        ("texcoord", "f 1/9223372036854775807 2/1 3/1"),
+        ("relative", "f 1//-9223372036854775807 2//1 3//1"),
+    ] {
+        let path = dir.join(format!("{name}.obj"));
+        std::fs::write(
+            &path,
+            format!("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n{face}\n"),
+        )
+        .unwrap();
+        let message = bounce_scene::load_obj(&path).unwrap_err().to_string();
+        assert!(
+            message.contains(&format!("{name}.obj:6:")) && message.contains("but there are only 1"),
+            "{message}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

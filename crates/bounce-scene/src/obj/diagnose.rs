@@ -1,6 +1,6 @@
 //! tobj reports errors without line numbers and renumbers vertices; when something is wrong, the
-//! OBJ text is scanned again to say where. Only error paths come here, so the second pass costs
-//! nothing on a good file.
+//! OBJ text is scanned again to say where. The face-index scan also runs before tobj on every file
+//! (tobj overflows on huge indices, see `load_obj`): one linear pass over the text.
 
 use std::path::Path;
 use std::str::FromStr;
@@ -27,7 +27,7 @@ pub(super) fn obj_error(path: &Path, text: &str, error: tobj::LoadError) -> Scen
 /// The first face corner whose index names no element. Mirrors tobj's rules: indices are
 /// 1-based, negative ones count back from the elements read so far, and a texture-coordinate or
 /// normal index is ignored when the file has none of them (or it is 0).
-fn find_out_of_range(path: &Path, text: &str) -> Option<SceneError> {
+pub(super) fn find_out_of_range(path: &Path, text: &str) -> Option<SceneError> {
     let mut total = [0usize; 3];
     for line in text.lines() {
         match line.split_whitespace().next() {

@@ -49,11 +49,17 @@ fn load_options() -> tobj::LoadOptions {
 pub fn load_obj(path: &Path) -> Result<LoadedObj, SceneError> {
     // Read the text ourselves (instead of `tobj::load_obj`) to report I/O errors with their
     // cause and to re-scan it for line numbers when tobj reports an error without one.
-    let text = fs::read_to_string(path).map_err(|source| SceneError::Io {
+    let text = fs::read_to_string(path).map_err(|error| SceneError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     })?;
     let obj_dir = path.parent().unwrap_or(Path::new(""));
+    // Face indices are checked before tobj sees them: tobj 4.0.5 multiplies a texture-coordinate
+    // or normal index by 2 or 3 before comparing it with the count, which overflows for indices
+    // near 2^63 (a panic in debug builds, a wrong vertex in release ones).
+    if let Some(error) = diagnose::find_out_of_range(path, &text) {
+        return Err(error);
+    }
 
     // tobj's material callback is a `Fn` whose errors tobj mostly swallows; record what happened
     // to each library so that a missing MTL and a broken one can be told apart.

@@ -38,18 +38,38 @@ impl SceneOverrides {
             }
             scene.camera.fov_y_degrees = fov;
         }
-        scene.camera.validate()?;
+        // Name the flags that made the camera invalid, if any did.
+        let camera_flags: Vec<&str> = [
+            ("--camera-pos", self.camera_pos.is_some()),
+            ("--camera-target", self.camera_target.is_some()),
+            ("--fov", self.fov.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(flag, given)| given.then_some(flag))
+        .collect();
+        scene
+            .camera
+            .validate()
+            .map_err(|e| match camera_flags[..] {
+                [] => anyhow::anyhow!(e),
+                _ => anyhow::anyhow!("{}: {e}", camera_flags.join(", ")),
+            })?;
         if self.light_dir.is_some() || self.light_irradiance.is_some() {
             let Some(Light::Directional(light)) = scene.lights.first_mut() else {
                 bail!("the scene has no directional light to override");
             };
             if let Some(d) = &self.light_dir {
                 light.direction = parse_vec3("--light-dir", d)?;
+                light
+                    .validate()
+                    .with_context(|| format!("--light-dir {d}"))?;
             }
             if let Some(e) = &self.light_irradiance {
                 light.irradiance = parse_vec3("--light-irradiance", e)?;
+                light
+                    .validate()
+                    .with_context(|| format!("--light-irradiance {e}"))?;
             }
-            light.validate()?;
         }
         Ok(())
     }

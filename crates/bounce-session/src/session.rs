@@ -16,7 +16,7 @@ pub struct Session {
 }
 
 /// What to render: a view of the pipeline at a size, with parameter values.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FrameRequest {
     pub view: Option<String>,
     pub size: (u32, u32),
@@ -30,18 +30,13 @@ impl Session {
     /// own capabilities.
     pub fn new(pipeline: &Path, scene: Scene, gpu: &GpuOptions) -> Result<Session> {
         let gpu = Gpu::new(gpu).context("opening the GPU")?;
-        let graph = bounce_graph::load_graph(pipeline).map_err(|e| anyhow::anyhow!("{e}"))?;
-        let shaders = bounce_shader::load_pipeline_shaders(&graph, gpu.naga_capabilities())
-            .map_err(|errors| {
-                anyhow::anyhow!(
-                    "{}",
-                    errors
-                        .iter()
-                        .map(|e| e.to_string())
-                        .collect::<Vec<_>>()
-                        .join("\n")
-                )
-            })?;
+        Session::with_gpu(gpu, pipeline, scene)
+    }
+
+    /// Like [`Session::new`] on a device the caller opened (the viewer's, compatible with its
+    /// window).
+    pub fn with_gpu(gpu: Gpu, pipeline: &Path, scene: Scene) -> Result<Session> {
+        let (graph, shaders) = load_pipeline(pipeline, &gpu)?;
         Ok(Session {
             gpu,
             graph: Arc::new(graph),
@@ -123,4 +118,23 @@ impl Session {
         let report = renderer.render(&self.gpu, &inputs)?;
         Ok((renderer, report))
     }
+}
+
+/// Parses and resolves a pipeline and validates its shaders with `gpu`'s capabilities: every
+/// error, one per line, each with its `file:line:col`.
+pub fn load_pipeline(pipeline: &Path, gpu: &Gpu) -> Result<(Graph, PipelineShaders)> {
+    let graph = bounce_graph::load_graph(pipeline).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let shaders = bounce_shader::load_pipeline_shaders(&graph, gpu.naga_capabilities()).map_err(
+        |errors| {
+            anyhow::anyhow!(
+                "{}",
+                errors
+                    .iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            )
+        },
+    )?;
+    Ok((graph, shaders))
 }

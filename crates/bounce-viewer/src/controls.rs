@@ -1,0 +1,183 @@
+//! What the panel and the mouse change: pipeline parameters, the view, and the scene's light
+//! and camera (scene state, not pipeline parameters), plus the internal render scale.
+
+use bounce_graph::{Graph, ParamValues};
+use bounce_scene::glam::Vec3;
+use bounce_scene::{Camera, DirectionalLight, Light, Orbit, Scene};
+
+/// The scene's directional light in the panel's terms: where it comes from, its colour and its
+/// strength (`irradiance = colour * intensity`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightControls {
+    /// Azimuth of the direction towards the light, degrees about +Y (0: towards +Z).
+    pub yaw_deg: f32,
+    /// Elevation of the direction towards the light, degrees (90: straight overhead).
+    pub pitch_deg: f32,
+    pub colour: [f32; 3],
+    /// Peak irradiance, W/m^2.
+    pub intensity: f32,
+}
+
+impl LightControls {
+    pub const MAX_INTENSITY: f32 = 100.0;
+
+    pub fn from_light(light: &DirectionalLight) -> LightControls {
+        let to_light = (-light.direction).normalize_or(Vec3::Y);
+        let intensity = light.irradiance.max_element().max(0.0);
+        let colour = if intensity > 0.0 {
+            (light.irradiance / intensity).to_array()
+        } else {
+            [1.0; 3]
+        };
+        LightControls {
+            yaw_deg: to_light.x.atan2(to_light.z).to_degrees(),
+            pitch_deg: to_light.y.clamp(-1.0, 1.0).asin().to_degrees(),
+            colour,
+            intensity,
+        }
+    }
+
+    /// Unit vector from surfaces towards the light.
+    pub fn to_light(&self) -> Vec3 {
+        let (sy, cy) = self.yaw_deg.to_radians().sin_cos();
+        let (sp, cp) = self.pitch_deg.clamp(-90.0, 90.0).to_radians().sin_cos();
+        Vec3::new(cp * sy, sp, cp * cy)
+    }
+
+    pub fn apply(&self, light: &mut DirectionalLight) {
+        let direction = -self.to_light();
+        if direction.is_finite() {
+            light.direction = direction;
+        }
+        let colour = Vec3::from(self.colour).clamp(Vec3::ZERO, Vec3::ONE);
+        let intensity = if self.intensity.is_finite() {
+            self.intensity.clamp(0.0, Self::MAX_INTENSITY)
+        } else {
+            0.0
+        };
+        light.irradiance = colour * intensity;
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Controls {
+    pub params: ParamValues,
+    pub view: String,
+    pub orbit: Orbit,
+    pub fov_y_degrees: f32,
+    pub up: Vec3,
+    /// `None` when the scene has no directional light.
+    pub light: Option<LightControls>,
+    /// The scene renders at this fraction of the area it is shown in.
+    pub render_scale: f32,
+}
+
+impl Controls {
+    pub const MIN_RENDER_SCALE: f32 = 0.1;
+    pub const MAX_RENDER_SCALE: f32 = 1.0;
+
+    pub fn new(graph: &Graph, scene: &Scene, params: ParamValues, view: String) -> Controls {
+        let light = scene
+            .lights
+            .first()
+            .map(|Light::Directional(l)| LightControls::from_light(l));
+        Controls {
+            params,
+            view: if graph.view(&view).is_some() {
+                view
+            } else {
+                graph.default_view().unwrap_or_default().to_owned()
+            },
+            orbit: Orbit::from_camera(&scene.camera),
+            fov_y_degrees: scene.camera.fov_y_degrees,
+            up: scene.camera.up,
+            light,
+            render_scale: 0.5,
+        }
+    }
+
+    pub fn camera(&self) -> Camera {
+        self.orbit.clamped().to_camera(self.fov_y_degrees, self.up)
+    }
+
+    /// Writes the light and camera into the scene (they are its state).
+    pub fn apply_to_scene(&self, scene: &mut Scene) {
+        let camera = self.camera();
+        if camera.validate().is_ok() {
+            scene.camera = camera;
+        }
+        if let (Some(controls), Some(Light::Directional(light))) =
+            (&self.light, scene.lights.first_mut())
+        {
+            controls.apply(light);
+        }
+    }
+
+    /// Pans the orbit's target in the view plane by a drag of `(dx, dy)` pixels in a view
+    /// `height` pixels tall (the target follows the mouse).
+    pub fn pan(&mut self, dx: f32, dy: f32, height: f32) {
+        let camera = self.camera();
+        let forward = camera.forward();
+        let right = forward.cross(camera.up).normalize_or_zero();
+        let up = right.cross(forward).normalize_or_zero();
+        let half_fov = (self.fov_y_degrees.to_radians() * 0.5).tan();
+        let world_per_pixel = 2.0 * self.orbit.distance * half_fov / height.max(1.0);
+        let moved = self.orbit.target + (-right * dx + up * dy) * world_per_pixel;
+        if moved.is_finite() {
+            self.orbit.target = moved;
+        }
+    }
+
+    /// Carries values over to a reloaded pipeline: parameters that still exist and still accept
+    /// their value keep it, the others take the new defaults; an unknown view becomes the default.
+    pub fn adopt(&mut self, graph: &Graph) {
+        let decls = &graph.loaded.pipeline.parameters;
+        let mut params = ParamValues::defaults(decls);
+        for (name, value) in self.params.iter() {
+            let _ = params.set_text(decls, name, &value.to_string());
+        }
+        self.params = params;
+        if graph.view(&self.view).is_none() {
+            self.view = graph.default_view().unwrap_or_default().to_owned();
+        }
+    }
+}
+
+/// The size the scene renders at for a display area of `area` pixels.
+pub fn render_size(area: (u32, u32), scale: f32) -> (u32, u32) {
+    let scale = if scale.is_finite() {
+        scale.clamp(Controls::MIN_RENDER_SCALE, Controls::MAX_RENDER_SCALE)
+    } else {
+        1.0
+    };
+    let s = |v: u32| ((v as f32 * scale).round() as u32).max(1);
+    (s(area.0), s(area.1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn light_controls_round_trip() {
+        let light = DirectionalLight {
+            direction: Vec3::new(0.3, -1.0, 0.2).normalize(),
+            irradiance: Vec3::new(2.0, 1.0, 0.5),
+            indirect: true,
+        };
+        let controls = LightControls::from_light(&light);
+        let mut back = light;
+        controls.apply(&mut back);
+        assert!((back.direction - light.direction).length() < 1e-5);
+        assert!((back.irradiance - light.irradiance).length() < 1e-5);
+    }
+
+    #[test]
+    fn render_size_is_never_zero_and_clamps_the_scale() {
+        assert_eq!(render_size((0, 0), 0.5), (1, 1));
+        assert_eq!(render_size((100, 50), 0.5), (50, 25));
+        assert_eq!(render_size((100, 50), 7.0), (100, 50));
+        assert_eq!(render_size((100, 50), f32::NAN), (100, 50));
+        assert_eq!(render_size((100, 100), 0.0), (10, 10));
+    }
+}

@@ -1,0 +1,278 @@
+//! The control panel. Pipeline parameters are generated from the pipeline's `parameters` (a new
+//! parameter in the RON file is a new widget), grouped by their `group` and greyed out while their
+//! `active_if` is false; the light and camera are the scene's; the frame section reports what the
+//! last GPU frame did.
+
+use crate::controls::{Controls, LightControls};
+use bounce_gpu::FrameReport;
+use bounce_graph::conditions::{Features, evaluate};
+use bounce_graph::plan::format_bytes;
+use bounce_graph::{Graph, ParamValue, Parameter, Plan};
+use bounce_scene::Orbit;
+
+/// What the frame section shows.
+pub struct FrameInfo<'a> {
+    pub report: Option<&'a FrameReport>,
+    pub plan: Option<&'a Plan>,
+    pub timestamps: bool,
+    pub ui_ms: f64,
+    pub scene_renders: u64,
+    pub render_size: (u32, u32),
+    pub adapter: &'a str,
+}
+
+pub fn show(
+    ui: &mut egui::Ui,
+    controls: &mut Controls,
+    graph: &Graph,
+    features: &Features,
+    frame: &FrameInfo,
+) {
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        if let Some(light) = &mut controls.light {
+            section(ui, "Light", |ui| light_widgets(ui, light));
+        }
+        section(ui, "Camera", |ui| camera_widgets(ui, &mut controls.orbit));
+        parameter_sections(ui, controls, graph, features);
+        section(ui, "Debug view", |ui| {
+            for (name, view) in graph.loaded.pipeline.views.iter() {
+                let label = if view.label.is_empty() {
+                    name
+                } else {
+                    view.label.as_str()
+                };
+                ui.radio_value(&mut controls.view, name.to_owned(), label);
+            }
+        });
+        section(ui, "Viewer", |ui| {
+            ui.add(
+                egui::Slider::new(
+                    &mut controls.render_scale,
+                    Controls::MIN_RENDER_SCALE..=Controls::MAX_RENDER_SCALE,
+                )
+                .text("Render scale"),
+            );
+            ui.label(format!(
+                "rendering at {}x{}",
+                frame.render_size.0, frame.render_size.1
+            ));
+        });
+        section(ui, "Frame", |ui| frame_widgets(ui, graph, frame));
+    });
+}
+
+fn section(ui: &mut egui::Ui, title: &str, add: impl FnOnce(&mut egui::Ui)) {
+    egui::CollapsingHeader::new(title)
+        .id_salt(("viewer section", title))
+        .default_open(true)
+        .show(ui, add);
+}
+
+/// A section of pipeline parameters: its own id space, so a group may share a title with one
+/// of the viewer's sections.
+fn group_section(ui: &mut egui::Ui, title: &str, add: impl FnOnce(&mut egui::Ui)) {
+    egui::CollapsingHeader::new(title)
+        .id_salt(("parameter group", title))
+        .default_open(true)
+        .show(ui, add);
+}
+
+fn light_widgets(ui: &mut egui::Ui, light: &mut LightControls) {
+    ui.add(egui::Slider::new(&mut light.yaw_deg, -180.0..=180.0).text("Yaw (°)"));
+    ui.add(egui::Slider::new(&mut light.pitch_deg, -90.0..=90.0).text("Pitch (°)"));
+    ui.horizontal(|ui| {
+        ui.color_edit_button_rgb(&mut light.colour);
+        ui.label("Colour");
+    });
+    ui.add(
+        egui::Slider::new(&mut light.intensity, 0.0..=LightControls::MAX_INTENSITY)
+            .logarithmic(true)
+            .text("Intensity (W/m²)"),
+    );
+}
+
+fn camera_widgets(ui: &mut egui::Ui, orbit: &mut Orbit) {
+    ui.add(egui::Slider::new(&mut orbit.yaw_deg, -180.0..=180.0).text("Yaw (°)"));
+    ui.add(
+        egui::Slider::new(
+            &mut orbit.pitch_deg,
+            -Orbit::MAX_PITCH_DEG..=Orbit::MAX_PITCH_DEG,
+        )
+        .text("Pitch (°)"),
+    );
+    ui.add(
+        egui::Slider::new(&mut orbit.distance, Orbit::MIN_DISTANCE..=1000.0)
+            .logarithmic(true)
+            .text("Distance"),
+    );
+    ui.horizontal(|ui| {
+        ui.label("Target");
+        for c in orbit.target.as_mut() {
+            ui.add(egui::DragValue::new(c).speed(0.01));
+        }
+    });
+    *orbit = orbit.clamped();
+}
+
+/// One collapsing section per `group`, in the order groups first appear in the file.
+fn parameter_sections(
+    ui: &mut egui::Ui,
+    controls: &mut Controls,
+    graph: &Graph,
+    features: &Features,
+) {
+    let decls = &graph.loaded.pipeline.parameters;
+    let mut groups: Vec<&str> = Vec::new();
+    for (_, p) in decls.iter() {
+        if !groups.contains(&p.group()) {
+            groups.push(p.group());
+        }
+    }
+    for group in groups {
+        let title = if group.is_empty() {
+            "Parameters"
+        } else {
+            group
+        };
+        group_section(ui, title, |ui| {
+            for (name, p) in decls.iter().filter(|(_, p)| p.group() == group) {
+                let active = p
+                    .active_if()
+                    .is_none_or(|c| evaluate(c, &controls.params, features));
+                let Some(current) = controls.params.get(name).cloned() else {
+                    continue;
+                };
+                let mut changed = None;
+                ui.add_enabled_ui(active, |ui| {
+                    changed = parameter_widget(ui, p, current);
+                });
+                if let Some(value) = changed {
+                    // Widgets stay within the declared range; a refused value leaves the old one.
+                    let _ = controls.params.set(decls, name, value);
+                }
+            }
+        });
+    }
+}
+
+/// The widget of one parameter; the new value if the user changed it.
+fn parameter_widget(ui: &mut egui::Ui, p: &Parameter, current: ParamValue) -> Option<ParamValue> {
+    let label = p.label();
+    match (p, current) {
+        (Parameter::Bool { .. }, ParamValue::Bool(mut b)) => ui
+            .checkbox(&mut b, label)
+            .changed()
+            .then_some(ParamValue::Bool(b)),
+        (Parameter::Int { range, .. }, ParamValue::Int(mut v)) => ui
+            .add(
+                egui::Slider::new(&mut v, range.0..=range.1)
+                    .logarithmic(range.1 - range.0 > 1000)
+                    .text(label),
+            )
+            .changed()
+            .then_some(ParamValue::Int(v)),
+        (
+            Parameter::Float {
+                range, logarithmic, ..
+            },
+            ParamValue::Float(mut v),
+        ) => ui
+            .add(
+                egui::Slider::new(&mut v, range.0..=range.1)
+                    .logarithmic(*logarithmic)
+                    .text(label),
+            )
+            .changed()
+            .then_some(ParamValue::Float(v)),
+        (Parameter::Color { .. }, ParamValue::Vec3(mut c)) => ui
+            .horizontal(|ui| {
+                let r = ui.color_edit_button_rgb(&mut c);
+                ui.label(label);
+                r.changed()
+            })
+            .inner
+            .then_some(ParamValue::Vec3(c)),
+        (Parameter::Vec3 { .. }, ParamValue::Vec3(mut v)) => ui
+            .horizontal(|ui| {
+                let mut changed = false;
+                for c in &mut v {
+                    changed |= ui.add(egui::DragValue::new(c).speed(0.01)).changed();
+                }
+                ui.label(label);
+                changed
+            })
+            .inner
+            .then_some(ParamValue::Vec3(v)),
+        (Parameter::Enum { options, .. }, ParamValue::Enum(selected, _)) => {
+            let mut choice = None;
+            egui::ComboBox::from_label(label)
+                .selected_text(selected.as_str())
+                .show_ui(ui, |ui| {
+                    for (i, option) in options.iter().enumerate() {
+                        if ui.selectable_label(*option == selected, option).clicked() {
+                            choice = Some(ParamValue::Enum(option.clone(), i as u32));
+                        }
+                    }
+                });
+            choice.filter(|c| !matches!(c, ParamValue::Enum(s, _) if *s == selected))
+        }
+        (_, other) => {
+            ui.label(format!("{label}: {other} (type mismatch)"));
+            None
+        }
+    }
+}
+
+fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
+    ui.label(frame.adapter);
+    ui.label(format!(
+        "UI frame {:.1} ms; scene frames rendered: {}",
+        frame.ui_ms, frame.scene_renders
+    ));
+    let Some(report) = frame.report else {
+        ui.label("no scene frame yet");
+        return;
+    };
+    ui.label(format!(
+        "scene frame {:.1} ms (wall clock, submit to completion)",
+        report.wall_ms
+    ));
+    match &report.gpu_ms {
+        Some(times) => {
+            egui::Grid::new("pass times").striped(true).show(ui, |ui| {
+                for (name, ms) in report.steps.iter().zip(times) {
+                    ui.label(name);
+                    ui.label(format!("{ms:.2} ms"));
+                    ui.end_row();
+                }
+            });
+            ui.small("GPU time per pass from timestamp queries (software drivers may misreport short passes)");
+        }
+        None => {
+            let why = if frame.timestamps {
+                "timestamps were not read back"
+            } else {
+                "this device has no timestamp queries"
+            };
+            ui.label(format!("passes run: {} ({why})", report.steps.join(", ")));
+        }
+    }
+    if let Some(plan) = frame.plan {
+        if plan.culled.is_empty() {
+            ui.label("culled: none");
+        } else {
+            ui.label("culled:");
+            for (pass, reason) in &plan.culled {
+                let name = graph.passes.get(*pass).map_or("?", |p| p.name.as_str());
+                ui.label(format!("  {name}: {reason}"));
+            }
+        }
+        let pooled = plan.bytes_pooled();
+        let unpooled = plan.bytes_unpooled();
+        ui.label(format!(
+            "textures: {} with pooling, {} without",
+            format_bytes(pooled),
+            format_bytes(unpooled)
+        ));
+    }
+}

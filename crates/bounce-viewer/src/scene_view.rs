@@ -1,0 +1,213 @@
+//! The scene as the viewer shows it: the pipeline's output, rendered only when something it
+//! depends on changed, copied into a texture egui draws (scaled) in the central panel.
+
+use anyhow::{Context, Result};
+use bounce_gpu::{FrameInputs, FrameReport, Renderer};
+use bounce_session::session::{FrameRequest, Session};
+
+/// The last frame's output, in a texture egui can sample. The pipeline's output is Rgba8Unorm
+/// holding sRGB-encoded values, which is what egui expects of a user texture ("gamma" values in
+/// a non-sRGB texture); the surface is non-sRGB too, so nothing is encoded twice.
+struct Display {
+    texture: wgpu::Texture,
+    id: egui::TextureId,
+    size: (u32, u32),
+}
+
+/// What decides whether a frame needs GPU work: equal keys, equal images.
+#[derive(Debug, Clone, PartialEq)]
+struct Key {
+    request: FrameRequest,
+    inputs: FrameInputs,
+    generation: u64,
+}
+
+#[derive(Default)]
+pub struct SceneView {
+    renderer: Option<Renderer>,
+    display: Option<Display>,
+    last: Option<Key>,
+    /// Bumped by a pipeline swap: the next frame renders with fresh GPU objects.
+    generation: u64,
+    pub report: Option<FrameReport>,
+    /// Why the last attempt to render failed (the previous image stays on screen).
+    pub error: Option<String>,
+    /// Frames that did GPU work for the scene.
+    pub renders: u64,
+}
+
+impl SceneView {
+    pub fn texture(&self) -> Option<(egui::TextureId, (u32, u32))> {
+        self.display.as_ref().map(|d| (d.id, d.size))
+    }
+
+    pub fn renderer(&self) -> Option<&Renderer> {
+        self.renderer.as_ref()
+    }
+
+    /// The next [`SceneView::update`] renders even if its request is unchanged.
+    pub fn invalidate(&mut self) {
+        self.generation += 1;
+    }
+
+    /// Renders `request` if it differs from the last frame's (or the pipeline changed); returns
+    /// whether the GPU did any work for the scene.
+    pub fn update(
+        &mut self,
+        session: &Session,
+        request: &FrameRequest,
+        egui: &mut egui_wgpu::Renderer,
+    ) -> bool {
+        let inputs = match session.frame_inputs(request) {
+            Ok(inputs) => inputs,
+            Err(e) => {
+                self.error = Some(format!("{e:#}"));
+                return false;
+            }
+        };
+        let key = Key {
+            request: request.clone(),
+            inputs,
+            generation: self.generation,
+        };
+        if self.last.as_ref() == Some(&key) {
+            return false;
+        }
+        let rebuild = self
+            .last
+            .as_ref()
+            .is_none_or(|l| l.generation != key.generation);
+        let result = self.render(session, &key, rebuild, egui);
+        self.last = Some(key);
+        match result {
+            Ok(()) => self.error = None,
+            Err(e) => self.error = Some(format!("{e:#}")),
+        }
+        true
+    }
+
+    /// Builds a renderer for `session`'s current pipeline and renders one frame with it; on
+    /// success it replaces the current one (hot reload: the caller restores the old pipeline on
+    /// failure).
+    pub fn try_fresh(
+        &mut self,
+        session: &Session,
+        request: &FrameRequest,
+        egui: &mut egui_wgpu::Renderer,
+    ) -> Result<()> {
+        let key = Key {
+            inputs: session.frame_inputs(request)?,
+            request: request.clone(),
+            generation: self.generation + 1,
+        };
+        self.render(session, &key, true, egui)?;
+        self.generation += 1;
+        self.last = Some(key);
+        self.error = None;
+        Ok(())
+    }
+
+    fn render(
+        &mut self,
+        session: &Session,
+        key: &Key,
+        rebuild: bool,
+        egui: &mut egui_wgpu::Renderer,
+    ) -> Result<()> {
+        let plan = session.compile(&key.request)?;
+        let reuse = !rebuild && self.renderer.as_ref().is_some_and(|r| r.plan() == &plan);
+        let fresh = if reuse {
+            None
+        } else {
+            Some(Renderer::new(
+                &session.gpu,
+                session.graph.clone(),
+                &session.shaders,
+                plan,
+                &session.scene.mesh,
+                &session.scene.materials,
+            )?)
+        };
+        let renderer = match &fresh {
+            Some(r) => r,
+            None => self.renderer.as_ref().context("internal: no renderer")?,
+        };
+        let report = renderer.render(&session.gpu, &key.inputs)?;
+        let output = renderer
+            .output_texture()
+            .context("the plan has no output texture")?;
+        show(&mut self.display, session, output, egui)?;
+        if let Some(r) = fresh {
+            self.renderer = Some(r);
+        }
+        self.report = Some(report);
+        self.renders += 1;
+        Ok(())
+    }
+}
+
+/// Copies the output into the display texture (made, or remade at a new size, here).
+fn show(
+    slot: &mut Option<Display>,
+    session: &Session,
+    output: &wgpu::Texture,
+    egui: &mut egui_wgpu::Renderer,
+) -> Result<()> {
+    let gpu = &session.gpu;
+    let size = (output.width(), output.height());
+    if output.format() != wgpu::TextureFormat::Rgba8Unorm {
+        anyhow::bail!(
+            "the pipeline's output is {:?}; the viewer shows Rgba8Unorm (sRGB-encoded) outputs",
+            output.format()
+        );
+    }
+    if slot.as_ref().is_none_or(|d| d.size != size) {
+        let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("viewer scene"),
+            size: wgpu::Extent3d {
+                width: size.0,
+                height: size.1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_DST
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        let id = match slot.as_ref() {
+            Some(old) => {
+                egui.update_egui_texture_from_wgpu_texture(
+                    &gpu.device,
+                    &view,
+                    wgpu::FilterMode::Linear,
+                    old.id,
+                );
+                old.id
+            }
+            None => egui.register_native_texture(&gpu.device, &view, wgpu::FilterMode::Linear),
+        };
+        *slot = Some(Display { texture, id, size });
+    }
+    let display = slot.as_ref().context("internal: no display texture")?;
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("viewer copy"),
+        });
+    encoder.copy_texture_to_texture(
+        output.as_image_copy(),
+        display.texture.as_image_copy(),
+        wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+    Ok(())
+}

@@ -1,0 +1,122 @@
+//! The scripted mode's window steps, `--script "3:resize=320x240,5:minimize,7:restore"`: at the
+//! start of the given frames the viewer resizes, minimises or restores its own window, so the
+//! paths for a new surface size and for a 0x0 window run under a test.
+
+use anyhow::{Context, Result, bail};
+use std::fmt;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Action {
+    /// winit's `request_inner_size` (the `Resized` event may come a frame or two later).
+    Resize(u32, u32),
+    /// winit's `set_minimized(true)`, then a 0x0 `Resized`, as Windows sends on minimise
+    /// (X11 and Wayland keep the size, and without a window manager nothing happens at all).
+    Minimize,
+    /// winit's `set_minimized(false)`, then a `Resized` with the window's inner size.
+    Restore,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Step {
+    /// Runs at the start of this frame (frames count from 1).
+    pub frame: u64,
+    pub action: Action,
+}
+
+impl fmt::Display for Action {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Action::Resize(w, h) => write!(f, "resize={w}x{h}"),
+            Action::Minimize => f.write_str("minimize"),
+            Action::Restore => f.write_str("restore"),
+        }
+    }
+}
+
+/// `FRAME:ACTION` items separated by commas; ACTION is `resize=WxH`, `minimize` or `restore`.
+/// The steps come back in frame order (steps of one frame in the order given).
+pub fn parse(text: &str) -> Result<Vec<Step>> {
+    let mut steps = Vec::new();
+    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let context = || format!("--script `{item}`");
+        let (frame, action) = item
+            .split_once(':')
+            .with_context(|| format!("{}: expected FRAME:ACTION", context()))?;
+        let frame: u64 = frame
+            .trim()
+            .parse()
+            .with_context(|| format!("{}: the frame is not a number", context()))?;
+        if frame == 0 {
+            bail!("{}: frames count from 1", context());
+        }
+        let action = match action.trim() {
+            "minimize" => Action::Minimize,
+            "restore" => Action::Restore,
+            other => {
+                let Some(size) = other.strip_prefix("resize=") else {
+                    bail!(
+                        "{}: unknown action `{other}` (resize=WxH, minimize, restore)",
+                        context()
+                    );
+                };
+                let (w, h) = size
+                    .split_once('x')
+                    .and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)))
+                    .with_context(|| format!("{}: expected resize=WxH", context()))?;
+                if w == 0 || h == 0 {
+                    bail!(
+                        "{}: a size is at least 1x1 (minimize gives a 0x0 window)",
+                        context()
+                    );
+                }
+                Action::Resize(w, h)
+            }
+        };
+        steps.push(Step { frame, action });
+    }
+    steps.sort_by_key(|s| s.frame);
+    Ok(steps)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_steps_in_frame_order() {
+        let steps = parse("5:minimize, 3:resize=320x240,7:restore").unwrap();
+        assert_eq!(
+            steps,
+            [
+                Step {
+                    frame: 3,
+                    action: Action::Resize(320, 240)
+                },
+                Step {
+                    frame: 5,
+                    action: Action::Minimize
+                },
+                Step {
+                    frame: 7,
+                    action: Action::Restore
+                },
+            ]
+        );
+        assert_eq!(steps[0].action.to_string(), "resize=320x240");
+    }
+
+    #[test]
+    fn rejects_bad_steps() {
+        for bad in [
+            "minimize",
+            "0:minimize",
+            "x:restore",
+            "3:shrink",
+            "3:resize=0x10",
+            "3:resize=10",
+        ] {
+            assert!(parse(bad).is_err(), "{bad}");
+        }
+        assert!(parse("").unwrap().is_empty());
+    }
+}

@@ -1,0 +1,188 @@
+//! The sweep's plot: error against time on log-log axes, one colour per sampler, circles without
+//! and triangles with interpolation, the Pareto front as a black line.
+
+use super::report::{Row, TimeBase, largest_size};
+use super::stats::front;
+use anyhow::{Result, anyhow};
+use bounce_reference::Sampler;
+use plotters::prelude::*;
+use plotters::style::{FontStyle, register_font};
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// DejaVu Sans, shipped with its licence in assets/fonts/: no system font is needed.
+static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+
+fn register() -> Result<()> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok =
+        *REGISTERED.get_or_init(|| register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(anyhow!(
+            "the shipped font assets/fonts/DejaVuSans.ttf does not load"
+        ))
+    }
+}
+
+fn colour(sampler: Sampler) -> RGBColor {
+    match sampler {
+        Sampler::Paper => RGBColor(214, 39, 40),
+        Sampler::Unbiased => RGBColor(255, 127, 14),
+        Sampler::Full => RGBColor(148, 103, 189),
+        Sampler::Whole => RGBColor(127, 127, 127),
+        Sampler::Rotated => RGBColor(31, 119, 180),
+        Sampler::Hammersley => RGBColor(44, 160, 44),
+    }
+}
+
+/// (time, error, on the front) of a row.
+type Value<'a> = Box<dyn Fn(&Row) -> (f64, f64, bool) + 'a>;
+
+struct Panel<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    value: Value<'a>,
+}
+
+/// Writes the plot of the rows at the sweep's largest output size to `path` (PNG).
+pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<()> {
+    register()?;
+    let Some(size) = largest_size(rows) else {
+        return Err(anyhow!("nothing to plot"));
+    };
+    let rows: Vec<&Row> = rows.iter().filter(|r| r.point.size == size).collect();
+    let panels = [
+        Panel {
+            title: "Indirect image vs full (sampling error)",
+            x_label: time.label(),
+            y_label: "relative RMSE",
+            value: Box::new(move |r| (time.of(r), r.err_indirect_full, r.pareto_indirect)),
+        },
+        Panel {
+            title: "Final image vs whole at the finest RSM (total error)",
+            x_label: "frame, wall-clock ms",
+            y_label: "relative RMSE",
+            value: Box::new(|r| (r.frame_wall_ms.median, r.err_final_whole, r.pareto_final)),
+        },
+    ];
+    let root = BitMapBackend::new(path, (1600, 720)).into_drawing_area();
+    let fail = |e: &dyn std::fmt::Display| anyhow!("{}: {e}", path.display());
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let (head, body) = root.split_vertically(56);
+    head.draw_text(
+        &format!("bounce sweep at {}x{}: error against time", size.0, size.1),
+        &("sans-serif", 24).into_font().color(&BLACK),
+        (20, 8),
+    )
+    .map_err(|e| fail(&e))?;
+    head.draw_text(
+        &format!("device: {device}    circles: full-resolution gather, triangles: interpolated; black line: Pareto front"),
+        &("sans-serif", 15).into_font().color(&RGBColor(80, 80, 80)),
+        (20, 36),
+    )
+    .map_err(|e| fail(&e))?;
+    let areas = body.split_evenly((1, 2));
+    for (area, panel) in areas.iter().zip(&panels) {
+        let values: Vec<(f64, f64, bool, &Row)> = rows
+            .iter()
+            .map(|r| {
+                let (t, e, f) = (panel.value)(r);
+                (t, e, f, *r)
+            })
+            .filter(|(t, e, _, _)| t.is_finite() && *t > 0.0 && e.is_finite() && *e > 0.0)
+            .collect();
+        if values.is_empty() {
+            continue;
+        }
+        let (mut t0, mut t1, mut e0, mut e1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for (t, e, _, _) in &values {
+            t0 = t0.min(*t);
+            t1 = t1.max(*t);
+            e0 = e0.min(*e);
+            e1 = e1.max(*e);
+        }
+        let (t0, t1) = (t0 / 1.3, t1 * 1.3);
+        let (e0, e1) = (e0 / 1.3, e1 * 1.3);
+        let mut chart = ChartBuilder::on(area)
+            .caption(panel.title, ("sans-serif", 19))
+            .margin(14)
+            .x_label_area_size(48)
+            .y_label_area_size(64)
+            .build_cartesian_2d((t0..t1).log_scale(), (e0..e1).log_scale())
+            .map_err(|e| fail(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc(panel.x_label)
+            .y_desc(panel.y_label)
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .y_label_formatter(&|v| {
+                if *v >= 0.01 {
+                    format!("{:.0}%", v * 100.0)
+                } else {
+                    format!("{:.2}%", v * 100.0)
+                }
+            })
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .x_labels(8)
+            .y_labels(8)
+            .draw()
+            .map_err(|e| fail(&e))?;
+        let mut samplers: Vec<Sampler> = Vec::new();
+        for (_, _, _, r) in &values {
+            if !samplers.contains(&r.point.sampler) {
+                samplers.push(r.point.sampler);
+            }
+        }
+        for &sampler in &samplers {
+            let c = colour(sampler);
+            let mine = values.iter().filter(|v| v.3.point.sampler == sampler);
+            chart
+                .draw_series(
+                    mine.clone()
+                        .filter(|v| !v.3.point.interp)
+                        .map(|v| Circle::new((v.0, v.1), 5, c.filled())),
+                )
+                .map_err(|e| fail(&e))?
+                .label(sampler.name())
+                .legend(move |(x, y)| Circle::new((x, y), 5, c.filled()));
+            chart
+                .draw_series(
+                    mine.filter(|v| v.3.point.interp)
+                        .map(|v| TriangleMarker::new((v.0, v.1), 7, c.filled())),
+                )
+                .map_err(|e| fail(&e))?;
+        }
+        let pts: Vec<(f64, f64)> = values.iter().map(|v| (v.0, v.1)).collect();
+        let line = front(&pts);
+        chart
+            .draw_series(LineSeries::new(line, BLACK.stroke_width(2)))
+            .map_err(|e| fail(&e))?
+            .label("Pareto front")
+            .legend(|(x, y)| PathElement::new([(x - 10, y), (x + 10, y)], BLACK.stroke_width(2)));
+        // The VPL count beside each point on the front.
+        chart
+            .draw_series(values.iter().filter(|v| v.2).map(|v| {
+                let label = if v.3.point.vpl == 0 {
+                    v.3.point.sampler.name().to_owned()
+                } else {
+                    v.3.point.vpl.to_string()
+                };
+                Text::new(label, (v.0 * 1.04, v.1 * 1.06), ("sans-serif", 13))
+            }))
+            .map_err(|e| fail(&e))?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| fail(&e))?;
+    }
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}

@@ -1,0 +1,104 @@
+//! `bounce view`: the interactive viewer (and its scripted mode for tests and screenshots).
+
+use anyhow::Result;
+use bounce::overrides::SceneOverrides;
+use bounce_viewer::ViewerOptions;
+use clap::Args;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub struct ViewArgs {
+    /// A scene file (.ron) or a bare mesh (.obj).
+    #[arg(long, default_value = "assets/scenes/cornell_box.ron")]
+    scene: PathBuf,
+    /// The pipeline; it and the shaders it names are watched and hot-reloaded.
+    #[arg(long, default_value = "pipelines/rsm.ron")]
+    pipeline: PathBuf,
+    /// The window's inner size in pixels.
+    #[arg(long, default_value = "1280x720")]
+    size: String,
+    /// The debug view to start with (final, albedo, normal, ..., as the pipeline names them).
+    #[arg(long)]
+    view: Option<String>,
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    sets: Vec<String>,
+    /// The scene renders at this fraction of its area in the window (0.1 to 1).
+    #[arg(long, default_value_t = 0.5)]
+    render_scale: f32,
+    /// Scripted mode: run this many frames, logging each to stderr, then exit.
+    #[arg(long)]
+    frames: Option<u64>,
+    /// Scripted mode: write the last frame (panel and scene) to this PNG.
+    #[arg(long, requires = "frames")]
+    screenshot: Option<PathBuf>,
+    /// Scripted mode: window steps at the start of given frames, FRAME:ACTION separated by
+    /// commas; ACTION is resize=WxH (winit's request_inner_size), minimize or restore
+    /// (set_minimized, then the viewer's resize path with 0x0 or the window's size, since only
+    /// Windows reports a minimised window as 0x0). E.g. "3:resize=320x240,5:minimize,7:restore".
+    #[arg(long, requires = "frames", value_name = "STEPS")]
+    script: Option<String>,
+    /// Do not watch the pipeline's files.
+    #[arg(long)]
+    no_watch: bool,
+    /// Camera position x,y,z.
+    #[arg(long, allow_hyphen_values = true)]
+    camera_pos: Option<String>,
+    #[arg(long, allow_hyphen_values = true)]
+    camera_target: Option<String>,
+    /// The direction in which the light travels, x,y,z.
+    #[arg(long, allow_hyphen_values = true)]
+    light_dir: Option<String>,
+    /// wgpu backend: vulkan, gl, ... (default: WGPU_BACKEND, else any).
+    #[arg(long)]
+    backend: Option<String>,
+}
+
+/// Paths given relative to the repository keep working when bounce runs from elsewhere.
+fn existing(path: &Path) -> PathBuf {
+    if path.exists() || path.is_absolute() {
+        return path.to_owned();
+    }
+    let in_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    if in_repo.exists() {
+        in_repo
+    } else {
+        path.to_owned()
+    }
+}
+
+pub fn run(args: ViewArgs) -> Result<ExitCode> {
+    let window_size = crate::load::parse_size(&args.size)?;
+    if !(args.render_scale > 0.0 && args.render_scale <= 1.0) {
+        anyhow::bail!("--render-scale {}: must be in (0, 1]", args.render_scale);
+    }
+    let mut scene = bounce_scene::Scene::load(&existing(&args.scene))?;
+    SceneOverrides {
+        camera_pos: args.camera_pos,
+        camera_target: args.camera_target,
+        fov: None,
+        light_dir: args.light_dir,
+        light_irradiance: None,
+    }
+    .apply(&mut scene)?;
+    let pipeline = existing(&args.pipeline);
+    if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
+        anyhow::bail!("{}: a pipeline is a .ron file", pipeline.display());
+    }
+    bounce_viewer::run(
+        ViewerOptions {
+            pipeline,
+            window_size,
+            view: args.view,
+            sets: args.sets,
+            frames: args.frames,
+            screenshot: args.screenshot,
+            script: args.script,
+            render_scale: args.render_scale,
+            backend: args.backend,
+            hot_reload: !args.no_watch,
+        },
+        scene,
+    )?;
+    Ok(ExitCode::SUCCESS)
+}

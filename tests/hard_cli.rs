@@ -1,0 +1,280 @@
+//! Every error path of `bounce render`, through the binary: a missing file, an unreadable one (a
+//! folder where a file is expected), a wrong extension, bad `--set` syntax, an unknown parameter,
+//! a value out of its declared range or of the wrong type, bad vectors and sizes, non-finite
+//! positions, and textures beyond what the device can hold. Each must exit with status 1 (not
+//! clap's 2, not a panic's 101), name the culprit on stderr, never print "panicked", and write
+//! nothing. The `--set` and file errors come before the device is opened, so they hold on a
+//! machine without a GPU; the few checks that need one skip like the GPU tests do.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("bounce-hard-cli-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create a scratch folder");
+    dir
+}
+
+/// `bounce render` with `args`, at 32x24 into `dir/out.png` unless `args` say otherwise.
+fn render(dir: &Path, args: &[&str]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_bounce"));
+    command.arg("render");
+    if !args.contains(&"--size") {
+        command.args(["--size", "32x24"]);
+    }
+    if !args.contains(&"--out") {
+        command.arg("--out").arg(dir.join("out.png"));
+    }
+    command
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("bounce runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Status 1, every `culprit` on stderr, no panic, no output file.
+fn assert_refused(dir: &Path, o: &Output, what: &str, culprits: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{what}: status {:?}\n{err}",
+        o.status
+    );
+    assert!(!err.contains("panicked"), "{what} panicked:\n{err}");
+    for c in culprits {
+        assert!(
+            err.contains(c),
+            "{what}: stderr does not name `{c}`:\n{err}"
+        );
+    }
+    assert!(
+        !dir.join("out.png").exists(),
+        "{what}: an output was written"
+    );
+}
+
+/// `None` (with a note) where the run failed for want of an adapter and `BOUNCE_REQUIRE_GPU` is
+/// not 1, as the GPU tests skip.
+fn needs_gpu(o: Output) -> Option<Output> {
+    if stderr(&o).contains("no GPU adapter") {
+        let required = std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1");
+        assert!(
+            !required,
+            "BOUNCE_REQUIRE_GPU=1 but no adapter:\n{}",
+            stderr(&o)
+        );
+        eprintln!("SKIPPED GPU TEST: no adapter");
+        return None;
+    }
+    Some(o)
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().expect("a UTF-8 path")
+}
+
+#[test]
+fn render_missing_files() {
+    let dir = scratch("missing");
+    let scene = dir.join("nope.ron");
+    let o = render(&dir, &["--scene", path(&scene)]);
+    assert_refused(&dir, &o, "missing scene", &["nope.ron", "cannot read"]);
+    let obj = dir.join("nope.obj");
+    let o = render(&dir, &["--scene", path(&obj)]);
+    assert_refused(&dir, &o, "missing obj", &["nope.obj", "cannot read"]);
+    let pipeline = dir.join("nope_pipeline.ron");
+    let o = render(&dir, &["--pipeline", path(&pipeline)]);
+    assert_refused(
+        &dir,
+        &o,
+        "missing pipeline",
+        &["nope_pipeline.ron", "cannot read"],
+    );
+    // A scene file whose mesh is missing names the mesh.
+    let ron = dir.join("scene.ron");
+    std::fs::write(&ron, "Scene(mesh: \"gone.obj\")").expect("write");
+    let o = render(&dir, &["--scene", path(&ron)]);
+    assert_refused(&dir, &o, "missing mesh", &["gone.obj", "cannot read"]);
+}
+
+#[test]
+fn render_unreadable_files_folders_passed_as_files() {
+    let dir = scratch("unreadable");
+    for name in ["folder.ron", "folder.obj"] {
+        std::fs::create_dir_all(dir.join(name)).expect("a folder");
+        let o = render(&dir, &["--scene", path(&dir.join(name))]);
+        assert_refused(&dir, &o, name, &[name, "cannot read"]);
+    }
+    let o = render(&dir, &["--pipeline", path(&dir.join("folder.ron"))]);
+    assert_refused(&dir, &o, "pipeline folder", &["folder.ron", "cannot read"]);
+    // Not UTF-8 text.
+    let binary = dir.join("binary.obj");
+    std::fs::write(&binary, [0xff, 0xfe, 0x00, 0x80]).expect("write");
+    let o = render(&dir, &["--scene", path(&binary)]);
+    assert_refused(&dir, &o, "binary obj", &["binary.obj"]);
+}
+
+#[test]
+fn render_wrong_extensions() {
+    let dir = scratch("extension");
+    for name in ["scene.txt", "scene"] {
+        let file = dir.join(name);
+        std::fs::write(&file, "Scene(mesh: \"m.obj\")").expect("write");
+        let o = render(&dir, &["--scene", path(&file)]);
+        assert_refused(&dir, &o, name, &[name, "unsupported scene file"]);
+    }
+    let file = dir.join("pipeline.txt");
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("pipelines/rsm.ron"),
+        &file,
+    )
+    .expect("copy");
+    let o = render(&dir, &["--pipeline", path(&file)]);
+    assert_refused(&dir, &o, "pipeline.txt", &["pipeline.txt", ".ron"]);
+    let jpg = dir.join("frame.jpg");
+    let o = render(&dir, &["--out", path(&jpg)]);
+    assert_refused(&dir, &o, "frame.jpg", &["frame.jpg", ".png", ".exr"]);
+    assert!(!jpg.exists());
+}
+
+#[test]
+fn render_bad_set_syntax() {
+    let dir = scratch("set_syntax");
+    for arg in ["rsm.size", "=3", "", " =1"] {
+        let o = render(&dir, &["--set", arg]);
+        assert_refused(&dir, &o, arg, &[&format!("--set {arg}"), "name=value"]);
+    }
+}
+
+#[test]
+fn render_unknown_parameter() {
+    let dir = scratch("unknown");
+    let o = render(&dir, &["--set", "rsm.bogus=1"]);
+    assert_refused(&dir, &o, "unknown", &["rsm.bogus", "rsm.vpl_count"]);
+}
+
+#[test]
+fn render_value_out_of_range() {
+    let dir = scratch("range");
+    for (arg, name, range) in [
+        ("rsm.vpl_count=0", "rsm.vpl_count", "1"),
+        ("rsm.vpl_count=1025", "rsm.vpl_count", "1024"),
+        ("rsm.strength=21", "rsm.strength", "20"),
+        ("rsm.radius=-1", "rsm.radius", "1024"),
+        ("rsm.size=0", "rsm.size", "16384"),
+        ("rsm.size=16385", "rsm.size", "16384"),
+    ] {
+        let o = render(&dir, &["--set", arg]);
+        assert_refused(&dir, &o, arg, &[name, range, "range"]);
+    }
+}
+
+#[test]
+fn render_value_of_the_wrong_type() {
+    let dir = scratch("type");
+    for (arg, name) in [
+        ("rsm.vpl_count=many", "rsm.vpl_count"),
+        ("rsm.vpl_count=1.5", "rsm.vpl_count"),
+        ("rsm.enabled=maybe", "rsm.enabled"),
+        ("rsm.sampler=bogus", "paper"),
+        ("rsm.radius=nan", "rsm.radius"),
+        ("rsm.radius=inf", "rsm.radius"),
+    ] {
+        let o = render(&dir, &["--set", arg]);
+        assert_refused(&dir, &o, arg, &[name]);
+    }
+}
+
+#[test]
+fn render_bad_vectors_and_sizes() {
+    let dir = scratch("vectors");
+    for (args, culprit) in [
+        (&["--camera-pos", "1,2"][..], "--camera-pos"),
+        (&["--camera-target", "1,2,nan"][..], "--camera-target"),
+        (
+            &["--camera-pos", "278,273,0", "--camera-target", "278,273,0"][..],
+            "--camera-pos, --camera-target: invalid camera",
+        ),
+        (&["--light-dir", "0,0,0"][..], "--light-dir 0,0,0"),
+        (
+            &["--light-irradiance", "-1,1,1"][..],
+            "--light-irradiance -1,1,1",
+        ),
+        (&["--fov", "180"][..], "--fov"),
+        (&["--size", "10"][..], "--size 10"),
+        (&["--size", "axb"][..], "--size axb"),
+        (&["--frames", "0"][..], "--frames"),
+    ] {
+        let o = render(&dir, args);
+        assert_refused(&dir, &o, &args.join(" "), &[culprit]);
+    }
+}
+
+#[test]
+fn render_inf_position_in_a_scene_files_mesh() {
+    let dir = scratch("inf");
+    std::fs::write(
+        dir.join("inf.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -inf 1\nf 1 2 3\nf 1 2 4\n",
+    )
+    .expect("write");
+    let ron = dir.join("inf.ron");
+    std::fs::write(&ron, "Scene(mesh: \"inf.obj\")").expect("write");
+    let o = render(&dir, &["--scene", path(&ron)]);
+    assert_refused(&dir, &o, "inf", &["inf.obj", "vertex 4", "non-finite"]);
+}
+
+#[test]
+fn render_empty_mesh_renders_background() {
+    let dir = scratch("empty");
+    let obj = dir.join("empty.obj");
+    std::fs::write(&obj, "# no faces\nv 0 0 0\nv 1 0 0\n").expect("write");
+    let Some(o) = needs_gpu(render(&dir, &["--scene", path(&obj)])) else {
+        return;
+    };
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let image = image::open(dir.join("out.png")).expect("a PNG").into_rgb8();
+    assert_eq!(image.dimensions(), (32, 24));
+    assert!(
+        image.pixels().all(|p| p.0 == [0, 0, 0]),
+        "not the background"
+    );
+}
+
+/// `rsm.size=16384` is in the declared range and at lavapipe's texture limit, but its 16384^2
+/// 32-bit position map alone is 4 GiB: the device refuses the allocation, which must come out as
+/// an error naming the texture, its size and the memory, not as an abort. (A device that can
+/// hold it renders it.)
+#[test]
+fn render_rsm_size_16384() {
+    let dir = scratch("rsm_16384");
+    let Some(o) = needs_gpu(render(&dir, &["--set", "rsm.size=16384"])) else {
+        return;
+    };
+    if o.status.code() == Some(0) {
+        eprintln!("this device holds a 16384^2 RSM");
+        return;
+    }
+    assert_refused(&dir, &o, "rsm.size=16384", &["rsm.", "16384x16384"]);
+    let err = stderr(&o);
+    assert!(
+        err.contains("out of GPU memory") || err.contains("beyond this device's limit"),
+        "{err}"
+    );
+}
+
+#[test]
+fn render_size_beyond_the_device_limit() {
+    let dir = scratch("size_limit");
+    let Some(o) = needs_gpu(render(&dir, &["--size", "1000000x2"])) else {
+        return;
+    };
+    assert_refused(&dir, &o, "--size 1000000x2", &["1000000x2", "limit"]);
+}

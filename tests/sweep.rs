@@ -1,0 +1,220 @@
+//! `bounce sweep` on a tiny grid: the CSV has the promised columns and one row per point with
+//! sane values, and the Markdown report and the PNG plot are written.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("bounce-sweep-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create a scratch folder");
+    dir
+}
+
+fn bounce(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bounce"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("bounce runs")
+}
+
+/// Without a GPU (and without BOUNCE_REQUIRE_GPU=1) say so loudly instead of failing.
+fn skipped(o: &Output) -> bool {
+    let required = std::env::var("BOUNCE_REQUIRE_GPU").as_deref() == Ok("1");
+    let no_gpu = !o.status.success()
+        && !required
+        && String::from_utf8_lossy(&o.stderr).contains("opening the GPU");
+    if no_gpu {
+        eprintln!("SKIPPED GPU TEST: no adapter; set BOUNCE_REQUIRE_GPU=1 to fail instead");
+    }
+    no_gpu
+}
+
+const COLUMNS: &str = "device,width,height,rsm,radius,radius_texels,sampler,vpl,interp,factor,\
+warmup,reps,indirect_ms,indirect_ms_min,indirect_ms_max,frame_gpu_ms,indirect_wall_ms,\
+baseline_wall_ms,time_base,frame_wall_ms,frame_wall_ms_min,frame_wall_ms_max,recomputed,\
+err_indirect_full,err_final_full,err_indirect_whole,err_final_whole,ref_pixels,ref_rsm,\
+pareto_indirect,pareto_final,steps";
+
+/// Splits one CSV line, honouring double quotes.
+fn fields(line: &str) -> Vec<String> {
+    let (mut out, mut cur, mut quoted) = (Vec::new(), String::new(), false);
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => out.push(std::mem::take(&mut cur)),
+            _ => cur.push(c),
+        }
+    }
+    out.push(cur);
+    out
+}
+
+#[test]
+fn a_tiny_sweep_writes_the_promised_csv_report_and_plot() {
+    let dir = scratch("tiny");
+    let out = dir.to_str().expect("utf-8 path");
+    let o = bounce(&[
+        "sweep",
+        "--size",
+        "64x48",
+        "--rsm",
+        "32",
+        "--vpl",
+        "4,16",
+        "--sampler",
+        "paper,hammersley",
+        "--interp",
+        "off,on",
+        "--grid",
+        "rsm=16,32;radius=0.1,1.5;sampler=unbiased;vpl=8;interp=off",
+        "--grid",
+        "sampler=paper,hammersley",
+        "--warmup",
+        "1",
+        "--reps",
+        "2",
+        "--ref-pixels",
+        "300",
+        "--out",
+        out,
+        "--time",
+        "wall",
+        "--no-progress",
+    ]);
+    if skipped(&o) {
+        return;
+    }
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "sweep failed:\n{err}");
+    assert!(err.starts_with("device: "), "{err}");
+
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).expect("the CSV");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some(COLUMNS));
+    let header: Vec<&str> = COLUMNS.split(',').collect();
+    let rows: Vec<Vec<String>> = lines.map(fields).collect();
+    // 2 samplers x 2 interp x 2 counts, plus unbiased at 2 resolutions x 2 radii.
+    assert_eq!(rows.len(), 12, "{csv}");
+    let col = |row: &[String], name: &str| -> String {
+        row[header.iter().position(|h| *h == name).expect("a column")].clone()
+    };
+    let number = |row: &[String], name: &str| -> f64 {
+        col(row, name)
+            .parse()
+            .unwrap_or_else(|_| panic!("{name} = {:?} is not a number", col(row, name)))
+    };
+    let mut front = 0;
+    for row in &rows {
+        assert_eq!(row.len(), header.len(), "{row:?}");
+        assert!(!col(row, "device").is_empty());
+        assert_eq!((number(row, "width"), number(row, "height")), (64.0, 48.0));
+        assert_eq!(number(row, "ref_rsm"), 32.0);
+        assert_eq!(number(row, "reps"), 2.0);
+        let t = number(row, "indirect_ms");
+        assert!(
+            t > 0.0 && number(row, "indirect_ms_min") <= t && t <= number(row, "indirect_ms_max")
+        );
+        assert!(number(row, "frame_wall_ms") > 0.0);
+        assert!(number(row, "frame_gpu_ms") >= t);
+        for e in [
+            "err_indirect_full",
+            "err_final_full",
+            "err_indirect_whole",
+            "err_final_whole",
+        ] {
+            let v = number(row, e);
+            assert!(v.is_finite() && v > 0.0 && v < 10.0, "{e} = {v}: {row:?}");
+        }
+        // The final image includes the direct light, so its relative error is smaller.
+        assert!(number(row, "err_final_full") < number(row, "err_indirect_full"));
+        let radius = number(row, "radius");
+        assert!(
+            radius == 0.1 || radius == 1.5 || (radius - 25.0 / 256.0).abs() < 1e-9,
+            "{radius}"
+        );
+        assert!((number(row, "radius_texels") - number(row, "rsm") * radius).abs() < 1e-3);
+        assert_eq!(col(row, "time_base"), "wall");
+        // The baseline frame (no indirect light) was measured, and the difference is a time.
+        let (wall, base) = (
+            number(row, "frame_wall_ms"),
+            number(row, "baseline_wall_ms"),
+        );
+        let cost = number(row, "indirect_wall_ms");
+        assert!(
+            base > 0.0 && cost.is_finite() && cost < wall,
+            "{cost} {wall} {base}"
+        );
+        let interp = col(row, "interp");
+        let steps = col(row, "steps");
+        if interp == "on" {
+            let r = number(row, "recomputed");
+            assert!((0.0..=1.0).contains(&r));
+            assert!(
+                steps.contains("indirect_lowres=") && steps.contains("interpolate="),
+                "{steps}"
+            );
+        } else {
+            assert_eq!(interp, "off");
+            assert_eq!(col(row, "recomputed"), "");
+            assert!(steps.starts_with("indirect="), "{steps}");
+        }
+        front += usize::from(col(row, "pareto_indirect") == "true");
+    }
+    assert!(front >= 1, "no point on the front");
+
+    let md = std::fs::read_to_string(dir.join("sweep.md")).expect("the report");
+    assert!(md.contains("- device: `"), "{md}");
+    assert!(
+        md.contains("## Interpolation against the full-resolution gather"),
+        "{md}"
+    );
+    assert!(md.contains("## Samplers at equal time"), "{md}");
+    assert!(md.contains("![error against time](sweep.png)"));
+    let png = image::open(dir.join("sweep.png"))
+        .expect("a PNG plot")
+        .into_rgb8();
+    assert_eq!(png.dimensions(), (1600, 720));
+    // Not blank: the plot has dark text and coloured markers.
+    let dark = png.pixels().filter(|p| p.0.iter().all(|c| *c < 60)).count();
+    assert!(dark > 1000, "only {dark} dark pixels");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn device_info_prints_the_adapter_line() {
+    let o = bounce(&["sweep", "--device-info"]);
+    if skipped(&o) {
+        return;
+    }
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = String::from_utf8_lossy(&o.stdout).trim().to_owned();
+    assert!(line.contains("driver"), "{line}");
+}
+
+#[test]
+fn bad_grids_fail_with_the_reason() {
+    for (args, reason) in [
+        (vec!["sweep", "--grid", "bogus=1"], "unknown axis `bogus`"),
+        (vec!["sweep", "--sampler", "nope"], "unknown sampler"),
+        (vec!["sweep", "--interp", "maybe"], "expected on or off"),
+        (vec!["sweep", "--reps", "0"], "--reps must be at least 1"),
+        (vec!["sweep", "--time", "cpu"], "expected gpu or wall"),
+        (vec!["sweep", "--radius=-1"], "positive fraction"),
+    ] {
+        let o = bounce(&args);
+        if skipped(&o) {
+            return;
+        }
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(reason), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}

@@ -102,6 +102,7 @@ fn render_missing_files() {
     std::fs::write(&ron, "Scene(mesh: \"gone.obj\")").expect("write");
     let o = render(&dir, &["--scene", path(&ron)]);
     assert_refused(&dir, &o, "missing mesh", &["gone.obj", "cannot read"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -119,6 +120,7 @@ fn render_unreadable_files_folders_passed_as_files() {
     std::fs::write(&binary, [0xff, 0xfe, 0x00, 0x80]).expect("write");
     let o = render(&dir, &["--scene", path(&binary)]);
     assert_refused(&dir, &o, "binary obj", &["binary.obj"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -142,6 +144,7 @@ fn render_wrong_extensions() {
     let o = render(&dir, &["--out", path(&jpg)]);
     assert_refused(&dir, &o, "frame.jpg", &["frame.jpg", ".png", ".exr"]);
     assert!(!jpg.exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -151,6 +154,7 @@ fn render_bad_set_syntax() {
         let o = render(&dir, &["--set", arg]);
         assert_refused(&dir, &o, arg, &[&format!("--set {arg}"), "name=value"]);
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -158,6 +162,7 @@ fn render_unknown_parameter() {
     let dir = scratch("unknown");
     let o = render(&dir, &["--set", "rsm.bogus=1"]);
     assert_refused(&dir, &o, "unknown", &["rsm.bogus", "rsm.vpl_count"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -174,6 +179,7 @@ fn render_value_out_of_range() {
         let o = render(&dir, &["--set", arg]);
         assert_refused(&dir, &o, arg, &[name, range, "range"]);
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -190,6 +196,7 @@ fn render_value_of_the_wrong_type() {
         let o = render(&dir, &["--set", arg]);
         assert_refused(&dir, &o, arg, &[name]);
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -215,6 +222,7 @@ fn render_bad_vectors_and_sizes() {
         let o = render(&dir, args);
         assert_refused(&dir, &o, &args.join(" "), &[culprit]);
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -229,6 +237,7 @@ fn render_inf_position_in_a_scene_files_mesh() {
     std::fs::write(&ron, "Scene(mesh: \"inf.obj\")").expect("write");
     let o = render(&dir, &["--scene", path(&ron)]);
     assert_refused(&dir, &o, "inf", &["inf.obj", "vertex 4", "non-finite"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -246,6 +255,7 @@ fn render_empty_mesh_renders_background() {
         image.pixels().all(|p| p.0 == [0, 0, 0]),
         "not the background"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `rsm.size=16384` is in the declared range and at lavapipe's texture limit, but its 16384^2
@@ -268,6 +278,7 @@ fn render_rsm_size_16384() {
         err.contains("out of GPU memory") || err.contains("beyond this device's limit"),
         "{err}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -277,4 +288,5 @@ fn render_size_beyond_the_device_limit() {
         return;
     };
     assert_refused(&dir, &o, "--size 1000000x2", &["1000000x2", "limit"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -420,5 +420,6 @@ fn mesh_nan_or_inf_position_rejected() {
             message.contains(&format!("{case}.obj")),
             "{case}: {message}"
         );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

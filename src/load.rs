@@ -3,7 +3,7 @@
 use anyhow::{Context, Result, bail};
 use bounce_graph::{CompileOptions, Graph, ParamValues};
 use bounce_shader::PipelineShaders;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A pipeline that passed every check, with its shaders.
 pub struct CheckedPipeline {
@@ -87,4 +87,17 @@ pub fn compile_options(
         options.features.insert(f.clone());
     }
     Ok(options)
+}
+
+/// Paths given relative to the repository keep working when bounce runs from elsewhere.
+pub fn existing(path: &Path) -> PathBuf {
+    if path.exists() || path.is_absolute() {
+        return path.to_owned();
+    }
+    let in_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    if in_repo.exists() {
+        in_repo
+    } else {
+        path.to_owned()
+    }
 }

@@ -6,7 +6,7 @@ use bounce::overrides::SceneOverrides;
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::GpuOptions;
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Args)]
@@ -48,26 +48,13 @@ pub struct RenderArgs {
     frames: u32,
 }
 
-/// Paths given relative to the repository keep working when bounce runs from elsewhere.
-fn existing(path: &Path) -> PathBuf {
-    if path.exists() || path.is_absolute() {
-        return path.to_owned();
-    }
-    let in_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    if in_repo.exists() {
-        in_repo
-    } else {
-        path.to_owned()
-    }
-}
-
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let size = crate::load::parse_size(&args.size)?;
     let kind = output_kind(&args.out)?;
     if args.frames == 0 {
         bail!("--frames must be at least 1");
     }
-    let scene_path = existing(&args.scene);
+    let scene_path = crate::load::existing(&args.scene);
     let mut scene = bounce_scene::Scene::load(&scene_path)?;
     SceneOverrides {
         camera_pos: args.camera_pos,
@@ -77,7 +64,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         light_irradiance: args.light_irradiance,
     }
     .apply(&mut scene)?;
-    let pipeline = existing(&args.pipeline);
+    let pipeline = crate::load::existing(&args.pipeline);
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
         bail!("{}: a pipeline is a .ron file", pipeline.display());
     }

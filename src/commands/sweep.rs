@@ -24,7 +24,7 @@ use report::{Row, TimeBase};
 use stats::Spread;
 use std::collections::HashMap;
 use std::collections::hash_map::Entry;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -101,19 +101,6 @@ pub struct SweepArgs {
     /// No progress bar (it is hidden anyway when stderr is not a terminal).
     #[arg(long)]
     no_progress: bool,
-}
-
-/// Paths given relative to the repository keep working when bounce runs from elsewhere.
-fn existing(path: &Path) -> PathBuf {
-    if path.exists() || path.is_absolute() {
-        return path.to_owned();
-    }
-    let in_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    if in_repo.exists() {
-        in_repo
-    } else {
-        path.to_owned()
-    }
 }
 
 fn image4(image: ImageF32) -> Image4 {
@@ -312,9 +299,9 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         size: parse_list(&args.size, parse_size).context("--size")?,
     };
     let points = grid::points(&axes, &args.grids)?;
-    let scene_path = existing(&args.scene);
+    let scene_path = crate::load::existing(&args.scene);
     let scene = bounce_scene::Scene::load(&scene_path)?;
-    let pipeline = existing(&args.pipeline);
+    let pipeline = crate::load::existing(&args.pipeline);
     let session = Session::new(
         &pipeline,
         scene,

@@ -4,7 +4,7 @@ use anyhow::Result;
 use bounce::overrides::SceneOverrides;
 use bounce_viewer::ViewerOptions;
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Args)]
@@ -54,25 +54,12 @@ pub struct ViewArgs {
     backend: Option<String>,
 }
 
-/// Paths given relative to the repository keep working when bounce runs from elsewhere.
-fn existing(path: &Path) -> PathBuf {
-    if path.exists() || path.is_absolute() {
-        return path.to_owned();
-    }
-    let in_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    if in_repo.exists() {
-        in_repo
-    } else {
-        path.to_owned()
-    }
-}
-
 pub fn run(args: ViewArgs) -> Result<ExitCode> {
     let window_size = crate::load::parse_size(&args.size)?;
     if !(args.render_scale > 0.0 && args.render_scale <= 1.0) {
         anyhow::bail!("--render-scale {}: must be in (0, 1]", args.render_scale);
     }
-    let mut scene = bounce_scene::Scene::load(&existing(&args.scene))?;
+    let mut scene = bounce_scene::Scene::load(&crate::load::existing(&args.scene))?;
     SceneOverrides {
         camera_pos: args.camera_pos,
         camera_target: args.camera_target,
@@ -81,7 +68,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         light_irradiance: None,
     }
     .apply(&mut scene)?;
-    let pipeline = existing(&args.pipeline);
+    let pipeline = crate::load::existing(&args.pipeline);
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
         anyhow::bail!("{}: a pipeline is a .ron file", pipeline.display());
     }

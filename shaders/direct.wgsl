@@ -31,7 +31,7 @@ struct ShadowParams {
 @group(0) @binding(0) var g_albedo: texture_2d<f32>;
 @group(0) @binding(1) var g_normal: texture_2d<f32>;
 @group(0) @binding(2) var g_position: texture_2d<f32>;
-@group(0) @binding(3) var shadow_map: texture_depth_2d;
+@group(0) @binding(3) var shadow_map: texture_2d<f32>;
 @group(0) @binding(4) var<uniform> light: Light;
 @group(0) @binding(5) var<uniform> params: ShadowParams;
 @group(0) @binding(6) var out_direct: texture_storage_2d<rgba32float, write>;
@@ -97,7 +97,7 @@ fn spot_visibility(x: vec3<f32>, n: vec3<f32>, cos_theta: f32) -> f32 {
                 lit += 1.0;
                 continue;
             }
-            if depth <= textureLoad(shadow_map, p, 0) {
+            if depth <= textureLoad(shadow_map, p, 0).r {
                 lit += 1.0;
             }
         }
@@ -145,7 +145,7 @@ fn visibility(x: vec3<f32>, n: vec3<f32>, cos_theta: f32) -> f32 {
                 lit += 1.0;
                 continue;
             }
-            if depth <= textureLoad(shadow_map, p, 0) {
+            if depth <= textureLoad(shadow_map, p, 0).r {
                 lit += 1.0;
             }
         }

@@ -35,6 +35,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // SAFETY: the first statement of `main`, before this process starts any thread.
+    unsafe { bounce_gpu::driver_env::prepare() };
+    // Silent unless RUST_LOG asks (`RUST_LOG=wgpu_hal=warn` shows what a driver refused).
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("off")).init();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Check(args) => commands::check::run(args),

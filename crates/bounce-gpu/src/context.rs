@@ -44,16 +44,11 @@ impl Gpu {
         options: &GpuOptions,
         surface: Option<&wgpu::Surface<'_>>,
     ) -> Result<Gpu, GpuError> {
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: options.force_fallback,
-            compatible_surface: surface,
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| GpuError::NoAdapter {
-            reason: e.to_string(),
-        })?;
-        let wanted = wgpu::Features::TIMESTAMP_QUERY;
+        let adapter = choose_adapter(&instance, options, surface)?;
+        // The adapter's own format capabilities, where it has them, so a format it supports beyond
+        // WebGPU's guarantees can be used (and `support::check_plan` sees what wgpu validates).
+        let wanted =
+            wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
         let features = adapter.features() & wanted;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("bounce"),
@@ -101,11 +96,21 @@ impl Gpu {
     /// raised. Without the second scope an allocation failure would only surface later, as a
     /// validation error on whatever used the invalid object.
     pub fn scoped<T>(&self, context: &str, f: impl FnOnce() -> T) -> Result<T, GpuError> {
+        // The internal scope catches what a backend fails to translate (a shader the OpenGL backend
+        // cannot express in GLSL); uncaught, it would surface a frame later as an invalid pipeline.
+        let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
         let memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let value = f();
         let invalid = pollster::block_on(validation.pop());
         let out_of_memory = pollster::block_on(memory.pop());
+        if let Some(e) = pollster::block_on(internal.pop()) {
+            return Err(GpuError::Internal {
+                context: context.to_owned(),
+                message: e.to_string(),
+                device: self.description(),
+            });
+        }
         if let Some(e) = out_of_memory {
             return Err(GpuError::OutOfMemory {
                 context: context.to_owned(),
@@ -138,6 +143,49 @@ impl Gpu {
 
     pub fn max_texture_side(&self) -> u32 {
         self.device.limits().max_texture_dimension_2d
+    }
+}
+
+/// The adapter to render on: among those `instance` offers (and that can present to `surface`),
+/// a Vulkan adapter before any other, then the order of wgpu's own preference (hardware before
+/// software). Without one, an error naming the packages that provide a software adapter.
+fn choose_adapter(
+    instance: &wgpu::Instance,
+    options: &GpuOptions,
+    surface: Option<&wgpu::Surface<'_>>,
+) -> Result<wgpu::Adapter, GpuError> {
+    let mut adapters: Vec<wgpu::Adapter> =
+        pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()))
+            .into_iter()
+            .filter(|a| surface.is_none_or(|s| a.is_surface_supported(s)))
+            .filter(|a| {
+                !options.force_fallback || a.get_info().device_type == wgpu::DeviceType::Cpu
+            })
+            .collect();
+    // Stable: within a rank wgpu's order stands.
+    adapters.sort_by_key(|a| {
+        let info = a.get_info();
+        (
+            info.backend != wgpu::Backend::Vulkan,
+            device_rank(info.device_type),
+        )
+    });
+    adapters.into_iter().next().ok_or_else(|| GpuError::NoAdapter {
+        reason: match &options.backend {
+            Some(name) => format!("none on the `{name}` backend"),
+            None => "none on any backend".to_owned(),
+        },
+    })
+}
+
+/// Hardware first: a discrete GPU, an integrated one, a virtual one, then a CPU rasteriser.
+fn device_rank(kind: wgpu::DeviceType) -> u8 {
+    match kind {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Other => 3,
+        wgpu::DeviceType::Cpu => 4,
     }
 }
 

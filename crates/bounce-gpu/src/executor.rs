@@ -104,6 +104,7 @@ impl Renderer {
                 });
             }
         }
+        crate::support::check_plan(gpu, &graph, &plan)?;
         // One texture at a time, each in its own error scope, so that a refusal (most often
         // memory: a map the device accepts by size but cannot hold) names the texture.
         let mut textures = Vec::with_capacity(plan.physical.len());

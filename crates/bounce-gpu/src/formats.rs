@@ -24,17 +24,17 @@ pub fn filterable(format: Format) -> bool {
     )
 }
 
-/// Every texture can be copied out, so any resource can be inspected or read back in tests.
+/// Every texture can be copied out and bound, so any resource can be inspected or read back in
+/// tests: a device that cannot copy a texture to a buffer (a depth texture or a cube map on
+/// OpenGL) reads it back through `shader_copy`, which samples it. Every pipeline format can be
+/// sampled.
 pub fn texture_usage(usage: Usage) -> wgpu::TextureUsages {
-    let mut u = wgpu::TextureUsages::COPY_SRC;
+    let mut u = wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING;
     if usage.render_target || usage.cleared {
         u |= wgpu::TextureUsages::RENDER_ATTACHMENT;
     }
     if usage.storage_write {
         u |= wgpu::TextureUsages::STORAGE_BINDING;
-    }
-    if usage.read {
-        u |= wgpu::TextureUsages::TEXTURE_BINDING;
     }
     u
 }

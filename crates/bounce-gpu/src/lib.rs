@@ -5,6 +5,7 @@
 
 pub mod change;
 pub mod context;
+pub mod driver_env;
 pub mod error;
 pub mod executor;
 pub mod formats;
@@ -12,6 +13,8 @@ pub mod frame;
 pub mod geometry;
 pub mod layout;
 pub mod readback;
+pub mod shader_copy;
+pub mod support;
 pub mod timing;
 pub mod uniforms;
 

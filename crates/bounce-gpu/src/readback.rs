@@ -36,6 +36,18 @@ pub fn read_texture(
     format: Format,
     name: &str,
 ) -> Result<ImageF32, GpuError> {
+    if crate::shader_copy::needed(gpu, texture) {
+        let (copy, depth) = crate::shader_copy::copy(gpu, texture, name)?;
+        let copied = if depth {
+            Format::R32Float
+        } else {
+            Format::Rgba32Float
+        };
+        let mut image = read_texture(gpu, &copy, copied, name)?;
+        // The copy stacks the layers already; keep the depth texture's own width.
+        image.width = texture.width();
+        return Ok(image);
+    }
     let (width, height) = (texture.width(), texture.height());
     let layers = texture.depth_or_array_layers().max(1);
     let texel = format.bytes_per_texel() as u32;

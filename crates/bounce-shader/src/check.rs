@@ -338,9 +338,11 @@ impl Checker<'_> {
                         format!("`{}` is a sampled texture, but the pass writes `{}` (use texture_storage_2d)", b.name, resource.name),
                     );
                 }
+                // A depth texture also reads as texture_2d<f32> (unfilterable): `textureLoad` of a
+                // texture_depth_2d has no GLSL translation, so the OpenGL backend needs this.
                 let ok = match sample {
                     TextureSample::Depth => format.is_depth(),
-                    TextureSample::Float => !format.is_depth(),
+                    TextureSample::Float => true,
                     TextureSample::Sint | TextureSample::Uint => false,
                 };
                 // A cube is six layers: sampled by direction, or loaded face by face.

@@ -6,11 +6,9 @@
 //! factor, a radius covering the map is the whole-RSM sum, irradiance scales every image) that
 //! consequence is asserted to f32 precision.
 
-mod hard_common;
-
 use bounce_reference::{GatherParams, Sampler, max_relative_error};
 use bounce_scene::glam::Vec3;
-use hard_common::*;
+use crate::hard_common::*;
 
 const SIZE: (u32, u32) = (64, 48);
 
@@ -51,9 +49,8 @@ fn scaled_error(a: &Frame, b: &Frame, name: &str, scale: [f32; 3], floor: f64) -
         .expect("same sizes")
 }
 
-#[test]
 fn vpl_count_1_and_1024() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     for sampler in ["paper", "unbiased"] {
         for count in [1, 1024] {
             let case = format!("vpl_count_{count}_{sampler}");
@@ -71,9 +68,8 @@ fn vpl_count_1_and_1024() {
     }
 }
 
-#[test]
 fn radius_0_gathers_nothing() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     for sampler in ["paper", "unbiased", "full"] {
         let case = format!("radius_0_{sampler}");
         let frame = checked(
@@ -93,9 +89,8 @@ fn radius_0_gathers_nothing() {
     }
 }
 
-#[test]
 fn radius_larger_than_the_rsm() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     // 1024 texels around every receiver of a 32^2 map: the full sampler visits every texel, so
     // it is the whole-RSM sum (the reference's `whole`, which ignores the radius).
     let sets = ["rsm.sampler=full", "rsm.radius=1024", "rsm.size=32"];
@@ -121,9 +116,8 @@ fn radius_larger_than_the_rsm() {
     }
 }
 
-#[test]
 fn rsm_size_1() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     for sampler in ["paper", "unbiased", "full"] {
         let case = format!("rsm_size_1_{sampler}");
         let frame = checked(
@@ -139,7 +133,6 @@ fn rsm_size_1() {
 
 /// One texel more than the device's largest texture side: a clear error naming the light's maps
 /// and the limit, from a pipeline whose range allows it (the shipped one stops at 16384).
-#[test]
 fn rsm_size_beyond_the_device_limit() {
     let text = std::fs::read_to_string(repo(PIPELINE)).expect("the pipeline");
     let shaders = repo("shaders").display().to_string();
@@ -150,9 +143,7 @@ fn rsm_size_beyond_the_device_limit() {
     let dir = scratch("rsm_size_beyond_the_device_limit");
     let pipeline = dir.join("wide_rsm.ron");
     std::fs::write(&pipeline, widened).expect("write the pipeline");
-    let Some(s) = session_on(&pipeline, cornell()) else {
-        return;
-    };
+    let s = session_on(&pipeline, cornell());
     let limit = s.gpu.max_texture_side();
     let beyond = format!("rsm.size={}", limit + 1);
     let req = request(&s, SIZE, &[&beyond]);
@@ -173,9 +164,8 @@ fn rsm_size_beyond_the_device_limit() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn strength_20_is_20_times_strength_1() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     let sets = ["rsm.sampler=full", "rsm.size=64", "rsm.radius=16"];
     let one = checked(&s, "strength_1", &sets);
     let mut strong_sets = sets.to_vec();
@@ -191,9 +181,8 @@ fn strength_20_is_20_times_strength_1() {
     assert!(max_value(&twenty, "indirect") > max_value(&twenty, "direct") * 0.5);
 }
 
-#[test]
 fn clamp_k_0_and_16() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     // k = 0 turns the clamp off: 1/d^2 is unbounded near the walls' edges but stays finite.
     for k in ["0", "16"] {
         let case = format!("clamp_k_{k}");
@@ -214,20 +203,17 @@ fn clamp_k_0_and_16() {
 /// Irradiance 1e5 and 1e-5 with the 16-bit flux texture: the RSM stores only the reflectance `rho`,
 /// so the flux texture is the same texel for texel, and every lighting image (32-bit float) scales
 /// by E_L exactly: no Inf at 1e5 (f16 would overflow above 65504), no flush to zero at 1e-5.
-#[test]
 fn precision_irradiance_1e5_and_1e_minus_5() {
     let sets = ["rsm.sampler=full", "rsm.size=64", "rsm.radius=16"];
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     let one = checked(&s, "irradiance_1", &sets);
     for e in [1e5f32, 1e-5] {
         let case = format!("irradiance_{e:e}");
-        let Some(s) = session(with_light(
+        let s = session(with_light(
             cornell(),
             Vec3::new(0.3, -1.0, -0.06),
             Vec3::splat(e),
-        )) else {
-            return;
-        };
+        ));
         let frame = checked(&s, &case, &sets);
         assert_eq!(
             frame.image("rsm.sun.flux").data,
@@ -251,19 +237,16 @@ fn precision_irradiance_1e5_and_1e_minus_5() {
 /// stores the reflectance alone, the same texels as for the white light, and the light's colour
 /// is in the f32 texel flux. (When the RSM stored `rho * E_L / max(E_L)`, the f16 rounding of
 /// `rho * 0.3` against `rho` allowed up to 2 * 2^-11 = 9.8e-4 here.)
-#[test]
 fn precision_coloured_irradiance() {
     let sets = ["rsm.sampler=full", "rsm.size=64", "rsm.radius=16"];
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     let one = checked(&s, "irradiance_1", &sets);
     let e = [1e5f32, 3e4, 1e3];
-    let Some(s) = session(with_light(
+    let s = session(with_light(
         cornell(),
         Vec3::new(0.3, -1.0, -0.06),
         Vec3::from(e),
-    )) else {
-        return;
-    };
+    ));
     let frame = checked(&s, "irradiance_coloured", &sets);
     let direct = scaled_error(&frame, &one, "direct", e, 1e-6);
     let indirect = scaled_error(&frame, &one, "indirect", e, 1e-6);
@@ -279,19 +262,16 @@ fn precision_coloured_irradiance() {
 /// (Storing `rho * E_L / max(E_L)` in f16 flushed `rho * 1e-9` to zero: its smallest subnormal
 /// is 6e-8.) Tolerance: 1e-5 relative, as for the scale tests above (f32 products and sums of
 /// the same terms scaled by one constant; measured below).
-#[test]
 fn precision_colour_ratio_1e_minus_9() {
     let sets = ["rsm.sampler=full", "rsm.size=64", "rsm.radius=16"];
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     let one = checked(&s, "irradiance_1", &sets);
     let weak = 1e-9f32;
-    let Some(s) = session(with_light(
+    let s = session(with_light(
         cornell(),
         Vec3::new(0.3, -1.0, -0.06),
         Vec3::new(1.0, weak, 1.0),
-    )) else {
-        return;
-    };
+    ));
     let frame = checked(&s, "irradiance_1_1e-9_1", &sets);
     let (a, b) = (frame.image("indirect"), one.image("indirect"));
     let peak_green = b.data.iter().map(|p| p[1]).fold(0.0f32, f32::max);
@@ -331,3 +311,16 @@ fn precision_colour_ratio_1e_minus_9() {
         "the weak channel's ratio is off by {worst:e} of 1e-9"
     );
 }
+
+tests!(Gpu: [
+    vpl_count_1_and_1024,
+    radius_0_gathers_nothing,
+    radius_larger_than_the_rsm,
+    rsm_size_1,
+    rsm_size_beyond_the_device_limit,
+    strength_20_is_20_times_strength_1,
+    clamp_k_0_and_16,
+    precision_irradiance_1e5_and_1e_minus_5,
+    precision_coloured_irradiance,
+    precision_colour_ratio_1e_minus_9,
+]);

@@ -5,11 +5,9 @@
 //! A broken mesh that the loader repairs must render the very image of the clean mesh it
 //! repairs to; every frame is checked for NaN/Inf and against the bounds of `hard_common`.
 
-mod hard_common;
-
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Camera, Scene};
-use hard_common::*;
+use crate::hard_common::*;
 
 const SIZE: (u32, u32) = (64, 48);
 const SETS: &[&str] = &["rsm.sampler=full", "rsm.size=64", "rsm.radius=12"];
@@ -137,14 +135,14 @@ fn scene(case: &str, text: &str) -> Scene {
 }
 
 /// Renders and checks the universal bounds and the CPU reference.
-fn checked(scene: Scene, case: &str) -> Option<Frame> {
-    let s = session(scene)?;
+fn checked(scene: Scene, case: &str) -> Frame {
+    let s = session(scene);
     let frame = render(&s, case, SIZE, SETS);
     frame.assert_finite();
     frame.assert_direct_bounded();
     frame.assert_indirect_bounded();
     frame.assert_matches_reference(&frame.gather_params());
-    Some(frame)
+    frame
 }
 
 /// `a` renders the image of `b`: the same coverage, and direct, indirect and final within a
@@ -169,15 +167,14 @@ fn assert_same_image(a: &Frame, b: &Frame, tolerance: f64) {
     }
 }
 
-fn clean() -> Option<Frame> {
-    let frame = checked(scene("clean", &floor_and_cube(Normals::Unit, "")), "clean")?;
+fn clean() -> Frame {
+    let frame = checked(scene("clean", &floor_and_cube(Normals::Unit, "")), "clean");
     assert!(frame.geometry_count() > 1000 && frame.mean("indirect") > 0.0);
     let (lit, _) = frame.assert_direct_bounded();
     assert!(lit > 500, "{lit} pixels fully lit");
-    Some(frame)
+    frame
 }
 
-#[test]
 fn mesh_zero_area_triangles() {
     // Collinear corners, a repeated corner and a sliver thinner than f32 can orient, all inside
     // the bounds: the loader drops them, and the frame is the clean one bit for bit.
@@ -186,41 +183,32 @@ fn mesh_zero_area_triangles() {
     let text = floor_and_cube(Normals::Unit, extra);
     let broken = scene("zero_area", &text);
     assert_eq!(broken.stats.degenerate_skipped, 3, "{:?}", broken.stats);
-    let Some(reference) = clean() else { return };
-    let Some(frame) = checked(broken, "mesh_zero_area_triangles") else {
-        return;
-    };
+    let reference = clean();
+    let frame = checked(broken, "mesh_zero_area_triangles");
     assert_same_image(&frame, &reference, 0.0);
 }
 
-#[test]
 fn mesh_missing_normals() {
     let missing = scene("missing_normals", &floor_and_cube(Normals::Missing, ""));
     assert!(missing.stats.normals_generated);
-    let Some(reference) = clean() else { return };
-    let Some(frame) = checked(missing, "mesh_missing_normals") else {
-        return;
-    };
+    let reference = clean();
+    let frame = checked(missing, "mesh_missing_normals");
     assert_same_image(&frame, &reference, 0.0);
 }
 
-#[test]
 fn mesh_zero_length_and_non_unit_normals() {
     let broken = scene("broken_normals", &floor_and_cube(Normals::Broken, ""));
     // Faces 0 and 4 have zero-length normals (8 vertices), faces 1, 2, 3, 5, 6 non-unit ones.
     assert_eq!(broken.stats.normals_repaired, 8, "{:?}", broken.stats);
     assert_eq!(broken.stats.normals_normalised, 20, "{:?}", broken.stats);
-    let Some(reference) = clean() else { return };
-    let Some(frame) = checked(broken, "mesh_zero_length_and_non_unit_normals") else {
-        return;
-    };
+    let reference = clean();
+    let frame = checked(broken, "mesh_zero_length_and_non_unit_normals");
     assert_same_image(&frame, &reference, 0.0);
 }
 
 /// A mesh built in code (no loader to repair it) with zero, NaN, infinite and huge vertex normals:
 /// the G-buffer and RSM passes fall back to the triangle's geometric normal, which for these flat
 /// faces is the clean normal up to the rounding of screen-space derivatives (1e-4).
-#[test]
 fn mesh_unrepaired_zero_and_nan_normals_in_code() {
     let mut broken = scene("in_code", &floor_and_cube(Normals::Unit, ""));
     for (i, n) in broken.mesh.normals.iter_mut().enumerate() {
@@ -231,15 +219,12 @@ fn mesh_unrepaired_zero_and_nan_normals_in_code() {
             [0.0, 3e30, 0.0],
         ][i % 4];
     }
-    let Some(reference) = clean() else { return };
-    let Some(frame) = checked(broken, "mesh_unrepaired_normals_in_code") else {
-        return;
-    };
+    let reference = clean();
+    let frame = checked(broken, "mesh_unrepaired_normals_in_code");
     assert_same_image(&frame, &reference, 1e-4);
 }
 
 /// Opposite normals at the corners of one quad interpolate through zero along its middle.
-#[test]
 fn mesh_normals_cancelling_across_a_face() {
     let text = "v -1 0 -1\nv -1 0 1\nv 1 0 1\nv 1 0 -1\nvn 0 1 0\nvn 0 -1 0\n\
                 f 1//1 2//1 3//2\nf 1//1 3//2 4//2\n";
@@ -251,7 +236,7 @@ fn mesh_normals_cancelling_across_a_face() {
     };
     let cancelling = with_camera(obj_scene("cancelling", text), camera);
     // Odd sizes put pixel centres on the quad's middle line, where the normal is exactly 0.
-    let Some(s) = session(cancelling) else { return };
+    let s = session(cancelling);
     for size in [(63, 47), (64, 48)] {
         let frame = render(&s, "mesh_normals_cancelling", size, SETS);
         frame.assert_finite();
@@ -271,7 +256,6 @@ fn mesh_normals_cancelling_across_a_face() {
     }
 }
 
-#[test]
 fn mesh_duplicate_vertices_and_faces() {
     // Every vertex of the clean mesh written twice (the faces use the second copies) and every
     // face drawn twice: coincident duplicates lose the depth test to the first and change nothing.
@@ -299,17 +283,14 @@ fn mesh_duplicate_vertices_and_faces() {
     }
     let duplicated = scene("duplicates", &text);
     assert_eq!(duplicated.mesh.triangle_count(), 28);
-    let Some(reference) = clean() else { return };
-    let Some(frame) = checked(duplicated, "mesh_duplicate_vertices_and_faces") else {
-        return;
-    };
+    let reference = clean();
+    let frame = checked(duplicated, "mesh_duplicate_vertices_and_faces");
     assert_same_image(&frame, &reference, 0.0);
 }
 
 /// A single-sided quad (winding and normal towards +z) seen from -z, lit from the camera's side:
 /// two-sided shading lights the side in view at exactly rho/pi E_L; lit from +z, the side in
 /// view is dark and the RSM holds the lit side's normal.
-#[test]
 fn mesh_single_sided_quad_seen_from_behind() {
     let text =
         "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n";
@@ -322,9 +303,7 @@ fn mesh_single_sided_quad_seen_from_behind() {
     let quad = with_camera(obj_scene("single_sided", text), camera);
     for (travel, lit_in_view) in [(Vec3::Z, true), (Vec3::NEG_Z, false)] {
         let case = format!("mesh_single_sided_quad_light_{travel}");
-        let Some(frame) = checked(with_light(quad.clone(), travel, Vec3::ONE), &case) else {
-            return;
-        };
+        let frame = checked(with_light(quad.clone(), travel, Vec3::ONE), &case);
         let normal = frame.image("gbuffer.normal");
         let direct = frame.image("direct");
         let (lit, facing) = frame.assert_direct_bounded();
@@ -358,7 +337,6 @@ fn mesh_single_sided_quad_seen_from_behind() {
 
 /// No triangles (only vertices, or only degenerate triangles): no bounds, no light view, and a
 /// frame of background.
-#[test]
 fn mesh_empty_renders_background() {
     for (case, text) in [
         ("mesh_empty", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
@@ -370,7 +348,7 @@ fn mesh_empty_renders_background() {
         let empty = obj_scene(case, text);
         assert_eq!(empty.mesh.triangle_count(), 0);
         assert!(empty.bounds.is_none());
-        let Some(s) = session(empty) else { return };
+        let s = session(empty);
         let frame = render(&s, case, SIZE, SETS);
         frame.assert_finite();
         assert!(frame.inputs.lights.is_empty());
@@ -389,7 +367,6 @@ fn mesh_empty_renders_background() {
     }
 }
 
-#[test]
 fn mesh_nan_or_inf_position_rejected() {
     for (case, bad) in [
         ("nan", "v 0 nan 0"),
@@ -423,3 +400,15 @@ fn mesh_nan_or_inf_position_rejected() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+tests!(Gpu: [
+    mesh_zero_area_triangles,
+    mesh_missing_normals,
+    mesh_zero_length_and_non_unit_normals,
+    mesh_unrepaired_zero_and_nan_normals_in_code,
+    mesh_normals_cancelling_across_a_face,
+    mesh_duplicate_vertices_and_faces,
+    mesh_single_sided_quad_seen_from_behind,
+    mesh_empty_renders_background,
+    mesh_nan_or_inf_position_rejected,
+]);

@@ -3,11 +3,9 @@
 //! and give exactly the full-resolution gather, the recompute fraction is monotonic in the
 //! thresholds, and the interpolated image stays close to the full one.
 
-mod common;
-
 use bounce_gpu::FrameReport;
 use bounce_reference::{Image4, geometry_mask, mean_rgb, relative_rmse};
-use common::{image4, read, request, session};
+use crate::common::{image4, read, request, session};
 
 const PIPELINE: &str = "pipelines/rsm_interpolated.ron";
 const SCENE: &str = "assets/scenes/cornell_box.ron";
@@ -27,11 +25,8 @@ fn recomputed(mask: &Image4, geometry: &[bool]) -> f64 {
     marked as f64 / geometry.iter().filter(|g| **g).count() as f64
 }
 
-#[test]
 fn each_setting_runs_only_its_passes() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     let (_, on) = s
         .render(&request(&s, (64, 48), &["rsm.size=32"]))
         .expect("frame renders");
@@ -91,11 +86,8 @@ fn each_setting_runs_only_its_passes() {
     );
 }
 
-#[test]
 fn the_low_res_grid_is_the_gbuffer_at_the_sample_positions() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     // 100x70 at factor 3: a 34x24 grid whose last column and row are clamped to the image.
     let req = request(&s, (100, 70), &["rsm.size=32", "interp.factor=3"]);
     let (renderer, _) = s.render(&req).expect("frame renders");
@@ -119,11 +111,8 @@ fn the_low_res_grid_is_the_gbuffer_at_the_sample_positions() {
     }
 }
 
-#[test]
 fn thresholds_of_zero_recompute_every_pixel_and_equal_the_full_gather() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     for sampler in ["paper", "hammersley"] {
         let common = [
             "rsm.size=64",
@@ -164,11 +153,8 @@ fn thresholds_of_zero_recompute_every_pixel_and_equal_the_full_gather() {
     }
 }
 
-#[test]
 fn the_recompute_fraction_is_monotonic_in_the_thresholds() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     let req = request(&s, (128, 96), &["rsm.size=32", "rsm.vpl_count=4"]);
     // The thresholds are uniforms: one renderer, new parameter values per frame.
     let (renderer, _) = s.render(&req).expect("frame renders");
@@ -237,11 +223,8 @@ fn the_recompute_fraction_is_monotonic_in_the_thresholds() {
     assert!(default > 0.0 && default < 0.4, "default fraction {default}");
 }
 
-#[test]
 fn the_interpolated_image_is_close_to_the_full_gather() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     // The seed's world radius (25 texels at 256) at 128. The full gather of a coarse map has
     // texel-scale ripples where receivers are near the lit surfaces (the walls above the floor);
     // a quarter-resolution grid of this small image cannot follow them, so the bound is loose:
@@ -346,11 +329,8 @@ fn interpolate_cpu(
     (count >= min_samples && weight_sum > 1e-6).then(|| (rho * (sum / weight_sum)).to_array())
 }
 
-#[test]
 fn the_interpolation_follows_its_rule_pixel_by_pixel() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     // A size the factor does not divide, a factor other than the default, looser thresholds.
     let sets = [
         "rsm.size=64",
@@ -417,11 +397,8 @@ fn the_interpolation_follows_its_rule_pixel_by_pixel() {
 /// A point light goes through the same interpolation: its direction-space gather runs on the
 /// low-res grid and on the rejected pixels, and the result is finite, lit, and close to gathering
 /// every pixel.
-#[test]
 fn point_lights_are_interpolated_too() {
-    let Some(s) = session(PIPELINE, "assets/scenes/cornell_box_point.ron") else {
-        return;
-    };
+    let s = session(PIPELINE, "assets/scenes/cornell_box_point.ron");
     // `whole` (every texel of the six faces): no sampling noise, so what differs is the
     // interpolation alone.
     let sets = ["rsm.size=32", "rsm.sampler=whole"];
@@ -461,3 +438,13 @@ fn point_lights_are_interpolated_too() {
     // The directional light's bound (the_interpolated_image_is_close_to_the_full_gather); measured 0.040.
     assert!(rmse < 0.12, "relative RMSE {rmse}");
 }
+
+tests!(Gpu: [
+    each_setting_runs_only_its_passes,
+    the_low_res_grid_is_the_gbuffer_at_the_sample_positions,
+    thresholds_of_zero_recompute_every_pixel_and_equal_the_full_gather,
+    the_recompute_fraction_is_monotonic_in_the_thresholds,
+    the_interpolated_image_is_close_to_the_full_gather,
+    the_interpolation_follows_its_rule_pixel_by_pixel,
+    point_lights_are_interpolated_too,
+]);

@@ -53,7 +53,6 @@ fn assert_refused(o: &Output, out: &Path, culprits: &[&str]) {
 
 const TRIANGLE: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
 
-#[test]
 fn an_obj_that_does_not_parse() {
     let dir = scratch("parse");
     let obj = write(
@@ -66,7 +65,6 @@ fn an_obj_that_does_not_parse() {
     assert_refused(&o, &out, &["broken.obj"]);
 }
 
-#[test]
 fn an_obj_with_an_out_of_range_index() {
     let dir = scratch("index");
     let obj = write(&dir, "index.obj", &format!("{TRIANGLE}f 1 2 7\n"));
@@ -75,7 +73,6 @@ fn an_obj_with_an_out_of_range_index() {
     assert_refused(&o, &out, &["index.obj", "7"]);
 }
 
-#[test]
 fn an_obj_with_a_nan_position() {
     let dir = scratch("nan");
     let obj = write(&dir, "nan.obj", "v 0 0 0\nv NaN 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -84,7 +81,6 @@ fn an_obj_with_a_nan_position() {
     assert_refused(&o, &out, &["nan.obj", "vertex 2"]);
 }
 
-#[test]
 fn an_obj_whose_texture_is_missing() {
     let dir = scratch("texture");
     write(
@@ -102,7 +98,6 @@ fn an_obj_whose_texture_is_missing() {
     assert_refused(&o, &out, &["missing.png"]);
 }
 
-#[test]
 fn an_unknown_view() {
     let dir = scratch("view");
     let out = dir.join("out.png");
@@ -110,7 +105,6 @@ fn an_unknown_view() {
     assert_refused(&o, &out, &["bogus", "final"]);
 }
 
-#[test]
 fn a_size_of_zero() {
     let dir = scratch("size");
     let out = dir.join("out.png");
@@ -123,10 +117,23 @@ fn a_size_of_zero() {
     assert_refused(&o, &out, &["--size 0x24"]);
 }
 
-#[test]
 fn an_output_that_is_neither_png_nor_exr() {
     let dir = scratch("extension");
     let out = dir.join("out.jpg");
     let o = render(&[], &out);
     assert_refused(&o, &out, &["out.jpg", ".png", ".exr"]);
 }
+
+tests!(
+    Cpu: [
+        an_obj_that_does_not_parse,
+        an_obj_with_an_out_of_range_index,
+        an_obj_with_a_nan_position,
+        an_obj_whose_texture_is_missing,
+        a_size_of_zero,
+        an_output_that_is_neither_png_nor_exr,
+    ],
+    Gpu: [
+        an_unknown_view,
+    ],
+);

@@ -2,8 +2,6 @@
 //! all three kinds; point-light seams; a spot-lit plane's indirect irradiance against the CPU's
 //! numerical integration (bounce_reference::spot_plane).
 
-mod common;
-
 use bounce::session::Session;
 use bounce_gpu::ImageF32;
 use bounce_reference::{
@@ -11,8 +9,8 @@ use bounce_reference::{
 };
 use bounce_scene::glam::{DVec3, Vec3};
 use bounce_scene::{Light, PointLight, Scene, SpotLight, cube_face_uv, spot_falloff};
-use common::receiver::{floor_and_receiver, receiver_irradiance};
-use common::{read, request, session};
+use crate::common::receiver::{floor_and_receiver, receiver_irradiance};
+use crate::common::{read, request, session};
 
 const PIPELINE: &str = "pipelines/rsm.ron";
 const SPOT: &str = "assets/scenes/cornell_box_spot.ron";
@@ -58,12 +56,9 @@ fn sum(p: [f32; 4]) -> f32 {
 
 /// Every resource of the frame (cube maps with all six faces) is finite; the final image, the
 /// direct and (where some light has RSM) the indirect image are not black.
-#[test]
 fn spot_point_and_mixed_frames_are_finite_and_lit() {
     for scene in [SPOT, POINT, MIXED] {
-        let Some(s) = session(PIPELINE, scene) else {
-            return;
-        };
+        let s = session(PIPELINE, scene);
         let req = request(&s, SIZE, &[]);
         let (renderer, _) = s.render(&req).expect("frame renders");
         let plan = renderer.plan();
@@ -93,11 +88,8 @@ fn spot_point_and_mixed_frames_are_finite_and_lit() {
 /// Spot: direct light is exactly 0 outside the cone; inside it no pixel exceeds the unshadowed
 /// rho/pi I f cos / d^2, and most of the floor in the fully lit core reaches it (to 1e-3): the
 /// falloff, the 1/d^2 and the cosine are the scene crate's.
-#[test]
 fn spot_lights_inside_its_cone_and_nothing_outside() {
-    let Some(s) = session(PIPELINE, SPOT) else {
-        return;
-    };
+    let s = session(PIPELINE, SPOT);
     let spot = spot_of(&s);
     let axis = spot.direction.normalize();
     let (cos_outer, cos_inner) = (spot.cos_outer(), spot.cos_inner());
@@ -165,12 +157,9 @@ fn spot_lights_inside_its_cone_and_nothing_outside() {
 
 /// Shadowed pixels (direct exactly 0: behind the blocks, or outside the spot's cone) receive
 /// indirect light from the converged gather, for the spot and for the point light.
-#[test]
 fn indirect_light_reaches_the_shadows() {
     for scene in [SPOT, POINT] {
-        let Some(s) = session(PIPELINE, scene) else {
-            return;
-        };
+        let s = session(PIPELINE, scene);
         let req = request(&s, SIZE, &WHOLE);
         let (renderer, _) = s.render(&req).expect("frame renders");
         let position = read(&s, &renderer, "gbuffer.position");
@@ -225,12 +214,9 @@ fn floor_mean(
 /// indirect light is itself red-heavy, the red wall's red 0.63 outweighing the green wall's 0.46.)
 /// For the point light, which lights both walls, this is also green bleeding by the green wall
 /// relative to the red side (the same inequality read the other way).
-#[test]
 fn red_bleeds_onto_the_floor_next_to_the_red_wall() {
     for scene in [SPOT, POINT, MIXED] {
-        let Some(s) = session(PIPELINE, scene) else {
-            return;
-        };
+        let s = session(PIPELINE, scene);
         let req = request(&s, SIZE, &WHOLE);
         let (renderer, _) = s.render(&req).expect("frame renders");
         let position = read(&s, &renderer, "gbuffer.position");
@@ -420,11 +406,8 @@ fn seam_ratio(all: &[Residuals]) -> (f64, usize) {
 /// this scene (measured along rows of the wall: 0.0025, 0.0007, 0.0001, 0 across it: smooth, but
 /// a kink into 0, which a second difference flags wherever it is). At 15 and 40 texels it is
 /// elsewhere and the ratio is below 1.
-#[test]
 fn point_light_has_no_seams_at_the_cube_faces() {
-    let Some(s) = session(PIPELINE, POINT) else {
-        return;
-    };
+    let s = session(PIPELINE, POINT);
     let lamp = point_of(&s).position;
     let size = (320, 240);
     // One pattern for all pixels (paper: smooth, so a seam would stand out), with 32 and 1024
@@ -526,15 +509,12 @@ fn spot_plane_scene(height: f32) -> Scene {
 /// E_ind at a receiver facing down at heights 0.5 and 1 above the spot-lit square: the GPU's
 /// indirect radiance times pi / (strength rho_receiver), rho_receiver = 1, against the CPU
 /// integral of the same configuration (no occlusion, no clamp): within 2%.
-#[test]
 fn spot_lit_plane_matches_the_cpu_integral() {
     for height in [0.5f32, 1.0] {
-        let Some(measured) = receiver_irradiance(
+        let measured = receiver_irradiance(
             spot_plane_scene(height),
             &["rsm.sampler=whole", "rsm.size=128"],
-        ) else {
-            return;
-        };
+        );
 
         let spot = SpotSource {
             position: LAMP.as_dvec3(),
@@ -576,11 +556,8 @@ fn spot_lit_plane_matches_the_cpu_integral() {
 /// The point light's cube RSM is where the shaders look it up: the surface stored in texel
 /// (face, s, t) lies in a direction from the lamp that `cube_face_uv` (the face selection the
 /// shaders mirror) maps back to that face and texel, to half a texel.
-#[test]
 fn cube_rsm_texels_are_where_the_lookup_finds_them() {
-    let Some(s) = session(PIPELINE, POINT) else {
-        return;
-    };
+    let s = session(PIPELINE, POINT);
     let lamp = point_of(&s).position;
     let res = 64u32;
     let req = request(&s, SIZE, &["rsm.size=64"]);
@@ -632,16 +609,13 @@ fn cube_rsm_texels_are_where_the_lookup_finds_them() {
 /// The light-map views show a 2D map: the first light's that has one. A cube is not shown (the
 /// display pass samples a 2D texture: binding it was a GPU validation error), so a scene lit only
 /// by a point light has no `rsm-flux` view, and the mixed scene shows the sun's.
-#[test]
 fn light_map_views_skip_cube_maps() {
     for (scene, expected) in [
         (POINT, None),
         (MIXED, Some("rsm.sun.flux")),
         (SPOT, Some("rsm.lamp.flux")),
     ] {
-        let Some(s) = session(PIPELINE, scene) else {
-            return;
-        };
+        let s = session(PIPELINE, scene);
         let views = &s.graph.loaded.pipeline.views;
         let shown = views.get("rsm-flux").map(|v| v.resource.as_str());
         assert_eq!(shown, expected, "{scene}");
@@ -652,3 +626,14 @@ fn light_map_views_skip_cube_maps() {
         }
     }
 }
+
+tests!(Gpu: [
+    spot_point_and_mixed_frames_are_finite_and_lit,
+    spot_lights_inside_its_cone_and_nothing_outside,
+    indirect_light_reaches_the_shadows,
+    red_bleeds_onto_the_floor_next_to_the_red_wall,
+    point_light_has_no_seams_at_the_cube_faces,
+    spot_lit_plane_matches_the_cpu_integral,
+    cube_rsm_texels_are_where_the_lookup_finds_them,
+    light_map_views_skip_cube_maps,
+]);

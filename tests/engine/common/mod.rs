@@ -13,21 +13,12 @@ pub fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
-/// A session on `pipeline` and `scene`, or `None` (with a loud note) where there is no adapter
-/// and `BOUNCE_REQUIRE_GPU` is unset. With `BOUNCE_REQUIRE_GPU=1` (CI) a missing adapter fails.
-pub fn session(pipeline: &str, scene: &str) -> Option<Session> {
+/// A session on `pipeline` and `scene`. The harness runs a GPU test only where an adapter exists
+/// (or `BOUNCE_REQUIRE_GPU=1` demands one), so a failure here is a failure of the test.
+pub fn session(pipeline: &str, scene: &str) -> Session {
     let scene = bounce_scene::Scene::load(&repo(scene)).expect("the shipped scene loads");
-    match Session::new(&repo(pipeline), scene, &GpuOptions::default()) {
-        Ok(s) => Some(s),
-        Err(e) => {
-            let required = std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1");
-            assert!(!required, "BOUNCE_REQUIRE_GPU=1 but no GPU session: {e:#}");
-            eprintln!(
-                "SKIPPED GPU TEST: no adapter ({e:#}); set BOUNCE_REQUIRE_GPU=1 to fail instead"
-            );
-            None
-        }
-    }
+    Session::new(&repo(pipeline), scene, &GpuOptions::default())
+        .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
 }
 
 pub fn request(session: &Session, size: (u32, u32), sets: &[&str]) -> FrameRequest {

@@ -60,27 +60,22 @@ fn assert_refused(dir: &Path, o: &Output, what: &str, culprits: &[&str]) {
     );
 }
 
-/// `None` (with a note) where the run failed for want of an adapter and `BOUNCE_REQUIRE_GPU` is
-/// not 1, as the GPU tests skip.
-fn needs_gpu(o: Output) -> Option<Output> {
-    if stderr(&o).contains("no GPU adapter") {
-        let required = std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1");
-        assert!(
-            !required,
-            "BOUNCE_REQUIRE_GPU=1 but no adapter:\n{}",
-            stderr(&o)
-        );
-        eprintln!("SKIPPED GPU TEST: no adapter");
-        return None;
-    }
-    Some(o)
+/// The run's output, failing the test where it failed for want of an adapter: the harness runs
+/// this module's GPU tests only where one exists (or `BOUNCE_REQUIRE_GPU=1` demands one).
+fn needs_gpu(o: Output) -> Output {
+    assert!(
+        !stderr(&o).contains("no GPU adapter"),
+        "no adapter:
+{}",
+        stderr(&o)
+    );
+    o
 }
 
 fn path(p: &Path) -> &str {
     p.to_str().expect("a UTF-8 path")
 }
 
-#[test]
 fn render_missing_files() {
     let dir = scratch("missing");
     let scene = dir.join("nope.ron");
@@ -105,7 +100,6 @@ fn render_missing_files() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_unreadable_files_folders_passed_as_files() {
     let dir = scratch("unreadable");
     for name in ["folder.ron", "folder.obj"] {
@@ -123,7 +117,6 @@ fn render_unreadable_files_folders_passed_as_files() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_wrong_extensions() {
     let dir = scratch("extension");
     for name in ["scene.txt", "scene"] {
@@ -147,7 +140,6 @@ fn render_wrong_extensions() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_bad_set_syntax() {
     let dir = scratch("set_syntax");
     for arg in ["rsm.size", "=3", "", " =1"] {
@@ -157,7 +149,6 @@ fn render_bad_set_syntax() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_unknown_parameter() {
     let dir = scratch("unknown");
     let o = render(&dir, &["--set", "rsm.bogus=1"]);
@@ -165,7 +156,6 @@ fn render_unknown_parameter() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_value_out_of_range() {
     let dir = scratch("range");
     for (arg, name, range) in [
@@ -182,7 +172,6 @@ fn render_value_out_of_range() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_value_of_the_wrong_type() {
     let dir = scratch("type");
     for (arg, name) in [
@@ -199,7 +188,6 @@ fn render_value_of_the_wrong_type() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_bad_vectors_and_sizes() {
     let dir = scratch("vectors");
     for (args, culprit) in [
@@ -225,7 +213,6 @@ fn render_bad_vectors_and_sizes() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_inf_position_in_a_scene_files_mesh() {
     let dir = scratch("inf");
     std::fs::write(
@@ -240,14 +227,11 @@ fn render_inf_position_in_a_scene_files_mesh() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_empty_mesh_renders_background() {
     let dir = scratch("empty");
     let obj = dir.join("empty.obj");
     std::fs::write(&obj, "# no faces\nv 0 0 0\nv 1 0 0\n").expect("write");
-    let Some(o) = needs_gpu(render(&dir, &["--scene", path(&obj)])) else {
-        return;
-    };
+    let o = needs_gpu(render(&dir, &["--scene", path(&obj)]));
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let image = image::open(dir.join("out.png")).expect("a PNG").into_rgb8();
     assert_eq!(image.dimensions(), (32, 24));
@@ -262,12 +246,9 @@ fn render_empty_mesh_renders_background() {
 /// 32-bit position map alone is 4 GiB: the device refuses the allocation, which must come out as
 /// an error naming the texture, its size and the memory, not as an abort. (A device that can
 /// hold it renders it.)
-#[test]
 fn render_rsm_size_16384() {
     let dir = scratch("rsm_16384");
-    let Some(o) = needs_gpu(render(&dir, &["--set", "rsm.size=16384"])) else {
-        return;
-    };
+    let o = needs_gpu(render(&dir, &["--set", "rsm.size=16384"]));
     if o.status.code() == Some(0) {
         eprintln!("this device holds a 16384^2 RSM");
         return;
@@ -281,12 +262,28 @@ fn render_rsm_size_16384() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn render_size_beyond_the_device_limit() {
     let dir = scratch("size_limit");
-    let Some(o) = needs_gpu(render(&dir, &["--size", "1000000x2"])) else {
-        return;
-    };
+    let o = needs_gpu(render(&dir, &["--size", "1000000x2"]));
     assert_refused(&dir, &o, "--size 1000000x2", &["1000000x2", "limit"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+tests!(
+    Cpu: [
+        render_missing_files,
+        render_unreadable_files_folders_passed_as_files,
+        render_wrong_extensions,
+        render_bad_set_syntax,
+        render_unknown_parameter,
+        render_value_out_of_range,
+        render_value_of_the_wrong_type,
+        render_bad_vectors_and_sizes,
+        render_inf_position_in_a_scene_files_mesh,
+    ],
+    Gpu: [
+        render_empty_mesh_renders_background,
+        render_rsm_size_16384,
+        render_size_beyond_the_device_limit,
+    ],
+);

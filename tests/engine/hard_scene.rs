@@ -4,11 +4,9 @@
 //! reference exists (the CPU gather on the same textures, the analytic direct light, the same scene
 //! at another scale) the frame must match it.
 
-mod hard_common;
-
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Camera, Orbit, Scene};
-use hard_common::*;
+use crate::hard_common::*;
 
 const SIZE: (u32, u32) = (80, 60);
 
@@ -85,10 +83,9 @@ fn ground_shadow_quality(frame: &Frame) -> (f64, f64, usize, usize) {
     )
 }
 
-#[test]
 fn light_straight_down_parallel_to_up() {
     let scene = with_light(cornell(), Vec3::NEG_Y, Vec3::ONE);
-    let Some(s) = session(scene) else { return };
+    let s = session(scene);
     let frame = checked(&s, "light_straight_down", SIZE, FULL);
     assert!(frame.light().view_proj.is_finite());
     let (lit, facing) = frame.assert_direct_bounded();
@@ -100,13 +97,10 @@ fn light_straight_down_parallel_to_up() {
     assert!(frame.mean("indirect") > 0.0, "no indirect light");
 }
 
-#[test]
 fn light_from_below_the_floor() {
     // The light travels up: it reaches only the underside of the floor.
     let scene = with_light(cornell(), Vec3::Y, Vec3::ONE);
-    let Some(s) = session(scene.clone()) else {
-        return;
-    };
+    let s = session(scene.clone());
     // From the published camera everything in view is inside the box: no light may leak in.
     // Direct light is exactly 0 (the floor shadows everything). The only indirect light is that of
     // VPLs on the outside of the (slightly tilted) red wall onto receivers on its inside: coplanar
@@ -142,7 +136,7 @@ fn light_from_below_the_floor() {
             fov_y_degrees: 50.0,
         },
     );
-    let Some(s) = session(below) else { return };
+    let s = session(below);
     let frame = checked(&s, "light_from_below_underside", SIZE, FULL);
     let (lit, facing) = frame.assert_direct_bounded();
     assert!(facing > 1000, "the underside fills the view: {facing}");
@@ -150,9 +144,7 @@ fn light_from_below_the_floor() {
 }
 
 fn grazing(case: &str, elevation_deg: f32, min_open: f64, min_corridor: f64) {
-    let Some(s) = session(ground_and_cube(case, elevation_deg)) else {
-        return;
-    };
+    let s = session(ground_and_cube(case, elevation_deg));
     let frame = checked(&s, case, SIZE, &["rsm.sampler=full", "rsm.radius=16"]);
     let (open, corridor, n_open, n_corridor) = ground_shadow_quality(&frame);
     eprintln!(
@@ -173,17 +165,14 @@ fn grazing(case: &str, elevation_deg: f32, min_open: f64, min_corridor: f64) {
     );
 }
 
-#[test]
 fn light_grazing_1_degree() {
     grazing("light_grazing_1_degree", 1.0, 0.99, 0.99);
 }
 
-#[test]
 fn light_grazing_0_1_degree() {
     grazing("light_grazing_0_1_degree", 0.1, 0.99, 0.99);
 }
 
-#[test]
 fn camera_at_the_minimum_orbit_distance() {
     // The viewer's closest zoom: 0.1 units from a target on the back wall.
     let mut orbit = Orbit {
@@ -195,9 +184,7 @@ fn camera_at_the_minimum_orbit_distance() {
     orbit.zoom(0.0);
     assert_eq!(orbit.distance, Orbit::MIN_DISTANCE);
     let camera = orbit.to_camera(39.3, Vec3::Y);
-    let Some(s) = session(with_camera(cornell(), camera)) else {
-        return;
-    };
+    let s = session(with_camera(cornell(), camera));
     let frame = checked(&s, "camera_at_minimum_distance", SIZE, FULL);
     // The wall 0.1 away fills the view: the near plane does not clip it.
     assert_eq!(
@@ -211,7 +198,6 @@ fn camera_at_the_minimum_orbit_distance() {
     );
 }
 
-#[test]
 fn camera_inside_geometry() {
     // Inside the tall block (closed on five sides, the floor below), looking towards +z; one of
     // its inner faces is 1.8 degrees from grazing the light.
@@ -221,9 +207,7 @@ fn camera_inside_geometry() {
         up: Vec3::Y,
         fov_y_degrees: 90.0,
     };
-    let Some(s) = session(with_camera(cornell(), camera)) else {
-        return;
-    };
+    let s = session(with_camera(cornell(), camera));
     let frame = checked(
         &s,
         "camera_inside_geometry",
@@ -282,7 +266,6 @@ fn camera_inside_geometry() {
 }
 
 /// Straight above the box centre, looking down with up = +Y (parallel to the view).
-#[test]
 fn camera_pitch_plus_90() {
     let camera = Camera {
         position: Vec3::new(278.0, 1500.0, 280.0),
@@ -295,9 +278,7 @@ fn camera_pitch_plus_90() {
     let orbit = Orbit::from_camera(&camera);
     assert_eq!(orbit.pitch_deg, Orbit::MAX_PITCH_DEG);
     assert!(orbit.to_camera(50.0, Vec3::Y).validate().is_ok());
-    let Some(s) = session(with_camera(cornell(), camera)) else {
-        return;
-    };
+    let s = session(with_camera(cornell(), camera));
     let frame = checked(&s, "camera_pitch_plus_90", SIZE, FULL);
     let (lit, _) = frame.assert_direct_bounded();
     assert!(lit > 500, "the lit floor seen from above: {lit} pixels");
@@ -306,7 +287,6 @@ fn camera_pitch_plus_90() {
 
 /// Straight below the floor looking up with up = +Y, the light travelling up: the underside of
 /// the floor, unoccluded, is lit at exactly rho/pi E_L.
-#[test]
 fn camera_pitch_minus_90() {
     let camera = Camera {
         position: Vec3::new(278.0, -650.0, 280.0),
@@ -315,16 +295,15 @@ fn camera_pitch_minus_90() {
         fov_y_degrees: 50.0,
     };
     let scene = with_light(with_camera(cornell(), camera), Vec3::Y, Vec3::ONE);
-    let Some(s) = session(scene) else { return };
+    let s = session(scene);
     let frame = checked(&s, "camera_pitch_minus_90", SIZE, FULL);
     let (lit, facing) = frame.assert_direct_bounded();
     assert!(facing > 1000, "the underside fills the view: {facing}");
     assert_eq!(lit, facing, "pixels of the lit underside are not fully lit");
 }
 
-#[test]
 fn output_1x1() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     let frame = checked(&s, "output_1x1", (1, 1), FULL);
     assert_eq!(
         frame.geometry_count(),
@@ -334,9 +313,8 @@ fn output_1x1() {
     assert!(frame.mean("hdr") > 0.0);
 }
 
-#[test]
 fn output_very_wide() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     let limit = s.gpu.max_texture_side();
     // As wide as the device allows, one pixel high. At the scene's 39.3 degrees vertically the
     // horizontal field of view would be 179.98 degrees and the box a pixel wide: narrow the
@@ -345,7 +323,7 @@ fn output_very_wide() {
     let aspect = limit as f32;
     scene.camera.fov_y_degrees = (2.0 * (30f32.to_radians().tan() / aspect).atan()).to_degrees();
     scene.camera.validate().expect("a valid camera");
-    let Some(wide) = session(scene) else { return };
+    let wide = session(scene);
     let frame = checked(&wide, "output_very_wide", (limit, 1), &[]);
     assert!(
         frame.geometry_count() * 2 > frame.pixels(),
@@ -390,13 +368,11 @@ fn relative_rmse(a: &Frame, b: &Frame, name: &str) -> f64 {
 /// (every length in the engine is relative to the scene or a texel); in f32 the positions round
 /// differently, which can move a paper sample across a texel edge (observed: 5e-6).
 fn renders_the_same_at(factors: &[f32]) {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     let reference = checked(&s, "scale_1", SIZE, &[]);
     for &factor in factors {
         let case = format!("scale_{factor:e}");
-        let Some(s) = session(scaled(cornell(), factor)) else {
-            return;
-        };
+        let s = session(scaled(cornell(), factor));
         let frame = checked(&s, &case, SIZE, &[]);
         let same_coverage = (0..frame.pixels())
             .filter(|&i| frame.is_geometry(i) == reference.is_geometry(i))
@@ -417,7 +393,6 @@ fn renders_the_same_at(factors: &[f32]) {
     }
 }
 
-#[test]
 fn scale_1e_minus_3_and_1e5_render_the_same_image() {
     renders_the_same_at(&[1e-3, 1e5]);
 }
@@ -425,7 +400,21 @@ fn scale_1e_minus_3_and_1e5_render_the_same_image() {
 /// Far beyond: 1e-12 (a box of 0.6 picometre-units) to 1e15. Before the gather evaluated
 /// `(num / m) / (pi m)` instead of `num / (pi m^2)`, `m^2` overflowed f32 from about 1e7 on and
 /// the indirect light faded (84% RMSE at 1e8, black at 1e10).
-#[test]
 fn scale_1e_minus_12_to_1e15_render_the_same_image() {
     renders_the_same_at(&[1e-12, 1e8, 1e15]);
 }
+
+tests!(Gpu: [
+    light_straight_down_parallel_to_up,
+    light_from_below_the_floor,
+    light_grazing_1_degree,
+    light_grazing_0_1_degree,
+    camera_at_the_minimum_orbit_distance,
+    camera_inside_geometry,
+    camera_pitch_plus_90,
+    camera_pitch_minus_90,
+    output_1x1,
+    output_very_wide,
+    scale_1e_minus_3_and_1e5_render_the_same_image,
+    scale_1e_minus_12_to_1e15_render_the_same_image,
+]);

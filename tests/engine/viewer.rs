@@ -128,7 +128,6 @@ fn luminance(p: &image::Rgba<u8>) -> f32 {
     0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2])
 }
 
-#[test]
 fn screenshot_shows_the_scene_and_the_panel() {
     let Some((display, _xvfb)) = display(171) else {
         return;
@@ -198,7 +197,6 @@ fn screenshot_shows_the_scene_and_the_panel() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn toggling_rsm_changes_the_shadowed_floor() {
     let Some((display, _xvfb)) = display(172) else {
         return;
@@ -289,7 +287,6 @@ fn centre_rgb(line: &str) -> Option<[f32; 3]> {
     (v.len() == 3).then(|| [v[0], v[1], v[2]])
 }
 
-#[test]
 fn hot_reload_keeps_the_last_good_pipeline_and_swaps_in_a_fixed_one() {
     let Some((display, _xvfb)) = display(173) else {
         return;
@@ -415,7 +412,6 @@ fn frame_line(line: &str) -> Option<(u64, Option<(u32, u32)>)> {
 /// `--script`: resize, minimise (the 0x0 path) and restore, then resize again. Xvfb has no
 /// window manager, so `set_minimized` changes nothing there: what runs is the viewer's 0x0
 /// resize path (simulated by the script, as Windows reports it) and its way back.
-#[test]
 fn scripted_resize_minimize_and_restore_keep_rendering() {
     let Some((display, _xvfb)) = display(174) else {
         return;
@@ -523,3 +519,10 @@ fn scripted_resize_minimize_and_restore_keep_rendering() {
     assert!(text > 200, "only {text} text pixels in the panel");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+tests!(Gpu: [
+    screenshot_shows_the_scene_and_the_panel,
+    toggling_rsm_changes_the_shadowed_floor,
+    hot_reload_keeps_the_last_good_pipeline_and_swaps_in_a_fixed_one,
+    scripted_resize_minimize_and_restore_keep_rendering,
+]);

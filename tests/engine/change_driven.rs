@@ -2,12 +2,10 @@
 //! pipelines/rsm.ron and the Cornell box runs exactly the passes whose dependencies changed, and
 //! every frame's image equals a from-scratch render of the same state by a new renderer.
 
-mod common;
-
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameReport, Renderer};
 use bounce_scene::Light;
-use common::{read, request, session};
+use crate::common::{read, request, session};
 
 const PIPELINE: &str = "pipelines/rsm.ron";
 const SCENE: &str = "assets/scenes/cornell_box.ron";
@@ -100,11 +98,8 @@ fn assert_same_image(s: &Session, renderer: &Renderer, fresh: &Renderer, name: &
     );
 }
 
-#[test]
 fn a_frame_sequence_runs_only_what_changed() {
-    let Some(mut s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let mut s = session(PIPELINE, SCENE);
     let req = pooled(&s, &[]);
     let (renderer, first) = s.render(&req).expect("the first frame renders");
     assert_eq!(first.steps, ALL, "frame 1 runs everything");
@@ -213,11 +208,8 @@ fn a_frame_sequence_runs_only_what_changed() {
     frame(&s, &renderer, &exposure, PASSES, "geometry changed");
 }
 
-#[test]
 fn with_rsm_off_the_cleared_indirect_is_cleared_once() {
-    let Some(mut s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let mut s = session(PIPELINE, SCENE);
     let req = pooled(&s, &["rsm.enabled=false"]);
     let (renderer, first) = s.render(&req).expect("the first frame renders");
     assert_eq!(
@@ -250,11 +242,8 @@ fn with_rsm_off_the_cleared_indirect_is_cleared_once() {
 
 /// In a scene with several lights, moving one light re-renders that light's maps only; the
 /// others' maps are reused. Every frame still equals a from-scratch render.
-#[test]
 fn moving_one_of_several_lights_rerenders_only_its_maps() {
-    let Some(mut s) = session(PIPELINE, "assets/scenes/cornell_box_mixed.ron") else {
-        return;
-    };
+    let mut s = session(PIPELINE, "assets/scenes/cornell_box_mixed.ron");
     let req = pooled(&s, &[]);
     let (renderer, first) = s.render(&req).expect("the first frame renders");
     let light_passes = |steps: &[String]| -> Vec<String> {
@@ -302,3 +291,9 @@ fn moving_one_of_several_lights_rerenders_only_its_maps() {
     let (fresh, _) = s.render(&req).expect("a from-scratch frame renders");
     assert_same_image(&s, &renderer, &fresh, "hdr", "lamp moved");
 }
+
+tests!(Core: [
+    a_frame_sequence_runs_only_what_changed,
+    with_rsm_off_the_cleared_indirect_is_cleared_once,
+    moving_one_of_several_lights_rerenders_only_its_maps,
+]);

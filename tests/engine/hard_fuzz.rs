@@ -545,36 +545,39 @@ fn shipped(path: &str) -> String {
 proptest! {
     #![proptest_config(config())]
 
-    #[test]
-    fn fuzz_pipeline_arbitrary_bytes(bytes in prop::collection::vec(any::<u8>(), 0..4096)) {
+        fn fuzz_pipeline_arbitrary_bytes(bytes in prop::collection::vec(any::<u8>(), 0..4096)) {
         check_pipeline(&bytes)?;
     }
 
-    #[test]
-    fn fuzz_pipeline_mutated(edits in edits(PIPELINE_TOKENS.len())) {
+        fn fuzz_pipeline_mutated(edits in edits(PIPELINE_TOKENS.len())) {
         check_pipeline(&apply(&shipped("pipelines/rsm.ron"), &edits, PIPELINE_TOKENS))?;
     }
 
-    #[test]
-    fn fuzz_scene_arbitrary_bytes(bytes in prop::collection::vec(any::<u8>(), 0..1024)) {
+        fn fuzz_scene_arbitrary_bytes(bytes in prop::collection::vec(any::<u8>(), 0..1024)) {
         check_scene(&bytes, "arbitrary.ron")?;
     }
 
-    #[test]
-    fn fuzz_scene_mutated(edits in edits(SCENE_TOKENS.len())) {
+        fn fuzz_scene_mutated(edits in edits(SCENE_TOKENS.len())) {
         check_scene(&apply(&shipped("assets/scenes/cornell_box.ron"), &edits, SCENE_TOKENS), "mutated.ron")?;
     }
 
-    #[test]
-    fn fuzz_obj_arbitrary_bytes(bytes in prop::collection::vec(any::<u8>(), 0..4096)) {
+        fn fuzz_obj_arbitrary_bytes(bytes in prop::collection::vec(any::<u8>(), 0..4096)) {
         check_obj(&bytes, "arbitrary.obj")?;
     }
 
-    #[test]
-    fn fuzz_obj_mutated(edits in edits(OBJ_TOKENS.len())) {
+        fn fuzz_obj_mutated(edits in edits(OBJ_TOKENS.len())) {
         // As text (invalid UTF-8 is replaced): raw bytes mostly stop at the UTF-8 check, which
         // the arbitrary-bytes property covers.
         let bytes = apply(&shipped("assets/cornell_box.obj"), &edits, OBJ_TOKENS);
         check_obj(text(&bytes).as_bytes(), "mutated.obj")?;
     }
 }
+
+tests!(Cpu: [
+    fuzz_pipeline_arbitrary_bytes,
+    fuzz_pipeline_mutated,
+    fuzz_scene_arbitrary_bytes,
+    fuzz_scene_mutated,
+    fuzz_obj_arbitrary_bytes,
+    fuzz_obj_mutated,
+]);

@@ -87,20 +87,10 @@ fn quad(positions: &mut Vec<[f32; 3]>, normals: &mut Vec<[f32; 3]>, y: f32, half
 }
 
 /// The mean indirect irradiance on the receiver's face, on `pipelines/rsm.ron` with `sets`
-/// applied at 48x48: its indirect radiance times pi (rho = 1, strength 1). `None` (with a loud
-/// note) without an adapter, unless `BOUNCE_REQUIRE_GPU=1`, where a missing adapter fails.
-pub fn receiver_irradiance(scene: Scene, sets: &[&str]) -> Option<f64> {
-    let session = match Session::new(&repo("pipelines/rsm.ron"), scene, &GpuOptions::default()) {
-        Ok(s) => s,
-        Err(e) => {
-            assert!(
-                std::env::var("BOUNCE_REQUIRE_GPU").as_deref() != Ok("1"),
-                "BOUNCE_REQUIRE_GPU=1 but no GPU session: {e:#}"
-            );
-            eprintln!("SKIPPED GPU TEST: {e:#}");
-            return None;
-        }
-    };
+/// applied at 48x48: its indirect radiance times pi (rho = 1, strength 1).
+pub fn receiver_irradiance(scene: Scene, sets: &[&str]) -> f64 {
+    let session = Session::new(&repo("pipelines/rsm.ron"), scene, &GpuOptions::default())
+        .unwrap_or_else(|e| panic!("no GPU session: {e:#}"));
     let decls = &session.graph.loaded.pipeline.parameters;
     let mut params = session.default_params();
     for set in sets {
@@ -129,5 +119,5 @@ pub fn receiver_irradiance(scene: Scene, sets: &[&str]) -> Option<f64> {
         .iter()
         .map(|&i| f64::from(indirect.data[i][0]) * std::f64::consts::PI)
         .sum();
-    Some(sum / receiver.len() as f64)
+    sum / receiver.len() as f64
 }

@@ -35,7 +35,6 @@ fn skipped(o: &Output) -> bool {
 }
 
 /// The happy path the README promises: no scene or pipeline arguments, a PNG that is not blank.
-#[test]
 fn the_default_render_writes_a_picture() {
     let dir = scratch("default");
     let out = dir.join("bounce.png");
@@ -54,7 +53,6 @@ fn the_default_render_writes_a_picture() {
     assert!(lit > 32, "the picture is (nearly) black: {lit} lit pixels");
 }
 
-#[test]
 fn the_indirect_view_as_exr_is_linear_finite_and_red_dominated() {
     let dir = scratch("exr");
     let out = dir.join("indirect.exr");
@@ -73,3 +71,8 @@ fn the_indirect_view_as_exr_is_linear_finite_and_red_dominated() {
     // Red dominates the indirect light: the lit red wall is the brightest coloured reflector.
     assert!(r > g, "indirect light is not red-dominated: r {r}, g {g}");
 }
+
+tests!(Core: [
+    the_default_render_writes_a_picture,
+    the_indirect_view_as_exr_is_linear_finite_and_red_dominated,
+]);

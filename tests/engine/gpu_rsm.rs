@@ -1,24 +1,19 @@
 //! The seed's RSM pipeline on the GPU (lavapipe in CI), checked against the CPU reference.
 
-mod common;
-
 use bounce_graph::plan::PlannedStep;
 use bounce_reference::{
     GBuffer, GatherParams, LightSpace, Rsm, Sampler, gather, geometry_mask, max_relative_error,
     mean_rgb, relative_rmse,
 };
-use common::{image4, read, request, session};
+use crate::common::{image4, read, request, session};
 
 const SIZE: (u32, u32) = (160, 120);
 const PIPELINE: &str = "pipelines/rsm.ron";
 const SCENE: &str = "assets/scenes/cornell_box.ron";
 
 /// GPU indirect equals the CPU reference gather on the very textures the GPU read, per sampler.
-#[test]
 fn gpu_indirect_matches_cpu_reference_per_sampler() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     for sampler in ["paper", "unbiased", "full"] {
         let req = request(
             &s,
@@ -82,11 +77,8 @@ fn gpu_indirect_matches_cpu_reference_per_sampler() {
 }
 
 /// Every resource of a frame is finite, with RSM on and off.
-#[test]
 fn no_resource_holds_nan_or_inf() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     for enabled in ["true", "false"] {
         let req = request(&s, SIZE, &[&format!("rsm.enabled={enabled}")]);
         let (renderer, _) = s.render(&req).expect("frame renders");
@@ -106,11 +98,8 @@ fn no_resource_holds_nan_or_inf() {
 
 /// Block faces that look at the red wall (normal towards +x, away from the room's walls) receive
 /// red indirect light when the gather radius reaches the wall.
-#[test]
 fn red_wall_bleeds_onto_the_blocks() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     let req = request(&s, SIZE, &["rsm.sampler=full", "rsm.radius=128"]);
     let (renderer, _) = s.render(&req).expect("frame renders");
     let position = read(&s, &renderer, "gbuffer.position");
@@ -135,11 +124,8 @@ fn red_wall_bleeds_onto_the_blocks() {
 }
 
 /// Red bleeds onto the floor next to the red wall, and RSM lifts shadowed regions off black.
-#[test]
 fn red_wall_bleeds_and_shadows_are_not_black() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     let req = request(&s, SIZE, &["rsm.sampler=full"]);
     let (renderer, _) = s.render(&req).expect("frame renders");
     let position = read(&s, &renderer, "gbuffer.position");
@@ -183,11 +169,8 @@ fn red_wall_bleeds_and_shadows_are_not_black() {
 }
 
 /// Disabling RSM runs no RSM pass and no gather; the indirect texture is cleared to zero.
-#[test]
 fn rsm_disabled_runs_a_clear_instead_of_the_gather() {
-    let Some(s) = session(PIPELINE, SCENE) else {
-        return;
-    };
+    let s = session(PIPELINE, SCENE);
     let req = request(&s, SIZE, &["rsm.enabled=false"]);
     let (renderer, report) = s.render(&req).expect("frame renders");
     assert!(
@@ -219,3 +202,11 @@ fn rsm_disabled_runs_a_clear_instead_of_the_gather() {
         direct.data.iter().map(|p| p[0]).sum::<f32>()
     );
 }
+
+tests!(Core: [
+    gpu_indirect_matches_cpu_reference_per_sampler,
+    no_resource_holds_nan_or_inf,
+    red_wall_bleeds_onto_the_blocks,
+    red_wall_bleeds_and_shadows_are_not_black,
+    rsm_disabled_runs_a_clear_instead_of_the_gather,
+]);

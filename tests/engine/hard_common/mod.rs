@@ -52,24 +52,15 @@ pub fn obj_scene(test: &str, text: &str) -> Scene {
     scene
 }
 
-/// A session on the seed pipeline, or `None` (with a loud note) without an adapter, unless
-/// `BOUNCE_REQUIRE_GPU=1` (CI), where a missing adapter fails.
-pub fn session(scene: Scene) -> Option<Session> {
+/// A session on the seed pipeline. The harness runs a GPU test only where an adapter exists (or
+/// `BOUNCE_REQUIRE_GPU=1` demands one), so a failure here is a failure of the test.
+pub fn session(scene: Scene) -> Session {
     session_on(&repo(PIPELINE), scene)
 }
 
-pub fn session_on(pipeline: &Path, scene: Scene) -> Option<Session> {
-    match Session::new(pipeline, scene, &GpuOptions::default()) {
-        Ok(s) => Some(s),
-        Err(e) => {
-            let required = std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1");
-            assert!(!required, "BOUNCE_REQUIRE_GPU=1 but no GPU session: {e:#}");
-            eprintln!(
-                "SKIPPED GPU TEST: no adapter ({e:#}); set BOUNCE_REQUIRE_GPU=1 to fail instead"
-            );
-            None
-        }
-    }
+pub fn session_on(pipeline: &Path, scene: Scene) -> Session {
+    Session::new(pipeline, scene, &GpuOptions::default())
+        .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
 }
 
 pub fn request(session: &Session, size: (u32, u32), sets: &[&str]) -> FrameRequest {

@@ -2,10 +2,8 @@
 //! tolerance. Regenerate after an intended change with `BOUNCE_UPDATE_GOLDEN=1 cargo test --test golden`
 //! and look at the new images before committing them.
 
-mod common;
-
 use bounce_reference::{Image4, mean_rgb, relative_rmse};
-use common::{image4, read, repo, request, session};
+use crate::common::{image4, read, repo, request, session};
 
 const SIZE: (u32, u32) = (160, 120);
 
@@ -32,11 +30,8 @@ fn save_golden(name: &str, image: &Image4) {
         .expect("write the golden image");
 }
 
-#[test]
 fn default_scene_matches_its_golden_images() {
-    let Some(s) = session("pipelines/rsm.ron", "assets/scenes/cornell_box.ron") else {
-        return;
-    };
+    let s = session("pipelines/rsm.ron", "assets/scenes/cornell_box.ron");
     let (renderer, _) = s.render(&request(&s, SIZE, &[])).expect("frame renders");
     let update = std::env::var("BOUNCE_UPDATE_GOLDEN").is_ok_and(|v| v == "1");
     for name in ["hdr", "direct", "indirect"] {
@@ -68,9 +63,7 @@ fn default_scene_matches_its_golden_images() {
 /// Renders `scene` at 160x120 with the defaults and compares `hdr`, `direct` and `indirect` with
 /// `tests/golden/{prefix}_{name}.exr` (written instead with `BOUNCE_UPDATE_GOLDEN=1`).
 fn matches_golden(scene: &str, prefix: &str) {
-    let Some(s) = session("pipelines/rsm.ron", scene) else {
-        return;
-    };
+    let s = session("pipelines/rsm.ron", scene);
     let (renderer, _) = s.render(&request(&s, SIZE, &[])).expect("frame renders");
     let update = std::env::var("BOUNCE_UPDATE_GOLDEN").is_ok_and(|v| v == "1");
     for name in ["hdr", "direct", "indirect"] {
@@ -100,13 +93,17 @@ fn matches_golden(scene: &str, prefix: &str) {
 }
 
 /// The Cornell box lit by one spot light (assets/scenes/cornell_box_spot.ron).
-#[test]
 fn spot_lit_box_matches_its_golden_images() {
     matches_golden("assets/scenes/cornell_box_spot.ron", "spot");
 }
 
 /// The Cornell box lit by one point light (assets/scenes/cornell_box_point.ron).
-#[test]
 fn point_lit_box_matches_its_golden_images() {
     matches_golden("assets/scenes/cornell_box_point.ron", "point");
 }
+
+tests!(Core: [
+    default_scene_matches_its_golden_images,
+    spot_lit_box_matches_its_golden_images,
+    point_lit_box_matches_its_golden_images,
+]);

@@ -56,7 +56,6 @@ fn fields(line: &str) -> Vec<String> {
     out
 }
 
-#[test]
 fn a_tiny_sweep_writes_the_promised_csv_report_and_plot() {
     let dir = scratch("tiny");
     let out = dir.to_str().expect("utf-8 path");
@@ -187,7 +186,6 @@ fn a_tiny_sweep_writes_the_promised_csv_report_and_plot() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
 fn device_info_prints_the_adapter_line() {
     let o = bounce(&["sweep", "--device-info"]);
     if skipped(&o) {
@@ -198,7 +196,6 @@ fn device_info_prints_the_adapter_line() {
     assert!(line.contains("driver"), "{line}");
 }
 
-#[test]
 fn bad_grids_fail_with_the_reason() {
     for (args, reason) in [
         (vec!["sweep", "--grid", "bogus=1"], "unknown axis `bogus`"),
@@ -218,3 +215,9 @@ fn bad_grids_fail_with_the_reason() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+tests!(Gpu: [
+    a_tiny_sweep_writes_the_promised_csv_report_and_plot,
+    device_info_prints_the_adapter_line,
+    bad_grids_fail_with_the_reason,
+]);

@@ -5,12 +5,10 @@
 //! raster, the flux split (the RSM stores `rho`, the gather multiplies by `E_L * A_t` per channel),
 //! the 1/pi of the Lambertian emitter and the receiver's rho/pi.
 
-mod common;
-
 use bounce_reference::square_irradiance;
 use bounce_scene::glam::Vec3;
 use bounce_scene::{DirectionalLight, Light, Scene};
-use common::receiver::{floor_and_receiver, receiver_irradiance};
+use crate::common::receiver::{floor_and_receiver, receiver_irradiance};
 
 const HALF_SIDE: f32 = 1.0;
 const FLOOR_ALBEDO: f32 = 0.5;
@@ -36,16 +34,13 @@ fn square_scene(height: f32) -> Scene {
     )
 }
 
-#[test]
 fn receiver_above_a_lit_square_matches_the_closed_form() {
     for height in [0.5f32, 1.0] {
         // "full" with a radius beyond the RSM's diagonal: every texel, the whole-RSM sum.
-        let Some(measured) = receiver_irradiance(
+        let measured = receiver_irradiance(
             square_scene(height),
             &["rsm.sampler=full", "rsm.radius=200", "rsm.size=128"],
-        ) else {
-            return;
-        };
+        );
         let expected = square_irradiance(
             f64::from(FLOOR_ALBEDO),
             1.0,
@@ -63,3 +58,7 @@ fn receiver_above_a_lit_square_matches_the_closed_form() {
         );
     }
 }
+
+tests!(Core: [
+    receiver_above_a_lit_square_matches_the_closed_form,
+]);

@@ -2,15 +2,13 @@
 //! reference on the very textures the GPU read, also on the interpolation's low-res grid, and
 //! converging towards `full` as the count grows (paper does not: its bias).
 
-mod common;
-
 use bounce::session::Session;
 use bounce_gpu::Renderer;
 use bounce_reference::{
     GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler, gather, geometry_mask,
     max_relative_error, relative_rmse,
 };
-use common::{image4, read, request, session};
+use crate::common::{image4, read, request, session};
 
 const SCENE: &str = "assets/scenes/cornell_box.ron";
 
@@ -100,11 +98,8 @@ fn compare(gpu: &Image4, cpu: &Image4, gbuffer: &GBuffer, what: &str) {
     assert!(max < 0.25, "{what}: max relative error {max:e}");
 }
 
-#[test]
 fn gpu_matches_cpu_for_the_new_samplers() {
-    let Some(s) = session("pipelines/rsm.ron", SCENE) else {
-        return;
-    };
+    let s = session("pipelines/rsm.ron", SCENE);
     // "whole" on a 24x24 map: every texel for every pixel, still cheap at this size.
     for (sampler, rsm) in [("rotated", 128u32), ("hammersley", 128), ("whole", 24)] {
         let sets = [
@@ -124,13 +119,10 @@ fn gpu_matches_cpu_for_the_new_samplers() {
     }
 }
 
-#[test]
 fn the_low_res_gather_matches_cpu_on_the_low_res_gbuffer() {
     // The interpolation's low-res pass is the same shader on the grid's G-buffer (white albedo):
     // the per-pixel rotation follows the grid's pixel coordinates on both sides.
-    let Some(s) = session("pipelines/rsm_interpolated.ron", SCENE) else {
-        return;
-    };
+    let s = session("pipelines/rsm_interpolated.ron", SCENE);
     let req = request(
         &s,
         (320, 240),
@@ -151,11 +143,8 @@ fn the_low_res_gather_matches_cpu_on_the_low_res_gbuffer() {
     compare(&gpu, &cpu, &g, "indirect_lowres");
 }
 
-#[test]
 fn gpu_estimates_converge_towards_full_except_paper() {
-    let Some(s) = session("pipelines/rsm.ron", SCENE) else {
-        return;
-    };
+    let s = session("pipelines/rsm.ron", SCENE);
     let frame = |sampler: &str, n: u32| {
         let sets = [
             format!("rsm.sampler={sampler}"),
@@ -205,3 +194,9 @@ fn gpu_estimates_converge_towards_full_except_paper() {
         assert!(at("hammersley", i) < at("rotated", i), "{summary:?}");
     }
 }
+
+tests!(Core: [
+    gpu_matches_cpu_for_the_new_samplers,
+    the_low_res_gather_matches_cpu_on_the_low_res_gbuffer,
+    gpu_estimates_converge_towards_full_except_paper,
+]);

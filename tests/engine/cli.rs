@@ -54,7 +54,6 @@ fn ron_files(dir: &str) -> Vec<String> {
     names
 }
 
-#[test]
 fn check_accepts_the_shipped_pipelines() {
     let o = bounce(&["check", "pipelines/rsm.ron", "pipelines/direct_only.ron"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -65,7 +64,6 @@ fn check_accepts_the_shipped_pipelines() {
     assert_eq!(stderr(&o), "");
 }
 
-#[test]
 fn check_accepts_every_shipped_pipeline_and_valid_fixture() {
     let mut files = ron_files("pipelines");
     files.extend(ron_files("tests/fixtures/valid"));
@@ -77,7 +75,6 @@ fn check_accepts_every_shipped_pipeline_and_valid_fixture() {
     assert_eq!(stdout(&o).lines().count(), files.len());
 }
 
-#[test]
 fn check_with_timings() {
     let o = bounce(&["check", "--timings", "pipelines/rsm.ron"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -179,7 +176,6 @@ const BROKEN: &[(&str, &str, &[&str])] = &[
     ),
 ];
 
-#[test]
 fn check_rejects_every_broken_fixture_with_a_one_line_reason() {
     // Every fixture in the folder is listed, so a new one cannot go untested.
     let listed: Vec<String> = BROKEN
@@ -214,7 +210,6 @@ fn check_rejects_every_broken_fixture_with_a_one_line_reason() {
     }
 }
 
-#[test]
 fn check_goes_on_after_a_broken_pipeline() {
     let o = bounce(&["check", "tests/fixtures/cycle.ron", "pipelines/rsm.ron"]);
     assert_fails(&o, "check");
@@ -223,7 +218,6 @@ fn check_goes_on_after_a_broken_pipeline() {
     assert!(stderr(&o).contains("1 of 2 pipeline(s) failed"));
 }
 
-#[test]
 fn check_of_a_missing_file_or_another_extension() {
     let o = bounce(&["check", "tests/fixtures/no_such.ron"]);
     assert_fails(&o, "missing");
@@ -240,7 +234,6 @@ fn check_of_a_missing_file_or_another_extension() {
     );
 }
 
-#[test]
 fn plan_prints_the_dump() {
     let o = bounce(&["plan", "pipelines/rsm.ron"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -345,7 +338,6 @@ const BAD_PLANS: &[(&[&str], &str)] = &[
     ),
 ];
 
-#[test]
 fn plan_rejects_bad_arguments_with_a_clear_message() {
     for (args, expected) in BAD_PLANS {
         let mut all = vec!["plan", "pipelines/rsm.ron"];
@@ -363,7 +355,6 @@ fn plan_rejects_bad_arguments_with_a_clear_message() {
     }
 }
 
-#[test]
 fn plan_of_a_missing_file_a_wrong_extension_or_a_broken_pipeline() {
     let cases: &[(&str, &str)] = &[
         (
@@ -395,7 +386,6 @@ fn plan_of_a_missing_file_a_wrong_extension_or_a_broken_pipeline() {
     }
 }
 
-#[test]
 fn graph_dot_prints_a_digraph() {
     let o = bounce(&[
         "graph",
@@ -428,7 +418,6 @@ fn graph_dot_prints_a_digraph() {
     );
 }
 
-#[test]
 fn graph_needs_a_format_and_good_arguments() {
     let o = bounce(&["graph", "pipelines/rsm.ron"]);
     assert_fails(&o, "graph without --dot");
@@ -443,3 +432,17 @@ fn graph_needs_a_format_and_good_arguments() {
     assert_fails(&o, "graph of a broken pipeline");
     assert!(first_line(&o).starts_with("error: tests/fixtures/unknown_resource.ron:"));
 }
+
+tests!(Cpu: [
+    check_accepts_the_shipped_pipelines,
+    check_accepts_every_shipped_pipeline_and_valid_fixture,
+    check_with_timings,
+    check_rejects_every_broken_fixture_with_a_one_line_reason,
+    check_goes_on_after_a_broken_pipeline,
+    check_of_a_missing_file_or_another_extension,
+    plan_prints_the_dump,
+    plan_rejects_bad_arguments_with_a_clear_message,
+    plan_of_a_missing_file_a_wrong_extension_or_a_broken_pipeline,
+    graph_dot_prints_a_digraph,
+    graph_needs_a_format_and_good_arguments,
+]);

@@ -7,11 +7,9 @@
 //!   energy it removes is measured against the unclamped whole-RSM sum on GPU read-backs, and no
 //!   corner pixel may be brighter than a stated multiple of its neighbourhood.
 
-mod hard_common;
-
 use bounce_reference::{GatherParams, Gatherer, Image4, LightSpace, Rsm, Sampler};
 use bounce_scene::glam::{Mat4, Vec3};
-use hard_common::*;
+use crate::hard_common::*;
 
 /// The six faces of the unit cube `[0, 1]^3`: origin, two edges, inward normal.
 const FACES: [(Vec3, Vec3, Vec3, Vec3); 6] = [
@@ -93,7 +91,6 @@ fn lit_floor(n: u32) -> (Rsm, LightSpace) {
 /// texels, it stays within [1 - 1/n, 1] of P_dir (measured: 0.974 at n = 16, 0.987 at n = 32,
 /// 0.994 at n = 64). Without the clamp it creates energy: 0.54/n too much (the midpoint rule
 /// over-counting the pairs a texel apart at the edges: 1.034, 1.017, 1.008).
-#[test]
 fn energy_white_closed_box_never_reflects_more_than_it_receives() {
     for n in [16, 32] {
         let (rsm, light) = lit_floor(n);
@@ -122,7 +119,6 @@ fn energy_white_closed_box_never_reflects_more_than_it_receives() {
 
 /// A unit box without its lid, white, lit through the top by the GPU's own RSM; receivers cover
 /// the five faces and the missing lid (closing the box for what is reflected).
-#[test]
 fn energy_white_box_on_the_gpu() {
     // Each face with its own vertices: shared ones would get smoothed (averaged) normals.
     let corners = [
@@ -167,9 +163,7 @@ fn energy_white_box_on_the_gpu() {
         ("white_box_straight_down", Vec3::NEG_Y, true),
         ("white_box_tilted", Vec3::new(0.3, -1.0, 0.1), false),
     ] {
-        let Some(s) = session(with_light(scene.clone(), travel, Vec3::ONE)) else {
-            return;
-        };
+        let s = session(with_light(scene.clone(), travel, Vec3::ONE));
         let frame = render(&s, case, (64, 48), &["rsm.size=32", "rsm.sampler=full"]);
         frame.assert_finite();
         frame.assert_direct_bounded();
@@ -283,9 +277,8 @@ fn worst_corner_ratio(frame: &Frame, s: &[f64], corners: &[usize]) -> f64 {
 /// irradiance a wall receives from the lit floor is continuous up to the edge (the form factor
 /// of a half-plane from its edge is 1/2), so a corner three times brighter than pixels a few
 /// texels away is the singularity, not the light.
-#[test]
 fn singularity_where_walls_meet_the_floor() {
-    let Some(s) = session(cornell()) else { return };
+    let s = session(cornell());
     let sets = ["rsm.sampler=full", "rsm.size=48", "rsm.radius=48"];
     let frame = render(&s, "singularity_k1", (64, 48), &sets);
     frame.assert_finite();
@@ -339,7 +332,6 @@ fn singularity_where_walls_meet_the_floor() {
 /// (facing away: `max(0, n_p . d) = 0`), so their indirect light is exactly 0, with the clamp and
 /// without it (where `d = 0` pairs must give 0, not 0/0); the table's underside, facing the lit
 /// floor, is lit indirectly.
-#[test]
 fn coplanar_and_back_facing_vpls_give_zero_not_nan() {
     let text = "\
         v -2 0 -2\nv -2 0 2\nv 2 0 2\nv 2 0 -2\nvn 0 1 0\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n\
@@ -353,7 +345,7 @@ fn coplanar_and_back_facing_vpls_give_zero_not_nan() {
             fov_y_degrees: 60.0,
         },
     );
-    let Some(s) = session(scene) else { return };
+    let s = session(scene);
     for k in ["1", "0"] {
         let case = format!("coplanar_back_facing_k{k}");
         let frame = render(
@@ -394,3 +386,10 @@ fn coplanar_and_back_facing_vpls_give_zero_not_nan() {
         );
     }
 }
+
+tests!(Gpu: [
+    energy_white_closed_box_never_reflects_more_than_it_receives,
+    energy_white_box_on_the_gpu,
+    singularity_where_walls_meet_the_floor,
+    coplanar_and_back_facing_vpls_give_zero_not_nan,
+]);

@@ -1,0 +1,72 @@
+//! The integration tests of the `bounce` binary and the shipped pipelines, in one test binary.
+//!
+//! One binary links wgpu once instead of once per file, which is most of a clean test build. It has
+//! its own harness (libtest-mimic) so that a GPU test on a machine without an adapter is reported as
+//! *ignored*, with the reason, instead of passing; with `BOUNCE_REQUIRE_GPU=1` (CI) it runs and
+//! fails. Each module lists its tests at its end with `tests!`; a test function left out of that
+//! list is dead code, which clippy's `-D warnings` refuses, so none is forgotten.
+//!
+//! Filter as with the standard harness: `cargo test --test engine -- golden::` runs one module.
+
+/// Declares a module's tests: `tests!(Gpu: [a, b], Cpu: [c]);`. `Gpu` and `Core` tests need an
+/// adapter; `Core` ones also run on the OpenGL backend in CI (see `harness::Kind`).
+macro_rules! tests {
+    ($($kind:ident: [$($name:ident),* $(,)?]),* $(,)?) => {
+        pub fn trials() -> Vec<crate::harness::Test> {
+            vec![$($(crate::harness::Test {
+                module: module_path!(),
+                name: stringify!($name),
+                kind: crate::harness::Kind::$kind,
+                run: $name,
+            },)*)*]
+        }
+    };
+}
+
+mod harness;
+
+mod common;
+mod hard_common;
+
+mod change_driven;
+mod cli;
+mod golden;
+mod gpu_closed_form;
+mod gpu_rsm;
+mod gpu_samplers;
+mod hard_cli;
+mod hard_energy;
+mod hard_fuzz;
+mod hard_mesh;
+mod hard_params;
+mod hard_scene;
+mod interpolation;
+mod lights;
+mod render_errors;
+mod render_outputs;
+mod sweep;
+mod viewer;
+
+fn main() -> std::process::ExitCode {
+    let modules = [
+        change_driven::trials(),
+        cli::trials(),
+        golden::trials(),
+        gpu_closed_form::trials(),
+        gpu_rsm::trials(),
+        gpu_samplers::trials(),
+        hard_cli::trials(),
+        hard_energy::trials(),
+        hard_fuzz::trials(),
+        hard_mesh::trials(),
+        hard_params::trials(),
+        hard_scene::trials(),
+        interpolation::trials(),
+        lights::trials(),
+        render_errors::trials(),
+        render_outputs::trials(),
+        sweep::trials(),
+        viewer::trials(),
+    ];
+    harness::run(modules.into_iter().flatten().collect())
+}

@@ -6,11 +6,10 @@
 
 use crate::contract::{
     MATERIAL_GROUP, MATERIAL_SAMPLER, MATERIAL_TEXTURE, MATERIAL_UNIFORM, VERTEX_ATTRIBUTES,
-    builtin_fields, member_name, parameter_fits, parameter_types,
 };
-use crate::{BindingError, BindingKind, FieldType, Shader, ShaderError, TextureDim, TextureSample};
+use crate::{BindingError, BindingKind, FieldType, Shader, ShaderError, TextureSample};
+use bounce_graph::Format;
 use bounce_graph::graph::{BindTarget, Graph, PassId, PassKind, ResourceKind};
-use bounce_graph::{Filter, Format};
 use naga::ShaderStage;
 
 /// The naga spelling of a pipeline format, for storage textures.
@@ -27,11 +26,11 @@ pub fn storage_format(format: Format) -> Option<naga::StorageFormat> {
     })
 }
 
-struct Checker<'a> {
-    graph: &'a Graph,
-    pass: PassId,
-    shader: &'a Shader,
-    errors: Vec<ShaderError>,
+pub(crate) struct Checker<'a> {
+    pub(crate) graph: &'a Graph,
+    pub(crate) pass: PassId,
+    pub(crate) shader: &'a Shader,
+    pub(crate) errors: Vec<ShaderError>,
 }
 
 impl Checker<'_> {
@@ -40,10 +39,13 @@ impl Checker<'_> {
     }
 
     /// An error at a place in the shader.
-    fn in_shader(&mut self, offset: u32, message: String) {
-        let (line, col, text) = self.shader.line_col(offset);
+    pub(crate) fn in_shader(&mut self, offset: u32, message: String) {
+        // The declaration may be in an imported module: name that file.
+        let at = self.shader.locate(offset);
+        let (path, line, col) = (at.file.path.clone(), at.line, at.col);
+        let text = at.source_line().to_owned();
         self.errors.push(ShaderError::binding(BindingError {
-            path: self.shader.path.clone(),
+            path,
             line: Some(line),
             col: Some(col),
             source_line: Some(text),
@@ -326,164 +328,6 @@ impl Checker<'_> {
         }
     }
 
-    fn check_resource_binding(&mut self, b: &crate::ReflectedBinding, r: usize) {
-        let pass = self.graph.passes[self.pass].clone();
-        let resource = self.graph.resources[r].clone();
-        let written = pass.writes.contains(&r);
-        match (&resource.kind, &b.kind) {
-            (ResourceKind::Texture { format, cube, .. }, BindingKind::Texture { sample, dim }) => {
-                if written {
-                    self.in_shader(
-                        b.offset,
-                        format!("`{}` is a sampled texture, but the pass writes `{}` (use texture_storage_2d)", b.name, resource.name),
-                    );
-                }
-                let ok = match sample {
-                    TextureSample::Depth => format.is_depth(),
-                    TextureSample::Float => !format.is_depth(),
-                    TextureSample::Sint | TextureSample::Uint => false,
-                };
-                // A cube is six layers: sampled by direction, or loaded face by face.
-                let shape_ok = match dim {
-                    TextureDim::D2 => !cube,
-                    TextureDim::D2Array | TextureDim::Cube => *cube,
-                };
-                if !ok || !shape_ok {
-                    let wanted = if *cube {
-                        format!(
-                            "{} or {}",
-                            TextureDim::Cube.wgsl(format.is_depth()),
-                            TextureDim::D2Array.wgsl(format.is_depth())
-                        )
-                    } else {
-                        TextureDim::D2.wgsl(format.is_depth()).to_owned()
-                    };
-                    let what = if *cube { "a cube" } else { "not a cube" };
-                    self.in_shader(
-                        b.offset,
-                        format!(
-                            "`{}` does not match `{}` ({format:?}, {what}): declare it as {wanted}",
-                            b.name, resource.name
-                        ),
-                    );
-                }
-            }
-            (
-                ResourceKind::Texture { format, .. },
-                BindingKind::StorageTexture {
-                    format: sf, write, ..
-                },
-            ) => {
-                match storage_format(*format) {
-                    Some(expected) if expected == *sf => {}
-                    Some(expected) => self.in_shader(
-                        b.offset,
-                        format!(
-                            "storage texture `{}` is declared {}, but `{}` is {format:?} ({}): the formats differ",
-                            b.name, storage_name(*sf), resource.name, storage_name(expected)
-                        ),
-                    ),
-                    None => self.in_shader(
-                        b.offset,
-                        format!("`{}` ({format:?}) cannot be a storage texture", resource.name),
-                    ),
-                }
-                if *write && !written {
-                    self.in_shader(
-                        b.offset,
-                        format!(
-                            "storage texture `{}` is written, but the pass declares `{}` as read (add it to `writes`)",
-                            b.name, resource.name
-                        ),
-                    );
-                }
-            }
-            (ResourceKind::Uniform { params }, BindingKind::Uniform { members, .. }) => {
-                for m in members {
-                    let param = params.iter().find(|p| member_name(p) == m.name);
-                    let decl = param.and_then(|p| self.graph.loaded.pipeline.parameters.get(p));
-                    match (param, decl) {
-                        (Some(p), Some(decl)) if !parameter_fits(decl, m.ty) => self.in_shader(
-                            b.offset,
-                            format!(
-                                "member `{}` is {}, but parameter `{p}` ({}) needs {}",
-                                m.name,
-                                m.ty.wgsl(),
-                                decl.kind_name(),
-                                parameter_types(decl)
-                            ),
-                        ),
-                        (Some(_), Some(_)) => {}
-                        _ => self.in_shader(
-                            b.offset,
-                            format!(
-                                "member `{}` of `{}` is none of the block `{}`'s parameters ({})",
-                                m.name,
-                                b.name,
-                                resource.name,
-                                params
-                                    .iter()
-                                    .map(|p| member_name(p))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ),
-                        ),
-                    }
-                }
-            }
-            (ResourceKind::Builtin(builtin), BindingKind::Uniform { members, .. }) => {
-                let fields = builtin_fields(*builtin);
-                for m in members {
-                    match fields.iter().find(|(n, _)| *n == m.name) {
-                        Some((_, ty)) if *ty == m.ty => {}
-                        Some((_, ty)) => self.in_shader(
-                            b.offset,
-                            format!(
-                                "member `{}` of builtin {builtin:?} is {}, not {}",
-                                m.name,
-                                ty.wgsl(),
-                                m.ty.wgsl()
-                            ),
-                        ),
-                        None => self.in_shader(
-                            b.offset,
-                            format!(
-                                "builtin {builtin:?} has no field `{}` (fields: {})",
-                                m.name,
-                                fields
-                                    .iter()
-                                    .map(|(n, t)| format!("{n}: {}", t.wgsl()))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ),
-                        ),
-                    }
-                }
-            }
-            (ResourceKind::Sampler(filter), BindingKind::Sampler { comparison }) => {
-                if (*filter == Filter::Compare) != *comparison {
-                    self.in_shader(
-                        b.offset,
-                        format!(
-                            "`{}` and sampler `{}` ({filter:?}) disagree on depth comparison",
-                            b.name, resource.name
-                        ),
-                    );
-                }
-            }
-            (kind, shader_kind) => self.in_shader(
-                b.offset,
-                format!(
-                    "`{}` is {}, but it is bound to `{}`, which is {}",
-                    b.name,
-                    describe_binding(shader_kind),
-                    resource.name,
-                    describe_resource(kind)
-                ),
-            ),
-        }
-    }
-
     fn check_material(&mut self, b: &crate::ReflectedBinding) {
         let ok = match (b.binding, &b.kind) {
             (MATERIAL_UNIFORM, BindingKind::Uniform { members, .. }) => members
@@ -513,11 +357,11 @@ impl Checker<'_> {
     }
 }
 
-fn storage_name(f: naga::StorageFormat) -> String {
+pub(crate) fn storage_name(f: naga::StorageFormat) -> String {
     format!("{f:?}").to_lowercase()
 }
 
-fn describe_binding(kind: &BindingKind) -> String {
+pub(crate) fn describe_binding(kind: &BindingKind) -> String {
     match kind {
         BindingKind::Uniform { .. } => "a uniform block".to_owned(),
         BindingKind::Texture {
@@ -531,7 +375,7 @@ fn describe_binding(kind: &BindingKind) -> String {
     }
 }
 
-fn describe_resource(kind: &ResourceKind) -> String {
+pub(crate) fn describe_resource(kind: &ResourceKind) -> String {
     match kind {
         ResourceKind::Texture { format, .. } => format!("a {format:?} texture"),
         ResourceKind::Uniform { .. } => "a parameter block".to_owned(),

@@ -3,7 +3,7 @@
 use crate::{Shader, ShaderError, check_pass};
 use bounce_graph::Graph;
 use naga::valid::Capabilities;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -11,6 +11,17 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub struct PipelineShaders {
     pub by_pass: Vec<Arc<Shader>>,
+}
+
+impl PipelineShaders {
+    /// Every WGSL file the pipeline's shaders were composed from, imported modules included
+    /// (what hot reload watches).
+    pub fn files(&self) -> BTreeSet<PathBuf> {
+        self.by_pass
+            .iter()
+            .flat_map(|s| s.files().map(|p| p.to_owned()))
+            .collect()
+    }
 }
 
 /// Where the shader of a pass lives: relative paths are relative to the pipeline file.

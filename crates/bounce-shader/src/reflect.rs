@@ -1,6 +1,8 @@
 //! Parse and validate WGSL with naga, then reflect what a pipeline needs to know about it.
 
 use crate::ShaderError;
+use crate::diagnostic;
+use crate::import::{Composed, Origin};
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
 use naga::{AddressSpace, ImageClass, ScalarKind, ShaderStage, TypeInner};
 use std::path::{Path, PathBuf};
@@ -9,7 +11,11 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone)]
 pub struct Shader {
     pub path: PathBuf,
+    /// The composed WGSL (the file with its imports expanded): what naga validated, what the
+    /// reflection's offsets refer to, and what the GPU compiles. A copy of `composed.text`.
     pub source: String,
+    /// The files `source` was composed from and where each of its lines came from.
+    pub composed: Composed,
     pub module: naga::Module,
     pub info: ModuleInfo,
     pub bindings: Vec<ReflectedBinding>,
@@ -132,6 +138,7 @@ pub fn baseline_capabilities() -> Capabilities {
 }
 
 impl Shader {
+    /// Reads, composes (expands `#import`s), parses and validates the shader at `path`.
     pub fn load(path: &Path, pass: &str, caps: Capabilities) -> Result<Shader, ShaderError> {
         let source = std::fs::read_to_string(path).map_err(|e| ShaderError::Io {
             path: path.to_owned(),
@@ -141,48 +148,65 @@ impl Shader {
         Shader::from_source(path, source, caps)
     }
 
+    /// As [`Shader::load`] for the text of `path` given in memory (its imports are read from
+    /// disk, relative to `path`).
     pub fn from_source(
         path: &Path,
         source: String,
         caps: Capabilities,
     ) -> Result<Shader, ShaderError> {
-        let shown = path.display().to_string();
-        let module = naga::front::wgsl::parse_str(&source).map_err(|e| ShaderError::Naga {
-            rendered: with_header(
-                &shown,
-                e.location(&source),
-                e.message(),
-                &e.emit_to_string_with_path(&source, &shown),
-            ),
+        Shader::from_composed(path, Composed::from_disk(path, source)?, caps)
+    }
+
+    /// Parses and validates an already composed shader.
+    pub fn from_composed(
+        path: &Path,
+        composed: Composed,
+        caps: Capabilities,
+    ) -> Result<Shader, ShaderError> {
+        let source = composed.text.clone();
+        let module = naga::front::wgsl::parse_str(&source).map_err(|e| {
+            let labels: Vec<(naga::Span, String)> =
+                e.labels().map(|(s, m)| (s, m.to_owned())).collect();
+            let notes = e.notes().map(|n| format!("note: {n}")).collect();
+            ShaderError::Naga {
+                rendered: diagnostic::render(&composed, e.message(), &labels, notes),
+            }
         })?;
         let info = Validator::new(ValidationFlags::all(), caps)
             .validate(&module)
             .map_err(|e| {
-                // The headline ("Function [0] 'main' is invalid") and its causes, on one line.
+                // The headline ("Function [0] 'main' is invalid") and its causes, on one line
+                // (and each cause again as a note under the excerpt, as naga renders it).
                 let mut message = e.as_inner().to_string();
+                let mut notes = Vec::new();
                 let mut cause: Option<&dyn std::error::Error> =
                     std::error::Error::source(e.as_inner());
                 while let Some(c) = cause {
                     message = format!("{message}: {c}");
+                    notes.push(c.to_string());
                     cause = c.source();
                 }
+                let labels: Vec<(naga::Span, String)> = e.spans().cloned().collect();
                 ShaderError::Naga {
-                    rendered: with_header(
-                        &shown,
-                        e.location(&source),
-                        &message,
-                        &e.emit_to_string_with_path(&source, &shown),
-                    ),
+                    rendered: diagnostic::render(&composed, &message, &labels, notes),
                 }
             })?;
         let bindings = reflect_bindings(&module);
         Ok(Shader {
             path: path.to_owned(),
             source,
+            composed,
             module,
             info,
             bindings,
         })
+    }
+
+    /// Every file this shader was composed from: its own first, then the modules it imports
+    /// (what hot reload watches).
+    pub fn files(&self) -> impl Iterator<Item = &Path> {
+        self.composed.files.iter().map(|f| f.path.as_path())
     }
 
     pub fn binding(&self, name: &str) -> Option<&ReflectedBinding> {
@@ -201,17 +225,10 @@ impl Shader {
         self.entry_point(entry).map(|e| e.workgroup_size)
     }
 
-    /// 1-based line and column of a byte offset, and the text of that line.
-    pub fn line_col(&self, offset: u32) -> (u32, u32, String) {
-        let offset = (offset as usize).min(self.source.len());
-        let before = &self.source[..offset];
-        let line = before.matches('\n').count() as u32 + 1;
-        let start = before.rfind('\n').map_or(0, |i| i + 1);
-        let end = self.source[offset..]
-            .find('\n')
-            .map_or(self.source.len(), |i| i + offset);
-        let col = before[start..].chars().count() as u32 + 1;
-        (line, col, self.source[start..end].to_owned())
+    /// The file (the shader's own or an imported module), 1-based line and column and source
+    /// line of a byte offset of [`Shader::source`].
+    pub fn locate(&self, offset: u32) -> Origin<'_> {
+        self.composed.locate(offset as usize)
     }
 
     /// Vertex inputs of an entry point: (location, type).
@@ -238,25 +255,6 @@ impl Shader {
         collect_locations(&self.module, result.ty, result.binding.as_ref(), &mut out);
         out
     }
-}
-
-/// naga's report starts with `error: MESSAGE`; a tool reading the first line of stderr needs the
-/// file there, so that line becomes `path:line:col: MESSAGE` and naga's source excerpt follows.
-fn with_header(
-    path: &str,
-    at: Option<naga::SourceLocation>,
-    message: &str,
-    report: &str,
-) -> String {
-    let header = match at {
-        Some(at) => format!("{path}:{}:{}: {message}", at.line_number, at.line_position),
-        None => format!("{path}: {message}"),
-    };
-    let excerpt = report
-        .split_once('\n')
-        .filter(|(first, _)| first.starts_with("error"))
-        .map_or(report, |(_, rest)| rest);
-    format!("{header}\n{}", excerpt.trim_end())
 }
 
 fn collect_locations(

@@ -1,0 +1,168 @@
+//! The check of one binding of a pass against the resource the pipeline binds to it (split from
+//! `check.rs`, which walks the pass and its bindings).
+
+use crate::check::{Checker, describe_binding, describe_resource, storage_format, storage_name};
+use crate::contract::{builtin_fields, member_name, parameter_fits, parameter_types};
+use crate::{BindingKind, TextureDim, TextureSample};
+use bounce_graph::Filter;
+use bounce_graph::graph::ResourceKind;
+
+impl Checker<'_> {
+    pub(crate) fn check_resource_binding(&mut self, b: &crate::ReflectedBinding, r: usize) {
+        let pass = self.graph.passes[self.pass].clone();
+        let resource = self.graph.resources[r].clone();
+        let written = pass.writes.contains(&r);
+        match (&resource.kind, &b.kind) {
+            (ResourceKind::Texture { format, cube, .. }, BindingKind::Texture { sample, dim }) => {
+                if written {
+                    self.in_shader(
+                        b.offset,
+                        format!("`{}` is a sampled texture, but the pass writes `{}` (use texture_storage_2d)", b.name, resource.name),
+                    );
+                }
+                let ok = match sample {
+                    TextureSample::Depth => format.is_depth(),
+                    TextureSample::Float => !format.is_depth(),
+                    TextureSample::Sint | TextureSample::Uint => false,
+                };
+                // A cube is six layers: sampled by direction, or loaded face by face.
+                let shape_ok = match dim {
+                    TextureDim::D2 => !cube,
+                    TextureDim::D2Array | TextureDim::Cube => *cube,
+                };
+                if !ok || !shape_ok {
+                    let wanted = if *cube {
+                        format!(
+                            "{} or {}",
+                            TextureDim::Cube.wgsl(format.is_depth()),
+                            TextureDim::D2Array.wgsl(format.is_depth())
+                        )
+                    } else {
+                        TextureDim::D2.wgsl(format.is_depth()).to_owned()
+                    };
+                    let what = if *cube { "a cube" } else { "not a cube" };
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "`{}` does not match `{}` ({format:?}, {what}): declare it as {wanted}",
+                            b.name, resource.name
+                        ),
+                    );
+                }
+            }
+            (
+                ResourceKind::Texture { format, .. },
+                BindingKind::StorageTexture {
+                    format: sf, write, ..
+                },
+            ) => {
+                match storage_format(*format) {
+                    Some(expected) if expected == *sf => {}
+                    Some(expected) => self.in_shader(
+                        b.offset,
+                        format!(
+                            "storage texture `{}` is declared {}, but `{}` is {format:?} ({}): the formats differ",
+                            b.name, storage_name(*sf), resource.name, storage_name(expected)
+                        ),
+                    ),
+                    None => self.in_shader(
+                        b.offset,
+                        format!("`{}` ({format:?}) cannot be a storage texture", resource.name),
+                    ),
+                }
+                if *write && !written {
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "storage texture `{}` is written, but the pass declares `{}` as read (add it to `writes`)",
+                            b.name, resource.name
+                        ),
+                    );
+                }
+            }
+            (ResourceKind::Uniform { params }, BindingKind::Uniform { members, .. }) => {
+                for m in members {
+                    let param = params.iter().find(|p| member_name(p) == m.name);
+                    let decl = param.and_then(|p| self.graph.loaded.pipeline.parameters.get(p));
+                    match (param, decl) {
+                        (Some(p), Some(decl)) if !parameter_fits(decl, m.ty) => self.in_shader(
+                            b.offset,
+                            format!(
+                                "member `{}` is {}, but parameter `{p}` ({}) needs {}",
+                                m.name,
+                                m.ty.wgsl(),
+                                decl.kind_name(),
+                                parameter_types(decl)
+                            ),
+                        ),
+                        (Some(_), Some(_)) => {}
+                        _ => self.in_shader(
+                            b.offset,
+                            format!(
+                                "member `{}` of `{}` is none of the block `{}`'s parameters ({})",
+                                m.name,
+                                b.name,
+                                resource.name,
+                                params
+                                    .iter()
+                                    .map(|p| member_name(p))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                        ),
+                    }
+                }
+            }
+            (ResourceKind::Builtin(builtin), BindingKind::Uniform { members, .. }) => {
+                let fields = builtin_fields(*builtin);
+                for m in members {
+                    match fields.iter().find(|(n, _)| *n == m.name) {
+                        Some((_, ty)) if *ty == m.ty => {}
+                        Some((_, ty)) => self.in_shader(
+                            b.offset,
+                            format!(
+                                "member `{}` of builtin {builtin:?} is {}, not {}",
+                                m.name,
+                                ty.wgsl(),
+                                m.ty.wgsl()
+                            ),
+                        ),
+                        None => self.in_shader(
+                            b.offset,
+                            format!(
+                                "builtin {builtin:?} has no field `{}` (fields: {})",
+                                m.name,
+                                fields
+                                    .iter()
+                                    .map(|(n, t)| format!("{n}: {}", t.wgsl()))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                        ),
+                    }
+                }
+            }
+            (ResourceKind::Sampler(filter), BindingKind::Sampler { comparison }) => {
+                if (*filter == Filter::Compare) != *comparison {
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "`{}` and sampler `{}` ({filter:?}) disagree on depth comparison",
+                            b.name, resource.name
+                        ),
+                    );
+                }
+            }
+            (kind, shader_kind) => self.in_shader(
+                b.offset,
+                format!(
+                    "`{}` is {}, but it is bound to `{}`, which is {}",
+                    b.name,
+                    describe_binding(shader_kind),
+                    resource.name,
+                    describe_resource(kind)
+                ),
+            ),
+        }
+    }
+}

@@ -18,23 +18,12 @@
 // tap compares its own depth (its own major axis, so a tap across a face edge compares against
 // the depth that face stores: no seam).
 
-struct Light {
-    // spot and point: the lamp
-    position: vec4<f32>,
-    intensity: vec4<f32>,
-    // (near, far, 0, 0) of each face's projection
-    near_far: vec4<f32>,
-}
+#import "lib/gbuffer.wgsl"
+#import "lib/light.wgsl"
+#import "lib/pcf.wgsl"
+#import "lib/image.wgsl"
+#import "lib/math.wgsl"
 
-struct ShadowParams {
-    shadow_bias: f32,
-    shadow_slope_bias: f32,
-    shadow_pcf_radius: i32,
-}
-
-@group(0) @binding(0) var g_albedo: texture_2d<f32>;
-@group(0) @binding(1) var g_normal: texture_2d<f32>;
-@group(0) @binding(2) var g_position: texture_2d<f32>;
 @group(0) @binding(3) var shadow_map: texture_depth_cube;
 @group(0) @binding(4) var shadow_sampler: sampler_comparison;
 @group(0) @binding(5) var<uniform> light: Light;
@@ -42,8 +31,6 @@ struct ShadowParams {
 @group(0) @binding(7) var out_direct: texture_storage_2d<rgba32float, write>;
 // The direct light of the lights before this one (zero for the first).
 @group(0) @binding(8) var previous: texture_2d<f32>;
-
-const PI: f32 = 3.14159265358979;
 
 // The depth the cube stores for a point at `d` from the lamp whose major-axis magnitude, moved
 // `bias` towards the lamp, is `ma - bias` (CubeLightView::depth); never nearer than `near`.
@@ -76,10 +63,8 @@ fn visibility(x: vec3<f32>, n: vec3<f32>, cos_theta: f32) -> f32 {
     let res = f32(textureDimensions(shadow_map).x);
     let lamp = light.position.xyz;
     let texel = length(x - lamp) * 2.0 / res;
-    let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
     let r = params.shadow_pcf_radius;
-    let offset = (f32(r) + 0.5 + params.shadow_slope_bias) * texel * sin_theta;
-    let d = x + offset * n - lamp;
+    let d = x + normal_offset(params, texel, cos_theta) * n - lamp;
     let bias = params.shadow_bias * texel;
     let axes = face_axes(d);
     var lit = 0.0;
@@ -99,23 +84,14 @@ fn visibility(x: vec3<f32>, n: vec3<f32>, cos_theta: f32) -> f32 {
     return lit / taps;
 }
 
-@compute @workgroup_size(8, 8, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = textureDimensions(out_direct);
-    if id.x >= size.x || id.y >= size.y {
-        return;
+// This light's direct radiance at G-buffer pixel `id`: (L_dir, 1), or 0 on the background.
+fn direct_light(id: vec2<u32>) -> vec4<f32> {
+    let s = surface(vec2<i32>(id));
+    if !s.geometry {
+        return vec4<f32>(0.0);
     }
-    let pixel = vec2<i32>(id.xy);
-    let position = textureLoad(g_position, pixel, 0);
-    let before = textureLoad(previous, pixel, 0);
-    if position.w < 0.5 {
-        textureStore(out_direct, pixel, before);
-        return;
-    }
-    let x = position.xyz;
-    let n = normalize(textureLoad(g_normal, pixel, 0).xyz);
-    let rho = textureLoad(g_albedo, pixel, 0).rgb;
-    let to_lamp = light.position.xyz - x;
+    let n = normalize(s.n);
+    let to_lamp = light.position.xyz - s.x;
     let d2 = dot(to_lamp, to_lamp);
     var radiance = vec3<f32>(0.0);
     if d2 > 0.0 {
@@ -123,8 +99,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let cos_theta = dot(n, l);
         if cos_theta > 0.0 {
             let irradiance = light.intensity.rgb * (cos_theta / d2);
-            radiance = rho / PI * irradiance * visibility(x, n, cos_theta);
+            radiance = s.rho / PI * irradiance * visibility(s.x, n, cos_theta);
         }
     }
-    textureStore(out_direct, pixel, vec4<f32>(before.rgb + radiance, 1.0));
+    return vec4<f32>(radiance, 1.0);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_direct)) {
+        textureStore(out_direct, vec2<i32>(id.xy), accumulated(previous, id, direct_light(id.xy)));
+    }
 }

@@ -23,76 +23,16 @@
 // Directional lights are computed exactly as before (and as the CPU reference).
 // Point lights have their own gather in direction space (indirect_point.wgsl).
 
-struct Light {
-    view_proj: mat4x4<f32>,
-    // 0 directional, 1 spot
-    kind: u32,
-    // spot: the lamp
-    position: vec4<f32>,
-    texel_flux: vec4<f32>,
-    texel_area: f32,
-}
+#import "lib/gbuffer.wgsl"
+#import "lib/gather.wgsl"
+#import "lib/samplers.wgsl"
+#import "lib/sampling.wgsl"
+#import "lib/image.wgsl"
+#import "lib/math.wgsl"
 
-struct RsmParams {
-    rsm_vpl_count: i32,
-    rsm_radius: f32,
-    rsm_strength: f32,
-    rsm_sampler: u32,
-    rsm_clamp_k: f32,
-}
-
-@group(0) @binding(0) var g_albedo: texture_2d<f32>;
-@group(0) @binding(1) var g_normal: texture_2d<f32>;
-@group(0) @binding(2) var g_position: texture_2d<f32>;
 @group(0) @binding(3) var rsm_flux: texture_2d<f32>;
 @group(0) @binding(4) var rsm_normal: texture_2d<f32>;
 @group(0) @binding(5) var rsm_position: texture_2d<f32>;
-@group(0) @binding(6) var<uniform> light: Light;
-@group(0) @binding(7) var<uniform> params: RsmParams;
-@group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
-// The indirect light of the lights before this one (zero for the first): this pass adds its own.
-@group(0) @binding(9) var previous: texture_2d<f32>;
-
-const PI: f32 = 3.14159265358979;
-// The option indices of `rsm.sampler` (bounce_reference::Sampler::ALL, in that order).
-const SAMPLER_PAPER: u32 = 0u;
-const SAMPLER_UNBIASED: u32 = 1u;
-const SAMPLER_FULL: u32 = 2u;
-const SAMPLER_WHOLE: u32 = 3u;
-const SAMPLER_ROTATED: u32 = 4u;
-const SAMPLER_HAMMERSLEY: u32 = 5u;
-const MASK_24: u32 = 0xFFFFFFu;
-const KIND_SPOT: u32 = 1u;
-
-// PCG hash (Jarzynski & Olano 2020); the CPU reference uses the same, bit for bit.
-fn pcg_hash(v: u32) -> u32 {
-    let state = v * 747796405u + 2891336453u;
-    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
-}
-
-// A 24-bit integer as a number in [0, 1), exactly representable in f32.
-fn unit(bits: u32) -> f32 {
-    return f32(bits) * (1.0 / 16777216.0);
-}
-
-// The sequence's 24-bit values: xi(i, dim) = unit(pcg_hash(2i + dim) >> 8).
-fn sequence_bits(i: u32) -> vec2<u32> {
-    return vec2<u32>(pcg_hash(2u * i) >> 8u, pcg_hash(2u * i + 1u) >> 8u);
-}
-
-// Cranley-Patterson rotation of the pixel (rotated, hammersley), 24 bits per dimension.
-fn pixel_rotation(pixel: vec2<u32>) -> vec2<u32> {
-    let seed = pcg_hash(pixel.x + pcg_hash(pixel.y));
-    return vec2<u32>(pcg_hash(seed) >> 8u, pcg_hash(seed + 1u) >> 8u);
-}
-
-// Point i of the N-point Hammersley set: floor((i + 0.5) / N * 2^24) exactly, with q = 2^23 / N
-// and m = 2^23 % N, and the base-2 radical inverse of i.
-fn hammersley_bits(i: u32, count: u32, q: u32, m: u32) -> vec2<u32> {
-    let odd = 2u * i + 1u;
-    return vec2<u32>(odd * q + (odd * m) / count, reverseBits(i) >> 8u);
-}
 
 // Irradiance at (x, n) from the RSM texel p, with the 1/d^2 singularity clamped.
 fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c2: f32) -> vec3<f32> {
@@ -127,15 +67,13 @@ fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c
 
 // The gather at G-buffer pixel `id` (inside the image): (L_ind, 1), or 0 on the background.
 fn gather(id: vec2<u32>) -> vec4<f32> {
-    let pixel = vec2<i32>(id);
-    let position = textureLoad(g_position, pixel, 0);
-    if position.w < 0.5 {
+    // Normals are used as stored (unit length from the G-buffer and RSM passes), as the reference does.
+    let s = surface(vec2<i32>(id));
+    if !s.geometry {
         return vec4<f32>(0.0);
     }
-    let x = position.xyz;
-    // Normals are used as stored (unit length from the G-buffer and RSM passes), as the reference does.
-    let n = textureLoad(g_normal, pixel, 0).xyz;
-    let rho = textureLoad(g_albedo, pixel, 0).rgb;
+    let x = s.x;
+    let n = s.n;
 
     let rsm_size = vec2<i32>(textureDimensions(rsm_position));
     let clip = light.view_proj * vec4<f32>(x, 1.0);
@@ -174,15 +112,9 @@ fn gather(id: vec2<u32>) -> vec4<f32> {
         let unbiased = sampler != SAMPLER_PAPER;
         let hammersley = sampler == SAMPLER_HAMMERSLEY;
         let per_pixel = sampler == SAMPLER_ROTATED || hammersley;
-        let rotation = select(vec2<u32>(0u), pixel_rotation(id), per_pixel);
-        let q = 8388608u / count;
-        let m = 8388608u % count;
+        let samples = pattern(id, count, hammersley, per_pixel);
         for (var i = 0u; i < count; i++) {
-            var bits = sequence_bits(i);
-            if hammersley {
-                bits = hammersley_bits(i, count, q, m);
-            }
-            bits = (bits + rotation) & vec2<u32>(MASK_24);
+            let bits = pattern_bits(samples, i);
             let xi1 = unit(bits.x);
             let angle = 6.2831855 * unit(bits.y);
             let offset = (r * xi1) * vec2<f32>(sin(angle), cos(angle));
@@ -197,18 +129,13 @@ fn gather(id: vec2<u32>) -> vec4<f32> {
             sum *= 3.0 * PI * r * r / f32(count);
         }
     }
-    let radiance = params.rsm_strength * rho / PI * sum;
+    let radiance = params.rsm_strength * s.rho / PI * sum;
     return vec4<f32>(radiance, 1.0);
 }
 
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = textureDimensions(out_indirect);
-    if id.x >= size.x || id.y >= size.y {
-        return;
+    if inside(id, textureDimensions(out_indirect)) {
+        textureStore(out_indirect, vec2<i32>(id.xy), accumulated(previous, id, gather(id.xy)));
     }
-    let pixel = vec2<i32>(id.xy);
-    let before = textureLoad(previous, pixel, 0);
-    let own = gather(id.xy);
-    textureStore(out_indirect, pixel, vec4<f32>(before.rgb + own.rgb, max(before.a, own.a)));
 }

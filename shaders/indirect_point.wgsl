@@ -14,7 +14,7 @@
 // Omega_cone = 2 pi (1 - cos alpha). With N = rsm.vpl_count directions w_i uniform in the cone
 // (density 1 / Omega_cone):
 //   E ~ (Omega_cone / N) sum_i rho_p(w_i) I G(x, w_i),     L_ind = strength * rho / pi * E.
-// Samplers: paper and unbiased use one pattern for every pixel (the pcg sequence of indirect.wgsl;
+// Samplers: paper and unbiased use one pattern for every pixel (the pcg sequence of lib/sampling.wgsl;
 // on the sphere the paper's radial weights have no meaning, so both are this unbiased estimator);
 // rotated rotates it per pixel (Cranley-Patterson); hammersley and full use the N-point
 // Hammersley set rotated per pixel (full does not enumerate the cone's texels here); whole (3)
@@ -34,68 +34,18 @@
 // Clamp: c = k * d_L * sqrt(Omega_0), d_L = |x_p - lamp|, sqrt(Omega_0) = 2 / res: the world width
 // of a face's axis texel at the VPL's distance, as for spot lights (indirect.wgsl).
 
-struct Light {
-    // the lamp
-    position: vec4<f32>,
-    intensity: vec4<f32>,
-    // Omega_0 = (2 / res)^2, the solid angle of a face's axis texel
-    texel_area: f32,
-}
+#import "lib/gbuffer.wgsl"
+#import "lib/gather.wgsl"
+#import "lib/samplers.wgsl"
+#import "lib/sampling.wgsl"
+#import "lib/image.wgsl"
+#import "lib/math.wgsl"
 
-struct RsmParams {
-    rsm_vpl_count: i32,
-    rsm_radius: f32,
-    rsm_strength: f32,
-    rsm_sampler: u32,
-    rsm_clamp_k: f32,
-}
-
-@group(0) @binding(0) var g_albedo: texture_2d<f32>;
-@group(0) @binding(1) var g_normal: texture_2d<f32>;
-@group(0) @binding(2) var g_position: texture_2d<f32>;
+// The cube RSM, a face per layer (light.texel_area is Omega_0 = (2 / res)^2, the solid angle of a
+// face's axis texel).
 @group(0) @binding(3) var rsm_flux: texture_2d_array<f32>;
 @group(0) @binding(4) var rsm_normal: texture_2d_array<f32>;
 @group(0) @binding(5) var rsm_position: texture_2d_array<f32>;
-@group(0) @binding(6) var<uniform> light: Light;
-@group(0) @binding(7) var<uniform> params: RsmParams;
-@group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
-// The indirect light of the lights before this one (zero for the first): this pass adds its own.
-@group(0) @binding(9) var previous: texture_2d<f32>;
-
-const PI: f32 = 3.14159265358979;
-// The option indices of `rsm.sampler` (bounce_reference::Sampler::ALL, in that order).
-const SAMPLER_PAPER: u32 = 0u;
-const SAMPLER_UNBIASED: u32 = 1u;
-const SAMPLER_FULL: u32 = 2u;
-const SAMPLER_WHOLE: u32 = 3u;
-const SAMPLER_ROTATED: u32 = 4u;
-const SAMPLER_HAMMERSLEY: u32 = 5u;
-const MASK_24: u32 = 0xFFFFFFu;
-
-// PCG hash (Jarzynski & Olano 2020), as in indirect.wgsl.
-fn pcg_hash(v: u32) -> u32 {
-    let state = v * 747796405u + 2891336453u;
-    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
-}
-
-fn unit(bits: u32) -> f32 {
-    return f32(bits) * (1.0 / 16777216.0);
-}
-
-fn sequence_bits(i: u32) -> vec2<u32> {
-    return vec2<u32>(pcg_hash(2u * i) >> 8u, pcg_hash(2u * i + 1u) >> 8u);
-}
-
-fn pixel_rotation(pixel: vec2<u32>) -> vec2<u32> {
-    let seed = pcg_hash(pixel.x + pcg_hash(pixel.y));
-    return vec2<u32>(pcg_hash(seed) >> 8u, pcg_hash(seed + 1u) >> 8u);
-}
-
-fn hammersley_bits(i: u32, count: u32, q: u32, m: u32) -> vec2<u32> {
-    let odd = 2u * i + 1u;
-    return vec2<u32>(odd * q + (odd * m) / count, reverseBits(i) >> 8u);
-}
 
 // The layer and the texel a texture_cube lookup in direction `d` reads: the face of d's major
 // axis and (s, t) = ((sc / |ma| + 1) / 2, (tc / |ma| + 1) / 2), exactly
@@ -103,40 +53,25 @@ fn hammersley_bits(i: u32, count: u32, q: u32, m: u32) -> vec2<u32> {
 // a zero or non-finite direction gives w = 0.
 fn cube_texel(d: vec3<f32>, res: i32) -> vec4<i32> {
     let a = abs(d);
-    var face = 0;
-    var sc = 0.0;
-    var tc = 0.0;
-    var ma = 0.0;
+    // The major axis k, its sign and its magnitude.
+    var k = 2;
     if a.x >= a.y && a.x >= a.z {
-        ma = a.x;
-        tc = -d.y;
-        if d.x > 0.0 {
-            face = 0;
-            sc = -d.z;
-        } else {
-            face = 1;
-            sc = d.z;
-        }
+        k = 0;
     } else if a.y >= a.z {
-        ma = a.y;
+        k = 1;
+    }
+    let positive = d[k] > 0.0;
+    let s = select(-1.0, 1.0, positive);
+    let ma = a[k];
+    let face = 2 * k + select(1, 0, positive);
+    // (sc, tc) of the table: +-x (-+z, -y), +-y (x, +-z), +-z (+-x, -y).
+    var sc = s * d.x;
+    var tc = -d.y;
+    if k == 0 {
+        sc = -s * d.z;
+    } else if k == 1 {
         sc = d.x;
-        if d.y > 0.0 {
-            face = 2;
-            tc = d.z;
-        } else {
-            face = 3;
-            tc = -d.z;
-        }
-    } else {
-        ma = a.z;
-        tc = -d.y;
-        if d.z > 0.0 {
-            face = 4;
-            sc = d.x;
-        } else {
-            face = 5;
-            sc = -d.x;
-        }
+        tc = s * d.z;
     }
     if !(ma > 0.0 && ma < 3.0e38) {
         return vec4<i32>(0);
@@ -180,14 +115,10 @@ fn basis(a: vec3<f32>) -> mat2x3<f32> {
 
 // The gather at G-buffer pixel `id`: (L_ind, 1), or 0 on the background.
 fn gather(id: vec2<u32>) -> vec4<f32> {
-    let pixel = vec2<i32>(id);
-    let position = textureLoad(g_position, pixel, 0);
-    if position.w < 0.5 {
+    let s = surface(vec2<i32>(id));
+    if !s.geometry {
         return vec4<f32>(0.0);
     }
-    let x = position.xyz;
-    let n = textureLoad(g_normal, pixel, 0).xyz;
-    let rho = textureLoad(g_albedo, pixel, 0).rgb;
     let res = i32(textureDimensions(rsm_position).x);
     let c2 = params.rsm_clamp_k * params.rsm_clamp_k * light.texel_area;
     let sampler = params.rsm_sampler;
@@ -203,12 +134,12 @@ fn gather(id: vec2<u32>) -> vec4<f32> {
                     let u = (f32(tx) + 0.5) * delta - 1.0;
                     let r2 = 1.0 + u * u + v * v;
                     let omega = delta * delta / (r2 * sqrt(r2));
-                    e += omega * texel_term(x, n, vec3<i32>(tx, ty, face), c2);
+                    e += omega * texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2);
                 }
             }
         }
     } else {
-        let axis = x - light.position.xyz;
+        let axis = s.x - light.position.xyz;
         let dist2 = dot(axis, axis);
         let tan_alpha = params.rsm_radius * 2.0 / f32(res);
         let t2 = tan_alpha * tan_alpha;
@@ -222,16 +153,10 @@ fn gather(id: vec2<u32>) -> vec4<f32> {
             let count = u32(max(params.rsm_vpl_count, 1));
             let hammersley = sampler == SAMPLER_HAMMERSLEY || sampler == SAMPLER_FULL;
             let per_pixel = sampler == SAMPLER_ROTATED || hammersley;
-            let rotation = select(vec2<u32>(0u), pixel_rotation(id), per_pixel);
-            let q = 8388608u / count;
-            let m = 8388608u % count;
+            let samples = pattern(id, count, hammersley, per_pixel);
             var sum = vec3<f32>(0.0);
             for (var i = 0u; i < count; i++) {
-                var bits = sequence_bits(i);
-                if hammersley {
-                    bits = hammersley_bits(i, count, q, m);
-                }
-                bits = (bits + rotation) & vec2<u32>(MASK_24);
+                let bits = pattern_bits(samples, i);
                 // Uniform in the cone: 1 - cos(theta) = xi1 (1 - cos(alpha)).
                 let h = unit(bits.x) * one_minus_cos;
                 let cos_theta = 1.0 - h;
@@ -240,24 +165,19 @@ fn gather(id: vec2<u32>) -> vec4<f32> {
                 let w = cos_theta * a + sin_theta * (cos(phi) * uv[0] + sin(phi) * uv[1]);
                 let t = cube_texel(w, res);
                 if t.w == 1 {
-                    sum += texel_term(x, n, t.xyz, c2);
+                    sum += texel_term(s.x, s.n, t.xyz, c2);
                 }
             }
             e = sum * (omega_cone / f32(count));
         }
     }
-    let radiance = params.rsm_strength * rho / PI * (light.intensity.rgb * e);
+    let radiance = params.rsm_strength * s.rho / PI * (light.intensity.rgb * e);
     return vec4<f32>(radiance, 1.0);
 }
 
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = textureDimensions(out_indirect);
-    if id.x >= size.x || id.y >= size.y {
-        return;
+    if inside(id, textureDimensions(out_indirect)) {
+        textureStore(out_indirect, vec2<i32>(id.xy), accumulated(previous, id, gather(id.xy)));
     }
-    let pixel = vec2<i32>(id.xy);
-    let before = textureLoad(previous, pixel, 0);
-    let own = gather(id.xy);
-    textureStore(out_indirect, pixel, vec4<f32>(before.rgb + own.rgb, max(before.a, own.a)));
 }

@@ -15,6 +15,9 @@
 // written to `out_recompute` with w = 1 (the full-resolution pass `indirect` gathers exactly those
 // pixels) and its interpolated value is 0; `interp_merge` adds the two.
 
+#import "lib/gbuffer.wgsl"
+#import "lib/math.wgsl"
+
 struct Camera {
     scene_diagonal: f32,
 }
@@ -26,9 +29,6 @@ struct InterpParams {
     interp_min_samples: i32,
 }
 
-@group(0) @binding(0) var g_albedo: texture_2d<f32>;
-@group(0) @binding(1) var g_normal: texture_2d<f32>;
-@group(0) @binding(2) var g_position: texture_2d<f32>;
 @group(0) @binding(3) var lo_normal: texture_2d<f32>;
 @group(0) @binding(4) var lo_position: texture_2d<f32>;
 @group(0) @binding(5) var lo_indirect: texture_2d<f32>;
@@ -36,8 +36,6 @@ struct InterpParams {
 @group(0) @binding(7) var<uniform> params: InterpParams;
 @group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(9) var out_recompute: texture_storage_2d<rgba32float, write>;
-
-const PI: f32 = 3.14159265358979;
 
 // The two low-res indices around full-res coordinate p on one axis, and p's bilinear fraction
 // between their sample positions.

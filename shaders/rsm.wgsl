@@ -24,72 +24,15 @@
 // - Point (each cube face): w = 1, the stored value is rho. The point gather
 //   (indirect_point.wgsl) integrates over the lamp's directions and multiplies by I itself.
 
-struct Light {
-    view_proj: mat4x4<f32>,
-    // 0 directional, 1 spot, 2 point
-    kind: u32,
-    // directional: towards the light; spot: towards the lamp along its axis
-    direction: vec4<f32>,
-    // spot and point: the lamp
-    position: vec4<f32>,
-    // spot: (cos outer, cos inner, tan of the half-angle, 0)
-    cone: vec4<f32>,
-    // (width, height, 1 / width, 1 / height) of the maps
-    resolution: vec4<f32>,
-}
+#import "lib/raster.wgsl"
+#import "lib/light.wgsl"
+#import "lib/spot.wgsl"
+
 @group(0) @binding(0) var<uniform> light: Light;
-
-struct Material {
-    albedo: vec4<f32>,
-}
-@group(1) @binding(0) var<uniform> material: Material;
-@group(1) @binding(1) var albedo_map: texture_2d<f32>;
-@group(1) @binding(2) var albedo_sampler: sampler;
-
-struct VertexIn {
-    @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) uv: vec2<f32>,
-}
-
-struct VertexOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) uv: vec2<f32>,
-}
 
 @vertex
 fn vs_main(v: VertexIn) -> VertexOut {
-    var out: VertexOut;
-    out.clip = light.view_proj * vec4<f32>(v.position, 1.0);
-    out.world = v.position;
-    out.normal = v.normal;
-    out.uv = v.uv;
-    return out;
-}
-
-struct RsmTexel {
-    @location(0) flux: vec4<f32>,
-    @location(1) normal: vec4<f32>,
-    @location(2) position: vec4<f32>,
-}
-
-const KIND_SPOT: u32 = 1u;
-
-// The spot falloff f(cos theta) = smoothstep(cos_outer, cos_inner, cos theta), exactly
-// bounce_scene::light::spot::spot_falloff: a hard edge when cos_inner <= cos_outer (where WGSL's
-// smoothstep is undefined), and 0 for NaN (clamp and the comparisons keep NaN out of the result).
-fn spot_falloff(cos_theta: f32, cos_inner: f32, cos_outer: f32) -> f32 {
-    let width = cos_inner - cos_outer;
-    if width > 0.0 {
-        let t = clamp((cos_theta - cos_outer) / width, 0.0, 1.0);
-        if t != t {
-            return 0.0;
-        }
-        return t * t * (3.0 - 2.0 * t);
-    }
-    return select(0.0, 1.0, cos_theta >= cos_outer);
+    return scene_vertex(v, light.view_proj);
 }
 
 // The texel's share w in [0, 1] of the light's texel_flux (see the top comment). `frag` is the
@@ -112,28 +55,20 @@ fn geometric_weight(frag: vec2<f32>) -> f32 {
 }
 
 @fragment
-fn fs_main(in: VertexOut) -> RsmTexel {
-    let albedo = material.albedo.rgb * textureSample(albedo_map, albedo_sampler, in.uv).rgb;
+fn fs_main(in: VertexOut) -> Targets {
+    let albedo = material_albedo(in.uv);
     // The interpolated normal, or the triangle's own where it has no direction (zero or NaN
-    // vertex normals, opposite ones interpolating through zero; see gbuffer.wgsl).
+    // vertex normals, opposite ones interpolating through zero; lib/raster.wgsl).
     let geometric = cross(dpdx(in.world), dpdy(in.world));
-    let len2 = dot(in.normal, in.normal);
-    var n = normalize(geometric);
-    if len2 > 1e-12 && len2 < 3.0e38 {
-        n = in.normal * inverseSqrt(len2);
-    }
+    var n = vertex_normal(in.normal, normalize(geometric)).n;
     // The lit side is the side facing the light, whatever the winding: for a spot or point light
     // the side facing the lamp.
     var towards_light = light.direction.xyz;
-    if light.kind != 0u {
+    if light.kind != KIND_DIRECTIONAL {
         towards_light = light.position.xyz - in.world;
     }
     if dot(n, towards_light) < 0.0 {
         n = -n;
     }
-    var out: RsmTexel;
-    out.flux = vec4<f32>(albedo * geometric_weight(in.clip.xy), 1.0);
-    out.normal = vec4<f32>(n, 0.0);
-    out.position = vec4<f32>(in.world, 1.0);
-    return out;
+    return targets(albedo * geometric_weight(in.clip.xy), n, in.world);
 }

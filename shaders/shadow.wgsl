@@ -1,8 +1,7 @@
 // Depth from the light only: the shadow map used by the direct light, with RSM on or off.
 
-struct Light {
-    view_proj: mat4x4<f32>,
-}
+#import "lib/light.wgsl"
+
 @group(0) @binding(0) var<uniform> light: Light;
 
 struct VertexIn {

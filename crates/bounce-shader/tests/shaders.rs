@@ -284,3 +284,20 @@ fn a_binding_error_of_a_pass_named_like_a_resource_points_into_that_pass() {
         "{message}"
     );
 }
+
+#[test]
+fn every_shared_module_is_imported_by_a_shipped_shader() {
+    let mut imported = std::collections::BTreeSet::new();
+    for path in files("shaders", "wgsl") {
+        let shader =
+            Shader::load(&path, "test", baseline_capabilities()).unwrap_or_else(|e| panic!("{e}"));
+        imported.extend(shader.files().map(|f| f.canonicalize().expect("a file")));
+    }
+    for module in files("shaders/lib", "wgsl") {
+        assert!(
+            imported.contains(&module.canonicalize().expect("a file")),
+            "{} is imported by no shader in shaders/",
+            module.display()
+        );
+    }
+}

@@ -1,0 +1,68 @@
+// What the scene's raster passes (gbuffer.wgsl from the camera, rsm.wgsl from a light) share:
+// the engine's vertex layout and group 1, the material, bound per draw (bounce_shader::contract).
+
+struct Material {
+    albedo: vec4<f32>,
+}
+@group(1) @binding(0) var<uniform> material: Material;
+@group(1) @binding(1) var albedo_map: texture_2d<f32>;
+@group(1) @binding(2) var albedo_sampler: sampler;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+}
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+}
+
+// A scene vertex seen through `view_proj` (the camera's or the light's), world-space attributes.
+fn scene_vertex(v: VertexIn, view_proj: mat4x4<f32>) -> VertexOut {
+    var out: VertexOut;
+    out.clip = view_proj * vec4<f32>(v.position, 1.0);
+    out.world = v.position;
+    out.normal = v.normal;
+    out.uv = v.uv;
+    return out;
+}
+
+// The surface's linear albedo: the material's times its map's. The albedo map is an sRGB
+// texture, so sampling returns linear reflectance.
+fn material_albedo(uv: vec2<f32>) -> vec3<f32> {
+    return material.albedo.rgb * textureSample(albedo_map, albedo_sampler, uv).rgb;
+}
+
+// The interpolated normal made unit length, or `fallback` where it has no direction: vertex
+// normals can be zero or NaN in a mesh built in code, and opposite vertex normals interpolate
+// through zero. Normals are unit length (or nearly) when valid: 1e-12 is a dimensionless
+// threshold. The second member says which one it is.
+struct Normal {
+    n: vec3<f32>,
+    interpolated: bool,
+}
+
+fn vertex_normal(normal: vec3<f32>, fallback: vec3<f32>) -> Normal {
+    let len2 = dot(normal, normal);
+    if len2 > 1e-12 && len2 < 3.0e38 {
+        return Normal(normal * inverseSqrt(len2), true);
+    }
+    return Normal(fallback, false);
+}
+
+// The three colour targets of both passes: 0 a colour (the G-buffer's albedo, the RSM's share of
+// the texel flux), 1 the normal (w = 0), 2 the world position (w = 1 marks geometry; the clear
+// value 0 marks background).
+struct Targets {
+    @location(0) colour: vec4<f32>,
+    @location(1) normal: vec4<f32>,
+    @location(2) position: vec4<f32>,
+}
+
+fn targets(colour: vec3<f32>, n: vec3<f32>, world: vec3<f32>) -> Targets {
+    return Targets(vec4<f32>(colour, 1.0), vec4<f32>(n, 0.0), vec4<f32>(world, 1.0));
+}

@@ -30,7 +30,8 @@ pub enum Sampler {
 
 impl Sampler {
     /// Every sampler, in the order of the docs; the index in this list is the option index of
-    /// `rsm.sampler` in the shipped pipelines (the shader's `SAMPLER_*` constants).
+    /// `rsm.sampler` in the shipped pipelines and the `SAMPLER_*` constants of
+    /// shaders/lib/samplers.wgsl (crates/bounce-shader/tests/samplers.rs checks all three).
     pub const ALL: [Sampler; 6] = [
         Sampler::Paper,
         Sampler::Unbiased,

@@ -80,8 +80,8 @@ impl ShaderError {
     }
 }
 
-impl From<ImportError> for ShaderError {
-    fn from(e: ImportError) -> Self {
-        ShaderError::Import(Box::new(e))
+impl From<Box<ImportError>> for ShaderError {
+    fn from(e: Box<ImportError>) -> Self {
+        ShaderError::Import(e)
     }
 }

@@ -211,7 +211,7 @@ struct Composer<'l> {
 }
 
 impl Composer<'_> {
-    fn expand(&mut self, file: usize) -> Result<(), ImportError> {
+    fn expand(&mut self, file: usize) -> Result<(), Box<ImportError>> {
         self.stack.push(file);
         let line_count = self.out.files[file].line_count();
         for line in 0..line_count {
@@ -268,16 +268,16 @@ impl Composer<'_> {
         line: usize,
         byte_col: usize,
         kind: ImportErrorKind,
-    ) -> ImportError {
+    ) -> Box<ImportError> {
         let source = &self.out.files[file];
         let text = source.line(line);
-        ImportError {
+        Box::new(ImportError {
             path: source.path.clone(),
             line: line as u32 + 1,
             col: text[..byte_col.min(text.len())].chars().count() as u32 + 1,
             source_line: text.to_owned(),
             kind,
-        }
+        })
     }
 }
 
@@ -288,7 +288,7 @@ impl Composed {
         path: &Path,
         text: String,
         read: &mut dyn FnMut(&Path) -> std::io::Result<String>,
-    ) -> Result<Composed, ImportError> {
+    ) -> Result<Composed, Box<ImportError>> {
         let mut composer = Composer {
             read,
             out: Composed {
@@ -304,7 +304,7 @@ impl Composed {
     }
 
     /// [`Composed::compose`] reading imported files from disk.
-    pub fn from_disk(path: &Path, text: String) -> Result<Composed, ImportError> {
+    pub fn from_disk(path: &Path, text: String) -> Result<Composed, Box<ImportError>> {
         Composed::compose(path, text, &mut |p| std::fs::read_to_string(p))
     }
 

@@ -335,7 +335,7 @@ impl Viewer {
                 let _ = proxy.send_event(UserEvent::FilesChanged(paths));
             }) {
                 Ok(mut w) => {
-                    w.set_dirs(watched_dirs(&options.pipeline, &session.graph));
+                    w.set_dirs(watched_dirs(&options.pipeline, &session.shaders));
                     Some(w)
                 }
                 Err(e) => {
@@ -445,7 +445,7 @@ impl Viewer {
             Ok(()) => {
                 self.controls = controls;
                 if let Some(w) = &mut self.watch {
-                    w.set_dirs(watched_dirs(&self.options.pipeline, &self.session.graph));
+                    w.set_dirs(watched_dirs(&self.options.pipeline, &self.session.shaders));
                 }
                 Ok(())
             }
@@ -861,10 +861,10 @@ fn parse_sets(graph: &Graph, sets: &[String]) -> Result<ParamValues> {
     Ok(values)
 }
 
-/// The pipeline file's directory and those of its shaders.
-fn watched_dirs(pipeline: &Path, graph: &Graph) -> BTreeSet<PathBuf> {
+/// The pipeline file's directory and those of its shaders and of every module they import.
+fn watched_dirs(pipeline: &Path, shaders: &bounce_shader::PipelineShaders) -> BTreeSet<PathBuf> {
     let mut files = vec![pipeline.to_owned()];
-    files.extend((0..graph.passes.len()).map(|i| bounce_shader::pipeline::shader_path(graph, i)));
+    files.extend(shaders.files());
     files
         .iter()
         .filter_map(|f| f.parent())

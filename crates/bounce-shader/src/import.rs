@@ -27,18 +27,22 @@ pub struct ShaderFile {
     /// importer's directory and cleaned of `.` and `..`.
     pub path: PathBuf,
     pub text: String,
+    /// The path it was read from: `path` before cleaning (`..` after a symbolic link is the
+    /// link target's parent, so only the file system may resolve it).
+    read_from: PathBuf,
     /// Byte offset of each line's start.
     line_starts: Vec<usize>,
 }
 
 impl ShaderFile {
-    fn new(path: PathBuf, text: String) -> ShaderFile {
+    fn new(path: PathBuf, read_from: PathBuf, text: String) -> ShaderFile {
         let line_starts = std::iter::once(0)
             .chain(text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();
         ShaderFile {
             path,
             text,
+            read_from,
             line_starts,
         }
     }
@@ -222,9 +226,10 @@ impl Composer<'_> {
                     return Err(self.error(file, line, col, ImportErrorKind::Syntax));
                 }
                 Directive::Import(import, col) => {
-                    let importer = &self.out.files[file].path;
-                    let path = clean(&importer.parent().unwrap_or(Path::new("")).join(import));
-                    let id = identity(&path);
+                    let importer = &self.out.files[file].read_from;
+                    let read_from = importer.parent().unwrap_or(Path::new("")).join(import);
+                    let path = clean(&read_from);
+                    let id = identity(&read_from);
                     if let Some(pos) = self.stack.iter().position(|&f| self.included[f] == id) {
                         let mut chain: Vec<PathBuf> = self.stack[pos..]
                             .iter()
@@ -238,7 +243,7 @@ impl Composer<'_> {
                     if self.included.contains(&id) {
                         continue;
                     }
-                    let module = (self.read)(&path).map_err(|e| {
+                    let module = (self.read)(&read_from).map_err(|e| {
                         let kind = ImportErrorKind::Missing {
                             import: import.to_owned(),
                             resolved: path.clone(),
@@ -246,7 +251,9 @@ impl Composer<'_> {
                         };
                         self.error(file, line, col, kind)
                     })?;
-                    self.out.files.push(ShaderFile::new(path, module));
+                    self.out
+                        .files
+                        .push(ShaderFile::new(path, read_from, module));
                     self.included.push(id);
                     self.expand(self.out.files.len() - 1)?;
                 }
@@ -293,7 +300,7 @@ impl Composed {
             read,
             out: Composed {
                 text: String::with_capacity(text.len()),
-                files: vec![ShaderFile::new(path.to_owned(), text)],
+                files: vec![ShaderFile::new(path.to_owned(), path.to_owned(), text)],
                 lines: Vec::new(),
             },
             included: vec![identity(path)],

@@ -245,12 +245,16 @@ fn toggling_rsm_changes_the_shadowed_floor() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Copies `from` into `to` with its subfolders (`shaders/lib/` holds the imported modules).
 fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).expect("mkdir");
     for entry in std::fs::read_dir(from).expect("read dir") {
         let path = entry.expect("entry").path();
+        let target = to.join(path.file_name().expect("name"));
         if path.is_file() {
-            std::fs::copy(&path, to.join(path.file_name().expect("name"))).expect("copy");
+            std::fs::copy(&path, target).expect("copy");
+        } else if path.is_dir() {
+            copy_dir(&path, &target);
         }
     }
 }

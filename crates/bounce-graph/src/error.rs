@@ -80,6 +80,28 @@ pub enum GraphError {
         problem: String,
     },
 
+    #[error("{location}: cannot read `{}`, the pipeline this file extends: {reason}", base.display())]
+    BadBase {
+        location: Location,
+        base: std::path::PathBuf,
+        reason: String,
+    },
+
+    #[error("{location}: `extends` makes a cycle: {}", files.join(" -> "))]
+    ExtendsCycle {
+        location: Location,
+        files: Vec<String>,
+    },
+
+    /// A change by name that cannot apply: adding a name that exists, replacing, removing or
+    /// patching one that does not.
+    #[error("{location}: {what} {problem}")]
+    Compose {
+        location: Location,
+        what: String,
+        problem: String,
+    },
+
     #[error("{location}: view `{view}` is not declared (views: {})", known.join(", "))]
     UnknownView {
         location: Location,
@@ -103,7 +125,10 @@ impl GraphError {
             | GraphError::UnknownFeature { location, .. }
             | GraphError::BadPass { location, .. }
             | GraphError::BadResource { location, .. }
-            | GraphError::UnknownView { location, .. } => location,
+            | GraphError::UnknownView { location, .. }
+            | GraphError::BadBase { location, .. }
+            | GraphError::ExtendsCycle { location, .. }
+            | GraphError::Compose { location, .. } => location,
         }
     }
 }

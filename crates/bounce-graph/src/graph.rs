@@ -23,6 +23,8 @@ pub struct Graph {
     pub absent: Vec<AbsentTemplate>,
     /// How a name an instance made is spelled in the file (`rsm.sun` -> `rsm.{light}`).
     pub origin: std::collections::BTreeMap<String, String>,
+    /// The template that made an instance's pass or resource.
+    pub template_of: std::collections::BTreeMap<String, String>,
 }
 
 /// What the compiler needs to know of one light of the scene.
@@ -58,7 +60,10 @@ impl SceneLight {
 #[derive(Debug, Clone, PartialEq)]
 pub struct AbsentTemplate {
     pub template: String,
+    /// The kind the scene has no light of.
     pub kind: LightKind,
+    /// Every kind the template serves (its `for_each`).
+    pub serves: Vec<LightKind>,
     /// Its passes as spelled in the template (`rsm.{light}`).
     pub passes: Vec<String>,
 }
@@ -217,16 +222,64 @@ impl Graph {
         self.origin.get(name).map_or(name, String::as_str)
     }
 
-    /// Where pass `name` is declared (in its template, for an instance's pass).
+    /// The template that made an instance's pass or resource.
+    pub fn template_of(&self, name: &str) -> Option<&str> {
+        self.template_of.get(name).map(String::as_str)
+    }
+
+    /// Where pass `name` is declared (in its template, for an instance's pass), in whichever file
+    /// of the pipeline declares it.
     pub fn locate_pass(&self, name: &str) -> crate::Location {
-        self.loaded.source.locate_pass(self.spelled(name))
+        self.loaded
+            .provenance
+            .locate_pass(self.template_of(name), self.spelled(name))
+    }
+
+    /// Where `name` is spelled in the declaration of pass `pass` (or in a patch of it).
+    pub fn locate_in_pass(&self, name: &str, pass: &str) -> crate::Location {
+        self.loaded.provenance.locate_in_pass(
+            self.template_of(pass),
+            self.spelled(pass),
+            self.spelled(name),
+            None,
+        )
     }
 
     /// Where resource `name` is declared (in its template, for an instance's resource).
     pub fn locate_resource(&self, name: &str) -> crate::Location {
+        self.loaded.provenance.locate_key(
+            self.template_of(name),
+            crate::Section::Resource,
+            self.spelled(name),
+        )
+    }
+
+    /// Where `name` is spelled in the declaration of view `view`.
+    pub fn locate_in_view(&self, view: &str, name: &str) -> crate::Location {
         self.loaded
-            .source
-            .locate_key("resources", self.spelled(name))
+            .provenance
+            .locate_in_key(None, crate::Section::View, view, name)
+    }
+
+    /// The text of the line a location points at, in whichever file of the pipeline it is.
+    pub fn line_text(&self, location: &crate::Location) -> Option<&str> {
+        let at = location.at?;
+        let file = self
+            .loaded
+            .provenance
+            .files
+            .iter()
+            .find(|f| f.path == location.path)?;
+        file.text.lines().nth(at.line.checked_sub(1)?)
+    }
+
+    /// Where pass `id` came from, for the plan dump: `pipelines/rsm.ron:66`, and the files that
+    /// copied or patched it.
+    pub fn pass_provenance(&self, id: PassId) -> String {
+        let name = &self.passes[id].name;
+        self.loaded
+            .provenance
+            .describe_pass(self.template_of(name), self.spelled(name))
     }
 
     /// The light a pass of a template instance belongs to.

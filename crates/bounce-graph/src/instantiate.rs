@@ -11,9 +11,10 @@
 //! the order follows from the reads, and pooling is free to ping-pong the partial sums.
 
 use crate::graph::{AbsentTemplate, SceneLight};
+use crate::provenance::Section;
 use crate::{
-    Dispatch, Fallback, GraphError, LIGHT_PLACEHOLDER, LoadedPipeline, OrderedMap, PREVIOUS_SUFFIX,
-    Pass, Pipeline,
+    DeclaredView, Dispatch, Fallback, GraphError, LIGHT_PLACEHOLDER, LightKind, LoadedPipeline,
+    OrderedMap, PREVIOUS_SUFFIX, Pass, Pipeline, RasterView,
 };
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -30,6 +31,8 @@ pub struct Instantiated {
     pub cleared: BTreeMap<String, String>,
     /// How a generated name is spelled in the file (`rsm.sun` -> `rsm.{light}`).
     pub origin: BTreeMap<String, String>,
+    /// The template that made a generated pass or resource (`rsm.sun` -> `directional_spot`).
+    pub template_of: BTreeMap<String, String>,
     pub absent: Vec<AbsentTemplate>,
 }
 
@@ -47,36 +50,42 @@ pub fn instantiate(
     lights: &[SceneLight],
 ) -> Result<Instantiated, Vec<GraphError>> {
     let pipeline = &loaded.pipeline;
+    let prov = &loaded.provenance;
     let mut errors = check_lights(loaded, lights);
     let mut resources = pipeline.resources.clone();
     let mut resource_light = BTreeMap::new();
     let mut origin = BTreeMap::new();
+    let mut template_of = BTreeMap::new();
     let mut absent = Vec::new();
     let mut instances: Vec<Instance> = Vec::new();
 
     for (t, template) in pipeline.templates.iter().enumerate() {
         errors.extend(check_template(loaded, template));
         let members: Vec<usize> = (0..lights.len())
-            .filter(|&l| lights[l].kind == template.for_each)
+            .filter(|&l| template.for_each.contains(&lights[l].kind))
             .collect();
-        if members.is_empty() {
-            absent.push(AbsentTemplate {
-                template: template.name.clone(),
-                kind: template.for_each,
-                passes: template
-                    .passes
-                    .iter()
-                    .map(|p| p.common().name.clone())
-                    .collect(),
-            });
+        for &kind in &template.for_each {
+            if !members.iter().any(|&l| lights[l].kind == kind) {
+                absent.push(AbsentTemplate {
+                    template: template.name.clone(),
+                    kind,
+                    serves: template.for_each.clone(),
+                    passes: template
+                        .passes
+                        .iter()
+                        .map(|p| p.common().name.clone())
+                        .collect(),
+                });
+            }
         }
+        let tname = Some(template.name.as_str());
         for &l in &members {
             let spell = |s: &str| s.replace(LIGHT_PLACEHOLDER, &lights[l].name);
             for (name, decl) in template.resources.iter() {
                 let instanced = spell(name);
                 if resources.insert(instanced.clone(), decl.clone()).is_some() {
                     errors.push(GraphError::BadResource {
-                        location: loaded.source.locate_key("resources", name),
+                        location: prov.locate_key(tname, Section::Resource, name),
                         resource: instanced.clone(),
                         problem: format!(
                             "template `{}` declares it for light `{}`, but the pipeline already \
@@ -86,11 +95,14 @@ pub fn instantiate(
                     });
                 }
                 resource_light.insert(instanced.clone(), l);
+                template_of.insert(instanced.clone(), template.name.clone());
                 origin.insert(instanced, name.to_owned());
             }
             for pass in &template.passes {
-                let instanced = rename(pass, &spell);
+                let mut instanced = rename(pass, &spell);
+                set_instance_view(&mut instanced, lights[l].kind);
                 origin.insert(instanced.common().name.clone(), pass.common().name.clone());
+                template_of.insert(instanced.common().name.clone(), template.name.clone());
                 let accumulates: Vec<String> = instanced
                     .common()
                     .writes
@@ -172,7 +184,10 @@ pub fn instantiate(
                 || inst.pass.common().reads.contains(&previous);
             if !reads_previous {
                 errors.push(GraphError::BadPass {
-                    location: loaded.source.locate_pass(&origin_of(&origin, inst.pass.common().name)),
+                    location: prov.locate_pass(
+                        Some(&template.name),
+                        &origin_of(&origin, inst.pass.common().name),
+                    ),
                     pass: inst.pass.common().name.clone(),
                     problem: format!(
                         "writes `{acc}`, a texture of the pipeline, so it adds to it for each light \
@@ -217,6 +232,7 @@ pub fn instantiate(
         resource_light,
         cleared,
         origin,
+        template_of,
         absent,
     })
 }
@@ -240,7 +256,7 @@ fn instance_views(pipeline: &Pipeline, lights: &[SceneLight]) -> OrderedMap<crat
                     Some(crate::Resource::Texture { cube: false, .. })
                 )
             })
-            .find_map(|t| lights.iter().find(|l| l.kind == t.for_each));
+            .find_map(|t| lights.iter().find(|l| t.for_each.contains(&l.kind)));
         if let Some(light) = light {
             let mut view = view.clone();
             view.resource = view.resource.replace(LIGHT_PLACEHOLDER, &light.name);
@@ -294,21 +310,39 @@ fn check_lights(loaded: &LoadedPipeline, lights: &[SceneLight]) -> Vec<GraphErro
     errors
 }
 
-/// Every name a template declares must carry the light, or two instances would collide.
+/// Every name a template declares must carry the light, or two instances would collide; a
+/// raster pass's explicit light kind must be the one kind the template serves.
 fn check_template(loaded: &LoadedPipeline, template: &crate::Template) -> Vec<GraphError> {
     let mut errors = Vec::new();
-    let source = &loaded.source;
+    let prov = &loaded.provenance;
+    let t = Some(template.name.as_str());
     if template.passes.is_empty() {
         errors.push(GraphError::BadResource {
-            location: source.locate(&template.name, None),
+            location: prov.locate_pass(None, &template.name),
             resource: format!("template `{}`", template.name),
             problem: "declares no passes".to_owned(),
         });
     }
+    if template.for_each.is_empty() {
+        errors.push(GraphError::BadResource {
+            location: prov.locate_pass(None, &template.name),
+            resource: format!("template `{}`", template.name),
+            problem: "has an empty `for_each`: name the light kinds it serves".to_owned(),
+        });
+    }
+    for (i, kind) in template.for_each.iter().enumerate() {
+        if template.for_each[..i].contains(kind) {
+            errors.push(GraphError::BadResource {
+                location: prov.locate_pass(None, &template.name),
+                resource: format!("template `{}`", template.name),
+                problem: format!("names {kind:?} twice in `for_each`"),
+            });
+        }
+    }
     for name in template.resources.keys() {
         if !name.contains(LIGHT_PLACEHOLDER) {
             errors.push(GraphError::BadResource {
-                location: source.locate_key("resources", name),
+                location: prov.locate_key(t, Section::Resource, name),
                 resource: name.to_owned(),
                 problem: format!(
                     "is declared in template `{}`, so it needs `{LIGHT_PLACEHOLDER}` in its name \
@@ -322,7 +356,7 @@ fn check_template(loaded: &LoadedPipeline, template: &crate::Template) -> Vec<Gr
         let name = pass.common().name;
         if !name.contains(LIGHT_PLACEHOLDER) {
             errors.push(GraphError::BadPass {
-                location: source.locate_pass(name),
+                location: prov.locate_pass(t, name),
                 pass: name.clone(),
                 problem: format!(
                     "is a pass of template `{}`, so it needs `{LIGHT_PLACEHOLDER}` in its name \
@@ -331,8 +365,67 @@ fn check_template(loaded: &LoadedPipeline, template: &crate::Template) -> Vec<Gr
                 ),
             });
         }
+        if let Pass::Raster {
+            view: DeclaredView::Explicit(RasterView::Light(kind)),
+            ..
+        } = pass
+            && template.for_each != [*kind]
+        {
+            let problem = if template.for_each.contains(kind) {
+                format!(
+                    "renders from `Light({kind:?})`, but template `{}` serves {}: write `view: \
+                     Light` to render each light from its own kind",
+                    template.name,
+                    kinds(&template.for_each)
+                )
+            } else {
+                format!(
+                    "renders from `Light({kind:?})`, but template `{}` is instantiated for {} \
+                     (`for_each`); write `view: Light` to take the instance's kind",
+                    template.name,
+                    kinds(&template.for_each)
+                )
+            };
+            errors.push(GraphError::BadPass {
+                location: view_location(loaded, t, name),
+                pass: name.clone(),
+                problem,
+            });
+        }
     }
     errors
+}
+
+fn kinds(list: &[LightKind]) -> String {
+    let names: Vec<String> = list.iter().map(|k| format!("{k:?}")).collect();
+    names.join(" and ")
+}
+
+/// Where the `view:` of a template's pass is written, in whichever file declares it.
+fn view_location(loaded: &LoadedPipeline, template: Option<&str>, pass: &str) -> crate::Location {
+    let prov = &loaded.provenance;
+    let steps = prov.origin(template, Section::Pass, pass);
+    match steps.last() {
+        Some(s) => {
+            let file = &prov.files[s.file];
+            let from = s
+                .template
+                .as_deref()
+                .and_then(|t| file.pass_offset_after(t, 0))
+                .unwrap_or(0);
+            file.locate_field_of_pass("view", &s.name, from)
+        }
+        None => prov.locate_pass(template, pass),
+    }
+}
+
+/// `view: Light` in a template's pass is the light of the instance.
+fn set_instance_view(pass: &mut Pass, kind: LightKind) {
+    if let Pass::Raster { view, .. } = pass
+        && let DeclaredView::InstanceLight(_) = view
+    {
+        *view = DeclaredView::Explicit(RasterView::Light(kind));
+    }
 }
 
 /// A copy of `pass` with every resource name (and its own name) passed through `f`.

@@ -10,21 +10,26 @@
 #![allow(clippy::result_large_err)]
 
 pub mod compile;
+pub mod compose;
 pub mod conditions;
 pub mod cull;
 pub mod depends;
 pub mod dot;
 pub mod error;
+pub mod file;
 pub mod graph;
 pub mod instantiate;
 pub mod lifetime;
 pub mod load;
 pub mod order;
 pub mod ordered_map;
+pub mod parameter;
 pub mod params;
 pub mod plan;
 pub mod pool;
+pub mod provenance;
 pub mod resolve;
+pub mod resolve_checks;
 pub mod schema;
 pub mod source;
 
@@ -33,12 +38,14 @@ pub use conditions::Features;
 pub use depends::{DeclaredDependency, Dependency, Signature, StepDependencies};
 pub use dot::to_dot;
 pub use error::{GraphError, GraphErrors};
+pub use file::PipelineFile;
 pub use graph::{AbsentTemplate, Graph, PassId, ResourceId, SceneLight};
-pub use load::{LoadedPipeline, load, parse};
+pub use load::{LoadedPipeline, load, load_with, parse, parse_with};
 pub use ordered_map::OrderedMap;
 pub use params::{ParamValue, ParamValues, SetError};
 pub use plan::Plan;
 pub use pool::TextureDesc;
+pub use provenance::{Provenance, Section};
 pub use resolve::resolve;
 pub use schema::*;
 pub use source::{LineCol, Location, SourceFile};

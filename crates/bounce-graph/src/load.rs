@@ -1,39 +1,161 @@
-//! Phase 1: read and parse a pipeline file, with the file and line:col on every syntax error.
+//! Phase 1: read and parse a pipeline file (syntax errors with the file and line:col), then the
+//! files it extends, and compose them ([`crate::compose`]).
 
-use crate::{GraphError, LineCol, Pipeline, SourceFile};
-use std::path::Path;
+use crate::compose::{Composed, apply};
+use crate::{GraphError, GraphErrors, LineCol, Pipeline, PipelineFile, Provenance, SourceFile};
+use std::path::{Component, Path, PathBuf};
 
-/// A parsed pipeline together with the text it came from (for error locations).
+/// A composed pipeline together with the text of every file it came from (for error locations).
 #[derive(Debug, Clone)]
 pub struct LoadedPipeline {
+    /// The file that was loaded (the last of its `extends` chain).
     pub source: SourceFile,
     pub pipeline: Pipeline,
+    /// Every file of the chain and where each declaration is spelled.
+    pub provenance: Provenance,
 }
 
-pub fn load(path: &Path) -> Result<LoadedPipeline, GraphError> {
-    let text = std::fs::read_to_string(path).map_err(|e| GraphError::Io {
+impl LoadedPipeline {
+    /// Every file this pipeline was composed from, the base of the chain first and the loaded file
+    /// last: what a hot reload watches.
+    pub fn files(&self) -> Vec<&Path> {
+        self.provenance.paths()
+    }
+}
+
+/// Reads a file of an `extends` chain.
+pub type ReadFile<'a> = &'a dyn Fn(&Path) -> std::io::Result<String>;
+
+fn read_from_disk(path: &Path) -> std::io::Result<String> {
+    std::fs::read_to_string(path)
+}
+
+pub fn load(path: &Path) -> Result<LoadedPipeline, GraphErrors> {
+    load_with(path, &read_from_disk)
+}
+
+/// [`load`] with files read by `read` (tests compose in-memory files).
+pub fn load_with(path: &Path, read: ReadFile<'_>) -> Result<LoadedPipeline, GraphErrors> {
+    let text = read(path).map_err(|e| GraphError::Io {
         location: crate::Location {
             path: path.to_owned(),
             at: None,
         },
         reason: e.to_string(),
     })?;
-    parse(SourceFile::new(path, text))
+    parse_with(SourceFile::new(path, text), read)
 }
 
-pub fn parse(source: SourceFile) -> Result<LoadedPipeline, GraphError> {
+/// Parses `source`; the files it extends are read from disk, relative to its path.
+pub fn parse(source: SourceFile) -> Result<LoadedPipeline, GraphErrors> {
+    parse_with(source, &read_from_disk)
+}
+
+pub fn parse_with(source: SourceFile, read: ReadFile<'_>) -> Result<LoadedPipeline, GraphErrors> {
+    let top = source.clone();
+    // The chain from the loaded file down to the base.
+    let mut chain: Vec<(SourceFile, PipelineFile)> = Vec::new();
+    let mut next = source;
+    loop {
+        let file = parse_file(&next)?;
+        let extends = file.extends.clone();
+        chain.push((next, file));
+        let Some(extends) = extends else { break };
+        let (including, _) = &chain[chain.len() - 1];
+        let location = including.locate_after_field("extends", &extends);
+        let path = normalize(&including.dir().join(&extends));
+        let identity = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| normalize(p));
+        if let Some(first) = chain
+            .iter()
+            .position(|(f, _)| identity(&f.path) == identity(&path))
+        {
+            let mut files: Vec<String> = chain[first..]
+                .iter()
+                .map(|(f, _)| f.path.display().to_string())
+                .collect();
+            files.push(path.display().to_string());
+            return Err(GraphError::ExtendsCycle { location, files }.into());
+        }
+        let text = read(&path).map_err(|e| GraphError::BadBase {
+            location,
+            base: path.clone(),
+            reason: e.to_string(),
+        })?;
+        next = SourceFile::new(path, text);
+    }
+
+    let mut composed = Composed::empty();
+    let mut errors = Vec::new();
+    for (source, file) in chain.into_iter().rev() {
+        // The passes so far spell their shaders relative to the file they came from; this file
+        // reaches that file's folder through the folder of its `extends` path.
+        if let Some(dir) = file.extends.as_deref().and_then(|e| Path::new(e).parent()) {
+            rebase_shaders(&mut composed.pipeline, dir);
+        }
+        errors.extend(apply(&mut composed, source, file));
+    }
+    if !errors.is_empty() {
+        return Err(GraphErrors(errors));
+    }
+    Ok(LoadedPipeline {
+        source: top,
+        pipeline: composed.pipeline,
+        provenance: composed.provenance,
+    })
+}
+
+/// One file, without following its `extends`.
+fn parse_file(source: &SourceFile) -> Result<PipelineFile, GraphError> {
     // `enabled_if: Param("x")` reads better than `enabled_if: Some(Param("x"))`.
     let options =
         ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-    match options.from_str::<Pipeline>(&source.text) {
-        Ok(pipeline) => Ok(LoadedPipeline { source, pipeline }),
-        Err(e) => Err(GraphError::Parse {
+    options
+        .from_str::<PipelineFile>(&source.text)
+        .map_err(|e| GraphError::Parse {
             location: source.location(Some(LineCol {
                 line: e.span.start.line.max(1),
                 col: e.span.start.col.max(1),
             })),
             message: e.code.to_string(),
-        }),
+        })
+}
+
+/// `a/b/../c` is `a/c`, so that a file reached through `..` is named as a user would name it.
+fn normalize(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir
+                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
+            {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// Prefixes every relative shader path with `dir` (the base's folder seen from the including
+/// file), in the pipeline's passes and its templates'.
+fn rebase_shaders(pipeline: &mut Pipeline, dir: &Path) {
+    if dir.as_os_str().is_empty() {
+        return;
+    }
+    let passes = pipeline.passes.iter_mut().chain(
+        pipeline
+            .templates
+            .iter_mut()
+            .flat_map(|t| t.passes.iter_mut()),
+    );
+    for pass in passes {
+        let (crate::Pass::Raster { shader, .. }
+        | crate::Pass::Fullscreen { shader, .. }
+        | crate::Pass::Compute { shader, .. }) = pass;
+        if Path::new(shader.as_str()).is_relative() {
+            *shader = dir.join(shader.as_str()).display().to_string();
+        }
     }
 }
 
@@ -57,5 +179,17 @@ mod tests {
         );
         let text = parse(src).expect_err("duplicate").to_string();
         assert!(text.contains("`a` is declared twice"), "{text}");
+    }
+
+    #[test]
+    fn paths_through_parent_folders_are_normalised() {
+        assert_eq!(
+            normalize(Path::new("pipelines/user/../rsm.ron")),
+            Path::new("pipelines/rsm.ron")
+        );
+        assert_eq!(
+            normalize(Path::new("../a/./b.ron")),
+            Path::new("../a/b.ron")
+        );
     }
 }

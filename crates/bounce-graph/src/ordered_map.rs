@@ -33,6 +33,12 @@ impl<V> OrderedMap<V> {
         }
     }
 
+    /// Removes an entry, keeping the order of the others.
+    pub fn remove(&mut self, key: &str) -> Option<V> {
+        let i = self.index_of(key)?;
+        Some(self.0.remove(i).1)
+    }
+
     pub fn values(&self) -> impl Iterator<Item = &V> {
         self.0.iter().map(|(_, v)| v)
     }

@@ -200,6 +200,7 @@ impl Plan {
                         p.kind.describe(),
                         p.shader
                     );
+                    let _ = writeln!(out, "       from: {}", graph.pass_provenance(*pass));
                     let is_compute = matches!(p.kind, PassKind::Compute { .. });
                     let target_text = |t: &Target| {
                         let ops = match (t.clear, t.discard) {
@@ -283,9 +284,15 @@ impl Plan {
             let _ = writeln!(out, "  {}: {reason}", graph.passes[*pass].name);
         }
         for t in &graph.absent {
+            // A template for several kinds says which of its kinds has no instance.
+            let which = if t.serves.len() > 1 {
+                format!(" {}", t.kind.as_str())
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 out,
-                "  {}: template `{}` has no instance: the scene has no {} light",
+                "  {}: template `{}` has no{which} instance: the scene has no {} light",
                 t.passes.join(", "),
                 t.template,
                 t.kind.as_str()

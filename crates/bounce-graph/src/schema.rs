@@ -6,6 +6,8 @@
 use crate::OrderedMap;
 use serde::Deserialize;
 
+pub use crate::parameter::Parameter;
+
 /// A whole pipeline file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -40,11 +42,33 @@ pub struct Pipeline {
 #[serde(deny_unknown_fields)]
 pub struct Template {
     pub name: String,
-    /// The kind of scene light that gets an instance.
-    pub for_each: LightKind,
+    /// The kinds of scene light that get an instance: `Directional`, or several,
+    /// `[Directional, Spot]` (a raster pass with `view: Light` then renders from each instance's
+    /// own kind).
+    #[serde(deserialize_with = "one_or_more_kinds")]
+    pub for_each: Vec<LightKind>,
     #[serde(default)]
     pub resources: OrderedMap<Resource>,
     pub passes: Vec<Pass>,
+}
+
+/// `for_each: Spot` or `for_each: [Directional, Spot]`.
+pub(crate) fn one_or_more_kinds<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Vec<LightKind>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(
+        untagged,
+        expecting = "a light kind (`Directional`, `Spot`, `Point`) or a list of them"
+    )]
+    enum OneOrMore {
+        One(LightKind),
+        More(Vec<LightKind>),
+    }
+    Ok(match OneOrMore::deserialize(d)? {
+        OneOrMore::One(kind) => vec![kind],
+        OneOrMore::More(kinds) => kinds,
+    })
 }
 
 /// Stands for the light's name in a template's names.
@@ -55,114 +79,6 @@ pub const PREVIOUS_SUFFIX: &str = "@previous";
 
 fn default_output() -> String {
     "output".to_owned()
-}
-
-/// A typed, user-facing knob: the viewer makes a widget of each, `--set name=value` changes it.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum Parameter {
-    Bool {
-        default: bool,
-        label: String,
-        #[serde(default)]
-        group: String,
-        #[serde(default)]
-        active_if: Option<Condition>,
-    },
-    Int {
-        default: i64,
-        range: (i64, i64),
-        label: String,
-        #[serde(default)]
-        group: String,
-        #[serde(default)]
-        active_if: Option<Condition>,
-    },
-    Float {
-        default: f64,
-        range: (f64, f64),
-        label: String,
-        #[serde(default)]
-        group: String,
-        #[serde(default)]
-        active_if: Option<Condition>,
-        /// Show the slider on a logarithmic scale (exposure, clamp distances).
-        #[serde(default)]
-        logarithmic: bool,
-    },
-    Color {
-        default: (f32, f32, f32),
-        label: String,
-        #[serde(default)]
-        group: String,
-        #[serde(default)]
-        active_if: Option<Condition>,
-    },
-    Vec3 {
-        default: (f32, f32, f32),
-        label: String,
-        #[serde(default)]
-        group: String,
-        #[serde(default)]
-        active_if: Option<Condition>,
-    },
-    Enum {
-        default: String,
-        options: Vec<String>,
-        label: String,
-        #[serde(default)]
-        group: String,
-        #[serde(default)]
-        active_if: Option<Condition>,
-    },
-}
-
-impl Parameter {
-    pub fn label(&self) -> &str {
-        match self {
-            Parameter::Bool { label, .. }
-            | Parameter::Int { label, .. }
-            | Parameter::Float { label, .. }
-            | Parameter::Color { label, .. }
-            | Parameter::Vec3 { label, .. }
-            | Parameter::Enum { label, .. } => label,
-        }
-    }
-
-    pub fn group(&self) -> &str {
-        match self {
-            Parameter::Bool { group, .. }
-            | Parameter::Int { group, .. }
-            | Parameter::Float { group, .. }
-            | Parameter::Color { group, .. }
-            | Parameter::Vec3 { group, .. }
-            | Parameter::Enum { group, .. } => group,
-        }
-    }
-
-    /// When this condition is false the widget is greyed out (and the passes that read the
-    /// parameter are culled by their own conditions).
-    pub fn active_if(&self) -> Option<&Condition> {
-        match self {
-            Parameter::Bool { active_if, .. }
-            | Parameter::Int { active_if, .. }
-            | Parameter::Float { active_if, .. }
-            | Parameter::Color { active_if, .. }
-            | Parameter::Vec3 { active_if, .. }
-            | Parameter::Enum { active_if, .. } => active_if.as_ref(),
-        }
-    }
-
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            Parameter::Bool { .. } => "bool",
-            Parameter::Int { .. } => "int",
-            Parameter::Float { .. } => "float",
-            Parameter::Color { .. } => "color",
-            Parameter::Vec3 { .. } => "vec3",
-            Parameter::Enum { .. } => "enum",
-        }
-    }
 }
 
 /// Something a pass reads or writes.
@@ -268,7 +184,7 @@ pub enum Pass {
     /// Draws the scene's geometry from a view into colour targets (in location order) and depth.
     Raster {
         name: String,
-        view: RasterView,
+        view: DeclaredView,
         shader: String,
         #[serde(default = "default_vertex")]
         vertex: String,
@@ -408,6 +324,37 @@ fn default_fragment() -> String {
 }
 fn default_entry() -> String {
     "main".to_owned()
+}
+
+/// Where a raster pass looks from, as declared: `Camera`, `Light(Spot)`, or, in a template,
+/// `Light`: the kind of the instance's light (a template for several kinds renders each light
+/// from its own kind).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a view: `Camera`, `Light` (in a template) or `Light(Directional | Spot | Point)`"
+)]
+pub enum DeclaredView {
+    Explicit(RasterView),
+    /// `Light` without a kind.
+    InstanceLight(InstanceLight),
+}
+
+/// The bare word `Light` of [`DeclaredView::InstanceLight`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+pub enum InstanceLight {
+    Light,
+}
+
+impl DeclaredView {
+    /// The view for a light of `kind` (a template instance's), or `None` outside a template.
+    pub fn for_light(self, kind: Option<LightKind>) -> Option<RasterView> {
+        match (self, kind) {
+            (DeclaredView::Explicit(view), _) => Some(view),
+            (DeclaredView::InstanceLight(_), Some(kind)) => Some(RasterView::Light(kind)),
+            (DeclaredView::InstanceLight(_), None) => None,
+        }
+    }
 }
 
 /// Where a raster pass looks from.

@@ -84,11 +84,30 @@ impl SourceFile {
         self.location(self.pass_offset(pass, 0).map(|o| self.line_col(o)))
     }
 
+    /// The offset of the first declaration `name: "pass"` at or after byte `from` (the
+    /// declaration of a template, so that two templates' passes of one name are told apart).
+    pub fn pass_offset_after(&self, pass: &str, from: usize) -> Option<usize> {
+        let quoted = format!("\"{pass}\"");
+        self.string_fields("name")
+            .find(|&q| q >= from && self.text[q..].starts_with(&quoted))
+    }
+
     /// Locates `"name"` inside the declaration of pass `pass`; with `field`, preferably inside
     /// that field of the pass (`writes`, `fallback`, ...). Falls back to the first occurrence of
     /// `name` anywhere, then to the pass itself.
     pub fn locate_in_pass(&self, name: &str, pass: &str, field: Option<&str>) -> Location {
-        let offset = self.pass_offset(pass, 0).and_then(|anchor| {
+        self.locate_in_pass_after(name, pass, field, 0)
+    }
+
+    /// [`Self::locate_in_pass`] for the first declaration of `pass` at or after byte `from`.
+    pub fn locate_in_pass_after(
+        &self,
+        name: &str,
+        pass: &str,
+        field: Option<&str>,
+        from: usize,
+    ) -> Location {
+        let offset = self.pass_offset_after(pass, from).and_then(|anchor| {
             let end = self
                 .string_fields("name")
                 .find(|&q| q > anchor)
@@ -102,7 +121,101 @@ impl SourceFile {
         });
         match offset.or_else(|| self.find_quoted_from(name, 0)) {
             Some(o) => self.location(Some(self.line_col(o))),
-            None => self.locate_pass(pass),
+            None => self.location(self.pass_offset_after(pass, from).map(|o| self.line_col(o))),
+        }
+    }
+
+    /// The offset of `"name"` strictly inside `start..end`; with `field`, preferably inside that
+    /// field. `None` when the region does not spell it (the caller looks elsewhere).
+    pub fn find_in_region(
+        &self,
+        name: &str,
+        start: usize,
+        end: usize,
+        field: Option<&str>,
+    ) -> Option<usize> {
+        let in_field = field
+            .and_then(|f| self.find_field(f, start, end))
+            .and_then(|from| self.find_quoted_from(name, from));
+        in_field
+            .filter(|&o| o < end)
+            .or_else(|| self.find_quoted_from(name, start).filter(|&o| o < end))
+    }
+
+    /// The offset of the first bracket that closes a bracket opened before `from` (the end of
+    /// the declaration `from` is inside), skipping strings and comments.
+    pub fn enclosing_end(&self, from: usize) -> usize {
+        let bytes = self.text.as_bytes();
+        let (mut i, mut depth) = (from.min(bytes.len()), 0usize);
+        while i < bytes.len() {
+            match bytes[i] {
+                b'"' => i = self.skip_string(i),
+                b'/' if bytes.get(i + 1) == Some(&b'/') => {
+                    while i < bytes.len() && bytes[i] != b'\n' {
+                        i += 1;
+                    }
+                }
+                b'(' | b'[' | b'{' => depth += 1,
+                b')' | b']' | b'}' if depth == 0 => return i,
+                b')' | b']' | b'}' => depth -= 1,
+                _ => {}
+            }
+            i += 1;
+        }
+        bytes.len()
+    }
+
+    /// The offset of the closing quote of the string that opens at `open`.
+    fn skip_string(&self, open: usize) -> usize {
+        let bytes = self.text.as_bytes();
+        let mut i = open + 1;
+        while i < bytes.len() && bytes[i] != b'"' {
+            i += if bytes[i] == b'\\' { 2 } else { 1 };
+        }
+        i
+    }
+
+    /// The region of the entry `"key": (...)` of a `section: { ... }` map anywhere in the file
+    /// (a pass changed under `patch`): from the key to the end of its value.
+    pub fn entry_region(&self, section: &str, key: &str) -> Option<(usize, usize)> {
+        let at = self.any_key_offset(section, key, 0)?;
+        let after_key = at + key.len() + 2;
+        let colon = after_key + self.text[after_key..].find(':')?;
+        Some((at, self.value_end(colon + 1)))
+    }
+
+    /// The end of the bracketed value that starts after `from` (white space first): the offset of
+    /// its closing bracket; for an unbracketed value, the end of the declaration it is in.
+    fn value_end(&self, from: usize) -> usize {
+        let rest = &self.text[from.min(self.text.len())..];
+        let open = from + (rest.len() - rest.trim_start().len());
+        match self.text.as_bytes().get(open) {
+            Some(b'(' | b'[' | b'{') => self.enclosing_end(open + 1),
+            _ => self.enclosing_end(open),
+        }
+    }
+
+    /// The first `"name"` after the first `field:` (a name under `remove` or `insert`); falls
+    /// back to the first occurrence anywhere, then to the file alone.
+    pub fn locate_after_field(&self, field: &str, name: &str) -> Location {
+        let offset = self
+            .find_field(field, 0, self.text.len())
+            .and_then(|from| self.find_quoted_from(name, from))
+            .or_else(|| self.find_quoted_from(name, 0));
+        self.location(offset.map(|o| self.line_col(o)))
+    }
+
+    /// Where the value of the field `field` of the declaration of pass `pass` (after `from`)
+    /// starts: `view:` of a raster pass, say.
+    pub fn locate_field_of_pass(&self, field: &str, pass: &str, from: usize) -> Location {
+        let offset = self.pass_offset_after(pass, from).and_then(|anchor| {
+            let end = self.enclosing_end(anchor);
+            self.find_field(field, anchor, end)
+                .map(|o| o + self.text[o..].len() - self.text[o..].trim_start().len())
+        });
+        match offset {
+            Some(o) => self.location(Some(self.line_col(o))),
+            None => self.location(self.pass_offset_after(pass, from).map(|o| self.line_col(o))),
         }
     }
 
@@ -170,14 +283,35 @@ impl SourceFile {
 
     /// The offset of `"key"` used as a key (followed by a colon) in the top-level map `section`.
     fn key_offset(&self, section: &str, key: &str) -> Option<usize> {
-        let start = self.top_level_field(section)?;
+        let start = self.top_level_field(section);
+        start
+            .and_then(|start| self.map_key_from(key, start))
+            .or_else(|| self.any_key_offset(section, key, 0))
+    }
+
+    /// `"key"` used as a key after `from`.
+    fn map_key_from(&self, key: &str, from: usize) -> Option<usize> {
         let needle = format!("\"{key}\"");
-        self.text[start..]
+        self.text
+            .get(from..)?
             .match_indices(&needle)
             .find_map(|(i, _)| {
-                let at = start + i;
+                let at = from + i;
                 let rest = self.text[at + needle.len()..].trim_start();
                 rest.starts_with(':').then_some(at)
+            })
+    }
+
+    /// `"key"` as a key of a map in any field `section:` at or after `from` (nested ones too:
+    /// `replace: (resources: {..})`, a template's `resources`).
+    pub fn any_key_offset(&self, section: &str, key: &str, from: usize) -> Option<usize> {
+        self.text
+            .match_indices(section)
+            .filter(|&(i, _)| i >= from)
+            .filter_map(|(i, _)| self.after_field_colon(i, section))
+            .find_map(|after| {
+                let end = self.value_end(after);
+                self.map_key_from(key, after).filter(|&o| o < end)
             })
     }
 

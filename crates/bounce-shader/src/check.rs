@@ -54,21 +54,13 @@ impl Checker<'_> {
 
     /// An error at a place in the pipeline file (`name` quoted, searched in the pass).
     fn in_pipeline(&mut self, name: &str, message: String) {
-        let graph = self.graph;
-        let location = graph.loaded.source.locate_in_pass(
-            graph.spelled(name),
-            graph.spelled(self.pass_name()),
-            None,
-        );
+        // In whichever file of a composed pipeline spells it.
+        let location = self.graph.locate_in_pass(name, self.pass_name());
         self.in_pipeline_at(location, message);
     }
 
     fn in_pipeline_at(&mut self, location: bounce_graph::Location, message: String) {
-        let source = &self.graph.loaded.source;
-        let line_text = location
-            .at
-            .and_then(|at| source.text.lines().nth(at.line - 1))
-            .map(str::to_owned);
+        let line_text = self.graph.line_text(&location).map(str::to_owned);
         self.errors.push(ShaderError::binding(BindingError {
             path: location.path,
             line: location.at.map(|a| a.line as u32),
@@ -313,11 +305,7 @@ impl Checker<'_> {
                 matches!(self.graph.resources[r].kind, ResourceKind::Texture { format, .. } if format.is_depth())
             });
             if depth {
-                let location =
-                    self.graph
-                        .loaded
-                        .source
-                        .locate_in_key("views", view, &decl.resource);
+                let location = self.graph.locate_in_view(view, &decl.resource);
                 self.in_pipeline_at(
                     location,
                     format!("view `{view}` shows a depth texture, which `{}` cannot read as texture_2d<f32>", b.name),

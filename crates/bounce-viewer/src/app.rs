@@ -861,9 +861,10 @@ fn parse_sets(graph: &Graph, sets: &[String]) -> Result<ParamValues> {
     Ok(values)
 }
 
-/// The pipeline file's directory and those of its shaders.
+/// The directories of the pipeline file, of every file it extends, and of its shaders.
 fn watched_dirs(pipeline: &Path, graph: &Graph) -> BTreeSet<PathBuf> {
     let mut files = vec![pipeline.to_owned()];
+    files.extend(graph.loaded.files().into_iter().map(Path::to_owned));
     files.extend((0..graph.passes.len()).map(|i| bounce_shader::pipeline::shader_path(graph, i)));
     files
         .iter()

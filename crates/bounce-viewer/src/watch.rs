@@ -1,4 +1,5 @@
-//! Debounced watching of the pipeline's directories (the pipeline file's and its shaders').
+//! Debounced watching of the pipeline's directories (those of the pipeline file, of every file it
+//! extends, and of its shaders).
 
 use notify_debouncer_full::notify::{RecommendedWatcher, RecursiveMode};
 use notify_debouncer_full::{DebounceEventResult, Debouncer, RecommendedCache, new_debouncer};

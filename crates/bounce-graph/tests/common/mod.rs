@@ -6,8 +6,8 @@
 #![allow(dead_code)]
 
 use bounce_graph::{
-    CompileOptions, Graph, GraphError, LightKind, LoadedPipeline, Plan, SceneLight, SourceFile,
-    compile, parse, resolve,
+    CompileOptions, Graph, GraphError, GraphErrors, LightKind, LoadedPipeline, Plan, SceneLight,
+    SourceFile, compile, parse_with, resolve,
 };
 use std::path::{Path, PathBuf};
 
@@ -24,6 +24,12 @@ pub fn text(rel: &str) -> String {
 /// A file named relative to the repository root, with that relative path as its name.
 pub fn source(rel: &str) -> SourceFile {
     SourceFile::new(rel, text(rel))
+}
+
+/// Parses a file named relative to the repository root; the files it extends are read relative to
+/// the root too (the tests run in the crate's folder), and keep their relative names.
+pub fn parse(source: SourceFile) -> Result<LoadedPipeline, GraphErrors> {
+    parse_with(source, &|path| std::fs::read_to_string(root().join(path)))
 }
 
 pub fn loaded(rel: &str) -> LoadedPipeline {
@@ -53,7 +59,7 @@ pub fn graph(rel: &str) -> Graph {
 /// Every error of a fixture that must not load: the parse error, or all resolve errors.
 pub fn errors(rel: &str) -> Vec<GraphError> {
     match parse(source(rel)) {
-        Err(e) => vec![e],
+        Err(e) => e.0,
         Ok(loaded) => match resolve(&loaded, &SceneLight::probe()) {
             Ok(_) => panic!("{rel} should not resolve"),
             Err(errors) => errors.0,

@@ -1,0 +1,199 @@
+//! One pipeline file as written, before composition: the declarations of a pipeline plus, in a
+//! file that `extends` another, the changes it makes to it by name.
+//!
+//! Adding and changing are different words on purpose: the plain sections (`parameters`,
+//! `resources`, `passes`, `templates`, `views`) only add, so a typo in a name meant to replace
+//! something is an error ("already declared"), not a silent second entry; `replace`, `remove` and
+//! `patch` only change what exists, so a typo there is an error too ("declares no ...").
+
+use crate::depends::DeclaredDependency;
+use crate::{
+    Condition, DeclaredView, Dispatch, Fallback, LightKind, OrderedMap, Parameter, Pass, Resource,
+    Template, View,
+};
+use serde::Deserialize;
+
+/// A whole pipeline file.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Pipeline")]
+pub struct PipelineFile {
+    /// The pipeline this file changes, relative to this file.
+    #[serde(default)]
+    pub extends: Option<String>,
+    #[serde(default)]
+    pub description: Option<String>,
+    #[serde(default)]
+    pub parameters: OrderedMap<Parameter>,
+    #[serde(default)]
+    pub resources: OrderedMap<Resource>,
+    /// Added after the passes of the base; `insert` places passes elsewhere.
+    #[serde(default)]
+    pub passes: Vec<Pass>,
+    #[serde(default)]
+    pub templates: Vec<TemplateDecl>,
+    #[serde(default)]
+    pub views: OrderedMap<View>,
+    #[serde(default)]
+    pub output: Option<String>,
+    #[serde(default)]
+    pub replace: Replacements,
+    #[serde(default)]
+    pub remove: Removals,
+    #[serde(default)]
+    pub insert: Vec<Insertion>,
+    /// Changes to some fields of passes of the base, by pass name.
+    #[serde(default)]
+    pub patch: OrderedMap<PassPatch>,
+    /// Changes inside templates of the base.
+    #[serde(default)]
+    pub edit_templates: Vec<TemplateEdit>,
+}
+
+/// Declarations that take the place of the base's of the same name, where those stood.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Replacements {
+    #[serde(default)]
+    pub parameters: OrderedMap<Parameter>,
+    #[serde(default)]
+    pub resources: OrderedMap<Resource>,
+    #[serde(default)]
+    pub passes: Vec<Pass>,
+    #[serde(default)]
+    pub templates: Vec<Template>,
+    #[serde(default)]
+    pub views: OrderedMap<View>,
+}
+
+/// Names of the base's declarations to drop.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Removals {
+    #[serde(default)]
+    pub parameters: Vec<String>,
+    #[serde(default)]
+    pub resources: Vec<String>,
+    #[serde(default)]
+    pub passes: Vec<String>,
+    #[serde(default)]
+    pub templates: Vec<String>,
+    #[serde(default)]
+    pub views: Vec<String>,
+}
+
+/// New passes placed next to a named one: `(after: "gbuffer", passes: [...])`, or a copy of a
+/// pass with some fields changed: `(before: "x", copy: "x", with: (name: "y", ...))`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Insertion {
+    #[serde(default)]
+    pub before: Option<String>,
+    #[serde(default)]
+    pub after: Option<String>,
+    #[serde(default)]
+    pub passes: Vec<Pass>,
+    #[serde(default)]
+    pub copy: Option<String>,
+    #[serde(default)]
+    pub with: Option<PassPatch>,
+}
+
+/// A template as a file declares it: its resources and passes, or, with `like`, those of an
+/// earlier template (of this file or the base) changed as an edit of [`TemplateEdit`] changes
+/// them. `Template(name: "point", for_each: Point, like: "directional_spot", patch: {..})`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Template")]
+pub struct TemplateDecl {
+    pub name: String,
+    #[serde(deserialize_with = "crate::schema::one_or_more_kinds")]
+    pub for_each: Vec<LightKind>,
+    #[serde(default)]
+    pub like: Option<String>,
+    #[serde(default)]
+    pub resources: OrderedMap<Resource>,
+    #[serde(default)]
+    pub passes: Vec<Pass>,
+    #[serde(default)]
+    pub replace: TemplateReplacements,
+    #[serde(default)]
+    pub remove: TemplateRemovals,
+    #[serde(default)]
+    pub insert: Vec<Insertion>,
+    #[serde(default)]
+    pub patch: OrderedMap<PassPatch>,
+}
+
+/// Changes inside one or several templates of the base (the same changes to each).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TemplateEdit {
+    pub templates: Vec<String>,
+    #[serde(default)]
+    pub resources: OrderedMap<Resource>,
+    #[serde(default)]
+    pub passes: Vec<Pass>,
+    #[serde(default)]
+    pub replace: TemplateReplacements,
+    #[serde(default)]
+    pub remove: TemplateRemovals,
+    #[serde(default)]
+    pub insert: Vec<Insertion>,
+    #[serde(default)]
+    pub patch: OrderedMap<PassPatch>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TemplateReplacements {
+    #[serde(default)]
+    pub resources: OrderedMap<Resource>,
+    #[serde(default)]
+    pub passes: Vec<Pass>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TemplateRemovals {
+    #[serde(default)]
+    pub resources: Vec<String>,
+    #[serde(default)]
+    pub passes: Vec<String>,
+}
+
+/// Some fields of a pass; the others keep their values. `bind` entries change the binding of
+/// that shader variable, which the pass must already bind (a new binding is a new pass: replace
+/// it). `name` is only for the copy an insertion makes.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PassPatch {
+    #[serde(default)]
+    pub name: Option<String>,
+    #[serde(default)]
+    pub view: Option<DeclaredView>,
+    #[serde(default)]
+    pub shader: Option<String>,
+    #[serde(default)]
+    pub vertex: Option<String>,
+    #[serde(default)]
+    pub fragment: Option<String>,
+    #[serde(default)]
+    pub entry: Option<String>,
+    #[serde(default)]
+    pub dispatch: Option<Dispatch>,
+    #[serde(default)]
+    pub writes: Option<Vec<String>>,
+    #[serde(default)]
+    pub depth: Option<String>,
+    #[serde(default)]
+    pub reads: Option<Vec<String>>,
+    #[serde(default)]
+    pub bind: OrderedMap<String>,
+    #[serde(default)]
+    pub enabled_if: Option<Condition>,
+    #[serde(default)]
+    pub fallback: Option<Fallback>,
+    #[serde(default)]
+    pub side_effect: Option<bool>,
+    #[serde(default)]
+    pub depends_on: Option<Vec<DeclaredDependency>>,
+}

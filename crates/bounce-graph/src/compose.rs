@@ -6,9 +6,10 @@
 //! `insert`, then `edit_templates` (each edit: the same order inside its templates). A copy made
 //! by `insert` is therefore a copy of the pass as patched.
 
-use crate::file::{Insertion, PassPatch, PipelineFile, TemplateDecl, TemplateEdit};
+use crate::file::{Insertion, PassPatch, PipelineFile};
+use crate::patch::{apply_patch, set_name};
 use crate::provenance::{How, Provenance, Section, spelling};
-use crate::{GraphError, Location, OrderedMap, Pass, Pipeline, SourceFile, Template};
+use crate::{GraphError, Location, OrderedMap, Pass, Pipeline, SourceFile};
 
 /// A pipeline being composed and where each of its declarations is spelled.
 #[derive(Debug, Clone)]
@@ -140,14 +141,14 @@ pub fn apply(base: &mut Composed, source: SourceFile, file: PipelineFile) -> Vec
     c.errors
 }
 
-struct Composer<'a> {
-    p: &'a mut Pipeline,
-    prov: &'a mut Provenance,
-    file: usize,
-    errors: Vec<GraphError>,
+pub(crate) struct Composer<'a> {
+    pub(crate) p: &'a mut Pipeline,
+    pub(crate) prov: &'a mut Provenance,
+    pub(crate) file: usize,
+    pub(crate) errors: Vec<GraphError>,
 }
 
-fn add_entries<V: Clone>(
+pub(crate) fn add_entries<V: Clone>(
     map: &mut OrderedMap<V>,
     added: &OrderedMap<V>,
     c: &mut Composer<'_>,
@@ -175,7 +176,7 @@ fn replace_entry<V>(
     replace_in(map, name, decl, c, None, section);
 }
 
-fn replace_in<V>(
+pub(crate) fn replace_in<V>(
     map: &mut OrderedMap<V>,
     name: &str,
     decl: V,
@@ -192,13 +193,18 @@ fn replace_in<V>(
 }
 
 impl Composer<'_> {
-    fn here(&self) -> &SourceFile {
+    pub(crate) fn here(&self) -> &SourceFile {
         &self.prov.files[self.file]
     }
 
     /// True when an earlier file of the chain declared this name (a name this file declares
     /// twice is left to the later checks, which say "declared twice").
-    fn is_inherited(&self, section: Section, template: Option<&str>, name: &str) -> bool {
+    pub(crate) fn is_inherited(
+        &self,
+        section: Section,
+        template: Option<&str>,
+        name: &str,
+    ) -> bool {
         self.prov
             .origin(template, section, name)
             .iter()
@@ -217,7 +223,7 @@ impl Composer<'_> {
         self.here().locate_after_field(field, name)
     }
 
-    fn exists(&mut self, section: Section, template: Option<&str>, name: &str) {
+    pub(crate) fn exists(&mut self, section: Section, template: Option<&str>, name: &str) {
         let declared = match section {
             Section::Pass => self.prov.locate_pass(template, name),
             Section::Template => {
@@ -248,7 +254,13 @@ impl Composer<'_> {
 
     /// `field` (`replace`, `remove`, `patch`, `insert`, `copy`, `edit_templates`) names
     /// something that is not there.
-    fn missing(&mut self, section: Section, template: Option<&str>, name: &str, field: &str) {
+    pub(crate) fn missing(
+        &mut self,
+        section: Section,
+        template: Option<&str>,
+        name: &str,
+        field: &str,
+    ) {
         let add = match field {
             "replace" | "patch" => format!("; to add it, declare it in `{}`", section.field()),
             _ => String::new(),
@@ -277,7 +289,7 @@ impl Composer<'_> {
     }
 
     /// Removes and replaces passes of the pipeline or of a template.
-    fn passes(
+    pub(crate) fn passes(
         &mut self,
         t: Option<&str>,
         passes: &mut Vec<Pass>,
@@ -305,7 +317,12 @@ impl Composer<'_> {
         }
     }
 
-    fn patch(&mut self, t: Option<&str>, passes: &mut [Pass], patches: &OrderedMap<PassPatch>) {
+    pub(crate) fn patch(
+        &mut self,
+        t: Option<&str>,
+        passes: &mut [Pass],
+        patches: &OrderedMap<PassPatch>,
+    ) {
         for (name, patch) in patches.iter() {
             let Some(pass) = passes.iter_mut().find(|p| p.common().name == name) else {
                 self.missing(Section::Pass, t, name, "patch");
@@ -340,7 +357,7 @@ impl Composer<'_> {
         });
     }
 
-    fn add_passes(&mut self, t: Option<&str>, passes: &mut Vec<Pass>, added: &[Pass]) {
+    pub(crate) fn add_passes(&mut self, t: Option<&str>, passes: &mut Vec<Pass>, added: &[Pass]) {
         for pass in added {
             let name = pass.common().name.clone();
             if passes.iter().any(|p| *p.common().name == name)
@@ -354,7 +371,12 @@ impl Composer<'_> {
         }
     }
 
-    fn insert(&mut self, t: Option<&str>, passes: &mut Vec<Pass>, insertions: &[Insertion]) {
+    pub(crate) fn insert(
+        &mut self,
+        t: Option<&str>,
+        passes: &mut Vec<Pass>,
+        insertions: &[Insertion],
+    ) {
         for ins in insertions {
             let (anchor, after) = match (&ins.before, &ins.after) {
                 (Some(b), None) => (b, false),
@@ -451,233 +473,5 @@ impl Composer<'_> {
                 None
             }
         }
-    }
-
-    fn declare_template(&mut self, t: &Template) {
-        self.prov
-            .declare(None, Section::Template, &t.name, self.file);
-        for name in t.resources.keys() {
-            self.prov
-                .declare(Some(&t.name), Section::Resource, name, self.file);
-        }
-        for p in &t.passes {
-            self.prov
-                .declare(Some(&t.name), Section::Pass, p.common().name, self.file);
-        }
-    }
-
-    /// A new template: empty, or a copy of the one it is `like`, then changed by its own
-    /// sections as [`TemplateEdit`] changes a template.
-    fn add_template(&mut self, t: &TemplateDecl) {
-        if self.p.templates.iter().any(|old| old.name == t.name) {
-            if self.is_inherited(Section::Template, None, &t.name) {
-                self.exists(Section::Template, None, &t.name);
-            }
-            // Declared twice in this file: the later checks say so for passes; here the first
-            // wins, and the second is reported.
-            else {
-                self.errors.push(GraphError::Compose {
-                    location: self.here().locate(&t.name, None),
-                    what: format!("template `{}`", t.name),
-                    problem: "is declared twice".to_owned(),
-                });
-            }
-            return;
-        }
-        let mut template = Template {
-            name: t.name.clone(),
-            for_each: t.for_each.clone(),
-            resources: OrderedMap::new(),
-            passes: Vec::new(),
-        };
-        if let Some(like) = &t.like {
-            match self.p.templates.iter().find(|old| old.name == *like) {
-                Some(model) => {
-                    template.resources = model.resources.clone();
-                    template.passes = model.passes.clone();
-                    self.prov.copy_template(like, &t.name);
-                }
-                None => {
-                    self.missing(Section::Template, None, like, "like");
-                    return;
-                }
-            }
-        }
-        self.prov
-            .declare(None, Section::Template, &t.name, self.file);
-        self.p.templates.push(template);
-        self.edit_templates(&TemplateEdit {
-            templates: vec![t.name.clone()],
-            resources: t.resources.clone(),
-            passes: t.passes.clone(),
-            replace: t.replace.clone(),
-            remove: t.remove.clone(),
-            insert: t.insert.clone(),
-            patch: t.patch.clone(),
-        });
-    }
-
-    fn edit_templates(&mut self, edit: &TemplateEdit) {
-        for name in &edit.templates {
-            let Some(i) = self.p.templates.iter().position(|t| t.name == *name) else {
-                self.missing(Section::Template, None, name, "edit_templates");
-                continue;
-            };
-            let mut t = std::mem::take(&mut self.p.templates[i].passes);
-            let mut resources = std::mem::take(&mut self.p.templates[i].resources);
-            let tn = Some(name.as_str());
-            for r in &edit.remove.resources {
-                if resources.remove(r).is_some() {
-                    self.prov.forget(tn, Section::Resource, r);
-                } else {
-                    self.missing(Section::Resource, tn, r, "remove");
-                }
-            }
-            self.passes(tn, &mut t, &edit.remove.passes, &edit.replace.passes);
-            for (r, decl) in edit.replace.resources.iter() {
-                replace_in(&mut resources, r, decl.clone(), self, tn, Section::Resource);
-            }
-            self.patch(tn, &mut t, &edit.patch);
-            add_entries(&mut resources, &edit.resources, self, tn, Section::Resource);
-            self.add_passes(tn, &mut t, &edit.passes);
-            self.insert(tn, &mut t, &edit.insert);
-            self.p.templates[i].passes = t;
-            self.p.templates[i].resources = resources;
-        }
-    }
-}
-
-fn set_name(pass: &mut Pass, new: &str) {
-    match pass {
-        Pass::Raster { name, .. } | Pass::Fullscreen { name, .. } | Pass::Compute { name, .. } => {
-            *name = new.to_owned()
-        }
-    }
-}
-
-/// Sets the fields `patch` gives; a field the kind of pass does not have is an error.
-fn apply_patch(pass: &mut Pass, patch: &PassPatch) -> Result<(), String> {
-    let kind = match pass {
-        Pass::Raster { .. } => "raster",
-        Pass::Fullscreen { .. } => "fullscreen",
-        Pass::Compute { .. } => "compute",
-    };
-    let not_here = |field: &str| Err(format!("a {kind} pass has no `{field}` to patch"));
-    match pass {
-        Pass::Raster {
-            view,
-            vertex,
-            fragment,
-            depth,
-            ..
-        } => {
-            set(view, &patch.view);
-            set(vertex, &patch.vertex);
-            set(fragment, &patch.fragment);
-            if patch.depth.is_some() {
-                *depth = patch.depth.clone();
-            }
-            if patch.entry.is_some() {
-                return not_here("entry");
-            }
-            if patch.dispatch.is_some() {
-                return not_here("dispatch");
-            }
-        }
-        Pass::Fullscreen {
-            vertex, fragment, ..
-        } => {
-            set(vertex, &patch.vertex);
-            set(fragment, &patch.fragment);
-            for (f, given) in [
-                ("view", patch.view.is_some()),
-                ("depth", patch.depth.is_some()),
-                ("entry", patch.entry.is_some()),
-                ("dispatch", patch.dispatch.is_some()),
-            ] {
-                if given {
-                    return not_here(f);
-                }
-            }
-        }
-        Pass::Compute {
-            entry, dispatch, ..
-        } => {
-            set(entry, &patch.entry);
-            set(dispatch, &patch.dispatch);
-            for (f, given) in [
-                ("view", patch.view.is_some()),
-                ("depth", patch.depth.is_some()),
-                ("vertex", patch.vertex.is_some()),
-                ("fragment", patch.fragment.is_some()),
-            ] {
-                if given {
-                    return not_here(f);
-                }
-            }
-        }
-    }
-    match pass {
-        Pass::Raster {
-            shader,
-            writes,
-            reads,
-            bind,
-            enabled_if,
-            fallback,
-            side_effect,
-            depends_on,
-            ..
-        }
-        | Pass::Fullscreen {
-            shader,
-            writes,
-            reads,
-            bind,
-            enabled_if,
-            fallback,
-            side_effect,
-            depends_on,
-            ..
-        }
-        | Pass::Compute {
-            shader,
-            writes,
-            reads,
-            bind,
-            enabled_if,
-            fallback,
-            side_effect,
-            depends_on,
-            ..
-        } => {
-            set(shader, &patch.shader);
-            set(writes, &patch.writes);
-            set(reads, &patch.reads);
-            set(side_effect, &patch.side_effect);
-            set(depends_on, &patch.depends_on);
-            if patch.enabled_if.is_some() {
-                *enabled_if = patch.enabled_if.clone();
-            }
-            if patch.fallback.is_some() {
-                *fallback = patch.fallback.clone();
-            }
-            for (variable, target) in patch.bind.iter() {
-                if !bind.contains_key(variable) {
-                    return Err(format!(
-                        "binds no `{variable}`, so a patch cannot change it (replace the pass to \
-                         add a binding)"
-                    ));
-                }
-                bind.insert(variable.to_owned(), target.clone());
-            }
-        }
-    }
-    Ok(())
-}
-
-fn set<T: Clone>(field: &mut T, value: &Option<T>) {
-    if let Some(v) = value {
-        *field = v.clone();
     }
 }

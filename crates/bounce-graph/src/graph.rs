@@ -68,6 +68,24 @@ pub struct AbsentTemplate {
     pub passes: Vec<String>,
 }
 
+impl AbsentTemplate {
+    /// The plan dump's line: `shadow.{light}, ...: template `point` has no instance: the scene
+    /// has no point light`; a template for several kinds names the kind it has no instance of.
+    pub fn describe(&self) -> String {
+        let which = if self.serves.len() > 1 {
+            format!(" {}", self.kind.as_str())
+        } else {
+            String::new()
+        };
+        format!(
+            "{}: template `{}` has no{which} instance: the scene has no {} light",
+            self.passes.join(", "),
+            self.template,
+            self.kind.as_str()
+        )
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct ResourceNode {
     pub name: String,

@@ -12,9 +12,10 @@
 
 use crate::graph::{AbsentTemplate, SceneLight};
 use crate::provenance::Section;
+use crate::template_checks::{check_template, set_instance_view};
 use crate::{
-    DeclaredView, Dispatch, Fallback, GraphError, LIGHT_PLACEHOLDER, LightKind, LoadedPipeline,
-    OrderedMap, PREVIOUS_SUFFIX, Pass, Pipeline, RasterView,
+    Dispatch, Fallback, GraphError, LIGHT_PLACEHOLDER, LoadedPipeline, OrderedMap, PREVIOUS_SUFFIX,
+    Pass, Pipeline,
 };
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -308,124 +309,6 @@ fn check_lights(loaded: &LoadedPipeline, lights: &[SceneLight]) -> Vec<GraphErro
         }
     }
     errors
-}
-
-/// Every name a template declares must carry the light, or two instances would collide; a
-/// raster pass's explicit light kind must be the one kind the template serves.
-fn check_template(loaded: &LoadedPipeline, template: &crate::Template) -> Vec<GraphError> {
-    let mut errors = Vec::new();
-    let prov = &loaded.provenance;
-    let t = Some(template.name.as_str());
-    if template.passes.is_empty() {
-        errors.push(GraphError::BadResource {
-            location: prov.locate_pass(None, &template.name),
-            resource: format!("template `{}`", template.name),
-            problem: "declares no passes".to_owned(),
-        });
-    }
-    if template.for_each.is_empty() {
-        errors.push(GraphError::BadResource {
-            location: prov.locate_pass(None, &template.name),
-            resource: format!("template `{}`", template.name),
-            problem: "has an empty `for_each`: name the light kinds it serves".to_owned(),
-        });
-    }
-    for (i, kind) in template.for_each.iter().enumerate() {
-        if template.for_each[..i].contains(kind) {
-            errors.push(GraphError::BadResource {
-                location: prov.locate_pass(None, &template.name),
-                resource: format!("template `{}`", template.name),
-                problem: format!("names {kind:?} twice in `for_each`"),
-            });
-        }
-    }
-    for name in template.resources.keys() {
-        if !name.contains(LIGHT_PLACEHOLDER) {
-            errors.push(GraphError::BadResource {
-                location: prov.locate_key(t, Section::Resource, name),
-                resource: name.to_owned(),
-                problem: format!(
-                    "is declared in template `{}`, so it needs `{LIGHT_PLACEHOLDER}` in its name \
-                     (one per light)",
-                    template.name
-                ),
-            });
-        }
-    }
-    for pass in &template.passes {
-        let name = pass.common().name;
-        if !name.contains(LIGHT_PLACEHOLDER) {
-            errors.push(GraphError::BadPass {
-                location: prov.locate_pass(t, name),
-                pass: name.clone(),
-                problem: format!(
-                    "is a pass of template `{}`, so it needs `{LIGHT_PLACEHOLDER}` in its name \
-                     (one per light)",
-                    template.name
-                ),
-            });
-        }
-        if let Pass::Raster {
-            view: DeclaredView::Explicit(RasterView::Light(kind)),
-            ..
-        } = pass
-            && template.for_each != [*kind]
-        {
-            let problem = if template.for_each.contains(kind) {
-                format!(
-                    "renders from `Light({kind:?})`, but template `{}` serves {}: write `view: \
-                     Light` to render each light from its own kind",
-                    template.name,
-                    kinds(&template.for_each)
-                )
-            } else {
-                format!(
-                    "renders from `Light({kind:?})`, but template `{}` is instantiated for {} \
-                     (`for_each`); write `view: Light` to take the instance's kind",
-                    template.name,
-                    kinds(&template.for_each)
-                )
-            };
-            errors.push(GraphError::BadPass {
-                location: view_location(loaded, t, name),
-                pass: name.clone(),
-                problem,
-            });
-        }
-    }
-    errors
-}
-
-fn kinds(list: &[LightKind]) -> String {
-    let names: Vec<String> = list.iter().map(|k| format!("{k:?}")).collect();
-    names.join(" and ")
-}
-
-/// Where the `view:` of a template's pass is written, in whichever file declares it.
-fn view_location(loaded: &LoadedPipeline, template: Option<&str>, pass: &str) -> crate::Location {
-    let prov = &loaded.provenance;
-    let steps = prov.origin(template, Section::Pass, pass);
-    match steps.last() {
-        Some(s) => {
-            let file = &prov.files[s.file];
-            let from = s
-                .template
-                .as_deref()
-                .and_then(|t| file.pass_offset_after(t, 0))
-                .unwrap_or(0);
-            file.locate_field_of_pass("view", &s.name, from)
-        }
-        None => prov.locate_pass(template, pass),
-    }
-}
-
-/// `view: Light` in a template's pass is the light of the instance.
-fn set_instance_view(pass: &mut Pass, kind: LightKind) {
-    if let Pass::Raster { view, .. } = pass
-        && let DeclaredView::InstanceLight(_) = view
-    {
-        *view = DeclaredView::Explicit(RasterView::Light(kind));
-    }
 }
 
 /// A copy of `pass` with every resource name (and its own name) passed through `f`.

@@ -11,6 +11,7 @@
 
 pub mod compile;
 pub mod compose;
+pub mod compose_templates;
 pub mod conditions;
 pub mod cull;
 pub mod depends;
@@ -25,6 +26,7 @@ pub mod order;
 pub mod ordered_map;
 pub mod parameter;
 pub mod params;
+pub mod patch;
 pub mod plan;
 pub mod pool;
 pub mod provenance;
@@ -32,6 +34,7 @@ pub mod resolve;
 pub mod resolve_checks;
 pub mod schema;
 pub mod source;
+pub mod template_checks;
 
 pub use compile::{CompileOptions, compile};
 pub use conditions::Features;

@@ -154,7 +154,7 @@ fn rebase_shaders(pipeline: &mut Pipeline, dir: &Path) {
         | crate::Pass::Fullscreen { shader, .. }
         | crate::Pass::Compute { shader, .. }) = pass;
         if Path::new(shader.as_str()).is_relative() {
-            *shader = dir.join(shader.as_str()).display().to_string();
+            *shader = normalize(&dir.join(shader.as_str())).display().to_string();
         }
     }
 }

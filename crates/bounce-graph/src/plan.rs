@@ -284,19 +284,7 @@ impl Plan {
             let _ = writeln!(out, "  {}: {reason}", graph.passes[*pass].name);
         }
         for t in &graph.absent {
-            // A template for several kinds says which of its kinds has no instance.
-            let which = if t.serves.len() > 1 {
-                format!(" {}", t.kind.as_str())
-            } else {
-                String::new()
-            };
-            let _ = writeln!(
-                out,
-                "  {}: template `{}` has no{which} instance: the scene has no {} light",
-                t.passes.join(", "),
-                t.template,
-                t.kind.as_str()
-            );
+            let _ = writeln!(out, "  {}", t.describe());
         }
         let _ = writeln!(
             out,

@@ -246,7 +246,7 @@ fn plan_prints_the_dump() {
     // templates have no instance, and the dump says why.
     assert!(out.contains("lights: sun (directional)\n"), "{out}");
     assert!(
-        out.contains("culled:\n  shadow.{light}, rsm.{light}, direct.{light}, indirect.{light}: template `spot` has no instance: the scene has no spot light\n"),
+        out.contains("culled:\n  shadow.{light}, rsm.{light}, direct.{light}, indirect.{light}: template `directional_spot` has no spot instance: the scene has no spot light\n"),
         "{out}"
     );
 

@@ -200,6 +200,7 @@ impl Plan {
                         p.kind.describe(),
                         p.shader
                     );
+                    let _ = writeln!(out, "       from: {}", graph.pass_provenance(*pass));
                     let is_compute = matches!(p.kind, PassKind::Compute { .. });
                     let target_text = |t: &Target| {
                         let ops = match (t.clear, t.discard) {
@@ -283,13 +284,7 @@ impl Plan {
             let _ = writeln!(out, "  {}: {reason}", graph.passes[*pass].name);
         }
         for t in &graph.absent {
-            let _ = writeln!(
-                out,
-                "  {}: template `{}` has no instance: the scene has no {} light",
-                t.passes.join(", "),
-                t.template,
-                t.kind.as_str()
-            );
+            let _ = writeln!(out, "  {}", t.describe());
         }
         let _ = writeln!(
             out,

@@ -335,7 +335,7 @@ impl Viewer {
                 let _ = proxy.send_event(UserEvent::FilesChanged(paths));
             }) {
                 Ok(mut w) => {
-                    w.set_dirs(watched_dirs(&options.pipeline, &session.shaders));
+                    w.set_dirs(watched_dirs(&options.pipeline, &session.graph, &session.shaders));
                     Some(w)
                 }
                 Err(e) => {
@@ -445,7 +445,11 @@ impl Viewer {
             Ok(()) => {
                 self.controls = controls;
                 if let Some(w) = &mut self.watch {
-                    w.set_dirs(watched_dirs(&self.options.pipeline, &self.session.shaders));
+                    w.set_dirs(watched_dirs(
+                        &self.options.pipeline,
+                        &self.session.graph,
+                        &self.session.shaders,
+                    ));
                 }
                 Ok(())
             }
@@ -861,9 +865,15 @@ fn parse_sets(graph: &Graph, sets: &[String]) -> Result<ParamValues> {
     Ok(values)
 }
 
-/// The pipeline file's directory and those of its shaders and of every module they import.
-fn watched_dirs(pipeline: &Path, shaders: &bounce_shader::PipelineShaders) -> BTreeSet<PathBuf> {
+/// The directories of the pipeline file and of every file it extends, of its shaders and of every
+/// module they import.
+fn watched_dirs(
+    pipeline: &Path,
+    graph: &Graph,
+    shaders: &bounce_shader::PipelineShaders,
+) -> BTreeSet<PathBuf> {
     let mut files = vec![pipeline.to_owned()];
+    files.extend(graph.loaded.files().into_iter().map(Path::to_owned));
     files.extend(shaders.files());
     files
         .iter()

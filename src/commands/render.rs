@@ -14,6 +14,8 @@ pub struct RenderArgs {
     /// A scene file (.ron) or a bare mesh (.obj).
     #[arg(long, default_value = "assets/scenes/cornell_box.ron")]
     scene: PathBuf,
+    #[command(flatten)]
+    stage: crate::scene_args::StageArgs,
     #[arg(long, default_value = "pipelines/rsm.ron")]
     pipeline: PathBuf,
     #[arg(long, default_value = "1280x720")]
@@ -55,7 +57,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         bail!("--frames must be at least 1");
     }
     let scene_path = crate::load::existing(&args.scene);
-    let mut scene = bounce_scene::Scene::load(&scene_path)?;
+    let mut scene = crate::scene_args::load_scene(&scene_path, &args.stage)?;
     SceneOverrides {
         camera_pos: args.camera_pos,
         camera_target: args.camera_target,

@@ -12,6 +12,8 @@ pub struct ViewArgs {
     /// A scene file (.ron) or a bare mesh (.obj).
     #[arg(long, default_value = "assets/scenes/cornell_box.ron")]
     scene: PathBuf,
+    #[command(flatten)]
+    stage: crate::scene_args::StageArgs,
     /// The pipeline; it and the shaders it names are watched and hot-reloaded.
     #[arg(long, default_value = "pipelines/rsm.ron")]
     pipeline: PathBuf,
@@ -59,7 +61,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     if !(args.render_scale > 0.0 && args.render_scale <= 1.0) {
         anyhow::bail!("--render-scale {}: must be in (0, 1]", args.render_scale);
     }
-    let mut scene = bounce_scene::Scene::load(&crate::load::existing(&args.scene))?;
+    let mut scene = crate::scene_args::load_scene(&crate::load::existing(&args.scene), &args.stage)?;
     SceneOverrides {
         camera_pos: args.camera_pos,
         camera_target: args.camera_target,

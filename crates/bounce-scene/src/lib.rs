@@ -20,6 +20,7 @@ mod obj;
 mod orbit;
 mod scene;
 mod scene_file;
+pub mod stage;
 mod texture;
 
 pub use bounds::Bounds;
@@ -36,6 +37,7 @@ pub use obj::{LoadedObj, load_obj};
 pub use orbit::Orbit;
 pub use scene::{FEATURE_VOCABULARY, LightInstance, Scene};
 pub use scene_file::SceneFile;
+pub use stage::{Stage, Staging, UpAxis};
 pub use texture::{TextureImage, srgb_to_linear};
 
 /// glam is part of this crate's API (`Vec3`, `Mat4` in public fields); re-exported so that

@@ -10,6 +10,7 @@ use crate::material::Material;
 use crate::mesh::{LoadStats, Mesh};
 use crate::obj::load_obj;
 use crate::scene_file::SceneFile;
+use crate::stage::{Staging, stage};
 
 /// Every name [`Scene::features`] can return; pipelines condition passes on these.
 pub const FEATURE_VOCABULARY: [&str; 4] = [
@@ -38,8 +39,9 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// `.ron`: a scene file; `.obj`: a bare mesh, framed by [`Camera::framing`] and lit by
-    /// [`DirectionalLight::default_light`]. Anything else is an error.
+    /// `.ron`: a scene file; `.obj`: a bare mesh as it is, framed by [`Camera::framing`] and lit
+    /// by [`DirectionalLight::default_light`] (what tests of meshes want; the CLI and the viewer
+    /// stage a bare mesh with [`Scene::load_staged`]). Anything else is an error.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let extension = path
             .extension()
@@ -52,6 +54,36 @@ impl Scene {
                 path: path.to_path_buf(),
             }),
         }
+    }
+
+    /// Like [`Scene::load`], except that a bare `.obj` is staged ([`crate::stage`]): turned
+    /// y-up if it is z-up, given a floor (or a floor and walls) under it, a three-quarter camera
+    /// from the front and a light from the camera's side, so that its bounce light has something
+    /// to land on. A scene file is loaded as it is: it says what it wants.
+    pub fn load_staged(path: &Path, staging: Staging) -> Result<Scene, SceneError> {
+        if !Self::is_bare_obj(path) {
+            return Self::load(path);
+        }
+        let mut obj = load_obj(path)?;
+        let staged = stage(&mut obj, staging);
+        let mut lights = vec![Light::Directional(staged.light)];
+        assign_light_names(&mut lights)?;
+        Ok(Scene {
+            camera: staged.camera,
+            lights,
+            mesh: obj.mesh,
+            materials: obj.materials,
+            stats: obj.stats,
+            bounds: obj.bounds,
+            source: path.to_path_buf(),
+        })
+    }
+
+    /// Whether [`Scene::load`] reads `path` as a bare mesh (an `.obj`, in any case).
+    pub fn is_bare_obj(path: &Path) -> bool {
+        path.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
     }
 
     fn load_bare_obj(path: &Path) -> Result<Scene, SceneError> {

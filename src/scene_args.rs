@@ -1,0 +1,71 @@
+//! The scene of `render` and `view`: the staging flags of a bare OBJ, and loading the scene with
+//! them (the two commands share this, so they show a mesh the same way).
+
+use anyhow::{Result, bail};
+use bounce_scene::{Scene, Stage, Staging, UpAxis};
+use clap::{Args, ValueEnum};
+use std::path::Path;
+
+#[derive(Args, Debug, Clone, Default)]
+pub struct StageArgs {
+    /// Bare .obj only: what is built under the model: a floor (default), a floor with a back and
+    /// a red left wall (`box`), or nothing.
+    #[arg(long, value_enum, value_name = "STAGE")]
+    stage: Option<StageArg>,
+    /// Bare .obj only: the model's up axis (default y); a z-up model is turned to stand on the
+    /// floor.
+    #[arg(long, value_enum, value_name = "AXIS")]
+    up: Option<UpArg>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug)]
+enum StageArg {
+    None,
+    Floor,
+    Box,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug)]
+enum UpArg {
+    Y,
+    Z,
+}
+
+impl StageArgs {
+    fn staging(&self) -> Staging {
+        Staging {
+            stage: match self.stage {
+                None => Stage::default(),
+                Some(StageArg::None) => Stage::None,
+                Some(StageArg::Floor) => Stage::Floor,
+                Some(StageArg::Box) => Stage::Box,
+            },
+            up: match self.up {
+                None => UpAxis::default(),
+                Some(UpArg::Y) => UpAxis::Y,
+                Some(UpArg::Z) => UpAxis::Z,
+            },
+        }
+    }
+}
+
+/// Loads `path`, staging a bare OBJ as `stage` says. The flags are refused with a scene file
+/// (which says what it wants) rather than silently ignored. A scene with no triangles renders
+/// the background; that is allowed but said, since it is rarely what was meant.
+pub fn load_scene(path: &Path, stage: &StageArgs) -> Result<Scene> {
+    if !Scene::is_bare_obj(path) && (stage.stage.is_some() || stage.up.is_some()) {
+        bail!(
+            "{}: --stage and --up apply to a bare .obj; a scene file places its own camera, \
+             lights and geometry",
+            path.display()
+        );
+    }
+    let scene = Scene::load_staged(path, stage.staging())?;
+    if scene.mesh.triangle_count() == 0 {
+        eprintln!(
+            "warning: {}: the scene has no triangles; only the background is rendered",
+            scene.source.display()
+        );
+    }
+    Ok(scene)
+}

@@ -1,0 +1,259 @@
+//! A bare OBJ is staged so its bounce light shows (`bounce_scene::stage`): on the floor put under
+//! the model, the model's bounce is visible, and red; `bounce render --scene x.obj --view
+//! indirect --out x.exr` writes it; bad `--stage` / `--up` values and an empty OBJ are handled.
+//! The CPU half of staging (where the floor, camera and light go) is unit-tested in
+//! `crates/bounce-scene/src/stage_tests.rs`.
+
+mod common;
+
+use bounce::session::Session;
+use bounce_gpu::GpuOptions;
+use bounce_scene::{Scene, Stage, Staging, UpAxis};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BLOCK: &str = "tests/fixtures/staging/red_block.obj";
+const SIZE: (u32, u32) = (160, 90);
+
+fn staged_session(obj: &str, staging: Staging) -> Option<Session> {
+    let scene = Scene::load_staged(&common::repo(obj), staging).expect("the fixture loads");
+    match Session::new(
+        &common::repo("pipelines/rsm.ron"),
+        scene,
+        &GpuOptions::default(),
+    ) {
+        Ok(s) => Some(s),
+        Err(e) => {
+            let required = std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1");
+            assert!(!required, "BOUNCE_REQUIRE_GPU=1 but no GPU session: {e:#}");
+            eprintln!("SKIPPED GPU TEST: no adapter ({e:#})");
+            None
+        }
+    }
+}
+
+/// What the floor's pixels receive: their count, how many get indirect light above
+/// `threshold`, and the floor's mean indirect radiance per channel over those.
+struct FloorLight {
+    pixels: usize,
+    lit: usize,
+    mean: [f32; 3],
+    direct_median: f32,
+}
+
+fn floor_light(staging: Staging, threshold_of_direct: f32) -> Option<FloorLight> {
+    let s = staged_session(BLOCK, staging)?;
+    let floor_y = s.scene.bounds.expect("bounds").min.y;
+    let (renderer, _) = s
+        .render(&common::request(&s, SIZE, &[]))
+        .expect("the staged scene renders");
+    let position = common::read(&s, &renderer, "gbuffer.position");
+    let normal = common::read(&s, &renderer, "gbuffer.normal");
+    let direct = common::read(&s, &renderer, "direct");
+    let indirect = common::read(&s, &renderer, "indirect");
+    // The floor: geometry at the floor's height facing up (the block's top is 1.5 higher).
+    let floor: Vec<usize> = (0..position.data.len())
+        .filter(|&i| {
+            position.data[i][3] > 0.5
+                && (position.data[i][1] - floor_y).abs() < 1e-3
+                && normal.data[i][1] > 0.99
+        })
+        .collect();
+    let luminance = |p: [f32; 4]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    let mut direct_lum: Vec<f32> = floor.iter().map(|&i| luminance(direct.data[i])).collect();
+    direct_lum.sort_by(f32::total_cmp);
+    let direct_median = direct_lum.get(direct_lum.len() / 2).copied().unwrap_or(0.0);
+    let threshold = threshold_of_direct * direct_median;
+    let lit: Vec<usize> = floor
+        .iter()
+        .copied()
+        .filter(|&i| luminance(indirect.data[i]) > threshold)
+        .collect();
+    let mut mean = [0.0f32; 3];
+    for &i in &lit {
+        for (c, m) in mean.iter_mut().enumerate() {
+            *m += indirect.data[i][c] / lit.len() as f32;
+        }
+    }
+    Some(FloorLight {
+        pixels: floor.len(),
+        lit: lit.len(),
+        mean,
+        direct_median,
+    })
+}
+
+/// The block's red bounce lands on the floor around it: a good share of the floor's pixels
+/// receive more than 1% of the floor's direct radiance as indirect light, and it is red. An
+/// unlit or black floor, or a floor the bounce cannot reach (no stage: no floor at all), fails.
+#[test]
+fn a_staged_obj_bounces_its_colour_onto_the_floor() {
+    for stage in [Stage::Floor, Stage::Box] {
+        let staging = Staging {
+            stage,
+            up: UpAxis::Y,
+        };
+        let Some(f) = floor_light(staging, 0.01) else {
+            return;
+        };
+        let share = f.lit as f32 / f.pixels.max(1) as f32;
+        eprintln!(
+            "{stage:?}: {} floor pixels, {} ({:.1}%) with indirect > 1% of the floor's median \
+             direct ({:.4}); their mean indirect rgb {:.5?}",
+            f.pixels,
+            f.lit,
+            100.0 * share,
+            f.direct_median,
+            f.mean
+        );
+        // The floor fills a good part of the frame and is lit.
+        assert!(f.pixels > (SIZE.0 * SIZE.1 / 5) as usize, "{stage:?}: floor too small");
+        assert!(f.direct_median > 0.01, "{stage:?}: the floor is not lit");
+        assert!(share > 0.25, "{stage:?}: only {share} of the floor receives the bounce");
+        assert!(
+            f.mean[0] > 2.0 * f.mean[1],
+            "{stage:?}: the block's red does not bleed: {:?}",
+            f.mean
+        );
+    }
+}
+
+/// Without a stage there is no floor to receive anything.
+#[test]
+fn no_stage_no_floor() {
+    let staging = Staging {
+        stage: Stage::None,
+        up: UpAxis::Y,
+    };
+    let Some(f) = floor_light(staging, 0.01) else {
+        return;
+    };
+    // Only the block's bottom is at the floor's height, and it faces down.
+    assert_eq!(f.pixels, 0);
+}
+
+fn bounce(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bounce"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("XDG_RUNTIME_DIR", dir)
+        .output()
+        .expect("bounce runs")
+}
+
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("bounce-staging-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch folder");
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn gpu_required() -> bool {
+    std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1")
+}
+
+/// The command of issue 11: the indirect view of a bare OBJ, as linear EXR, has light on the
+/// floor (the lower part of the frame, under the block).
+#[test]
+fn render_indirect_of_a_bare_obj_to_exr() {
+    let dir = scratch("exr");
+    let out = dir.join("x.exr");
+    let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
+        .args(["render", "--scene", BLOCK, "--view", "indirect", "--size", "160x90"])
+        .arg("--out")
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("XDG_RUNTIME_DIR", &dir)
+        .output()
+        .expect("bounce runs");
+    if o.status.code() != Some(0) && !gpu_required() && stderr(&o).contains("adapter") {
+        eprintln!("SKIPPED GPU TEST: {}", stderr(&o));
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    let image = image::open(&out).expect("an EXR").into_rgba32f();
+    let (w, h) = image.dimensions();
+    assert_eq!((w, h), SIZE);
+    // The bottom fifth of the frame is floor in front of the block (the camera looks down at
+    // it from 20 degrees): much of it must be lit indirectly.
+    let bottom: Vec<f32> = (h * 4 / 5..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| image.get_pixel(x, y).0[0])
+        .collect();
+    let peak = image.pixels().map(|p| p.0[0]).fold(0.0f32, f32::max);
+    assert!(peak > 0.0, "the indirect view is black");
+    let lit = bottom.iter().filter(|&&r| r > 1e-3 * peak).count();
+    eprintln!(
+        "bottom fifth: {lit} of {} pixels with indirect red > 1e-3 of the peak {peak:.4}",
+        bottom.len()
+    );
+    assert!(lit * 2 > bottom.len(), "the floor in front gets no bounce");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Unknown values are usage errors: exit 1 (like every error of bounce), naming the flag and
+/// the values it takes. No device is needed: the arguments are refused first.
+#[test]
+fn unknown_stage_or_up_is_refused() {
+    let dir = scratch("bad_flags");
+    for (args, culprit) in [
+        (["--stage", "table"], "table"),
+        (["--up", "x"], "'x'"),
+    ] {
+        let o = bounce(
+            &["render", "--scene", BLOCK, args[0], args[1], "--out", "/nonexistent/x.png"],
+            &dir,
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(culprit) && err.contains(args[0]), "{args:?}: {err}");
+        assert!(err.contains("possible values"), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    // A scene file says what it wants: staging flags are refused with one.
+    let o = bounce(
+        &[
+            "render", "--scene", "assets/scenes/cornell_box.ron", "--stage", "box", "--out",
+            "/nonexistent/x.png",
+        ],
+        &dir,
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("cornell_box.ron") && err.contains("bare .obj"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An empty OBJ renders the background, as before, but says so on stderr, naming the file.
+#[test]
+fn an_empty_obj_warns_and_renders_the_background() {
+    let dir = scratch("empty");
+    let out = dir.join("out.png");
+    let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
+        .args(["render", "--scene", "tests/fixtures/staging/empty.obj", "--size", "32x24"])
+        .arg("--out")
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("XDG_RUNTIME_DIR", &dir)
+        .output()
+        .expect("bounce runs");
+    let err = stderr(&o);
+    assert!(
+        err.lines()
+            .any(|l| l.starts_with("warning:") && l.contains("empty.obj") && l.contains("no triangles")),
+        "{err}"
+    );
+    if o.status.code() != Some(0) && !gpu_required() && err.contains("adapter") {
+        eprintln!("SKIPPED GPU PART: {err}");
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let image = image::open(&out).expect("a PNG").into_rgb8();
+    assert!(image.pixels().all(|p| p.0 == [0, 0, 0]), "not the background");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -9,7 +9,7 @@ use std::path::Path;
 #[derive(Args, Debug, Clone, Default)]
 pub struct StageArgs {
     /// Bare .obj only: what is built under the model: a floor (default), a floor with a back and
-    /// a red left wall (`box`), or nothing.
+    /// a red right wall (`box`), or nothing.
     #[arg(long, value_enum, value_name = "STAGE")]
     stage: Option<StageArg>,
     /// Bare .obj only: the model's up axis (default y); a z-up model is turned to stand on the

@@ -14,6 +14,12 @@ use std::process::{Command, Output};
 
 const BLOCK: &str = "tests/fixtures/staging/red_block.obj";
 const SIZE: (u32, u32) = (160, 90);
+/// "Lit by the bounce": indirect radiance above this fraction of the floor's median direct.
+const THRESHOLD: f32 = 1e-3;
+/// The share of the floor near the block that must be lit so. Measured on lavapipe: 63% with
+/// the floor, 63% with the box (the rest is beside the block's unlit faces or beyond the RSM's
+/// sample radius, where the gather gives exactly 0); a black or unlit floor gives 0.
+const SHARE_BOUND: f32 = 0.45;
 
 fn staged_session(obj: &str, staging: Staging) -> Option<Session> {
     let scene = Scene::load_staged(&common::repo(obj), staging).expect("the fixture loads");
@@ -32,16 +38,22 @@ fn staged_session(obj: &str, staging: Staging) -> Option<Session> {
     }
 }
 
-/// What the floor's pixels receive: their count, how many get indirect light above
-/// `threshold`, and the floor's mean indirect radiance per channel over those.
+/// What the floor's pixels receive: their count, those near the model (within half the model's
+/// width of its footprint: where its bounce lands), how many of those get indirect light above
+/// `threshold_of_direct` times the floor's median direct radiance, and their mean indirect.
 struct FloorLight {
     pixels: usize,
+    near: usize,
     lit: usize,
     mean: [f32; 3],
     direct_median: f32,
 }
 
 fn floor_light(staging: Staging, threshold_of_direct: f32) -> Option<FloorLight> {
+    let model = bounce_scene::load_obj(&common::repo(BLOCK))
+        .expect("the fixture loads")
+        .bounds
+        .expect("the block has bounds");
     let s = staged_session(BLOCK, staging)?;
     let floor_y = s.scene.bounds.expect("bounds").min.y;
     let (renderer, _) = s
@@ -59,12 +71,23 @@ fn floor_light(staging: Staging, threshold_of_direct: f32) -> Option<FloorLight>
                 && normal.data[i][1] > 0.99
         })
         .collect();
+    let band = 0.5 * (model.max.x - model.min.x).min(model.max.z - model.min.z);
+    let near: Vec<usize> = floor
+        .iter()
+        .copied()
+        .filter(|&i| {
+            let (x, z) = (position.data[i][0], position.data[i][2]);
+            let dx = (model.min.x - x).max(x - model.max.x).max(0.0);
+            let dz = (model.min.z - z).max(z - model.max.z).max(0.0);
+            dx.hypot(dz) < band
+        })
+        .collect();
     let luminance = |p: [f32; 4]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
     let mut direct_lum: Vec<f32> = floor.iter().map(|&i| luminance(direct.data[i])).collect();
     direct_lum.sort_by(f32::total_cmp);
     let direct_median = direct_lum.get(direct_lum.len() / 2).copied().unwrap_or(0.0);
     let threshold = threshold_of_direct * direct_median;
-    let lit: Vec<usize> = floor
+    let lit: Vec<usize> = near
         .iter()
         .copied()
         .filter(|&i| luminance(indirect.data[i]) > threshold)
@@ -77,15 +100,17 @@ fn floor_light(staging: Staging, threshold_of_direct: f32) -> Option<FloorLight>
     }
     Some(FloorLight {
         pixels: floor.len(),
+        near: near.len(),
         lit: lit.len(),
         mean,
         direct_median,
     })
 }
 
-/// The block's red bounce lands on the floor around it: a good share of the floor's pixels
-/// receive more than 1% of the floor's direct radiance as indirect light, and it is red. An
-/// unlit or black floor, or a floor the bounce cannot reach (no stage: no floor at all), fails.
+/// The block's red bounce lands on the floor around it: most of the floor's pixels near the
+/// block receive indirect light above [`THRESHOLD`] of the floor's direct radiance, and it is
+/// red.
+/// An unlit or black floor fails, and so does a floor the bounce cannot reach.
 #[test]
 fn a_staged_obj_bounces_its_colour_onto_the_floor() {
     for stage in [Stage::Floor, Stage::Box] {
@@ -93,23 +118,35 @@ fn a_staged_obj_bounces_its_colour_onto_the_floor() {
             stage,
             up: UpAxis::Y,
         };
-        let Some(f) = floor_light(staging, 0.01) else {
+        let Some(f) = floor_light(staging, THRESHOLD) else {
             return;
         };
-        let share = f.lit as f32 / f.pixels.max(1) as f32;
+        let share = f.lit as f32 / f.near.max(1) as f32;
         eprintln!(
-            "{stage:?}: {} floor pixels, {} ({:.1}%) with indirect > 1% of the floor's median \
-             direct ({:.4}); their mean indirect rgb {:.5?}",
+            "{stage:?}: {} floor pixels, {} near the block, {} of those ({:.1}%) with indirect \
+             > {THRESHOLD} of the floor's median direct ({:.4}); their mean indirect rgb {:.5?}",
             f.pixels,
+            f.near,
             f.lit,
             100.0 * share,
             f.direct_median,
             f.mean
         );
         // The floor fills a good part of the frame and is lit.
-        assert!(f.pixels > (SIZE.0 * SIZE.1 / 5) as usize, "{stage:?}: floor too small");
+        assert!(
+            f.pixels > (SIZE.0 * SIZE.1 / 5) as usize,
+            "{stage:?}: floor too small"
+        );
+        assert!(
+            f.near > 500,
+            "{stage:?}: too little floor near the block: {}",
+            f.near
+        );
         assert!(f.direct_median > 0.01, "{stage:?}: the floor is not lit");
-        assert!(share > 0.25, "{stage:?}: only {share} of the floor receives the bounce");
+        assert!(
+            share > SHARE_BOUND,
+            "{stage:?}: only {share} of the floor near the block receives the bounce"
+        );
         assert!(
             f.mean[0] > 2.0 * f.mean[1],
             "{stage:?}: the block's red does not bleed: {:?}",
@@ -125,7 +162,7 @@ fn no_stage_no_floor() {
         stage: Stage::None,
         up: UpAxis::Y,
     };
-    let Some(f) = floor_light(staging, 0.01) else {
+    let Some(f) = floor_light(staging, THRESHOLD) else {
         return;
     };
     // Only the block's bottom is at the floor's height, and it faces down.
@@ -156,14 +193,17 @@ fn gpu_required() -> bool {
     std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1")
 }
 
-/// The command of issue 11: the indirect view of a bare OBJ, as linear EXR, has light on the
-/// floor (the lower part of the frame, under the block).
+/// The command of issue 11: `bounce render --scene x.obj --view indirect --out x.exr` renders the
+/// staged scene (the same indirect light, to f32 rounding, as the Session test above measures on
+/// the floor) and the floor in it is lit.
 #[test]
 fn render_indirect_of_a_bare_obj_to_exr() {
     let dir = scratch("exr");
     let out = dir.join("x.exr");
     let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args(["render", "--scene", BLOCK, "--view", "indirect", "--size", "160x90"])
+        .args([
+            "render", "--scene", BLOCK, "--view", "indirect", "--size", "160x90",
+        ])
         .arg("--out")
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -177,22 +217,25 @@ fn render_indirect_of_a_bare_obj_to_exr() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
     let image = image::open(&out).expect("an EXR").into_rgba32f();
-    let (w, h) = image.dimensions();
-    assert_eq!((w, h), SIZE);
-    // The bottom fifth of the frame is floor in front of the block (the camera looks down at
-    // it from 20 degrees): much of it must be lit indirectly.
-    let bottom: Vec<f32> = (h * 4 / 5..h)
-        .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .map(|(x, y)| image.get_pixel(x, y).0[0])
-        .collect();
-    let peak = image.pixels().map(|p| p.0[0]).fold(0.0f32, f32::max);
+    assert_eq!(image.dimensions(), SIZE);
+    let Some(s) = staged_session(BLOCK, Staging::default()) else {
+        return;
+    };
+    let (renderer, _) = s
+        .render(&common::request(&s, SIZE, &[]))
+        .expect("the staged scene renders");
+    let expected = common::read(&s, &renderer, "indirect");
+    let peak = expected.data.iter().map(|p| p[0]).fold(0.0f32, f32::max);
     assert!(peak > 0.0, "the indirect view is black");
-    let lit = bottom.iter().filter(|&&r| r > 1e-3 * peak).count();
-    eprintln!(
-        "bottom fifth: {lit} of {} pixels with indirect red > 1e-3 of the peak {peak:.4}",
-        bottom.len()
+    let worst = image
+        .pixels()
+        .zip(&expected.data)
+        .map(|(a, b)| (0..3).map(|c| (a.0[c] - b[c]).abs()).fold(0.0f32, f32::max))
+        .fold(0.0f32, f32::max);
+    assert!(
+        worst <= 1e-5 * peak,
+        "the EXR differs from the staged scene by {worst}"
     );
-    assert!(lit * 2 > bottom.len(), "the floor in front gets no bounce");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -201,31 +244,47 @@ fn render_indirect_of_a_bare_obj_to_exr() {
 #[test]
 fn unknown_stage_or_up_is_refused() {
     let dir = scratch("bad_flags");
-    for (args, culprit) in [
-        (["--stage", "table"], "table"),
-        (["--up", "x"], "'x'"),
-    ] {
+    for (args, culprit) in [(["--stage", "table"], "table"), (["--up", "x"], "'x'")] {
         let o = bounce(
-            &["render", "--scene", BLOCK, args[0], args[1], "--out", "/nonexistent/x.png"],
+            &[
+                "render",
+                "--scene",
+                BLOCK,
+                args[0],
+                args[1],
+                "--out",
+                "/nonexistent/x.png",
+            ],
             &dir,
         );
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
-        assert!(err.contains(culprit) && err.contains(args[0]), "{args:?}: {err}");
+        assert!(
+            err.contains(culprit) && err.contains(args[0]),
+            "{args:?}: {err}"
+        );
         assert!(err.contains("possible values"), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
     // A scene file says what it wants: staging flags are refused with one.
     let o = bounce(
         &[
-            "render", "--scene", "assets/scenes/cornell_box.ron", "--stage", "box", "--out",
+            "render",
+            "--scene",
+            "assets/scenes/cornell_box.ron",
+            "--stage",
+            "box",
+            "--out",
             "/nonexistent/x.png",
         ],
         &dir,
     );
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("cornell_box.ron") && err.contains("bare .obj"), "{err}");
+    assert!(
+        err.contains("cornell_box.ron") && err.contains("bare .obj"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -235,7 +294,13 @@ fn an_empty_obj_warns_and_renders_the_background() {
     let dir = scratch("empty");
     let out = dir.join("out.png");
     let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args(["render", "--scene", "tests/fixtures/staging/empty.obj", "--size", "32x24"])
+        .args([
+            "render",
+            "--scene",
+            "tests/fixtures/staging/empty.obj",
+            "--size",
+            "32x24",
+        ])
         .arg("--out")
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -244,8 +309,9 @@ fn an_empty_obj_warns_and_renders_the_background() {
         .expect("bounce runs");
     let err = stderr(&o);
     assert!(
-        err.lines()
-            .any(|l| l.starts_with("warning:") && l.contains("empty.obj") && l.contains("no triangles")),
+        err.lines().any(|l| l.starts_with("warning:")
+            && l.contains("empty.obj")
+            && l.contains("no triangles")),
         "{err}"
     );
     if o.status.code() != Some(0) && !gpu_required() && err.contains("adapter") {
@@ -254,6 +320,9 @@ fn an_empty_obj_warns_and_renders_the_background() {
     }
     assert_eq!(o.status.code(), Some(0), "{err}");
     let image = image::open(&out).expect("a PNG").into_rgb8();
-    assert!(image.pixels().all(|p| p.0 == [0, 0, 0]), "not the background");
+    assert!(
+        image.pixels().all(|p| p.0 == [0, 0, 0]),
+        "not the background"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -61,7 +61,8 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     if !(args.render_scale > 0.0 && args.render_scale <= 1.0) {
         anyhow::bail!("--render-scale {}: must be in (0, 1]", args.render_scale);
     }
-    let mut scene = crate::scene_args::load_scene(&crate::load::existing(&args.scene), &args.stage)?;
+    let mut scene =
+        crate::scene_args::load_scene(&crate::load::existing(&args.scene), &args.stage)?;
     SceneOverrides {
         camera_pos: args.camera_pos,
         camera_target: args.camera_target,

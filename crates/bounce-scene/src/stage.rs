@@ -5,9 +5,10 @@
 //! on it: the floor is what receives the model's colour and its shadow, and what lights the
 //! model's underside in turn. Scene files are never staged (they say what they want).
 //!
-//! Conventions: the model's front faces +Z and its up is +Y (glTF's and most exporters' y-up
-//! OBJs); a z-up model (front -Y, as Blender's z-up exports) is turned to y-up first, by the
-//! proper rotation (x, y, z) -> (x, z, -y), so its front becomes +Z too.
+//! Conventions: up is +Y; a z-up model is turned to y-up first, by the proper rotation
+//! (x, y, z) -> (x, z, -y) (a z-up model's -Y front, as Blender writes it, becomes +Z). OBJ has
+//! no "front": glTF and most exporters face +Z, the Stanford bunny faces -X. The camera stands
+//! half-way between the two, so both are seen at three quarters from the front.
 
 use glam::Vec3;
 
@@ -26,7 +27,7 @@ pub enum Stage {
     /// A square floor under the model's bounds.
     #[default]
     Floor,
-    /// The floor and two walls, at the back and on the left (seen from the camera): an open
+    /// The floor and two walls, at the back and on the right (seen from the camera): an open
     /// corner that the light reaches, so the walls' colours bleed onto the model.
     Box,
 }
@@ -46,14 +47,15 @@ pub struct Staging {
     pub up: UpAxis,
 }
 
-/// The camera's azimuth from the model's front (+Z) towards +X, and its elevation: a classic
-/// three-quarter view, a little from above so the floor around the model shows.
-pub const CAMERA_AZIMUTH_DEGREES: f32 = 35.0;
+/// The camera's azimuth from +Z towards +X, and its elevation: 45 degrees from a +Z front and
+/// from a -X front, a three-quarter view of either, a little from above so the floor around the
+/// model shows.
+pub const CAMERA_AZIMUTH_DEGREES: f32 = -45.0;
 pub const CAMERA_ELEVATION_DEGREES: f32 = 20.0;
-/// The direction towards the light: on the camera's side of the model, 40 degrees further
+/// The direction towards the light: on the camera's side of the model, 30 degrees further
 /// round than the camera so the shadow falls beside the model (not hidden behind it), and high
 /// enough that the shadow stays short and on the floor.
-pub const LIGHT_AZIMUTH_DEGREES: f32 = 75.0;
+pub const LIGHT_AZIMUTH_DEGREES: f32 = -75.0;
 pub const LIGHT_ELEVATION_DEGREES: f32 = 50.0;
 /// The vertical field of view (that of the Cornell box camera, as a bare OBJ had before).
 pub const FOV_Y_DEGREES: f32 = 39.3;
@@ -69,10 +71,10 @@ const WALL_HEIGHT_RADII: f32 = 2.2;
 const FRAMING_MARGIN: f32 = 1.1;
 
 /// A light grey floor and back wall (bright enough to carry a visible bounce, not white so
-/// that they are told apart from a white model) and the Cornell box's red for the left wall.
+/// that they are told apart from a white model) and the Cornell box's red for the right wall.
 pub const FLOOR_ALBEDO: [f32; 3] = [0.75, 0.75, 0.75];
 pub const BACK_WALL_ALBEDO: [f32; 3] = [0.75, 0.75, 0.75];
-pub const LEFT_WALL_ALBEDO: [f32; 3] = [0.63, 0.065, 0.05];
+pub const SIDE_WALL_ALBEDO: [f32; 3] = [0.63, 0.065, 0.05];
 
 /// What staging gives a bare OBJ besides its geometry.
 #[derive(Clone, Debug, PartialEq)]
@@ -196,12 +198,12 @@ fn stage_quads(model: &Bounds, stage: Stage, first_material: usize) -> Vec<Quad>
         });
         quads.push(Quad {
             corners: [
-                Vec3::new(x0, y0, z0),
-                Vec3::new(x0, y1, z0),
-                Vec3::new(x0, y1, z1),
-                Vec3::new(x0, y0, z1),
+                Vec3::new(x1, y0, z0),
+                Vec3::new(x1, y0, z1),
+                Vec3::new(x1, y1, z1),
+                Vec3::new(x1, y1, z0),
             ],
-            normal: Vec3::X,
+            normal: -Vec3::X,
             material: first_material + 2,
         });
     }
@@ -217,7 +219,7 @@ fn stage_materials(stage: Stage) -> Vec<Material> {
     let mut materials = vec![material("stage_floor", FLOOR_ALBEDO)];
     if stage == Stage::Box {
         materials.push(material("stage_back_wall", BACK_WALL_ALBEDO));
-        materials.push(material("stage_left_wall", LEFT_WALL_ALBEDO));
+        materials.push(material("stage_side_wall", SIDE_WALL_ALBEDO));
     }
     materials
 }

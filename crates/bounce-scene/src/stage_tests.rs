@@ -82,9 +82,9 @@ fn the_camera_looks_at_the_centre_from_the_front_at_three_quarters() {
     assert!(camera.validate().is_ok());
     assert!((camera.target - centre).length() < 1e-6);
     let to_camera = (camera.position - centre).normalize();
-    // In front (+Z), turned towards +X by a three-quarter angle, a little above.
+    // In front: three quarters from +Z (glTF's front) and from -X (the bunny's), a little above.
     let azimuth = to_camera.x.atan2(to_camera.z).to_degrees();
-    assert!(azimuth > 20.0 && azimuth < 60.0, "azimuth {azimuth}");
+    assert!(azimuth < -30.0 && azimuth > -60.0, "azimuth {azimuth}");
     let elevation = to_camera.y.asin().to_degrees();
     assert!(elevation > 5.0 && elevation < 45.0, "elevation {elevation}");
     assert_eq!(camera.up, Vec3::Y);
@@ -110,13 +110,21 @@ fn the_light_comes_down_from_the_cameras_side() {
     assert!(staged.light.validate().is_ok());
     // Travelling down, steeply enough for a short shadow, not straight down (it would hide it).
     let elevation = (-d.y).asin().to_degrees();
-    assert!(elevation > 30.0 && elevation < 70.0, "elevation {elevation}");
+    assert!(
+        elevation > 30.0 && elevation < 70.0,
+        "elevation {elevation}"
+    );
     // Towards the light and towards the camera are on the same side, seen from above.
     let to_light = Vec3::new(-d.x, 0.0, -d.z).normalize();
     let c = staged.camera;
-    let to_camera = Vec3::new(c.position.x - c.target.x, 0.0, c.position.z - c.target.z).normalize();
+    let to_camera =
+        Vec3::new(c.position.x - c.target.x, 0.0, c.position.z - c.target.z).normalize();
     let cos = to_light.dot(to_camera);
-    assert!(cos > 0.5, "light and camera {} degrees apart", cos.acos().to_degrees());
+    assert!(
+        cos > 0.5,
+        "light and camera {} degrees apart",
+        cos.acos().to_degrees()
+    );
     // But not from behind the camera: the shadow falls beside the model, where it shows.
     assert!(cos < 0.95, "the shadow would hide behind the model");
     // The floor faces the light.
@@ -160,7 +168,7 @@ fn a_z_up_model_is_turned_to_stand_on_the_floor() {
 }
 
 #[test]
-fn the_box_adds_a_back_and_a_left_wall_facing_in() {
+fn the_box_adds_a_back_and_a_side_wall_facing_in() {
     let (min, max) = (Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 2.0, 1.0));
     let mut obj = model(min, max);
     let staged = stage(&mut obj, staging(Stage::Box, UpAxis::Y));
@@ -184,9 +192,9 @@ fn the_box_adds_a_back_and_a_left_wall_facing_in() {
     // The walls stand behind the model and on the side away from the camera.
     let back = quads.iter().find(|q| q.1 == Vec3::Z).unwrap();
     assert!(back.0[0].z < min.z && to_camera.z > 0.0);
-    let left = quads.iter().find(|q| q.1 == Vec3::X).unwrap();
-    assert!(left.0[0].x < min.x && to_camera.x > 0.0);
-    assert_eq!(obj.materials[left.2].albedo, LEFT_WALL_ALBEDO);
+    let side = quads.iter().find(|q| q.1 == -Vec3::X).unwrap();
+    assert!(side.0[0].x > max.x && to_camera.x < 0.0);
+    assert_eq!(obj.materials[side.2].albedo, SIDE_WALL_ALBEDO);
     // The model keeps its material.
     assert_eq!(obj.mesh.draws[0].material, 0);
     assert_eq!(obj.materials[0], Material::default_material());
@@ -199,7 +207,7 @@ fn no_stage_adds_nothing_but_still_frames_and_lights() {
     let staged = stage(&mut obj, staging(Stage::None, UpAxis::Y));
     assert_eq!(obj.mesh, before);
     assert_eq!(obj.bounds, Some(Bounds::new(Vec3::ZERO, Vec3::ONE)));
-    assert!(staged.camera.position.z > 0.5);
+    assert!(staged.camera.position.z > 0.5 && staged.camera.position.x < 0.5);
 }
 
 #[test]
@@ -230,7 +238,10 @@ fn the_stage_scales_with_the_model() {
     let sb = stage(&mut b, staging(Stage::Box, UpAxis::Y));
     let ea = a.bounds.unwrap().extent() * 1e6;
     let eb = b.bounds.unwrap().extent();
-    assert!((ea - eb).abs().max_element() < 1e-2 * eb.max_element(), "{ea} {eb}");
+    assert!(
+        (ea - eb).abs().max_element() < 1e-2 * eb.max_element(),
+        "{ea} {eb}"
+    );
     assert!((sa.camera.position * 1e6 - sb.camera.position).length() < 1e-2);
     assert_eq!(sa.light.direction, sb.light.direction);
 }

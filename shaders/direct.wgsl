@@ -18,7 +18,6 @@ struct Light {
     intensity: vec4<f32>,
     // spot: (cos outer, cos inner, tan of the half-angle, 0)
     cone: vec4<f32>,
-    texel_size: f32,
     depth_range: f32,
 }
 
@@ -125,14 +124,19 @@ fn visibility(x: vec3<f32>, n: vec3<f32>, cos_theta: f32) -> f32 {
     let vp = light.view_proj;
     let row_x = length(vec3<f32>(vp[0].x, vp[1].x, vp[2].x));
     let row_y = length(vec3<f32>(vp[0].y, vp[1].y, vp[2].y));
-    let texel = max(2.0 / (row_x * fsize.x), 2.0 / (row_y * fsize.y));
+    let texel_x = 2.0 / (row_x * fsize.x);
+    let texel_y = 2.0 / (row_y * fsize.y);
+    let texel = max(texel_x, texel_y);
     let sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
     let r = params.shadow_pcf_radius;
     let offset = (f32(r) + 0.5 + params.shadow_slope_bias) * texel * sin_theta;
     let clip = vp * vec4<f32>(x + offset * n, 1.0);
     let ndc = clip.xyz / clip.w;
     let st = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * fsize;
-    let depth = ndc.z - params.shadow_bias * light.texel_size / light.depth_range;
+    // The depth bias is shadow_bias texels of this shadow map (sqrt of a texel's area, so the
+    // same as sqrt(A_t) of an RSM of the same size): the shadow map has its own resolution, and
+    // the Light block's texel_size is the RSM's.
+    let depth = ndc.z - params.shadow_bias * sqrt(texel_x * texel_y) / light.depth_range;
     let centre = vec2<i32>(floor(st));
     var lit = 0.0;
     var taps = 0.0;

@@ -638,8 +638,15 @@ impl Samplers {
 
 /// The resolution of each light's maps: the targets of its light-view raster passes, keyed like
 /// the Light blocks (`None` for passes outside templates).
+///
+/// A light's shadow map may have a size of its own: a pass with colour targets (the RSM, whose
+/// `texel_flux`, `texel_area` and `resolution` the gather and the RSM pass read) wins over a
+/// depth-only one (the shadow map, which the shadow tests measure with `textureDimensions`).
+/// Without an RSM (RSM off, `indirect: false`, a direct-only pipeline) the shadow map's size
+/// is used, which nothing reads for radiometry.
 fn light_resolutions(graph: &Graph, plan: &Plan) -> BTreeMap<Option<usize>, (u32, u32)> {
     let mut out = BTreeMap::new();
+    let mut from_colour = std::collections::BTreeSet::new();
     for step in &plan.steps {
         let PlannedStep::Pass {
             pass,
@@ -664,7 +671,12 @@ fn light_resolutions(graph: &Graph, plan: &Plan) -> BTreeMap<Option<usize>, (u32
             .or_else(|| targets.first().copied())
             .and_then(|t| plan.texture(t.resource))
             .map(|t| (t.desc.width, t.desc.height));
-        if let Some(size) = size {
+        let Some(size) = size else { continue };
+        if !targets.is_empty() {
+            if from_colour.insert(node.light) {
+                out.insert(node.light, size);
+            }
+        } else {
             out.entry(node.light).or_insert(size);
         }
     }

@@ -196,7 +196,10 @@ fn the_shadow_outline_converges_to_the_analytic_one() {
         errors[0] > errors[1] && errors[1] > errors[2],
         "the error does not shrink: {errors:?}"
     );
-    assert!(errors[2] < 0.002, "finest: {:?}", errors[2]);
+    // Measured on lavapipe: 109, 15 and 3 of 29821 ground pixels (0.37%, 0.050%, 0.010%), the
+    // misclassified ones 0.019, 0.0041 and 0.0010 from the outline (about half a texel of each
+    // map). The bound leaves 3x the finest, and fails at 512^2.
+    assert!(errors[2] < 3e-4, "finest: {:?}", errors[2]);
 }
 
 /// The Light block's RSM fields come from the RSM's size whatever the shadow map's: the

@@ -112,8 +112,8 @@ fn analytic_shadow() -> Vec<Vec2> {
 fn signed_distance(polygon: &[Vec2], q: Vec2) -> f32 {
     let mut inside = true;
     let mut nearest = f32::INFINITY;
-    for i in 0..polygon.len() {
-        let (a, b) = (polygon[i], polygon[(i + 1) % polygon.len()]);
+    for (i, &a) in polygon.iter().enumerate() {
+        let b = polygon[(i + 1) % polygon.len()];
         let ab = b - a;
         if ab.perp_dot(q - a) < 0.0 {
             inside = false;
@@ -150,8 +150,7 @@ fn outline(s: &Session, shadow_size: u32) -> Outline {
     let polygon = analytic_shadow();
     let w_l = -LIGHT.normalize();
     let (mut ground, mut misclassified, mut distance) = (0, 0, 0.0f32);
-    for i in 0..position.data.len() {
-        let p = position.data[i];
+    for (i, &p) in position.data.iter().enumerate() {
         if p[3] < 0.5 || p[1].abs() > 1e-4 || normal.data[i][1] < 0.99 {
             continue;
         }

@@ -2,6 +2,7 @@
 
 mod commands;
 mod load;
+mod scene_args;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -39,7 +40,19 @@ fn main() -> ExitCode {
     unsafe { bounce_gpu::driver_env::prepare() };
     // Silent unless RUST_LOG asks (`RUST_LOG=wgpu_hal=warn` shows what a driver refused).
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("off")).init();
-    let cli = Cli::parse();
+    // Usage errors (an unknown flag or `--stage` value) exit 1 like every other error, not
+    // clap's 2; `--help` and `--version` still exit 0.
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
     let result = match cli.command {
         Command::Check(args) => commands::check::run(args),
         Command::Plan(args) => commands::plan::run(args),

@@ -44,6 +44,8 @@ mod interpolation;
 mod lights;
 mod render_errors;
 mod render_outputs;
+mod shadow_size;
+mod staging;
 mod sweep;
 mod viewer;
 
@@ -65,6 +67,8 @@ fn main() -> std::process::ExitCode {
         lights::trials(),
         render_errors::trials(),
         render_outputs::trials(),
+        shadow_size::trials(),
+        staging::trials(),
         sweep::trials(),
         viewer::trials(),
     ];

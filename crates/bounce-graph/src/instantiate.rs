@@ -14,9 +14,10 @@ use crate::graph::{AbsentTemplate, SceneLight};
 use crate::provenance::Section;
 use crate::template_checks::{check_template, set_instance_view};
 use crate::{
-    Dispatch, Fallback, GraphError, LIGHT_PLACEHOLDER, LoadedPipeline, OrderedMap, PREVIOUS_SUFFIX,
-    Pass, Pipeline,
+    Dispatch, Fallback, GraphError, KIND_PLACEHOLDER, LIGHT_PLACEHOLDER, LoadedPipeline, OrderedMap, PREVIOUS_SUFFIX,
+    Pass, Pipeline, Resource, Size,
 };
+use crate::LightKind;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// A pipeline with its templates instantiated.
@@ -84,7 +85,8 @@ pub fn instantiate(
             let spell = |s: &str| s.replace(LIGHT_PLACEHOLDER, &lights[l].name);
             for (name, decl) in template.resources.iter() {
                 let instanced = spell(name);
-                if resources.insert(instanced.clone(), decl.clone()).is_some() {
+                let decl = with_kind(decl, lights[l].kind);
+                if resources.insert(instanced.clone(), decl).is_some() {
                     errors.push(GraphError::BadResource {
                         location: prov.locate_key(tname, Section::Resource, name),
                         resource: instanced.clone(),
@@ -390,4 +392,17 @@ fn set_fallback(pass: &mut Pass, value: Fallback) {
         | Pass::Fullscreen { fallback, .. }
         | Pass::Compute { fallback, .. } => *fallback = Some(value),
     }
+}
+
+/// `decl` with [`KIND_PLACEHOLDER`] in its size parameter spelled as `kind`.
+fn with_kind(decl: &Resource, kind: LightKind) -> Resource {
+    let mut decl = decl.clone();
+    if let Resource::Texture {
+        size: Size::Param(p) | Size::OutputDiv(p),
+        ..
+    } = &mut decl
+    {
+        *p = p.replace(KIND_PLACEHOLDER, kind.as_str());
+    }
+    decl
 }

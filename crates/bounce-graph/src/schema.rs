@@ -74,6 +74,11 @@ pub(crate) fn one_or_more_kinds<'de, D: serde::Deserializer<'de>>(
 /// Stands for the light's name in a template's names.
 pub const LIGHT_PLACEHOLDER: &str = "{light}";
 
+/// Stands for the instance's light kind (`directional`, `spot`, `point`) in the parameter of a
+/// template texture's size, so a template serving several kinds sizes each kind's maps by its own
+/// parameter: `size: Param("shadow.size_{kind}")`.
+pub const KIND_PLACEHOLDER: &str = "{kind}";
+
 /// `NAME@previous` in a template pass is the accumulated value of `NAME` before this instance.
 pub const PREVIOUS_SUFFIX: &str = "@previous";
 

@@ -23,7 +23,11 @@
 // the converged reference of the whole sphere (slow).
 //
 // Each direction is looked up as (face, texel) with the cube face selection of
-// bounce_scene::light::cube (cube_face_uv, the Vulkan table) and textureLoad on the six layers.
+// bounce_scene::light::cube (cube_face_uv, the Vulkan table), and that texel is read by sampling
+// the cube with a nearest sampler in the direction of its centre, which selects exactly it (the
+// centre is strictly inside its face and its texel). Not `textureLoad` on the six layers as a
+// texture_2d_array: wgpu's OpenGL backend makes every square six-layer texture a GL cube map,
+// which a 2D-array view cannot read (it reads zeros).
 // Nothing in the estimator refers to a face: the cone, the samples and their weights live on the
 // sphere of directions, so a cone that straddles an edge or a corner of the cube takes its
 // directions from two or three faces with the same weights, and neighbouring receivers on either
@@ -43,9 +47,32 @@
 
 // The cube RSM, a face per layer (light.texel_area is Omega_0 = (2 / res)^2, the solid angle of a
 // face's axis texel).
-@group(0) @binding(3) var rsm_flux: texture_2d_array<f32>;
-@group(0) @binding(4) var rsm_normal: texture_2d_array<f32>;
-@group(0) @binding(5) var rsm_position: texture_2d_array<f32>;
+@group(0) @binding(3) var rsm_flux: texture_cube<f32>;
+@group(0) @binding(4) var rsm_normal: texture_cube<f32>;
+@group(0) @binding(5) var rsm_position: texture_cube<f32>;
+@group(0) @binding(10) var rsm_nearest: sampler;
+
+// The direction of the centre of texel t (xy texel, z face) of a res x res cube face: the inverse
+// of `cube_texel`'s table, (sc, tc) = (s, t) in [-1, 1] across the face.
+fn texel_direction(t: vec3<i32>, res: i32) -> vec3<f32> {
+    let st = (vec2<f32>(t.xy) + 0.5) / f32(res) * 2.0 - 1.0;
+    let s = st.x;
+    let u = st.y;
+    switch t.z {
+        case 1: { return vec3<f32>(-1.0, -u, s); }
+        case 2: { return vec3<f32>(s, 1.0, u); }
+        case 3: { return vec3<f32>(s, -1.0, -u); }
+        case 4: { return vec3<f32>(s, -u, 1.0); }
+        case 5: { return vec3<f32>(-s, -u, -1.0); }
+        default: { return vec3<f32>(1.0, -u, -s); }
+    }
+}
+
+// Texel t of a cube map of the RSM (see `texel_direction`).
+fn rsm_texel(map: texture_cube<f32>, t: vec3<i32>) -> vec4<f32> {
+    let res = i32(textureDimensions(map).x);
+    return textureSampleLevel(map, rsm_nearest, texel_direction(t, res), 0.0);
+}
 
 // The layer and the texel a texture_cube lookup in direction `d` reads: the face of d's major
 // axis and (s, t) = ((sc / |ma| + 1) / 2, (tc / |ma| + 1) / 2), exactly
@@ -84,11 +111,11 @@ fn cube_texel(d: vec3<f32>, res: i32) -> vec4<i32> {
 // rho_p G(x, x_p) of the cube texel `t` (xy texel, z face): the irradiance at (x, n) per unit of
 // the lamp's intensity and solid angle, with the 1/d^2 singularity clamped at c^2 = c2 d_L^2.
 fn texel_term(x: vec3<f32>, n: vec3<f32>, t: vec3<i32>, c2: f32) -> vec3<f32> {
-    let xp = textureLoad(rsm_position, t.xy, t.z, 0);
+    let xp = rsm_texel(rsm_position, t);
     if xp.w < 0.5 {
         return vec3<f32>(0.0);
     }
-    let np = textureLoad(rsm_normal, t.xy, t.z, 0).xyz;
+    let np = rsm_texel(rsm_normal, t).xyz;
     let d = x - xp.xyz;
     let d2 = dot(d, d);
     let num = max(0.0, dot(np, d)) * max(0.0, dot(n, -d));
@@ -97,7 +124,7 @@ fn texel_term(x: vec3<f32>, n: vec3<f32>, t: vec3<i32>, c2: f32) -> vec3<f32> {
     if !(m > 0.0) {
         return vec3<f32>(0.0);
     }
-    let rho_p = textureLoad(rsm_flux, t.xy, t.z, 0).rgb;
+    let rho_p = rsm_texel(rsm_flux, t).rgb;
     // (num / m) / (pi m), never m^2 (see indirect.wgsl).
     return rho_p * ((num / m) / (PI * m));
 }

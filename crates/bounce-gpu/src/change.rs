@@ -1,47 +1,159 @@
 //! Change-driven execution, the executor's half: which steps of a frame run.
 //!
+//! Every frame each step gets a **tag**, a hash of everything its outputs are computed from:
+//! what defines its pipeline and targets (fixed when the renderer is built: the shader source,
+//! formats, sizes, load operations, dispatch, the scene's contents for a rasterising step), the
+//! bytes of its uniform blocks this frame (camera, light, parameters and view settings are
+//! exactly these bytes), the geometry version for a rasterising step, and the tags of the
+//! textures it reads. Output `k` of a step is tagged `hash(step tag, k)`. A physical texture
+//! records the tag of what it holds.
+//!
 //! A step runs iff
-//! - it never ran on this renderer (or a full frame was asked for),
-//! - the bytes of one of its uniform blocks differ from those it last ran with (camera, light,
-//!   parameter and view-setting dependencies are exactly these bytes, so the comparison is of what
-//!   would be written, not of the inputs it came from),
-//! - it rasterises the scene's geometry and the geometry version changed,
+//! - a full frame was asked for (or the plan was not compiled for change-driven execution),
 //! - it declares `depends_on: [Always]`,
+//! - one of its *tracked* outputs (kept, not discarded, in a physical texture of its own) does
+//!   not hold its tag this frame: it never ran, a uniform or an input changed, or the texture
+//!   came from another plan with other contents (or none),
+//! - it has no tracked output and its tag differs from the one it last ran with in this
+//!   renderer,
 //! - a producer of one of its inputs runs this frame,
 //! - or it produces a texture whose physical texture is shared with other residents (a transient
 //!   texture) and a reader of that texture runs: the contents are not guaranteed to be there.
 //!
-//! A clear (the fallback of a disabled pass) has no uniforms: it runs on the first frame, and
-//! again only through the last rule. Skipped steps leave their outputs as they were; the plan
-//! ([`bounce_graph::depends`]) keeps every texture a skipped producer's reader may need in a
+//! Because tags describe contents, not renderers, a texture that a renderer of another plan
+//! gives back to the [`crate::GpuCache`] keeps its record: a view switch or a toggle that leaves
+//! a pass's inputs alone does not rerun it. Skipped steps leave their outputs as they were; the
+//! plan ([`bounce_graph::depends`]) keeps every texture a skipped producer's reader may need in a
 //! physical texture of its own.
 
+use bounce_graph::ResourceId;
 use bounce_graph::depends::StepInput;
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
 
 /// What the renderer remembers between frames.
 #[derive(Debug, Default)]
 pub(crate) struct ChangeState {
-    /// Per step: whether it ran since the renderer was made.
-    pub ran: Vec<bool>,
+    /// Per physical texture: the tag of what it holds (`None`: unknown).
+    pub content: Vec<Option<u64>>,
+    /// Per step: the tag it last ran with.
+    pub last_tag: Vec<Option<u64>>,
     /// Per step, per uniform slot: the bytes last written to it.
     pub bytes: Vec<Vec<Option<Vec<u8>>>>,
-    /// Per step: the geometry version it last drew.
-    pub geometry_seen: Vec<u64>,
     pub geometry_version: u64,
     /// The next frame runs every step.
     pub force_full: bool,
 }
 
 impl ChangeState {
-    pub fn new(slots_per_step: &[usize]) -> ChangeState {
+    pub fn new(slots_per_step: &[usize], content: Vec<Option<u64>>) -> ChangeState {
         ChangeState {
-            ran: vec![false; slots_per_step.len()],
+            content,
+            last_tag: vec![None; slots_per_step.len()],
             bytes: slots_per_step.iter().map(|&n| vec![None; n]).collect(),
-            geometry_seen: vec![0; slots_per_step.len()],
             geometry_version: 0,
             force_full: false,
         }
     }
+}
+
+/// One output of a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Output {
+    pub resource: ResourceId,
+    /// Index into the plan's physical textures.
+    pub physical: usize,
+    /// Kept (not discarded) in a physical texture of its own: whether it holds its tag decides
+    /// whether the step runs.
+    pub tracked: bool,
+}
+
+/// What a step's tag is made of, fixed for the renderer's life.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct StepKey {
+    /// Pipeline, targets, dispatch, samplers, the scene's contents.
+    pub fixed: u64,
+    /// The textures it reads, in binding order (as readers see them, after fallbacks).
+    pub reads: Vec<ResourceId>,
+    pub outputs: Vec<Output>,
+    pub draws: bool,
+    pub always: bool,
+}
+
+fn hash_of(value: impl Hash) -> u64 {
+    let mut h = DefaultHasher::new();
+    value.hash(&mut h);
+    h.finish()
+}
+
+/// The tag of output `k` of a step tagged `step`.
+pub(crate) fn output_tag(step: u64, k: usize) -> u64 {
+    hash_of((step, k))
+}
+
+/// Each step's tag this frame, in plan order, from its key, its uniform bytes and the tags of
+/// what it reads (the outputs of earlier steps). A read with no producer in the plan cannot be
+/// vouched for: it gets a tag no texture holds, so its reader runs.
+pub(crate) fn step_tags(
+    keys: &[StepKey],
+    uniform_bytes: &[Vec<Vec<u8>>],
+    geometry_version: u64,
+    resources: usize,
+) -> Vec<u64> {
+    let mut produced: Vec<Option<u64>> = vec![None; resources];
+    let mut tags = Vec::with_capacity(keys.len());
+    for (i, key) in keys.iter().enumerate() {
+        let mut h = DefaultHasher::new();
+        key.fixed.hash(&mut h);
+        uniform_bytes.get(i).hash(&mut h);
+        if key.draws {
+            geometry_version.hash(&mut h);
+        }
+        for r in &key.reads {
+            match produced.get(*r).copied().flatten() {
+                Some(t) => t.hash(&mut h),
+                None => (u64::MAX, i, *r).hash(&mut h),
+            }
+        }
+        let tag = h.finish();
+        for (k, o) in key.outputs.iter().enumerate() {
+            if let Some(slot) = produced.get_mut(o.resource) {
+                *slot = Some(output_tag(tag, k));
+            }
+        }
+        tags.push(tag);
+    }
+    tags
+}
+
+/// The steps that must run for their own reasons (the first four rules of the module comment),
+/// before [`close_over`] adds the input rules.
+pub(crate) fn own_reasons(
+    keys: &[StepKey],
+    tags: &[u64],
+    state: &ChangeState,
+    full: bool,
+) -> Vec<bool> {
+    keys.iter()
+        .zip(tags)
+        .enumerate()
+        .map(|(i, (key, &tag))| {
+            let tracked: Vec<(usize, &Output)> = key
+                .outputs
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| o.tracked)
+                .collect();
+            let stale = if tracked.is_empty() {
+                state.last_tag.get(i).copied().flatten() != Some(tag)
+            } else {
+                tracked.iter().any(|(k, o)| {
+                    state.content.get(o.physical).copied().flatten() != Some(output_tag(tag, *k))
+                })
+            };
+            full || key.always || stale
+        })
+        .collect()
 }
 
 /// Extends the steps that must run for their own reasons (`own`) by the input rules above:
@@ -51,7 +163,7 @@ impl ChangeState {
 pub(crate) fn close_over(
     own: &[bool],
     inputs: &[Vec<StepInput>],
-    shared: impl Fn(usize) -> bool,
+    shared: impl Fn(ResourceId) -> bool,
 ) -> Vec<bool> {
     let mut run = own.to_vec();
     loop {
@@ -77,6 +189,37 @@ pub(crate) fn close_over(
         }
         if !changed {
             return run;
+        }
+    }
+}
+
+/// After a frame ran the steps in `run`: each physical texture a step wrote holds that output's
+/// tag (the last writer's, for a shared one), and each step remembers its tag.
+pub(crate) fn record(state: &mut ChangeState, keys: &[StepKey], tags: &[u64], run: &[bool]) {
+    for (i, key) in keys.iter().enumerate() {
+        if !run.get(i).copied().unwrap_or(false) {
+            continue;
+        }
+        state.last_tag[i] = Some(tags[i]);
+        for (k, o) in key.outputs.iter().enumerate() {
+            if let Some(slot) = state.content.get_mut(o.physical) {
+                // A discarded or shared output is not kept: nothing may count on it later.
+                *slot = o.tracked.then(|| output_tag(tags[i], k));
+            }
+        }
+    }
+}
+
+/// After a failed frame: what the written textures hold is unknown.
+pub(crate) fn forget(state: &mut ChangeState, keys: &[StepKey], run: &[bool]) {
+    for (i, key) in keys.iter().enumerate() {
+        if run.get(i).copied().unwrap_or(false) {
+            state.last_tag[i] = None;
+            for o in &key.outputs {
+                if let Some(slot) = state.content.get_mut(o.physical) {
+                    *slot = None;
+                }
+            }
         }
     }
 }
@@ -118,5 +261,125 @@ mod tests {
             r == 2 || r == 0
         });
         assert_eq!(run, [true, true, true, true]);
+    }
+
+    /// Three steps in a chain, each writing resource i into physical i (tracked), reading the
+    /// previous one; one uniform slot each.
+    fn chain() -> Vec<StepKey> {
+        (0..3)
+            .map(|i| StepKey {
+                fixed: 100 + i as u64,
+                reads: if i == 0 { vec![] } else { vec![i - 1] },
+                outputs: vec![Output {
+                    resource: i,
+                    physical: i,
+                    tracked: true,
+                }],
+                draws: i == 0,
+                always: false,
+            })
+            .collect()
+    }
+
+    fn bytes(values: [u8; 3]) -> Vec<Vec<Vec<u8>>> {
+        values.iter().map(|&v| vec![vec![v]]).collect()
+    }
+
+    /// Decides a frame and records it as if it ran.
+    fn frame(keys: &[StepKey], state: &mut ChangeState, uniforms: [u8; 3]) -> Vec<bool> {
+        let tags = step_tags(keys, &bytes(uniforms), state.geometry_version, 3);
+        let own = own_reasons(keys, &tags, state, false);
+        let inputs: Vec<Vec<StepInput>> = keys
+            .iter()
+            .enumerate()
+            .map(|(i, k)| k.reads.iter().map(|&r| input(r, i - 1)).collect())
+            .collect();
+        let run = close_over(&own, &inputs, |_| false);
+        record(state, keys, &tags, &run);
+        run
+    }
+
+    #[test]
+    fn a_new_renderer_runs_everything_then_only_what_changed() {
+        let keys = chain();
+        let mut state = ChangeState::new(&[1, 1, 1], vec![None; 3]);
+        assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [true; 3]);
+        assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [false; 3]);
+        // The middle step's uniform changes: it and its reader run.
+        assert_eq!(frame(&keys, &mut state, [1, 2, 1]), [false, true, true]);
+        // Only the last one's.
+        assert_eq!(frame(&keys, &mut state, [1, 2, 3]), [false, false, true]);
+        // Geometry: the rasterising first step, and so everything after it.
+        state.geometry_version += 1;
+        assert_eq!(frame(&keys, &mut state, [1, 2, 3]), [true; 3]);
+    }
+
+    #[test]
+    fn contents_carried_from_another_renderer_skip_the_steps_that_wrote_them() {
+        let keys = chain();
+        let mut old = ChangeState::new(&[1, 1, 1], vec![None; 3]);
+        frame(&keys, &mut old, [1, 1, 1]);
+        // A new renderer of a plan whose last step differs (a view switch, say), with the
+        // first two textures given back and taken again.
+        let mut keys2 = chain();
+        keys2[2].fixed = 999;
+        let mut new = ChangeState::new(&[1, 1, 1], vec![old.content[0], old.content[1], None]);
+        assert_eq!(frame(&keys2, &mut new, [1, 1, 1]), [false, false, true]);
+        // Taken in swapped places, the records do not match: those steps run.
+        let mut swapped = ChangeState::new(&[1, 1, 1], vec![old.content[1], old.content[0], None]);
+        assert_eq!(frame(&keys, &mut swapped, [1, 1, 1]), [true; 3]);
+        // A texture that holds what its step would write, but from other uniforms, is stale.
+        let mut other = ChangeState::new(&[1, 1, 1], old.content.clone());
+        assert_eq!(frame(&keys, &mut other, [7, 1, 1]), [true; 3]);
+    }
+
+    #[test]
+    fn untracked_steps_compare_their_own_tag() {
+        // One step, its only output discarded: it runs when its tag changes.
+        let keys = vec![StepKey {
+            fixed: 1,
+            reads: vec![],
+            outputs: vec![Output {
+                resource: 0,
+                physical: 0,
+                tracked: false,
+            }],
+            draws: false,
+            always: false,
+        }];
+        let mut state = ChangeState::new(&[1], vec![None]);
+        let run = |state: &mut ChangeState, b: u8| {
+            let tags = step_tags(&keys, &[vec![vec![b]]], 0, 1);
+            let own = own_reasons(&keys, &tags, state, false);
+            record(state, &keys, &tags, &own);
+            own
+        };
+        assert_eq!(run(&mut state, 1), [true]);
+        assert_eq!(run(&mut state, 1), [false]);
+        assert_eq!(run(&mut state, 2), [true]);
+        assert_eq!(state.content[0], None, "a discarded output is not recorded");
+    }
+
+    #[test]
+    fn a_failed_frame_forgets_what_it_wrote() {
+        let keys = chain();
+        let mut state = ChangeState::new(&[1, 1, 1], vec![None; 3]);
+        frame(&keys, &mut state, [1, 1, 1]);
+        forget(&mut state, &keys, &[false, true, false]);
+        assert_eq!(state.content[1], None);
+        assert!(state.content[0].is_some() && state.content[2].is_some());
+        // Step 1 reruns; its reader's inputs are unchanged, but it follows its producer.
+        assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [false, true, true]);
+    }
+
+    #[test]
+    fn always_and_full_run_regardless() {
+        let mut keys = chain();
+        keys[1].always = true;
+        let mut state = ChangeState::new(&[1, 1, 1], vec![None; 3]);
+        frame(&keys, &mut state, [1, 1, 1]);
+        assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [false, true, true]);
+        let tags = step_tags(&keys, &bytes([1, 1, 1]), 0, 3);
+        assert_eq!(own_reasons(&keys, &tags, &state, true), [true; 3]);
     }
 }

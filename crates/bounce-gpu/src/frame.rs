@@ -1,9 +1,8 @@
 //! What the caller provides each frame: the camera, the light and the scene's bounds. The
 //! renderer derives the builtin blocks' fields from these and the plan's texture sizes.
 
-use crate::uniforms::UniformValue;
-use bounce_graph::{Builtin, LightKind, ParamValues};
-use glam::{Mat4, Vec2, Vec3, Vec4};
+use bounce_graph::{LightKind, ParamValues};
+use glam::{Mat4, Vec2, Vec3};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct CameraInput {
@@ -134,76 +133,4 @@ pub struct FrameSizes {
 pub struct LightSlot {
     pub light: Option<usize>,
     pub face: Option<usize>,
-}
-
-fn size_vec(size: (u32, u32)) -> Vec4 {
-    let (w, h) = (size.0.max(1) as f32, size.1.max(1) as f32);
-    Vec4::new(w, h, 1.0 / w, 1.0 / h)
-}
-
-/// The value of field `name` of builtin `builtin` this frame.
-pub fn builtin_value(
-    builtin: Builtin,
-    name: &str,
-    frame: &FrameInputs,
-    sizes: &FrameSizes,
-    slot: LightSlot,
-) -> Option<UniformValue> {
-    use UniformValue as U;
-    let diagonal = (frame.bounds_max - frame.bounds_min).length();
-    match builtin {
-        Builtin::Camera => {
-            let c = &frame.camera;
-            let view_proj = c.projection * c.view;
-            Some(match name {
-                "view_proj" => U::Mat4(view_proj),
-                "inv_view_proj" => U::Mat4(view_proj.inverse()),
-                "view" => U::Mat4(c.view),
-                "position" => U::Vec4(c.position.extend(1.0)),
-                "viewport" => U::Vec4(size_vec(sizes.output)),
-                "scene_diagonal" => U::F32(diagonal),
-                _ => return None,
-            })
-        }
-        Builtin::Light => {
-            let index = frame.light_index(slot.light);
-            let l = frame.lights.get(index)?;
-            let resolution = sizes.lights.get(&slot.light).copied().unwrap_or((1, 1));
-            let texel_area = l.texel_area(resolution);
-            let view_proj = match slot.face {
-                Some(face) => l.faces[face.min(5)],
-                None => l.view_proj,
-            };
-            let kind = match l.kind {
-                LightKind::Directional => 0,
-                LightKind::Spot => 1,
-                LightKind::Point => 2,
-            };
-            let tan_half = 0.5 * l.extent.x;
-            Some(match name {
-                "view_proj" => U::Mat4(view_proj),
-                "inv_view_proj" => U::Mat4(view_proj.inverse()),
-                "kind" => U::U32(kind),
-                "direction" => U::Vec4(l.direction_to_light.extend(0.0)),
-                "position" => U::Vec4(l.position.extend(1.0)),
-                "irradiance" => U::Vec4(l.irradiance().extend(0.0)),
-                "intensity" => U::Vec4(l.intensity().extend(0.0)),
-                "cone" => U::Vec4(Vec4::new(l.cone.x, l.cone.y, tan_half, 0.0)),
-                "near_far" => U::Vec4(l.near_far.extend(0.0).extend(0.0)),
-                "texel_flux" => U::Vec4(l.texel_flux(resolution).extend(0.0)),
-                "texel_area" => U::F32(texel_area),
-                "texel_size" => U::F32(texel_area.sqrt()),
-                "depth_range" => U::F32(l.depth_range),
-                "resolution" => U::Vec4(size_vec(resolution)),
-                _ => return None,
-            })
-        }
-        Builtin::View => Some(match name {
-            "bounds_min" => U::Vec4(frame.bounds_min.extend(1.0)),
-            "bounds_max" => U::Vec4(frame.bounds_max.extend(1.0)),
-            "output_size" => U::Vec4(size_vec(sizes.output)),
-            "mode" => U::U32(sizes.view_mode),
-            _ => return None,
-        }),
-    }
 }

@@ -69,7 +69,13 @@ pub fn material_layout(gpu: &Gpu) -> wgpu::BindGroupLayout {
 }
 
 impl SceneBuffers {
-    pub fn new(gpu: &Gpu, mesh: &Mesh, materials: &[Material]) -> SceneBuffers {
+    /// Uploads the scene; `material_layout` is the layout of group 1 its bind groups take.
+    pub fn new(
+        gpu: &Gpu,
+        mesh: &Mesh,
+        materials: &[Material],
+        material_layout: wgpu::BindGroupLayout,
+    ) -> SceneBuffers {
         let vertex = wgpu::BufferUsages::VERTEX;
         let attributes = [
             buffer(
@@ -87,7 +93,6 @@ impl SceneBuffers {
             bytemuck::cast_slice(&mesh.indices),
             wgpu::BufferUsages::INDEX,
         );
-        let material_layout = material_layout(gpu);
         let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("albedo map"),
             address_mode_u: wgpu::AddressMode::Repeat,

@@ -3,20 +3,29 @@
 //! It knows passes, textures, pipelines and the scene's geometry, not RSM: what a pass computes is
 //! in its WGSL, what it binds is in the pipeline file.
 
+pub mod allocate;
+mod bindings;
+pub mod builtins;
+pub mod cache;
 pub mod change;
 pub mod context;
+mod encode;
 pub mod error;
 pub mod executor;
 pub mod formats;
 pub mod frame;
 pub mod geometry;
 pub mod layout;
+mod pipelines;
 pub mod readback;
+mod realise;
+pub mod texture_pool;
 pub mod timing;
 pub mod uniforms;
 
+pub use cache::{CacheStats, GpuCache};
 pub use context::{Gpu, GpuOptions};
 pub use error::GpuError;
-pub use executor::{FrameReport, Renderer};
+pub use executor::{FrameReport, LateTimings, Renderer};
 pub use frame::{CameraInput, FrameInputs, LightInput};
 pub use readback::ImageF32;

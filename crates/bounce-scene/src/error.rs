@@ -106,8 +106,9 @@ pub enum SceneError {
 
     /// A light name that cannot become part of a pass or texture name.
     #[error(
-        "lights[{index}] ({kind} light): name {name:?} must be one or more of A-Z, a-z, 0-9 and _ \
-         (it becomes part of pass and texture names)"
+        "lights[{index}] ({} light): name {name:?} must be one or more of A-Z, a-z, 0-9 and _ \
+         (it becomes part of pass and texture names)",
+        kind.as_str()
     )]
     InvalidLightName {
         index: usize,

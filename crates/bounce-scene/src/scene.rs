@@ -89,7 +89,7 @@ impl Scene {
             .map(|(i, light)| {
                 light.validate().map_err(|e| SceneError::InvalidScene {
                     path: path.to_path_buf(),
-                    reason: format!("lights[{i}] ({} light): {e}", light.kind()),
+                    reason: format!("lights[{i}] ({} light): {e}", light.kind().as_str()),
                 })?;
                 Ok(light.normalised())
             })

@@ -1,7 +1,9 @@
 //! A pipeline, a scene and a device, ready to render frames.
 
 use anyhow::{Context, Result, bail};
-use bounce_gpu::{CameraInput, FrameInputs, FrameReport, Gpu, GpuOptions, LightInput, Renderer};
+use bounce_gpu::{
+    CameraInput, FrameInputs, FrameReport, Gpu, GpuCache, GpuOptions, LightInput, Renderer,
+};
 use bounce_graph::{CompileOptions, Graph, LightKind, ParamValues, Plan, SceneLight};
 use bounce_scene::{Light, Scene};
 use bounce_shader::PipelineShaders;
@@ -13,6 +15,8 @@ pub struct Session {
     pub graph: Arc<Graph>,
     pub shaders: PipelineShaders,
     pub scene: Scene,
+    /// GPU objects kept across plans: every renderer this session builds takes from it.
+    pub cache: GpuCache,
 }
 
 /// What to render: a view of the pipeline at a size, with parameter values.
@@ -42,6 +46,7 @@ impl Session {
             graph: Arc::new(graph),
             shaders,
             scene,
+            cache: GpuCache::new(),
         })
     }
 
@@ -97,23 +102,30 @@ impl Session {
         })
     }
 
-    /// Compiles, builds the GPU objects and renders one frame.
+    /// Compiles, builds the GPU objects (taking what it can from the session's cache) and
+    /// renders one frame.
     pub fn render(&self, request: &FrameRequest) -> Result<(Renderer, FrameReport)> {
+        let renderer = self.renderer(request)?;
+        let inputs = self.frame_inputs(request)?;
+        let report = renderer.render(&self.gpu, &inputs)?;
+        Ok((renderer, report))
+    }
+
+    /// Compiles and builds the GPU objects for `request`, from the session's cache.
+    pub fn renderer(&self, request: &FrameRequest) -> Result<Renderer> {
         if request.size.0 == 0 || request.size.1 == 0 {
             bail!("the output size must be at least 1x1");
         }
         let plan = self.compile(request)?;
-        let renderer = Renderer::new(
+        Ok(Renderer::with_cache(
             &self.gpu,
+            &self.cache,
             self.graph.clone(),
             &self.shaders,
             plan,
             &self.scene.mesh,
             &self.scene.materials,
-        )?;
-        let inputs = self.frame_inputs(request)?;
-        let report = renderer.render(&self.gpu, &inputs)?;
-        Ok((renderer, report))
+        )?)
     }
 }
 
@@ -122,16 +134,8 @@ pub fn scene_lights(scene: &Scene) -> Vec<SceneLight> {
     scene
         .light_instances()
         .into_iter()
-        .map(|l| SceneLight::new(&l.name, graph_kind(l.kind), l.indirect))
+        .map(|l| SceneLight::new(&l.name, l.kind, l.indirect))
         .collect()
-}
-
-fn graph_kind(kind: bounce_scene::LightKind) -> LightKind {
-    match kind {
-        bounce_scene::LightKind::Directional => LightKind::Directional,
-        bounce_scene::LightKind::Spot => LightKind::Spot,
-        bounce_scene::LightKind::Point => LightKind::Point,
-    }
 }
 
 /// Parses and resolves a pipeline for a scene with `lights` and validates its shaders with

@@ -3,8 +3,10 @@
 //! - [`controls`]: what the panel and mouse change (parameters, view, light, camera, render scale)
 //! - [`panel`]: the control panel, generated from the pipeline's `parameters` and `views`
 //! - [`scene_view`]: renders the scene only when something it depends on changed
-//! - [`watch`]: debounced file watching for hot reload; [`app`] swaps pipelines only when the
-//!   new one parsed, validated, compiled and rendered
+//! - [`app`]: the event loop; `viewer`: the state and one frame; `surface`, `ui`, `paint`: the
+//!   window's surface, the layout, painting; `reload`: hot reload, which swaps pipelines only
+//!   when the new one parsed, validated, compiled and rendered; `scripted`: the scripted mode
+//! - [`watch`]: debounced file watching for hot reload
 //! - [`screenshot`]: the whole window to PNG (scripted mode)
 //! - [`script`]: the scripted mode's window steps (resize, minimise, restore)
 
@@ -12,10 +14,16 @@ pub mod app;
 pub mod controls;
 pub mod fonts;
 pub mod light_controls;
+mod paint;
 pub mod panel;
+mod reload;
 pub mod scene_view;
 pub mod screenshot;
 pub mod script;
+mod scripted;
+mod surface;
+mod ui;
+mod viewer;
 pub mod watch;
 
 pub use app::{ViewerOptions, run};

@@ -34,6 +34,8 @@ pub struct SceneView {
     pub error: Option<String>,
     /// Frames that did GPU work for the scene.
     pub renders: u64,
+    /// The renderer's number of the frame `report` describes.
+    shown_frame: u64,
 }
 
 impl SceneView {
@@ -88,7 +90,7 @@ impl SceneView {
 
     /// Builds a renderer for `session`'s current pipeline and renders one frame with it; on
     /// success it replaces the current one (hot reload: the caller restores the old pipeline on
-    /// failure).
+    /// failure, and the next frame rebuilds it from the cache).
     pub fn try_fresh(
         &mut self,
         session: &Session,
@@ -100,11 +102,37 @@ impl SceneView {
             request: request.clone(),
             generation: self.generation + 1,
         };
-        self.render(session, &key, true, egui)?;
+        if let Err(e) = self.render(session, &key, true, egui) {
+            // The old renderer gave its textures back for the new one: the next frame builds
+            // the last good pipeline again (from the cache: no upload, no compile).
+            self.last = None;
+            return Err(e);
+        }
         self.generation += 1;
         self.last = Some(key);
         self.error = None;
         Ok(())
+    }
+
+    /// Merges the GPU times of the shown frame once the GPU has them (frames are not waited
+    /// for, so they arrive a frame or two late); returns whether they did.
+    pub fn poll_timings(&mut self, session: &Session) -> bool {
+        let (Some(renderer), Some(report)) = (&self.renderer, &mut self.report) else {
+            return false;
+        };
+        let mut updated = false;
+        while let Some(late) = renderer.late_timings(&session.gpu) {
+            if late.frame == self.shown_frame && late.steps == report.steps {
+                report.gpu_ms = Some(late.gpu_ms);
+                updated = true;
+            }
+        }
+        updated
+    }
+
+    /// Whether GPU times of a rendered frame are still to come.
+    pub fn timings_pending(&self) -> bool {
+        self.renderer.as_ref().is_some_and(|r| r.timings_pending())
     }
 
     fn render(
@@ -116,30 +144,27 @@ impl SceneView {
     ) -> Result<()> {
         let plan = session.compile(&key.request)?;
         let reuse = !rebuild && self.renderer.as_ref().is_some_and(|r| r.plan() == &plan);
-        let fresh = if reuse {
-            None
-        } else {
-            Some(Renderer::new(
+        if !reuse {
+            // Dropped first, so its textures (and the record of what they hold) go back to the
+            // cache for the new plan: what the new plan shares with the old one does not rerun.
+            self.renderer = None;
+            self.renderer = Some(Renderer::with_cache(
                 &session.gpu,
+                &session.cache,
                 session.graph.clone(),
                 &session.shaders,
                 plan,
                 &session.scene.mesh,
                 &session.scene.materials,
-            )?)
-        };
-        let renderer = match &fresh {
-            Some(r) => r,
-            None => self.renderer.as_ref().context("internal: no renderer")?,
-        };
-        let report = renderer.render(&session.gpu, &key.inputs)?;
+            )?);
+        }
+        let renderer = self.renderer.as_ref().context("internal: no renderer")?;
+        let report = renderer.render_async(&session.gpu, &key.inputs)?;
+        self.shown_frame = renderer.frames();
         let output = renderer
             .output_texture()
             .context("the plan has no output texture")?;
         show(&mut self.display, session, output, egui)?;
-        if let Some(r) = fresh {
-            self.renderer = Some(r);
-        }
         self.report = Some(report);
         self.renders += 1;
         Ok(())

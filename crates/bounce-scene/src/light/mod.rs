@@ -42,41 +42,9 @@ pub enum Light {
     Point(PointLight),
 }
 
-/// The kinds of light, for the compiler's per-light templates and for default names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum LightKind {
-    Directional,
-    Spot,
-    Point,
-}
-
-impl LightKind {
-    pub const ALL: [LightKind; 3] = [LightKind::Directional, LightKind::Spot, LightKind::Point];
-
-    /// `"directional"`, `"spot"`, `"point"`: the prefix of default light names.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            LightKind::Directional => "directional",
-            LightKind::Spot => "spot",
-            LightKind::Point => "point",
-        }
-    }
-
-    /// The scene-feature name the pipeline's conditions test for.
-    pub fn feature(self) -> &'static str {
-        match self {
-            LightKind::Directional => "directional_light",
-            LightKind::Spot => "spot_light",
-            LightKind::Point => "point_light",
-        }
-    }
-}
-
-impl std::fmt::Display for LightKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
+/// The kinds of light: the graph's type (its templates instantiate per kind), so scene, graph
+/// and GPU name a kind with one type.
+pub use bounce_graph::LightKind;
 
 /// The RON shape of a light: struct variants, `name` and `indirect` optional in each.
 #[derive(Serialize, Deserialize)]

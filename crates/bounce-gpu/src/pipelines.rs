@@ -1,0 +1,295 @@
+//! A planned pass made ready to encode: its bind groups and its pipeline, taken from the
+//! [`GpuCache`](crate::GpuCache) when an earlier plan made the same one.
+
+use crate::allocate::TextureViews;
+use crate::bindings::{UniformSlot, bind_groups, group0};
+use crate::cache::{ComputeKey, Inner, RenderKey};
+use crate::{Gpu, GpuError, formats};
+use bounce_graph::graph::PassKind;
+use bounce_graph::plan::{PlannedDispatch, PlannedStep};
+use bounce_graph::{Graph, Plan, RasterView, ResourceId};
+use bounce_shader::{FieldType, Shader};
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+
+pub(crate) enum Prepared {
+    Render {
+        pipeline: wgpu::RenderPipeline,
+        /// One per face: a point light's raster passes render the six layers of their targets,
+        /// each with its own Light block.
+        bind_groups: Vec<Option<wgpu::BindGroup>>,
+        /// Scene attribute index bound at each vertex buffer slot; `None` for fullscreen passes.
+        geometry: Option<Vec<usize>>,
+        material: bool,
+    },
+    Compute {
+        pipeline: wgpu::ComputePipeline,
+        bind_group: Option<wgpu::BindGroup>,
+        workgroups: [u32; 3],
+    },
+    Clear,
+}
+
+/// A prepared pass and what its outputs depend on besides uniforms and inputs.
+pub(crate) struct PreparedPass {
+    pub prepared: Prepared,
+    pub slots: Vec<UniformSlot>,
+    /// Hash of its pipeline, targets, dispatch, samplers and (if it draws) the scene's contents.
+    pub fixed: u64,
+    pub reads: Vec<ResourceId>,
+}
+
+/// `scene_key` names the scene's contents: a rasterising pass's outputs depend on them.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn prepare_pass(
+    gpu: &Gpu,
+    cache: &mut Inner,
+    graph: &Graph,
+    plan: &Plan,
+    step: &PlannedStep,
+    shader: &Shader,
+    views: &[TextureViews],
+    scene_key: u64,
+) -> Result<PreparedPass, GpuError> {
+    let PlannedStep::Pass {
+        pass,
+        targets,
+        depth,
+        bindings,
+        dispatch,
+    } = step
+    else {
+        return Ok(PreparedPass {
+            prepared: Prepared::Clear,
+            slots: Vec::new(),
+            fixed: 0,
+            reads: Vec::new(),
+        });
+    };
+    let node = &graph.passes[*pass];
+    let faces = match node.kind {
+        PassKind::Raster {
+            view: RasterView::Light(kind),
+            ..
+        } => kind.faces() as usize,
+        _ => 1,
+    };
+    let group = group0(graph, plan, node, bindings, shader)?;
+    let layout0 = cache.bind_group_layout(gpu, &group.entries)?;
+    let (bind_groups, slots) =
+        bind_groups(gpu, cache, &node.name, &group, &layout0.1, faces, views);
+    let material = shader
+        .bindings
+        .iter()
+        .any(|b| b.group == bounce_shader::contract::MATERIAL_GROUP);
+    let layout = cache.pipeline_layout(gpu, &layout0, material)?;
+    let label = shader.path.display().to_string();
+    let (module_id, module) = cache.module(gpu, &shader.source, &label)?;
+
+    // What the outputs depend on, beyond uniforms and inputs (module ids are cache-local, so the
+    // source itself is hashed: a recreated module of the same source keeps the outputs valid).
+    let mut fixed = DefaultHasher::new();
+    shader.source.hash(&mut fixed);
+    group.entries.hash(&mut fixed);
+    group.filters.hash(&mut fixed);
+    (faces, material).hash(&mut fixed);
+    for t in targets.iter().chain(depth.iter()) {
+        let desc = plan.texture(t.resource).map(|t| t.desc);
+        (desc, t.clear).hash(&mut fixed);
+        if let bounce_graph::graph::ResourceKind::Texture { clear: Some(c), .. } =
+            &graph.resources[t.resource].kind
+        {
+            c.map(f64::to_bits).hash(&mut fixed);
+        }
+    }
+
+    let prepared = match (&node.kind, dispatch) {
+        (PassKind::Compute { entry, .. }, Some(dispatch)) => {
+            let size = shader.workgroup_size(entry).unwrap_or([1, 1, 1]);
+            let workgroups = match *dispatch {
+                PlannedDispatch::Texels(w, h) => {
+                    [w.div_ceil(size[0].max(1)), h.div_ceil(size[1].max(1)), 1]
+                }
+                PlannedDispatch::Workgroups(x, y, z) => [x, y, z],
+            };
+            (entry, workgroups).hash(&mut fixed);
+            let key = ComputeKey {
+                module: module_id,
+                layout: layout.0,
+                entry: entry.clone(),
+            };
+            let pipeline = cache.compute_pipeline(key, || {
+                gpu.scoped(&format!("creating pass `{}`", node.name), || {
+                    gpu.device
+                        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                            label: Some(&node.name),
+                            layout: Some(&layout.1),
+                            module: &module,
+                            entry_point: Some(entry),
+                            compilation_options: Default::default(),
+                            cache: None,
+                        })
+                })
+            })?;
+            Prepared::Compute {
+                pipeline,
+                bind_group: bind_groups.into_iter().next().flatten(),
+                workgroups,
+            }
+        }
+        (
+            PassKind::Raster {
+                vertex, fragment, ..
+            }
+            | PassKind::Fullscreen { vertex, fragment },
+            _,
+        ) => {
+            let geometry = matches!(node.kind, PassKind::Raster { .. });
+            let inputs = if geometry {
+                shader.vertex_inputs(vertex)
+            } else {
+                Vec::new()
+            };
+            let colour_formats: Vec<wgpu::TextureFormat> = targets
+                .iter()
+                .map(|t| {
+                    plan.texture(t.resource)
+                        .map(|t| formats::texture_format(t.desc.format))
+                        .unwrap_or(wgpu::TextureFormat::Rgba8Unorm)
+                })
+                .collect();
+            let fragment = shader.entry_point(fragment).is_some().then_some(fragment);
+            let key = RenderKey {
+                module: module_id,
+                layout: layout.0,
+                vertex: vertex.clone(),
+                fragment: fragment.cloned(),
+                vertex_inputs: inputs
+                    .iter()
+                    .map(|(location, ty)| (*location, *ty == FieldType::Vec2))
+                    .collect(),
+                colour_formats,
+                depth: depth.is_some(),
+            };
+            (
+                &key.vertex,
+                &key.fragment,
+                &key.vertex_inputs,
+                &key.colour_formats,
+                key.depth,
+            )
+                .hash(&mut fixed);
+            if geometry {
+                scene_key.hash(&mut fixed);
+            }
+            let pipeline = cache.render_pipeline(key.clone(), || {
+                gpu.scoped(&format!("creating pass `{}`", node.name), || {
+                    create_render_pipeline(gpu, &node.name, &key, &layout.1, &module)
+                })
+            })?;
+            Prepared::Render {
+                pipeline,
+                bind_groups,
+                geometry: geometry.then(|| {
+                    inputs
+                        .iter()
+                        .map(|(location, _)| *location as usize)
+                        .collect()
+                }),
+                material,
+            }
+        }
+        (PassKind::Compute { .. }, None) => {
+            return Err(GpuError::Input(format!(
+                "compute pass `{}` has no dispatch size",
+                node.name
+            )));
+        }
+    };
+    Ok(PreparedPass {
+        prepared,
+        slots,
+        fixed: fixed.finish(),
+        reads: group.reads,
+    })
+}
+
+fn create_render_pipeline(
+    gpu: &Gpu,
+    name: &str,
+    key: &RenderKey,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+) -> wgpu::RenderPipeline {
+    let attributes: Vec<[wgpu::VertexAttribute; 1]> = key
+        .vertex_inputs
+        .iter()
+        .map(|&(location, two)| {
+            [wgpu::VertexAttribute {
+                format: if two {
+                    wgpu::VertexFormat::Float32x2
+                } else {
+                    wgpu::VertexFormat::Float32x3
+                },
+                offset: 0,
+                shader_location: location,
+            }]
+        })
+        .collect();
+    let buffers: Vec<Option<wgpu::VertexBufferLayout>> = key
+        .vertex_inputs
+        .iter()
+        .zip(&attributes)
+        .map(|(&(_, two), attrs)| {
+            Some(wgpu::VertexBufferLayout {
+                array_stride: if two { 8 } else { 12 },
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: attrs,
+            })
+        })
+        .collect();
+    let colour_targets: Vec<Option<wgpu::ColorTargetState>> = key
+        .colour_formats
+        .iter()
+        .map(|&format| {
+            Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })
+        })
+        .collect();
+    gpu.device
+        .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(name),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module,
+                entry_point: Some(&key.vertex),
+                compilation_options: Default::default(),
+                buffers: &buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                // Two-sided: shaders face normals towards the viewer or the light.
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: key.depth.then(|| wgpu::DepthStencilState {
+                format: wgpu::TextureFormat::Depth32Float,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: key.fragment.as_ref().map(|entry| wgpu::FragmentState {
+                module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                targets: &colour_targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+}

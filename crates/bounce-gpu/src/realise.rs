@@ -1,0 +1,223 @@
+//! Realising a plan: its physical textures taken from the cache's pool (or allocated), each
+//! step's bind groups, uniform buffers and pipeline, and what each step's outputs depend on.
+
+use crate::allocate::{TextureViews, allocate_texture, check_sizes};
+use crate::bindings::UniformSlot;
+use crate::cache::GpuCache;
+use crate::change::{Output, StepKey};
+use crate::geometry::SceneBuffers;
+use crate::pipelines::{Prepared, prepare_pass};
+use crate::texture_pool::Leased;
+use crate::{Gpu, GpuError, formats};
+use bounce_graph::graph::PassKind;
+use bounce_graph::plan::PlannedStep;
+use bounce_graph::{Graph, Plan, RasterView};
+use bounce_scene::{Material, Mesh};
+use bounce_shader::PipelineShaders;
+use std::collections::BTreeMap;
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+
+/// A plan's GPU objects, ready for a renderer.
+pub(crate) struct Realised {
+    pub generation: u64,
+    /// By physical texture, with the record of what each holds (`None`: unknown).
+    pub textures: Vec<Leased>,
+    pub content: Vec<Option<u64>>,
+    pub views: Vec<TextureViews>,
+    pub scene: Arc<SceneBuffers>,
+    pub steps: Vec<Prepared>,
+    pub uniforms: Vec<Vec<UniformSlot>>,
+    pub keys: Vec<StepKey>,
+}
+
+/// Builds what `plan` needs, taking what fits from `cache`. On failure the textures already
+/// taken go back.
+pub(crate) fn realise(
+    gpu: &Gpu,
+    cache: &GpuCache,
+    graph: &Graph,
+    shaders: &PipelineShaders,
+    plan: &Plan,
+    mesh: &Mesh,
+    materials: &[Material],
+) -> Result<Realised, GpuError> {
+    check_sizes(gpu, graph, plan)?;
+    let mut inner = cache.lock();
+    let generation = inner.begin_plan();
+    let carry = inner.carry_contents;
+    let mut textures: Vec<Leased> = Vec::with_capacity(plan.physical.len());
+    let mut content = Vec::with_capacity(plan.physical.len());
+    let mut failure = None;
+    for p in &plan.physical {
+        let names: Vec<&str> = p
+            .residents
+            .iter()
+            .map(|&r| graph.resources[r].name.as_str())
+            .collect();
+        let names = names.join(", ");
+        let key = (p.desc, formats::texture_usage(p.usage));
+        if let Some((leased, held)) = inner.textures.take(&key, &names) {
+            inner.stats.textures_reused += 1;
+            content.push(if carry { held } else { None });
+            textures.push(Leased { names, ..leased });
+            continue;
+        }
+        match allocate_texture(gpu, &p.desc, key.1, &names) {
+            Ok(texture) => {
+                inner.stats.textures_created += 1;
+                let views = gpu.scoped("creating the plan's texture views", || {
+                    TextureViews::new(&texture, p.desc.layers)
+                });
+                match views {
+                    Ok(views) => {
+                        content.push(None);
+                        textures.push(Leased {
+                            key,
+                            texture,
+                            views,
+                            names,
+                        });
+                    }
+                    Err(e) => {
+                        failure = Some(e);
+                        break;
+                    }
+                }
+            }
+            Err(e) => {
+                failure = Some(e);
+                break;
+            }
+        }
+    }
+    if let Some(e) = failure {
+        for (t, c) in textures.into_iter().zip(content) {
+            inner.textures.give(t, c, generation);
+        }
+        return Err(e);
+    }
+    let views: Vec<TextureViews> = textures.iter().map(|t| t.views.clone()).collect();
+    let prepared = (|| {
+        let (scene_key, scene) = inner.scene(gpu, mesh, materials)?;
+        let mut steps = Vec::new();
+        let mut uniforms = Vec::new();
+        let mut keys = Vec::new();
+        for (i, step) in plan.steps.iter().enumerate() {
+            let always = plan.dependencies.get(i).is_some_and(|d| d.always());
+            let track = |resource, physical: usize, discard: bool| Output {
+                resource,
+                physical,
+                tracked: !discard && plan.physical[physical].residents.len() == 1,
+            };
+            match step {
+                PlannedStep::Clear {
+                    resource, physical, ..
+                } => {
+                    let mut h = std::collections::hash_map::DefaultHasher::new();
+                    ("clear", plan.physical[*physical].desc).hash(&mut h);
+                    steps.push(Prepared::Clear);
+                    uniforms.push(Vec::new());
+                    keys.push(StepKey {
+                        fixed: h.finish(),
+                        reads: Vec::new(),
+                        outputs: vec![track(*resource, *physical, false)],
+                        draws: false,
+                        always,
+                    });
+                }
+                PlannedStep::Pass {
+                    pass,
+                    targets,
+                    depth,
+                    ..
+                } => {
+                    let name = &graph.passes[*pass].name;
+                    let shader = &shaders.by_pass[*pass];
+                    let p = gpu.scoped(&format!("creating pass `{name}`"), || {
+                        prepare_pass(
+                            gpu, &mut inner, graph, plan, step, shader, &views, scene_key,
+                        )
+                    })??;
+                    let draws = matches!(
+                        p.prepared,
+                        Prepared::Render {
+                            geometry: Some(_),
+                            ..
+                        }
+                    );
+                    keys.push(StepKey {
+                        fixed: p.fixed,
+                        reads: p.reads,
+                        outputs: targets
+                            .iter()
+                            .chain(depth.iter())
+                            .map(|t| track(t.resource, t.physical, t.discard))
+                            .collect(),
+                        draws,
+                        always,
+                    });
+                    steps.push(p.prepared);
+                    uniforms.push(p.slots);
+                }
+            }
+        }
+        Ok::<_, GpuError>((scene, steps, uniforms, keys))
+    })();
+    let (scene, steps, uniforms, keys) = match prepared {
+        Ok(parts) => parts,
+        Err(e) => {
+            for (t, c) in textures.into_iter().zip(content) {
+                inner.textures.give(t, c, generation);
+            }
+            return Err(e);
+        }
+    };
+    drop(inner);
+    cache.trim();
+    Ok(Realised {
+        generation,
+        textures,
+        content,
+        views,
+        scene,
+        steps,
+        uniforms,
+        keys,
+    })
+}
+
+/// The resolution of each light's maps: the targets of its light-view raster passes, keyed like
+/// the Light blocks (`None` for passes outside templates).
+pub(crate) fn light_resolutions(graph: &Graph, plan: &Plan) -> BTreeMap<Option<usize>, (u32, u32)> {
+    let mut out = BTreeMap::new();
+    for step in &plan.steps {
+        let PlannedStep::Pass {
+            pass,
+            targets,
+            depth,
+            ..
+        } = step
+        else {
+            continue;
+        };
+        let node = &graph.passes[*pass];
+        if !matches!(
+            node.kind,
+            PassKind::Raster {
+                view: RasterView::Light(_),
+                ..
+            }
+        ) {
+            continue;
+        }
+        let size = depth
+            .or_else(|| targets.first().copied())
+            .and_then(|t| plan.texture(t.resource))
+            .map(|t| (t.desc.width, t.desc.height));
+        if let Some(size) = size {
+            out.entry(node.light).or_insert(size);
+        }
+    }
+    out
+}

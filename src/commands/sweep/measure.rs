@@ -1,0 +1,332 @@
+//! One sweep point: its frames timed (alternately with the same frame without indirect light),
+//! and its errors against the CPU references of its output size.
+
+use super::grid::Point;
+use super::reference;
+use super::report::Row;
+use super::stats::Spread;
+use super::{SweepArgs, describe};
+use anyhow::{Context as _, Result, bail};
+use bounce::session::{FrameRequest, Session};
+use bounce_gpu::{ImageF32, Renderer};
+use bounce_graph::ParamValues;
+use bounce_reference::{GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler, is_geometry};
+use indicatif::ProgressBar;
+use std::collections::HashMap;
+use std::collections::hash_map::Entry;
+
+fn image4(image: ImageF32) -> Image4 {
+    Image4 {
+        width: image.width,
+        height: image.height,
+        data: image.data,
+    }
+}
+
+/// What every point at one output size is compared with.
+pub struct SizeReference {
+    gbuffer: GBuffer,
+    pixels: Vec<usize>,
+    /// `whole` at the reference RSM resolution, at `pixels`.
+    whole: Vec<[f64; 3]>,
+    /// The direct light with the reference RSM resolution's shadow map.
+    direct: Image4,
+    geometry: usize,
+}
+
+pub struct Sweep<'a> {
+    /// The pipeline has `rsm.enabled`: each point is timed against the frame without RSM.
+    pub has_rsm_switch: bool,
+    pub session: &'a Session,
+    pub args: &'a SweepArgs,
+    pub base: ParamValues,
+    pub has_interp: bool,
+    pub indirect_view: String,
+    pub recompute_view: Option<String>,
+    pub indirect_passes: Vec<String>,
+    pub strength: f32,
+    pub clamp_k: f32,
+    /// The RSM of each resolution, as the reference reads it (flux in W), and its light space.
+    pub maps: HashMap<u32, (Rsm, LightSpace)>,
+}
+
+impl Sweep<'_> {
+    fn radius(point: &Point) -> f32 {
+        (point.radius * f64::from(point.rsm)) as f32
+    }
+
+    fn request(&self, point: &Point) -> Result<FrameRequest> {
+        let decls = &self.session.graph.loaded.pipeline.parameters;
+        let mut params = self.base.clone();
+        let mut sets = vec![
+            format!("rsm.size={}", point.rsm),
+            format!("rsm.vpl_count={}", point.vpl.max(1)),
+            format!("rsm.radius={}", Self::radius(point)),
+            format!("rsm.sampler={}", point.sampler.name()),
+        ];
+        if self.has_interp {
+            sets.push(format!("interp.enabled={}", point.interp));
+        }
+        for s in &sets {
+            params
+                .set_assignment(decls, s)
+                .with_context(|| format!("sweep point {}: {s}", describe(point)))?;
+        }
+        Ok(FrameRequest {
+            view: None,
+            size: point.size,
+            params,
+            // Every texture stays readable after the frame (the errors need several of them).
+            keep_all: true,
+        })
+    }
+
+    fn read(&self, renderer: &Renderer, name: &str) -> Result<Image4> {
+        Ok(image4(renderer.read(&self.session.gpu, name)?))
+    }
+
+    /// Reads the RSM of a frame rendered at resolution `res` into the reference's units.
+    fn read_maps(&mut self, renderer: &Renderer, request: &FrameRequest, res: u32) -> Result<()> {
+        if self.maps.contains_key(&res) {
+            return Ok(());
+        }
+        let inputs = self.session.frame_inputs(request)?;
+        let Some(light) = inputs.lights.first().cloned() else {
+            bail!("the scene has no directional light: nothing to gather");
+        };
+        // The RSM stores reflectance only; the reference multiplies the texel flux back
+        // (shaders/rsm.wgsl).
+        let Some(name) = renderer.graph().lights.first().map(|l| l.name.clone()) else {
+            bail!("the scene has no light: nothing to gather");
+        };
+        let rsm = Rsm {
+            flux: self.read(renderer, &format!("rsm.{name}.flux"))?,
+            normal: self.read(renderer, &format!("rsm.{name}.normal"))?,
+            position: self.read(renderer, &format!("rsm.{name}.position"))?,
+        };
+        let space = LightSpace {
+            view_projection: light.view_proj,
+            texel_area: light.texel_area((res, res)),
+            texel_flux: light.texel_flux((res, res)),
+        };
+        self.maps.insert(res, (rsm, space));
+        Ok(())
+    }
+
+    fn gather_params(&self, sampler: Sampler, radius: f32) -> GatherParams {
+        GatherParams {
+            sampler,
+            vpl_count: 0,
+            radius_texels: radius,
+            strength: self.strength,
+            clamp_k: self.clamp_k,
+        }
+    }
+
+    /// Renders the reference frame of an output size (the finest RSM) and computes `whole`.
+    fn size_reference(&mut self, size: (u32, u32), ref_rsm: u32) -> Result<SizeReference> {
+        let point = Point {
+            size,
+            rsm: ref_rsm,
+            radius: 0.01,
+            sampler: Sampler::Paper,
+            vpl: 1,
+            interp: false,
+        };
+        let request = self.request(&point)?;
+        let (renderer, _) = self.session.render(&request)?;
+        let gbuffer = GBuffer {
+            albedo: self.read(&renderer, "gbuffer.albedo")?,
+            normal: self.read(&renderer, "gbuffer.normal")?,
+            position: self.read(&renderer, "gbuffer.position")?,
+        };
+        let direct = self.read(&renderer, "direct")?;
+        self.read_maps(&renderer, &request, ref_rsm)?;
+        let pixels = reference::choose_pixels(&gbuffer.position, self.args.ref_pixels);
+        if pixels.is_empty() {
+            bail!("at {}x{} no pixel sees geometry", size.0, size.1);
+        }
+        let geometry = gbuffer
+            .position
+            .data
+            .iter()
+            .filter(|p| is_geometry(p[3]))
+            .count();
+        let (rsm, light) = &self.maps[&ref_rsm];
+        let whole = reference::radiance_at(
+            &gbuffer,
+            rsm,
+            light,
+            &self.gather_params(Sampler::Whole, 0.0),
+            &pixels,
+        )?;
+        Ok(SizeReference {
+            gbuffer,
+            pixels,
+            whole,
+            direct,
+            geometry,
+        })
+    }
+}
+
+type FullKey = ((u32, u32), u32, u64);
+
+/// The frame without indirect light of an (output size, RSM resolution), ready to render.
+type Baseline = (((u32, u32), u32), Renderer, bounce_gpu::FrameInputs);
+
+/// What later points reuse: each output size's references, `full` per (size, RSM, radius), and
+/// the frame without indirect light of the last (size, RSM).
+#[derive(Default)]
+pub struct Memo {
+    sizes: HashMap<(u32, u32), SizeReference>,
+    fulls: HashMap<FullKey, Vec<[f64; 3]>>,
+    baseline: Option<Baseline>,
+}
+
+impl Sweep<'_> {
+    /// Renders, times and compares one point.
+    pub fn point(
+        &mut self,
+        point: &Point,
+        memo: &mut Memo,
+        ref_rsm: u32,
+        progress: &ProgressBar,
+    ) -> Result<Row> {
+        let session = self.session;
+        if let Entry::Vacant(slot) = memo.sizes.entry(point.size) {
+            progress.set_message(format!(
+                "reference at {}x{} (whole, RSM {ref_rsm}²)",
+                point.size.0, point.size.1
+            ));
+            slot.insert(self.size_reference(point.size, ref_rsm)?);
+            progress.set_message(describe(point));
+        }
+        // The same frame without indirect light (no RSM pass, no gather), rendered in turn with
+        // the point's frames: each repetition's wall-clock difference is measured under the same
+        // load on the machine, and their median is the wall-clock cost of the indirect light.
+        let key = (point.size, point.rsm);
+        if self.has_rsm_switch && memo.baseline.as_ref().is_none_or(|(k, _, _)| *k != key) {
+            let mut request = self.request(point)?;
+            request.keep_all = false;
+            request.params.set_assignment(
+                &session.graph.loaded.pipeline.parameters,
+                "rsm.enabled=false",
+            )?;
+            let (renderer, _) = session.render(&request)?;
+            let inputs = session.frame_inputs(&request)?;
+            memo.baseline = Some((key, renderer, inputs));
+        }
+        let request = self.request(point)?;
+        let (renderer, _) = session.render(&request)?;
+        let inputs = session.frame_inputs(&request)?;
+        let (mut reports, mut base_ms, mut diffs) = (Vec::new(), Vec::new(), Vec::new());
+        for rep in 0..(self.args.warmup + self.args.reps) {
+            // Full frames: the sweep times whole frames, which change-driven execution would
+            // skip for an unchanged scene.
+            let report = renderer.render_full(&session.gpu, &inputs)?;
+            let base = match &memo.baseline {
+                Some((_, r, i)) => r.render_full(&session.gpu, i)?.wall_ms,
+                None => f64::NAN,
+            };
+            if rep >= self.args.warmup {
+                base_ms.push(base);
+                diffs.push(report.wall_ms - base);
+                reports.push(report);
+            }
+        }
+
+        let baseline_wall_ms = Spread::of(&base_ms).median;
+        let indirect_wall_ms = Spread::of(&diffs).median;
+        let timed = &reports[..];
+        let names = &timed[0].steps;
+        let gpu: Vec<&Vec<f64>> = timed.iter().filter_map(|r| r.gpu_ms.as_ref()).collect();
+        let sum_of = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> {
+            gpu.iter()
+                .map(|t| {
+                    names
+                        .iter()
+                        .zip(t.iter())
+                        .filter(|(n, _)| keep(n))
+                        .map(|(_, ms)| ms)
+                        .sum()
+                })
+                .collect()
+        };
+        // A per-light pass counts under its template name (`indirect.sun` is `indirect`).
+        let is_indirect = |n: &str| {
+            self.indirect_passes.iter().any(|p| {
+                n == p
+                    || n.strip_prefix(p.as_str())
+                        .is_some_and(|r| r.starts_with('.'))
+            })
+        };
+        let indirect_ms = Spread::of(&sum_of(&is_indirect));
+        let frame_gpu_ms = Spread::of(&sum_of(&|_| true)).median;
+        let frame_wall_ms = Spread::of(&timed.iter().map(|r| r.wall_ms).collect::<Vec<_>>());
+        let steps: Vec<(String, f64)> = names
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| is_indirect(n))
+            .map(|(i, n)| {
+                let per: Vec<f64> = gpu.iter().filter_map(|t| t.get(i).copied()).collect();
+                (n.clone(), Spread::of(&per).median)
+            })
+            .collect();
+
+        let indirect = self.read(&renderer, &self.indirect_view)?;
+        let direct = self.read(&renderer, "direct")?;
+        self.read_maps(&renderer, &request, point.rsm)?;
+        let sref = &memo.sizes[&point.size];
+        let radius = Sweep::radius(point);
+        let key = (point.size, point.rsm, point.radius.to_bits());
+        if let Entry::Vacant(slot) = memo.fulls.entry(key) {
+            let (rsm, light) = &self.maps[&point.rsm];
+            slot.insert(reference::radiance_at(
+                &sref.gbuffer,
+                rsm,
+                light,
+                &self.gather_params(Sampler::Full, radius),
+                &sref.pixels,
+            )?);
+        }
+        let recomputed = match (&self.recompute_view, point.interp) {
+            (Some(view), true) => {
+                let mask = self.read(&renderer, view)?;
+                let count = mask.data.iter().filter(|p| is_geometry(p[3])).count();
+                Some(count as f64 / sref.geometry.max(1) as f64)
+            }
+            _ => None,
+        };
+        let errors = reference::errors(
+            &sref.pixels,
+            &indirect,
+            &direct,
+            &memo.fulls[&key],
+            &sref.whole,
+            &sref.direct,
+        );
+        let row = Row {
+            point: point.clone(),
+            radius_texels: radius,
+            factor: self.base.int("interp.factor").unwrap_or(1).max(1) as u32,
+            warmup: self.args.warmup,
+            reps: self.args.reps,
+            indirect_ms,
+            frame_gpu_ms,
+            indirect_wall_ms,
+            baseline_wall_ms,
+            frame_wall_ms,
+            recomputed,
+            err_indirect_full: errors.indirect_full,
+            err_final_full: errors.final_full,
+            err_indirect_whole: errors.indirect_whole,
+            err_final_whole: errors.final_whole,
+            ref_pixels: sref.pixels.len(),
+            pareto_indirect: false,
+            pareto_final: false,
+            steps,
+        };
+        Ok(row)
+    }
+}

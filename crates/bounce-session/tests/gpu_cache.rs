@@ -1,0 +1,140 @@
+//! GPU objects across plans: a plan change takes pipelines, the scene's buffers and textures
+//! from the session's cache, and with contents carried it reruns only the steps whose inputs
+//! changed, with the image a fresh renderer makes.
+
+use bounce_gpu::{GpuOptions, ImageF32, Renderer};
+use bounce_session::session::{FrameRequest, Session};
+use std::path::Path;
+
+fn session() -> Option<Session> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let scene = bounce_scene::Scene::load(&root.join("assets/scenes/cornell_box.ron"))
+        .expect("the shipped scene loads");
+    match Session::new(
+        &root.join("pipelines/rsm.ron"),
+        scene,
+        &GpuOptions::default(),
+    ) {
+        Ok(s) => Some(s),
+        Err(e) => {
+            assert!(
+                std::env::var_os("BOUNCE_REQUIRE_GPU").is_none(),
+                "no GPU: {e:#}"
+            );
+            eprintln!("SKIPPED: no GPU ({e:#})");
+            None
+        }
+    }
+}
+
+fn request(s: &Session, view: &str, sets: &[&str]) -> FrameRequest {
+    let mut params = s.default_params();
+    for set in sets {
+        params
+            .set_assignment(&s.graph.loaded.pipeline.parameters, set)
+            .expect("a valid assignment");
+    }
+    FrameRequest {
+        view: Some(view.to_owned()),
+        size: (96, 64),
+        params,
+        keep_all: false,
+    }
+}
+
+/// The output of `request` from a renderer with objects of its own.
+fn fresh_output(s: &Session, request: &FrameRequest) -> ImageF32 {
+    let plan = s.compile(request).expect("compiles");
+    let r = Renderer::new(
+        &s.gpu,
+        s.graph.clone(),
+        &s.shaders,
+        plan,
+        &s.scene.mesh,
+        &s.scene.materials,
+    )
+    .expect("builds");
+    r.render(&s.gpu, &s.frame_inputs(request).expect("inputs"))
+        .expect("renders");
+    read_output(s, &r)
+}
+
+fn read_output(s: &Session, r: &Renderer) -> ImageF32 {
+    let name = &r.graph().resources[r.plan().output].name;
+    r.read(&s.gpu, name).expect("the output reads back")
+}
+
+/// Renders `request` through the session's cache; returns the steps run and the output.
+fn cached(s: &Session, request: &FrameRequest) -> (Vec<String>, ImageF32) {
+    let (r, report) = s.render(request).expect("renders");
+    (report.steps, read_output(s, &r))
+}
+
+#[test]
+fn a_plan_change_reruns_only_what_it_changed_with_a_fresh_renderers_image() {
+    let Some(s) = session() else { return };
+    s.cache.set_carry_contents(true);
+    let final_view = request(&s, "final", &[]);
+    let (first, _) = cached(&s, &final_view);
+    assert!(first.iter().any(|n| n == "gbuffer"), "{first:?}");
+    let after_first = s.cache.stats();
+    assert_eq!(after_first.scenes_uploaded, 1);
+
+    // A view switch: the G-buffer the old plan wrote is still there.
+    let albedo = request(&s, "albedo", &[]);
+    let (steps, image) = cached(&s, &albedo);
+    assert_eq!(steps, ["display"], "the albedo view after the final one");
+    assert_eq!(image, fresh_output(&s, &albedo));
+
+    // And back: every texture of the final plan is still in the pool with its contents.
+    let (steps, image) = cached(&s, &final_view);
+    assert_eq!(steps, ["display"], "the final view after the albedo one");
+    assert_eq!(image, fresh_output(&s, &final_view));
+
+    // RSM off: the G-buffer, the shadow map and the direct light stay.
+    let off = request(&s, "final", &["rsm.enabled=false"]);
+    let (steps, image) = cached(&s, &off);
+    for kept in ["gbuffer", "shadow.sun", "direct.sun"] {
+        assert!(!steps.iter().any(|n| n == kept), "{kept} reran: {steps:?}");
+    }
+    assert!(steps.iter().any(|n| n == "composite"), "{steps:?}");
+    assert_eq!(image, fresh_output(&s, &off));
+
+    // A new RSM size: the light's maps and what reads them rerun, not the G-buffer.
+    let bigger = request(&s, "final", &["rsm.size=128"]);
+    let (steps, image) = cached(&s, &bigger);
+    assert!(!steps.iter().any(|n| n == "gbuffer"), "{steps:?}");
+    assert!(steps.iter().any(|n| n == "rsm.sun"), "{steps:?}");
+    assert_eq!(image, fresh_output(&s, &bigger));
+
+    let stats = s.cache.stats();
+    assert_eq!(stats.scenes_uploaded, 1, "the scene is uploaded once");
+    assert!(
+        stats.pipelines_reused > 0 && stats.textures_reused > 0,
+        "{stats:?}"
+    );
+}
+
+#[test]
+fn without_carried_contents_a_new_renderer_runs_every_step() {
+    let Some(s) = session() else { return };
+    let final_view = request(&s, "final", &[]);
+    let (first, _) = cached(&s, &final_view);
+    let (again, image) = cached(&s, &final_view);
+    assert_eq!(again, first, "objects are reused, contents are not trusted");
+    assert_eq!(image, fresh_output(&s, &final_view));
+    assert!(s.cache.stats().textures_reused > 0);
+}
+
+#[test]
+fn two_live_renderers_never_share_a_texture() {
+    let Some(s) = session() else { return };
+    s.cache.set_carry_contents(true);
+    let a = request(&s, "final", &[]);
+    let b = request(&s, "final", &["display.exposure=3"]);
+    let (ra, _) = s.render(&a).expect("renders");
+    let (rb, _) = s.render(&b).expect("renders");
+    // Both alive: `b` got textures of its own, so `a`'s output is still `a`'s.
+    assert_eq!(read_output(&s, &ra), fresh_output(&s, &a));
+    assert_ne!(read_output(&s, &ra), read_output(&s, &rb));
+}

@@ -50,6 +50,9 @@ pub struct LateTimings {
     pub gpu_ms: Vec<f64>,
 }
 
+/// Frames submitted, and the step names of each frame whose timings are not read yet.
+type FrameLog = (u64, VecDeque<(u64, Vec<String>)>);
+
 pub struct Renderer {
     graph: Arc<Graph>,
     plan: Plan,
@@ -69,7 +72,7 @@ pub struct Renderer {
     /// stays `&self`: callers hold the renderer by reference while they read textures back.
     change: Mutex<ChangeState>,
     /// Frames submitted, and the step names of those whose timings are not read yet.
-    frames: Mutex<(u64, VecDeque<(u64, Vec<String>)>)>,
+    frames: Mutex<FrameLog>,
 }
 
 impl Renderer {
@@ -326,7 +329,7 @@ impl Renderer {
         };
         if wait && let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
             return failed(
-                &mut *state,
+                &mut state,
                 GpuError::Validation {
                     context: "waiting for the frame".to_owned(),
                     message: e.to_string(),
@@ -340,7 +343,7 @@ impl Renderer {
         };
         if let Some(e) = error {
             return failed(
-                &mut *state,
+                &mut state,
                 GpuError::Validation {
                     context: "rendering the frame".to_owned(),
                     message: e.to_string(),
@@ -348,7 +351,7 @@ impl Renderer {
             );
         }
         if let Err(e) = gpu.take_uncaptured("rendering the frame") {
-            return failed(&mut *state, e);
+            return failed(&mut state, e);
         }
         record(&mut state, &self.keys, &tags, &run);
         state.force_full = false;

@@ -126,16 +126,18 @@ mod tests {
     use bounce_graph::{CompileOptions, LightKind, SceneLight};
     use std::path::Path;
 
-    /// A device that renders to 8-bit colour and depth only, the way a downlevel backend
-    /// refuses float render targets.
-    struct NoFloatTargets;
+    /// A device that cannot render to 32-bit float colour, as wgpu's OpenGL backend on a Mesa
+    /// core-profile context (no `GL_*_color_buffer_float` in its extension list).
+    struct NoFloat32Targets;
 
-    impl FormatSupport for NoFloatTargets {
+    impl FormatSupport for NoFloat32Targets {
         fn allowed_usages(&self, format: wgpu::TextureFormat) -> wgpu::TextureUsages {
             let all = wgpu::TextureUsages::all();
             match format {
-                wgpu::TextureFormat::Rgba8Unorm | wgpu::TextureFormat::Depth32Float => all,
-                _ => all - wgpu::TextureUsages::RENDER_ATTACHMENT,
+                wgpu::TextureFormat::Rgba32Float | wgpu::TextureFormat::R32Float => {
+                    all - wgpu::TextureUsages::RENDER_ATTACHMENT
+                }
+                _ => all,
             }
         }
         fn device_name(&self) -> String {
@@ -173,11 +175,9 @@ mod tests {
     #[test]
     fn an_unsupported_render_target_names_the_texture_format_usage_device_and_way_out() {
         let (graph, plan) = seed_plan();
-        let err = check_plan(&NoFloatTargets, &graph, &plan).expect_err("float render targets");
+        let err = check_plan(&NoFloat32Targets, &graph, &plan).expect_err("float render targets");
         let text = err.to_string();
-        // The G-buffer is the first pass, and its position target is the first float one.
         for part in [
-            "`gbuffer.position`",
             "rgba32float",
             "render target",
             "test device (Gl)",
@@ -186,6 +186,14 @@ mod tests {
         ] {
             assert!(text.contains(part), "`{part}` missing from: {text}");
         }
+        // The texture it names is one the plan renders to (or clears) in rgba32float.
+        let named = text.split('`').nth(1).expect("a texture name in backticks");
+        let id = graph.resource_id(named).expect("the name of a resource of the plan");
+        let texture = plan.texture(id).expect("a texture of the plan");
+        assert_eq!(texture.desc.format, bounce_graph::Format::Rgba32Float, "{text}");
+        let physical = plan.physical_of(id).expect("allocated");
+        let usage = plan.physical[physical].usage;
+        assert!(usage.render_target || usage.cleared, "{text}");
     }
 
     #[test]

@@ -2,10 +2,10 @@
 //! pipelines/rsm.ron and the Cornell box runs exactly the passes whose dependencies changed, and
 //! every frame's image equals a from-scratch render of the same state by a new renderer.
 
+use crate::common::{read, request, session};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameReport, Renderer};
 use bounce_scene::Light;
-use crate::common::{read, request, session};
 
 const PIPELINE: &str = "pipelines/rsm.ron";
 const SCENE: &str = "assets/scenes/cornell_box.ron";

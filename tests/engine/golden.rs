@@ -2,8 +2,8 @@
 //! tolerance. Regenerate after an intended change with `BOUNCE_UPDATE_GOLDEN=1 cargo test --test golden`
 //! and look at the new images before committing them.
 
-use bounce_reference::{Image4, mean_rgb, relative_rmse};
 use crate::common::{image4, read, repo, request, session};
+use bounce_reference::{Image4, mean_rgb, relative_rmse};
 
 const SIZE: (u32, u32) = (160, 120);
 

@@ -5,10 +5,10 @@
 //! raster, the flux split (the RSM stores `rho`, the gather multiplies by `E_L * A_t` per channel),
 //! the 1/pi of the Lambertian emitter and the receiver's rho/pi.
 
+use crate::common::receiver::{floor_and_receiver, receiver_irradiance};
 use bounce_reference::square_irradiance;
 use bounce_scene::glam::Vec3;
 use bounce_scene::{DirectionalLight, Light, Scene};
-use crate::common::receiver::{floor_and_receiver, receiver_irradiance};
 
 const HALF_SIDE: f32 = 1.0;
 const FLOOR_ALBEDO: f32 = 0.5;

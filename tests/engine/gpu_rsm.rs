@@ -1,11 +1,11 @@
 //! The seed's RSM pipeline on the GPU (lavapipe in CI), checked against the CPU reference.
 
+use crate::common::{image4, read, request, session};
 use bounce_graph::plan::PlannedStep;
 use bounce_reference::{
     GBuffer, GatherParams, LightSpace, Rsm, Sampler, gather, geometry_mask, max_relative_error,
     mean_rgb, relative_rmse,
 };
-use crate::common::{image4, read, request, session};
 
 const SIZE: (u32, u32) = (160, 120);
 const PIPELINE: &str = "pipelines/rsm.ron";

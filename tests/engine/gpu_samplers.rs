@@ -2,13 +2,13 @@
 //! reference on the very textures the GPU read, also on the interpolation's low-res grid, and
 //! converging towards `full` as the count grows (paper does not: its bias).
 
+use crate::common::{image4, read, request, session};
 use bounce::session::Session;
 use bounce_gpu::Renderer;
 use bounce_reference::{
     GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler, gather, geometry_mask,
     max_relative_error, relative_rmse,
 };
-use crate::common::{image4, read, request, session};
 
 const SCENE: &str = "assets/scenes/cornell_box.ron";
 

@@ -7,9 +7,9 @@
 //!   energy it removes is measured against the unclamped whole-RSM sum on GPU read-backs, and no
 //!   corner pixel may be brighter than a stated multiple of its neighbourhood.
 
+use crate::hard_common::*;
 use bounce_reference::{GatherParams, Gatherer, Image4, LightSpace, Rsm, Sampler};
 use bounce_scene::glam::{Mat4, Vec3};
-use crate::hard_common::*;
 
 /// The six faces of the unit cube `[0, 1]^3`: origin, two edges, inward normal.
 const FACES: [(Vec3, Vec3, Vec3, Vec3); 6] = [

@@ -5,9 +5,9 @@
 //! A broken mesh that the loader repairs must render the very image of the clean mesh it
 //! repairs to; every frame is checked for NaN/Inf and against the bounds of `hard_common`.
 
+use crate::hard_common::*;
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Camera, Scene};
-use crate::hard_common::*;
 
 const SIZE: (u32, u32) = (64, 48);
 const SETS: &[&str] = &["rsm.sampler=full", "rsm.size=64", "rsm.radius=12"];

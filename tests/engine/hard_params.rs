@@ -6,9 +6,9 @@
 //! factor, a radius covering the map is the whole-RSM sum, irradiance scales every image) that
 //! consequence is asserted to f32 precision.
 
+use crate::hard_common::*;
 use bounce_reference::{GatherParams, Sampler, max_relative_error};
 use bounce_scene::glam::Vec3;
-use crate::hard_common::*;
 
 const SIZE: (u32, u32) = (64, 48);
 

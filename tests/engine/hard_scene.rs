@@ -4,9 +4,9 @@
 //! reference exists (the CPU gather on the same textures, the analytic direct light, the same scene
 //! at another scale) the frame must match it.
 
+use crate::hard_common::*;
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Camera, Orbit, Scene};
-use crate::hard_common::*;
 
 const SIZE: (u32, u32) = (80, 60);
 

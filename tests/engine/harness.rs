@@ -25,10 +25,14 @@ pub struct Test {
 /// that runs, with the same adapter choice as the tests' sessions (`WGPU_BACKEND` included).
 fn gpu_missing() -> &'static Option<String> {
     static MISSING: OnceLock<Option<String>> = OnceLock::new();
-    MISSING.get_or_init(|| match bounce_gpu::Gpu::new(&bounce_gpu::GpuOptions::default()) {
-        Ok(_) => None,
-        Err(e) => Some(format!("no GPU adapter ({e}); BOUNCE_REQUIRE_GPU=1 fails instead")),
-    })
+    MISSING.get_or_init(
+        || match bounce_gpu::Gpu::new(&bounce_gpu::GpuOptions::default()) {
+            Ok(_) => None,
+            Err(e) => Some(format!(
+                "no GPU adapter ({e}); BOUNCE_REQUIRE_GPU=1 fails instead"
+            )),
+        },
+    )
 }
 
 fn gpu_required() -> bool {

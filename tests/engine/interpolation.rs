@@ -3,9 +3,9 @@
 //! and give exactly the full-resolution gather, the recompute fraction is monotonic in the
 //! thresholds, and the interpolated image stays close to the full one.
 
+use crate::common::{image4, read, request, session};
 use bounce_gpu::FrameReport;
 use bounce_reference::{Image4, geometry_mask, mean_rgb, relative_rmse};
-use crate::common::{image4, read, request, session};
 
 const PIPELINE: &str = "pipelines/rsm_interpolated.ron";
 const SCENE: &str = "assets/scenes/cornell_box.ron";

@@ -2,6 +2,8 @@
 //! all three kinds; point-light seams; a spot-lit plane's indirect irradiance against the CPU's
 //! numerical integration (bounce_reference::spot_plane).
 
+use crate::common::receiver::{floor_and_receiver, receiver_irradiance};
+use crate::common::{read, request, session};
 use bounce::session::Session;
 use bounce_gpu::ImageF32;
 use bounce_reference::{
@@ -9,8 +11,6 @@ use bounce_reference::{
 };
 use bounce_scene::glam::{DVec3, Vec3};
 use bounce_scene::{Light, PointLight, Scene, SpotLight, cube_face_uv, spot_falloff};
-use crate::common::receiver::{floor_and_receiver, receiver_irradiance};
-use crate::common::{read, request, session};
 
 const PIPELINE: &str = "pipelines/rsm.ron";
 const SPOT: &str = "assets/scenes/cornell_box_spot.ron";

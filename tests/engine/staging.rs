@@ -174,7 +174,6 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-
 /// The command of issue 11: `bounce render --scene x.obj --view indirect --out x.exr` renders the
 /// staged scene (the same indirect light, to f32 rounding, as the Session test above measures on
 /// the floor) and the floor in it is lit.

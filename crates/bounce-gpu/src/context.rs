@@ -47,8 +47,8 @@ impl Gpu {
         let adapter = choose_adapter(&instance, options, surface)?;
         // The adapter's own format capabilities, where it has them, so a format it supports beyond
         // WebGPU's guarantees can be used (and `support::check_plan` sees what wgpu validates).
-        let wanted =
-            wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
+        let wanted = wgpu::Features::TIMESTAMP_QUERY
+            | wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
         let features = adapter.features() & wanted;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("bounce"),
@@ -170,12 +170,15 @@ fn choose_adapter(
             device_rank(info.device_type),
         )
     });
-    adapters.into_iter().next().ok_or_else(|| GpuError::NoAdapter {
-        reason: match &options.backend {
-            Some(name) => format!("none on the `{name}` backend"),
-            None => "none on any backend".to_owned(),
-        },
-    })
+    adapters
+        .into_iter()
+        .next()
+        .ok_or_else(|| GpuError::NoAdapter {
+            reason: match &options.backend {
+                Some(name) => format!("none on the `{name}` backend"),
+                None => "none on any backend".to_owned(),
+            },
+        })
 }
 
 /// Hardware first: a discrete GPU, an integrated one, a virtual one, then a CPU rasteriser.

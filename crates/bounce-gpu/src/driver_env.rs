@@ -64,7 +64,10 @@ mod tests {
         let second = private_runtime_dir().expect("the same directory again");
         assert_eq!(first, second);
         use std::os::unix::fs::PermissionsExt;
-        let mode = std::fs::metadata(&first).expect("exists").permissions().mode();
+        let mode = std::fs::metadata(&first)
+            .expect("exists")
+            .permissions()
+            .mode();
         assert_eq!(mode & 0o777, 0o700, "{}", first.display());
     }
 }

@@ -36,9 +36,7 @@ pub enum GpuError {
     OutOfMemory { context: String, message: String },
     /// A texture's format cannot serve a usage the plan gives it on this device; found before
     /// anything is allocated.
-    #[error(
-        "texture `{resource}` is {format}, which {device} cannot use as a {usage}; {way_out}"
-    )]
+    #[error("texture `{resource}` is {format}, which {device} cannot use as a {usage}; {way_out}")]
     UnsupportedFormat {
         resource: String,
         format: String,

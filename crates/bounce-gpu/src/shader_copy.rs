@@ -109,7 +109,11 @@ pub fn copy(
     let shape = shape(width, height, layers);
     let depth = source.format().is_depth_stencil_format();
     let (format, wgsl_format, texel) = if depth {
-        (wgpu::TextureFormat::R32Float, "r32float", "vec4<f32>(v.r, 0.0, 0.0, 1.0)")
+        (
+            wgpu::TextureFormat::R32Float,
+            "r32float",
+            "vec4<f32>(v.r, 0.0, 0.0, 1.0)",
+        )
     } else {
         (wgpu::TextureFormat::Rgba32Float, "rgba32float", "v")
     };

@@ -188,9 +188,15 @@ mod tests {
         }
         // The texture it names is one the plan renders to (or clears) in rgba32float.
         let named = text.split('`').nth(1).expect("a texture name in backticks");
-        let id = graph.resource_id(named).expect("the name of a resource of the plan");
+        let id = graph
+            .resource_id(named)
+            .expect("the name of a resource of the plan");
         let texture = plan.texture(id).expect("a texture of the plan");
-        assert_eq!(texture.desc.format, bounce_graph::Format::Rgba32Float, "{text}");
+        assert_eq!(
+            texture.desc.format,
+            bounce_graph::Format::Rgba32Float,
+            "{text}"
+        );
         let physical = plan.physical_of(id).expect("allocated");
         let usage = plan.physical[physical].usage;
         assert!(usage.render_target || usage.cleared, "{text}");

@@ -10,14 +10,14 @@
 //! Every partial sum is its own resource (`direct@direct.sun`), so the graph stays single-writer,
 //! the order follows from the reads, and pooling is free to ping-pong the partial sums.
 
+use crate::LightKind;
 use crate::graph::{AbsentTemplate, SceneLight};
 use crate::provenance::Section;
 use crate::template_checks::{check_template, set_instance_view};
 use crate::{
-    Dispatch, Fallback, GraphError, KIND_PLACEHOLDER, LIGHT_PLACEHOLDER, LoadedPipeline, OrderedMap, PREVIOUS_SUFFIX,
-    Pass, Pipeline, Resource, Size,
+    Dispatch, Fallback, GraphError, KIND_PLACEHOLDER, LIGHT_PLACEHOLDER, LoadedPipeline,
+    OrderedMap, PREVIOUS_SUFFIX, Pass, Pipeline, Resource, Size,
 };
-use crate::LightKind;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// A pipeline with its templates instantiated.

@@ -28,6 +28,7 @@ pub mod parameter;
 pub mod params;
 pub mod patch;
 pub mod plan;
+mod plan_dump;
 pub mod pool;
 pub mod provenance;
 pub mod resolve;

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The whole test suite. Installs what the tests need where it is missing (Debian, as root):
-# Mesa's lavapipe, a Vulkan device on the CPU, so the GPU tests run on any machine, and Xvfb,
+# Mesa's lavapipe, a Vulkan device on the CPU, and llvmpipe for OpenGL (EGL), so the GPU tests
+# run on any machine on both backends, and Xvfb,
 # the X server the viewer tests start when DISPLAY is unset.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 missing=()
-for pkg in mesa-vulkan-drivers xvfb; do
+for pkg in mesa-vulkan-drivers libegl-mesa0 libgl1-mesa-dri xvfb; do
     dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -23,3 +24,7 @@ if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
 fi
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+# The GPU tests of correctness (render, goldens, GPU = CPU reference, NaN/Inf scans,
+# change-driven frames: the `[core]` kind of tests/engine) again on llvmpipe through OpenGL,
+# the adapter a machine without a Vulkan driver renders on.
+WGPU_BACKEND=gl cargo test --test engine -- '[core]'

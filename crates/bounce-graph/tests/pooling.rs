@@ -214,7 +214,11 @@ fn the_rsm_pipeline_pools_the_gbuffer_position_into_hdr() {
     let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
     assert_eq!(p.bytes_unpooled() - p.bytes_pooled(), 2 * 1280 * 720 * 16);
     // 79.84 MiB with a 256² shadow map; the directional one is 2048² (`shadow.size_directional`).
-    assert!((mib(p.bytes_pooled()) - 95.59).abs() < 0.01, "{}", mib(p.bytes_pooled()));
+    assert!(
+        (mib(p.bytes_pooled()) - 95.59).abs() < 0.01,
+        "{}",
+        mib(p.bytes_pooled())
+    );
 }
 
 #[test]

@@ -44,10 +44,11 @@ fn trial(test: Test) -> Trial {
     let module = test.module.split_once("::").map_or(test.module, |(_, m)| m);
     let name = format!("{module}::{}", test.name);
     let trial = Trial::ignorable_test(name, move || {
-        if test.kind != Kind::Cpu && !gpu_required() {
-            if let Some(reason) = gpu_missing() {
-                return Ok(Completion::ignored_with(reason));
-            }
+        if test.kind != Kind::Cpu
+            && !gpu_required()
+            && let Some(reason) = gpu_missing()
+        {
+            return Ok(Completion::ignored_with(reason));
         }
         // A panic is a failure; libtest-mimic catches it and reports its message.
         (test.run)();

@@ -28,6 +28,7 @@ mod harness;
 mod common;
 mod hard_common;
 
+mod backends;
 mod change_driven;
 mod cli;
 mod golden;
@@ -51,6 +52,7 @@ mod viewer;
 
 fn main() -> std::process::ExitCode {
     let modules = [
+        backends::trials(),
         change_driven::trials(),
         cli::trials(),
         golden::trials(),

@@ -30,11 +30,10 @@ pub unsafe fn prepare() {
     }
     if std::env::var_os("XDG_RUNTIME_DIR").is_none()
         && std::env::var_os("WAYLAND_DISPLAY").is_none()
+        && let Some(dir) = private_runtime_dir()
     {
-        if let Some(dir) = private_runtime_dir() {
-            // SAFETY: the caller guarantees that this is the only thread.
-            unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir) };
-        }
+        // SAFETY: the caller guarantees that this is the only thread.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir) };
     }
 }
 

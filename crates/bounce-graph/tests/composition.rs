@@ -570,20 +570,20 @@ fn the_shipped_pipelines_extend_rsm() {
     );
 }
 
-/// The README's example of a user pipeline: `rsm.ron` and one more pass.
-const README_EXAMPLE: &str = r#"Pipeline(
-    extends: "rsm.ron",
-    resources: { "tinted": Texture(format: Rgba32Float, size: Output(1.0)) },
-    insert: [(after: "composite", passes: [
-        Compute(name: "tint", shader: "../shaders/tint.wgsl", dispatch: PerTexel("tinted"),
-            writes: ["tinted"], bind: { "src": "hdr", "dst": "tinted" }),
-    ])],
-    replace: (views: { "final": (resource: "tinted", mode: Radiance, label: "Final") }),
-)"#;
+/// The README's example of a user pipeline (`rsm.ron` and one more pass), read from README.md
+/// so that the two cannot drift apart: the lines of its `ron` block from its first comment on.
+fn readme_example() -> String {
+    let readme = common::text("README.md");
+    let start = readme
+        .find("// pipelines/tinted.ron")
+        .expect("README.md shows pipelines/tinted.ron");
+    let end = readme[start..].find("```").expect("the block ends");
+    readme[start..start + end].to_owned()
+}
 
 #[test]
 fn the_readme_example_adds_one_pass_to_rsm() {
-    let source = SourceFile::new("pipelines/tinted.ron", README_EXAMPLE);
+    let source = SourceFile::new("pipelines/tinted.ron", readme_example());
     let loaded = common::parse(source).unwrap_or_else(|e| panic!("{e}"));
     let g = resolve(&loaded, &common::sun()).unwrap_or_else(|e| panic!("{e}"));
     let p = plan(&g, None, &[]);
@@ -594,5 +594,6 @@ fn the_readme_example_adds_one_pass_to_rsm() {
         "{order:?}"
     );
     let dump = p.dump(&g);
-    assert!(dump.contains("from: pipelines/tinted.ron:5"), "{dump}");
+    // Line 6 of the block: its comment, `Pipeline(`, `extends`, `resources`, `insert`, the pass.
+    assert!(dump.contains("from: pipelines/tinted.ron:6"), "{dump}");
 }

@@ -1,5 +1,5 @@
 //! Golden images of the default scene (final, direct, indirect), compared with a relative
-//! tolerance. Regenerate after an intended change with `BOUNCE_UPDATE_GOLDEN=1 cargo test --test golden`
+//! tolerance. Regenerate after an intended change with `BOUNCE_UPDATE_GOLDEN=1 cargo test --test engine -- golden::`
 //! and look at the new images before committing them.
 
 use crate::common::{image4, read, repo, request, session};

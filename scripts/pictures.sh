@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Renders every picture of README.md and docs/ with the command written under it, into
+# docs/images/. Needs a built `bounce` (BOUNCE=path, default target/release/bounce), ImageMagick's
+# `montage` for the tiled pictures, and Xvfb for the viewer's screenshot. Look at each one after.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bounce="${BOUNCE:-target/release/bounce}"
+out=docs/images
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+# README: the default render.
+"$bounce" render --out "$out/bounce.png"
+
+# docs/cli.md: the debug views, three rows of three (the last tile empty).
+views=(albedo normal position rsm-flux rsm-normal rsm-position direct indirect)
+for v in "${views[@]}"; do
+    exposure=()
+    [ "$v" = indirect ] && exposure=(--set display.exposure=5)
+    "$bounce" render --size 320x180 --view "$v" "${exposure[@]}" --out "$tmp/$v.png"
+done
+tiles=()
+for v in "${views[@]}"; do tiles+=("$tmp/$v.png"); done
+montage "${tiles[@]}" -tile 3x -geometry +2+2 -background black "$out/debug_views.png"
+
+# docs/rendering.md: the spot- and point-lit box, final, direct, and indirect at +4 EV.
+for kind in spot point; do
+    scene="assets/scenes/cornell_box_$kind.ron"
+    "$bounce" render --scene "$scene" --size 400x300 --out "$tmp/$kind-final.png"
+    "$bounce" render --scene "$scene" --size 400x300 --view direct --out "$tmp/$kind-direct.png"
+    "$bounce" render --scene "$scene" --size 400x300 --view indirect --set display.exposure=5 \
+        --out "$tmp/$kind-indirect.png"
+    montage "$tmp/$kind-final.png" "$tmp/$kind-direct.png" "$tmp/$kind-indirect.png" -tile 3x \
+        -geometry +2+2 -background black "$out/lights_$kind.png"
+done
+
+# docs/staging.md: the Stanford bunny on the default floor (where the shared models are).
+bunny=../shared/data/models/stanford-bunny.obj
+if [ -f "$bunny" ]; then
+    "$bounce" render --scene "$bunny" --size 640x360 --out "$out/staged_bunny.png"
+fi
+
+# docs/cli.md: the viewer under a virtual X server.
+if [ -z "${DISPLAY:-}" ]; then
+    Xvfb :97 -screen 0 1280x1200x24 >/dev/null 2>&1 &
+    xvfb=$!
+    trap 'kill $xvfb 2>/dev/null; rm -rf "$tmp"' EXIT
+    export DISPLAY=:97
+    sleep 1
+fi
+"$bounce" view --size 1280x1200 --frames 4 --screenshot "$out/viewer.png" --no-watch
+echo "wrote the pictures in $out; look at each one"

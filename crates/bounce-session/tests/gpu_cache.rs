@@ -91,12 +91,20 @@ fn a_plan_change_reruns_only_what_it_changed_with_a_fresh_renderers_image() {
     assert_eq!(steps, ["display"], "the final view after the albedo one");
     assert_eq!(image, fresh_output(&s, &final_view));
 
-    // RSM off: the G-buffer, the shadow map and the direct light stay.
+    // RSM off: the G-buffer stays. The shadow map and the direct light rerun once: the Light
+    // block's map fields (texel_flux, texel_area, resolution) are the RSM's while an RSM is
+    // planned and the shadow map's once none is (`realise::light_resolutions`), and every shader
+    // declares the whole block (shaders/lib/light.wgsl), so their uniform bytes change.
     let off = request(&s, "final", &["rsm.enabled=false"]);
     let (steps, image) = cached(&s, &off);
-    for kept in ["gbuffer", "shadow.sun", "direct.sun"] {
-        assert!(!steps.iter().any(|n| n == kept), "{kept} reran: {steps:?}");
-    }
+    assert!(
+        !steps.iter().any(|n| n == "gbuffer"),
+        "gbuffer reran: {steps:?}"
+    );
+    assert!(
+        !steps.iter().any(|n| n == "rsm.sun"),
+        "rsm.sun ran: {steps:?}"
+    );
     assert!(steps.iter().any(|n| n == "composite"), "{steps:?}");
     assert_eq!(image, fresh_output(&s, &off));
 

@@ -304,7 +304,9 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
         return;
     };
     ui.label(format!(
-        "scene frame {:.1} ms (wall clock, submit to completion)",
+        // The viewer does not wait for the GPU (Renderer::render_async): this is the CPU's share,
+        // and the GPU's times per pass below arrive a frame or two late.
+        "scene frame {:.1} ms to encode and submit (GPU times below)",
         report.wall_ms
     ));
     ui.label(pass_counts(report));

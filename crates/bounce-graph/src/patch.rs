@@ -33,11 +33,11 @@ pub(crate) fn apply_patch(pass: &mut Pass, patch: &PassPatch) -> Result<(), Stri
             if patch.depth.is_some() {
                 *depth = patch.depth.clone();
             }
-            if patch.entry.is_some() {
-                return not_here("entry");
-            }
-            if patch.dispatch.is_some() {
-                return not_here("dispatch");
+            if let Some(f) = first_given(&[
+                ("entry", patch.entry.is_some()),
+                ("dispatch", patch.dispatch.is_some()),
+            ]) {
+                return not_here(f);
             }
         }
         Pass::Fullscreen {
@@ -45,15 +45,13 @@ pub(crate) fn apply_patch(pass: &mut Pass, patch: &PassPatch) -> Result<(), Stri
         } => {
             set(vertex, &patch.vertex);
             set(fragment, &patch.fragment);
-            for (f, given) in [
+            if let Some(f) = first_given(&[
                 ("view", patch.view.is_some()),
                 ("depth", patch.depth.is_some()),
                 ("entry", patch.entry.is_some()),
                 ("dispatch", patch.dispatch.is_some()),
-            ] {
-                if given {
-                    return not_here(f);
-                }
+            ]) {
+                return not_here(f);
             }
         }
         Pass::Compute {
@@ -61,15 +59,13 @@ pub(crate) fn apply_patch(pass: &mut Pass, patch: &PassPatch) -> Result<(), Stri
         } => {
             set(entry, &patch.entry);
             set(dispatch, &patch.dispatch);
-            for (f, given) in [
+            if let Some(f) = first_given(&[
                 ("view", patch.view.is_some()),
                 ("depth", patch.depth.is_some()),
                 ("vertex", patch.vertex.is_some()),
                 ("fragment", patch.fragment.is_some()),
-            ] {
-                if given {
-                    return not_here(f);
-                }
+            ]) {
+                return not_here(f);
             }
         }
     }
@@ -136,4 +132,9 @@ fn set<T: Clone>(field: &mut T, value: &Option<T>) {
     if let Some(v) = value {
         *field = v.clone();
     }
+}
+
+/// The first of the named fields a patch gives, in this order.
+fn first_given<'a>(fields: &[(&'a str, bool)]) -> Option<&'a str> {
+    fields.iter().find(|(_, given)| *given).map(|(f, _)| *f)
 }

@@ -27,6 +27,7 @@ pub mod ordered_map;
 pub mod parameter;
 pub mod params;
 pub mod patch;
+pub mod paths;
 pub mod plan;
 mod plan_dump;
 pub mod pool;

@@ -2,8 +2,9 @@
 //! files it extends, and compose them ([`crate::compose`]).
 
 use crate::compose::{Composed, apply};
+use crate::paths;
 use crate::{GraphError, GraphErrors, LineCol, Pipeline, PipelineFile, Provenance, SourceFile};
-use std::path::{Component, Path, PathBuf};
+use std::path::Path;
 
 /// A composed pipeline together with the text of every file it came from (for error locations).
 #[derive(Debug, Clone)]
@@ -63,8 +64,8 @@ pub fn parse_with(source: SourceFile, read: ReadFile<'_>) -> Result<LoadedPipeli
         let Some(extends) = extends else { break };
         let (including, _) = &chain[chain.len() - 1];
         let location = including.locate_after_field("extends", &extends);
-        let path = normalize(&including.dir().join(&extends));
-        let identity = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| normalize(p));
+        let path = paths::clean(&including.dir().join(&extends));
+        let identity = paths::identity;
         if let Some(first) = chain
             .iter()
             .position(|(f, _)| identity(&f.path) == identity(&path))
@@ -120,23 +121,6 @@ fn parse_file(source: &SourceFile) -> Result<PipelineFile, GraphError> {
         })
 }
 
-/// `a/b/../c` is `a/c`, so that a file reached through `..` is named as a user would name it.
-fn normalize(path: &Path) -> PathBuf {
-    let mut out = PathBuf::new();
-    for c in path.components() {
-        match c {
-            Component::CurDir => {}
-            Component::ParentDir
-                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
-            {
-                out.pop();
-            }
-            other => out.push(other),
-        }
-    }
-    out
-}
-
 /// Prefixes every relative shader path with `dir` (the base's folder seen from the including
 /// file), in the pipeline's passes and its templates'.
 fn rebase_shaders(pipeline: &mut Pipeline, dir: &Path) {
@@ -154,7 +138,9 @@ fn rebase_shaders(pipeline: &mut Pipeline, dir: &Path) {
         | crate::Pass::Fullscreen { shader, .. }
         | crate::Pass::Compute { shader, .. }) = pass;
         if Path::new(shader.as_str()).is_relative() {
-            *shader = normalize(&dir.join(shader.as_str())).display().to_string();
+            *shader = paths::clean(&dir.join(shader.as_str()))
+                .display()
+                .to_string();
         }
     }
 }
@@ -179,17 +165,5 @@ mod tests {
         );
         let text = parse(src).expect_err("duplicate").to_string();
         assert!(text.contains("`a` is declared twice"), "{text}");
-    }
-
-    #[test]
-    fn paths_through_parent_folders_are_normalised() {
-        assert_eq!(
-            normalize(Path::new("pipelines/user/../rsm.ron")),
-            Path::new("pipelines/rsm.ron")
-        );
-        assert_eq!(
-            normalize(Path::new("../a/./b.ron")),
-            Path::new("../a/b.ron")
-        );
     }
 }

@@ -15,9 +15,10 @@
 //! ones expand to nothing), so diamond imports are fine; an import cycle and a missing file are
 //! errors at the directive's file:line:col.
 
+use bounce_graph::paths::{clean, identity};
 use std::fmt;
 use std::ops::Range;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// One file of a composition, with its original text.
@@ -181,28 +182,6 @@ fn directive(line: &str) -> Directive<'_> {
         return Directive::Malformed(quote);
     }
     Directive::Import(path, quote)
-}
-
-/// `a/./b/../c` -> `a/c`, without touching the file system (for the paths shown in messages).
-fn clean(path: &Path) -> PathBuf {
-    let mut out = PathBuf::new();
-    for c in path.components() {
-        match c {
-            Component::CurDir => {}
-            Component::ParentDir
-                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
-            {
-                out.pop();
-            }
-            other => out.push(other),
-        }
-    }
-    out
-}
-
-/// The identity of a file: two spellings of one file are one module.
-fn identity(path: &Path) -> PathBuf {
-    std::fs::canonicalize(path).unwrap_or_else(|_| clean(path))
 }
 
 struct Composer<'l> {

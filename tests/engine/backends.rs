@@ -3,15 +3,9 @@
 //! format the way the plan needs. These spawn the binary, so each run sees exactly the environment
 //! it sets (the driver reads it at start).
 
-use std::path::{Path, PathBuf};
+use crate::common::{scratch, stderr};
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bounce-backends-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
-}
 
 /// `bounce render --size 320x180 --out DIR/out.png ARGS` with `env` set and `XDG_RUNTIME_DIR` and
 /// `WGPU_BACKEND` removed, as in a root shell of a fresh machine.
@@ -28,10 +22,6 @@ fn render(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
         command.env(k, v);
     }
     command.output().expect("bounce runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// The mean of the PNG's colour channels, 0..255.

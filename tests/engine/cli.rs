@@ -2,6 +2,7 @@
 //! `graph` on good and bad arguments. A failure is a non-zero exit with the reason on the first
 //! line of stderr, never a panic.
 
+use crate::common::stderr;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -15,10 +16,6 @@ fn bounce(args: &[&str]) -> Output {
 
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Exit status 1 (not clap's 2 for usage, not 101 for a panic) and no panic message.

@@ -6,15 +6,9 @@
 //! nothing. The `--set` and file errors come before the device is opened, so they hold on a
 //! machine without a GPU; the few checks that need one skip like the GPU tests do.
 
-use std::path::{Path, PathBuf};
+use crate::common::{scratch, stderr};
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bounce-hard-cli-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
-}
 
 /// `bounce render` with `args`, at 32x24 into `dir/out.png` unless `args` say otherwise.
 fn render(dir: &Path, args: &[&str]) -> Output {
@@ -32,10 +26,6 @@ fn render(dir: &Path, args: &[&str]) -> Output {
         .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .output()
         .expect("bounce runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Status 1, every `culprit` on stderr, no panic, no output file.

@@ -2,19 +2,9 @@
 //! a missing texture, an unknown view, a zero size. One clear error naming the culprit, exit
 //! status 1, no panic — and nothing written.
 
+use crate::common::scratch;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-/// A fresh folder for this test's files.
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "bounce-render-errors-{}-{test}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
-}
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);

@@ -1,15 +1,8 @@
 //! `bounce render` writing files: the README's main job produces a picture, and `--out x.exr`
 //! holds the view's linear values (the indirect radiance), finite and not black.
 
-use std::path::PathBuf;
+use crate::common::scratch;
 use std::process::{Command, Output};
-
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bounce-render-out-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
-}
 
 fn render(args: &[&str], out: &std::path::Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_bounce"))

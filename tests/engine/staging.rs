@@ -4,10 +4,11 @@
 //! The CPU half of staging (where the floor, camera and light go) is unit-tested in
 //! `crates/bounce-scene/src/stage_tests.rs`.
 
+use crate::common::{scratch, stderr};
 use bounce::session::Session;
 use bounce_gpu::GpuOptions;
 use bounce_scene::{Scene, Stage, Staging, UpAxis};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 const BLOCK: &str = "tests/fixtures/staging/red_block.obj";
@@ -161,17 +162,6 @@ fn bounce(args: &[&str], dir: &Path) -> Output {
         .env("XDG_RUNTIME_DIR", dir)
         .output()
         .expect("bounce runs")
-}
-
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bounce-staging-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch folder");
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// The command of issue 11: `bounce render --scene x.obj --view indirect --out x.exr` renders the

@@ -1,15 +1,8 @@
 //! `bounce sweep` on a tiny grid: the CSV has the promised columns and one row per point with
 //! sane values, and the Markdown report and the PNG plot are written.
 
-use std::path::PathBuf;
+use crate::common::scratch;
 use std::process::{Command, Output};
-
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bounce-sweep-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
-}
 
 fn bounce(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_bounce"))

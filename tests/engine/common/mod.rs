@@ -9,6 +9,22 @@ use bounce_gpu::{GpuOptions, ImageF32, Renderer};
 use bounce_reference::Image4;
 use std::path::{Path, PathBuf};
 
+/// An empty folder of its own for one test: unique in this run (the tests of every module share
+/// one process and run in parallel), named after `test` for whoever looks at it.
+pub fn scratch(test: &str) -> PathBuf {
+    static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("bounce-test-{}-{n}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create a scratch folder");
+    dir
+}
+
+/// What a run of the binary wrote to stderr.
+pub fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
 pub fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }

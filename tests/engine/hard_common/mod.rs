@@ -15,31 +15,20 @@
 
 #![allow(dead_code)]
 
+pub use crate::common::{repo, scratch};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameInputs, GpuOptions, ImageF32, LightInput};
 use bounce_reference::{GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler};
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Camera, Light, Scene};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub const PIPELINE: &str = "pipelines/rsm.ron";
 pub const CORNELL: &str = "assets/scenes/cornell_box.ron";
 
-pub fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
 pub fn cornell() -> Scene {
     Scene::load(&repo(CORNELL)).expect("the shipped scene loads")
-}
-
-/// A fresh folder for one test's files.
-pub fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("bounce-hard-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
 }
 
 /// A bare OBJ written to a scratch folder and loaded as a scene (framing camera, default light).

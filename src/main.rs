@@ -28,6 +28,8 @@ enum Command {
     Graph(commands::graph::GraphArgs),
     /// Render a scene through a pipeline to PNG or EXR (no arguments: the default scene).
     Render(commands::render::RenderArgs),
+    /// How far one linear image (.exr) is from another: relative RMSE and the ratio of means.
+    Compare(commands::compare::CompareArgs),
     /// Measure what accuracy costs in time: a grid of settings, timed and compared with
     /// references; writes CSV, Markdown and a PNG plot with the Pareto front.
     Sweep(commands::sweep::SweepArgs),
@@ -58,6 +60,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => commands::plan::run(args),
         Command::Graph(args) => commands::graph::run(args),
         Command::Render(args) => commands::render::run(args),
+        Command::Compare(args) => commands::compare::run(args),
         Command::Sweep(args) => commands::sweep::run(args),
         Command::View(args) => commands::view::run(args),
     };

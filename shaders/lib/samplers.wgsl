@@ -9,3 +9,4 @@ const SAMPLER_FULL: u32 = 2u;
 const SAMPLER_WHOLE: u32 = 3u;
 const SAMPLER_ROTATED: u32 = 4u;
 const SAMPLER_HAMMERSLEY: u32 = 5u;
+const SAMPLER_MAP: u32 = 6u;

@@ -35,7 +35,7 @@ fn hammersley_bits(i: u32, count: u32, q: u32, m: u32) -> vec2<u32> {
 }
 
 // The N points one pixel's gather takes: the pcg sequence or the Hammersley set, rotated by a
-// hash of the pixel or not (the rotation is then 0).
+// hash of the pixel or not (the rotation is then 0), and by the frame's shift.
 struct Pattern {
     count: u32,
     hammersley: bool,
@@ -45,9 +45,16 @@ struct Pattern {
     m: u32,
 }
 
-fn pattern(pixel: vec2<u32>, count: u32, hammersley: bool, per_pixel: bool) -> Pattern {
-    let rotation = select(vec2<u32>(0u), pixel_rotation(pixel), per_pixel);
+// `shift` is a further rotation of every pixel's pattern (a new one per frame when frames are
+// accumulated, zero for a frame on its own).
+fn pattern(pixel: vec2<u32>, count: u32, hammersley: bool, per_pixel: bool, shift: vec2<u32>) -> Pattern {
+    let rotation = select(vec2<u32>(0u), pixel_rotation(pixel), per_pixel) + shift;
     return Pattern(count, hammersley, rotation, 8388608u / count, 8388608u % count);
+}
+
+// The frame's rotation of the sample patterns, from the Frame block's seed: 24 bits per dimension.
+fn frame_shift(seed: u32) -> vec2<u32> {
+    return vec2<u32>(pcg_hash(seed) >> 8u, pcg_hash(seed ^ 0x9E3779B9u) >> 8u);
 }
 
 // Sample i of the pattern: 24 bits per dimension, each read as a number in [0, 1) by `unit`.

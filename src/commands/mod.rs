@@ -1,4 +1,6 @@
 pub mod check;
+pub mod compare;
+pub mod frame_report;
 pub mod graph;
 pub mod plan;
 pub mod render;

@@ -1,5 +1,7 @@
-//! `bounce render`: one frame of a scene through a pipeline, to PNG or EXR.
+//! `bounce render`: a scene through a pipeline, to PNG or EXR: the last of N successive frames
+//! (a pipeline with history accumulates over them), optionally orbiting the camera.
 
+use super::frame_report::{ReportContext, print_timings, write_report};
 use anyhow::{Result, bail};
 use bounce::output::{OutputKind, output_kind, write_exr, write_png};
 use bounce::overrides::SceneOverrides;
@@ -16,7 +18,7 @@ pub struct RenderArgs {
     scene: PathBuf,
     #[command(flatten)]
     stage: crate::scene_args::StageArgs,
-    #[arg(long, default_value = "pipelines/rsm.ron")]
+    #[arg(long, default_value = "pipelines/converge.ron")]
     pipeline: PathBuf,
     #[arg(long, default_value = "1280x720")]
     size: String,
@@ -45,17 +47,34 @@ pub struct RenderArgs {
     /// wgpu backend: vulkan, gl, ... (default: WGPU_BACKEND, else any).
     #[arg(long)]
     backend: Option<String>,
-    /// Render this many frames and report the median per-pass GPU time.
-    #[arg(long, default_value_t = 1)]
-    frames: u32,
+    /// Render this many successive frames and write the last (default: a pipeline with history
+    /// renders its `still_frames`, the frames a still view converges in; others one).
+    #[arg(long)]
+    frames: Option<u32>,
+    /// Turn the camera this many degrees about +y through its target before each frame after
+    /// the first (frame i sees the camera turned by i * DEG).
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    orbit_step: Option<f32>,
+    /// Run every step of every frame (the cost of whole frames), not only those whose inputs
+    /// changed.
+    #[arg(long)]
+    full: bool,
+    /// Write a JSON record of the frames: the device, and per frame its wall clock, the steps
+    /// that ran with their GPU times, and the steps skipped.
+    #[arg(long, value_name = "FILE.json")]
+    report: Option<PathBuf>,
 }
 
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let size = crate::load::parse_size(&args.size)?;
     let kind = output_kind(&args.out)?;
-    if args.frames == 0 {
+    if args.frames == Some(0) {
         bail!("--frames must be at least 1");
     }
+    if args.orbit_step.is_some_and(|d| !d.is_finite()) {
+        bail!("--orbit-step must be a finite number of degrees");
+    }
+
     let scene_path = crate::load::existing(&args.scene);
     let mut scene = crate::scene_args::load_scene(&scene_path, &args.stage)?;
     SceneOverrides {
@@ -91,15 +110,42 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         params,
         keep_all: false,
     };
-    let (renderer, first) = session.render(&request)?;
-    let inputs = session.frame_inputs(&request)?;
-    let mut reports = vec![first];
-    // Every frame is full: these frames measure the whole frame, and a change-driven frame of an
-    // unchanged scene would run nothing.
-    for _ in 1..args.frames {
-        reports.push(renderer.render_full(&session.gpu, &inputs)?);
+    let renderer = session.renderer(&request)?;
+    let frames = match args.frames {
+        Some(n) => n,
+        None if renderer.has_history() => {
+            let n = renderer.still_frames(&request.params);
+            eprintln!(
+                "accumulating {n} frames (the pipeline's `still_frames`: a still view converges in them)"
+            );
+            n
+        }
+        None => 1,
+    };
+    let mut reports = Vec::with_capacity(frames as usize);
+    for i in 0..frames {
+        let camera = match args.orbit_step {
+            Some(step) => session.scene.camera.orbited(i as f32 * step),
+            None => session.scene.camera,
+        };
+        let inputs = session.frame_inputs_with_camera(&request, &camera)?;
+        reports.push(if args.full {
+            renderer.render_full(&session.gpu, &inputs)?
+        } else {
+            renderer.render(&session.gpu, &inputs)?
+        });
     }
     print_timings(&reports);
+    if let Some(path) = &args.report {
+        let context = ReportContext {
+            device: &session.gpu.description(),
+            pipeline: &pipeline,
+            view: &renderer.plan().view,
+            size,
+        };
+        write_report(path, &context, &reports)?;
+        eprintln!("wrote {}", path.display());
+    }
     let plan = renderer.plan();
     let image = match kind {
         OutputKind::Png => {
@@ -123,45 +169,4 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         plan.view
     );
     Ok(ExitCode::SUCCESS)
-}
-
-/// Median GPU time per step over the frames after the first (lavapipe compiles shaders lazily,
-/// so the first frame is slower); all frames when there is only one.
-fn print_timings(reports: &[bounce_gpu::FrameReport]) {
-    let warm = if reports.len() > 1 {
-        &reports[1..]
-    } else {
-        reports
-    };
-    let Some(first) = warm.first() else { return };
-    if warm.iter().any(|r| r.gpu_ms.is_none()) {
-        eprintln!(
-            "passes: {} (no timestamp queries on this device)",
-            first.steps.join(", ")
-        );
-    }
-    let mut total = 0.0;
-    let timed = warm.iter().all(|r| r.gpu_ms.is_some());
-    for (i, name) in first.steps.iter().enumerate().filter(|_| timed) {
-        let mut times: Vec<f64> = warm
-            .iter()
-            .filter_map(|r| r.gpu_ms.as_ref().and_then(|t| t.get(i)).copied())
-            .collect();
-        times.sort_by(f64::total_cmp);
-        let median = times.get(times.len() / 2).copied().unwrap_or(0.0);
-        total += median;
-        eprintln!("  {name:<12} {median:9.3} ms");
-    }
-    eprintln!(
-        "  {:<12} {total:9.3} ms (sum of medians over {} frame(s))",
-        "total",
-        warm.len()
-    );
-    let mut wall: Vec<f64> = warm.iter().map(|r| r.wall_ms).collect();
-    wall.sort_by(f64::total_cmp);
-    eprintln!(
-        "  {:<12} {:9.3} ms (median wall clock, submit to completion)",
-        "frame",
-        wall[wall.len() / 2]
-    );
 }

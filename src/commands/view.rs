@@ -15,7 +15,7 @@ pub struct ViewArgs {
     #[command(flatten)]
     stage: crate::scene_args::StageArgs,
     /// The pipeline; it and the shaders it names are watched and hot-reloaded.
-    #[arg(long, default_value = "pipelines/rsm.ron")]
+    #[arg(long, default_value = "pipelines/converge.ron")]
     pipeline: PathBuf,
     /// The window's inner size in pixels.
     #[arg(long, default_value = "1280x720")]

@@ -48,6 +48,7 @@ mod render_outputs;
 mod shadow_size;
 mod staging;
 mod sweep;
+mod temporal;
 mod viewer;
 
 fn main() -> std::process::ExitCode {
@@ -72,6 +73,7 @@ fn main() -> std::process::ExitCode {
         shadow_size::trials(),
         staging::trials(),
         sweep::trials(),
+        temporal::trials(),
         viewer::trials(),
     ];
     harness::run(modules.into_iter().flatten().collect())

@@ -4,6 +4,7 @@
 //! fails the tests below instead of reaching a shader as zeros.
 
 use crate::frame::{FrameInputs, FrameSizes, LightInput, LightSlot};
+use crate::history::Clock;
 use crate::uniforms::UniformValue;
 use bounce_graph::{Builtin, LightKind};
 use glam::{Mat4, Vec4};
@@ -13,6 +14,7 @@ pub struct Context<'a> {
     pub frame: &'a FrameInputs,
     pub sizes: &'a FrameSizes,
     pub slot: LightSlot,
+    pub clock: &'a Clock,
 }
 
 impl Context<'_> {
@@ -132,12 +134,20 @@ const VIEW: &[(&str, Fill)] = &[
     ("mode", |c| Some(U::U32(c.sizes.view_mode))),
 ];
 
+const FRAME: &[(&str, Fill)] = &[
+    ("index", |c| Some(U::U32(c.clock.index))),
+    ("seed", |c| Some(U::U32(c.clock.seed()))),
+    ("prev_view_proj", |c| Some(U::Mat4(c.clock.prev_view_proj))),
+    ("moved", |c| Some(U::U32(u32::from(c.clock.moved)))),
+];
+
 /// The fields the engine fills for `builtin`, by name.
 pub fn table(builtin: Builtin) -> &'static [(&'static str, Fill)] {
     match builtin {
         Builtin::Camera => CAMERA,
         Builtin::Light => LIGHT,
         Builtin::View => VIEW,
+        Builtin::Frame => FRAME,
     }
 }
 
@@ -148,9 +158,15 @@ pub fn builtin_value(
     frame: &FrameInputs,
     sizes: &FrameSizes,
     slot: LightSlot,
+    clock: &Clock,
 ) -> Option<UniformValue> {
     let (_, fill) = table(builtin).iter().find(|(n, _)| *n == name)?;
-    fill(&Context { frame, sizes, slot })
+    fill(&Context {
+        frame,
+        sizes,
+        slot,
+        clock,
+    })
 }
 
 #[cfg(test)]
@@ -161,7 +177,12 @@ mod tests {
     use bounce_shader::contract::builtin_fields;
     use glam::{Vec2, Vec3};
 
-    const ALL: [Builtin; 3] = [Builtin::Camera, Builtin::Light, Builtin::View];
+    const ALL: [Builtin; 4] = [
+        Builtin::Camera,
+        Builtin::Light,
+        Builtin::View,
+        Builtin::Frame,
+    ];
 
     fn frame() -> FrameInputs {
         FrameInputs {
@@ -196,8 +217,12 @@ mod tests {
         let (frame, sizes) = (frame(), sizes());
         for builtin in ALL {
             for &(name, ty) in builtin_fields(builtin) {
-                let value = builtin_value(builtin, name, &frame, &sizes, LightSlot::default())
-                    .unwrap_or_else(|| panic!("{builtin:?}.{name} is in the contract, unfilled"));
+                let clock = Clock::default();
+                let value =
+                    builtin_value(builtin, name, &frame, &sizes, LightSlot::default(), &clock)
+                        .unwrap_or_else(|| {
+                            panic!("{builtin:?}.{name} is in the contract, unfilled")
+                        });
                 assert!(
                     encode(ty, value).is_some(),
                     "{builtin:?}.{name}: the engine fills {value:?}, the contract says {ty:?}"
@@ -228,6 +253,7 @@ mod tests {
             &frame,
             &sizes(),
             LightSlot::default(),
+            &Clock::default(),
         );
         assert_eq!(value, None);
     }

@@ -43,6 +43,8 @@ pub(crate) struct ChangeState {
     pub geometry_version: u64,
     /// The next frame runs every step.
     pub force_full: bool,
+    /// The frame clock of the plan's histories.
+    pub history: crate::history::FrameHistory,
 }
 
 impl ChangeState {
@@ -53,6 +55,7 @@ impl ChangeState {
             bytes: slots_per_step.iter().map(|&n| vec![None; n]).collect(),
             geometry_version: 0,
             force_full: false,
+            history: Default::default(),
         }
     }
 }
@@ -80,7 +83,7 @@ pub(crate) struct StepKey {
     pub always: bool,
 }
 
-fn hash_of(value: impl Hash) -> u64 {
+pub(crate) fn hash_of(value: impl Hash) -> u64 {
     let mut h = DefaultHasher::new();
     value.hash(&mut h);
     h.finish()
@@ -92,15 +95,22 @@ pub(crate) fn output_tag(step: u64, k: usize) -> u64 {
 }
 
 /// Each step's tag this frame, in plan order, from its key, its uniform bytes and the tags of
-/// what it reads (the outputs of earlier steps). A read with no producer in the plan cannot be
+/// what it reads (the outputs of earlier steps, or the `provided` tags of textures no step
+/// writes: the histories). A read with no producer in the plan and no provided tag cannot be
 /// vouched for: it gets a tag no texture holds, so its reader runs.
 pub(crate) fn step_tags(
     keys: &[StepKey],
     uniform_bytes: &[Vec<Vec<u8>>],
     geometry_version: u64,
     resources: usize,
+    provided: &[(ResourceId, u64)],
 ) -> Vec<u64> {
     let mut produced: Vec<Option<u64>> = vec![None; resources];
+    for &(r, tag) in provided {
+        if let Some(slot) = produced.get_mut(r) {
+            *slot = Some(tag);
+        }
+    }
     let mut tags = Vec::with_capacity(keys.len());
     for (i, key) in keys.iter().enumerate() {
         let mut h = DefaultHasher::new();
@@ -287,7 +297,7 @@ mod tests {
 
     /// Decides a frame and records it as if it ran.
     fn frame(keys: &[StepKey], state: &mut ChangeState, uniforms: [u8; 3]) -> Vec<bool> {
-        let tags = step_tags(keys, &bytes(uniforms), state.geometry_version, 3);
+        let tags = step_tags(keys, &bytes(uniforms), state.geometry_version, 3, &[]);
         let own = own_reasons(keys, &tags, state, false);
         let inputs: Vec<Vec<StepInput>> = keys
             .iter()
@@ -349,7 +359,7 @@ mod tests {
         }];
         let mut state = ChangeState::new(&[1], vec![None]);
         let run = |state: &mut ChangeState, b: u8| {
-            let tags = step_tags(&keys, &[vec![vec![b]]], 0, 1);
+            let tags = step_tags(&keys, &[vec![vec![b]]], 0, 1, &[]);
             let own = own_reasons(&keys, &tags, state, false);
             record(state, &keys, &tags, &own);
             own
@@ -379,7 +389,7 @@ mod tests {
         let mut state = ChangeState::new(&[1, 1, 1], vec![None; 3]);
         frame(&keys, &mut state, [1, 1, 1]);
         assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [false, true, true]);
-        let tags = step_tags(&keys, &bytes([1, 1, 1]), 0, 3);
+        let tags = step_tags(&keys, &bytes([1, 1, 1]), 0, 3, &[]);
         assert_eq!(own_reasons(&keys, &tags, &state, true), [true; 3]);
     }
 }

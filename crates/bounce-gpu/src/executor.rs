@@ -13,6 +13,7 @@ use crate::change::{ChangeState, StepKey, close_over, forget, own_reasons, recor
 use crate::encode::{Encoding, step_name};
 use crate::frame::{FrameInputs, FrameSizes};
 use crate::geometry::SceneBuffers;
+use crate::history::{Clock, Histories};
 use crate::pipelines::Prepared;
 use crate::readback::{ImageF32, read_texture};
 use crate::realise::{Realised, light_resolutions, realise};
@@ -33,6 +34,8 @@ pub struct FrameReport {
     pub steps: Vec<String>,
     /// The steps of the plan not executed this frame (nothing they depend on changed), in order.
     pub skipped: Vec<String>,
+    /// The frame clock the frame ran with (its history's frame index; see [`crate::history`]).
+    pub clock: Clock,
     /// GPU milliseconds per executed step (aligned with `steps`), from timestamp queries; `None`
     /// without them, or for a frame that did not wait ([`Renderer::late_timings`] has them).
     pub gpu_ms: Option<Vec<f64>>,
@@ -68,6 +71,7 @@ pub struct Renderer {
     scene: Arc<SceneBuffers>,
     timestamps: Option<Timestamps>,
     sizes: FrameSizes,
+    histories: Histories,
     /// What ran with which uniforms, for change-driven frames. Behind a lock so that rendering
     /// stays `&self`: callers hold the renderer by reference while they read textures back.
     change: Mutex<ChangeState>,
@@ -115,6 +119,7 @@ impl Renderer {
             view_mode: plan.view_mode.index(),
         };
         let timestamps = Timestamps::new(gpu, plan.steps.len());
+        let histories = Histories::new(&graph, &plan);
         let change = Mutex::new(ChangeState::new(
             &uniforms.iter().map(Vec::len).collect::<Vec<_>>(),
             content,
@@ -132,6 +137,7 @@ impl Renderer {
             scene,
             timestamps,
             sizes,
+            histories,
             change,
             frames: Mutex::new((0, VecDeque::new())),
         })
@@ -216,10 +222,10 @@ impl Renderer {
         })
     }
 
-    fn run(&self, gpu: &Gpu, frame: &FrameInputs, wait: bool) -> Result<FrameReport, GpuError> {
+    /// The uniform blocks of every step this frame, with this clock in their Frame blocks.
+    fn blocks(&self, frame: &FrameInputs, clock: &Clock) -> Vec<Vec<Vec<u8>>> {
         let decls = &self.graph.loaded.pipeline.parameters;
-        let blocks: Vec<Vec<Vec<u8>>> = self
-            .uniforms
+        self.uniforms
             .iter()
             .map(|slots| {
                 slots
@@ -230,20 +236,47 @@ impl Renderer {
                                 parameter_value(&frame.params, decls, list, member)
                             }
                             UniformSource::Builtin(b, light) => {
-                                builtin_value(*b, member, frame, &self.sizes, *light)
+                                builtin_value(*b, member, frame, &self.sizes, *light, clock)
                             }
                         })
                     })
                     .collect()
             })
-            .collect();
+            .collect()
+    }
+
+    /// How many frames a still view of this plan renders before a frame runs nothing: the
+    /// pipeline's `still_frames` parameter, 1 without one.
+    pub fn still_frames(&self, params: &bounce_graph::ParamValues) -> u32 {
+        self.histories.still_frames(params)
+    }
+
+    /// Whether the plan keeps textures of the previous frame (`NAME@last_frame`).
+    pub fn has_history(&self) -> bool {
+        !self.histories.is_empty()
+    }
+
+    fn run(&self, gpu: &Gpu, frame: &FrameInputs, wait: bool) -> Result<FrameReport, GpuError> {
         let mut state = self.change_state();
+        // The blocks the clock does not show decide the clock (Frame blocks are left out of
+        // the reset key); then every block is filled with it.
+        let last = state.history.clock();
+        let key = self.histories.reset_key(
+            &self.uniforms,
+            &self.blocks(frame, &last),
+            state.geometry_version,
+        );
+        let camera = frame.camera.projection * frame.camera.view;
+        let still = self.histories.still_frames(&frame.params);
+        let clock = state.history.next(key, camera, still);
+        let blocks = self.blocks(frame, &clock);
         let full = state.force_full || !self.plan.change_driven;
         let tags = step_tags(
             &self.keys,
             &blocks,
             state.geometry_version,
             self.graph.resources.len(),
+            &self.histories.tags(&clock),
         );
         let own = own_reasons(&self.keys, &tags, &state, full);
         let inputs: Vec<Vec<bounce_graph::depends::StepInput>> = (0..self.steps.len())
@@ -304,6 +337,8 @@ impl Renderer {
             encoding.step(&mut encoder, step, prepared, ts);
             names.push(step_name(&self.graph, step));
         }
+        let textures: Vec<&wgpu::Texture> = self.textures.iter().map(|t| &t.texture).collect();
+        self.histories.encode_copies(&mut encoder, &textures, &run);
         if let Some((t, s)) = slot {
             t.resolve(&mut encoder, s, names.len());
         }
@@ -325,6 +360,7 @@ impl Renderer {
         }
         let failed = |state: &mut ChangeState, e: GpuError| {
             forget(state, &self.keys, &run);
+            state.history.forget();
             Err(e)
         };
         if wait && let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
@@ -362,6 +398,7 @@ impl Renderer {
             (Some(_), true) => self.own_timings(gpu, number),
         };
         Ok(FrameReport {
+            clock,
             steps: names,
             skipped,
             gpu_ms,

@@ -36,5 +36,8 @@ pub fn texture_usage(usage: Usage) -> wgpu::TextureUsages {
     if usage.storage_write {
         u |= wgpu::TextureUsages::STORAGE_BINDING;
     }
+    if usage.history {
+        u |= wgpu::TextureUsages::COPY_DST;
+    }
     u
 }

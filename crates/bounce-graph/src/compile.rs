@@ -87,6 +87,10 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
     if options.keep_all {
         exported.extend(0..graph.resources.len());
     }
+    let history = history_pairs(graph, &culled.steps, &culled.alias);
+    for &(base, hist) in &history {
+        exported.extend([base, hist]);
+    }
     let lifetimes = lifetimes(graph, &ordered, &culled.alias, view_resource, &exported);
     let requests: Vec<_> = descs
         .iter()
@@ -95,11 +99,16 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
         .collect();
     let dependencies = step_dependencies(graph, &ordered, &culled.alias, view_resource);
     let exported_aliased: Vec<_> = exported.iter().map(|&r| culled.alias[r]).collect();
-    let persistent = if options.change_driven {
+    let mut persistent = if options.change_driven {
         persistent_textures(graph, &ordered, &dependencies, &exported_aliased)
     } else {
         vec![false; graph.resources.len()]
     };
+    // A history and its texture hold what the next frame reads: never shared, in any plan.
+    for &(base, hist) in &history {
+        persistent[base] = true;
+        persistent[hist] = true;
+    }
     let (assignment, physical) =
         assign_with(&requests, options.pooling && !options.keep_all, &persistent);
 
@@ -120,8 +129,32 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
         change_driven: options.change_driven,
         dependencies,
         persistent,
+        history,
     }
     .build())
+}
+
+/// `(texture, its history)` for each `NAME@last_frame` a step of the frame reads; the texture
+/// is the one its readers get (after fallbacks).
+fn history_pairs(
+    graph: &Graph,
+    steps: &[Step],
+    alias: &[crate::ResourceId],
+) -> Vec<(crate::ResourceId, crate::ResourceId)> {
+    let mut pairs = Vec::new();
+    for step in steps {
+        let Step::Pass(p) = *step else { continue };
+        for &r in &graph.passes[p].reads {
+            if let Some(base) = graph.resources[r].history_of {
+                let pair = (alias[base], r);
+                if !pairs.contains(&pair) {
+                    pairs.push(pair);
+                }
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs
 }
 
 /// The concrete descriptor of every texture for this output size and these parameters.

@@ -29,6 +29,7 @@ impl Composed {
                 views: OrderedMap::new(),
                 output: "output".to_owned(),
                 templates: Vec::new(),
+                still_frames: None,
             },
             provenance: Provenance::default(),
         }
@@ -51,6 +52,9 @@ pub fn apply(base: &mut Composed, source: SourceFile, file: PipelineFile) -> Vec
     if let Some(o) = file.output {
         c.p.output = o;
         c.prov.output_file = index;
+    }
+    if let Some(s) = file.still_frames {
+        c.p.still_frames = Some(s);
     }
     let r = &file.remove;
     c.remove_keys(Section::Parameter, &r.parameters);

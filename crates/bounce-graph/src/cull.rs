@@ -67,6 +67,11 @@ pub fn cull(
     while let Some(resource) = stack.pop() {
         let resource = alias[resource];
         let Some(writer) = graph.writer[resource] else {
+            // A frame that reads a texture's history must write the texture, for the next.
+            if let Some(base) = graph.resources[resource].history_of {
+                stack.push(base);
+                continue;
+            }
             if graph.resources[resource].cleared.is_some() {
                 let step = Step::Clear {
                     resource,

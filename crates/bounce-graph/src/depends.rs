@@ -15,6 +15,8 @@
 //! - [`Dependency::Params`]: the parameters of the `Uniform` blocks it binds. Parameters that only
 //!   appear in conditions are compile-time: changing them changes the plan itself;
 //! - [`Dependency::ViewSettings`]: binds `Builtin(View)` (view mode, scene bounds);
+//! - [`Dependency::Frame`]: binds `Builtin(Frame)` or reads a texture's previous frame
+//!   (`NAME@last_frame`): it changes with every frame of a history until the history is full;
 //! - [`Dependency::Always`]: declared with `depends_on: [Always]` (a pass fed by time, say);
 //! - [`Dependency::Inputs`]: the passes producing the textures it reads, after culling and
 //!   forwarding (a texture a fallback clears has no producing pass: it is constant).
@@ -68,6 +70,8 @@ pub enum Dependency {
     /// Parameters of the uniform blocks it binds, in binding order, each once.
     Params(Vec<String>),
     ViewSettings,
+    /// The frame clock: the history's frame index and seed, the previous frame's camera.
+    Frame,
     Always,
     /// The passes producing the textures it reads, in plan order.
     Inputs(Vec<PassId>),
@@ -81,6 +85,7 @@ pub struct Signature {
     pub geometry: bool,
     pub params: BTreeSet<String>,
     pub view_settings: bool,
+    pub frame: bool,
     pub always: bool,
 }
 
@@ -94,6 +99,7 @@ impl Signature {
             Dependency::Geometry => self.geometry = true,
             Dependency::Params(p) => self.params.extend(p.iter().cloned()),
             Dependency::ViewSettings => self.view_settings = true,
+            Dependency::Frame => self.frame = true,
             Dependency::Always => self.always = true,
             Dependency::Inputs(_) => {}
         }
@@ -105,6 +111,7 @@ impl Signature {
         self.geometry |= other.geometry;
         self.params.extend(other.params.iter().cloned());
         self.view_settings |= other.view_settings;
+        self.frame |= other.frame;
         self.always |= other.always;
     }
 
@@ -128,6 +135,9 @@ impl Signature {
         }
         if self.view_settings {
             out.push(Dependency::ViewSettings);
+        }
+        if self.frame {
+            out.push(Dependency::Frame);
         }
         if self.always {
             out.push(Dependency::Always);
@@ -226,6 +236,10 @@ pub fn step_dependencies(
         };
         let node = &graph.passes[p];
         let (mut camera, mut geometry, mut view_settings) = (false, false, false);
+        let mut frame = node
+            .reads
+            .iter()
+            .any(|&r| graph.resources[r].history_of.is_some());
         let mut lights: BTreeSet<Option<usize>> = BTreeSet::new();
         let mut params: Vec<String> = Vec::new();
         if let PassKind::Raster { view, .. } = &node.kind {
@@ -247,6 +261,7 @@ pub fn step_dependencies(
                     lights.insert(light_of_resource(graph, r));
                 }
                 ResourceKind::Builtin(Builtin::View) => view_settings = true,
+                ResourceKind::Builtin(Builtin::Frame) => frame = true,
                 ResourceKind::Uniform { params: list } => {
                     for name in list {
                         if !params.contains(name) {
@@ -290,6 +305,9 @@ pub fn step_dependencies(
         }
         if view_settings {
             direct.push(Dependency::ViewSettings);
+        }
+        if frame {
+            direct.push(Dependency::Frame);
         }
         if always {
             direct.push(Dependency::Always);
@@ -394,6 +412,7 @@ fn name(graph: &Graph, dependency: &Dependency) -> String {
         Dependency::Geometry => "geometry".to_owned(),
         Dependency::Params(p) => format!("params({})", p.join(", ")),
         Dependency::ViewSettings => "view settings".to_owned(),
+        Dependency::Frame => "frame".to_owned(),
         Dependency::Always => "always".to_owned(),
         Dependency::Inputs(p) => format!("inputs({})", p.len()),
     }

@@ -35,6 +35,9 @@ pub struct PipelineFile {
     pub views: OrderedMap<View>,
     #[serde(default)]
     pub output: Option<String>,
+    /// See [`crate::Pipeline::still_frames`].
+    #[serde(default)]
+    pub still_frames: Option<String>,
     #[serde(default)]
     pub replace: Replacements,
     #[serde(default)]
@@ -186,8 +189,13 @@ pub struct PassPatch {
     pub depth: Option<String>,
     #[serde(default)]
     pub reads: Option<Vec<String>>,
+    /// Changes bindings the pass has (a name it does not bind is an error: a typo).
     #[serde(default)]
     pub bind: OrderedMap<String>,
+    /// Bindings the pass does not have yet (for a shader that binds more than the one it
+    /// replaces).
+    #[serde(default)]
+    pub add_bind: OrderedMap<String>,
     #[serde(default)]
     pub enabled_if: Option<Condition>,
     #[serde(default)]

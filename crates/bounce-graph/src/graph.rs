@@ -96,6 +96,9 @@ pub struct ResourceNode {
     /// Set on a texture no pass writes that the frame clears instead, and why: the value of an
     /// accumulation before its first instance, or an accumulation no light contributes to.
     pub cleared: Option<String>,
+    /// `NAME@last_frame`: the texture `NAME` as the previous frame left it
+    /// ([`crate::HISTORY_SUFFIX`]); no pass writes it.
+    pub history_of: Option<ResourceId>,
 }
 
 #[derive(Debug, Clone, PartialEq)]

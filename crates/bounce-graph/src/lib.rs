@@ -34,6 +34,7 @@ pub mod pool;
 pub mod provenance;
 pub mod resolve;
 pub mod resolve_checks;
+mod resolve_history;
 pub mod schema;
 pub mod source;
 pub mod template_checks;

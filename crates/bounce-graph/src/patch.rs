@@ -117,8 +117,16 @@ pub(crate) fn apply_patch(pass: &mut Pass, patch: &PassPatch) -> Result<(), Stri
             for (variable, target) in patch.bind.iter() {
                 if !bind.contains_key(variable) {
                     return Err(format!(
-                        "binds no `{variable}`, so a patch cannot change it (replace the pass to \
-                         add a binding)"
+                        "binds no `{variable}`, so a patch cannot change it (`add_bind` adds a \
+                         binding)"
+                    ));
+                }
+                bind.insert(variable.to_owned(), target.clone());
+            }
+            for (variable, target) in patch.add_bind.iter() {
+                if bind.contains_key(variable) {
+                    return Err(format!(
+                        "already binds `{variable}`: change it with `bind`, not `add_bind`"
                     ));
                 }
                 bind.insert(variable.to_owned(), target.clone());

@@ -27,6 +27,19 @@ pub struct Plan {
     pub change_driven: bool,
     /// What each step depends on, aligned with `steps`.
     pub dependencies: Vec<StepDependencies>,
+    /// The textures whose previous frame is read (`NAME@last_frame`): after a frame that wrote
+    /// one, the executor copies it into its history.
+    pub history: Vec<HistoryCopy>,
+}
+
+/// A texture and the history texture it is copied into at the end of a frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HistoryCopy {
+    pub source: ResourceId,
+    pub history: ResourceId,
+    /// Their physical textures, each its own.
+    pub from: usize,
+    pub to: usize,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -104,6 +117,8 @@ pub struct Usage {
     pub cleared: bool,
     /// Outlives the frame: copied out for display, files, or tests.
     pub exported: bool,
+    /// A history (`NAME@last_frame`): `NAME` is copied into it after the frame.
+    pub history: bool,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -181,6 +196,8 @@ pub(crate) struct PlanParts<'a> {
     pub change_driven: bool,
     pub dependencies: Vec<StepDependencies>,
     pub persistent: Vec<bool>,
+    /// `(texture, history)` pairs, from the compiler.
+    pub history: Vec<(ResourceId, ResourceId)>,
 }
 
 impl PlanParts<'_> {
@@ -288,6 +305,21 @@ impl PlanParts<'_> {
                 usage[p].exported = true;
             }
         }
+        let history: Vec<HistoryCopy> = self
+            .history
+            .iter()
+            .filter_map(|&(source, history)| {
+                Some(HistoryCopy {
+                    source,
+                    history,
+                    from: self.assignment[source]?,
+                    to: self.assignment[history]?,
+                })
+            })
+            .collect();
+        for h in &history {
+            usage[h.to].history = true;
+        }
 
         let mut textures: Vec<PlannedTexture> = (0..graph.resources.len())
             .filter_map(|r| {
@@ -334,6 +366,7 @@ impl PlanParts<'_> {
             alias: self.alias,
             change_driven: self.change_driven,
             dependencies: self.dependencies,
+            history,
         }
     }
 }

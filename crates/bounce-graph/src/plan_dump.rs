@@ -164,6 +164,19 @@ impl Plan {
                 if t.persistent { "  persistent" } else { "" }
             );
         }
+        if !self.history.is_empty() {
+            let _ = writeln!(out, "\nhistory (copied after each frame that writes it):");
+            for h in &self.history {
+                let _ = writeln!(
+                    out,
+                    "  {} -> {} (t{} -> t{})",
+                    name(h.source),
+                    name(h.history),
+                    h.from,
+                    h.to
+                );
+            }
+        }
         let _ = writeln!(out, "\nphysical textures:");
         for (i, p) in self.physical.iter().enumerate() {
             let residents: Vec<&str> = p.residents.iter().map(|&r| name(r)).collect();

@@ -40,6 +40,7 @@ pub fn resolve(loaded: &LoadedPipeline, lights: &[SceneLight]) -> Result<Graph, 
         node.light = resource_light.get(&node.name).copied();
         node.cleared = cleared.get(&node.name).cloned();
     }
+    r.history_resources(&mut resources);
     let passes: Vec<PassNode> = loaded
         .pipeline
         .passes
@@ -57,6 +58,7 @@ pub fn resolve(loaded: &LoadedPipeline, lights: &[SceneLight]) -> Result<Graph, 
     }
     let writer = r.writers(&passes, &resources);
     r.check_reads_have_producers(&passes, &resources, &writer);
+    r.check_history(&passes, &resources, &writer);
     r.check_fallbacks(&passes, &resources);
     r.check_cycles(&passes, &writer);
     let output = r.check_views_and_output(&resources, &writer);
@@ -189,6 +191,7 @@ impl Resolver<'_> {
                 kind,
                 light: None,
                 cleared: None,
+                history_of: None,
             });
         }
         nodes

@@ -245,7 +245,8 @@ impl Resolver<'_> {
     ) {
         for pass in passes {
             for &r in &pass.reads {
-                if writer[r].is_none() && resources[r].cleared.is_none() {
+                let provided = resources[r].cleared.is_some() || resources[r].history_of.is_some();
+                if writer[r].is_none() && !provided {
                     self.errors.push(GraphError::NoProducer {
                         location: self.at(&resources[r].name, Owner::Pass(&pass.name)),
                         pass: pass.name.clone(),

@@ -27,6 +27,11 @@ pub struct Pipeline {
     /// kind; see [`Template`].
     #[serde(default)]
     pub templates: Vec<Template>,
+    /// An `Int` parameter: how many frames a still view renders before a frame runs nothing.
+    /// A pipeline that accumulates over frames (reads `NAME@last_frame`) converges after this
+    /// many; without it a still view renders once, as any change-driven frame does.
+    #[serde(default)]
+    pub still_frames: Option<String>,
 }
 
 /// Passes and resources written once and instantiated for each light of the scene of one kind.
@@ -82,6 +87,11 @@ pub const KIND_PLACEHOLDER: &str = "{kind}";
 /// `NAME@previous` in a template pass is the accumulated value of `NAME` before this instance.
 pub const PREVIOUS_SUFFIX: &str = "@previous";
 
+/// `NAME@last_frame` is the texture `NAME` as it was at the end of the previous frame (its
+/// history). The compiler gives both a physical texture of their own, kept across frames, and
+/// the executor copies `NAME` into its history after each frame that wrote it.
+pub const HISTORY_SUFFIX: &str = "@last_frame";
+
 fn default_output() -> String {
     "output".to_owned()
 }
@@ -119,6 +129,9 @@ pub enum Builtin {
     Light,
     /// How the display pass should show the requested view (mode, exposure, scene bounds).
     View,
+    /// The frame's place in its history: the frames since the history was reset, a seed that
+    /// differs per frame, and the previous frame's camera (for reprojection).
+    Frame,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]

@@ -6,6 +6,7 @@
 use glam::{DVec3, Vec2};
 
 use crate::pattern::{PerPixelPattern, WeightedSample, stochastic_pattern};
+use crate::sequence::{hammersley_bits, pixel_rotation, rotate, unit};
 use crate::{GatherParams, Sampler};
 
 /// The texels a sampler sums over, fixed for a whole gather.
@@ -19,6 +20,10 @@ pub enum Footprint {
     Disk { radius: f32 },
     /// Every texel of the map, weight 1; `st` is not used.
     Whole,
+    /// The Hammersley points (24-bit), rotated per pixel, in [`MAP_STRATEGIES`] blocks: the
+    /// whole map and squares around `floor(st)`, weighted by the balance heuristic (see
+    /// [`map_sum`]).
+    Map(Vec<[u32; 2]>),
 }
 
 impl Footprint {
@@ -41,6 +46,11 @@ impl Footprint {
                 radius: params.radius_texels,
             },
             Sampler::Whole => Footprint::Whole,
+            Sampler::Map => Footprint::Map(
+                (0..params.vpl_count)
+                    .map(|i| hammersley_bits(i, params.vpl_count))
+                    .collect(),
+            ),
         }
     }
 
@@ -102,6 +112,9 @@ impl Footprint {
                     }
                 }
             }
+            (Footprint::Map(base), st) => {
+                total += map_sum(base, pixel, st, width, height, integrand)
+            }
             (Footprint::Whole, _) => {
                 for j in 0..i64::from(height) {
                     for i in 0..i64::from(width) {
@@ -113,6 +126,71 @@ impl Footprint {
         }
         total
     }
+}
+
+/// The `map` sampler's strategies: the whole map and three squares around the receiver's texel.
+pub const MAP_STRATEGIES: u32 = 4;
+
+/// Half the side of square strategy `l` (1 to 3): 2, 8, 32 texels.
+pub fn window_half(l: u32) -> i64 {
+    2 << (2 * (l - 1))
+}
+
+/// How many of `count` sample indices fall in block `l` of `strategies`: those `i` with
+/// `floor(i S / N) = l`.
+pub fn block_size(l: u32, count: u32, strategies: u32) -> u32 {
+    (count * (l + 1)).div_ceil(strategies) - (count * l).div_ceil(strategies)
+}
+
+/// The `map` estimate of the whole map's sum at G-buffer pixel `pixel` (shaders/lib/rsm_map.wgsl,
+/// bit for bit in the texels it picks): sample `i` of the rotated Hammersley set belongs to block
+/// `k = floor(i S / N)`; block 0 draws texel `floor(xi * (W, H))`, block `k > 0` the texel
+/// `floor(st) - h + floor(xi * (2h + 1))` with `h = window_half(k)`, where `xi.x` is spread over
+/// the block as `fract(S xi.x)`. Each texel counts `f(p) / sum_l n_l pdf_l(p)`. Without a
+/// coordinate (`st = None`) only the whole map is sampled.
+pub fn map_sum(
+    base: &[[u32; 2]],
+    pixel: [u32; 2],
+    st: Option<Vec2>,
+    width: u32,
+    height: u32,
+    mut integrand: impl FnMut(i64, i64) -> DVec3,
+) -> DVec3 {
+    let count = base.len() as u32;
+    let strategies = if st.is_some() { MAP_STRATEGIES } else { 1 };
+    let centre = st.map_or((0, 0), |st| (st.x.floor() as i64, st.y.floor() as i64));
+    let rot = pixel_rotation(pixel[0], pixel[1]);
+    let (w, h) = (width as f32, height as f32);
+    let area = f64::from(width) * f64::from(height);
+    let mut total = DVec3::ZERO;
+    for (i, &[b0, b1]) in base.iter().enumerate() {
+        let k = (i as u32 * strategies) / count.max(1);
+        let x0 = (strategies as f32 * unit(rotate(b0, rot[0]))).fract();
+        let x1 = unit(rotate(b1, rot[1]));
+        let (tx, ty) = if k == 0 {
+            (
+                ((x0 * w).floor() as i64).min(i64::from(width) - 1),
+                ((x1 * h).floor() as i64).min(i64::from(height) - 1),
+            )
+        } else {
+            let half = window_half(k);
+            let side = (2 * half + 1) as f32;
+            (
+                centre.0 - half + ((x0 * side).floor() as i64).min(2 * half),
+                centre.1 - half + ((x1 * side).floor() as i64).min(2 * half),
+            )
+        };
+        let mut density = f64::from(block_size(0, count, strategies)) / area;
+        for l in 1..strategies {
+            let half = window_half(l);
+            if (tx - centre.0).abs() <= half && (ty - centre.1).abs() <= half {
+                let side = (2 * half + 1) as f64;
+                density += f64::from(block_size(l, count, strategies)) / (side * side);
+            }
+        }
+        total += integrand(tx, ty) / density;
+    }
+    total
 }
 
 /// `floor(st + offset)` in f32, as integer texel coordinates. `as` saturates like WGSL's
@@ -251,5 +329,59 @@ mod tests {
             DVec3::ZERO
         );
         assert_eq!(Footprint::Whole.sum(None, 4, 3, one), DVec3::splat(12.0));
+    }
+
+    #[test]
+    fn map_is_unbiased_for_the_whole_map_over_pixel_rotations() {
+        // A 64x64 map, an integrand peaked at the receiver (as 1/d^2 is) plus a constant: the
+        // mean of the map estimate over many pixels (each its own rotation) is the exact sum.
+        let (w, h) = (64u32, 64u32);
+        let st = Vec2::new(20.3, 41.7);
+        let f = |i: i64, j: i64| {
+            if i < 0 || j < 0 || i >= i64::from(w) || j >= i64::from(h) {
+                return DVec3::ZERO;
+            }
+            let d2 = (i as f64 + 0.5 - 20.3).powi(2) + (j as f64 + 0.5 - 41.7).powi(2);
+            DVec3::splat(1.0 + 50.0 / d2.max(1.0))
+        };
+        let exact: f64 = (0..i64::from(h))
+            .flat_map(|j| (0..i64::from(w)).map(move |i| (i, j)))
+            .map(|(i, j)| f(i, j).x)
+            .sum();
+        let footprint = Footprint::of(&params(Sampler::Map, 32, 0.0));
+        let pixels = 4000u32;
+        let mean = (0..pixels)
+            .map(|p| footprint.sum_at([p % 97, p / 97], Some(st), w, h, f).x)
+            .sum::<f64>()
+            / f64::from(pixels);
+        assert!(
+            (mean / exact - 1.0).abs() < 0.01,
+            "mean {mean}, exact {exact}"
+        );
+        // Without a coordinate the whole map is sampled uniformly: still unbiased.
+        let uniform = (0..pixels)
+            .map(|p| footprint.sum_at([p % 97, p / 97], None, w, h, f).x)
+            .sum::<f64>()
+            / f64::from(pixels);
+        assert!(
+            (uniform / exact - 1.0).abs() < 0.02,
+            "uniform {uniform}, exact {exact}"
+        );
+    }
+
+    #[test]
+    fn map_blocks_cover_every_index_once() {
+        for count in [1u32, 3, 4, 7, 32, 33, 1000] {
+            let total: u32 = (0..MAP_STRATEGIES)
+                .map(|l| block_size(l, count, MAP_STRATEGIES))
+                .sum();
+            assert_eq!(total, count);
+            for l in 0..MAP_STRATEGIES {
+                let by_index = (0..count)
+                    .filter(|i| i * MAP_STRATEGIES / count == l)
+                    .count();
+                assert_eq!(block_size(l, count, MAP_STRATEGIES) as usize, by_index);
+            }
+        }
     }
 }

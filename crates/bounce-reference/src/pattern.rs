@@ -64,7 +64,9 @@ impl PerPixelPattern {
             Sampler::Hammersley => (0..vpl_count)
                 .map(|i| hammersley_bits(i, vpl_count))
                 .collect(),
-            Sampler::Paper | Sampler::Unbiased | Sampler::Full | Sampler::Whole => return None,
+            Sampler::Paper | Sampler::Unbiased | Sampler::Full | Sampler::Whole | Sampler::Map => {
+                return None;
+            }
         };
         let r = f64::from(radius_texels);
         Some(Self {
@@ -102,7 +104,9 @@ pub fn stochastic_pattern(
     let weight_of: fn(f64) -> f64 = match sampler {
         Sampler::Paper => |xi1| 3.0 * xi1 * xi1,
         Sampler::Unbiased => |xi1| 2.0 * xi1,
-        Sampler::Full | Sampler::Whole | Sampler::Rotated | Sampler::Hammersley => return None,
+        Sampler::Full | Sampler::Whole | Sampler::Rotated | Sampler::Hammersley | Sampler::Map => {
+            return None;
+        }
     };
     let r = f64::from(radius_texels);
     let scale = PI * r * r / f64::from(vpl_count.max(1));

@@ -26,19 +26,24 @@ pub enum Sampler {
     /// The unbiased estimator on the `N`-point Hammersley set (stratified radius, radical-inverse
     /// angle), rotated per pixel like `Rotated`: randomised quasi-Monte Carlo.
     Hammersley,
+    /// The `N`-point Hammersley set over the whole map, rotated per pixel: texel
+    /// `floor(xi * (W, H))`, weight `W H / N`. Unbiased for the whole map's sum (no radius), the
+    /// sampler the converging pipeline accumulates over frames (each frame rotates it again).
+    Map,
 }
 
 impl Sampler {
     /// Every sampler, in the order of the docs; the index in this list is the option index of
     /// `rsm.sampler` in the shipped pipelines and the `SAMPLER_*` constants of
     /// shaders/lib/samplers.wgsl (crates/bounce-shader/tests/samplers.rs checks all three).
-    pub const ALL: [Sampler; 6] = [
+    pub const ALL: [Sampler; 7] = [
         Sampler::Paper,
         Sampler::Unbiased,
         Sampler::Full,
         Sampler::Whole,
         Sampler::Rotated,
         Sampler::Hammersley,
+        Sampler::Map,
     ];
 
     /// The name used on the command line, in pipeline files and in reports.
@@ -50,6 +55,7 @@ impl Sampler {
             Sampler::Whole => "whole",
             Sampler::Rotated => "rotated",
             Sampler::Hammersley => "hammersley",
+            Sampler::Map => "map",
         }
     }
 
@@ -62,6 +68,7 @@ impl Sampler {
             Sampler::Whole => 3,
             Sampler::Rotated => 4,
             Sampler::Hammersley => 5,
+            Sampler::Map => 6,
         }
     }
 
@@ -79,7 +86,11 @@ impl Sampler {
     /// Whether the sampler draws `vpl_count` samples (and so needs `vpl_count > 0`).
     pub fn is_stochastic(self) -> bool {
         match self {
-            Sampler::Paper | Sampler::Unbiased | Sampler::Rotated | Sampler::Hammersley => true,
+            Sampler::Paper
+            | Sampler::Unbiased
+            | Sampler::Rotated
+            | Sampler::Hammersley
+            | Sampler::Map => true,
             Sampler::Full | Sampler::Whole => false,
         }
     }
@@ -88,7 +99,7 @@ impl Sampler {
     /// estimate at a receiver depends on which G-buffer pixel it is.
     pub fn is_per_pixel(self) -> bool {
         match self {
-            Sampler::Rotated | Sampler::Hammersley => true,
+            Sampler::Rotated | Sampler::Hammersley | Sampler::Map => true,
             Sampler::Paper | Sampler::Unbiased | Sampler::Full | Sampler::Whole => false,
         }
     }
@@ -101,7 +112,7 @@ impl Sampler {
             | Sampler::Full
             | Sampler::Rotated
             | Sampler::Hammersley => true,
-            Sampler::Whole => false,
+            Sampler::Whole | Sampler::Map => false,
         }
     }
 }
@@ -202,7 +213,8 @@ mod tests {
                 "full",
                 "whole",
                 "rotated",
-                "hammersley"
+                "hammersley",
+                "map"
             ]
         );
         for (i, sampler) in Sampler::ALL.into_iter().enumerate() {
@@ -215,7 +227,7 @@ mod tests {
         let err = Sampler::from_name("Paper").unwrap_err();
         assert_eq!(
             err.to_string(),
-            "unknown sampler \"Paper\"; known samplers: paper, unbiased, full, whole, rotated, hammersley"
+            "unknown sampler \"Paper\"; known samplers: paper, unbiased, full, whole, rotated, hammersley, map"
         );
     }
 

@@ -71,6 +71,18 @@ impl Camera {
             .unwrap_or(Vec3::Z)
     }
 
+    /// The camera turned `degrees` about the vertical (+y) axis through its target:
+    /// `position = target + R(a) (position - target)` with `x' = x cos a + z sin a`,
+    /// `z' = -x sin a + z cos a` (what `bounce render --orbit-step` does per frame).
+    pub fn orbited(&self, degrees: f32) -> Camera {
+        let (sin, cos) = degrees.to_radians().sin_cos();
+        let d = self.position - self.target;
+        Camera {
+            position: self.target + Vec3::new(d.x * cos + d.z * sin, d.y, -d.x * sin + d.z * cos),
+            ..*self
+        }
+    }
+
     pub fn view(&self) -> Mat4 {
         let forward = self.forward();
         look_to_mat4(self.position, forward, robust_up(forward, self.up))
@@ -257,6 +269,21 @@ mod tests {
             ..camera
         };
         assert!(nan.validate().is_err());
+    }
+
+    #[test]
+    fn orbiting_follows_the_rotation_about_y_through_the_target() {
+        let camera = Camera {
+            position: Vec3::new(1.0, 2.0, 3.0),
+            target: Vec3::new(1.0, 0.0, 1.0),
+            ..Camera::framing(None, 40.0)
+        };
+        // d = (0, 2, 2): a quarter turn takes z to x.
+        let turned = camera.orbited(90.0);
+        assert!((turned.position - Vec3::new(3.0, 2.0, 1.0)).length() < 1e-5);
+        assert_eq!(turned.target, camera.target);
+        let back = turned.orbited(-90.0);
+        assert!((back.position - camera.position).length() < 1e-5);
     }
 
     #[test]

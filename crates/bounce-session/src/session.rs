@@ -73,9 +73,17 @@ impl Session {
 
     /// The camera, light and bounds of this frame, from the scene.
     pub fn frame_inputs(&self, request: &FrameRequest) -> Result<FrameInputs> {
+        self.frame_inputs_with_camera(request, &self.scene.camera)
+    }
+
+    /// [`Session::frame_inputs`] seen by another camera (an orbit, a scripted move).
+    pub fn frame_inputs_with_camera(
+        &self,
+        request: &FrameRequest,
+        camera: &bounce_scene::Camera,
+    ) -> Result<FrameInputs> {
         let bounds = self.scene.bounds;
         let aspect = request.size.0 as f32 / request.size.1.max(1) as f32;
-        let camera = &self.scene.camera;
         camera.validate()?;
         let lights = match &bounds {
             // An empty scene has nothing to fit a light to, and nothing to light.

@@ -60,6 +60,18 @@ pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] 
             ("output_size", Vec4),
             ("mode", U32),
         ],
+        // The frame clock of a pipeline with history (`NAME@last_frame`).
+        Builtin::Frame => &[
+            // frames since the history was reset: 0 on its first frame (a new plan, a resize,
+            // a reload, a change of what the history depends on besides the camera)
+            ("index", U32),
+            // a different random number each frame of a history (a hash of `index`)
+            ("seed", U32),
+            // the camera's view-projection in the previous frame (the current one at index 0)
+            ("prev_view_proj", Mat4),
+            // 1 if the camera moved since the previous frame, else 0
+            ("moved", U32),
+        ],
     }
 }
 

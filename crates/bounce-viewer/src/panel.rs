@@ -354,10 +354,16 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
     }
 }
 
-/// `passes run 3 / skipped 4`: how much of the plan the last scene frame executed.
+/// `passes run 3 / skipped 4`: how much of the plan the last scene frame executed, and for a
+/// frame of an accumulation its place in the history (`· history frame 12`).
 pub fn pass_counts(report: &FrameReport) -> String {
+    let history = if report.clock.index > 0 {
+        format!(" · history frame {}", report.clock.index + 1)
+    } else {
+        String::new()
+    };
     format!(
-        "passes run {} / skipped {}",
+        "passes run {} / skipped {}{history}",
         report.steps.len(),
         report.skipped.len()
     )
@@ -370,6 +376,7 @@ mod tests {
     #[test]
     fn the_counts_are_of_executed_and_skipped_steps() {
         let report = FrameReport {
+            clock: Default::default(),
             steps: vec!["gbuffer".into(), "direct".into(), "display".into()],
             skipped: vec!["shadow".into(), "rsm".into()],
             gpu_ms: None,

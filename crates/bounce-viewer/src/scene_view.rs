@@ -72,7 +72,7 @@ impl SceneView {
             inputs,
             generation: self.generation,
         };
-        if self.last.as_ref() == Some(&key) {
+        if self.last.as_ref() == Some(&key) && !self.converging() {
             return false;
         }
         let rebuild = self
@@ -128,6 +128,14 @@ impl SceneView {
             }
         }
         updated
+    }
+
+    /// Whether the shown frame is part of an accumulation that has not converged: the plan
+    /// keeps history and the last frame ran something, so the next one will add to it (a
+    /// still view's frames run nothing once its history is full).
+    pub fn converging(&self) -> bool {
+        self.renderer.as_ref().is_some_and(|r| r.has_history())
+            && self.report.as_ref().is_some_and(|r| !r.steps.is_empty())
     }
 
     /// Whether GPU times of a rendered frame are still to come.

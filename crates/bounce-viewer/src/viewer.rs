@@ -257,8 +257,9 @@ impl Viewer {
         }
         if rendered {
             // The image drawn this frame already shows the new texture contents, except on the
-            // first frame (no texture existed when the panel was laid out).
-            if shown.is_none() {
+            // first frame (no texture existed when the panel was laid out). An accumulation
+            // goes on until its history is full.
+            if shown.is_none() || self.scene_view.converging() {
                 self.window.request_redraw();
             }
         }

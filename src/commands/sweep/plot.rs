@@ -34,6 +34,7 @@ fn colour(sampler: Sampler) -> RGBColor {
         Sampler::Whole => RGBColor(127, 127, 127),
         Sampler::Rotated => RGBColor(31, 119, 180),
         Sampler::Hammersley => RGBColor(44, 160, 44),
+        Sampler::Map => RGBColor(23, 190, 207),
     }
 }
 

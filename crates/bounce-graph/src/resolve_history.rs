@@ -1,0 +1,117 @@
+//! Phase 2, frame-to-frame state: the `NAME@last_frame` textures a pass reads.
+//!
+//! Each distinct `NAME@last_frame` a pass binds or reads becomes a resource of its own, a
+//! texture like `NAME` whose [`ResourceNode::history_of`] is `NAME`. It has no writer in the
+//! frame: the executor fills it from `NAME` after each frame that wrote `NAME`, so a pass may
+//! read its own output of the previous frame without a cycle.
+
+use crate::graph::{PassId, PassNode, ResourceNode};
+use crate::resolve::{Owner, Resolver};
+use crate::{GraphError, HISTORY_SUFFIX, Parameter};
+
+impl Resolver<'_> {
+    /// Appends a history resource for every `NAME@last_frame` the passes name, after checking
+    /// that `NAME` is a texture.
+    pub(crate) fn history_resources(&mut self, resources: &mut Vec<ResourceNode>) {
+        let mut named: Vec<(String, String)> = Vec::new();
+        for pass in &self.loaded.pipeline.passes {
+            let common = pass.common();
+            for name in common.bind.values().chain(common.reads) {
+                if name.ends_with(HISTORY_SUFFIX) && !named.iter().any(|(n, _)| n == name) {
+                    named.push((name.clone(), common.name.clone()));
+                }
+            }
+        }
+        for (name, pass) in named {
+            let base = &name[..name.len() - HISTORY_SUFFIX.len()];
+            match resources.iter().position(|r| r.name == base) {
+                Some(id) if resources[id].kind.is_texture() => {
+                    let node = ResourceNode {
+                        name: name.clone(),
+                        kind: resources[id].kind.clone(),
+                        light: resources[id].light,
+                        cleared: None,
+                        history_of: Some(id),
+                    };
+                    resources.push(node);
+                }
+                Some(_) => self.errors.push(GraphError::BadPass {
+                    location: self.at(&name, Owner::Pass(&pass)),
+                    pass,
+                    problem: format!(
+                        "reads `{name}`, the history of `{base}`, but `{base}` is not a texture"
+                    ),
+                }),
+                None => self.errors.push(GraphError::UnknownResource {
+                    location: self.at(&name, Owner::Pass(&pass)),
+                    pass,
+                    resource: base.to_owned(),
+                }),
+            }
+        }
+    }
+
+    /// A history is the frame's value of a texture some pass writes; nobody writes a history.
+    pub(crate) fn check_history(
+        &mut self,
+        passes: &[PassNode],
+        resources: &[ResourceNode],
+        writer: &[Option<PassId>],
+    ) {
+        for pass in passes {
+            for w in pass.all_writes() {
+                if resources[w].history_of.is_some() {
+                    self.errors.push(GraphError::BadPass {
+                        location: self.at(&resources[w].name, Owner::Pass(&pass.name)),
+                        pass: pass.name.clone(),
+                        problem: format!(
+                            "writes `{}`, a previous frame's texture: only the executor fills it",
+                            resources[w].name
+                        ),
+                    });
+                }
+            }
+            for &r in &pass.reads {
+                let Some(base) = resources[r].history_of else {
+                    continue;
+                };
+                if writer[base].is_none() {
+                    self.errors.push(GraphError::BadPass {
+                        location: self.at(&resources[r].name, Owner::Pass(&pass.name)),
+                        pass: pass.name.clone(),
+                        problem: format!(
+                            "reads `{}`, the history of `{}`, which no pass writes",
+                            resources[r].name, resources[base].name
+                        ),
+                    });
+                }
+            }
+        }
+        self.check_still_frames();
+    }
+
+    /// `still_frames` names an `Int` parameter.
+    fn check_still_frames(&mut self) {
+        let Some(name) = self.loaded.pipeline.still_frames.clone() else {
+            return;
+        };
+        // The file that composes the pipeline is the last of its chain.
+        let location = match self.loaded.provenance.files.last() {
+            Some(file) => file.locate(&name, None),
+            None => self.loaded.source.location(None),
+        };
+        match self.param(&name) {
+            Some(Parameter::Int { .. }) => {}
+            Some(_) => self.errors.push(GraphError::BadParameter {
+                location,
+                name,
+                problem: "is `still_frames`, so it must be an Int".to_owned(),
+            }),
+            None => self.errors.push(GraphError::UnknownParameter {
+                location,
+                name,
+                context: " (`still_frames`)".to_owned(),
+            }),
+        }
+    }
+}

@@ -1,0 +1,13 @@
+// The builtin `Frame` block (bounce_shader::contract, Builtin::Frame): where a frame stands in
+// its history. Each shader binds it: `@group(0) @binding(N) var<uniform> frame: Frame;`.
+
+struct Frame {
+    // frames since the history was reset: 0 on its first frame, when nothing may be reused
+    index: u32,
+    // a different random number each frame (the same for the same index)
+    seed: u32,
+    // the camera's view-projection in the previous frame (the current one at index 0)
+    prev_view_proj: mat4x4<f32>,
+    // 1 if the camera moved since the previous frame
+    moved: u32,
+}

@@ -1,0 +1,186 @@
+// The RSM gather of a point light's cube map, in direction space: the estimator of
+// indirect_point.wgsl (whose top comment specifies it), here once for the shaders that run it:
+// indirect_point.wgsl, one frame's gather, and indirect_point_frame.wgsl, a frame of an
+// accumulation. Takes bindings 3 to 5 (the cube maps) and 10 (their nearest sampler) besides
+// lib/gbuffer.wgsl's 0 to 2 and lib/gather.wgsl's 6 to 9.
+
+#import "gbuffer.wgsl"
+#import "gather.wgsl"
+#import "samplers.wgsl"
+#import "sampling.wgsl"
+#import "math.wgsl"
+
+@group(0) @binding(3) var rsm_flux: texture_cube<f32>;
+@group(0) @binding(4) var rsm_normal: texture_cube<f32>;
+@group(0) @binding(5) var rsm_position: texture_cube<f32>;
+@group(0) @binding(10) var rsm_nearest: sampler;
+
+// The direction of the centre of texel t (xy texel, z face) of a res x res cube face: the inverse
+// of `cube_texel`'s table, (sc, tc) = (s, t) in [-1, 1] across the face.
+fn texel_direction(t: vec3<i32>, res: i32) -> vec3<f32> {
+    let st = (vec2<f32>(t.xy) + 0.5) / f32(res) * 2.0 - 1.0;
+    let s = st.x;
+    let u = st.y;
+    switch t.z {
+        case 1: { return vec3<f32>(-1.0, -u, s); }
+        case 2: { return vec3<f32>(s, 1.0, u); }
+        case 3: { return vec3<f32>(s, -1.0, -u); }
+        case 4: { return vec3<f32>(s, -u, 1.0); }
+        case 5: { return vec3<f32>(-s, -u, -1.0); }
+        default: { return vec3<f32>(1.0, -u, -s); }
+    }
+}
+
+// Texel t of a cube map of the RSM (see `texel_direction`).
+fn rsm_texel(map: texture_cube<f32>, t: vec3<i32>) -> vec4<f32> {
+    let res = i32(textureDimensions(map).x);
+    return textureSampleLevel(map, rsm_nearest, texel_direction(t, res), 0.0);
+}
+
+// The layer and the texel a texture_cube lookup in direction `d` reads: the face of d's major
+// axis and (s, t) = ((sc / |ma| + 1) / 2, (tc / |ma| + 1) / 2), exactly
+// bounce_scene::light::cube::cube_face_uv (ties to x, then y, then z). (face, texel) in xyz;
+// a zero or non-finite direction gives w = 0.
+fn cube_texel(d: vec3<f32>, res: i32) -> vec4<i32> {
+    let a = abs(d);
+    // The major axis k, its sign and its magnitude.
+    var k = 2;
+    if a.x >= a.y && a.x >= a.z {
+        k = 0;
+    } else if a.y >= a.z {
+        k = 1;
+    }
+    let positive = d[k] > 0.0;
+    let s = select(-1.0, 1.0, positive);
+    let ma = a[k];
+    let face = 2 * k + select(1, 0, positive);
+    // (sc, tc) of the table: +-x (-+z, -y), +-y (x, +-z), +-z (+-x, -y).
+    var sc = s * d.x;
+    var tc = -d.y;
+    if k == 0 {
+        sc = -s * d.z;
+    } else if k == 1 {
+        sc = d.x;
+        tc = s * d.z;
+    }
+    if !(ma > 0.0 && ma < 3.0e38) {
+        return vec4<i32>(0);
+    }
+    let st = vec2<f32>(0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)) * f32(res);
+    let texel = clamp(vec2<i32>(floor(st)), vec2<i32>(0), vec2<i32>(res - 1));
+    return vec4<i32>(texel, face, 1);
+}
+
+// rho_p G(x, x_p) of the cube texel `t` (xy texel, z face): the irradiance at (x, n) per unit of
+// the lamp's intensity and solid angle, with the 1/d^2 singularity clamped at c^2 = c2 d_L^2.
+fn texel_term(x: vec3<f32>, n: vec3<f32>, t: vec3<i32>, c2: f32) -> vec3<f32> {
+    let xp = rsm_texel(rsm_position, t);
+    if xp.w < 0.5 {
+        return vec3<f32>(0.0);
+    }
+    let np = rsm_texel(rsm_normal, t).xyz;
+    let d = x - xp.xyz;
+    let d2 = dot(d, d);
+    let num = max(0.0, dot(np, d)) * max(0.0, dot(n, -d));
+    let to_lamp = xp.xyz - light.position.xyz;
+    let m = max(d2, c2 * dot(to_lamp, to_lamp));
+    if !(m > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let rho_p = rsm_texel(rsm_flux, t).rgb;
+    // (num / m) / (pi m), never m^2 (see indirect.wgsl).
+    return rho_p * ((num / m) / (PI * m));
+}
+
+// An orthonormal pair perpendicular to the unit vector `a` (Duff et al. 2017, branchless).
+fn basis(a: vec3<f32>) -> mat2x3<f32> {
+    let s = select(-1.0, 1.0, a.z >= 0.0);
+    let p = -1.0 / (s + a.z);
+    let q = a.x * a.y * p;
+    return mat2x3<f32>(
+        vec3<f32>(1.0 + s * a.x * a.x * p, s * q, -s * a.x),
+        vec3<f32>(q, s + a.y * a.y * p, -a.y),
+    );
+}
+
+// The gather at G-buffer pixel `id`: (L_ind, 1), or 0 on the background.
+// `shift`: a rotation of every sample pattern, as in lib/rsm_map.wgsl.
+fn gather_cube(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
+    let s = surface(vec2<i32>(id));
+    if !s.geometry {
+        return vec4<f32>(0.0);
+    }
+    let res = i32(textureDimensions(rsm_position).x);
+    let c2 = params.rsm_clamp_k * params.rsm_clamp_k * light.texel_area;
+    let sampler = params.rsm_sampler;
+
+    // E / I: the integral over the lamp's directions of rho_p G.
+    var e = vec3<f32>(0.0);
+    if sampler == SAMPLER_WHOLE {
+        let delta = 2.0 / f32(res);
+        for (var face = 0; face < 6; face++) {
+            for (var ty = 0; ty < res; ty++) {
+                let v = 1.0 - (f32(ty) + 0.5) * delta;
+                for (var tx = 0; tx < res; tx++) {
+                    let u = (f32(tx) + 0.5) * delta - 1.0;
+                    let r2 = 1.0 + u * u + v * v;
+                    let omega = delta * delta / (r2 * sqrt(r2));
+                    e += omega * texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2);
+                }
+            }
+        }
+    } else if sampler == SAMPLER_MAP {
+        // The Hammersley set over all 6 res^2 texels (rotated per pixel and per frame), each
+        // with probability 1 / (6 res^2) and weighted by its solid angle: the whole sphere.
+        let count = u32(max(params.rsm_vpl_count, 1));
+        let samples = pattern(id, count, true, true, shift);
+        let delta = 2.0 / f32(res);
+        for (var i = 0u; i < count; i++) {
+            let bits = pattern_bits(samples, i);
+            let k = min(u32(floor(unit(bits.x) * 6.0 * f32(res))), 6u * u32(res) - 1u);
+            let face = i32(k / u32(res));
+            let tx = i32(k % u32(res));
+            let ty = min(i32(floor(unit(bits.y) * f32(res))), res - 1);
+            let u = (f32(tx) + 0.5) * delta - 1.0;
+            let v = 1.0 - (f32(ty) + 0.5) * delta;
+            let r2 = 1.0 + u * u + v * v;
+            let omega = delta * delta / (r2 * sqrt(r2));
+            e += omega * texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2);
+        }
+        e *= 6.0 * f32(res) * f32(res) / f32(count);
+    } else {
+        let axis = s.x - light.position.xyz;
+        let dist2 = dot(axis, axis);
+        let tan_alpha = params.rsm_radius * 2.0 / f32(res);
+        let t2 = tan_alpha * tan_alpha;
+        // 1 - cos(alpha) without cancellation: sin^2 / (1 + cos), sin^2 = t^2 / (1 + t^2).
+        let cos_alpha = inverseSqrt(1.0 + t2);
+        let one_minus_cos = (t2 / (1.0 + t2)) / (1.0 + cos_alpha);
+        let omega_cone = 2.0 * PI * one_minus_cos;
+        if dist2 > 0.0 && dist2 < 3.0e38 && omega_cone > 0.0 {
+            let a = axis * inverseSqrt(dist2);
+            let uv = basis(a);
+            let count = u32(max(params.rsm_vpl_count, 1));
+            let hammersley = sampler == SAMPLER_HAMMERSLEY || sampler == SAMPLER_FULL;
+            let per_pixel = sampler == SAMPLER_ROTATED || hammersley;
+            let samples = pattern(id, count, hammersley, per_pixel, shift);
+            var sum = vec3<f32>(0.0);
+            for (var i = 0u; i < count; i++) {
+                let bits = pattern_bits(samples, i);
+                // Uniform in the cone: 1 - cos(theta) = xi1 (1 - cos(alpha)).
+                let h = unit(bits.x) * one_minus_cos;
+                let cos_theta = 1.0 - h;
+                let sin_theta = sqrt(max(h * (2.0 - h), 0.0));
+                let phi = 6.2831855 * unit(bits.y);
+                let w = cos_theta * a + sin_theta * (cos(phi) * uv[0] + sin(phi) * uv[1]);
+                let t = cube_texel(w, res);
+                if t.w == 1 {
+                    sum += texel_term(s.x, s.n, t.xyz, c2);
+                }
+            }
+            e = sum * (omega_cone / f32(count));
+        }
+    }
+    let radiance = params.rsm_strength * s.rho / PI * (light.intensity.rgb * e);
+    return vec4<f32>(radiance, 1.0);
+}

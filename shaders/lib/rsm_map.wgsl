@@ -1,0 +1,161 @@
+// The RSM gather of a 2D map (directional and spot lights): the estimator of indirect.wgsl
+// (whose top comment specifies it), here once for the shaders that run it: indirect.wgsl, one
+// frame's gather, and indirect_frame.wgsl, a frame of an accumulation. Takes bindings 3 to 5
+// (the map) besides lib/gbuffer.wgsl's 0 to 2 and lib/gather.wgsl's 6 to 9.
+
+#import "gbuffer.wgsl"
+#import "gather.wgsl"
+#import "samplers.wgsl"
+#import "sampling.wgsl"
+#import "math.wgsl"
+
+@group(0) @binding(3) var rsm_flux: texture_2d<f32>;
+@group(0) @binding(4) var rsm_normal: texture_2d<f32>;
+@group(0) @binding(5) var rsm_position: texture_2d<f32>;
+
+// Irradiance at (x, n) from the RSM texel p, with the 1/d^2 singularity clamped.
+fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c2: f32) -> vec3<f32> {
+    if any(p < vec2<i32>(0)) || any(p >= size) {
+        return vec3<f32>(0.0);
+    }
+    let xp = textureLoad(rsm_position, p, 0);
+    if xp.w < 0.5 {
+        return vec3<f32>(0.0);
+    }
+    let np = textureLoad(rsm_normal, p, 0).xyz;
+    let d = x - xp.xyz;
+    let d2 = dot(d, d);
+    let num = max(0.0, dot(np, d)) * max(0.0, dot(n, -d));
+    // Directional: c2 = k^2 A_t. Spot: c2 = k^2 Omega_0, scaled by the VPL's d_L^2 (top comment).
+    var clamp2 = c2;
+    if light.kind == KIND_SPOT {
+        let to_lamp = xp.xyz - light.position.xyz;
+        clamp2 = c2 * dot(to_lamp, to_lamp);
+    }
+    let m = max(d2, clamp2);
+    if !(m > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    // Phi_p = stored reflectance * texel_flux per channel: E_L A_t, or a spot's I Omega_0 (the
+    // stored value holds f Omega_t / Omega_0; see rsm.wgsl).
+    let phi = textureLoad(rsm_flux, p, 0).rgb * light.texel_flux.rgb;
+    // (num / m) / (pi m), never m^2: num <= d2 <= m, so no intermediate leaves f32's range for
+    // any distance whose square is finite (m^2 overflows beyond 1.8e9 units, underflows below 3e-10).
+    return phi * ((num / m) / (PI * m));
+}
+
+// The `map` sampler's strategies: the whole map and three squares around the receiver.
+const MAP_STRATEGIES: u32 = 4u;
+
+// Half the side of square strategy l (1 to 3) of the `map` sampler: 2, 8, 32 texels.
+fn window_half(l: u32) -> i32 {
+    return i32(2u << (2u * (l - 1u)));
+}
+
+// How many of the N sample indices fall in block l of S: those i with floor(i S / N) = l.
+fn block_size(l: u32, count: u32, strategies: u32) -> u32 {
+    let ceil_div = count * (l + 1u) + strategies - 1u;
+    return ceil_div / strategies - (count * l + strategies - 1u) / strategies;
+}
+
+// The gather at G-buffer pixel `id` (inside the image): (L_ind, 1), or 0 on the background.
+// `shift` moves every sample pattern by a Cranley-Patterson rotation (24 bits per dimension):
+// zero for one frame on its own, a new one per frame when frames are accumulated
+// (indirect_frame.wgsl).
+fn gather_map(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
+    // Normals are used as stored (unit length from the G-buffer and RSM passes), as the reference does.
+    let s = surface(vec2<i32>(id));
+    if !s.geometry {
+        return vec4<f32>(0.0);
+    }
+    let x = s.x;
+    let n = s.n;
+
+    let rsm_size = vec2<i32>(textureDimensions(rsm_position));
+    let clip = light.view_proj * vec4<f32>(x, 1.0);
+    let ndc = clip.xyz / clip.w;
+    let st = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * vec2<f32>(rsm_size);
+    let c2 = params.rsm_clamp_k * params.rsm_clamp_k * light.texel_area;
+    let r = params.rsm_radius;
+    let count = u32(max(params.rsm_vpl_count, 1));
+
+    var sum = vec3<f32>(0.0);
+    // Behind the light, or a projection that overflowed: no RSM coordinate, no indirect light.
+    let has_coordinate = clip.w > 0.0 && all(abs(st) < vec2<f32>(3.0e38));
+    let sampler = params.rsm_sampler;
+    if sampler == SAMPLER_WHOLE {
+        // Every texel of the map, row by row: the converged reference (slow: reference only).
+        for (var ty = 0; ty < rsm_size.y; ty++) {
+            for (var tx = 0; tx < rsm_size.x; tx++) {
+                sum += texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2);
+            }
+        }
+    } else if sampler == SAMPLER_MAP {
+        // The whole map's sum, estimated without bias by four strategies (multiple importance
+        // sampling, the balance heuristic): the N Hammersley points (rotated per pixel and per
+        // frame) in four blocks of consecutive indices, one per strategy: the whole map, and
+        // squares of half-side 2, 8 and 32 texels around the receiver's texel floor(st), where
+        // 1/d^2 makes the integrand peak. A texel p drawn by any of them counts
+        // f(p) / sum_l n_l pdf_l(p), n_l the block sizes. Without a coordinate: the map alone.
+        let samples = pattern(id, count, true, true, shift);
+        let size_f = vec2<f32>(rsm_size);
+        let centre = vec2<i32>(floor(st));
+        let strategies = select(1u, MAP_STRATEGIES, has_coordinate);
+        for (var i = 0u; i < count; i++) {
+            let bits = pattern_bits(samples, i);
+            let k = (i * strategies) / count;
+            // Block k's first coordinates span [k / S, (k + 1) / S): spread them over [0, 1).
+            let xi = vec2<f32>(fract(f32(strategies) * unit(bits.x)), unit(bits.y));
+            var p = min(vec2<i32>(floor(xi * size_f)), rsm_size - 1);
+            if k > 0u {
+                let h = window_half(k);
+                p = centre - vec2<i32>(h) + min(vec2<i32>(floor(xi * f32(2 * h + 1))), vec2<i32>(2 * h));
+            }
+            var density = f32(block_size(0u, count, strategies)) / (size_f.x * size_f.y);
+            for (var l = 1u; l < strategies; l++) {
+                let h = window_half(l);
+                if all(abs(p - centre) <= vec2<i32>(h)) {
+                    let side = f32(2 * h + 1);
+                    density += f32(block_size(l, count, strategies)) / (side * side);
+                }
+            }
+            sum += texel_irradiance(x, n, p, rsm_size, c2) / density;
+        }
+    } else if has_coordinate && sampler == SAMPLER_FULL {
+        let lo = max(vec2<i32>(floor(st - vec2<f32>(r))), vec2<i32>(0));
+        let hi = min(vec2<i32>(floor(st + vec2<f32>(r))), rsm_size - 1);
+        for (var ty = lo.y; ty <= hi.y; ty++) {
+            for (var tx = lo.x; tx <= hi.x; tx++) {
+                let dx = f32(tx) + 0.5 - st.x;
+                let dy = f32(ty) + 0.5 - st.y;
+                if dx * dx + dy * dy <= r * r {
+                    sum += texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2);
+                }
+            }
+        }
+    } else if has_coordinate {
+        // Paper and unbiased share one pattern for all pixels (no rotation); rotated and
+        // hammersley rotate theirs by a hash of the pixel. All but paper use the unbiased weights.
+        let unbiased = sampler != SAMPLER_PAPER;
+        let hammersley = sampler == SAMPLER_HAMMERSLEY;
+        let per_pixel = sampler == SAMPLER_ROTATED || hammersley;
+        let samples = pattern(id, count, hammersley, per_pixel, shift);
+        for (var i = 0u; i < count; i++) {
+            let bits = pattern_bits(samples, i);
+            let xi1 = unit(bits.x);
+            let angle = 6.2831855 * unit(bits.y);
+            let offset = (r * xi1) * vec2<f32>(sin(angle), cos(angle));
+            let p = vec2<i32>(floor(st + offset));
+            let weight = select(xi1 * xi1, 2.0 * PI * r * r * xi1, unbiased);
+            sum += weight * texel_irradiance(x, n, p, rsm_size, c2);
+        }
+        if unbiased {
+            sum /= f32(count);
+        } else {
+            // The paper's xi1^2 weights, normalised to be exact for a constant integrand.
+            sum *= 3.0 * PI * r * r / f32(count);
+        }
+    }
+    let radiance = params.rsm_strength * s.rho / PI * sum;
+    return vec4<f32>(radiance, 1.0);
+}

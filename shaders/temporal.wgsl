@@ -1,0 +1,132 @@
+// Temporal accumulation of the indirect light (in the manner of SVGF, Schied et al. HPG 2017):
+// each pixel's demodulated lighting is blended with its history, the mean of the frames before
+// it at the same surface point, found by reprojecting the pixel's world position into the
+// previous frame.
+//
+// History: `index == 0` (a new plan, a resize, a reload, a light or parameter change) starts
+// every pixel again. A still camera reads the same pixel, whose surface is unchanged (a change
+// of geometry resets). A moved camera projects x through the previous view-projection and reads
+// the 2x2 texels around it, keeping those whose previous G-buffer sample lies on x's surface
+// (lib/denoise.wgsl same_surface) with their bilinear weights; off screen, or none kept (a
+// disocclusion), the pixel starts again.
+//
+// Blend: with n = min(history length + 1, temporal.max_history), mean' = mean + (x - mean) / n:
+// up to the cap the exact mean of the frames (the frames' samples are independent: each rotates
+// its pattern by the frame's seed), then a moving average. The first two moments of the
+// luminance are kept the same way; the filter (atrous.wgsl) reads the variance they give.
+//
+// Outputs: `out_lighting` (rgb the accumulated lighting, a the history length), `out_moments`
+// (luminance mean and mean square), `out_indirect` (the lighting times the albedo: the
+// accumulated indirect radiance, for a pipeline without the filter).
+
+#import "lib/gbuffer.wgsl"
+#import "lib/denoise.wgsl"
+#import "lib/frame.wgsl"
+#import "lib/image.wgsl"
+
+struct Camera {
+    scene_diagonal: f32,
+}
+
+struct TemporalParams {
+    temporal_max_history: i32,
+    // a fraction of the scene's diagonal
+    temporal_max_distance: f32,
+    // degrees
+    temporal_max_angle: f32,
+}
+
+@group(0) @binding(3) var indirect: texture_2d<f32>;
+@group(0) @binding(4) var prev_normal: texture_2d<f32>;
+@group(0) @binding(5) var prev_position: texture_2d<f32>;
+@group(0) @binding(6) var history: texture_2d<f32>;
+@group(0) @binding(7) var prev_moments: texture_2d<f32>;
+@group(0) @binding(8) var<uniform> camera: Camera;
+@group(0) @binding(9) var<uniform> frame: Frame;
+@group(0) @binding(10) var<uniform> params: TemporalParams;
+@group(0) @binding(11) var out_lighting: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(12) var out_moments: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(13) var out_indirect: texture_storage_2d<rgba32float, write>;
+
+// What the previous frame knew of a surface point: its mean lighting and history length, and
+// its luminance moments; `weight` 0 when it had none.
+struct Previous {
+    lighting: vec4<f32>,
+    moments: vec2<f32>,
+    weight: f32,
+}
+
+fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
+    var none = Previous(vec4<f32>(0.0), vec2<f32>(0.0), 0.0);
+    if frame.index == 0u {
+        return none;
+    }
+    if frame.moved == 0u {
+        return Previous(textureLoad(history, pixel, 0), textureLoad(prev_moments, pixel, 0).xy, 1.0);
+    }
+    let clip = frame.prev_view_proj * vec4<f32>(s.x, 1.0);
+    if !(clip.w > 0.0) {
+        return none;
+    }
+    let ndc = clip.xy / clip.w;
+    // Texel centres at half-integers: the previous pixel's coordinate, less one half.
+    let p = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * vec2<f32>(size) - 0.5;
+    if !all(abs(p) < vec2<f32>(1.0e9)) {
+        return none;
+    }
+    let base = vec2<i32>(floor(p));
+    let f = p - floor(p);
+    let max_distance = params.temporal_max_distance * camera.scene_diagonal;
+    let min_cos = cos(radians(params.temporal_max_angle));
+    var acc = none;
+    for (var k = 0; k < 4; k++) {
+        let o = vec2<i32>(k & 1, k >> 1);
+        let q = base + o;
+        if any(q < vec2<i32>(0)) || any(q >= size) {
+            continue;
+        }
+        let xq = textureLoad(prev_position, q, 0);
+        let nq = textureLoad(prev_normal, q, 0).xyz;
+        if xq.w < 0.5 || !same_surface(s.x, s.n, xq.xyz, nq, max_distance, min_cos) {
+            continue;
+        }
+        let w = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
+        acc.lighting += w * textureLoad(history, q, 0);
+        acc.moments += w * textureLoad(prev_moments, q, 0).xy;
+        acc.weight += w;
+    }
+    if acc.weight < 1e-3 {
+        return none;
+    }
+    return Previous(acc.lighting / acc.weight, acc.moments / acc.weight, 1.0);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<i32>(textureDimensions(out_lighting));
+    if !inside(id, vec2<u32>(size)) {
+        return;
+    }
+    let pixel = vec2<i32>(id.xy);
+    let s = surface(pixel);
+    if !s.geometry {
+        textureStore(out_lighting, pixel, vec4<f32>(0.0));
+        textureStore(out_moments, pixel, vec4<f32>(0.0));
+        textureStore(out_indirect, pixel, vec4<f32>(0.0));
+        return;
+    }
+    let now = demodulate(textureLoad(indirect, pixel, 0).rgb, s.rho);
+    let l = luminance(now);
+    let previous = reproject(s, pixel, size);
+    // A history that is not finite (it never is, but a bad frame must not live on) is dropped.
+    let usable = previous.weight > 0.0 && all(abs(previous.lighting) < vec4<f32>(3.0e38))
+        && all(abs(previous.moments) < vec2<f32>(3.0e38));
+    let length = select(0.0, previous.lighting.a, usable);
+    let n = min(length + 1.0, f32(max(params.temporal_max_history, 1)));
+    let alpha = 1.0 / n;
+    let lighting = select(now, mix(previous.lighting.rgb, now, alpha), usable);
+    let moments = select(vec2<f32>(l, l * l), mix(previous.moments, vec2<f32>(l, l * l), alpha), usable);
+    textureStore(out_lighting, pixel, vec4<f32>(lighting, n));
+    textureStore(out_moments, pixel, vec4<f32>(moments, 0.0, 1.0));
+    textureStore(out_indirect, pixel, vec4<f32>(lighting * s.rho, 1.0));
+}

@@ -8,7 +8,7 @@ use crate::layout::layout_entry;
 use crate::{Gpu, GpuError};
 use bounce_graph::graph::{BindTarget, PassKind, PassNode, ResourceKind};
 use bounce_graph::plan::{BoundResource, PlannedBinding};
-use bounce_graph::{Builtin, Filter, Graph, Plan, ResourceId};
+use bounce_graph::{Builtin, Filter, Graph, IdVec, PhysicalId, Plan, ResourceId};
 use bounce_shader::{BindingKind, Member, Shader, TextureDim};
 
 /// Where a uniform block's values come from.
@@ -26,7 +26,7 @@ pub(crate) struct UniformSlot {
 }
 
 enum BindingSource {
-    View(usize, TextureDim),
+    View(PhysicalId, TextureDim),
     /// Looked up by binding in [`Group0::filters`].
     Sampler,
     Uniform {
@@ -154,7 +154,7 @@ pub(crate) fn bind_groups(
     group: &Group0,
     layout: &wgpu::BindGroupLayout,
     faces: usize,
-    views: &[TextureViews],
+    views: &IdVec<PhysicalId, TextureViews>,
 ) -> (Vec<Option<wgpu::BindGroup>>, Vec<UniformSlot>) {
     let mut slots: Vec<UniformSlot> = Vec::new();
     let mut bind_groups = Vec::with_capacity(faces);

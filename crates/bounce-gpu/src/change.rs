@@ -26,8 +26,8 @@
 //! plan ([`bounce_graph::depends`]) keeps every texture a skipped producer's reader may need in a
 //! physical texture of its own.
 
-use bounce_graph::ResourceId;
 use bounce_graph::depends::StepInput;
+use bounce_graph::{IdVec, PhysicalId, ResourceId, StepId};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 
@@ -35,21 +35,24 @@ use std::hash::{Hash, Hasher};
 #[derive(Debug, Default)]
 pub(crate) struct ChangeState {
     /// Per physical texture: the tag of what it holds (`None`: unknown).
-    pub content: Vec<Option<u64>>,
+    pub content: IdVec<PhysicalId, Option<u64>>,
     /// Per step: the tag it last ran with.
-    pub last_tag: Vec<Option<u64>>,
+    pub last_tag: IdVec<StepId, Option<u64>>,
     /// Per step, per uniform slot: the bytes last written to it.
-    pub bytes: Vec<Vec<Option<Vec<u8>>>>,
+    pub bytes: IdVec<StepId, Vec<Option<Vec<u8>>>>,
     pub geometry_version: u64,
     /// The next frame runs every step.
     pub force_full: bool,
 }
 
 impl ChangeState {
-    pub fn new(slots_per_step: &[usize], content: Vec<Option<u64>>) -> ChangeState {
+    pub fn new(
+        slots_per_step: &IdVec<StepId, usize>,
+        content: IdVec<PhysicalId, Option<u64>>,
+    ) -> ChangeState {
         ChangeState {
             content,
-            last_tag: vec![None; slots_per_step.len()],
+            last_tag: IdVec::filled(None, slots_per_step.len()),
             bytes: slots_per_step.iter().map(|&n| vec![None; n]).collect(),
             geometry_version: 0,
             force_full: false,
@@ -61,8 +64,7 @@ impl ChangeState {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Output {
     pub resource: ResourceId,
-    /// Index into the plan's physical textures.
-    pub physical: usize,
+    pub physical: PhysicalId,
     /// Kept (not discarded) in a physical texture of its own: whether it holds its tag decides
     /// whether the step runs.
     pub tracked: bool,
@@ -95,14 +97,14 @@ pub(crate) fn output_tag(step: u64, k: usize) -> u64 {
 /// what it reads (the outputs of earlier steps). A read with no producer in the plan cannot be
 /// vouched for: it gets a tag no texture holds, so its reader runs.
 pub(crate) fn step_tags(
-    keys: &[StepKey],
-    uniform_bytes: &[Vec<Vec<u8>>],
+    keys: &IdVec<StepId, StepKey>,
+    uniform_bytes: &IdVec<StepId, Vec<Vec<u8>>>,
     geometry_version: u64,
     resources: usize,
-) -> Vec<u64> {
-    let mut produced: Vec<Option<u64>> = vec![None; resources];
-    let mut tags = Vec::with_capacity(keys.len());
-    for (i, key) in keys.iter().enumerate() {
+) -> IdVec<StepId, u64> {
+    let mut produced: IdVec<ResourceId, Option<u64>> = IdVec::filled(None, resources);
+    let mut tags = IdVec::with_capacity(keys.len());
+    for (i, key) in keys.enumerate() {
         let mut h = DefaultHasher::new();
         key.fixed.hash(&mut h);
         uniform_bytes.get(i).hash(&mut h);
@@ -112,7 +114,7 @@ pub(crate) fn step_tags(
         for r in &key.reads {
             match produced.get(*r).copied().flatten() {
                 Some(t) => t.hash(&mut h),
-                None => (u64::MAX, i, *r).hash(&mut h),
+                None => (u64::MAX, i.index(), r.index()).hash(&mut h),
             }
         }
         let tag = h.finish();
@@ -129,15 +131,14 @@ pub(crate) fn step_tags(
 /// The steps that must run for their own reasons (the first four rules of the module comment),
 /// before [`close_over`] adds the input rules.
 pub(crate) fn own_reasons(
-    keys: &[StepKey],
-    tags: &[u64],
+    keys: &IdVec<StepId, StepKey>,
+    tags: &IdVec<StepId, u64>,
     state: &ChangeState,
     full: bool,
-) -> Vec<bool> {
-    keys.iter()
+) -> IdVec<StepId, bool> {
+    keys.enumerate()
         .zip(tags)
-        .enumerate()
-        .map(|(i, (key, &tag))| {
+        .map(|((i, key), &tag)| {
             let tracked: Vec<(usize, &Output)> = key
                 .outputs
                 .iter()
@@ -161,22 +162,22 @@ pub(crate) fn own_reasons(
 /// so its producer does), to a fixed point. `shared(resource)` says whether the resource's
 /// physical texture has other residents.
 pub(crate) fn close_over(
-    own: &[bool],
-    inputs: &[Vec<StepInput>],
+    own: &IdVec<StepId, bool>,
+    inputs: &IdVec<StepId, Vec<StepInput>>,
     shared: impl Fn(ResourceId) -> bool,
-) -> Vec<bool> {
-    let mut run = own.to_vec();
+) -> IdVec<StepId, bool> {
+    let mut run = own.clone();
     loop {
         let mut changed = false;
         // Producers precede their readers, so one pass in order settles the forward rule.
-        for i in 0..run.len() {
+        for i in run.ids() {
             let Some(reads) = inputs.get(i) else { continue };
             if !run[i] && reads.iter().any(|r| run.get(r.producer) == Some(&true)) {
                 run[i] = true;
                 changed = true;
             }
         }
-        for i in 0..run.len() {
+        for i in run.ids() {
             if !run[i] {
                 continue;
             }
@@ -195,8 +196,13 @@ pub(crate) fn close_over(
 
 /// After a frame ran the steps in `run`: each physical texture a step wrote holds that output's
 /// tag (the last writer's, for a shared one), and each step remembers its tag.
-pub(crate) fn record(state: &mut ChangeState, keys: &[StepKey], tags: &[u64], run: &[bool]) {
-    for (i, key) in keys.iter().enumerate() {
+pub(crate) fn record(
+    state: &mut ChangeState,
+    keys: &IdVec<StepId, StepKey>,
+    tags: &IdVec<StepId, u64>,
+    run: &IdVec<StepId, bool>,
+) {
+    for (i, key) in keys.enumerate() {
         if !run.get(i).copied().unwrap_or(false) {
             continue;
         }
@@ -211,8 +217,12 @@ pub(crate) fn record(state: &mut ChangeState, keys: &[StepKey], tags: &[u64], ru
 }
 
 /// After a failed frame: what the written textures hold is unknown.
-pub(crate) fn forget(state: &mut ChangeState, keys: &[StepKey], run: &[bool]) {
-    for (i, key) in keys.iter().enumerate() {
+pub(crate) fn forget(
+    state: &mut ChangeState,
+    keys: &IdVec<StepId, StepKey>,
+    run: &IdVec<StepId, bool>,
+) {
+    for (i, key) in keys.enumerate() {
         if run.get(i).copied().unwrap_or(false) {
             state.last_tag[i] = None;
             for o in &key.outputs {
@@ -229,50 +239,71 @@ mod tests {
     use super::*;
 
     fn input(resource: usize, producer: usize) -> StepInput {
-        StepInput { resource, producer }
+        StepInput {
+            resource: ResourceId::new(resource),
+            producer: StepId::new(producer),
+        }
+    }
+
+    /// Per-step flags from a literal.
+    fn steps(flags: &[bool]) -> IdVec<StepId, bool> {
+        IdVec::from(flags.to_vec())
+    }
+
+    /// The state of a new renderer: one uniform slot per step, textures holding `content`.
+    fn new_state(content: Vec<Option<u64>>) -> ChangeState {
+        ChangeState::new(&IdVec::filled(1, content.len()), IdVec::from(content))
+    }
+
+    /// What physical texture `i` holds.
+    fn held(state: &ChangeState, i: usize) -> Option<u64> {
+        state.content[PhysicalId::new(i)]
     }
 
     // 0 writes r0; 1 reads r0 writes r1; 2 reads r1 writes r2; 3 reads r2 and r0.
-    fn inputs() -> Vec<Vec<StepInput>> {
-        vec![
+    fn inputs() -> IdVec<StepId, Vec<StepInput>> {
+        IdVec::from(vec![
             vec![],
             vec![input(0, 0)],
             vec![input(1, 1)],
             vec![input(2, 2), input(0, 0)],
-        ]
+        ])
     }
 
     #[test]
     fn a_running_producer_runs_its_readers() {
-        let run = close_over(&[false, true, false, false], &inputs(), |_| false);
-        assert_eq!(run, [false, true, true, true]);
-        let run = close_over(&[false; 4], &inputs(), |_| false);
-        assert_eq!(run, [false; 4]);
+        let run = close_over(&steps(&[false, true, false, false]), &inputs(), |_| false);
+        assert_eq!(run.as_slice(), [false, true, true, true]);
+        let run = close_over(&steps(&[false; 4]), &inputs(), |_| false);
+        assert_eq!(run.as_slice(), [false; 4]);
     }
 
     #[test]
     fn a_reader_of_a_shared_texture_reruns_its_producer_and_what_follows() {
         // Only 3 has changed; r2 shares its texture: 2 must rewrite it, and 2 reads r1, which is
         // not shared, so 1 stays skipped. 0 produces r0, not shared: skipped.
-        let run = close_over(&[false, false, false, true], &inputs(), |r| r == 2);
-        assert_eq!(run, [false, false, true, true]);
+        let own = steps(&[false, false, false, true]);
+        let run = close_over(&own, &inputs(), |r| r.index() == 2);
+        assert_eq!(run.as_slice(), [false, false, true, true]);
         // With r0 shared too, 0 reruns, and then so does 1 (forward from 0).
-        let run = close_over(&[false, false, false, true], &inputs(), |r| {
-            r == 2 || r == 0
-        });
-        assert_eq!(run, [true, true, true, true]);
+        let run = close_over(&own, &inputs(), |r| r.index() == 2 || r.index() == 0);
+        assert_eq!(run.as_slice(), [true, true, true, true]);
     }
 
     /// Three steps in a chain, each writing resource i into physical i (tracked), reading the
     /// previous one; one uniform slot each.
-    fn chain() -> Vec<StepKey> {
+    fn chain() -> IdVec<StepId, StepKey> {
         (0..3)
             .map(|i| StepKey {
                 fixed: 100 + i as u64,
-                reads: if i == 0 { vec![] } else { vec![i - 1] },
+                reads: if i == 0 {
+                    vec![]
+                } else {
+                    vec![ResourceId::new(i - 1)]
+                },
                 outputs: vec![Output {
-                    resource: i,
-                    physical: i,
+                    resource: ResourceId::new(i),
+                    physical: PhysicalId::new(i),
                     tracked: true,
                 }],
                 draws: i == 0,
@@ -281,28 +312,36 @@ mod tests {
             .collect()
     }
 
-    fn bytes(values: [u8; 3]) -> Vec<Vec<Vec<u8>>> {
+    fn bytes(values: [u8; 3]) -> IdVec<StepId, Vec<Vec<u8>>> {
         values.iter().map(|&v| vec![vec![v]]).collect()
     }
 
     /// Decides a frame and records it as if it ran.
-    fn frame(keys: &[StepKey], state: &mut ChangeState, uniforms: [u8; 3]) -> Vec<bool> {
+    fn frame(
+        keys: &IdVec<StepId, StepKey>,
+        state: &mut ChangeState,
+        uniforms: [u8; 3],
+    ) -> Vec<bool> {
         let tags = step_tags(keys, &bytes(uniforms), state.geometry_version, 3);
         let own = own_reasons(keys, &tags, state, false);
-        let inputs: Vec<Vec<StepInput>> = keys
-            .iter()
+        let inputs: IdVec<StepId, Vec<StepInput>> = keys
             .enumerate()
-            .map(|(i, k)| k.reads.iter().map(|&r| input(r, i - 1)).collect())
+            .map(|(i, k)| {
+                k.reads
+                    .iter()
+                    .map(|&r| input(r.index(), i.index() - 1))
+                    .collect()
+            })
             .collect();
         let run = close_over(&own, &inputs, |_| false);
         record(state, keys, &tags, &run);
-        run
+        run.into_vec()
     }
 
     #[test]
     fn a_new_renderer_runs_everything_then_only_what_changed() {
         let keys = chain();
-        let mut state = ChangeState::new(&[1, 1, 1], vec![None; 3]);
+        let mut state = new_state(vec![None; 3]);
         assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [true; 3]);
         assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [false; 3]);
         // The middle step's uniform changes: it and its reader run.
@@ -317,57 +356,57 @@ mod tests {
     #[test]
     fn contents_carried_from_another_renderer_skip_the_steps_that_wrote_them() {
         let keys = chain();
-        let mut old = ChangeState::new(&[1, 1, 1], vec![None; 3]);
+        let mut old = new_state(vec![None; 3]);
         frame(&keys, &mut old, [1, 1, 1]);
         // A new renderer of a plan whose last step differs (a view switch, say), with the
         // first two textures given back and taken again.
         let mut keys2 = chain();
-        keys2[2].fixed = 999;
-        let mut new = ChangeState::new(&[1, 1, 1], vec![old.content[0], old.content[1], None]);
+        keys2[StepId::new(2)].fixed = 999;
+        let mut new = new_state(vec![held(&old, 0), held(&old, 1), None]);
         assert_eq!(frame(&keys2, &mut new, [1, 1, 1]), [false, false, true]);
         // Taken in swapped places, the records do not match: those steps run.
-        let mut swapped = ChangeState::new(&[1, 1, 1], vec![old.content[1], old.content[0], None]);
+        let mut swapped = new_state(vec![held(&old, 1), held(&old, 0), None]);
         assert_eq!(frame(&keys, &mut swapped, [1, 1, 1]), [true; 3]);
         // A texture that holds what its step would write, but from other uniforms, is stale.
-        let mut other = ChangeState::new(&[1, 1, 1], old.content.clone());
+        let mut other = new_state(old.content.clone().into_vec());
         assert_eq!(frame(&keys, &mut other, [7, 1, 1]), [true; 3]);
     }
 
     #[test]
     fn untracked_steps_compare_their_own_tag() {
         // One step, its only output discarded: it runs when its tag changes.
-        let keys = vec![StepKey {
+        let keys = IdVec::from(vec![StepKey {
             fixed: 1,
             reads: vec![],
             outputs: vec![Output {
-                resource: 0,
-                physical: 0,
+                resource: ResourceId::new(0),
+                physical: PhysicalId::new(0),
                 tracked: false,
             }],
             draws: false,
             always: false,
-        }];
-        let mut state = ChangeState::new(&[1], vec![None]);
+        }]);
+        let mut state = new_state(vec![None]);
         let run = |state: &mut ChangeState, b: u8| {
-            let tags = step_tags(&keys, &[vec![vec![b]]], 0, 1);
+            let tags = step_tags(&keys, &IdVec::from(vec![vec![vec![b]]]), 0, 1);
             let own = own_reasons(&keys, &tags, state, false);
             record(state, &keys, &tags, &own);
-            own
+            own.into_vec()
         };
         assert_eq!(run(&mut state, 1), [true]);
         assert_eq!(run(&mut state, 1), [false]);
         assert_eq!(run(&mut state, 2), [true]);
-        assert_eq!(state.content[0], None, "a discarded output is not recorded");
+        assert_eq!(held(&state, 0), None, "a discarded output is not recorded");
     }
 
     #[test]
     fn a_failed_frame_forgets_what_it_wrote() {
         let keys = chain();
-        let mut state = ChangeState::new(&[1, 1, 1], vec![None; 3]);
+        let mut state = new_state(vec![None; 3]);
         frame(&keys, &mut state, [1, 1, 1]);
-        forget(&mut state, &keys, &[false, true, false]);
-        assert_eq!(state.content[1], None);
-        assert!(state.content[0].is_some() && state.content[2].is_some());
+        forget(&mut state, &keys, &steps(&[false, true, false]));
+        assert_eq!(held(&state, 1), None);
+        assert!(held(&state, 0).is_some() && held(&state, 2).is_some());
         // Step 1 reruns; its reader's inputs are unchanged, but it follows its producer.
         assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [false, true, true]);
     }
@@ -375,11 +414,14 @@ mod tests {
     #[test]
     fn always_and_full_run_regardless() {
         let mut keys = chain();
-        keys[1].always = true;
-        let mut state = ChangeState::new(&[1, 1, 1], vec![None; 3]);
+        keys[StepId::new(1)].always = true;
+        let mut state = new_state(vec![None; 3]);
         frame(&keys, &mut state, [1, 1, 1]);
         assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [false, true, true]);
         let tags = step_tags(&keys, &bytes([1, 1, 1]), 0, 3);
-        assert_eq!(own_reasons(&keys, &tags, &state, true), [true; 3]);
+        assert_eq!(
+            own_reasons(&keys, &tags, &state, true).as_slice(),
+            [true; 3]
+        );
     }
 }

@@ -4,14 +4,14 @@
 use crate::allocate::TextureViews;
 use crate::geometry::SceneBuffers;
 use crate::pipelines::Prepared;
-use bounce_graph::Graph;
 use bounce_graph::graph::ResourceKind;
 use bounce_graph::plan::{PlannedStep, Target};
+use bounce_graph::{Graph, IdVec, PhysicalId};
 
 /// What encoding needs of the renderer.
 pub(crate) struct Encoding<'a> {
     pub graph: &'a Graph,
-    pub views: &'a [TextureViews],
+    pub views: &'a IdVec<PhysicalId, TextureViews>,
     pub scene: &'a SceneBuffers,
 }
 
@@ -50,7 +50,7 @@ impl Encoding<'_> {
                 let faces = bind_groups.len();
                 for (face, bind_group) in bind_groups.iter().enumerate() {
                     // A pass over six faces renders each into its layer of every target.
-                    let view = |p: usize| {
+                    let view = |p: PhysicalId| {
                         if faces > 1 {
                             self.views[p].layer(face)
                         } else {

@@ -20,7 +20,7 @@ use crate::texture_pool::Leased;
 use crate::timing::Timestamps;
 use crate::uniforms::{fill_block, parameter_value};
 use crate::{Gpu, GpuError};
-use bounce_graph::{Graph, Plan};
+use bounce_graph::{Graph, IdVec, PhysicalId, Plan, StepId};
 use bounce_scene::{Material, Mesh};
 use bounce_shader::PipelineShaders;
 use std::collections::VecDeque;
@@ -60,11 +60,12 @@ pub struct Renderer {
     /// The cache generation this renderer was built in.
     generation: u64,
     /// By physical texture.
-    textures: Vec<Leased>,
-    views: Vec<TextureViews>,
-    steps: Vec<Prepared>,
-    uniforms: Vec<Vec<UniformSlot>>,
-    keys: Vec<StepKey>,
+    textures: IdVec<PhysicalId, Leased>,
+    views: IdVec<PhysicalId, TextureViews>,
+    /// By step.
+    steps: IdVec<StepId, Prepared>,
+    uniforms: IdVec<StepId, Vec<UniformSlot>>,
+    keys: IdVec<StepId, StepKey>,
     scene: Arc<SceneBuffers>,
     timestamps: Option<Timestamps>,
     sizes: FrameSizes,
@@ -116,7 +117,7 @@ impl Renderer {
         };
         let timestamps = Timestamps::new(gpu, plan.steps.len());
         let change = Mutex::new(ChangeState::new(
-            &uniforms.iter().map(Vec::len).collect::<Vec<_>>(),
+            &uniforms.iter().map(Vec::len).collect(),
             content,
         ));
         Ok(Renderer {
@@ -218,7 +219,7 @@ impl Renderer {
 
     fn run(&self, gpu: &Gpu, frame: &FrameInputs, wait: bool) -> Result<FrameReport, GpuError> {
         let decls = &self.graph.loaded.pipeline.parameters;
-        let blocks: Vec<Vec<Vec<u8>>> = self
+        let blocks: IdVec<StepId, Vec<Vec<u8>>> = self
             .uniforms
             .iter()
             .map(|slots| {
@@ -246,7 +247,9 @@ impl Renderer {
             self.graph.resources.len(),
         );
         let own = own_reasons(&self.keys, &tags, &state, full);
-        let inputs: Vec<Vec<bounce_graph::depends::StepInput>> = (0..self.steps.len())
+        let inputs: IdVec<StepId, Vec<bounce_graph::depends::StepInput>> = self
+            .steps
+            .ids()
             .map(|i| {
                 self.plan
                     .dependencies
@@ -260,7 +263,7 @@ impl Renderer {
                 .physical_of(r)
                 .is_some_and(|p| self.plan.physical[p].residents.len() > 1)
         });
-        for (i, slots) in self.uniforms.iter().enumerate() {
+        for (i, slots) in self.uniforms.enumerate() {
             if !run[i] {
                 continue;
             }
@@ -294,7 +297,7 @@ impl Renderer {
             .and_then(|t| t.free_slot().map(|s| (t, s)));
         let mut names = Vec::with_capacity(ran);
         let mut skipped = Vec::new();
-        for (i, (step, prepared)) in self.plan.steps.iter().zip(&self.steps).enumerate() {
+        for ((i, step), prepared) in self.plan.steps.enumerate().zip(&self.steps) {
             if !run[i] {
                 skipped.push(step_name(&self.graph, step));
                 continue;
@@ -417,7 +420,8 @@ impl Drop for Renderer {
         let mut inner = self.cache.lock();
         let carry = inner.carry_contents;
         let now = inner.generation;
-        for (i, t) in std::mem::take(&mut self.textures).into_iter().enumerate() {
+        let textures = std::mem::take(&mut self.textures);
+        for (i, t) in textures.ids().zip(textures) {
             let held = content.get(i).copied().flatten().filter(|_| carry);
             inner.textures.give(t, held, self.generation);
         }

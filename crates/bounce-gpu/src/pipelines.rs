@@ -7,7 +7,7 @@ use crate::cache::{ComputeKey, Inner, RenderKey};
 use crate::{Gpu, GpuError, formats};
 use bounce_graph::graph::PassKind;
 use bounce_graph::plan::{PlannedDispatch, PlannedStep};
-use bounce_graph::{Graph, Plan, RasterView, ResourceId};
+use bounce_graph::{Graph, IdVec, PhysicalId, Plan, RasterView, ResourceId};
 use bounce_shader::{FieldType, Shader};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
@@ -48,7 +48,7 @@ pub(crate) fn prepare_pass(
     plan: &Plan,
     step: &PlannedStep,
     shader: &Shader,
-    views: &[TextureViews],
+    views: &IdVec<PhysicalId, TextureViews>,
     scene_key: u64,
 ) -> Result<PreparedPass, GpuError> {
     let PlannedStep::Pass {

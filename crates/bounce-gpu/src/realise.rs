@@ -11,7 +11,7 @@ use crate::texture_pool::Leased;
 use crate::{Gpu, GpuError, formats};
 use bounce_graph::graph::PassKind;
 use bounce_graph::plan::PlannedStep;
-use bounce_graph::{Graph, Plan, RasterView};
+use bounce_graph::{Graph, IdVec, PhysicalId, Plan, RasterView, StepId};
 use bounce_scene::{Material, Mesh};
 use bounce_shader::PipelineShaders;
 use std::collections::BTreeMap;
@@ -22,13 +22,14 @@ use std::sync::Arc;
 pub(crate) struct Realised {
     pub generation: u64,
     /// By physical texture, with the record of what each holds (`None`: unknown).
-    pub textures: Vec<Leased>,
-    pub content: Vec<Option<u64>>,
-    pub views: Vec<TextureViews>,
+    pub textures: IdVec<PhysicalId, Leased>,
+    pub content: IdVec<PhysicalId, Option<u64>>,
+    pub views: IdVec<PhysicalId, TextureViews>,
     pub scene: Arc<SceneBuffers>,
-    pub steps: Vec<Prepared>,
-    pub uniforms: Vec<Vec<UniformSlot>>,
-    pub keys: Vec<StepKey>,
+    /// By step.
+    pub steps: IdVec<StepId, Prepared>,
+    pub uniforms: IdVec<StepId, Vec<UniformSlot>>,
+    pub keys: IdVec<StepId, StepKey>,
 }
 
 /// Builds what `plan` needs, taking what fits from `cache`. On failure the textures already
@@ -47,8 +48,8 @@ pub(crate) fn realise(
     let mut inner = cache.lock();
     let generation = inner.begin_plan();
     let carry = inner.carry_contents;
-    let mut textures: Vec<Leased> = Vec::with_capacity(plan.physical.len());
-    let mut content = Vec::with_capacity(plan.physical.len());
+    let mut textures: IdVec<PhysicalId, Leased> = IdVec::with_capacity(plan.physical.len());
+    let mut content = IdVec::with_capacity(plan.physical.len());
     let mut failure = None;
     for p in &plan.physical {
         let names: Vec<&str> = p
@@ -98,15 +99,15 @@ pub(crate) fn realise(
         }
         return Err(e);
     }
-    let views: Vec<TextureViews> = textures.iter().map(|t| t.views.clone()).collect();
+    let views: IdVec<PhysicalId, TextureViews> = textures.iter().map(|t| t.views.clone()).collect();
     let prepared = (|| {
         let (scene_key, scene) = inner.scene(gpu, mesh, materials)?;
-        let mut steps = Vec::new();
-        let mut uniforms = Vec::new();
-        let mut keys = Vec::new();
-        for (i, step) in plan.steps.iter().enumerate() {
+        let mut steps = IdVec::new();
+        let mut uniforms = IdVec::new();
+        let mut keys = IdVec::new();
+        for (i, step) in plan.steps.enumerate() {
             let always = plan.dependencies.get(i).is_some_and(|d| d.always());
-            let track = |resource, physical: usize, discard: bool| Output {
+            let track = |resource, physical: PhysicalId, discard: bool| Output {
                 resource,
                 physical,
                 tracked: !discard && plan.physical[physical].residents.len() == 1,

@@ -5,7 +5,8 @@
 use crate::conditions::{Features, enabled_passes};
 use crate::cull::{Step, cull};
 use crate::depends::{persistent_textures, step_dependencies};
-use crate::graph::{Graph, ResourceKind};
+use crate::graph::{Graph, ResourceId, ResourceKind};
+use crate::handles::IdVec;
 use crate::lifetime::lifetimes;
 use crate::order::order;
 use crate::plan::{Plan, PlanParts};
@@ -85,10 +86,10 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
         }
     }
     if options.keep_all {
-        exported.extend(0..graph.resources.len());
+        exported.extend(graph.resources.ids());
     }
     let lifetimes = lifetimes(graph, &ordered, &culled.alias, view_resource, &exported);
-    let requests: Vec<_> = descs
+    let requests: IdVec<_, _> = descs
         .iter()
         .zip(&lifetimes)
         .map(|(d, l)| d.zip(*l))
@@ -98,7 +99,7 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
     let persistent = if options.change_driven {
         persistent_textures(graph, &ordered, &dependencies, &exported_aliased)
     } else {
-        vec![false; graph.resources.len()]
+        IdVec::filled(false, graph.resources.len())
     };
     let (assignment, physical) =
         assign_with(&requests, options.pooling && !options.keep_all, &persistent);
@@ -128,7 +129,7 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
 pub fn texture_descs(
     graph: &Graph,
     options: &CompileOptions,
-) -> Result<Vec<Option<TextureDesc>>, GraphError> {
+) -> Result<IdVec<ResourceId, Option<TextureDesc>>, GraphError> {
     let (ow, oh) = options.output_size;
     graph
         .resources

@@ -1,6 +1,6 @@
 //! Phase 3: evaluate `enabled_if` against parameter values and the scene's features.
 
-use crate::{Condition, Graph, ParamValues, SceneLight};
+use crate::{Condition, Graph, IdVec, ParamValues, PassId, SceneLight};
 use std::collections::BTreeSet;
 use std::fmt;
 
@@ -27,11 +27,16 @@ pub fn evaluate(
 }
 
 /// Whether each pass of the graph is enabled for this frame.
-pub fn enabled_passes(graph: &Graph, params: &ParamValues, features: &Features) -> Vec<bool> {
-    (0..graph.passes.len())
-        .map(|id| {
-            graph.passes[id]
-                .condition
+pub fn enabled_passes(
+    graph: &Graph,
+    params: &ParamValues,
+    features: &Features,
+) -> IdVec<PassId, bool> {
+    graph
+        .passes
+        .enumerate()
+        .map(|(id, pass)| {
+            pass.condition
                 .as_ref()
                 .is_none_or(|c| evaluate(c, params, features, graph.pass_light(id)))
         })

@@ -5,6 +5,7 @@
 
 use crate::GraphError;
 use crate::graph::{BindTarget, Graph, PassId, ResolvedFallback, ResourceId};
+use crate::handles::IdVec;
 
 /// A node of the frame: a pass, or the clear that stands in for a disabled pass's output.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -30,7 +31,7 @@ impl Step {
             } => p,
             Step::Clear {
                 instead_of: None, ..
-            } => 0,
+            } => PassId::new(0),
         }
     }
 }
@@ -40,29 +41,29 @@ pub struct CullResult {
     /// The steps the frame runs, unordered.
     pub steps: Vec<Step>,
     /// `alias[r]` is the resource readers of `r` actually get (differs when a fallback forwards).
-    pub alias: Vec<ResourceId>,
+    pub alias: IdVec<ResourceId, ResourceId>,
     /// For every pass that does not run, why not.
-    pub reasons: Vec<Option<String>>,
+    pub reasons: IdVec<PassId, Option<String>>,
 }
 
 /// `view_resource` is the texture bound to `@view` bindings.
 pub fn cull(
     graph: &Graph,
-    enabled: &[bool],
+    enabled: &IdVec<PassId, bool>,
     view_name: &str,
     view_resource: ResourceId,
 ) -> Result<CullResult, GraphError> {
     let alias = forward_aliases(graph, enabled);
     let mut steps: Vec<Step> = Vec::new();
-    let mut visited = vec![false; graph.passes.len()];
+    let mut visited = IdVec::filled(false, graph.passes.len());
     let mut stack: Vec<ResourceId> = vec![graph.output];
-    for (id, pass) in graph.passes.iter().enumerate() {
+    for (id, pass) in graph.passes.enumerate() {
         if pass.side_effect && enabled[id] {
             stack.extend(pass.all_writes());
         }
     }
     // Whoever needed a resource, for the error message when its producer is disabled.
-    let mut needed_by: Vec<Option<PassId>> = vec![None; graph.resources.len()];
+    let mut needed_by = IdVec::filled(None, graph.resources.len());
 
     while let Some(resource) = stack.pop() {
         let resource = alias[resource];
@@ -130,7 +131,6 @@ pub fn cull(
 
     let reasons = graph
         .passes
-        .iter()
         .enumerate()
         .map(|(id, pass)| {
             if visited[id] {
@@ -182,9 +182,9 @@ pub fn cull(
 }
 
 /// Follows `Forward` fallbacks of disabled passes to the resource readers really get.
-fn forward_aliases(graph: &Graph, enabled: &[bool]) -> Vec<ResourceId> {
-    let mut alias: Vec<ResourceId> = (0..graph.resources.len()).collect();
-    for (id, pass) in graph.passes.iter().enumerate() {
+fn forward_aliases(graph: &Graph, enabled: &IdVec<PassId, bool>) -> IdVec<ResourceId, ResourceId> {
+    let mut alias: IdVec<ResourceId, ResourceId> = graph.resources.ids().collect();
+    for (id, pass) in graph.passes.enumerate() {
         if let (false, Some(ResolvedFallback::Forward { from, to })) = (enabled[id], &pass.fallback)
         {
             alias[*to] = *from;
@@ -193,7 +193,7 @@ fn forward_aliases(graph: &Graph, enabled: &[bool]) -> Vec<ResourceId> {
     // Chains (a forwarded input that is itself forwarded) are short; cycles were rejected by
     // validation, so this settles in at most one round per resource.
     for _ in 0..alias.len() {
-        let next: Vec<ResourceId> = alias.iter().map(|&a| alias[a]).collect();
+        let next: IdVec<ResourceId, ResourceId> = alias.iter().map(|&a| alias[a]).collect();
         if next == alias {
             break;
         }

@@ -47,6 +47,7 @@
 
 use crate::cull::Step;
 use crate::graph::{BindTarget, Graph, PassId, PassKind, PassNode, ResourceId, ResourceKind};
+use crate::handles::{IdVec, StepId};
 use crate::{Builtin, Pass, RasterView};
 use serde::Deserialize;
 use std::collections::BTreeSet;
@@ -136,12 +137,12 @@ impl Signature {
     }
 }
 
-/// A texture a step reads, and the step (index into the plan's steps) that produces it this frame:
-/// a pass, or the clear standing in for a disabled one.
+/// A texture a step reads, and the step of the plan that produces it this frame: a pass, or the
+/// clear standing in for a disabled one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StepInput {
     pub resource: ResourceId,
-    pub producer: usize,
+    pub producer: StepId,
 }
 
 /// What one planned step depends on. A clear has no dependencies: its texture is constant.
@@ -186,7 +187,7 @@ pub fn declared(pass: &Pass) -> &[DeclaredDependency] {
 pub fn pass_reads(
     graph: &Graph,
     pass: PassId,
-    alias: &[ResourceId],
+    alias: &IdVec<ResourceId, ResourceId>,
     view_resource: ResourceId,
 ) -> Vec<ResourceId> {
     let node = &graph.passes[pass];
@@ -208,17 +209,17 @@ pub fn pass_reads(
 /// The dependencies of every step of `ordered` (the frame's steps in execution order).
 pub fn step_dependencies(
     graph: &Graph,
-    ordered: &[Step],
-    alias: &[ResourceId],
+    ordered: &IdVec<StepId, Step>,
+    alias: &IdVec<ResourceId, ResourceId>,
     view_resource: ResourceId,
-) -> Vec<StepDependencies> {
+) -> IdVec<StepId, StepDependencies> {
     let producer = |r: ResourceId| {
-        ordered.iter().position(|s| match *s {
+        ordered.position(|s| match *s {
             Step::Pass(p) => graph.passes[p].all_writes().any(|w| w == r),
             Step::Clear { resource, .. } => resource == r,
         })
     };
-    let mut out: Vec<StepDependencies> = Vec::with_capacity(ordered.len());
+    let mut out: IdVec<StepId, StepDependencies> = IdVec::with_capacity(ordered.len());
     for step in ordered {
         let Step::Pass(p) = *step else {
             out.push(StepDependencies::default());
@@ -320,12 +321,12 @@ pub fn step_dependencies(
 /// textures of this frame are `false`.
 pub fn persistent_textures(
     graph: &Graph,
-    ordered: &[Step],
-    dependencies: &[StepDependencies],
+    ordered: &IdVec<StepId, Step>,
+    dependencies: &IdVec<StepId, StepDependencies>,
     exported: &[ResourceId],
-) -> Vec<bool> {
-    let mut persistent = vec![false; graph.resources.len()];
-    let producers = ordered.iter().enumerate().flat_map(|(i, s)| {
+) -> IdVec<ResourceId, bool> {
+    let mut persistent = IdVec::filled(false, graph.resources.len());
+    let producers = ordered.enumerate().flat_map(|(i, s)| {
         let written: Vec<ResourceId> = match *s {
             Step::Pass(p) => graph.passes[p].all_writes().collect(),
             Step::Clear { resource, .. } => vec![resource],

@@ -1,6 +1,6 @@
 //! Graphviz export: passes as boxes, textures as ellipses; culled passes dashed with their reason.
 
-use crate::graph::{BindTarget, Graph, ResourceKind};
+use crate::graph::{BindTarget, Graph, PassId, ResourceKind};
 use crate::plan::{Plan, PlannedStep};
 use std::fmt::Write;
 
@@ -17,7 +17,7 @@ pub fn to_dot(graph: &Graph, plan: &Plan) -> String {
     let _ = writeln!(out, "digraph pipeline {{");
     let _ = writeln!(out, "  rankdir=LR;");
     let _ = writeln!(out, "  node [fontname=\"Helvetica\"];");
-    let running: Vec<usize> = plan
+    let running: Vec<PassId> = plan
         .steps
         .iter()
         .filter_map(|s| match s {
@@ -25,7 +25,7 @@ pub fn to_dot(graph: &Graph, plan: &Plan) -> String {
             PlannedStep::Clear { .. } => None,
         })
         .collect();
-    for (id, pass) in graph.passes.iter().enumerate() {
+    for (id, pass) in graph.passes.enumerate() {
         let node = quote(&format!("pass:{}", pass.name));
         match plan.culled.iter().find(|(p, _)| *p == id) {
             Some((_, reason)) => {
@@ -51,7 +51,7 @@ pub fn to_dot(graph: &Graph, plan: &Plan) -> String {
             }
         }
     }
-    for (id, r) in graph.resources.iter().enumerate() {
+    for (id, r) in graph.resources.enumerate() {
         if let ResourceKind::Texture { format, .. } = &r.kind {
             let used = plan.texture(id).is_some() && plan.alias[id] == id;
             let style = if used { "solid" } else { "dashed" };

@@ -2,20 +2,19 @@
 //!
 //! Produced by [`crate::resolve`]; every later phase can index without failing.
 
+use crate::handles::IdVec;
+pub use crate::handles::{PassId, ResourceId};
 use crate::{
     Builtin, Condition, Filter, Format, LightKind, LoadedPipeline, Pass, RasterView, Size, View,
 };
 
-pub type PassId = usize;
-pub type ResourceId = usize;
-
 #[derive(Debug, Clone)]
 pub struct Graph {
     pub loaded: LoadedPipeline,
-    pub passes: Vec<PassNode>,
-    pub resources: Vec<ResourceNode>,
+    pub passes: IdVec<PassId, PassNode>,
+    pub resources: IdVec<ResourceId, ResourceNode>,
     /// The pass that writes each resource (validation guarantees at most one).
-    pub writer: Vec<Option<PassId>>,
+    pub writer: IdVec<ResourceId, Option<PassId>>,
     pub output: ResourceId,
     /// The scene's lights the templates were instantiated for, in scene order.
     pub lights: Vec<SceneLight>,
@@ -214,11 +213,11 @@ pub enum ResolvedFallback {
 
 impl Graph {
     pub fn resource_id(&self, name: &str) -> Option<ResourceId> {
-        self.resources.iter().position(|r| r.name == name)
+        self.resources.position(|r| r.name == name)
     }
 
     pub fn pass_id(&self, name: &str) -> Option<PassId> {
-        self.passes.iter().position(|p| p.name == name)
+        self.passes.position(|p| p.name == name)
     }
 
     pub fn view(&self, name: &str) -> Option<&View> {
@@ -232,7 +231,7 @@ impl Graph {
     /// The declaration this node was resolved from (for its file location, say); for a pass of a
     /// template instance, the instance with the light's name spelled in.
     pub fn declared_pass(&self, id: PassId) -> Option<&Pass> {
-        self.loaded.pipeline.passes.get(id)
+        self.loaded.pipeline.passes.get(id.index())
     }
 
     /// The spelling of `name` in the file: its template form for a name an instance made.

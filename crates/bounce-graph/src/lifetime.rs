@@ -2,30 +2,31 @@
 
 use crate::cull::Step;
 use crate::graph::{BindTarget, Graph, ResourceId};
+use crate::handles::{IdVec, StepId};
 
-/// Inclusive step indices. `last == steps.len()` means "alive after the frame" (read back).
+/// Inclusive steps. `last == steps.len()` means "alive after the frame" (read back).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Lifetime {
-    pub first: usize,
-    pub last: usize,
+    pub first: StepId,
+    pub last: StepId,
 }
 
 /// Lifetimes of every texture the ordered steps touch (`None` for the others). Resources in
 /// `exported` outlive the frame.
 pub fn lifetimes(
     graph: &Graph,
-    ordered: &[Step],
-    alias: &[ResourceId],
+    ordered: &IdVec<StepId, Step>,
+    alias: &IdVec<ResourceId, ResourceId>,
     view_resource: ResourceId,
     exported: &[ResourceId],
-) -> Vec<Option<Lifetime>> {
-    let mut life: Vec<Option<Lifetime>> = vec![None; graph.resources.len()];
-    let mut touch = |r: ResourceId, i: usize| {
+) -> IdVec<ResourceId, Option<Lifetime>> {
+    let mut life: IdVec<ResourceId, Option<Lifetime>> = IdVec::filled(None, graph.resources.len());
+    let mut touch = |r: ResourceId, i: StepId| {
         let l = life[r].get_or_insert(Lifetime { first: i, last: i });
         l.first = l.first.min(i);
         l.last = l.last.max(i);
     };
-    for (i, step) in ordered.iter().enumerate() {
+    for (i, step) in ordered.enumerate() {
         match *step {
             Step::Clear { resource, .. } => touch(resource, i),
             Step::Pass(p) => {
@@ -46,7 +47,7 @@ pub fn lifetimes(
     }
     for &r in exported {
         if let Some(l) = life[alias[r]].as_mut() {
-            l.last = ordered.len();
+            l.last = ordered.end();
         }
     }
     life

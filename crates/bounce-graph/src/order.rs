@@ -5,7 +5,8 @@
 
 use crate::GraphError;
 use crate::cull::Step;
-use crate::graph::{BindTarget, Graph, ResourceId};
+use crate::graph::{BindTarget, Graph, PassId, ResourceId};
+use crate::handles::{IdVec, StepId};
 use petgraph::Direction;
 use petgraph::graph::{DiGraph, NodeIndex};
 use std::cmp::Reverse;
@@ -15,9 +16,9 @@ use std::collections::BinaryHeap;
 pub fn order(
     graph: &Graph,
     steps: &[Step],
-    alias: &[ResourceId],
+    alias: &IdVec<ResourceId, ResourceId>,
     view_resource: ResourceId,
-) -> Result<Vec<Step>, GraphError> {
+) -> Result<IdVec<StepId, Step>, GraphError> {
     let mut g = DiGraph::<Step, ()>::new();
     let nodes: Vec<NodeIndex> = steps.iter().map(|&s| g.add_node(s)).collect();
     let producer = |r: ResourceId| {
@@ -63,10 +64,10 @@ pub fn order(
                         _ => None,
                     })
                     .min()
-                    .unwrap_or(0);
+                    .map_or(0, PassId::index);
                 2 * first_reader
             }
-            other => 2 * other.declaration_index() + 1,
+            other => 2 * other.declaration_index().index() + 1,
         }
     };
     // Kahn's algorithm with a min-heap on the declaration index.
@@ -79,7 +80,7 @@ pub fn order(
         .filter(|n| indegree[n.index()] == 0)
         .map(|n| Reverse((key(g[n]), n.index())))
         .collect();
-    let mut ordered = Vec::with_capacity(steps.len());
+    let mut ordered = IdVec::with_capacity(steps.len());
     while let Some(Reverse((_, n))) = ready.pop() {
         let n = NodeIndex::new(n);
         ordered.push(g[n]);

@@ -3,6 +3,7 @@
 use crate::cull::Step;
 use crate::depends::StepDependencies;
 use crate::graph::{BindTarget, Graph, PassId, PassKind, ResourceId, ResourceKind};
+use crate::handles::{IdVec, PhysicalId, StepId};
 use crate::lifetime::Lifetime;
 use crate::pool::TextureDesc;
 use crate::{Builtin, Filter, ViewMode};
@@ -15,18 +16,18 @@ pub struct Plan {
     pub view_resource: ResourceId,
     pub output: ResourceId,
     pub output_size: (u32, u32),
-    pub steps: Vec<PlannedStep>,
+    pub steps: IdVec<StepId, PlannedStep>,
     /// Passes that do not run, with the reason, in declaration order.
     pub culled: Vec<(PassId, String)>,
     pub textures: Vec<PlannedTexture>,
-    pub physical: Vec<PhysicalTexture>,
+    pub physical: IdVec<PhysicalId, PhysicalTexture>,
     /// `alias[r]`: the resource a reader of `r` gets.
-    pub alias: Vec<ResourceId>,
+    pub alias: IdVec<ResourceId, ResourceId>,
     /// Planned for change-driven execution: persistent textures are not pooled, so the executor
     /// may skip a step whose dependencies did not change ([`crate::depends`]).
     pub change_driven: bool,
     /// What each step depends on, aligned with `steps`.
-    pub dependencies: Vec<StepDependencies>,
+    pub dependencies: IdVec<StepId, StepDependencies>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -42,7 +43,7 @@ pub enum PlannedStep {
     },
     Clear {
         resource: ResourceId,
-        physical: usize,
+        physical: PhysicalId,
         /// The disabled pass it stands in for; `None` for a texture no pass writes.
         instead_of: Option<PassId>,
     },
@@ -59,7 +60,7 @@ pub enum PlannedDispatch {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Target {
     pub resource: ResourceId,
-    pub physical: usize,
+    pub physical: PhysicalId,
     /// The first write of the frame: clear (raster) rather than load.
     pub clear: bool,
     /// Nothing reads it later and it is not exported: its contents may be discarded.
@@ -76,7 +77,7 @@ pub struct PlannedBinding {
 pub enum BoundResource {
     Texture {
         resource: ResourceId,
-        physical: usize,
+        physical: PhysicalId,
         /// Whether this pass writes it (a storage binding) or reads it.
         written: bool,
     },
@@ -90,7 +91,7 @@ pub struct PlannedTexture {
     pub resource: ResourceId,
     pub desc: TextureDesc,
     pub lifetime: Lifetime,
-    pub physical: usize,
+    pub physical: PhysicalId,
     /// Its contents must survive to the next frame: it has a physical texture of its own.
     pub persistent: bool,
 }
@@ -129,7 +130,7 @@ impl Plan {
     }
 
     /// The physical texture holding `resource` as readers see it, if it is part of this frame.
-    pub fn physical_of(&self, resource: ResourceId) -> Option<usize> {
+    pub fn physical_of(&self, resource: ResourceId) -> Option<PhysicalId> {
         let r = self.alias.get(resource).copied()?;
         self.textures
             .iter()
@@ -170,37 +171,37 @@ pub(crate) struct PlanParts<'a> {
     pub view_mode: ViewMode,
     pub view_resource: ResourceId,
     pub output_size: (u32, u32),
-    pub ordered: Vec<Step>,
-    pub reasons: Vec<Option<String>>,
-    pub alias: Vec<ResourceId>,
-    pub descs: Vec<Option<TextureDesc>>,
-    pub lifetimes: Vec<Option<Lifetime>>,
-    pub assignment: Vec<Option<usize>>,
-    pub physical: Vec<TextureDesc>,
+    pub ordered: IdVec<StepId, Step>,
+    pub reasons: IdVec<PassId, Option<String>>,
+    pub alias: IdVec<ResourceId, ResourceId>,
+    pub descs: IdVec<ResourceId, Option<TextureDesc>>,
+    pub lifetimes: IdVec<ResourceId, Option<Lifetime>>,
+    pub assignment: IdVec<ResourceId, Option<PhysicalId>>,
+    pub physical: IdVec<PhysicalId, TextureDesc>,
     pub exported: Vec<ResourceId>,
     pub change_driven: bool,
-    pub dependencies: Vec<StepDependencies>,
-    pub persistent: Vec<bool>,
+    pub dependencies: IdVec<StepId, StepDependencies>,
+    pub persistent: IdVec<ResourceId, bool>,
 }
 
 impl PlanParts<'_> {
     pub fn build(self) -> Plan {
         let graph = self.graph;
         let alias = &self.alias;
-        let phys = |r: ResourceId| self.assignment[alias[r]].unwrap_or(0);
+        let phys = |r: ResourceId| self.assignment[alias[r]].unwrap_or(PhysicalId::new(0));
         let lifetime = |r: ResourceId| self.lifetimes[alias[r]];
         let n = self.ordered.len();
         let exported: Vec<ResourceId> = self.exported.iter().map(|&r| alias[r]).collect();
-        let target = |r: ResourceId, step: usize| Target {
+        let target = |r: ResourceId, step: StepId| Target {
             resource: r,
             physical: phys(r),
             clear: lifetime(r).is_some_and(|l| l.first == step),
             discard: lifetime(r).is_some_and(|l| l.last == step) && !exported.contains(&r),
         };
 
-        let mut usage = vec![Usage::default(); self.physical.len()];
-        let mut steps = Vec::with_capacity(n);
-        for (i, step) in self.ordered.iter().enumerate() {
+        let mut usage = IdVec::filled(Usage::default(), self.physical.len());
+        let mut steps = IdVec::with_capacity(n);
+        for (i, step) in self.ordered.enumerate() {
             match *step {
                 Step::Clear {
                     resource,
@@ -289,7 +290,9 @@ impl PlanParts<'_> {
             }
         }
 
-        let mut textures: Vec<PlannedTexture> = (0..graph.resources.len())
+        let mut textures: Vec<PlannedTexture> = graph
+            .resources
+            .ids()
             .filter_map(|r| {
                 Some(PlannedTexture {
                     resource: r,
@@ -303,7 +306,6 @@ impl PlanParts<'_> {
         textures.sort_by_key(|t| (t.lifetime.first, t.resource));
         let physical = self
             .physical
-            .iter()
             .enumerate()
             .map(|(i, &desc)| PhysicalTexture {
                 desc,
@@ -317,7 +319,6 @@ impl PlanParts<'_> {
             .collect();
         let culled = self
             .reasons
-            .iter()
             .enumerate()
             .filter_map(|(p, r)| r.clone().map(|r| (p, r)))
             .collect();

@@ -34,7 +34,7 @@ impl Plan {
             let _ = writeln!(out, "lights: {lights}");
         }
         let _ = writeln!(out, "\norder:");
-        for (i, step) in self.steps.iter().enumerate() {
+        for (i, step) in self.steps.enumerate() {
             match step {
                 PlannedStep::Pass {
                     pass,
@@ -147,7 +147,7 @@ impl Plan {
             }
         );
         for t in &self.textures {
-            let last = if t.lifetime.last == self.steps.len() {
+            let last = if t.lifetime.last == self.steps.end() {
                 "end".to_owned()
             } else {
                 t.lifetime.last.to_string()
@@ -165,7 +165,7 @@ impl Plan {
             );
         }
         let _ = writeln!(out, "\nphysical textures:");
-        for (i, p) in self.physical.iter().enumerate() {
+        for (i, p) in self.physical.enumerate() {
             let residents: Vec<&str> = p.residents.iter().map(|&r| name(r)).collect();
             let _ = writeln!(
                 out,

@@ -3,6 +3,7 @@
 //! wgpu has no memory aliasing, so reuse is of whole textures with equal descriptors.
 
 use crate::Format;
+use crate::handles::{IdVec, PhysicalId, ResourceId, StepId};
 use crate::lifetime::Lifetime;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -25,32 +26,37 @@ impl TextureDesc {
     }
 }
 
-/// `requests[i]` is the descriptor and lifetime of a logical texture (or `None` if unused);
-/// returns the physical index of each and the physical descriptors. Textures are placed in order of
-/// first use; ties by their index, so the assignment is deterministic.
+/// What [`assign`] returns: the physical texture of each logical one, and the physical
+/// descriptors.
+pub type Assignment = (
+    IdVec<ResourceId, Option<PhysicalId>>,
+    IdVec<PhysicalId, TextureDesc>,
+);
+
+/// `requests[r]` is the descriptor and lifetime of logical texture `r` (or `None` if unused);
+/// returns the physical texture of each and the physical descriptors. Textures are placed in order
+/// of first use; ties by their index, so the assignment is deterministic.
 pub fn assign(
-    requests: &[Option<(TextureDesc, Lifetime)>],
+    requests: &IdVec<ResourceId, Option<(TextureDesc, Lifetime)>>,
     reuse: bool,
-) -> (Vec<Option<usize>>, Vec<TextureDesc>) {
-    assign_with(requests, reuse, &[])
+) -> Assignment {
+    assign_with(requests, reuse, &IdVec::new())
 }
 
 /// Like [`assign`], but a texture marked in `exclusive` (a persistent texture, whose contents
 /// must survive to the next frame) neither takes a freed texture nor hands its own to another.
 pub fn assign_with(
-    requests: &[Option<(TextureDesc, Lifetime)>],
+    requests: &IdVec<ResourceId, Option<(TextureDesc, Lifetime)>>,
     reuse: bool,
-    exclusive: &[bool],
-) -> (Vec<Option<usize>>, Vec<TextureDesc>) {
-    let exclusive = |i: usize| exclusive.get(i).copied().unwrap_or(false);
-    let mut order: Vec<usize> = (0..requests.len())
-        .filter(|&i| requests[i].is_some())
-        .collect();
+    exclusive: &IdVec<ResourceId, bool>,
+) -> Assignment {
+    let exclusive = |i: ResourceId| exclusive.get(i).copied().unwrap_or(false);
+    let mut order: Vec<ResourceId> = requests.ids().filter(|&i| requests[i].is_some()).collect();
     order.sort_by_key(|&i| requests[i].map(|(_, l)| (l.first, i)));
 
     // Descriptor, last use so far (`None`: held by an exclusive texture for good).
-    let mut physical: Vec<(TextureDesc, Option<usize>)> = Vec::new();
-    let mut assignment = vec![None; requests.len()];
+    let mut physical: IdVec<PhysicalId, (TextureDesc, Option<StepId>)> = IdVec::new();
+    let mut assignment = IdVec::filled(None, requests.len());
     for i in order {
         let Some((desc, life)) = requests[i] else {
             continue;
@@ -58,9 +64,7 @@ pub fn assign_with(
         let held = (!exclusive(i)).then_some(life.last);
         let free = (reuse && !exclusive(i))
             .then(|| {
-                physical
-                    .iter()
-                    .position(|(d, last)| *d == desc && last.is_some_and(|l| l < life.first))
+                physical.position(|(d, last)| *d == desc && last.is_some_and(|l| l < life.first))
             })
             .flatten();
         let slot = match free {
@@ -68,10 +72,7 @@ pub fn assign_with(
                 physical[slot].1 = held;
                 slot
             }
-            None => {
-                physical.push((desc, held));
-                physical.len() - 1
-            }
+            None => physical.push((desc, held)),
         };
         assignment[i] = Some(slot);
     }
@@ -82,6 +83,14 @@ pub fn assign_with(
 mod tests {
     use super::*;
 
+    /// The physical index of each request, as plain numbers.
+    fn slots(assignment: &IdVec<ResourceId, Option<PhysicalId>>) -> Vec<Option<usize>> {
+        assignment
+            .iter()
+            .map(|a| a.map(PhysicalId::index))
+            .collect()
+    }
+
     fn tex(format: Format, first: usize, last: usize) -> Option<(TextureDesc, Lifetime)> {
         Some((
             TextureDesc {
@@ -90,46 +99,51 @@ mod tests {
                 height: 4,
                 layers: 1,
             },
-            Lifetime { first, last },
+            Lifetime {
+                first: StepId::new(first),
+                last: StepId::new(last),
+            },
         ))
     }
 
     #[test]
     fn reuses_only_equal_descriptors_after_the_last_use() {
-        let requests = [
+        let requests = IdVec::from(vec![
             tex(Format::Rgba16Float, 0, 1), // a
             tex(Format::Rgba16Float, 1, 2), // b overlaps a at step 1: new texture
             tex(Format::Rgba16Float, 2, 3), // c starts after a ended: takes a's texture
             tex(Format::Rgba8Unorm, 3, 4),  // d: other format, new texture
             None,
             tex(Format::Rgba16Float, 4, 4), // e: both free again; the first one is taken
-        ];
+        ]);
         let (assignment, physical) = assign(&requests, true);
         assert_eq!(
-            assignment,
-            vec![Some(0), Some(1), Some(0), Some(2), None, Some(0)]
+            slots(&assignment),
+            [Some(0), Some(1), Some(0), Some(2), None, Some(0)]
         );
         assert_eq!(physical.len(), 3);
         let (assignment, physical) = assign(&requests, false);
         assert_eq!(
-            assignment,
-            vec![Some(0), Some(1), Some(2), Some(3), None, Some(4)]
+            slots(&assignment),
+            [Some(0), Some(1), Some(2), Some(3), None, Some(4)]
         );
         assert_eq!(physical.len(), 5);
     }
 
     #[test]
     fn an_exclusive_texture_neither_takes_nor_gives() {
-        let requests = [
+        let requests = IdVec::from(vec![
             tex(Format::Rgba16Float, 0, 1), // a
             tex(Format::Rgba16Float, 2, 3), // b, exclusive: would take a's texture
             tex(Format::Rgba16Float, 4, 4), // c: would take a's or b's; only a's is free
-        ];
-        let (assignment, physical) = assign_with(&requests, true, &[false, true, false]);
-        assert_eq!(assignment, vec![Some(0), Some(1), Some(0)]);
+        ]);
+        let exclusive = IdVec::from(vec![false, true, false]);
+        let (assignment, physical) = assign_with(&requests, true, &exclusive);
+        assert_eq!(slots(&assignment), [Some(0), Some(1), Some(0)]);
         assert_eq!(physical.len(), 2);
         // Exclusive a: b and c share the second texture, a keeps its own.
-        let (assignment, _) = assign_with(&requests, true, &[true, false, false]);
-        assert_eq!(assignment, vec![Some(0), Some(1), Some(1)]);
+        let exclusive = IdVec::from(vec![true, false, false]);
+        let (assignment, _) = assign_with(&requests, true, &exclusive);
+        assert_eq!(slots(&assignment), [Some(0), Some(1), Some(1)]);
     }
 }

@@ -3,6 +3,7 @@
 //! All problems are collected, so `bounce check` can list them at once.
 
 use crate::graph::*;
+use crate::handles::IdVec;
 use crate::instantiate::{Instantiated, instantiate};
 use crate::provenance::Section;
 use crate::{
@@ -40,7 +41,7 @@ pub fn resolve(loaded: &LoadedPipeline, lights: &[SceneLight]) -> Result<Graph, 
         node.light = resource_light.get(&node.name).copied();
         node.cleared = cleared.get(&node.name).cloned();
     }
-    let passes: Vec<PassNode> = loaded
+    let passes: IdVec<PassId, PassNode> = loaded
         .pipeline
         .passes
         .iter()
@@ -148,8 +149,8 @@ impl Resolver<'_> {
         self.loaded.pipeline.parameters.get(name)
     }
 
-    fn resources(&mut self) -> Vec<ResourceNode> {
-        let mut nodes = Vec::new();
+    fn resources(&mut self) -> IdVec<ResourceId, ResourceNode> {
+        let mut nodes = IdVec::new();
         for (name, decl) in self.loaded.pipeline.resources.iter() {
             let kind = match decl {
                 Resource::Texture {
@@ -239,7 +240,11 @@ impl Resolver<'_> {
         }
     }
 
-    fn pass(&mut self, decl: &Pass, resources: &[ResourceNode]) -> Option<PassNode> {
+    fn pass(
+        &mut self,
+        decl: &Pass,
+        resources: &IdVec<ResourceId, ResourceNode>,
+    ) -> Option<PassNode> {
         let PassCommon {
             name,
             shader,
@@ -317,7 +322,7 @@ impl Resolver<'_> {
             let target = if target == VIEW_BINDING {
                 BindTarget::View
             } else {
-                match resources.iter().position(|r| r.name == *target) {
+                match resources.position(|r| r.name == *target) {
                     Some(id) => {
                         if resources[id].kind.is_texture() && !writes.contains(&id) {
                             push_unique(&mut reads, id);
@@ -389,9 +394,9 @@ impl Resolver<'_> {
         &mut self,
         pass: &str,
         name: &str,
-        resources: &[ResourceNode],
+        resources: &IdVec<ResourceId, ResourceNode>,
     ) -> Option<ResourceId> {
-        match resources.iter().position(|r| r.name == name) {
+        match resources.position(|r| r.name == name) {
             Some(id) if resources[id].kind.is_texture() => Some(id),
             Some(_) => {
                 self.errors.push(GraphError::BadPass {
@@ -413,7 +418,7 @@ impl Resolver<'_> {
     }
 }
 
-pub(crate) fn push_unique(v: &mut Vec<usize>, x: usize) {
+pub(crate) fn push_unique<T: PartialEq>(v: &mut Vec<T>, x: T) {
     if !v.contains(&x) {
         v.push(x);
     }

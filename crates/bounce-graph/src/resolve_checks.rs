@@ -3,6 +3,7 @@
 //! fallbacks, cycles, views.
 
 use crate::graph::*;
+use crate::handles::IdVec;
 use crate::provenance::Section;
 use crate::resolve::{Owner, Resolver, pass_name};
 use crate::{Condition, GraphError, Parameter, Pass, SCENE_FEATURES};
@@ -123,7 +124,7 @@ impl Resolver<'_> {
         decl: &Pass,
         writes: &[ResourceId],
         depth: Option<ResourceId>,
-        resources: &[ResourceNode],
+        resources: &IdVec<ResourceId, ResourceNode>,
     ) {
         let texture = |id: ResourceId| match &resources[id].kind {
             ResourceKind::Texture { format, size, .. } => Some((format, size)),
@@ -209,11 +210,11 @@ impl Resolver<'_> {
 
     pub(crate) fn writers(
         &mut self,
-        passes: &[PassNode],
-        resources: &[ResourceNode],
-    ) -> Vec<Option<PassId>> {
-        let mut writer: Vec<Option<PassId>> = vec![None; resources.len()];
-        for (id, pass) in passes.iter().enumerate() {
+        passes: &IdVec<PassId, PassNode>,
+        resources: &IdVec<ResourceId, ResourceNode>,
+    ) -> IdVec<ResourceId, Option<PassId>> {
+        let mut writer = IdVec::filled(None, resources.len());
+        for (id, pass) in passes.enumerate() {
             for w in pass.all_writes() {
                 match writer[w] {
                     Some(first) if first != id => self.errors.push(GraphError::DuplicateWriter {
@@ -239,9 +240,9 @@ impl Resolver<'_> {
 
     pub(crate) fn check_reads_have_producers(
         &mut self,
-        passes: &[PassNode],
-        resources: &[ResourceNode],
-        writer: &[Option<PassId>],
+        passes: &IdVec<PassId, PassNode>,
+        resources: &IdVec<ResourceId, ResourceNode>,
+        writer: &IdVec<ResourceId, Option<PassId>>,
     ) {
         for pass in passes {
             for &r in &pass.reads {
@@ -256,7 +257,11 @@ impl Resolver<'_> {
         }
     }
 
-    pub(crate) fn check_fallbacks(&mut self, passes: &[PassNode], resources: &[ResourceNode]) {
+    pub(crate) fn check_fallbacks(
+        &mut self,
+        passes: &IdVec<PassId, PassNode>,
+        resources: &IdVec<ResourceId, ResourceNode>,
+    ) {
         for pass in passes {
             let problem = match &pass.fallback {
                 Some(ResolvedFallback::Clear(r)) if !pass.writes.contains(r) => Some(format!(
@@ -310,10 +315,14 @@ impl Resolver<'_> {
     }
 
     /// A cycle is an error whatever the conditions: it is a property of the file, not the frame.
-    pub(crate) fn check_cycles(&mut self, passes: &[PassNode], writer: &[Option<PassId>]) {
+    pub(crate) fn check_cycles(
+        &mut self,
+        passes: &IdVec<PassId, PassNode>,
+        writer: &IdVec<ResourceId, Option<PassId>>,
+    ) {
         let mut g = DiGraph::<PassId, ()>::new();
-        let nodes: Vec<_> = (0..passes.len()).map(|i| g.add_node(i)).collect();
-        for (id, pass) in passes.iter().enumerate() {
+        let nodes: IdVec<PassId, _> = passes.ids().map(|i| g.add_node(i)).collect();
+        for (id, pass) in passes.enumerate() {
             for &r in &pass.reads {
                 if let Some(w) = writer[r] {
                     g.add_edge(nodes[w], nodes[id], ());
@@ -337,8 +346,8 @@ impl Resolver<'_> {
 
     pub(crate) fn check_views_and_output(
         &mut self,
-        resources: &[ResourceNode],
-        writer: &[Option<PassId>],
+        resources: &IdVec<ResourceId, ResourceNode>,
+        writer: &IdVec<ResourceId, Option<PassId>>,
     ) -> Option<ResourceId> {
         let pipeline = &self.loaded.pipeline;
         if pipeline.views.is_empty() {
@@ -349,7 +358,7 @@ impl Resolver<'_> {
             });
         }
         for (view, decl) in pipeline.views.iter() {
-            match resources.iter().position(|r| r.name == decl.resource) {
+            match resources.position(|r| r.name == decl.resource) {
                 Some(id)
                     if resources[id].kind.is_texture()
                         && (writer[id].is_some() || resources[id].cleared.is_some()) => {}
@@ -367,9 +376,7 @@ impl Resolver<'_> {
                 }),
             }
         }
-        let output = resources
-            .iter()
-            .position(|r| r.name == pipeline.output && r.kind.is_texture());
+        let output = resources.position(|r| r.name == pipeline.output && r.kind.is_texture());
         match output {
             Some(id) if writer[id].is_some() || resources[id].cleared.is_some() => Some(id),
             _ => {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use bounce_graph::{Dependency, Graph, Plan, StepDependencies, compile};
+use bounce_graph::{Dependency, Graph, PassId, Plan, StepDependencies, compile};
 use common::{graph, graph_from_text, options, pass, plan, resource};
 
 /// The dependencies of the planned pass `name`.
@@ -11,7 +11,6 @@ fn deps<'p>(g: &Graph, p: &'p Plan, name: &str) -> &'p StepDependencies {
     let id = pass(g, name);
     let i = p
         .steps
-        .iter()
         .position(
             |s| matches!(s, bounce_graph::plan::PlannedStep::Pass { pass, .. } if *pass == id),
         )
@@ -35,7 +34,7 @@ fn dependencies_and_signatures_of_the_rsm_pipeline() {
     let p = plan(&g, None, &[]);
     assert_eq!(p.dependencies.len(), p.steps.len());
     assert!(p.change_driven);
-    let ids = |names: &[&str]| -> Vec<usize> { names.iter().map(|n| pass(&g, n)).collect() };
+    let ids = |names: &[&str]| -> Vec<PassId> { names.iter().map(|n| pass(&g, n)).collect() };
 
     let gbuffer = deps(&g, &p, "gbuffer");
     assert_eq!(gbuffer.direct, [Dependency::Camera, Dependency::Geometry]);

@@ -3,7 +3,7 @@
 mod common;
 
 use bounce_graph::plan::{BoundResource, PlannedStep};
-use bounce_graph::{GraphError, compile};
+use bounce_graph::{GraphError, PassId, ResourceId, StepId, compile};
 use common::{culled_reason, graph, graph_from_text, options, pass, pass_at, plan, resource, text};
 
 const RSM: &str = "pipelines/rsm.ron";
@@ -50,7 +50,7 @@ fn rsm_disabled_culls_the_rsm_and_indirect_work() {
     // the light: a clear, in its place in the order, and of no pass.
     let indirect = resource(&g, "indirect@start");
     let direct = resource(&g, "direct@start");
-    let clears: Vec<(usize, Option<usize>)> = p
+    let clears: Vec<(ResourceId, Option<PassId>)> = p
         .steps
         .iter()
         .filter_map(|s| match s {
@@ -129,7 +129,7 @@ fn the_albedo_view_runs_only_the_gbuffer_and_display() {
         );
     }
     // display's `@view` binding takes the albedo.
-    let PlannedStep::Pass { bindings, .. } = &p.steps[1] else {
+    let PlannedStep::Pass { bindings, .. } = &p.steps[StepId::new(1)] else {
         panic!("display is a pass");
     };
     let src = bindings
@@ -210,7 +210,10 @@ fn a_disabled_optional_pass_forwards_its_input() {
     );
     assert!(off.texture(blurred).is_some_and(|t| t.resource == color));
     // `color` lives until its forwarded reader.
-    assert_eq!(off.texture(color).map(|t| t.lifetime.last), Some(1));
+    assert_eq!(
+        off.texture(color).map(|t| t.lifetime.last),
+        Some(StepId::new(1))
+    );
 
     // Viewing the forwarded texture shows its source.
     let view = plan(&g, Some("blurred"), &["blur.enabled=false"]);
@@ -232,7 +235,7 @@ fn side_effect_passes_are_kept_and_their_outputs_survive() {
     // Nobody in the frame reads `stats`: it is what the pass is run for, so no later pass may
     // be pooled onto its texture.
     let stats = p.texture(resource(&g, "stats")).expect("stats allocated");
-    assert_eq!(stats.lifetime.last, p.steps.len(), "lives to the end");
+    assert_eq!(stats.lifetime.last, p.steps.end(), "lives to the end");
     let graded = p.texture(resource(&g, "graded")).expect("graded allocated");
     assert_ne!(stats.physical, graded.physical);
     assert!(p.physical[stats.physical].usage.exported);

@@ -4,7 +4,7 @@ mod common;
 
 use bounce_graph::lifetime::Lifetime;
 use bounce_graph::plan::PlannedStep;
-use bounce_graph::{CompileOptions, Format, Graph, Plan, compile};
+use bounce_graph::{CompileOptions, Format, Graph, PhysicalId, Plan, StepId, compile};
 use common::{graph, resource};
 
 // These tests pin the pooling algorithm itself, for an executor that runs every step of every
@@ -37,7 +37,8 @@ fn physical() -> Vec<(&'static str, usize)> {
         .into_iter()
         .map(|r| {
             let id = resource(&g, r);
-            (r, p.physical_of(id).unwrap_or_else(|| panic!("{r} unused")))
+            let physical = p.physical_of(id).unwrap_or_else(|| panic!("{r} unused"));
+            (r, physical.index())
         })
         .collect()
 }
@@ -48,7 +49,12 @@ fn lifetimes_are_first_and_last_use() {
     let p = plan(&g, None, &[]);
     assert_eq!(p.steps.len(), 7);
     let life = |r: &str| p.texture(resource(&g, r)).map(|t| t.lifetime);
-    let l = |first, last| Some(Lifetime { first, last });
+    let l = |first, last| {
+        Some(Lifetime {
+            first: StepId::new(first),
+            last: StepId::new(last),
+        })
+    };
     assert_eq!(life("a"), l(0, 1));
     assert_eq!(life("b"), l(1, 2));
     assert_eq!(life("c"), l(2, 3));
@@ -138,7 +144,7 @@ fn without_pooling_every_texture_is_its_own() {
     let p = compile(&g, &o).expect("compiles");
     let assigned: Vec<usize> = ["a", "b", "c", "d", "h", "e", "output"]
         .iter()
-        .map(|r| p.physical_of(resource(&g, r)).expect("allocated"))
+        .map(|r| p.physical_of(resource(&g, r)).expect("allocated").index())
         .collect();
     assert_eq!(assigned, [0, 1, 2, 3, 4, 5, 6]);
     assert_eq!(p.bytes_pooled(), p.bytes_unpooled());
@@ -155,7 +161,7 @@ fn keep_all_keeps_every_texture_to_the_end_unshared() {
     for t in &p.textures {
         assert_eq!(
             t.lifetime.last,
-            p.steps.len(),
+            p.steps.end(),
             "{}",
             g.resources[t.resource].name
         );
@@ -176,7 +182,7 @@ fn reuse_requires_an_equal_descriptor() {
     assert_eq!((h.desc.width, h.desc.height), (1, 1));
     let assigned: Vec<usize> = ["a", "b", "c", "d", "h", "e", "output"]
         .iter()
-        .map(|r| p.physical_of(resource(&g, r)).expect("allocated"))
+        .map(|r| p.physical_of(resource(&g, r)).expect("allocated").index())
         .collect();
     assert_eq!(assigned, [0, 1, 0, 2, 0, 1, 3]);
 }
@@ -206,7 +212,7 @@ fn the_rsm_pipeline_pools_the_gbuffer_position_into_hdr() {
     for (name, index) in expected {
         assert_eq!(
             p.physical_of(resource(&g, name)),
-            Some(index),
+            Some(PhysicalId::new(index)),
             "physical texture of {name}"
         );
     }
@@ -225,7 +231,7 @@ fn the_rsm_pipeline_pools_the_gbuffer_position_into_hdr() {
 fn load_and_store_ops_follow_the_lifetimes() {
     let g = graph("pipelines/rsm.ron");
     let p = plan(&g, None, &[]);
-    let PlannedStep::Pass { targets, depth, .. } = &p.steps[0] else {
+    let PlannedStep::Pass { targets, depth, .. } = &p.steps[StepId::new(0)] else {
         panic!("gbuffer is a pass");
     };
     // The G-buffer colour targets are read later: cleared, then stored. Its depth is not: discard.

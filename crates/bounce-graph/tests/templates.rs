@@ -4,7 +4,7 @@
 mod common;
 
 use bounce_graph::plan::PlannedStep;
-use bounce_graph::{LightKind, SceneLight, SourceFile, parse, resolve};
+use bounce_graph::{LightKind, PhysicalId, SceneLight, SourceFile, parse, resolve};
 use common::{culled_reason, graph_for_lights, pass, plan};
 
 const REL: &str = "templates.ron";
@@ -206,9 +206,8 @@ fn partial_sums_share_textures_when_pooled() {
     // has read it.
     let lights = [spot("a"), spot("b"), spot("c")];
     let g = graph_for_lights(REL, PIPELINE, &lights);
-    let sums = |p: &bounce_graph::Plan| -> std::collections::BTreeSet<usize> {
+    let sums = |p: &bounce_graph::Plan| -> std::collections::BTreeSet<PhysicalId> {
         g.resources
-            .iter()
             .enumerate()
             .filter(|(_, r)| r.name.starts_with("lit"))
             .filter_map(|(i, _)| p.physical_of(i))
@@ -223,10 +222,11 @@ fn partial_sums_share_textures_when_pooled() {
     // light changes; `shade.L`'s sum is read only by `bounce.L`, which depends on exactly what
     // `shade.L` does, so the three of them still share one texture.
     let p = plan(&g, None, &[]);
-    let shade: std::collections::BTreeSet<usize> = ["lit@shade.a", "lit@shade.b", "lit@shade.c"]
-        .iter()
-        .filter_map(|n| p.physical_of(g.resource_id(n).expect("the partial sum")))
-        .collect();
+    let shade: std::collections::BTreeSet<PhysicalId> =
+        ["lit@shade.a", "lit@shade.b", "lit@shade.c"]
+            .iter()
+            .filter_map(|n| p.physical_of(g.resource_id(n).expect("the partial sum")))
+            .collect();
     assert_eq!(shade.len(), 1, "{}", p.dump(&g));
     // The others persist, each alone: the start, bounce.a's, bounce.b's and the final sum.
     assert_eq!(sums(&p).len(), 5, "{}", p.dump(&g));

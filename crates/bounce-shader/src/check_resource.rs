@@ -4,11 +4,11 @@
 use crate::check::{Checker, describe_binding, describe_resource, storage_format, storage_name};
 use crate::contract::{builtin_fields, member_name, parameter_fits, parameter_types};
 use crate::{BindingKind, TextureDim, TextureSample};
-use bounce_graph::Filter;
 use bounce_graph::graph::ResourceKind;
+use bounce_graph::{Filter, ResourceId};
 
 impl Checker<'_> {
-    pub(crate) fn check_resource_binding(&mut self, b: &crate::ReflectedBinding, r: usize) {
+    pub(crate) fn check_resource_binding(&mut self, b: &crate::ReflectedBinding, r: ResourceId) {
         let pass = self.graph.passes[self.pass].clone();
         let resource = self.graph.resources[r].clone();
         let written = pass.writes.contains(&r);

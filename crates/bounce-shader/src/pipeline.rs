@@ -1,7 +1,7 @@
 //! Loads and checks every shader of a pipeline.
 
 use crate::{Shader, ShaderError, check_pass};
-use bounce_graph::Graph;
+use bounce_graph::{Graph, IdVec, PassId};
 use naga::valid::Capabilities;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
@@ -10,7 +10,7 @@ use std::sync::Arc;
 /// The validated shader of every pass, in pass order (passes sharing a file share one module).
 #[derive(Debug, Clone)]
 pub struct PipelineShaders {
-    pub by_pass: Vec<Arc<Shader>>,
+    pub by_pass: IdVec<PassId, Arc<Shader>>,
 }
 
 impl PipelineShaders {
@@ -25,7 +25,7 @@ impl PipelineShaders {
 }
 
 /// Where the shader of a pass lives: relative paths are relative to the pipeline file.
-pub fn shader_path(graph: &Graph, pass: usize) -> PathBuf {
+pub fn shader_path(graph: &Graph, pass: PassId) -> PathBuf {
     graph.loaded.source.dir().join(&graph.passes[pass].shader)
 }
 
@@ -35,8 +35,8 @@ pub fn load_pipeline_shaders(
 ) -> Result<PipelineShaders, Vec<ShaderError>> {
     let mut cache: BTreeMap<PathBuf, Result<Arc<Shader>, ShaderError>> = BTreeMap::new();
     let mut errors = Vec::new();
-    let mut by_pass = Vec::new();
-    for (id, pass) in graph.passes.iter().enumerate() {
+    let mut by_pass = IdVec::new();
+    for (id, pass) in graph.passes.enumerate() {
         let path = shader_path(graph, id);
         let loaded = cache
             .entry(path.clone())

@@ -108,7 +108,7 @@ fn every_shipped_pipeline_passes_its_shader_checks() {
         });
         assert_eq!(checked.by_pass.len(), g.passes.len());
         // Compute passes have the workgroup size the executor dispatches by.
-        for (id, pass) in g.passes.iter().enumerate() {
+        for (id, pass) in g.passes.enumerate() {
             if let bounce_graph::graph::PassKind::Compute { entry, .. } = &pass.kind {
                 let size = checked.by_pass[id].workgroup_size(entry);
                 assert!(

@@ -6,8 +6,8 @@
 #![allow(dead_code)]
 
 use bounce_graph::{
-    CompileOptions, Graph, GraphError, GraphErrors, LightKind, LoadedPipeline, Plan, SceneLight,
-    SourceFile, compile, parse_with, resolve,
+    CompileOptions, Graph, GraphError, GraphErrors, LightKind, LoadedPipeline, PassId, Plan,
+    ResourceId, SceneLight, SourceFile, compile, parse_with, resolve,
 };
 use std::path::{Path, PathBuf};
 
@@ -129,13 +129,13 @@ pub fn plan(graph: &Graph, view: Option<&str>, sets: &[&str]) -> Plan {
     compile(graph, &options).unwrap_or_else(|e| panic!("compile should succeed: {e}"))
 }
 
-pub fn resource(graph: &Graph, name: &str) -> usize {
+pub fn resource(graph: &Graph, name: &str) -> ResourceId {
     graph
         .resource_id(name)
         .unwrap_or_else(|| panic!("no resource `{name}`"))
 }
 
-pub fn pass(graph: &Graph, name: &str) -> usize {
+pub fn pass(graph: &Graph, name: &str) -> PassId {
     graph
         .pass_id(name)
         .unwrap_or_else(|| panic!("no pass `{name}`"))

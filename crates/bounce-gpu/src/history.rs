@@ -22,7 +22,7 @@
 use crate::bindings::{UniformSlot, UniformSource};
 use crate::change::hash_of;
 use bounce_graph::plan::{BoundResource, HistoryCopy, PlannedStep};
-use bounce_graph::{Builtin, Graph, ParamValues, Plan, ResourceId};
+use bounce_graph::{Builtin, Graph, IdVec, ParamValues, PhysicalId, Plan, ResourceId, StepId};
 use glam::Mat4;
 use std::hash::{Hash, Hasher};
 
@@ -117,9 +117,9 @@ impl FrameHistory {
 #[derive(Debug, Default)]
 pub(crate) struct Histories {
     /// Per step: it reads a history, or feeds a step that does.
-    upstream: Vec<bool>,
+    upstream: IdVec<StepId, bool>,
     /// Per [`Plan::history`] entry: the step that writes its texture.
-    writers: Vec<Option<usize>>,
+    writers: Vec<Option<StepId>>,
     copies: Vec<HistoryCopy>,
     /// The pipeline's `still_frames` parameter.
     still_frames: Option<String>,
@@ -127,7 +127,6 @@ pub(crate) struct Histories {
 
 impl Histories {
     pub fn new(graph: &Graph, plan: &Plan) -> Histories {
-        let n = plan.steps.len();
         let reads_history = |step: &PlannedStep| match step {
             PlannedStep::Pass { bindings, .. } => bindings.iter().any(|b| {
                 matches!(b.resource, BoundResource::Texture { resource, written: false, .. }
@@ -135,9 +134,9 @@ impl Histories {
             }),
             PlannedStep::Clear { .. } => false,
         };
-        let mut upstream: Vec<bool> = plan.steps.iter().map(reads_history).collect();
+        let mut upstream: IdVec<StepId, bool> = plan.steps.iter().map(reads_history).collect();
         // Producers precede readers: one sweep from the back settles it.
-        for i in (0..n).rev() {
+        for i in plan.steps.ids().rev() {
             if upstream[i] {
                 for input in plan.dependencies.get(i).into_iter().flat_map(|d| &d.inputs) {
                     if let Some(u) = upstream.get_mut(input.producer) {
@@ -155,7 +154,7 @@ impl Histories {
         let writers = plan
             .history
             .iter()
-            .map(|h| plan.steps.iter().position(|s| writes(s, h.source)))
+            .map(|h| plan.steps.position(|s| writes(s, h.source)))
             .collect();
         Histories {
             upstream,
@@ -183,13 +182,13 @@ impl Histories {
     /// steps upstream of a history other than Camera, View and Frame blocks, and the geometry.
     pub fn reset_key(
         &self,
-        uniforms: &[Vec<UniformSlot>],
-        blocks: &[Vec<Vec<u8>>],
+        uniforms: &IdVec<StepId, Vec<UniformSlot>>,
+        blocks: &IdVec<StepId, Vec<Vec<u8>>>,
         geometry_version: u64,
     ) -> u64 {
         let mut h = std::collections::hash_map::DefaultHasher::new();
         geometry_version.hash(&mut h);
-        for (i, slots) in uniforms.iter().enumerate() {
+        for (i, slots) in uniforms.enumerate() {
             if !self.upstream.get(i).copied().unwrap_or(false) {
                 continue;
             }
@@ -224,8 +223,8 @@ impl Histories {
     pub fn encode_copies(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        textures: &[&wgpu::Texture],
-        ran: &[bool],
+        textures: &IdVec<PhysicalId, &wgpu::Texture>,
+        ran: &IdVec<StepId, bool>,
     ) {
         for (copy, writer) in self.copies.iter().zip(&self.writers) {
             let wrote = writer.is_some_and(|w| ran.get(w).copied().unwrap_or(false));

@@ -5,7 +5,8 @@
 use crate::conditions::{Features, enabled_passes};
 use crate::cull::{Step, cull};
 use crate::depends::{persistent_textures, step_dependencies};
-use crate::graph::{Graph, ResourceKind};
+use crate::graph::{Graph, ResourceId, ResourceKind};
+use crate::handles::IdVec;
 use crate::lifetime::lifetimes;
 use crate::order::order;
 use crate::plan::{Plan, PlanParts};
@@ -85,14 +86,14 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
         }
     }
     if options.keep_all {
-        exported.extend(0..graph.resources.len());
+        exported.extend(graph.resources.ids());
     }
     let history = history_pairs(graph, &culled.steps, &culled.alias);
     for &(base, hist) in &history {
         exported.extend([base, hist]);
     }
     let lifetimes = lifetimes(graph, &ordered, &culled.alias, view_resource, &exported);
-    let requests: Vec<_> = descs
+    let requests: IdVec<_, _> = descs
         .iter()
         .zip(&lifetimes)
         .map(|(d, l)| d.zip(*l))
@@ -102,7 +103,7 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
     let mut persistent = if options.change_driven {
         persistent_textures(graph, &ordered, &dependencies, &exported_aliased)
     } else {
-        vec![false; graph.resources.len()]
+        IdVec::filled(false, graph.resources.len())
     };
     // A history and its texture hold what the next frame reads: never shared, in any plan.
     for &(base, hist) in &history {
@@ -139,7 +140,7 @@ pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphErr
 fn history_pairs(
     graph: &Graph,
     steps: &[Step],
-    alias: &[crate::ResourceId],
+    alias: &crate::handles::IdVec<crate::ResourceId, crate::ResourceId>,
 ) -> Vec<(crate::ResourceId, crate::ResourceId)> {
     let mut pairs = Vec::new();
     for step in steps {
@@ -161,7 +162,7 @@ fn history_pairs(
 pub fn texture_descs(
     graph: &Graph,
     options: &CompileOptions,
-) -> Result<Vec<Option<TextureDesc>>, GraphError> {
+) -> Result<IdVec<ResourceId, Option<TextureDesc>>, GraphError> {
     let (ow, oh) = options.output_size;
     graph
         .resources

@@ -5,14 +5,15 @@
 //! frame: the executor fills it from `NAME` after each frame that wrote `NAME`, so a pass may
 //! read its own output of the previous frame without a cycle.
 
-use crate::graph::{PassId, PassNode, ResourceNode};
+use crate::graph::{PassId, PassNode, ResourceId, ResourceNode};
+use crate::handles::IdVec;
 use crate::resolve::{Owner, Resolver};
 use crate::{GraphError, HISTORY_SUFFIX, Parameter};
 
 impl Resolver<'_> {
     /// Appends a history resource for every `NAME@last_frame` the passes name, after checking
     /// that `NAME` is a texture.
-    pub(crate) fn history_resources(&mut self, resources: &mut Vec<ResourceNode>) {
+    pub(crate) fn history_resources(&mut self, resources: &mut IdVec<ResourceId, ResourceNode>) {
         let mut named: Vec<(String, String)> = Vec::new();
         for pass in &self.loaded.pipeline.passes {
             let common = pass.common();
@@ -24,7 +25,7 @@ impl Resolver<'_> {
         }
         for (name, pass) in named {
             let base = &name[..name.len() - HISTORY_SUFFIX.len()];
-            match resources.iter().position(|r| r.name == base) {
+            match resources.position(|r| r.name == base) {
                 Some(id) if resources[id].kind.is_texture() => {
                     let node = ResourceNode {
                         name: name.clone(),
@@ -54,9 +55,9 @@ impl Resolver<'_> {
     /// A history is the frame's value of a texture some pass writes; nobody writes a history.
     pub(crate) fn check_history(
         &mut self,
-        passes: &[PassNode],
-        resources: &[ResourceNode],
-        writer: &[Option<PassId>],
+        passes: &IdVec<PassId, PassNode>,
+        resources: &IdVec<ResourceId, ResourceNode>,
+        writer: &IdVec<ResourceId, Option<PassId>>,
     ) {
         for pass in passes {
             for w in pass.all_writes() {

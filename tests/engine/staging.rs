@@ -172,7 +172,16 @@ fn render_indirect_of_a_bare_obj_to_exr() {
     let out = dir.join("x.exr");
     let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
         .args([
-            "render", "--scene", BLOCK, "--view", "indirect", "--size", "160x90",
+            "render",
+            "--scene",
+            BLOCK,
+            "--view",
+            "indirect",
+            "--size",
+            "160x90",
+            // The session it is compared with renders the seed's pipeline.
+            "--pipeline",
+            "pipelines/rsm.ron",
         ])
         .arg("--out")
         .arg(&out)

@@ -317,7 +317,7 @@ fn a_still_view_accumulates_to_its_cap_then_runs_nothing() {
 }
 
 fn filter_probe(mode: i32) -> (Session, Renderer, FrameRequest) {
-    let s = session("tests/fixtures/filter_probe.ron", SCENE);
+    let s = session("tests/fixtures/valid/filter_probe.ron", SCENE);
     let sets = [format!("probe.mode={mode}"), "rsm.size=32".to_owned()];
     let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
     let req = request(&s, SIZE, &sets);

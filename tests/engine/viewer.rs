@@ -139,19 +139,28 @@ fn screenshot_shows_the_scene_and_the_panel() {
         &[
             "--frames",
             "4",
+            "--set",
+            "temporal.max_history=2",
             "--screenshot",
             shot.to_str().expect("utf-8"),
         ],
     ) else {
         return;
     };
-    // Nothing changed after the first frame: the scene was rendered once, the panel every frame.
+    // Nothing changed after the first frame: the default pipeline accumulated its history of
+    // two frames, asked a third that ran no pass (the history was full), then the scene was not
+    // rendered again; the panel was, every frame.
     let rendered = log.lines().filter(|l| l.contains("scene rendered")).count();
     let unchanged = log
         .lines()
         .filter(|l| l.contains("scene unchanged"))
         .count();
-    assert_eq!((rendered, unchanged), (1, 3), "log:\n{log}");
+    assert_eq!((rendered, unchanged), (3, 1), "log:\n{log}");
+    let third = log
+        .lines()
+        .find(|l| l.starts_with("frame 3:"))
+        .unwrap_or_default();
+    assert!(third.contains("passes run 0 /"), "log:\n{log}");
     let image = image::open(&shot).expect("the screenshot").to_rgba8();
     assert_eq!(image.dimensions(), (640, 400));
     let (x0, y0, w, h) = scene_rect(&log);

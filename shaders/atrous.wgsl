@@ -12,9 +12,10 @@
 //   the history grows: it removes the noise of a short history and leaves the converged mean
 //   nearly untouched. Below four frames the moments say little, so sigma is taken as p's own
 //   luminance (a relative noise of one).
-// The weights are normalised: a constant image is left unchanged. Entry points step1, step2 and
-// step4 write the filtered lighting with its history length (alpha) kept; last8 writes the
-// final step's result multiplied back by the albedo: the indirect radiance.
+// The weights are normalised: a constant image is left unchanged. Entry points step1, step2,
+// step4 and step8 write the filtered lighting with its history length (alpha) kept; it runs on
+// the grid the lighting was gathered on (bindings 0 to 2: that grid's G-buffer), and
+// upsample.wgsl multiplies the albedo back at full resolution.
 
 #import "lib/gbuffer.wgsl"
 #import "lib/denoise.wgsl"
@@ -109,11 +110,8 @@ fn step4(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 
 @compute @workgroup_size(8, 8, 1)
-fn last8(@builtin(global_invocation_id) id: vec3<u32>) {
+fn step8(@builtin(global_invocation_id) id: vec3<u32>) {
     if inside(id, textureDimensions(out_filtered)) {
-        let pixel = vec2<i32>(id.xy);
-        let f = filtered(pixel, 8);
-        let s = surface(pixel);
-        store(id, vec4<f32>(f.rgb * s.rho, select(0.0, 1.0, s.geometry)));
+        store(id, filtered(vec2<i32>(id.xy), 8));
     }
 }

@@ -15,9 +15,13 @@
 // its pattern by the frame's seed), then a moving average. The first two moments of the
 // luminance are kept the same way; the filter (atrous.wgsl) reads the variance they give.
 //
+// It runs on the grid the gather ran on: sample (i, j) is the full-resolution pixel
+// (i, j) * f + f / 2 (f = interp.factor, lib/gbuffer.wgsl's bindings hold that grid's G-buffer,
+// whose albedo is white, so the gather's output is already the lighting), and a reprojected
+// full-resolution coordinate p is the grid coordinate (p - f / 2) / f.
+//
 // Outputs: `out_lighting` (rgb the accumulated lighting, a the history length), `out_moments`
-// (luminance mean and mean square), `out_indirect` (the lighting times the albedo: the
-// accumulated indirect radiance, for a pipeline without the filter).
+// (luminance mean and mean square).
 
 #import "lib/gbuffer.wgsl"
 #import "lib/denoise.wgsl"
@@ -25,6 +29,8 @@
 #import "lib/image.wgsl"
 
 struct Camera {
+    // (width, height, 1 / width, 1 / height) of the full-resolution image
+    viewport: vec4<f32>,
     scene_diagonal: f32,
 }
 
@@ -34,6 +40,7 @@ struct TemporalParams {
     temporal_max_distance: f32,
     // degrees
     temporal_max_angle: f32,
+    interp_factor: i32,
 }
 
 @group(0) @binding(3) var indirect: texture_2d<f32>;
@@ -46,7 +53,6 @@ struct TemporalParams {
 @group(0) @binding(10) var<uniform> params: TemporalParams;
 @group(0) @binding(11) var out_lighting: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(12) var out_moments: texture_storage_2d<rgba32float, write>;
-@group(0) @binding(13) var out_indirect: texture_storage_2d<rgba32float, write>;
 
 // What the previous frame knew of a surface point: its mean lighting and history length, and
 // its luminance moments; `weight` 0 when it had none.
@@ -69,8 +75,11 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
         return none;
     }
     let ndc = clip.xy / clip.w;
-    // Texel centres at half-integers: the previous pixel's coordinate, less one half.
-    let p = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * vec2<f32>(size) - 0.5;
+    // Texel centres at half-integers: the previous full-resolution pixel, less one half; then
+    // the grid's coordinate of it.
+    let full = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * camera.viewport.xy - 0.5;
+    let factor = f32(max(params.interp_factor, 1));
+    let p = (full - floor(factor / 2.0)) / factor;
     if !all(abs(p) < vec2<f32>(1.0e9)) {
         return none;
     }
@@ -112,7 +121,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if !s.geometry {
         textureStore(out_lighting, pixel, vec4<f32>(0.0));
         textureStore(out_moments, pixel, vec4<f32>(0.0));
-        textureStore(out_indirect, pixel, vec4<f32>(0.0));
         return;
     }
     let now = demodulate(textureLoad(indirect, pixel, 0).rgb, s.rho);
@@ -128,5 +136,4 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let moments = select(vec2<f32>(l, l * l), mix(previous.moments, vec2<f32>(l, l * l), alpha), usable);
     textureStore(out_lighting, pixel, vec4<f32>(lighting, n));
     textureStore(out_moments, pixel, vec4<f32>(moments, 0.0, 1.0));
-    textureStore(out_indirect, pixel, vec4<f32>(lighting * s.rho, 1.0));
 }

@@ -13,6 +13,10 @@ pub struct CompareArgs {
     test: PathBuf,
     /// The reference image (.exr), of the same size.
     reference: PathBuf,
+    /// Also write where the error is: a PNG of |test - reference| per pixel (the rgb norm),
+    /// white at the largest reference value and above.
+    #[arg(long, value_name = "OUT.png")]
+    diff: Option<PathBuf>,
 }
 
 /// What [`compare`] measures.
@@ -60,8 +64,28 @@ pub fn compare(test: &image::Rgba32FImage, reference: &image::Rgba32FImage) -> R
     })
 }
 
+/// |test - reference| as a grey image scaled by the reference's largest value.
+fn diff_image(test: &image::Rgba32FImage, reference: &image::Rgba32FImage) -> image::GrayImage {
+    let peak = reference
+        .pixels()
+        .map(|p| p[0].max(p[1]).max(p[2]))
+        .fold(0.0f32, f32::max)
+        .max(f32::MIN_POSITIVE);
+    image::GrayImage::from_fn(test.width(), test.height(), |x, y| {
+        let (a, b) = (test.get_pixel(x, y), reference.get_pixel(x, y));
+        let d = (0..3).map(|c| (a[c] - b[c]).powi(2)).sum::<f32>().sqrt();
+        image::Luma([((d / peak).clamp(0.0, 1.0).sqrt() * 255.0) as u8])
+    })
+}
+
 pub fn run(args: CompareArgs) -> Result<ExitCode> {
-    let c = compare(&read(&args.test)?, &read(&args.reference)?)?;
+    let (test, reference) = (read(&args.test)?, read(&args.reference)?);
+    let c = compare(&test, &reference)?;
+    if let Some(path) = &args.diff {
+        diff_image(&test, &reference)
+            .save(path)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
     if c.pixels == 0 {
         bail!(
             "{}: no pixel has geometry (alpha > 0.5)",

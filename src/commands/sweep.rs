@@ -5,6 +5,7 @@
 //! Pareto front.
 
 mod csv;
+mod frames;
 mod grid;
 mod measure;
 mod plot;
@@ -100,6 +101,21 @@ pub struct SweepArgs {
     /// No progress bar (it is hidden anyway when stderr is not a terminal).
     #[arg(long)]
     no_progress: bool,
+    /// The frames axis: frame counts, comma-separated (e.g. 1,2,4,8,16,32,64). The converging
+    /// pipeline accumulates that many frames, still and orbiting, filter on and off, at the
+    /// first output size and the reference RSM resolution; NAME_frames.csv and a section of
+    /// NAME.md hold the results.
+    #[arg(long, value_name = "LIST")]
+    frames: Option<String>,
+    /// The pipeline of the frames axis.
+    #[arg(long, default_value = "pipelines/converge.ron")]
+    frames_pipeline: PathBuf,
+    /// Degrees the camera turns about +y per frame in the orbiting series of the frames axis.
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    orbit_step: f32,
+    /// Only the frames axis: no single-frame points.
+    #[arg(long)]
+    frames_only: bool,
 }
 
 pub(crate) fn describe(p: &Point) -> String {
@@ -135,7 +151,21 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         interp: parse_list(&args.interp, parse_interp).context("--interp")?,
         size: parse_list(&args.size, parse_size).context("--size")?,
     };
-    let points = grid::points(&axes, &args.grids)?;
+    let points = if args.frames_only {
+        Vec::new()
+    } else {
+        grid::points(&axes, &args.grids)?
+    };
+    let frame_counts = match &args.frames {
+        Some(list) => parse_list(list, parse_u32).context("--frames")?,
+        None => Vec::new(),
+    };
+    if args.frames_only && frame_counts.is_empty() {
+        bail!("--frames-only needs --frames LIST");
+    }
+    if frame_counts.contains(&0) {
+        bail!("--frames: a frame count is at least 1");
+    }
     let scene_path = crate::load::existing(&args.scene);
     let scene = bounce_scene::Scene::load(&scene_path)?;
     let pipeline = crate::load::existing(&args.pipeline);
@@ -226,7 +256,40 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     }
     progress.finish_and_clear();
     report::mark_fronts(&mut rows, time);
-    write_outputs(&args, &device, ref_rsm, time, &rows, started)?;
+    let frames_rows = if frame_counts.is_empty() {
+        Vec::new()
+    } else {
+        let scene = bounce_scene::Scene::load(&scene_path)?;
+        let frames_session = Session::with_gpu(
+            session.gpu.clone(),
+            &crate::load::existing(&args.frames_pipeline),
+            scene,
+        )?;
+        let base = crate::load::params(&frames_session.graph, &args.sets)?;
+        let axis = frames::FramesSweep {
+            session: &frames_session,
+            base,
+            size: axes.size.first().copied().unwrap_or((1280, 720)),
+            rsm: ref_rsm,
+            frames: frame_counts,
+            orbit_step: args.orbit_step,
+            ref_pixels: args.ref_pixels,
+        };
+        let rows = axis.run(|what| eprintln!("{what}"))?;
+        for r in &rows {
+            eprintln!(
+                "{:<6} filter {:<3} {:>3} frames  frame {:>8.2} ms  total {:>9.1} ms  error vs whole {:>6.2}%",
+                if r.orbit { "orbit" } else { "still" },
+                if r.filter { "on" } else { "off" },
+                r.frames,
+                r.frame_wall_ms,
+                r.total_wall_ms,
+                100.0 * r.err_indirect_whole
+            );
+        }
+        rows
+    };
+    write_outputs(&args, &device, ref_rsm, time, &rows, &frames_rows, started)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -237,6 +300,7 @@ fn write_outputs(
     ref_rsm: u32,
     time: TimeBase,
     rows: &[Row],
+    frames_rows: &[frames::FramesRow],
     started: Instant,
 ) -> Result<()> {
     std::fs::create_dir_all(&args.out)
@@ -246,7 +310,10 @@ fn write_outputs(
     std::fs::write(&csv, csv::csv(device, ref_rsm, time, rows))
         .with_context(|| format!("{}: cannot write", csv.display()))?;
     let png = path("png");
-    plot::plot(&png, device, time, rows)?;
+    // A sweep of the frames axis alone has no single-frame points to plot.
+    if !rows.is_empty() {
+        plot::plot(&png, device, time, rows)?;
+    }
     let command: Vec<String> = std::iter::once("bounce".to_owned())
         .chain(std::env::args().skip(1))
         .collect();
@@ -262,11 +329,17 @@ fn write_outputs(
         warmup: args.warmup,
         reps: args.reps,
         seconds: started.elapsed().as_secs_f64(),
-        plot: Some(&png_name),
+        plot: (!rows.is_empty()).then_some(png_name.as_str()),
         time,
     };
-    std::fs::write(&md, report::markdown(&ctx, rows))
-        .with_context(|| format!("{}: cannot write", md.display()))?;
+    let mut text = report::markdown(&ctx, rows);
+    if !frames_rows.is_empty() {
+        text.push_str(&frames::markdown(frames_rows, args.orbit_step));
+        let frames_csv = path("frames.csv");
+        std::fs::write(&frames_csv, frames::csv(device, frames_rows))
+            .with_context(|| format!("{}: cannot write", frames_csv.display()))?;
+    }
+    std::fs::write(&md, text).with_context(|| format!("{}: cannot write", md.display()))?;
     eprintln!(
         "wrote {}, {}, {} ({} points, {:.0} s)",
         csv.display(),

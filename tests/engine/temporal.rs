@@ -1,5 +1,6 @@
 //! Frame-to-frame state on the GPU: pipelines/converge.ron's temporal accumulation and
-//! edge-aware filter on the Cornell box. Accumulation is the mean of the frames; reprojection
+//! edge-aware filter on the Cornell box, on its grid (every `interp.factor`-th pixel, 2 by
+//! default; the grid's albedo is white, so the gather's output is the lighting itself). Accumulation is the mean of the frames; reprojection
 //! keeps the history of surfaces seen in both frames and starts again where a surface appears;
 //! the history resets on a new renderer, a light move and a parameter change, but not on a
 //! camera move or a display setting; a still view stops after its cap; the filter keeps a
@@ -38,7 +39,7 @@ fn view_proj(s: &Session, req: &FrameRequest, camera: &Camera) -> Mat4 {
     c.projection * c.view
 }
 
-/// The history length (alpha of `temporal.lighting`) of every pixel; 0 on the background.
+/// The history length (alpha of `temporal.lighting`) of every grid sample; 0 on the background.
 fn lengths(s: &Session, renderer: &Renderer) -> Vec<f32> {
     read(s, renderer, "temporal.lighting")
         .data
@@ -47,8 +48,9 @@ fn lengths(s: &Session, renderer: &Renderer) -> Vec<f32> {
         .collect()
 }
 
+/// Which grid samples see geometry.
 fn geometry(s: &Session, renderer: &Renderer) -> Vec<bool> {
-    read(s, renderer, "gbuffer.position")
+    read(s, renderer, "lo.position")
         .data
         .iter()
         .map(|p| p[3] > 0.5)
@@ -60,13 +62,14 @@ fn accumulation_with_the_filter_off_is_the_mean_of_the_frames() {
     let renderer = s.renderer(&req).expect("renderer");
     let camera = s.scene.camera;
     let frames = 8;
-    let mut sum: Vec<[f64; 3]> = vec![[0.0; 3]; (SIZE.0 * SIZE.1) as usize];
+    let grid = (SIZE.0.div_ceil(2) * SIZE.1.div_ceil(2)) as usize;
+    let mut sum: Vec<[f64; 3]> = vec![[0.0; 3]; grid];
     let mut first: Option<ImageF32> = None;
     let mut differs = 0;
     for i in 0..frames {
         let report = frame(&s, &renderer, &req, &camera);
         assert_eq!(report.clock.index, i, "a still view advances the clock");
-        let raw = read(&s, &renderer, "indirect");
+        let raw = read(&s, &renderer, "indirect.lowres");
         for (acc, p) in sum.iter_mut().zip(&raw.data) {
             for c in 0..3 {
                 acc[c] += f64::from(p[c]);
@@ -83,7 +86,7 @@ fn accumulation_with_the_filter_off_is_the_mean_of_the_frames() {
         differs > 0,
         "every frame drew the same samples: the frames' patterns are not independent"
     );
-    let accumulated = read(&s, &renderer, "indirect.accumulated");
+    let accumulated = read(&s, &renderer, "temporal.lighting");
     let scale = sum
         .iter()
         .flatten()
@@ -118,16 +121,20 @@ fn seen_before(
     prev_pos: &ImageF32,
     prev_nrm: &ImageF32,
     tolerance: f32,
+    full_size: (u32, u32),
 ) -> Option<bool> {
     let clip = prev_vp * x.extend(1.0);
     if clip.w <= 0.0 {
         return Some(false);
     }
+    // The full-resolution pixel, then the grid's coordinate (temporal.wgsl).
     let (w, h) = (prev_pos.width as f32, prev_pos.height as f32);
-    let p = glam::Vec2::new(
-        (clip.x / clip.w * 0.5 + 0.5) * w - 0.5,
-        (0.5 - clip.y / clip.w * 0.5) * h - 0.5,
+    let full = glam::Vec2::new(
+        (clip.x / clip.w * 0.5 + 0.5) * full_size.0 as f32 - 0.5,
+        (0.5 - clip.y / clip.w * 0.5) * full_size.1 as f32 - 0.5,
     );
+    let factor = full_size.0.div_ceil(prev_pos.width).max(1) as f32;
+    let p = (full - (factor / 2.0).floor()) / factor;
     if p.x < -1.5 || p.y < -1.5 || p.x > w + 0.5 || p.y > h + 0.5 {
         return Some(false);
     }
@@ -155,15 +162,15 @@ fn seen_before(
 
 fn reprojection_keeps_what_both_frames_see_and_restarts_what_appears() {
     let (s, mut req) = converge(&["denoise.enabled=false"]);
-    // Large enough for the parallax of the step below to uncover pixels behind the blocks.
-    req.size = (128, 96);
+    // Large enough for the parallax of the step below to uncover samples behind the blocks.
+    req.size = (256, 192);
     let renderer = s.renderer(&req).expect("renderer");
     let camera = s.scene.camera;
     for _ in 0..4 {
         frame(&s, &renderer, &req, &camera);
     }
-    let prev_pos = read(&s, &renderer, "gbuffer.position");
-    let prev_nrm = read(&s, &renderer, "gbuffer.normal");
+    let prev_pos = read(&s, &renderer, "lo.position");
+    let prev_nrm = read(&s, &renderer, "lo.normal");
     let prev_vp = view_proj(&s, &req, &camera);
     // A step to the side: the edge of the image and the wall behind the blocks' edges appear.
     let offset = Vec3::new(0.15, 0.0, 0.0) * (camera.target - camera.position).length();
@@ -178,8 +185,8 @@ fn reprojection_keeps_what_both_frames_see_and_restarts_what_appears() {
         report.clock.index, 4,
         "a camera move keeps the history going"
     );
-    let pos = read(&s, &renderer, "gbuffer.position");
-    let nrm = read(&s, &renderer, "gbuffer.normal");
+    let pos = read(&s, &renderer, "lo.position");
+    let nrm = read(&s, &renderer, "lo.normal");
     let lengths = lengths(&s, &renderer);
     let diagonal =
         (s.scene.bounds.expect("bounds").max - s.scene.bounds.expect("bounds").min).length();
@@ -191,7 +198,7 @@ fn reprojection_keeps_what_both_frames_see_and_restarts_what_appears() {
         }
         let x = Vec4::from_array(*p).truncate();
         let n = Vec4::from_array(*nv).truncate();
-        match seen_before(x, n, prev_vp, &prev_pos, &prev_nrm, tolerance) {
+        match seen_before(x, n, prev_vp, &prev_pos, &prev_nrm, tolerance, req.size) {
             Some(true) => {
                 assert_eq!(
                     lengths[i], 5.0,
@@ -205,15 +212,15 @@ fn reprojection_keeps_what_both_frames_see_and_restarts_what_appears() {
                     "pixel {i}, new in this frame, starts again"
                 );
                 restarted += 1;
-                let px = i as u32 % req.size.0;
-                if px > 2 && px + 3 < req.size.0 {
+                let px = i as u32 % pos.width;
+                if px > 2 && px + 3 < pos.width {
                     inside_restarts += 1;
                 }
             }
             None => {}
         }
     }
-    assert!(kept > 1000, "{kept} pixels kept their history");
+    assert!(kept > 1000, "{kept} samples kept their history");
     assert!(restarted > 20, "{restarted} pixels appeared");
     assert!(
         inside_restarts > 0,
@@ -302,7 +309,14 @@ fn a_still_view_accumulates_to_its_cap_then_runs_nothing() {
         report.steps
     );
     let report = frame(&s, &renderer, &req, &camera.orbited(1.0));
-    for pass in ["gbuffer", "indirect.sun", "temporal", "atrous.4", "display"] {
+    for pass in [
+        "gbuffer",
+        "lo_gbuffer",
+        "indirect.sun",
+        "temporal",
+        "atrous.4",
+        "upsample",
+    ] {
         assert!(
             report.steps.iter().any(|n| n == pass),
             "a camera move runs {pass}"
@@ -320,7 +334,8 @@ fn filter_probe(mode: i32) -> (Session, Renderer, FrameRequest) {
     let s = session("tests/fixtures/valid/filter_probe.ron", SCENE);
     let sets = [format!("probe.mode={mode}"), "rsm.size=32".to_owned()];
     let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
-    let req = request(&s, SIZE, &sets);
+    // A grid of 64x48 samples: enough of both sides of every edge.
+    let req = request(&s, (128, 96), &sets);
     let (renderer, _) = s.render(&req).expect("the probe renders");
     (s, renderer, req)
 }
@@ -343,7 +358,7 @@ fn the_filter_keeps_a_constant_image_and_stops_at_a_right_angle() {
         }
     }
     let (s, renderer, _) = filter_probe(1);
-    let normal = read(&s, &renderer, "gbuffer.normal");
+    let normal = read(&s, &renderer, "lo.normal");
     let out = read(&s, &renderer, "denoise.3");
     let (mut up, mut other) = (0, 0);
     let seen = geometry(&s, &renderer);

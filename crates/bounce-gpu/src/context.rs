@@ -13,6 +13,9 @@ pub struct GpuOptions {
     pub force_fallback: bool,
 }
 
+/// The device and its queue. A clone shares them (wgpu's handles are reference-counted), so two
+/// sessions can render on one device.
+#[derive(Clone)]
 pub struct Gpu {
     pub instance: wgpu::Instance,
     pub adapter: wgpu::Adapter,

@@ -1,0 +1,129 @@
+//! What the converging pipeline costs per frame against the seed's: full frames (every step) of
+//! the Cornell box at 640x360, timed alternately in one run so that all configurations see the
+//! same load, and the cost of each new pass as the difference of two configurations' medians
+//! (lavapipe's compute timestamps are not trustworthy; the wall clock is):
+//!
+//! - seed: pipelines/rsm.ron with its defaults (paper sampler, full resolution);
+//! - seed, map sampler: the same with `rsm.sampler=map` (the gather the converging pipeline uses);
+//! - converge, full resolution: pipelines/converge.ron with `interp.factor=1` and 32 samples per
+//!   frame (what the grid saves);
+//! - converge, filter off: its defaults with `denoise.enabled=false` (what the filter costs);
+//! - converge: pipelines/converge.ron with its defaults (grid factor 2, 64 samples per frame).
+//!
+//! `cargo bench --bench frame_cost` (release). Prints a Markdown table.
+
+use bounce::session::{FrameRequest, Session};
+use bounce_gpu::{FrameInputs, GpuOptions, Renderer};
+use std::path::Path;
+
+const SIZE: (u32, u32) = (640, 360);
+const ROUNDS: usize = 9;
+
+struct Config {
+    name: &'static str,
+    pipeline: &'static str,
+    sets: &'static [&'static str],
+}
+
+const CONFIGS: [Config; 5] = [
+    Config {
+        name: "seed (rsm.ron)",
+        pipeline: "pipelines/rsm.ron",
+        sets: &[],
+    },
+    Config {
+        name: "seed, rsm.sampler=map",
+        pipeline: "pipelines/rsm.ron",
+        sets: &["rsm.sampler=map"],
+    },
+    Config {
+        name: "converge, interp.factor=1 rsm.vpl_count=32",
+        pipeline: "pipelines/converge.ron",
+        sets: &["interp.factor=1", "rsm.vpl_count=32"],
+    },
+    Config {
+        name: "converge, denoise.enabled=false",
+        pipeline: "pipelines/converge.ron",
+        sets: &["denoise.enabled=false"],
+    },
+    Config {
+        name: "converge (the default)",
+        pipeline: "pipelines/converge.ron",
+        sets: &[],
+    },
+];
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    // SAFETY: the first statement of `main`, before this process starts any thread.
+    unsafe { bounce_gpu::driver_env::prepare() };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let gpu = match bounce_gpu::Gpu::new(&GpuOptions::default()) {
+        Ok(gpu) => gpu,
+        Err(e) => {
+            eprintln!("no GPU, nothing to measure: {e}");
+            return;
+        }
+    };
+    let scene = bounce_scene::Scene::load(&root.join("assets/scenes/cornell_box.ron"))
+        .expect("the shipped scene loads");
+    let mut sessions = Vec::new();
+    for c in &CONFIGS {
+        let s = Session::with_gpu(gpu.clone(), &root.join(c.pipeline), scene.clone())
+            .expect("the shipped pipeline loads");
+        sessions.push(s);
+    }
+    let mut runs: Vec<(Renderer, FrameInputs)> = Vec::new();
+    for (c, s) in CONFIGS.iter().zip(&sessions) {
+        let decls = &s.graph.loaded.pipeline.parameters;
+        let mut params = s.default_params();
+        for set in c.sets {
+            params.set_assignment(decls, set).expect("a valid setting");
+        }
+        let request = FrameRequest {
+            view: None,
+            size: SIZE,
+            params,
+            keep_all: false,
+        };
+        let renderer = s.renderer(&request).expect("the renderer builds");
+        let inputs = s.frame_inputs(&request).expect("frame inputs");
+        // Warm-up: lavapipe compiles shaders lazily on first use.
+        renderer.render_full(&s.gpu, &inputs).expect("renders");
+        runs.push((renderer, inputs));
+    }
+    let mut times = vec![Vec::new(); CONFIGS.len()];
+    for _ in 0..ROUNDS {
+        for (i, ((renderer, inputs), s)) in runs.iter().zip(&sessions).enumerate() {
+            let report = renderer.render_full(&s.gpu, inputs).expect("renders");
+            times[i].push(report.wall_ms);
+        }
+    }
+    let medians: Vec<f64> = times.into_iter().map(median).collect();
+    println!("device: {}", gpu.description());
+    println!(
+        "\n| configuration (640x360, full frames) | frame, median of {ROUNDS} (ms) | / seed |"
+    );
+    println!("|---|---:|---:|");
+    for (c, m) in CONFIGS.iter().zip(&medians) {
+        println!("| {} | {m:.1} | {:.2} |", c.name, m / medians[0]);
+    }
+    println!("\n| difference of medians | ms |");
+    println!("|---|---:|");
+    println!(
+        "| gather with `map` instead of `paper` | {:+.1} |",
+        medians[1] - medians[0]
+    );
+    println!(
+        "| four a-trous passes (on the grid) | {:+.1} |",
+        medians[4] - medians[3]
+    );
+    println!(
+        "| the grid (default against interp.factor=1, 32 samples) | {:+.1} |",
+        medians[4] - medians[2]
+    );
+}

@@ -8,7 +8,9 @@
 //! - converge, full resolution: pipelines/converge.ron with `interp.factor=1` and 32 samples per
 //!   frame (what the grid saves);
 //! - converge, filter off: its defaults with `denoise.enabled=false` (what the filter costs);
-//! - converge: pipelines/converge.ron with its defaults (grid factor 2, 64 samples per frame).
+//! - converge: pipelines/converge.ron with its defaults (grid factor 2, 64 samples per frame);
+//! - converge, edges: the same with `edge.enabled=true` (the grid's edges gathered at full
+//!   resolution too).
 //!
 //! `cargo bench --bench frame_cost` (release). Prints a Markdown table.
 
@@ -25,7 +27,7 @@ struct Config {
     sets: &'static [&'static str],
 }
 
-const CONFIGS: [Config; 5] = [
+const CONFIGS: [Config; 6] = [
     Config {
         name: "seed (rsm.ron)",
         pipeline: "pipelines/rsm.ron",
@@ -50,6 +52,11 @@ const CONFIGS: [Config; 5] = [
         name: "converge (the default)",
         pipeline: "pipelines/converge.ron",
         sets: &[],
+    },
+    Config {
+        name: "converge, edge.enabled=true",
+        pipeline: "pipelines/converge.ron",
+        sets: &["edge.enabled=true"],
     },
 ];
 

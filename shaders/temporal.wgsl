@@ -15,16 +15,15 @@
 // its pattern by the frame's seed), then a moving average. The first two moments of the
 // luminance are kept the same way; the filter (atrous.wgsl) reads the variance they give.
 //
-// It runs on the grid the gather ran on: sample (i, j) is the full-resolution pixel
-// (i, j) * f + f / 2 (f = interp.factor, lib/gbuffer.wgsl's bindings hold that grid's G-buffer,
-// whose albedo is white, so the gather's output is already the lighting), and a reprojected
-// full-resolution coordinate p is the grid coordinate (p - f / 2) / f.
+// It runs on the grid the gather ran on (lib/grid.wgsl; lib/gbuffer.wgsl's bindings hold that
+// grid's G-buffer, whose albedo is white, so the gather's output is already the lighting), and
+// a reprojected full-resolution coordinate is mapped onto the grid.
 //
 // Outputs: `out_lighting` (rgb the accumulated lighting, a the history length), `out_moments`
 // (luminance mean and mean square).
 
 #import "lib/gbuffer.wgsl"
-#import "lib/denoise.wgsl"
+#import "lib/grid.wgsl"
 #import "lib/frame.wgsl"
 #import "lib/image.wgsl"
 
@@ -34,14 +33,6 @@ struct Camera {
     scene_diagonal: f32,
 }
 
-struct TemporalParams {
-    temporal_max_history: i32,
-    // a fraction of the scene's diagonal
-    temporal_max_distance: f32,
-    // degrees
-    temporal_max_angle: f32,
-    interp_factor: i32,
-}
 
 @group(0) @binding(3) var indirect: texture_2d<f32>;
 @group(0) @binding(4) var prev_normal: texture_2d<f32>;
@@ -50,7 +41,7 @@ struct TemporalParams {
 @group(0) @binding(7) var prev_moments: texture_2d<f32>;
 @group(0) @binding(8) var<uniform> camera: Camera;
 @group(0) @binding(9) var<uniform> frame: Frame;
-@group(0) @binding(10) var<uniform> params: TemporalParams;
+@group(0) @binding(10) var<uniform> params: GridParams;
 @group(0) @binding(11) var out_lighting: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(12) var out_moments: texture_storage_2d<rgba32float, write>;
 
@@ -78,8 +69,7 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
     // Texel centres at half-integers: the previous full-resolution pixel, less one half; then
     // the grid's coordinate of it.
     let full = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * camera.viewport.xy - 0.5;
-    let factor = f32(max(params.interp_factor, 1));
-    let p = (full - floor(factor / 2.0)) / factor;
+    let p = grid_coordinate(full, params.interp_factor);
     if !all(abs(p) < vec2<f32>(1.0e9)) {
         return none;
     }
@@ -99,7 +89,7 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
         if xq.w < 0.5 || !same_surface(s.x, s.n, xq.xyz, nq, max_distance, min_cos) {
             continue;
         }
-        let w = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
+        let w = bilinear_weight(o, f);
         acc.lighting += w * textureLoad(history, q, 0);
         acc.moments += w * textureLoad(prev_moments, q, 0).xy;
         acc.weight += w;

@@ -386,9 +386,54 @@ fn the_filter_keeps_a_constant_image_and_stops_at_a_right_angle() {
     );
 }
 
+fn the_grids_edges_are_gathered_at_full_resolution_with_a_history_of_their_own() {
+    let (s, mut req) = converge(&["edge.enabled=true"]);
+    req.size = (128, 96);
+    let renderer = s.renderer(&req).expect("renderer");
+    let camera = s.scene.camera;
+    for _ in 0..6 {
+        frame(&s, &renderer, &req, &camera);
+    }
+    let mask = read(&s, &renderer, "edge.mask");
+    let history = read(&s, &renderer, "edge.lighting");
+    let albedo = read(&s, &renderer, "gbuffer.albedo");
+    let indirect = read(&s, &renderer, "indirect.denoised");
+    let mut edges = 0;
+    for i in 0..mask.data.len() {
+        if mask.data[i][3] > 0.5 {
+            edges += 1;
+            assert_eq!(
+                history.data[i][3], 6.0,
+                "edge pixel {i} accumulated the 6 frames"
+            );
+            // With four frames or more the pixel shows its own mean, times its albedo.
+            for c in 0..3 {
+                let want = history.data[i][c] * albedo.data[i][c];
+                assert!(
+                    (indirect.data[i][c] - want).abs() <= 1e-5 * want.abs().max(1e-3),
+                    "edge pixel {i}: {:?}, its history gives {want}",
+                    indirect.data[i]
+                );
+            }
+        } else {
+            assert_eq!(history.data[i][3], 0.0, "pixel {i} is no edge: no history");
+        }
+    }
+    let pixels = mask.data.len();
+    assert!(
+        edges > 20 && edges < pixels / 10,
+        "{edges} edge pixels of {pixels}: the lines where the surfaces meet"
+    );
+}
+
 fn no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts() {
     let s = session(PIPELINE, SCENE);
-    let req = request(&s, (32, 24), &["rsm.size=32", "rsm.vpl_count=8"]);
+    // The grid's edges gathered at full resolution too: their history is checked as well.
+    let req = request(
+        &s,
+        (32, 24),
+        &["rsm.size=32", "rsm.vpl_count=8", "edge.enabled=true"],
+    );
     let renderer = s.renderer(&req).expect("renderer");
     let base = s.scene.camera;
     let inside = Camera {
@@ -406,7 +451,12 @@ fn no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts() {
         };
         frame(&s, &renderer, &req, &camera);
         if i % 10 == 9 {
-            for name in ["temporal.lighting", "temporal.moments", "indirect.denoised"] {
+            for name in [
+                "temporal.lighting",
+                "temporal.moments",
+                "edge.lighting",
+                "indirect.denoised",
+            ] {
                 let image = read(&s, &renderer, name);
                 let bad = image.data.iter().flatten().position(|v| !v.is_finite());
                 assert!(
@@ -425,5 +475,6 @@ tests!(Core: [
 ], Gpu: [
     reprojection_keeps_what_both_frames_see_and_restarts_what_appears,
     history_resets_on_a_new_renderer_a_light_move_and_a_parameter_but_not_the_camera,
+    the_grids_edges_are_gathered_at_full_resolution_with_a_history_of_their_own,
     no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts,
 ]);

@@ -1,0 +1,63 @@
+// The grid of pipelines/converge.ron: sample (i, j) is the full-resolution pixel
+// (i, j) * f + f / 2 (f = interp.factor, integer division; interp_gbuffer.wgsl copies it), and a
+// full-resolution position p (continuous, in pixels) has the grid coordinate (p - f / 2) / f.
+// What the passes that go between the two resolutions share (temporal.wgsl reprojects onto the
+// grid, edge_mask.wgsl and upsample.wgsl read it back at full resolution).
+
+#import "denoise.wgsl"
+
+struct GridParams {
+    temporal_max_history: i32,
+    // a fraction of the scene's diagonal
+    temporal_max_distance: f32,
+    // degrees
+    temporal_max_angle: f32,
+    interp_factor: i32,
+}
+
+fn grid_coordinate(p: vec2<f32>, factor: i32) -> vec2<f32> {
+    let f = max(factor, 1);
+    return (p - f32(f / 2)) / f32(f);
+}
+
+// The bilinear weight of tap o (0 or 1 per axis) at fraction t.
+fn bilinear_weight(o: vec2<i32>, t: vec2<f32>) -> f32 {
+    return select(1.0 - t.x, t.x, o.x == 1) * select(1.0 - t.y, t.y, o.y == 1);
+}
+
+// The 2x2 grid samples around full-resolution pixel `pixel` that carry weight and lie on the
+// surface (x, n): a bit per tap (bit k: tap (k & 1, k >> 1)), and the bits of the taps that carry
+// weight. A pixel is on an edge of the grid when the two differ.
+struct Taps {
+    base: vec2<i32>,
+    t: vec2<f32>,
+    on_surface: u32,
+    weighted: u32,
+}
+
+fn grid_taps(
+    pixel: vec2<i32>, x: vec3<f32>, n: vec3<f32>, lo_normal: texture_2d<f32>,
+    lo_position: texture_2d<f32>, params: GridParams, scene_diagonal: f32,
+) -> Taps {
+    let size = vec2<i32>(textureDimensions(lo_position));
+    let u = grid_coordinate(vec2<f32>(pixel), params.interp_factor);
+    let base = vec2<i32>(floor(u));
+    let t = u - floor(u);
+    let max_distance = params.temporal_max_distance * scene_diagonal;
+    let min_cos = cos(radians(params.temporal_max_angle));
+    var taps = Taps(base, t, 0u, 0u);
+    for (var k = 0; k < 4; k++) {
+        let o = vec2<i32>(k & 1, k >> 1);
+        if bilinear_weight(o, t) <= 0.0 {
+            continue;
+        }
+        taps.weighted |= 1u << u32(k);
+        let q = clamp(base + o, vec2<i32>(0), size - 1);
+        let xq = textureLoad(lo_position, q, 0);
+        let nq = textureLoad(lo_normal, q, 0).xyz;
+        if xq.w > 0.5 && same_surface(x, n, xq.xyz, nq, max_distance, min_cos) {
+            taps.on_surface |= 1u << u32(k);
+        }
+    }
+    return taps;
+}

@@ -9,8 +9,19 @@ out=docs/images
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
-# README: the default render.
+# README: the default render (pipelines/converge.ron, 32 accumulated frames) and the seed's.
 "$bounce" render --out "$out/bounce.png"
+"$bounce" render --pipeline pipelines/rsm.ron --out "$out/seed.png"
+# docs/converging.md: what the filter and the grid's edges change, indirect light at +2 EV.
+"$bounce" render --size 640x360 --view indirect --set display.exposure=2 --out "$tmp/c-default.png"
+"$bounce" render --size 640x360 --view indirect --set display.exposure=2 \
+    --set denoise.enabled=false --out "$tmp/c-nofilter.png"
+"$bounce" render --size 640x360 --view indirect --set display.exposure=2 --frames 1 \
+    --out "$tmp/c-one.png"
+"$bounce" render --size 640x360 --view indirect --set display.exposure=2 \
+    --pipeline pipelines/rsm.ron --out "$tmp/c-seed.png"
+montage "$tmp/c-seed.png" "$tmp/c-one.png" "$tmp/c-nofilter.png" "$tmp/c-default.png" -tile 2x \
+    -geometry +2+2 -background black "$out/converging.png"
 
 # docs/cli.md: the debug views, three rows of three (the last tile empty).
 views=(albedo normal position rsm-flux rsm-normal rsm-position direct indirect)
@@ -48,5 +59,5 @@ if [ -z "${DISPLAY:-}" ]; then
     export DISPLAY=:97
     sleep 1
 fi
-"$bounce" view --size 1280x1200 --frames 4 --screenshot "$out/viewer.png" --no-watch
+"$bounce" view --size 1280x1200 --frames 40 --screenshot "$out/viewer.png" --no-watch
 echo "wrote the pictures in $out; look at each one"

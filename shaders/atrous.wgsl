@@ -84,34 +84,21 @@ fn filtered(pixel: vec2<i32>, step: i32) -> vec4<f32> {
     return vec4<f32>(sum / max(total, 1e-30), centre.a);
 }
 
-fn store(id: vec3<u32>, value: vec4<f32>) {
-    textureStore(out_filtered, vec2<i32>(id.xy), value);
-}
-
-@compute @workgroup_size(8, 8, 1)
-fn step1(@builtin(global_invocation_id) id: vec3<u32>) {
+// One invocation of iteration `step` (the entry points below, one per pass).
+fn run(id: vec3<u32>, step: i32) {
     if inside(id, textureDimensions(out_filtered)) {
-        store(id, filtered(vec2<i32>(id.xy), 1));
+        textureStore(out_filtered, vec2<i32>(id.xy), filtered(vec2<i32>(id.xy), step));
     }
 }
 
 @compute @workgroup_size(8, 8, 1)
-fn step2(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_filtered)) {
-        store(id, filtered(vec2<i32>(id.xy), 2));
-    }
-}
+fn step1(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 1); }
 
 @compute @workgroup_size(8, 8, 1)
-fn step4(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_filtered)) {
-        store(id, filtered(vec2<i32>(id.xy), 4));
-    }
-}
+fn step2(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 2); }
 
 @compute @workgroup_size(8, 8, 1)
-fn step8(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_filtered)) {
-        store(id, filtered(vec2<i32>(id.xy), 8));
-    }
-}
+fn step4(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 4); }
+
+@compute @workgroup_size(8, 8, 1)
+fn step8(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 8); }

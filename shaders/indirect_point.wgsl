@@ -45,8 +45,5 @@
 
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_indirect)) {
-        let own = gather_cube(id.xy, vec2<u32>(0u));
-        textureStore(out_indirect, vec2<i32>(id.xy), accumulated(previous, id, own));
-    }
+    if inside(id, textureDimensions(out_indirect)) { store_sum(id, gather_cube(id.xy, vec2<u32>(0u))); }
 }

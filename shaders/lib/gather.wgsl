@@ -3,6 +3,7 @@
 // block, and the running sum over the lights (bindings 6 to 9).
 
 #import "light.wgsl"
+#import "image.wgsl"
 
 struct RsmParams {
     rsm_vpl_count: i32,
@@ -18,3 +19,8 @@ struct RsmParams {
 @group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
 // The indirect light of the lights before this one (zero for the first): this pass adds its own.
 @group(0) @binding(9) var previous: texture_2d<f32>;
+
+// Stores this light's `own` share plus the lights before it at invocation `id`, inside the image.
+fn store_sum(id: vec3<u32>, own: vec4<f32>) {
+    textureStore(out_indirect, vec2<i32>(id.xy), accumulated(previous, id, own));
+}

@@ -307,8 +307,10 @@ fn write_outputs(
         .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
     let path = |ext: &str| args.out.join(format!("{}.{ext}", args.name));
     let csv = path("csv");
-    std::fs::write(&csv, csv::csv(device, ref_rsm, time, rows))
-        .with_context(|| format!("{}: cannot write", csv.display()))?;
+    if !rows.is_empty() {
+        std::fs::write(&csv, csv::csv(device, ref_rsm, time, rows))
+            .with_context(|| format!("{}: cannot write", csv.display()))?;
+    }
     let png = path("png");
     // A sweep of the frames axis alone has no single-frame points to plot.
     if !rows.is_empty() {
@@ -335,7 +337,7 @@ fn write_outputs(
     let mut text = report::markdown(&ctx, rows);
     if !frames_rows.is_empty() {
         text.push_str(&frames::markdown(frames_rows, args.orbit_step));
-        let frames_csv = path("frames.csv");
+        let frames_csv = args.out.join(format!("{}_frames.csv", args.name));
         std::fs::write(&frames_csv, frames::csv(device, frames_rows))
             .with_context(|| format!("{}: cannot write", frames_csv.display()))?;
     }

@@ -100,8 +100,14 @@ fn compare(gpu: &Image4, cpu: &Image4, gbuffer: &GBuffer, what: &str) {
 
 fn gpu_matches_cpu_for_the_new_samplers() {
     let s = session("pipelines/rsm.ron", SCENE);
-    // "whole" on a 24x24 map: every texel for every pixel, still cheap at this size.
-    for (sampler, rsm) in [("rotated", 128u32), ("hammersley", 128), ("whole", 24)] {
+    // "whole" on a 24x24 map: every texel for every pixel, still cheap at this size. "map": the
+    // whole map by its four strategies, the texels the CPU picks bit for bit.
+    for (sampler, rsm) in [
+        ("rotated", 128u32),
+        ("hammersley", 128),
+        ("whole", 24),
+        ("map", 128),
+    ] {
         let sets = [
             format!("rsm.sampler={sampler}"),
             format!("rsm.size={rsm}"),

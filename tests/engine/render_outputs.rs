@@ -1,5 +1,7 @@
 //! `bounce render` writing files: the README's main job produces a picture, and `--out x.exr`
-//! holds the view's linear values (the indirect radiance), finite and not black.
+//! holds the view's linear values (the indirect radiance), finite and not black; the default
+//! accumulates its pipeline's `still_frames` and says so; `--report` records each frame, and
+//! `--orbit-step` moves the camera between them; `bounce compare` measures two EXRs.
 
 use crate::common::scratch;
 use std::process::{Command, Output};
@@ -65,7 +67,136 @@ fn the_indirect_view_as_exr_is_linear_finite_and_red_dominated() {
     assert!(r > g, "indirect light is not red-dominated: r {r}, g {g}");
 }
 
+fn report(path: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).expect("the report is written");
+    serde_json::from_str(&text).expect("the report is JSON")
+}
+
+fn steps(frame: &serde_json::Value, list: &str) -> Vec<String> {
+    frame[list]
+        .as_array()
+        .expect("a list of steps")
+        .iter()
+        .map(|s| match s {
+            serde_json::Value::String(name) => name.clone(),
+            step => step["step"].as_str().expect("a step name").to_owned(),
+        })
+        .collect()
+}
+
+fn the_default_render_accumulates_its_still_frames_and_reports_them() {
+    let dir = scratch("frames");
+    let json = dir.join("r.json");
+    let o = render(
+        &[
+            "--set",
+            "rsm.size=32",
+            "--report",
+            json.to_str().expect("utf-8"),
+        ],
+        &dir.join("x.png"),
+    );
+    if skipped(&o) {
+        return;
+    }
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("accumulating 32 frames"), "{err}");
+    let r = report(&json);
+    assert!(r["device"].as_str().is_some_and(|d| !d.is_empty()));
+    let frames = r["frames"].as_array().expect("frames");
+    assert_eq!(frames.len(), 32);
+    for (i, f) in frames.iter().enumerate() {
+        assert_eq!(f["history_index"], i, "frame {i}");
+        assert!(f["wall_ms"].as_f64().is_some_and(|ms| ms > 0.0));
+        let ran = steps(f, "ran");
+        assert!(
+            ran.iter().any(|s| s == "temporal"),
+            "frame {i} accumulates: {ran:?}"
+        );
+        if i > 0 {
+            // A still camera: the G-buffer and the light's maps are not rendered again.
+            let skipped = steps(f, "skipped");
+            for pass in ["gbuffer", "shadow.sun", "rsm.sun"] {
+                assert!(skipped.iter().any(|s| s == pass), "frame {i} skips {pass}");
+            }
+        }
+    }
+}
+
+fn an_orbit_step_moves_the_camera_between_frames() {
+    let dir = scratch("orbit");
+    let json = dir.join("r.json");
+    let args = [
+        "--frames",
+        "3",
+        "--orbit-step",
+        "10",
+        "--set",
+        "rsm.size=32",
+        "--report",
+    ];
+    let mut args: Vec<&str> = args.to_vec();
+    args.push(json.to_str().expect("utf-8"));
+    let o = render(&args, &dir.join("x.png"));
+    if skipped(&o) {
+        return;
+    }
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let frames = report(&json)["frames"].as_array().expect("frames").clone();
+    assert_eq!(frames.len(), 3);
+    for (i, f) in frames.iter().enumerate().skip(1) {
+        // The camera moved: the G-buffer runs, the light's maps do not, the history goes on.
+        let ran = steps(f, "ran");
+        assert!(ran.iter().any(|s| s == "gbuffer"), "frame {i}: {ran:?}");
+        assert!(!ran.iter().any(|s| s == "rsm.sun"), "frame {i}: {ran:?}");
+        assert_eq!(f["history_index"], i);
+    }
+}
+
+fn exr(path: &std::path::Path, scale: f32, size: (u32, u32)) {
+    let image = image::Rgba32FImage::from_fn(size.0, size.1, |x, y| {
+        let v = scale * (1.0 + x as f32 + 2.0 * y as f32);
+        // The left column is background (alpha 0): not compared.
+        image::Rgba([v, 0.5 * v, 0.25 * v, if x == 0 { 0.0 } else { 1.0 }])
+    });
+    image::DynamicImage::ImageRgba32F(image)
+        .save(path)
+        .expect("writes an EXR");
+}
+
+fn compare_measures_the_relative_error_and_refuses_other_sizes() {
+    let dir = scratch("compare");
+    let (a, b, c) = (dir.join("a.exr"), dir.join("b.exr"), dir.join("c.exr"));
+    exr(&a, 1.0, (8, 4));
+    exr(&b, 1.1, (8, 4));
+    exr(&c, 1.0, (4, 4));
+    let run = |x: &std::path::Path, y: &std::path::Path| {
+        Command::new(env!("CARGO_BIN_EXE_bounce"))
+            .arg("compare")
+            .arg(x)
+            .arg(y)
+            .output()
+            .expect("bounce runs")
+    };
+    let o = run(&b, &a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("relative RMSE 0.1000"), "{out}");
+    assert!(out.contains("mean ratio 1.1000"), "{out}");
+    assert!(out.contains("over 28 pixels"), "{out}");
+    let o = run(&a, &c);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("differ in size"), "{err}");
+}
+
 tests!(Core: [
     the_default_render_writes_a_picture,
     the_indirect_view_as_exr_is_linear_finite_and_red_dominated,
+], Gpu: [
+    the_default_render_accumulates_its_still_frames_and_reports_them,
+    an_orbit_step_moves_the_camera_between_frames,
+], Cpu: [
+    compare_measures_the_relative_error_and_refuses_other_sizes,
 ]);

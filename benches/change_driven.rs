@@ -38,6 +38,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
+    // SAFETY: the first statement of `main`, before this process starts any thread.
+    unsafe { bounce_gpu::driver_env::prepare() };
     let Some(mut s) = session() else { return };
     let request = FrameRequest {
         view: None,

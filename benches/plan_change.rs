@@ -147,6 +147,8 @@ impl Bench {
 }
 
 fn main() {
+    // SAFETY: the first statement of `main`, before this process starts any thread.
+    unsafe { bounce_gpu::driver_env::prepare() };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = copy_tree(root);
     let pipeline = dir.join("pipelines/rsm.ron");

@@ -6,6 +6,7 @@
 
 mod csv;
 mod frames;
+mod frames_plot;
 mod grid;
 mod measure;
 mod plot;
@@ -340,14 +341,18 @@ fn write_outputs(
         let frames_csv = args.out.join(format!("{}_frames.csv", args.name));
         std::fs::write(&frames_csv, frames::csv(device, frames_rows))
             .with_context(|| format!("{}: cannot write", frames_csv.display()))?;
+        let frames_png = format!("{}_frames.png", args.name);
+        frames_plot::plot(&args.out.join(&frames_png), device, frames_rows)?;
+        text.push_str(&format!(
+            "\n![error against accumulated frames]({frames_png})\n"
+        ));
     }
     std::fs::write(&md, text).with_context(|| format!("{}: cannot write", md.display()))?;
     eprintln!(
-        "wrote {}, {}, {} ({} points, {:.0} s)",
-        csv.display(),
-        md.display(),
-        png.display(),
+        "wrote {} ({} points, {} frame counts, {:.0} s)",
+        args.out.join(format!("{}.*", args.name)).display(),
         rows.len(),
+        frames_rows.len(),
         started.elapsed().as_secs_f64()
     );
     Ok(())

@@ -75,14 +75,23 @@ fn a_history_is_its_own_unshared_texture_copied_after_the_frame() {
 
 #[test]
 fn reading_a_history_keeps_the_writer_of_its_texture() {
-    // The view shows `fresh`: nothing of this frame reads `sum`, but `blend` reads its history,
-    // so `blend` runs to write `sum` for the next frame.
-    let text = pipeline(r#""history": "sum@last_frame""#);
+    // The view shows `fresh`, whose pass reads the history of `sum`: nothing of this frame reads
+    // `sum` itself, but `blend` runs to write it for the next frame.
+    let text = pipeline(r#""history": "sum@last_frame""#).replace(
+        r#"bind: { "frame": "frame", "out": "fresh" }"#,
+        r#"bind: { "frame": "frame", "out": "fresh", "echo": "sum@last_frame" }"#,
+    );
     let g = graph_from_text(REL, &text);
     let p = plan(&g, Some("fresh"), &[]);
-    let dump = p.dump(&g);
-    assert!(dump.contains("blend"), "{dump}");
-    assert!(!p.history.is_empty());
+    let blend = common::pass(&g, "blend");
+    assert!(
+        p.steps.iter().any(
+            |s| matches!(s, bounce_graph::plan::PlannedStep::Pass { pass, .. } if *pass == blend)
+        ),
+        "{}",
+        p.dump(&g)
+    );
+    assert_eq!(p.history.len(), 1);
 }
 
 #[test]

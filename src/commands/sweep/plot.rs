@@ -13,7 +13,7 @@ use std::sync::OnceLock;
 /// DejaVu Sans, shipped with its licence in assets/fonts/: no system font is needed.
 static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
-fn register() -> Result<()> {
+pub(super) fn register() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok =
         *REGISTERED.get_or_init(|| register_font("sans-serif", FontStyle::Normal, FONT).is_ok());
@@ -200,10 +200,10 @@ pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<(
     Ok(())
 }
 
-const LIGHT_MANTISSAS: [f64; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
+pub(super) const LIGHT_MANTISSAS: [f64; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
 
 /// `m * 10^k` for every mantissa `m` and decade `k` with the value in `lo..=hi`, ascending.
-fn log_ticks(lo: f64, hi: f64, mantissas: &[f64]) -> Vec<f64> {
+pub(super) fn log_ticks(lo: f64, hi: f64, mantissas: &[f64]) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo) {
         return Vec::new();
     }

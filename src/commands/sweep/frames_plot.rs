@@ -1,0 +1,120 @@
+//! The frames axis's plot: the indirect error against the wall clock of all the frames so far,
+//! log-log, one line per series (still or orbiting, filter on or off), each point labelled with
+//! its frame count.
+
+use super::frames::FramesRow;
+use super::plot::{LIGHT_MANTISSAS, log_ticks, register};
+use anyhow::{Result, anyhow};
+use plotters::prelude::*;
+use std::path::Path;
+
+const SERIES: [(bool, bool, &str, RGBColor); 4] = [
+    (false, true, "still, filter on", RGBColor(31, 119, 180)),
+    (false, false, "still, filter off", RGBColor(174, 199, 232)),
+    (true, true, "orbit, filter on", RGBColor(214, 39, 40)),
+    (true, false, "orbit, filter off", RGBColor(255, 152, 150)),
+];
+
+pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
+    register()?;
+    let fail = |e: &dyn std::fmt::Display| anyhow!("{}: {e}", path.display());
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.total_wall_ms, r.err_indirect_whole))
+        .filter(|(t, e)| t.is_finite() && *t > 0.0 && e.is_finite() && *e > 0.0)
+        .collect();
+    if points.is_empty() {
+        return Err(anyhow!("{}: nothing to plot", path.display()));
+    }
+    let (mut t0, mut t1, mut e0, mut e1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for (t, e) in &points {
+        t0 = t0.min(*t);
+        t1 = t1.max(*t);
+        e0 = e0.min(*e);
+        e1 = e1.max(*e);
+    }
+    let (t0, t1, e0, e1) = (t0 / 1.3, t1 * 1.3, e0 / 1.3, e1 * 1.3);
+    let root = BitMapBackend::new(path, (1000, 640)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let (head, body) = root.split_vertically(56);
+    head.draw_text(
+        "pipelines/converge.ron: indirect error against accumulated frames",
+        &("sans-serif", 22).into_font().color(&BLACK),
+        (20, 8),
+    )
+    .map_err(|e| fail(&e))?;
+    head.draw_text(
+        &format!("device: {device}    labels: frames accumulated"),
+        &("sans-serif", 14).into_font().color(&RGBColor(80, 80, 80)),
+        (20, 34),
+    )
+    .map_err(|e| fail(&e))?;
+    let mut chart = ChartBuilder::on(&body)
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(64)
+        .build_cartesian_2d(
+            (t0..t1)
+                .log_scale()
+                .with_key_points(log_ticks(t0, t1, &[1.0, 2.0, 5.0]))
+                .with_light_points(log_ticks(t0, t1, &LIGHT_MANTISSAS)),
+            (e0..e1)
+                .log_scale()
+                .with_key_points(log_ticks(e0, e1, &[1.0, 2.0, 5.0]))
+                .with_light_points(log_ticks(e0, e1, &LIGHT_MANTISSAS)),
+        )
+        .map_err(|e| fail(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("wall clock of the frames so far, ms")
+        .y_desc("indirect vs whole map, relative RMSE")
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(BLACK.mix(0.04))
+        .bold_line_style(BLACK.mix(0.15))
+        .y_label_formatter(&|v| format!("{:.0}%", v * 100.0))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .draw()
+        .map_err(|e| fail(&e))?;
+    for (orbit, filter, name, colour) in SERIES {
+        let mine: Vec<&FramesRow> = rows
+            .iter()
+            .filter(|r| r.orbit == orbit && r.filter == filter)
+            .collect();
+        let line: Vec<(f64, f64)> = mine
+            .iter()
+            .map(|r| (r.total_wall_ms, r.err_indirect_whole))
+            .collect();
+        chart
+            .draw_series(LineSeries::new(line.clone(), colour.stroke_width(2)))
+            .map_err(|e| fail(&e))?
+            .label(name)
+            .legend(move |(x, y)| {
+                PathElement::new([(x - 10, y), (x + 10, y)], colour.stroke_width(2))
+            });
+        chart
+            .draw_series(line.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+            .map_err(|e| fail(&e))?;
+        if filter && !orbit {
+            chart
+                .draw_series(mine.iter().map(|r| {
+                    Text::new(
+                        r.frames.to_string(),
+                        (r.total_wall_ms * 1.04, r.err_indirect_whole * 1.06),
+                        ("sans-serif", 13),
+                    )
+                }))
+                .map_err(|e| fail(&e))?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| fail(&e))?;
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}

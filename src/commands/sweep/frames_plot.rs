@@ -3,7 +3,7 @@
 //! its frame count.
 
 use super::frames::FramesRow;
-use super::plot::{LIGHT_MANTISSAS, log_ticks, register};
+use super::plot::{log_axis, register};
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 use std::path::Path;
@@ -53,16 +53,7 @@ pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
         .margin(14)
         .x_label_area_size(48)
         .y_label_area_size(64)
-        .build_cartesian_2d(
-            (t0..t1)
-                .log_scale()
-                .with_key_points(log_ticks(t0, t1, &[1.0, 2.0, 5.0]))
-                .with_light_points(log_ticks(t0, t1, &LIGHT_MANTISSAS)),
-            (e0..e1)
-                .log_scale()
-                .with_key_points(log_ticks(e0, e1, &[1.0, 2.0, 5.0]))
-                .with_light_points(log_ticks(e0, e1, &LIGHT_MANTISSAS)),
-        )
+        .build_cartesian_2d(log_axis(t0, t1), log_axis(e0, e1))
         .map_err(|e| fail(&e))?;
     chart
         .configure_mesh()

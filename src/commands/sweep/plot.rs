@@ -5,6 +5,7 @@ use super::report::{Row, TimeBase, largest_size};
 use super::stats::front;
 use anyhow::{Result, anyhow};
 use bounce_reference::Sampler;
+use plotters::coord::combinators::{LogCoord, WithKeyPoints};
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 use std::path::Path;
@@ -112,19 +113,7 @@ pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<(
             .margin(14)
             .x_label_area_size(48)
             .y_label_area_size(64)
-            // Ticks at 1, 2 and 5 of every decade (plotters' log axis starts its ticks at the
-            // first power of ten inside the range, too few when a panel spans under two
-            // decades), finer unlabelled lines at 1..9.
-            .build_cartesian_2d(
-                (t0..t1)
-                    .log_scale()
-                    .with_key_points(log_ticks(t0, t1, &[1.0, 2.0, 5.0]))
-                    .with_light_points(log_ticks(t0, t1, &LIGHT_MANTISSAS)),
-                (e0..e1)
-                    .log_scale()
-                    .with_key_points(log_ticks(e0, e1, &[1.0, 2.0, 5.0]))
-                    .with_light_points(log_ticks(e0, e1, &LIGHT_MANTISSAS)),
-            )
+            .build_cartesian_2d(log_axis(t0, t1), log_axis(e0, e1))
             .map_err(|e| fail(&e))?;
         chart
             .configure_mesh()
@@ -200,10 +189,20 @@ pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<(
     Ok(())
 }
 
-pub(super) const LIGHT_MANTISSAS: [f64; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
+const LIGHT_MANTISSAS: [f64; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
+
+/// A log axis over `lo..hi` with ticks at 1, 2 and 5 of every decade (plotters' log axis starts
+/// its ticks at the first power of ten inside the range, too few when a panel spans under two
+/// decades) and finer unlabelled lines at 1..9.
+pub(super) fn log_axis(lo: f64, hi: f64) -> WithKeyPoints<LogCoord<f64>> {
+    (lo..hi)
+        .log_scale()
+        .with_key_points(log_ticks(lo, hi, &[1.0, 2.0, 5.0]))
+        .with_light_points(log_ticks(lo, hi, &LIGHT_MANTISSAS))
+}
 
 /// `m * 10^k` for every mantissa `m` and decade `k` with the value in `lo..=hi`, ascending.
-pub(super) fn log_ticks(lo: f64, hi: f64, mantissas: &[f64]) -> Vec<f64> {
+fn log_ticks(lo: f64, hi: f64, mantissas: &[f64]) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo) {
         return Vec::new();
     }

@@ -20,10 +20,7 @@
 #import "lib/gbuffer.wgsl"
 #import "lib/denoise.wgsl"
 #import "lib/image.wgsl"
-
-struct Camera {
-    scene_diagonal: f32,
-}
+#import "lib/camera.wgsl"
 
 struct DenoiseParams {
     denoise_phi_normal: f32,

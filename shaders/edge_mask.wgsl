@@ -8,23 +8,15 @@
 #import "lib/gbuffer.wgsl"
 #import "lib/grid.wgsl"
 #import "lib/image.wgsl"
+#import "lib/camera.wgsl"
 
-struct Camera {
-    scene_diagonal: f32,
-}
-
-@group(0) @binding(3) var lo_normal: texture_2d<f32>;
-@group(0) @binding(4) var lo_position: texture_2d<f32>;
 @group(0) @binding(5) var<uniform> camera: Camera;
 @group(0) @binding(6) var<uniform> params: GridParams;
+@group(0) @binding(3) var lo_normal: texture_2d<f32>;
+@group(0) @binding(4) var lo_position: texture_2d<f32>;
 @group(0) @binding(7) var out_mask: texture_storage_2d<rgba32float, write>;
 
-@compute @workgroup_size(8, 8, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if !inside(id, textureDimensions(out_mask)) {
-        return;
-    }
-    let pixel = vec2<i32>(id.xy);
+fn mark(pixel: vec2<i32>) {
     let s = surface(pixel);
     var mask = vec4<f32>(0.0);
     if s.geometry {
@@ -34,4 +26,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         }
     }
     textureStore(out_mask, pixel, mask);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_mask)) { mark(vec2<i32>(id.xy)); }
 }

@@ -14,21 +14,16 @@ struct EdgeParams {
     temporal_max_history: i32,
 }
 
+@group(0) @binding(7) var<uniform> frame: Frame;
+@group(0) @binding(8) var<uniform> params: EdgeParams;
 @group(0) @binding(3) var grid: texture_2d<f32>;
 @group(0) @binding(4) var edge_mask: texture_2d<f32>;
 @group(0) @binding(5) var edge_indirect: texture_2d<f32>;
 @group(0) @binding(6) var edge_history: texture_2d<f32>;
-@group(0) @binding(7) var<uniform> frame: Frame;
-@group(0) @binding(8) var<uniform> params: EdgeParams;
 @group(0) @binding(9) var out_indirect: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(10) var out_edge: texture_storage_2d<rgba32float, write>;
 
-@compute @workgroup_size(8, 8, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if !inside(id, textureDimensions(out_indirect)) {
-        return;
-    }
-    let pixel = vec2<i32>(id.xy);
+fn merge(pixel: vec2<i32>) {
     var value = textureLoad(grid, pixel, 0);
     var edge = vec4<f32>(0.0);
     if textureLoad(edge_mask, pixel, 0).w > 0.5 {
@@ -46,4 +41,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     textureStore(out_indirect, pixel, value);
     textureStore(out_edge, pixel, edge);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_indirect)) { merge(vec2<i32>(id.xy)); }
 }

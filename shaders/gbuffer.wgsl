@@ -1,11 +1,8 @@
 // G-buffer from the camera: linear albedo, world normal (facing the viewer), world position.
 
 #import "lib/raster.wgsl"
+#import "lib/camera.wgsl"
 
-struct Camera {
-    view_proj: mat4x4<f32>,
-    position: vec4<f32>,
-}
 @group(0) @binding(0) var<uniform> camera: Camera;
 
 @vertex

@@ -17,10 +17,7 @@
 
 #import "lib/gbuffer.wgsl"
 #import "lib/math.wgsl"
-
-struct Camera {
-    scene_diagonal: f32,
-}
+#import "lib/camera.wgsl"
 
 struct InterpParams {
     interp_factor: i32,

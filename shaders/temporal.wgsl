@@ -26,13 +26,7 @@
 #import "lib/grid.wgsl"
 #import "lib/frame.wgsl"
 #import "lib/image.wgsl"
-
-struct Camera {
-    // (width, height, 1 / width, 1 / height) of the full-resolution image
-    viewport: vec4<f32>,
-    scene_diagonal: f32,
-}
-
+#import "lib/camera.wgsl"
 
 @group(0) @binding(3) var indirect: texture_2d<f32>;
 @group(0) @binding(4) var prev_normal: texture_2d<f32>;

@@ -9,16 +9,13 @@
 #import "lib/gbuffer.wgsl"
 #import "lib/grid.wgsl"
 #import "lib/image.wgsl"
+#import "lib/camera.wgsl"
 
-struct Camera {
-    scene_diagonal: f32,
-}
-
+@group(0) @binding(6) var<uniform> camera: Camera;
+@group(0) @binding(7) var<uniform> params: GridParams;
 @group(0) @binding(3) var lighting: texture_2d<f32>;
 @group(0) @binding(4) var lo_normal: texture_2d<f32>;
 @group(0) @binding(5) var lo_position: texture_2d<f32>;
-@group(0) @binding(6) var<uniform> camera: Camera;
-@group(0) @binding(7) var<uniform> params: GridParams;
 @group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
 
 // The grid's lighting at an edge pixel: its on-surface taps, or the nearest plane's sample.
@@ -55,12 +52,7 @@ fn from_grid(s: Surface, taps: Taps) -> vec3<f32> {
     return best;
 }
 
-@compute @workgroup_size(8, 8, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if !inside(id, textureDimensions(out_indirect)) {
-        return;
-    }
-    let pixel = vec2<i32>(id.xy);
+fn upsample_pixel(pixel: vec2<i32>) {
     let s = surface(pixel);
     if !s.geometry {
         textureStore(out_indirect, pixel, vec4<f32>(0.0));
@@ -79,4 +71,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         value = from_grid(s, taps);
     }
     textureStore(out_indirect, pixel, vec4<f32>(value * s.rho, 1.0));
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_indirect)) { upsample_pixel(vec2<i32>(id.xy)); }
 }

@@ -3,7 +3,7 @@
 //! its frame count.
 
 use super::frames::FramesRow;
-use super::plot::{log_axis, register};
+use super::plot::{legend, log_axis, register};
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 use std::path::Path;
@@ -98,14 +98,7 @@ pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
                 .map_err(|e| fail(&e))?;
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| fail(&e))?;
+    legend(&mut chart).map_err(|e| fail(&e))?;
     root.present().map_err(|e| fail(&e))?;
     Ok(())
 }

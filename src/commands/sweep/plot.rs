@@ -5,7 +5,9 @@ use super::report::{Row, TimeBase, largest_size};
 use super::stats::front;
 use anyhow::{Result, anyhow};
 use bounce_reference::Sampler;
+use plotters::coord::CoordTranslate;
 use plotters::coord::combinators::{LogCoord, WithKeyPoints};
+use plotters::drawing::DrawingAreaErrorKind;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 use std::path::Path;
@@ -176,17 +178,23 @@ pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<(
                 Text::new(label, (v.0 * 1.04, v.1 * 1.06), ("sans-serif", 13))
             }))
             .map_err(|e| fail(&e))?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| fail(&e))?;
+        legend(&mut chart).map_err(|e| fail(&e))?;
     }
     root.present().map_err(|e| fail(&e))?;
     Ok(())
+}
+
+/// The series' legend in the upper right corner, on a light background.
+pub(super) fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
 }
 
 const LIGHT_MANTISSAS: [f64; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];

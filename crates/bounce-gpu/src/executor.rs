@@ -21,7 +21,7 @@ use crate::texture_pool::Leased;
 use crate::timing::Timestamps;
 use crate::uniforms::{fill_block, parameter_value};
 use crate::{Gpu, GpuError};
-use bounce_graph::{Graph, IdVec, PhysicalId, Plan, StepId};
+use bounce_graph::{Builtin, Graph, IdVec, PhysicalId, Plan, StepId};
 use bounce_scene::{Material, Mesh};
 use bounce_shader::PipelineShaders;
 use std::collections::VecDeque;
@@ -223,27 +223,15 @@ impl Renderer {
         })
     }
 
-    /// The uniform blocks of every step this frame, with this clock in their Frame blocks.
-    fn blocks(&self, frame: &FrameInputs, clock: &Clock) -> IdVec<StepId, Vec<Vec<u8>>> {
+    /// One uniform slot's bytes this frame, with this clock in a Frame block.
+    fn block(&self, slot: &UniformSlot, frame: &FrameInputs, clock: &Clock) -> Vec<u8> {
         let decls = &self.graph.loaded.pipeline.parameters;
-        self.uniforms
-            .iter()
-            .map(|slots| {
-                slots
-                    .iter()
-                    .map(|slot| {
-                        fill_block(slot.size, &slot.members, |member| match &slot.source {
-                            UniformSource::Params(list) => {
-                                parameter_value(&frame.params, decls, list, member)
-                            }
-                            UniformSource::Builtin(b, light) => {
-                                builtin_value(*b, member, frame, &self.sizes, *light, clock)
-                            }
-                        })
-                    })
-                    .collect()
-            })
-            .collect()
+        fill_block(slot.size, &slot.members, |member| match &slot.source {
+            UniformSource::Params(list) => parameter_value(&frame.params, decls, list, member),
+            UniformSource::Builtin(b, light) => {
+                builtin_value(*b, member, frame, &self.sizes, *light, clock)
+            }
+        })
     }
 
     /// How many frames a still view of this plan renders before a frame runs nothing: the
@@ -260,17 +248,29 @@ impl Renderer {
     fn run(&self, gpu: &Gpu, frame: &FrameInputs, wait: bool) -> Result<FrameReport, GpuError> {
         let mut state = self.change_state();
         // The blocks the clock does not show decide the clock (Frame blocks are left out of
-        // the reset key); then every block is filled with it.
+        // the reset key); then the Frame blocks are filled with it.
         let last = state.history.clock();
-        let key = self.histories.reset_key(
-            &self.uniforms,
-            &self.blocks(frame, &last),
-            state.geometry_version,
-        );
+        let mut blocks: IdVec<StepId, Vec<Vec<u8>>> = self
+            .uniforms
+            .iter()
+            .map(|slots| slots.iter().map(|s| self.block(s, frame, &last)).collect())
+            .collect();
+        let key = self
+            .histories
+            .reset_key(&self.uniforms, &blocks, state.geometry_version);
         let camera = frame.camera.projection * frame.camera.view;
         let still = self.histories.still_frames(&frame.params);
         let clock = state.history.next(key, camera, still);
-        let blocks = self.blocks(frame, &clock);
+        if clock != last {
+            // Only the Frame blocks show the clock.
+            for (i, slots) in self.uniforms.enumerate() {
+                for (k, slot) in slots.iter().enumerate() {
+                    if matches!(slot.source, UniformSource::Builtin(Builtin::Frame, _)) {
+                        blocks[i][k] = self.block(slot, frame, &clock);
+                    }
+                }
+            }
+        }
         let full = state.force_full || !self.plan.change_driven;
         let tags = step_tags(
             &self.keys,

@@ -3,7 +3,7 @@
 //! its frame count.
 
 use super::frames::FramesRow;
-use super::plot::{legend, log_axis, register};
+use super::plot::{legend, log_axis, padded_ranges, register, titled};
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 use std::path::Path;
@@ -26,27 +26,12 @@ pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
     if points.is_empty() {
         return Err(anyhow!("{}: nothing to plot", path.display()));
     }
-    let (mut t0, mut t1, mut e0, mut e1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for (t, e) in &points {
-        t0 = t0.min(*t);
-        t1 = t1.max(*t);
-        e0 = e0.min(*e);
-        e1 = e1.max(*e);
-    }
-    let (t0, t1, e0, e1) = (t0 / 1.3, t1 * 1.3, e0 / 1.3, e1 * 1.3);
+    let (t0, t1, e0, e1) = padded_ranges(points.iter().copied());
     let root = BitMapBackend::new(path, (1000, 640)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let (head, body) = root.split_vertically(56);
-    head.draw_text(
+    let body = titled(
+        &root,
         "pipelines/converge.ron: indirect error against accumulated frames",
-        &("sans-serif", 22).into_font().color(&BLACK),
-        (20, 8),
-    )
-    .map_err(|e| fail(&e))?;
-    head.draw_text(
         &format!("device: {device}    labels: frames accumulated"),
-        &("sans-serif", 14).into_font().color(&RGBColor(80, 80, 80)),
-        (20, 34),
     )
     .map_err(|e| fail(&e))?;
     let mut chart = ChartBuilder::on(&body)

@@ -5,8 +5,8 @@ use super::report::{Row, TimeBase, largest_size};
 use super::stats::front;
 use anyhow::{Result, anyhow};
 use bounce_reference::Sampler;
-use plotters::coord::CoordTranslate;
 use plotters::coord::combinators::{LogCoord, WithKeyPoints};
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::drawing::DrawingAreaErrorKind;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
@@ -74,18 +74,10 @@ pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<(
     ];
     let root = BitMapBackend::new(path, (1600, 720)).into_drawing_area();
     let fail = |e: &dyn std::fmt::Display| anyhow!("{}: {e}", path.display());
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let (head, body) = root.split_vertically(56);
-    head.draw_text(
+    let body = titled(
+        &root,
         &format!("bounce sweep at {}x{}: error against time", size.0, size.1),
-        &("sans-serif", 24).into_font().color(&BLACK),
-        (20, 8),
-    )
-    .map_err(|e| fail(&e))?;
-    head.draw_text(
         &format!("device: {device}    circles: full-resolution gather, triangles: interpolated; black line: Pareto front"),
-        &("sans-serif", 15).into_font().color(&RGBColor(80, 80, 80)),
-        (20, 36),
     )
     .map_err(|e| fail(&e))?;
     let areas = body.split_evenly((1, 2));
@@ -101,15 +93,7 @@ pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<(
         if values.is_empty() {
             continue;
         }
-        let (mut t0, mut t1, mut e0, mut e1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for (t, e, _, _) in &values {
-            t0 = t0.min(*t);
-            t1 = t1.max(*t);
-            e0 = e0.min(*e);
-            e1 = e1.max(*e);
-        }
-        let (t0, t1) = (t0 / 1.3, t1 * 1.3);
-        let (e0, e1) = (e0 / 1.3, e1 * 1.3);
+        let (t0, t1, e0, e1) = padded_ranges(values.iter().map(|v| (v.0, v.1)));
         let mut chart = ChartBuilder::on(area)
             .caption(panel.title, ("sans-serif", 19))
             .margin(14)
@@ -182,6 +166,39 @@ pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<(
     }
     root.present().map_err(|e| fail(&e))?;
     Ok(())
+}
+
+/// A white picture with a title and a grey subtitle above it; the area below them.
+pub(super) fn titled<'a>(
+    root: &DrawingArea<BitMapBackend<'a>, Shift>,
+    title: &str,
+    subtitle: &str,
+) -> Result<
+    DrawingArea<BitMapBackend<'a>, Shift>,
+    DrawingAreaErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>,
+> {
+    root.fill(&WHITE)?;
+    let (head, body) = root.split_vertically(56);
+    head.draw_text(
+        title,
+        &("sans-serif", 24).into_font().color(&BLACK),
+        (20, 8),
+    )?;
+    let grey = ("sans-serif", 15).into_font().color(&RGBColor(80, 80, 80));
+    head.draw_text(subtitle, &grey, (20, 36))?;
+    Ok(body)
+}
+
+/// The (x, y) ranges of log axes over `points`, a factor 1.3 wider on each side.
+pub(super) fn padded_ranges(points: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for (x, y) in points {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    (x0 / 1.3, x1 * 1.3, y0 / 1.3, y1 * 1.3)
 }
 
 /// The series' legend in the upper right corner, on a light background.

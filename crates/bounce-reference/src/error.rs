@@ -60,4 +60,14 @@ pub enum ReferenceError {
         value: f64,
         reason: &'static str,
     },
+    /// An index list whose length is not a multiple of 3 (whole triangles).
+    #[error("a triangle list needs a multiple of 3 indices, but has {count}")]
+    IndexCount { count: usize },
+    /// A triangle corner that names a vertex past the end of the vertex list.
+    #[error("index {index} (corner {corner}) is past the {vertex_count} vertices")]
+    IndexOutOfRange {
+        corner: usize,
+        index: u32,
+        vertex_count: usize,
+    },
 }

@@ -8,11 +8,13 @@ use glam::{DVec3, Vec3, Vec4, Vec4Swizzles};
 use crate::footprint::Footprint;
 use crate::inputs::is_geometry;
 use crate::projection::rsm_coordinate;
+use crate::visibility::{Bvh, visible_contribution};
 use crate::vpl::{PixelLight, clamp_distance_sq};
 use crate::{GBuffer, GatherParams, Image4, LightSpace, ReferenceError, Rsm};
 
 /// A gather whose inputs have been checked and whose sample pattern is built: the per-receiver
-/// calls are then infallible and share the pattern.
+/// calls are then infallible and share the pattern. Without [`Gatherer::with_visibility`] every
+/// VPL is visible, as in the GPU's RSM gather.
 #[derive(Debug, Clone)]
 pub struct Gatherer<'a> {
     rsm: &'a Rsm,
@@ -20,6 +22,7 @@ pub struct Gatherer<'a> {
     params: GatherParams,
     footprint: Footprint,
     c2: f64,
+    occluders: Option<&'a Bvh>,
 }
 
 impl<'a> Gatherer<'a> {
@@ -56,7 +59,23 @@ impl<'a> Gatherer<'a> {
             params: *params,
             footprint,
             c2: clamp_distance_sq(params.clamp_k, light.texel_area),
+            occluders: None,
         })
+    }
+
+    /// The same gather with exact visibility (crate docs, "Visibility"): a texel's contribution
+    /// counts only when no triangle of `occluders` blocks the segment from its VPL to the
+    /// receiver. The texels and the weights are those of the gather without it.
+    pub fn with_visibility(self, occluders: &'a Bvh) -> Self {
+        Self {
+            occluders: Some(occluders),
+            ..self
+        }
+    }
+
+    /// The occluders of [`Gatherer::with_visibility`], if any.
+    pub fn occluders(&self) -> Option<&'a Bvh> {
+        self.occluders
     }
 
     /// The squared clamp distance `c2 = clamp_k^2 * texel_area` this gather uses.
@@ -118,8 +137,12 @@ impl<'a> Gatherer<'a> {
         let (width, height) = (self.rsm.width(), self.rsm.height());
         let st = rsm_coordinate(&self.light, width, height, x);
         self.footprint.sum_at(pixel, st, width, height, |tx, ty| {
-            PixelLight::from_rsm(self.rsm, self.light.texel_flux, tx, ty)
-                .map_or(DVec3::ZERO, |vpl| vpl.irradiance_at(x, n, self.c2))
+            PixelLight::from_rsm(self.rsm, self.light.texel_flux, tx, ty).map_or(
+                DVec3::ZERO,
+                |vpl| {
+                    visible_contribution(self.occluders, &vpl, x, vpl.irradiance_at(x, n, self.c2))
+                },
+            )
         })
     }
 

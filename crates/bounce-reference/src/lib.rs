@@ -85,6 +85,21 @@
 //!    - `whole`: `S = sum of E_p` over every texel of the RSM.
 //! 7. **Output**: `L_ind = strength * rho / PI * S` (rgb), alpha 1.
 //!
+//! ## Visibility (optional, CPU only for now)
+//! The RSM gather above ignores what lies between a VPL and the receiver. With occluders
+//! ([`Gatherer::with_visibility`], a [`Bvh`] of plain triangles, e.g. from
+//! [`indexed_triangles`]), step 3's contribution becomes `E_p * V`, where `V = 0` when a triangle
+//! blocks the segment from `x_p` to `x` and `V = 1` otherwise:
+//! - the segment is `x_p + t (x - x_p)` over the open interval `t` in `(T_MIN, T_MAX)` =
+//!   `(1e-4, 1 - 1e-4)` of bounce-bvh, so the surfaces the VPL and the receiver lie on do not
+//!   block it (a VPL on the floor seen by a receiver on the wall beside it is visible);
+//! - the test is [`Bvh::occluded_exact`]: Möller–Trumbore in f64 from the triangles' f32
+//!   vertices (two-sided), over boxes padded so that rounding never culls a hit;
+//! - only contributions with a positive channel are tested; an occluded one is multiplied by 0
+//!   (a NaN stays NaN);
+//! - the samplers pick the same texels with the same weights as without visibility: visibility
+//!   only removes terms.
+//!
 //! ## Precision, and what to expect when comparing
 //! Steps 1 and 5 choose the texels, so this crate does them in f32 in the order written; `Phi_p`
 //! is the same f32 product on both sides. Everything else after the texel choice (`E_p`, the
@@ -110,6 +125,8 @@
 //!   patterns built from them.
 //! - [`projection`](rsm_coordinate), [`vpl`](PixelLight), [`footprint`](Footprint): steps 1, 3, 6.
 //! - [`gather`](mod@gather): the whole computation; [`clamp_loss`](clamp_energy_loss).
+//! - [`visibility`]: the `V` of the optional exact visibility, and occluder triangles from an
+//!   indexed mesh.
 //! - [`closed_form`]: analytic irradiance of lit disks and squares; [`metrics`]: image errors.
 //! - [`spot_plane`]: the exact one-bounce irradiance from a spot-lit Lambertian patch, by
 //!   [`quadrature`] (Gauss–Legendre, adaptive): what a spot light's gather converges to.
@@ -128,6 +145,7 @@ pub mod quadrature;
 mod sampler;
 pub mod sequence;
 pub mod spot_plane;
+pub mod visibility;
 pub mod vpl;
 
 pub use clamp_loss::{ClampEnergyLoss, clamp_energy_loss};
@@ -147,4 +165,5 @@ pub use spot_plane::{
     LambertianPatch, Receiver, SpotSource, spot_irradiance, spot_plane_irradiance,
     spot_plane_irradiance_fixed,
 };
+pub use visibility::{Bvh, indexed_triangles};
 pub use vpl::PixelLight;

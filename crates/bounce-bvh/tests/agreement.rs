@@ -62,6 +62,27 @@ proptest! {
     }
 
     #[test]
+    fn segments_through_vertices_and_edges(
+        triangles in soup(40).prop_filter("a triangle to aim at", |t| !t.is_empty()),
+        aims in prop::collection::vec((any::<prop::sample::Index>(), 0usize..3, prop_oneof![Just(0.0f32), 0.0f32..1.0], point(1.5), 0.1f32..2.0), 32),
+    ) {
+        // Through a vertex or a point of an edge: the triangle test is decided by rounding, and
+        // the box test (whose faces pass through the vertices) must not decide it differently.
+        let bvh = Bvh::build(&triangles);
+        let words = bvh.gpu_words();
+        for (index, corner, along, from, beyond) in aims {
+            let tri = &triangles[index.index(triangles.len())];
+            let (a, b) = (tri[corner], tri[(corner + 1) % 3]);
+            let target = a + (b - a) * along;
+            let to = target + (target - from) * beyond;
+            let expected = brute_force(&triangles, from, to);
+            prop_assert_eq!(bvh.occluded(from, to), expected);
+            prop_assert_eq!(occluded_packed(&words, from, to), expected);
+            prop_assert_eq!(bvh.occluded_exact(from, to), brute_force_exact(&triangles, from, to));
+        }
+    }
+
+    #[test]
     fn segments_inside_a_closed_box(
         segments in prop::collection::vec((point(0.99), point(0.99)), 64),
         block in point(0.5),

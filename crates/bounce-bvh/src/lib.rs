@@ -94,8 +94,12 @@
 //!     return false;
 //! }
 //! ```
-//! A GPU may fuse multiplies and adds and divides to 2.5 ulp, so it agrees with
-//! [`Bvh::occluded`] except for segments within rounding of a triangle's edge or plane.
+//! `all_finite`, `box_hit` and `triangle_hit` are the steps of "The test" above. WGSL has no
+//! `isnan` and may assume finite floats, so `all_finite` (e.g. `abs(x) <= 3.4028235e38` per
+//! component) is best effort there; G-buffer and RSM positions are finite in practice. A GPU may
+//! fuse multiplies and adds and divides to 2.5 ulp, so it agrees with [`Bvh::occluded`] except
+//! for segments within rounding of a triangle's edge or plane (the box padding keeps the tree
+//! out of that: only the triangle test can differ).
 //!
 //! # Map of the crate
 //! - [`triangle`]: which triangles are kept and the two per-triangle tests.

@@ -27,7 +27,7 @@ struct Config {
     sets: &'static [&'static str],
 }
 
-const CONFIGS: [Config; 6] = [
+const CONFIGS: [Config; 8] = [
     Config {
         name: "seed (rsm.ron)",
         pipeline: "pipelines/rsm.ron",
@@ -57,6 +57,16 @@ const CONFIGS: [Config; 6] = [
         name: "converge, edge.enabled=true",
         pipeline: "pipelines/converge.ron",
         sets: &["edge.enabled=true"],
+    },
+    Config {
+        name: "seed, rsm.occlusion=true",
+        pipeline: "pipelines/rsm.ron",
+        sets: &["rsm.occlusion=true"],
+    },
+    Config {
+        name: "converge, rsm.occlusion=true",
+        pipeline: "pipelines/converge.ron",
+        sets: &["rsm.occlusion=true"],
     },
 ];
 
@@ -132,5 +142,17 @@ fn main() {
     println!(
         "| the grid (default against interp.factor=1, 32 samples) | {:+.1} |",
         medians[4] - medians[2]
+    );
+    println!(
+        "| the edges at full resolution (edge.enabled) | {:+.1} |",
+        medians[5] - medians[4]
+    );
+    println!(
+        "| VPL visibility, seed (reservoir gather + one ray per pixel) | {:+.1} |",
+        medians[6] - medians[0]
+    );
+    println!(
+        "| VPL visibility, converge (one ray per grid pixel) | {:+.1} |",
+        medians[7] - medians[4]
     );
 }

@@ -11,5 +11,11 @@
 
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_indirect)) { store_sum(id, gather_map(id.xy, frame_shift(frame.seed))); }
+    if inside(id, textureDimensions(out_indirect)) { store_sum(id, gather_map(id.xy, frame_shift(frame.seed), false)); }
+}
+
+// With rsm.occlusion: the gather, and the sample its shadow ray tests (occlusion.wgsl).
+@compute @workgroup_size(8, 8, 1)
+fn main_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_indirect)) { store_gather(id, gather_map(id.xy, frame_shift(frame.seed), true)); }
 }

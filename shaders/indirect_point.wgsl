@@ -45,5 +45,11 @@
 
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_indirect)) { store_sum(id, gather_cube(id.xy, vec2<u32>(0u))); }
+    if inside(id, textureDimensions(out_indirect)) { store_sum(id, gather_cube(id.xy, vec2<u32>(0u), false)); }
+}
+
+// With rsm.occlusion: the gather, and the sample its shadow ray tests (occlusion.wgsl).
+@compute @workgroup_size(8, 8, 1)
+fn main_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_indirect)) { store_gather(id, gather_cube(id.xy, vec2<u32>(0u), true)); }
 }

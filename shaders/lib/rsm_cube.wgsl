@@ -73,10 +73,11 @@ fn cube_texel(d: vec3<f32>, res: i32) -> vec4<i32> {
 
 // rho_p G(x, x_p) of the cube texel `t` (xy texel, z face): the irradiance at (x, n) per unit of
 // the lamp's intensity and solid angle, with the 1/d^2 singularity clamped at c^2 = c2 d_L^2.
-fn texel_term(x: vec3<f32>, n: vec3<f32>, t: vec3<i32>, c2: f32) -> vec3<f32> {
+fn texel_term(x: vec3<f32>, n: vec3<f32>, t: vec3<i32>, c2: f32) -> VplTerm {
+    let none = VplTerm(vec3<f32>(0.0), vec3<f32>(0.0));
     let xp = rsm_texel(rsm_position, t);
     if xp.w < 0.5 {
-        return vec3<f32>(0.0);
+        return none;
     }
     let np = rsm_texel(rsm_normal, t).xyz;
     let d = x - xp.xyz;
@@ -85,11 +86,11 @@ fn texel_term(x: vec3<f32>, n: vec3<f32>, t: vec3<i32>, c2: f32) -> vec3<f32> {
     let to_lamp = xp.xyz - light.position.xyz;
     let m = max(d2, c2 * dot(to_lamp, to_lamp));
     if !(m > 0.0) {
-        return vec3<f32>(0.0);
+        return none;
     }
     let rho_p = rsm_texel(rsm_flux, t).rgb;
     // (num / m) / (pi m), never m^2 (see indirect.wgsl).
-    return rho_p * ((num / m) / (PI * m));
+    return VplTerm(rho_p * ((num / m) / (PI * m)), xp.xyz);
 }
 
 // An orthonormal pair perpendicular to the unit vector `a` (Duff et al. 2017, branchless).
@@ -103,12 +104,12 @@ fn basis(a: vec3<f32>) -> mat2x3<f32> {
     );
 }
 
-// The gather at G-buffer pixel `id`: (L_ind, 1), or 0 on the background.
-// `shift`: a rotation of every sample pattern, as in lib/rsm_map.wgsl.
-fn gather_cube(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
+// The gather at G-buffer pixel `id`: (L_ind, 1), or 0 on the background, and its reservoir.
+// `shift`: a rotation of every sample pattern, and `draw`, as in lib/rsm_map.wgsl.
+fn gather_cube(id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gathered {
     let s = surface(vec2<i32>(id));
     if !s.geometry {
-        return vec4<f32>(0.0);
+        return nothing_gathered();
     }
     let res = i32(textureDimensions(rsm_position).x);
     let c2 = params.rsm_clamp_k * params.rsm_clamp_k * light.texel_area;
@@ -116,6 +117,9 @@ fn gather_cube(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
 
     // E / I: the integral over the lamp's directions of rho_p G.
     var e = vec3<f32>(0.0);
+    // Each term's radiance per unit of E / I, for the reservoir.
+    let to_radiance = params.rsm_strength * s.rho / PI * light.intensity.rgb;
+    var reservoir = gather_reservoir(id, shift, draw);
     if sampler == SAMPLER_WHOLE {
         let delta = 2.0 / f32(res);
         for (var face = 0; face < 6; face++) {
@@ -125,7 +129,7 @@ fn gather_cube(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
                     let u = (f32(tx) + 0.5) * delta - 1.0;
                     let r2 = 1.0 + u * u + v * v;
                     let omega = delta * delta / (r2 * sqrt(r2));
-                    e += omega * texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2);
+                    add_term(&e, &reservoir, to_radiance, omega, texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2));
                 }
             }
         }
@@ -145,9 +149,11 @@ fn gather_cube(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
             let v = 1.0 - (f32(ty) + 0.5) * delta;
             let r2 = 1.0 + u * u + v * v;
             let omega = delta * delta / (r2 * sqrt(r2));
-            e += omega * texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2);
+            add_term(&e, &reservoir, to_radiance, omega, texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2));
         }
-        e *= 6.0 * f32(res) * f32(res) / f32(count);
+        let scale = 6.0 * f32(res) * f32(res) / f32(count);
+        e *= scale;
+        reservoir_scale(&reservoir, scale);
     } else {
         let axis = s.x - light.position.xyz;
         let dist2 = dot(axis, axis);
@@ -175,12 +181,14 @@ fn gather_cube(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
                 let w = cos_theta * a + sin_theta * (cos(phi) * uv[0] + sin(phi) * uv[1]);
                 let t = cube_texel(w, res);
                 if t.w == 1 {
-                    sum += texel_term(s.x, s.n, t.xyz, c2);
+                    add_term(&sum, &reservoir, to_radiance, 1.0, texel_term(s.x, s.n, t.xyz, c2));
                 }
             }
-            e = sum * (omega_cone / f32(count));
+            let scale = omega_cone / f32(count);
+            e = sum * scale;
+            reservoir_scale(&reservoir, scale);
         }
     }
     let radiance = params.rsm_strength * s.rho / PI * (light.intensity.rgb * e);
-    return vec4<f32>(radiance, 1.0);
+    return Gathered(vec4<f32>(radiance, 1.0), reservoir);
 }

@@ -14,13 +14,14 @@
 @group(0) @binding(5) var rsm_position: texture_2d<f32>;
 
 // Irradiance at (x, n) from the RSM texel p, with the 1/d^2 singularity clamped.
-fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c2: f32) -> vec3<f32> {
+fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c2: f32) -> VplTerm {
+    let none = VplTerm(vec3<f32>(0.0), vec3<f32>(0.0));
     if any(p < vec2<i32>(0)) || any(p >= size) {
-        return vec3<f32>(0.0);
+        return none;
     }
     let xp = textureLoad(rsm_position, p, 0);
     if xp.w < 0.5 {
-        return vec3<f32>(0.0);
+        return none;
     }
     let np = textureLoad(rsm_normal, p, 0).xyz;
     let d = x - xp.xyz;
@@ -34,14 +35,14 @@ fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c
     }
     let m = max(d2, clamp2);
     if !(m > 0.0) {
-        return vec3<f32>(0.0);
+        return none;
     }
     // Phi_p = stored reflectance * texel_flux per channel: E_L A_t, or a spot's I Omega_0 (the
     // stored value holds f Omega_t / Omega_0; see rsm.wgsl).
     let phi = textureLoad(rsm_flux, p, 0).rgb * light.texel_flux.rgb;
     // (num / m) / (pi m), never m^2: num <= d2 <= m, so no intermediate leaves f32's range for
     // any distance whose square is finite (m^2 overflows beyond 1.8e9 units, underflows below 3e-10).
-    return phi * ((num / m) / (PI * m));
+    return VplTerm(phi * ((num / m) / (PI * m)), xp.xyz);
 }
 
 // The `map` sampler's strategies: the whole map and three squares around the receiver.
@@ -58,15 +59,16 @@ fn block_size(l: u32, count: u32, strategies: u32) -> u32 {
     return ceil_div / strategies - (count * l + strategies - 1u) / strategies;
 }
 
-// The gather at G-buffer pixel `id` (inside the image): (L_ind, 1), or 0 on the background.
+// The gather at G-buffer pixel `id` (inside the image): (L_ind, 1), or 0 on the background, and
+// its reservoir (lib/gather.wgsl).
 // `shift` moves every sample pattern by a Cranley-Patterson rotation (24 bits per dimension):
 // zero for one frame on its own, a new one per frame when frames are accumulated
-// (indirect_frame.wgsl).
-fn gather_map(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
+// (indirect_frame.wgsl). `draw`: also draw the reservoir's sample (the `main_reservoir` entries).
+fn gather_map(id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gathered {
     // Normals are used as stored (unit length from the G-buffer and RSM passes), as the reference does.
     let s = surface(vec2<i32>(id));
     if !s.geometry {
-        return vec4<f32>(0.0);
+        return nothing_gathered();
     }
     let x = s.x;
     let n = s.n;
@@ -80,6 +82,9 @@ fn gather_map(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
     let count = u32(max(params.rsm_vpl_count, 1));
 
     var sum = vec3<f32>(0.0);
+    // Each term's radiance per unit of irradiance, for the reservoir.
+    let to_radiance = params.rsm_strength * s.rho / PI;
+    var reservoir = gather_reservoir(id, shift, draw);
     // Behind the light, or a projection that overflowed: no RSM coordinate, no indirect light.
     let has_coordinate = clip.w > 0.0 && all(abs(st) < vec2<f32>(3.0e38));
     let sampler = params.rsm_sampler;
@@ -87,7 +92,7 @@ fn gather_map(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
         // Every texel of the map, row by row: the converged reference (slow: reference only).
         for (var ty = 0; ty < rsm_size.y; ty++) {
             for (var tx = 0; tx < rsm_size.x; tx++) {
-                sum += texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2);
+                add_term(&sum, &reservoir, to_radiance, 1.0, texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2));
             }
         }
     } else if sampler == SAMPLER_MAP {
@@ -119,7 +124,7 @@ fn gather_map(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
                     density += f32(block_size(l, count, strategies)) / (side * side);
                 }
             }
-            sum += texel_irradiance(x, n, p, rsm_size, c2) / density;
+            add_term(&sum, &reservoir, to_radiance, 1.0 / density, texel_irradiance(x, n, p, rsm_size, c2));
         }
     } else if has_coordinate && sampler == SAMPLER_FULL {
         let lo = max(vec2<i32>(floor(st - vec2<f32>(r))), vec2<i32>(0));
@@ -129,7 +134,7 @@ fn gather_map(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
                 let dx = f32(tx) + 0.5 - st.x;
                 let dy = f32(ty) + 0.5 - st.y;
                 if dx * dx + dy * dy <= r * r {
-                    sum += texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2);
+                    add_term(&sum, &reservoir, to_radiance, 1.0, texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2));
                 }
             }
         }
@@ -147,15 +152,12 @@ fn gather_map(id: vec2<u32>, shift: vec2<u32>) -> vec4<f32> {
             let offset = (r * xi1) * vec2<f32>(sin(angle), cos(angle));
             let p = vec2<i32>(floor(st + offset));
             let weight = select(xi1 * xi1, 2.0 * PI * r * r * xi1, unbiased);
-            sum += weight * texel_irradiance(x, n, p, rsm_size, c2);
+            add_term(&sum, &reservoir, to_radiance, weight, texel_irradiance(x, n, p, rsm_size, c2));
         }
-        if unbiased {
-            sum /= f32(count);
-        } else {
-            // The paper's xi1^2 weights, normalised to be exact for a constant integrand.
-            sum *= 3.0 * PI * r * r / f32(count);
-        }
+        // The paper's xi1^2 weights are normalised to be exact for a constant integrand.
+        let scale = select(3.0 * PI * r * r, 1.0, unbiased) / f32(count);
+        sum *= scale;
+        reservoir_scale(&reservoir, scale);
     }
-    let radiance = params.rsm_strength * s.rho / PI * sum;
-    return vec4<f32>(radiance, 1.0);
+    return Gathered(vec4<f32>(to_radiance * sum, 1.0), reservoir);
 }

@@ -239,11 +239,15 @@ fn plan_prints_the_dump() {
         out.starts_with("plan of pipelines/rsm.ron for view `final` (Radiance) at 1280x720\n"),
         "{out}"
     );
-    // One directional light (`sun`, the default): nothing of it is culled; the spot and point
-    // templates have no instance, and the dump says why.
+    // One directional light (`sun`, the default): nothing of it is culled; the VPLs' visibility
+    // is off by default, and the spot and point templates have no instance: the dump says why.
     assert!(out.contains("lights: sun (directional)\n"), "{out}");
     assert!(
-        out.contains("culled:\n  shadow.{light}, rsm.{light}, direct.{light}, indirect.{light}: template `directional_spot` has no spot instance: the scene has no spot light\n"),
+        out.contains("culled:\n  occlusion: disabled: (`rsm.enabled` and `rsm.occlusion`) is false; readers of `indirect.visible` read `indirect`\n"),
+        "{out}"
+    );
+    assert!(
+        out.contains("  shadow.{light}, rsm.{light}, direct.{light}, indirect.{light}, indirect_reservoir.{light}: template `directional_spot` has no spot instance: the scene has no spot light\n"),
         "{out}"
     );
 

@@ -43,6 +43,7 @@ mod hard_params;
 mod hard_scene;
 mod interpolation;
 mod lights;
+mod occlusion;
 mod render_errors;
 mod render_outputs;
 mod shadow_size;
@@ -68,6 +69,7 @@ fn main() -> std::process::ExitCode {
         hard_scene::trials(),
         interpolation::trials(),
         lights::trials(),
+        occlusion::trials(),
         render_errors::trials(),
         render_outputs::trials(),
         shadow_size::trials(),

@@ -4,6 +4,7 @@
 use crate::allocate::TextureViews;
 use crate::cache::Inner;
 use crate::frame::LightSlot;
+use crate::geometry::SceneBuffers;
 use crate::layout::layout_entry;
 use crate::{Gpu, GpuError};
 use bounce_graph::graph::{BindTarget, PassKind, PassNode, ResourceKind};
@@ -34,6 +35,8 @@ enum BindingSource {
         members: Vec<Member>,
         source: UniformSource,
     },
+    /// The scene's BVH buffer.
+    SceneBvh,
 }
 
 /// Group 0 of one pass, before any GPU object exists.
@@ -44,6 +47,8 @@ pub(crate) struct Group0 {
     pub reads: Vec<ResourceId>,
     /// Its samplers by binding (part of what its outputs depend on).
     pub filters: Vec<(u32, Filter)>,
+    /// Whether it binds the scene's BVH (its outputs depend on the geometry).
+    pub binds_scene: bool,
 }
 
 /// The layout entries and sources of a pass's group 0, in reflection order.
@@ -67,8 +72,16 @@ pub(crate) fn group0(
         sources: Vec::new(),
         reads: Vec::new(),
         filters: Vec::new(),
+        binds_scene: false,
     };
-    for b in shader.bindings.iter().filter(|b| b.group == 0) {
+    let entries = node.kind.entry_points();
+    // What the entry points use: a binding the pipeline makes for another entry of the module
+    // is left out of this pass's layout.
+    for b in shader
+        .bindings
+        .iter()
+        .filter(|b| b.group == 0 && b.used_by_any(&entries))
+    {
         let Some(planned) = bindings.iter().find(|pb| pb.variable == b.name) else {
             return Err(GpuError::Input(format!(
                 "pass `{}`: shader variable `{}` has no binding (the shader check should have said so)",
@@ -109,6 +122,10 @@ pub(crate) fn group0(
                 group.filters.push((b.binding, *f));
                 BindingSource::Sampler
             }
+            (BoundResource::SceneBvh, _) => {
+                group.binds_scene = true;
+                BindingSource::SceneBvh
+            }
             (resource, BindingKind::Uniform { members, size }) => {
                 let source = match resource {
                     BoundResource::Builtin(builtin) => {
@@ -147,6 +164,7 @@ pub(crate) fn group0(
 
 /// The pass's uniform buffers and bind groups: `faces` of each (one per cube face, each face
 /// with its own Light blocks), or none for an empty group.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn bind_groups(
     gpu: &Gpu,
     cache: &mut Inner,
@@ -155,6 +173,7 @@ pub(crate) fn bind_groups(
     layout: &wgpu::BindGroupLayout,
     faces: usize,
     views: &IdVec<PhysicalId, TextureViews>,
+    scene: &SceneBuffers,
 ) -> (Vec<Option<wgpu::BindGroup>>, Vec<UniformSlot>) {
     let mut slots: Vec<UniformSlot> = Vec::new();
     let mut bind_groups = Vec::with_capacity(faces);
@@ -217,6 +236,7 @@ pub(crate) fn bind_groups(
                     Some(&(_, i)) => slots[i].buffer.as_entire_binding(),
                     None => continue,
                 },
+                BindingSource::SceneBvh => scene.bvh.as_entire_binding(),
             };
             entries.push(wgpu::BindGroupEntry {
                 binding: *binding,

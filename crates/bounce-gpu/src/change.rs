@@ -81,7 +81,8 @@ pub(crate) struct StepKey {
     /// The textures it reads, in binding order (as readers see them, after fallbacks).
     pub reads: Vec<ResourceId>,
     pub outputs: Vec<Output>,
-    pub draws: bool,
+    /// Its outputs depend on the scene's geometry: it draws it or binds its BVH.
+    pub geometry: bool,
     pub always: bool,
 }
 
@@ -118,7 +119,7 @@ pub(crate) fn step_tags(
         let mut h = DefaultHasher::new();
         key.fixed.hash(&mut h);
         uniform_bytes.get(i).hash(&mut h);
-        if key.draws {
+        if key.geometry {
             geometry_version.hash(&mut h);
         }
         for r in &key.reads {
@@ -316,7 +317,7 @@ mod tests {
                     physical: PhysicalId::new(i),
                     tracked: true,
                 }],
-                draws: i == 0,
+                geometry: i == 0,
                 always: false,
             })
             .collect()
@@ -393,7 +394,7 @@ mod tests {
                 physical: PhysicalId::new(0),
                 tracked: false,
             }],
-            draws: false,
+            geometry: false,
             always: false,
         }]);
         let mut state = new_state(vec![None]);

@@ -1,5 +1,6 @@
 //! The scene on the GPU: one vertex buffer per attribute, one index buffer, one bind group per
-//! material (group 1 of raster passes).
+//! material (group 1 of raster passes), and the triangles' BVH (a storage buffer for compute
+//! passes that test visibility, in `bounce-bvh`'s packed layout).
 
 use crate::Gpu;
 use bounce_scene::{Material, Mesh};
@@ -12,6 +13,22 @@ pub struct SceneBuffers {
     pub draws: Vec<(std::ops::Range<u32>, usize)>,
     pub material_layout: wgpu::BindGroupLayout,
     pub materials: Vec<wgpu::BindGroup>,
+    /// `bounce_bvh::Bvh::gpu_words` of the scene's triangles (never empty: it has a header).
+    pub bvh: wgpu::Buffer,
+}
+
+/// The mesh's triangles, in world space (the scene has no transforms).
+fn triangles(mesh: &Mesh) -> Vec<[glam::Vec3; 3]> {
+    let vertex = |i: u32| {
+        mesh.positions
+            .get(i as usize)
+            .map_or(glam::Vec3::NAN, |&p| glam::Vec3::from_array(p))
+    };
+    // A dangling index gives a NaN vertex, which the BVH skips like any non-finite triangle.
+    mesh.indices
+        .chunks_exact(3)
+        .map(|t| [vertex(t[0]), vertex(t[1]), vertex(t[2])])
+        .collect()
 }
 
 fn buffer(gpu: &Gpu, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
@@ -164,12 +181,20 @@ impl SceneBuffers {
             .filter(|d| d.index_count > 0)
             .map(|d| (d.first_index..d.first_index + d.index_count, d.material))
             .collect();
+        let bvh = bounce_bvh::Bvh::build(&triangles(mesh));
+        let bvh = buffer(
+            gpu,
+            "scene bvh",
+            bytemuck::cast_slice(&bvh.gpu_words()),
+            wgpu::BufferUsages::STORAGE,
+        );
         SceneBuffers {
             attributes,
             indices,
             draws,
             material_layout,
             materials: bind_groups,
+            bvh,
         }
     }
 }

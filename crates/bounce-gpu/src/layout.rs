@@ -51,6 +51,11 @@ pub fn layout_entry(
                 Filter::Compare => wgpu::SamplerBindingType::Comparison,
             })
         }
+        (BindingKind::StorageBuffer { .. }, BoundResource::SceneBvh) => wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
         _ => return None,
     };
     Some(wgpu::BindGroupLayoutEntry {

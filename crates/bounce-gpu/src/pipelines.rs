@@ -4,6 +4,7 @@
 use crate::allocate::TextureViews;
 use crate::bindings::{UniformSlot, bind_groups, group0};
 use crate::cache::{ComputeKey, Inner, RenderKey};
+use crate::geometry::SceneBuffers;
 use crate::{Gpu, GpuError, formats};
 use bounce_graph::graph::PassKind;
 use bounce_graph::plan::{PlannedDispatch, PlannedStep};
@@ -37,9 +38,12 @@ pub(crate) struct PreparedPass {
     /// Hash of its pipeline, targets, dispatch, samplers and (if it draws) the scene's contents.
     pub fixed: u64,
     pub reads: Vec<ResourceId>,
+    /// Whether its outputs depend on the scene's geometry (it draws it or binds its BVH).
+    pub geometry: bool,
 }
 
-/// `scene_key` names the scene's contents: a rasterising pass's outputs depend on them.
+/// `scene_key` names the scene's contents: the outputs of a pass that rasterises the scene or
+/// binds its BVH depend on them.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn prepare_pass(
     gpu: &Gpu,
@@ -49,7 +53,7 @@ pub(crate) fn prepare_pass(
     step: &PlannedStep,
     shader: &Shader,
     views: &IdVec<PhysicalId, TextureViews>,
-    scene_key: u64,
+    (scene_key, scene): (u64, &SceneBuffers),
 ) -> Result<PreparedPass, GpuError> {
     let PlannedStep::Pass {
         pass,
@@ -64,6 +68,7 @@ pub(crate) fn prepare_pass(
             slots: Vec::new(),
             fixed: 0,
             reads: Vec::new(),
+            geometry: false,
         });
     };
     let node = &graph.passes[*pass];
@@ -76,8 +81,9 @@ pub(crate) fn prepare_pass(
     };
     let group = group0(graph, plan, node, bindings, shader)?;
     let layout0 = cache.bind_group_layout(gpu, &group.entries)?;
-    let (bind_groups, slots) =
-        bind_groups(gpu, cache, &node.name, &group, &layout0.1, faces, views);
+    let (bind_groups, slots) = bind_groups(
+        gpu, cache, &node.name, &group, &layout0.1, faces, views, scene,
+    );
     let material = shader
         .bindings
         .iter()
@@ -93,6 +99,9 @@ pub(crate) fn prepare_pass(
     group.entries.hash(&mut fixed);
     group.filters.hash(&mut fixed);
     (faces, material).hash(&mut fixed);
+    if group.binds_scene {
+        scene_key.hash(&mut fixed);
+    }
     for t in targets.iter().chain(depth.iter()) {
         let desc = plan.texture(t.resource).map(|t| t.desc);
         (desc, t.clear).hash(&mut fixed);
@@ -211,6 +220,7 @@ pub(crate) fn prepare_pass(
         slots,
         fixed: fixed.finish(),
         reads: group.reads,
+        geometry: group.binds_scene || matches!(node.kind, PassKind::Raster { .. }),
     })
 }
 

@@ -124,7 +124,7 @@ pub(crate) fn realise(
                         fixed: h.finish(),
                         reads: Vec::new(),
                         outputs: vec![track(*resource, *physical, false)],
-                        draws: false,
+                        geometry: false,
                         always,
                     });
                 }
@@ -138,16 +138,16 @@ pub(crate) fn realise(
                     let shader = &shaders.by_pass[*pass];
                     let p = gpu.scoped(&format!("creating pass `{name}`"), || {
                         prepare_pass(
-                            gpu, &mut inner, graph, plan, step, shader, &views, scene_key,
+                            gpu,
+                            &mut inner,
+                            graph,
+                            plan,
+                            step,
+                            shader,
+                            &views,
+                            (scene_key, &scene),
                         )
                     })??;
-                    let draws = matches!(
-                        p.prepared,
-                        Prepared::Render {
-                            geometry: Some(_),
-                            ..
-                        }
-                    );
                     keys.push(StepKey {
                         fixed: p.fixed,
                         reads: p.reads,
@@ -156,7 +156,7 @@ pub(crate) fn realise(
                             .chain(depth.iter())
                             .map(|t| track(t.resource, t.physical, t.discard))
                             .collect(),
-                        draws,
+                        geometry: p.geometry,
                         always,
                     });
                     steps.push(p.prepared);

@@ -155,10 +155,18 @@ pub fn cull(
                     {
                         format!("; `{}` is cleared instead", graph.resources[*r].name)
                     }
-                    Some(ResolvedFallback::Forward { from, to }) => format!(
-                        "; readers of `{}` read `{}`",
-                        graph.resources[*to].name, graph.resources[*from].name
-                    ),
+                    Some(
+                        f @ (ResolvedFallback::Forward { .. } | ResolvedFallback::Forwards(_)),
+                    ) => f
+                        .forwards()
+                        .iter()
+                        .map(|(from, to)| {
+                            format!(
+                                "; readers of `{}` read `{}`",
+                                graph.resources[*to].name, graph.resources[*from].name
+                            )
+                        })
+                        .collect(),
                     _ => String::new(),
                 };
                 let light = graph
@@ -190,9 +198,10 @@ pub fn cull(
 fn forward_aliases(graph: &Graph, enabled: &IdVec<PassId, bool>) -> IdVec<ResourceId, ResourceId> {
     let mut alias: IdVec<ResourceId, ResourceId> = graph.resources.ids().collect();
     for (id, pass) in graph.passes.enumerate() {
-        if let (false, Some(ResolvedFallback::Forward { from, to })) = (enabled[id], &pass.fallback)
-        {
-            alias[*to] = *from;
+        if let (false, Some(fallback)) = (enabled[id], &pass.fallback) {
+            for (from, to) in fallback.forwards() {
+                alias[to] = from;
+            }
         }
     }
     // Chains (a forwarded input that is itself forwarded) are short; cycles were rejected by

@@ -263,6 +263,8 @@ pub fn step_dependencies(
                 }
                 ResourceKind::Builtin(Builtin::View) => view_settings = true,
                 ResourceKind::Builtin(Builtin::Frame) => frame = true,
+                // Its contents are the scene's triangles.
+                ResourceKind::SceneBvh => geometry = true,
                 ResourceKind::Uniform { params: list } => {
                     for name in list {
                         if !params.contains(name) {

@@ -113,6 +113,8 @@ pub enum ResourceKind {
     },
     Builtin(Builtin),
     Sampler(Filter),
+    /// The scene's triangles in a BVH (a storage buffer the engine builds from the geometry).
+    SceneBvh,
 }
 
 impl ResourceKind {
@@ -172,6 +174,18 @@ pub enum PassKind {
 }
 
 impl PassKind {
+    /// The shader entry points the pass runs (a fragment entry the shader lacks is a depth-only
+    /// pass's and runs nothing).
+    pub fn entry_points(&self) -> Vec<&str> {
+        match self {
+            PassKind::Raster {
+                vertex, fragment, ..
+            }
+            | PassKind::Fullscreen { vertex, fragment } => vec![vertex, fragment],
+            PassKind::Compute { entry, .. } => vec![entry],
+        }
+    }
+
     pub fn describe(&self) -> String {
         match self {
             PassKind::Raster {
@@ -211,7 +225,23 @@ pub enum BindTarget {
 #[derive(Debug, Clone, PartialEq)]
 pub enum ResolvedFallback {
     Clear(ResourceId),
-    Forward { from: ResourceId, to: ResourceId },
+    Forward {
+        from: ResourceId,
+        to: ResourceId,
+    },
+    /// Several forwards (`Fallback::Forwards`), in declaration order.
+    Forwards(Vec<(ResourceId, ResourceId)>),
+}
+
+impl ResolvedFallback {
+    /// The `(from, to)` pairs it forwards: readers of `to` read `from` (none for a clear).
+    pub fn forwards(&self) -> Vec<(ResourceId, ResourceId)> {
+        match self {
+            ResolvedFallback::Clear(_) => Vec::new(),
+            ResolvedFallback::Forward { from, to } => vec![(*from, *to)],
+            ResolvedFallback::Forwards(pairs) => pairs.clone(),
+        }
+    }
 }
 
 impl Graph {

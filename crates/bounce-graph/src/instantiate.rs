@@ -200,18 +200,26 @@ pub fn instantiate(
                 });
             }
         }
-        // Off for this light: the sum passes through unchanged.
-        if let [acc] = inst.accumulates.as_slice()
+        // Off for this light: the sums pass through unchanged.
+        if !inst.accumulates.is_empty()
             && inst.pass.common().enabled_if.is_some()
             && inst.pass.common().fallback.is_none()
         {
-            set_fallback(
-                &mut pass,
-                Fallback::Forward {
-                    from: map[&format!("{acc}{PREVIOUS_SUFFIX}")].clone(),
-                    to: map[acc].clone(),
-                },
-            );
+            let forward = |acc: &String| crate::schema::ForwardPair {
+                from: map[&format!("{acc}{PREVIOUS_SUFFIX}")].clone(),
+                to: map[acc].clone(),
+            };
+            let fallback = match inst.accumulates.as_slice() {
+                [acc] => {
+                    let p = forward(acc);
+                    Fallback::Forward {
+                        from: p.from,
+                        to: p.to,
+                    }
+                }
+                all => Fallback::Forwards(all.iter().map(forward).collect()),
+            };
+            set_fallback(&mut pass, fallback);
         }
         passes.push(pass);
         pass_light.push(Some(inst.light));
@@ -330,6 +338,15 @@ fn rename(pass: &Pass, f: &dyn Fn(&str) -> String) -> Pass {
                 from: f(from),
                 to: f(to),
             },
+            Fallback::Forwards(pairs) => Fallback::Forwards(
+                pairs
+                    .iter()
+                    .map(|p| crate::schema::ForwardPair {
+                        from: f(&p.from),
+                        to: f(&p.to),
+                    })
+                    .collect(),
+            ),
         })
     };
     let mut out = pass.clone();

@@ -37,6 +37,7 @@ pub mod resolve;
 pub mod resolve_checks;
 mod resolve_history;
 pub mod schema;
+pub mod schema_resource;
 pub mod source;
 pub mod template_checks;
 

@@ -97,6 +97,8 @@ pub enum BoundResource {
     Uniform(ResourceId),
     Builtin(Builtin),
     Sampler(Filter),
+    /// The scene's BVH.
+    SceneBvh,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -271,6 +273,7 @@ impl PlanParts<'_> {
                                 ResourceKind::Uniform { .. } => BoundResource::Uniform(r),
                                 ResourceKind::Builtin(b) => BoundResource::Builtin(*b),
                                 ResourceKind::Sampler(f) => BoundResource::Sampler(*f),
+                                ResourceKind::SceneBvh => BoundResource::SceneBvh,
                             };
                             PlannedBinding {
                                 variable: b.variable.clone(),

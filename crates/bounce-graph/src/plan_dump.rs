@@ -83,6 +83,7 @@ impl Plan {
                             BoundResource::Uniform(r) => format!("uniform {}", name(r)),
                             BoundResource::Builtin(b) => format!("builtin {b:?}"),
                             BoundResource::Sampler(f) => format!("sampler {f:?}"),
+                            BoundResource::SceneBvh => "the scene's BVH".to_owned(),
                         };
                         let _ = writeln!(out, "       bind   {} = {what}", b.variable);
                     }

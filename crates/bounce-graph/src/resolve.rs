@@ -186,6 +186,7 @@ impl Resolver<'_> {
                 }
                 Resource::Builtin(b) => ResourceKind::Builtin(*b),
                 Resource::Sampler(f) => ResourceKind::Sampler(*f),
+                Resource::SceneBvh => ResourceKind::SceneBvh,
             };
             nodes.push(ResourceNode {
                 name: name.to_owned(),
@@ -362,6 +363,15 @@ impl Resolver<'_> {
                     let from = resolve(self, from)?;
                     let to = resolve(self, to)?;
                     Some(ResolvedFallback::Forward { from, to })
+                }
+                Fallback::Forwards(pairs) => {
+                    let mut resolved = Vec::with_capacity(pairs.len());
+                    for p in pairs {
+                        let from = resolve(self, &p.from);
+                        let to = resolve(self, &p.to);
+                        resolved.push((from?, to?));
+                    }
+                    Some(ResolvedFallback::Forwards(resolved))
                 }
             }
         });

@@ -264,26 +264,32 @@ impl Resolver<'_> {
         resources: &IdVec<ResourceId, ResourceNode>,
     ) {
         for pass in passes {
-            let problem = match &pass.fallback {
-                Some(ResolvedFallback::Clear(r)) if !pass.writes.contains(r) => Some(format!(
+            let mut problems = Vec::new();
+            if let Some(ResolvedFallback::Clear(r)) = &pass.fallback
+                && !pass.writes.contains(r)
+            {
+                problems.push(format!(
                     "its fallback clears `{}`, which it does not write",
                     resources[*r].name
-                )),
-                Some(ResolvedFallback::Forward { to, .. }) if !pass.writes.contains(to) => {
-                    Some(format!(
+                ));
+            }
+            let pairs = pass
+                .fallback
+                .as_ref()
+                .map(|f| f.forwards())
+                .unwrap_or_default();
+            for (from, to) in pairs {
+                if !pass.writes.contains(&to) {
+                    problems.push(format!(
                         "its fallback forwards to `{}`, which it does not write",
-                        resources[*to].name
-                    ))
-                }
-                Some(ResolvedFallback::Forward { from, .. }) if !pass.reads.contains(from) => {
-                    Some(format!(
+                        resources[to].name
+                    ));
+                } else if !pass.reads.contains(&from) {
+                    problems.push(format!(
                         "its fallback forwards `{}`, which it does not read",
-                        resources[*from].name
-                    ))
-                }
-                Some(ResolvedFallback::Forward { from, to })
-                    if resources[*from].kind != resources[*to].kind =>
-                {
+                        resources[from].name
+                    ));
+                } else if resources[from].kind != resources[to].kind {
                     let desc = |r: ResourceId| match &resources[r].kind {
                         ResourceKind::Texture { format, size, .. } => {
                             format!("{format:?} {size:?}")
@@ -291,21 +297,19 @@ impl Resolver<'_> {
                         other => format!("{other:?}"),
                     };
                     self.errors.push(GraphError::Mismatch {
-                        location: self.in_field(&resources[*from].name, &pass.name, "fallback"),
+                        location: self.in_field(&resources[from].name, &pass.name, "fallback"),
                         what: format!(
                             "the fallback of `{}` forwards a texture its readers cannot take",
                             pass.name
                         ),
-                        a: resources[*from].name.clone(),
-                        a_desc: desc(*from),
-                        b: resources[*to].name.clone(),
-                        b_desc: desc(*to),
+                        a: resources[from].name.clone(),
+                        a_desc: desc(from),
+                        b: resources[to].name.clone(),
+                        b_desc: desc(to),
                     });
-                    None
                 }
-                _ => None,
-            };
-            if let Some(problem) = problem {
+            }
+            for problem in problems {
                 self.errors.push(GraphError::BadPass {
                     location: self.pass_at(&pass.name),
                     pass: pass.name.clone(),

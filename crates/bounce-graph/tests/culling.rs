@@ -9,7 +9,7 @@ use common::{culled_reason, graph, graph_from_text, options, pass, pass_at, plan
 const RSM: &str = "pipelines/rsm.ron";
 
 #[test]
-fn rsm_enabled_runs_every_pass() {
+fn rsm_enabled_runs_every_pass_but_the_optional_occlusion() {
     let g = graph(RSM);
     let p = plan(&g, None, &[]);
     assert_eq!(
@@ -24,7 +24,41 @@ fn rsm_enabled_runs_every_pass() {
             "display"
         ]
     );
-    assert!(p.culled.is_empty(), "{:?}", p.culled);
+    assert_eq!(
+        culled_reason(&g, &p, "occlusion"),
+        Some(
+            "disabled: (`rsm.enabled` and `rsm.occlusion`) is false; readers of \
+             `indirect.visible` read `indirect`"
+        )
+    );
+    assert_eq!(
+        culled_reason(&g, &p, "indirect_reservoir.sun"),
+        Some(
+            "disabled for light `sun`: (`rsm.enabled` and the light's `indirect` and \
+             `rsm.occlusion`) is false; readers of `indirect` read `indirect@indirect.sun`; \
+             readers of `reservoir` read `reservoir@start`; readers of `reservoir.ratio` read \
+             `reservoir.ratio@start`"
+        )
+    );
+    assert_eq!(p.culled.len(), 2, "{:?}", p.culled);
+    // On, the gather that draws the shadow rays' samples runs instead of the seed's, and the
+    // rays between it and the composite.
+    let on = plan(&g, None, &["rsm.occlusion=true"]);
+    assert_eq!(
+        on.pass_names(&g),
+        [
+            "gbuffer",
+            "shadow.sun",
+            "rsm.sun",
+            "direct.sun",
+            "indirect_reservoir.sun",
+            "occlusion",
+            "composite",
+            "display"
+        ]
+    );
+    assert_eq!(on.culled.len(), 1, "{:?}", on.culled);
+    assert!(culled_reason(&g, &on, "indirect.sun").is_some());
 }
 
 #[test]
@@ -90,8 +124,8 @@ fn rsm_disabled_culls_the_rsm_and_indirect_work() {
     let reason = culled_reason(&g, &p, "indirect.sun").expect("indirect is culled");
     assert_eq!(
         reason,
-        "disabled for light `sun`: (`rsm.enabled` and the light's `indirect`) is false; \
-         readers of `indirect` read `indirect@start`"
+        "disabled for light `sun`: (`rsm.enabled` and the light's `indirect` and not \
+         `rsm.occlusion`) is false; readers of `indirect@indirect.sun` read `indirect@start`"
     );
     // No RSM texture is allocated.
     for name in [
@@ -105,7 +139,8 @@ fn rsm_disabled_culls_the_rsm_and_indirect_work() {
             "{name} is allocated"
         );
     }
-    assert_eq!(p.culled.len(), 2, "{:?}", p.culled);
+    // rsm.sun, indirect.sun, and the occlusion and its gather (off by default).
+    assert_eq!(p.culled.len(), 4, "{:?}", p.culled);
 }
 
 #[test]

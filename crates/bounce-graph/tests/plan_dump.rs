@@ -82,9 +82,17 @@ fn dot_contains_every_pass_and_marks_the_culled_ones() {
             .lines()
             .find(|l| l.trim_start().starts_with(&node))
             .unwrap_or_else(|| panic!("no node for {}:\n{dot}", pass.name));
-        let culled = matches!(pass.name.as_str(), "rsm.sun" | "indirect.sun");
+        let culled = matches!(
+            pass.name.as_str(),
+            "rsm.sun" | "indirect.sun" | "indirect_reservoir.sun" | "occlusion"
+        );
         assert_eq!(line.contains("style=dashed"), culled, "{line}");
-        if culled {
+        if pass.name == "occlusion" {
+            assert!(
+                line.contains("tooltip=\"disabled: (`rsm.enabled` and `rsm.occlusion`)"),
+                "{line}"
+            );
+        } else if culled {
             assert!(
                 line.contains("tooltip=\"disabled for light `sun`: (`rsm.enabled` and"),
                 "{line}"

@@ -213,7 +213,13 @@ impl Checker<'_> {
     fn check_bindings(&mut self) {
         let pass = self.graph.passes[self.pass].clone();
         let is_raster = matches!(pass.kind, PassKind::Raster { .. });
+        let entries = pass.kind.entry_points();
+        // What the pass's entry points use must be bound; the module's other entry points may
+        // use more (see ReflectedBinding::used_by).
         for b in self.shader.bindings.clone() {
+            if !b.used_by_any(&entries) {
+                continue;
+            }
             if b.group == MATERIAL_GROUP && is_raster {
                 self.check_material(&b);
                 continue;
@@ -359,6 +365,7 @@ pub(crate) fn describe_binding(kind: &BindingKind) -> String {
         BindingKind::Texture { .. } => "a sampled texture".to_owned(),
         BindingKind::StorageTexture { .. } => "a storage texture".to_owned(),
         BindingKind::Sampler { .. } => "a sampler".to_owned(),
+        BindingKind::StorageBuffer { .. } => "a storage buffer".to_owned(),
         BindingKind::Other(what) => format!("an unsupported binding ({what})"),
     }
 }
@@ -369,6 +376,7 @@ pub(crate) fn describe_resource(kind: &ResourceKind) -> String {
         ResourceKind::Uniform { .. } => "a parameter block".to_owned(),
         ResourceKind::Builtin(b) => format!("the builtin {b:?} block"),
         ResourceKind::Sampler(f) => format!("a {f:?} sampler"),
+        ResourceKind::SceneBvh => "the scene's BVH (a storage buffer)".to_owned(),
     }
 }
 

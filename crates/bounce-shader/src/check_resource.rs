@@ -155,6 +155,32 @@ impl Checker<'_> {
                     );
                 }
             }
+            (
+                ResourceKind::SceneBvh,
+                BindingKind::StorageBuffer {
+                    read_only,
+                    vec4_array,
+                },
+            ) => {
+                let compute = matches!(pass.kind, bounce_graph::graph::PassKind::Compute { .. });
+                if !compute {
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "`{}` binds the scene's BVH `{}` in a raster pass: only compute passes may (storage buffers are not available to every backend's vertex stage)",
+                            b.name, resource.name
+                        ),
+                    );
+                } else if !(*read_only && *vec4_array) {
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "`{}` is bound to the scene's BVH `{}`: declare it as `var<storage, read> {}: array<vec4<f32>>`",
+                            b.name, resource.name, b.name
+                        ),
+                    );
+                }
+            }
             (kind, shader_kind) => self.in_shader(
                 b.offset,
                 format!(

@@ -29,6 +29,16 @@ pub struct ReflectedBinding {
     pub kind: BindingKind,
     /// Byte offset of the declaration in the source (for error locations).
     pub offset: u32,
+    /// The entry points that use it (naga's analysis): a pass binds what its entry points use,
+    /// so one module can serve passes that bind different resources.
+    pub used_by: Vec<String>,
+}
+
+impl ReflectedBinding {
+    /// Whether one of `entries` uses it.
+    pub fn used_by_any(&self, entries: &[&str]) -> bool {
+        self.used_by.iter().any(|e| entries.contains(&e.as_str()))
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +58,11 @@ pub enum BindingKind {
     },
     Sampler {
         comparison: bool,
+    },
+    /// `var<storage, read> NAME: array<vec4<f32>>` (`vec4_array`) or another storage buffer.
+    StorageBuffer {
+        read_only: bool,
+        vec4_array: bool,
     },
     /// Anything else (storage buffers, arrays): reported as unsupported by the checks.
     Other(String),
@@ -192,7 +207,7 @@ impl Shader {
                     rendered: diagnostic::render(&composed, &message, &labels, notes),
                 }
             })?;
-        let bindings = reflect_bindings(&module);
+        let bindings = reflect_bindings(&module, &info);
         Ok(Shader {
             path: path.to_owned(),
             source,
@@ -297,7 +312,7 @@ pub(crate) fn field_type(module: &naga::Module, ty: naga::Handle<naga::Type>) ->
     }
 }
 
-fn reflect_bindings(module: &naga::Module) -> Vec<ReflectedBinding> {
+fn reflect_bindings(module: &naga::Module, info: &ModuleInfo) -> Vec<ReflectedBinding> {
     let mut out = Vec::new();
     for (handle, var) in module.global_variables.iter() {
         let Some(rb) = &var.binding else { continue };
@@ -357,6 +372,11 @@ fn reflect_bindings(module: &naga::Module) -> Vec<ReflectedBinding> {
             (_, TypeInner::Sampler { comparison }) => BindingKind::Sampler {
                 comparison: *comparison,
             },
+            (AddressSpace::Storage { access }, inner) => BindingKind::StorageBuffer {
+                read_only: !access.contains(naga::StorageAccess::STORE),
+                vec4_array: matches!(inner, TypeInner::Array { base, size: naga::ArraySize::Dynamic, .. }
+                    if field_type(module, *base) == FieldType::Vec4),
+            },
             (space, inner) => BindingKind::Other(format!("{space:?} {inner:?}")),
         };
         out.push(ReflectedBinding {
@@ -369,6 +389,13 @@ fn reflect_bindings(module: &naga::Module) -> Vec<ReflectedBinding> {
                 .get_span(handle)
                 .to_range()
                 .map_or(0, |r| r.start as u32),
+            used_by: module
+                .entry_points
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| !info.get_entry_point(*i)[handle].is_empty())
+                .map(|(_, e)| e.name.clone())
+                .collect(),
         });
     }
     out.sort_by_key(|b| (b.group, b.binding));

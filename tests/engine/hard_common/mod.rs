@@ -92,6 +92,18 @@ pub fn render(s: &Session, case: &str, size: (u32, u32), sets: &[&str]) -> Frame
             .unwrap_or_else(|e| panic!("{case}: read back {name}: {e}"));
         images.insert(name, image);
     }
+    // A texture that a disabled pass forwards (a sum passed through) is read as what its
+    // readers get.
+    let plan = renderer.plan();
+    for (id, resource) in s.graph.resources.enumerate() {
+        let target = &s.graph.resources[plan.alias[id]].name;
+        if plan.alias[id] != id
+            && !images.contains_key(&resource.name)
+            && let Some(image) = images.get(target).cloned()
+        {
+            images.insert(resource.name.clone(), image);
+        }
+    }
     if let Ok(dir) = std::env::var("BOUNCE_HARD_IMAGES") {
         save_for_inspection(Path::new(&dir), case, &images);
     }

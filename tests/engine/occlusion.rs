@@ -1,0 +1,271 @@
+//! The visibility of the pixel lights (`rsm.occlusion`: shaders/occlusion.wgsl, one shadow ray per
+//! pixel to a VPL its lights' reservoir drew) against the CPU reference with exact visibility
+//! (bounce-reference's `with_visibility`: every VPL-receiver segment tested against the scene's
+//! triangles). The GPU's traversal decides each ray as bounce-bvh's does; off, the seed's gather
+//! passes through untouched; on the converging pipeline's grid the accumulated frames reach the
+//! exact whole-map reference, for the sun-lit box and the point-lit closed box, where the gather
+//! without visibility does not.
+
+use crate::common::{image4, read, request, session};
+use bounce::session::Session;
+use bounce_gpu::Renderer;
+use bounce_reference::{
+    Bvh, GBuffer, GatherParams, Gatherer, Image4, LightSpace, Rsm, Sampler, geometry_mask,
+    indexed_triangles, mean_rgb, relative_rmse,
+};
+use glam::Vec3;
+
+const SUN: &str = "assets/scenes/cornell_box.ron";
+const POINT_CLOSED: &str = "assets/scenes/cornell_box_point_closed.ron";
+
+fn scene_bvh(s: &Session) -> Bvh {
+    let positions: Vec<Vec3> = s
+        .scene
+        .mesh
+        .positions
+        .iter()
+        .map(|&p| Vec3::from_array(p))
+        .collect();
+    let triangles = indexed_triangles(&positions, &s.scene.mesh.indices).expect("the mesh indexes");
+    Bvh::build(&triangles)
+}
+
+fn gbuffer(s: &Session, renderer: &Renderer, prefix: &str) -> GBuffer {
+    GBuffer {
+        albedo: image4(read(s, renderer, &format!("{prefix}.albedo"))),
+        normal: image4(read(s, renderer, &format!("{prefix}.normal"))),
+        position: image4(read(s, renderer, &format!("{prefix}.position"))),
+    }
+}
+
+/// The first light's maps as the CPU reference takes them. A point light's cube (six faces
+/// stacked, as read back) becomes one map whose texels carry their solid angle: the cube gather's
+/// sum `I * sum omega_t rho_p G` is then the reference's sum of `Phi_p G` (both unclamped: the
+/// cube's clamp grows with the VPL's distance from the lamp, the reference's does not).
+fn light_maps(
+    s: &Session,
+    renderer: &Renderer,
+    req: &bounce::session::FrameRequest,
+) -> (Rsm, LightSpace) {
+    let inputs = s.frame_inputs(req).expect("inputs");
+    let light = inputs.lights.first().cloned().expect("a light");
+    let name = s.scene.lights.first().expect("a light").name().to_owned();
+    let mut rsm = Rsm {
+        flux: image4(read(s, renderer, &format!("rsm.{name}.flux"))),
+        normal: image4(read(s, renderer, &format!("rsm.{name}.normal"))),
+        position: image4(read(s, renderer, &format!("rsm.{name}.position"))),
+    };
+    let res = rsm.flux.width;
+    if rsm.flux.height == 6 * res {
+        let delta = 2.0 / res as f32;
+        for (i, texel) in rsm.flux.data.iter_mut().enumerate() {
+            let (tx, ty) = (i as u32 % res, (i as u32 / res) % res);
+            let u = (tx as f32 + 0.5) * delta - 1.0;
+            let v = 1.0 - (ty as f32 + 0.5) * delta;
+            let r2 = 1.0 + u * u + v * v;
+            let omega = delta * delta / (r2 * r2.sqrt());
+            for c in &mut texel[..3] {
+                *c *= omega;
+            }
+        }
+        let intensity = light.intensity();
+        return (
+            rsm,
+            LightSpace {
+                view_projection: light.view_proj,
+                texel_area: 0.0,
+                texel_flux: intensity,
+            },
+        );
+    }
+    (
+        rsm,
+        LightSpace {
+            view_projection: light.view_proj,
+            texel_area: light.texel_area((res, res)),
+            texel_flux: light.texel_flux((res, res)),
+        },
+    )
+}
+
+fn whole(clamp_k: f32) -> GatherParams {
+    GatherParams {
+        sampler: Sampler::Whole,
+        vpl_count: 1,
+        radius_texels: 0.0,
+        strength: 1.0,
+        clamp_k,
+    }
+}
+
+/// The seed's pipeline, one frame: where the ray to the reservoir's VPL is blocked (bounce-bvh's
+/// f32 test, the algorithm shaders/lib/bvh.wgsl runs), the pass takes the sample's share away;
+/// elsewhere it leaves the gather as it is, bit for bit. Every pixel agrees but for rays within
+/// rounding of an edge.
+fn each_shadow_ray_is_decided_as_the_cpu_decides_it() {
+    let s = session("pipelines/rsm.ron", SUN);
+    let bvh = scene_bvh(&s);
+    let req = request(&s, (160, 120), &["rsm.occlusion=true", "rsm.size=64"]);
+    let (renderer, _) = s.render(&req).expect("frame renders");
+    let position = read(&s, &renderer, "gbuffer.position");
+    let indirect = read(&s, &renderer, "indirect");
+    let visible = read(&s, &renderer, "indirect.visible");
+    let reservoir = read(&s, &renderer, "reservoir");
+    let ratio = read(&s, &renderer, "reservoir.ratio");
+    let (mut rays, mut blocked, mut disagree) = (0, 0, 0);
+    for i in 0..position.data.len() {
+        let (x, r) = (position.data[i], reservoir.data[i]);
+        if !(x[3] > 0.5 && r[3] > 0.0) {
+            assert_eq!(
+                visible.data[i], indirect.data[i],
+                "pixel {i}: no ray, no change"
+            );
+            continue;
+        }
+        rays += 1;
+        let occluded = bvh.occluded(Vec3::new(r[0], r[1], r[2]), Vec3::new(x[0], x[1], x[2]));
+        let expected: [f32; 3] = std::array::from_fn(|c| {
+            if occluded {
+                indirect.data[i][c] - ratio.data[i][c] * r[3]
+            } else {
+                indirect.data[i][c]
+            }
+        });
+        blocked += usize::from(occluded);
+        let off = (0..3).any(|c| {
+            let tolerance = 1e-4 * indirect.data[i][c].abs().max(1e-6);
+            (visible.data[i][c] - expected[c]).abs() > tolerance
+        });
+        disagree += usize::from(off);
+    }
+    eprintln!("{rays} shadow rays, {blocked} blocked on the CPU, {disagree} decided otherwise");
+    assert!(rays > 10_000, "only {rays} pixels traced a ray");
+    // About 4% of the rays in the open box (most VPLs see most receivers).
+    assert!(
+        blocked >= 100,
+        "only {blocked} of {rays} rays are blocked in the box"
+    );
+    assert!(
+        disagree * 1000 <= rays,
+        "{disagree} of {rays} rays decided otherwise"
+    );
+}
+
+/// Off, `occlusion` and the gather that draws its samples are culled: the composite reads the
+/// seed's gather itself, and no reservoir texture is allocated.
+fn off_the_gather_passes_through_and_no_sample_is_drawn() {
+    let s = session("pipelines/rsm.ron", SUN);
+    let req = request(&s, (96, 64), &["rsm.size=64"]);
+    let (renderer, report) = s.render(&req).expect("frame renders");
+    assert!(
+        !report.steps.iter().any(|t| t == "occlusion"),
+        "occlusion ran while off"
+    );
+    assert_eq!(
+        read(&s, &renderer, "indirect.visible").data,
+        read(&s, &renderer, "indirect").data
+    );
+    // The seed's gather runs, and no reservoir exists.
+    assert!(
+        report.steps.iter().any(|t| t == "indirect.sun"),
+        "{:?}",
+        report.steps
+    );
+    for name in ["reservoir", "reservoir.ratio"] {
+        assert!(
+            renderer.read(&s.gpu, name).is_err(),
+            "`{name}` is allocated with occlusion off"
+        );
+    }
+}
+
+/// pipelines/converge.ron on its grid (white albedo: the lighting), `frames` frames accumulated
+/// with the filter off, against the whole map with and without exact visibility on the grid's
+/// G-buffer. Returns (on vs exact, off vs exact, on's mean / exact's).
+fn accumulated_against_exact(scene: &str, extra: &[&str], frames: u32) -> (f64, f64, f64) {
+    let s = session("pipelines/converge.ron", scene);
+    let bvh = scene_bvh(&s);
+    let history = format!("temporal.max_history={frames}");
+    let mut results = Vec::new();
+    let mut exact: Option<(Image4, Vec<bool>)> = None;
+    for occlusion in ["rsm.occlusion=true", "rsm.occlusion=false"] {
+        let mut sets = vec![
+            occlusion,
+            "denoise.enabled=false",
+            "rsm.size=48",
+            history.as_str(),
+        ];
+        sets.extend_from_slice(extra);
+        let req = request(&s, (96, 64), &sets);
+        let renderer = s.renderer(&req).expect("renderer");
+        let inputs = s.frame_inputs(&req).expect("inputs");
+        for _ in 0..frames {
+            renderer.render(&s.gpu, &inputs).expect("frame renders");
+        }
+        let lighting = image4(read(&s, &renderer, "temporal.lighting"));
+        let (reference, mask) = exact.get_or_insert_with(|| {
+            let g = gbuffer(&s, &renderer, "lo");
+            let (rsm, light) = light_maps(&s, &renderer, &req);
+            let clamp = if rsm.flux.height == 6 * rsm.flux.width {
+                0.0
+            } else {
+                1.0
+            };
+            let gatherer = Gatherer::new(&rsm, &light, &whole(clamp))
+                .expect("reference inputs")
+                .with_visibility(&bvh);
+            (
+                gatherer.image(&g).expect("reference image"),
+                geometry_mask(&g),
+            )
+        });
+        let mut rgb = lighting.clone();
+        for p in &mut rgb.data {
+            p[3] = 1.0;
+        }
+        let rmse = relative_rmse(&rgb, reference, mask).expect("sizes");
+        let total = |image: &Image4| mean_rgb(image, mask).expect("geometry").iter().sum::<f64>();
+        let ratio = total(&rgb) / total(reference);
+        eprintln!("{scene} {occlusion}: {rmse:.4} from exact visibility, mean ratio {ratio:.4}");
+        results.push((rmse, ratio));
+    }
+    (results[0].0, results[1].0, results[0].1)
+}
+
+fn the_sun_lit_box_converges_to_exact_visibility() {
+    let (on, off, ratio) = accumulated_against_exact(SUN, &[], 256);
+    assert!(on < 0.05, "visibility on: {on} from the exact reference");
+    assert!(
+        off > 2.0 * on,
+        "off ({off}) is not measurably worse than on ({on})"
+    );
+    assert!(
+        (ratio - 1.0).abs() < 0.02,
+        "visibility on: mean {ratio} of the exact"
+    );
+}
+
+fn the_point_lit_closed_box_converges_to_exact_visibility() {
+    // Unclamped on both sides (see light_maps).
+    let (on, off, ratio) = accumulated_against_exact(POINT_CLOSED, &["rsm.clamp_k=0"], 256);
+    assert!(on < 0.05, "visibility on: {on} from the exact reference");
+    assert!(
+        off > 2.0 * on,
+        "off ({off}) is not measurably worse than on ({on})"
+    );
+    assert!(
+        (ratio - 1.0).abs() < 0.02,
+        "visibility on: mean {ratio} of the exact"
+    );
+}
+
+tests!(
+    Core: [
+        each_shadow_ray_is_decided_as_the_cpu_decides_it,
+        off_the_gather_passes_through_and_no_sample_is_drawn,
+    ],
+    Gpu: [
+        the_sun_lit_box_converges_to_exact_visibility,
+        the_point_lit_closed_box_converges_to_exact_visibility,
+    ]
+);

@@ -117,6 +117,10 @@ pub struct SweepArgs {
     /// Only the frames axis: no single-frame points.
     #[arg(long)]
     frames_only: bool,
+    /// The frames axis also runs its still series with `rsm.occlusion` on, and compares every
+    /// still series with the whole map with exact visibility (the scene's triangles).
+    #[arg(long)]
+    frames_visibility: bool,
 }
 
 pub(crate) fn describe(p: &Point) -> String {
@@ -275,17 +279,23 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
             frames: frame_counts,
             orbit_step: args.orbit_step,
             ref_pixels: args.ref_pixels,
+            visibility: args.frames_visibility,
         };
         let rows = axis.run(|what| eprintln!("{what}"))?;
         for r in &rows {
             eprintln!(
-                "{:<6} filter {:<3} {:>3} frames  frame {:>8.2} ms  total {:>9.1} ms  error vs whole {:>6.2}%",
+                "{:<6} filter {:<3}{} {:>3} frames  frame {:>8.2} ms  total {:>9.1} ms  error vs whole {:>6.2}%{}",
                 if r.orbit { "orbit" } else { "still" },
                 if r.filter { "on" } else { "off" },
+                if r.occlusion { " occlusion" } else { "" },
                 r.frames,
                 r.frame_wall_ms,
                 r.total_wall_ms,
-                100.0 * r.err_indirect_whole
+                100.0 * r.err_indirect_whole,
+                r.err_indirect_visible.map_or(String::new(), |e| format!(
+                    "  vs exact visibility {:>6.2}%",
+                    100.0 * e
+                ))
             );
         }
         rows

@@ -7,12 +7,14 @@
 //! without visibility does not.
 
 use crate::common::{image4, read, request, session};
+use crate::hard_common::{self, Frame, cornell, scaled, with_camera, with_light};
 use bounce::session::Session;
 use bounce_gpu::Renderer;
 use bounce_reference::{
     Bvh, GBuffer, GatherParams, Gatherer, Image4, LightSpace, Rsm, Sampler, geometry_mask,
     indexed_triangles, mean_rgb, relative_rmse,
 };
+use bounce_scene::Camera;
 use glam::Vec3;
 
 const SUN: &str = "assets/scenes/cornell_box.ron";
@@ -259,12 +261,108 @@ fn the_point_lit_closed_box_converges_to_exact_visibility() {
     );
 }
 
+/// One frame of the seed's pipeline with rsm.occlusion in a hard case: nothing non-finite in any
+/// texture (the reservoirs included), and each pixel's shadow ray either left the gather as it
+/// was or took away exactly its luminance (the estimator's two outcomes, lib/reservoir.wgsl).
+/// Returns the fraction of the geometry pixels whose ray was blocked.
+fn hard_case(frame: &Frame) -> f64 {
+    frame.assert_finite();
+    let (unoccluded, visible) = (frame.image("indirect"), frame.image("indirect.visible"));
+    let lum = |p: [f32; 4]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    let (mut blocked, mut lit) = (0usize, 0usize);
+    for i in (0..frame.pixels()).filter(|&i| frame.is_geometry(i)) {
+        let (u, v) = (lum(unoccluded.data[i]), lum(visible.data[i]));
+        if u <= 0.0 {
+            continue;
+        }
+        lit += 1;
+        let tolerance = 1e-3 * u;
+        if (v - u).abs() <= tolerance {
+            continue;
+        }
+        assert!(
+            v.abs() <= tolerance,
+            "{}: pixel {i}: luminance {v:e} is neither the gather's {u:e} nor 0",
+            frame.case
+        );
+        blocked += 1;
+    }
+    assert!(
+        lit > 100,
+        "{}: only {lit} pixels receive indirect light",
+        frame.case
+    );
+    blocked as f64 / lit as f64
+}
+
+/// The hard-case suite's stability cases with the VPLs' visibility on (tests/engine/hard_*.rs
+/// has them without): the 1/d^2 corner unclamped, grazing light, a camera inside a block, and
+/// the box at 1e-3 and 1e5 times its size, which block the same share of the rays; a spot light,
+/// and a spot, a point and a directional light together.
+fn the_hard_cases_stay_stable_with_occlusion_on() {
+    const SIZE: (u32, u32) = (64, 48);
+    let on = [
+        "rsm.occlusion=true",
+        "rsm.size=48",
+        "rsm.sampler=map",
+        "rsm.vpl_count=64",
+    ];
+    let frame = |scene, case: &str, extra: &[&str]| {
+        let s = hard_common::session(scene);
+        let mut sets = on.to_vec();
+        sets.extend_from_slice(extra);
+        hard_common::render(&s, case, SIZE, &sets)
+    };
+    let base = hard_case(&frame(cornell(), "occlusion_box", &[]));
+    eprintln!("occlusion_box: {:.1}% of the rays blocked", 100.0 * base);
+    assert!(base > 0.0, "no ray is blocked in the box");
+    for factor in [1e-3f32, 1e5] {
+        let case = format!("occlusion_scale_{factor:e}");
+        let share = hard_case(&frame(scaled(cornell(), factor), &case, &[]));
+        eprintln!("{case}: {:.1}% of the rays blocked", 100.0 * share);
+        assert!(
+            (share - base).abs() < 0.02,
+            "{case}: {share} of the rays blocked, {base} at scale 1"
+        );
+    }
+    hard_case(&frame(
+        cornell(),
+        "occlusion_unclamped_corner",
+        &["rsm.clamp_k=0"],
+    ));
+    let grazing = with_light(cornell(), Vec3::new(1.0, -0.0017, 0.0), Vec3::ONE);
+    frame(grazing, "occlusion_grazing_0_1_degree", &[]).assert_finite();
+    let inside = Camera {
+        position: Vec3::new(368.0, 165.0, 351.0),
+        target: Vec3::new(368.0, 165.0, 600.0),
+        up: Vec3::Y,
+        fov_y_degrees: 90.0,
+    };
+    frame(
+        with_camera(cornell(), inside),
+        "occlusion_camera_inside",
+        &[],
+    )
+    .assert_finite();
+    // A spot light, and the three kinds at once (their reservoirs merged into one).
+    for (scene, case) in [
+        ("assets/scenes/cornell_box_spot.ron", "occlusion_spot"),
+        ("assets/scenes/cornell_box_mixed.ron", "occlusion_mixed"),
+    ] {
+        let scene = bounce_scene::Scene::load(&crate::common::repo(scene)).expect("loads");
+        let share = hard_case(&frame(scene, case, &[]));
+        eprintln!("{case}: {:.1}% of the rays blocked", 100.0 * share);
+        assert!(share > 0.0, "{case}: no ray is blocked");
+    }
+}
+
 tests!(
     Core: [
         each_shadow_ray_is_decided_as_the_cpu_decides_it,
         off_the_gather_passes_through_and_no_sample_is_drawn,
     ],
     Gpu: [
+        the_hard_cases_stay_stable_with_occlusion_on,
         the_sun_lit_box_converges_to_exact_visibility,
         the_point_lit_closed_box_converges_to_exact_visibility,
     ]

@@ -3,13 +3,19 @@
 //! edge-aware filter on and off; after 1, 2, 4, ... frames its indirect image is compared with
 //! the whole-map CPU reference at that frame's camera (the same pixels, maps and estimator as
 //! the single-frame points' "vs whole"), beside the time per frame and the time accumulated.
+//! With `visibility`, still series with `rsm.occlusion` on join them, and every still series is
+//! also compared with the whole map with exact visibility (bounce-reference, the scene's
+//! triangles in a BVH).
 
 use super::reference;
 use anyhow::{Context as _, Result, bail};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::ImageF32;
 use bounce_graph::ParamValues;
-use bounce_reference::{GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler};
+use bounce_reference::{
+    Bvh, GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler, indexed_triangles,
+};
+use glam::Vec3;
 use std::fmt::Write as _;
 
 /// One measurement of the frames axis.
@@ -17,6 +23,8 @@ use std::fmt::Write as _;
 pub struct FramesRow {
     pub orbit: bool,
     pub filter: bool,
+    /// `rsm.occlusion` (set only by a sweep with `visibility`).
+    pub occlusion: bool,
     /// Frames accumulated.
     pub frames: u32,
     /// Median wall clock of a frame after the first, submit to completion.
@@ -25,6 +33,9 @@ pub struct FramesRow {
     pub total_wall_ms: f64,
     /// Relative RMSE of the indirect image against the whole-map reference.
     pub err_indirect_whole: f64,
+    /// ... and against the whole map with exact visibility (still series of a sweep with
+    /// `visibility`).
+    pub err_indirect_visible: Option<f64>,
 }
 
 /// What the axis is run with.
@@ -36,7 +47,12 @@ pub struct FramesSweep<'a> {
     pub frames: Vec<u32>,
     pub orbit_step: f32,
     pub ref_pixels: usize,
+    /// Adds the `rsm.occlusion` series and the exact-visibility reference.
+    pub visibility: bool,
 }
+
+/// The still reference: its pixels, the whole map, and the whole map with visibility.
+type StillReference = (Vec<usize>, Vec<[f64; 3]>, Option<Vec<[f64; 3]>>);
 
 fn image4(image: ImageF32) -> Image4 {
     Image4 {
@@ -47,16 +63,20 @@ fn image4(image: ImageF32) -> Image4 {
 }
 
 impl FramesSweep<'_> {
-    fn request(&self, filter: bool) -> Result<FrameRequest> {
+    fn request(&self, filter: bool, occlusion: bool) -> Result<FrameRequest> {
         let decls = &self.session.graph.loaded.pipeline.parameters;
         let mut params = self.base.clone();
         let last = self.frames.iter().copied().max().unwrap_or(1);
-        for s in [
+        let mut sets = vec![
             format!("rsm.size={}", self.rsm),
             format!("denoise.enabled={filter}"),
             // The cap is at least the longest accumulation: every frame counts 1/n.
             format!("temporal.max_history={}", last.max(1)),
-        ] {
+        ];
+        if self.visibility {
+            sets.push(format!("rsm.occlusion={occlusion}"));
+        }
+        for s in sets {
             params
                 .set_assignment(decls, &s)
                 .with_context(|| format!("the frames axis: {s}"))?;
@@ -69,25 +89,52 @@ impl FramesSweep<'_> {
         })
     }
 
-    /// The four series (still and orbiting, filter on and off), each frame count of `frames`.
+    /// The four series (still and orbiting, filter on and off), each frame count of `frames`,
+    /// and with `visibility` the two still ones with `rsm.occlusion` on.
     pub fn run(&self, progress: impl Fn(&str)) -> Result<Vec<FramesRow>> {
         let mut rows = Vec::new();
+        let mut still_reference = None;
+        let mut series = Vec::new();
         for orbit in [false, true] {
             for filter in [true, false] {
-                progress(&format!(
-                    "frames: {}, filter {}",
-                    if orbit { "orbit" } else { "still" },
-                    if filter { "on" } else { "off" }
-                ));
-                rows.extend(self.series(orbit, filter)?);
+                series.push((orbit, filter, false));
             }
+        }
+        if self.visibility {
+            series.extend([(false, true, true), (false, false, true)]);
+        }
+        for (orbit, filter, occlusion) in series {
+            progress(&format!(
+                "frames: {}, filter {}{}",
+                if orbit { "orbit" } else { "still" },
+                if filter { "on" } else { "off" },
+                if occlusion { ", occlusion on" } else { "" }
+            ));
+            rows.extend(self.series(orbit, filter, occlusion, &mut still_reference)?);
         }
         Ok(rows)
     }
 
-    fn series(&self, orbit: bool, filter: bool) -> Result<Vec<FramesRow>> {
+    /// The scene's triangles, for the exact-visibility reference.
+    fn occluders(&self) -> Result<Bvh> {
+        let mesh = &self.session.scene.mesh;
+        let positions: Vec<Vec3> = mesh
+            .positions
+            .iter()
+            .map(|&p| Vec3::from_array(p))
+            .collect();
+        Ok(Bvh::build(&indexed_triangles(&positions, &mesh.indices)?))
+    }
+
+    fn series(
+        &self,
+        orbit: bool,
+        filter: bool,
+        occlusion: bool,
+        still_reference: &mut Option<StillReference>,
+    ) -> Result<Vec<FramesRow>> {
         let s = self.session;
-        let request = self.request(filter)?;
+        let request = self.request(filter, occlusion)?;
         let renderer = s.renderer(&request)?;
         let last = self.frames.iter().copied().max().unwrap_or(0);
         let Some(light) = renderer.graph().lights.first().map(|l| l.name.clone()) else {
@@ -96,8 +143,7 @@ impl FramesSweep<'_> {
         let read = |name: &str| -> Result<Image4> { Ok(image4(renderer.read(&s.gpu, name)?)) };
         let mut walls = Vec::new();
         let mut maps: Option<(Rsm, LightSpace)> = None;
-        // A still camera's reference is the same at every count.
-        let mut still_reference: Option<(Vec<usize>, Vec<[f64; 3]>)> = None;
+        // A still camera's reference is the same at every count and in every still series.
         let mut rows = Vec::new();
         for i in 0..last {
             let camera = if orbit {
@@ -135,7 +181,7 @@ impl FramesSweep<'_> {
                 normal: read("gbuffer.normal")?,
                 position: read("gbuffer.position")?,
             };
-            let (pixels, whole) = match (&still_reference, orbit) {
+            let (pixels, whole, visible) = match (&*still_reference, orbit) {
                 (Some(r), false) => r.clone(),
                 _ => {
                     let pixels = reference::choose_pixels(&gbuffer.position, self.ref_pixels);
@@ -146,11 +192,19 @@ impl FramesSweep<'_> {
                         strength: self.base.float("rsm.strength").unwrap_or(1.0) as f32,
                         clamp_k: self.base.float("rsm.clamp_k").unwrap_or(1.0) as f32,
                     };
-                    let whole = reference::radiance_at(&gbuffer, rsm, space, &params, &pixels)?;
+                    let radiance = |occluders: Option<&Bvh>| {
+                        reference::radiance_at(&gbuffer, rsm, space, &params, &pixels, occluders)
+                    };
+                    let whole = radiance(None)?;
+                    // Exact visibility for the still series (each orbit frame would need its own).
+                    let visible = match (self.visibility, orbit) {
+                        (true, false) => Some(radiance(Some(&self.occluders()?))?),
+                        _ => None,
+                    };
                     if !orbit {
-                        still_reference = Some((pixels.clone(), whole.clone()));
+                        *still_reference = Some((pixels.clone(), whole.clone(), visible.clone()));
                     }
-                    (pixels, whole)
+                    (pixels, whole, visible)
                 }
             };
             let view = renderer.plan().view_resource;
@@ -163,6 +217,9 @@ impl FramesSweep<'_> {
             };
             let err =
                 reference::relative_rmse(pixels.len(), at, |k, c| whole[k][c], |k, c| whole[k][c]);
+            let err_visible = visible.as_ref().map(|v| {
+                reference::relative_rmse(pixels.len(), at, |k, c| v[k][c], |k, c| v[k][c])
+            });
             let mut warm: Vec<f64> = walls.iter().skip(1).copied().collect();
             if warm.is_empty() {
                 warm = walls.clone();
@@ -171,10 +228,12 @@ impl FramesSweep<'_> {
             rows.push(FramesRow {
                 orbit,
                 filter,
+                occlusion,
                 frames: i + 1,
                 frame_wall_ms: warm[warm.len() / 2],
                 total_wall_ms: walls.iter().sum(),
                 err_indirect_whole: err,
+                err_indirect_visible: err_visible,
             });
         }
         Ok(rows)
@@ -184,19 +243,22 @@ impl FramesSweep<'_> {
 /// The frames axis as CSV.
 pub fn csv(device: &str, rows: &[FramesRow]) -> String {
     let mut out = String::from(
-        "device,motion,filter,frames,frame_wall_ms,total_wall_ms,err_indirect_whole\n",
+        "device,motion,filter,frames,frame_wall_ms,total_wall_ms,err_indirect_whole,occlusion,err_indirect_visible\n",
     );
     for r in rows {
         let _ = writeln!(
             out,
-            "\"{}\",{},{},{},{:.3},{:.3},{:.5}",
+            "\"{}\",{},{},{},{:.3},{:.3},{:.5},{},{}",
             device.replace('"', "'"),
             if r.orbit { "orbit" } else { "still" },
             if r.filter { "on" } else { "off" },
             r.frames,
             r.frame_wall_ms,
             r.total_wall_ms,
-            r.err_indirect_whole
+            r.err_indirect_whole,
+            if r.occlusion { "on" } else { "off" },
+            r.err_indirect_visible
+                .map_or(String::new(), |e| format!("{e:.5}"))
         );
     }
     out
@@ -209,7 +271,7 @@ pub fn markdown(rows: &[FramesRow], orbit_step: f32) -> String {
     frames.dedup();
     let cell = |orbit: bool, filter: bool, n: u32| {
         rows.iter()
-            .find(|r| r.orbit == orbit && r.filter == filter && r.frames == n)
+            .find(|r| r.orbit == orbit && r.filter == filter && !r.occlusion && r.frames == n)
             .map_or("-".to_owned(), |r| {
                 format!(
                     "{:.1}% ({:.0} ms)",
@@ -226,7 +288,7 @@ pub fn markdown(rows: &[FramesRow], orbit_step: f32) -> String {
          | frames | still, filter on | still, filter off | orbit, filter on | orbit, filter off |\n\
          |---:|---:|---:|---:|---:|\n"
     );
-    for n in frames {
+    for &n in &frames {
         let _ = writeln!(
             out,
             "| {n} | {} | {} | {} | {} |",
@@ -236,11 +298,45 @@ pub fn markdown(rows: &[FramesRow], orbit_step: f32) -> String {
             cell(true, false, n)
         );
     }
+    if rows.iter().any(|r| r.occlusion) {
+        out.push_str(&visibility_table(rows, &frames));
+    }
     if let Some(r) = rows.iter().find(|r| r.frames > 1) {
         let _ = writeln!(
             out,
             "\nA frame of the converging pipeline takes {:.1} ms (median wall clock).",
             r.frame_wall_ms
+        );
+    }
+    out
+}
+
+/// The still series against the whole map with exact visibility, `rsm.occlusion` off and on.
+fn visibility_table(rows: &[FramesRow], frames: &[u32]) -> String {
+    let cell = |filter: bool, occlusion: bool, n: u32| {
+        rows.iter()
+            .find(|r| !r.orbit && r.filter == filter && r.occlusion == occlusion && r.frames == n)
+            .and_then(|r| {
+                r.err_indirect_visible
+                    .map(|e| format!("{:.1}% ({:.0} ms)", 100.0 * e, r.total_wall_ms))
+            })
+            .unwrap_or_else(|| "-".to_owned())
+    };
+    let mut out = String::from(
+        "\nStill, against the whole map with exact visibility (every VPL-receiver segment \
+         tested against the scene's triangles), `rsm.occlusion` off (the seed's gather) and on \
+         (one shadow ray per grid pixel and frame):\n\n\
+         | frames | filter on, occlusion off | filter on, occlusion on | filter off, occlusion off | filter off, occlusion on |\n\
+         |---:|---:|---:|---:|---:|\n",
+    );
+    for &n in frames {
+        let _ = writeln!(
+            out,
+            "| {n} | {} | {} | {} | {} |",
+            cell(true, false, n),
+            cell(true, true, n),
+            cell(false, false, n),
+            cell(false, true, n)
         );
     }
     out
@@ -254,10 +350,12 @@ mod tests {
         FramesRow {
             orbit,
             filter,
+            occlusion: false,
             frames,
             frame_wall_ms: 10.0,
             total_wall_ms: 10.0 * f64::from(frames),
             err_indirect_whole: err,
+            err_indirect_visible: None,
         }
     }
 
@@ -277,8 +375,28 @@ mod tests {
         let csv = csv("dev", &rows);
         assert_eq!(csv.lines().count(), 4);
         assert!(
-            csv.contains("\"dev\",orbit,off,4,10.000,40.000,0.20000"),
+            csv.contains("\"dev\",orbit,off,4,10.000,40.000,0.20000,off,\n"),
             "{csv}"
         );
+        assert!(!md.contains("exact visibility"), "{md}");
+    }
+
+    #[test]
+    fn occlusion_series_get_a_table_against_exact_visibility() {
+        let mut off = row(false, true, 4, 0.1);
+        off.err_indirect_visible = Some(0.2);
+        let mut on = row(false, true, 4, 0.15);
+        on.occlusion = true;
+        on.err_indirect_visible = Some(0.03);
+        let rows = vec![off, on];
+        let md = markdown(&rows, 0.5);
+        // The main table keeps the seed's gather; the second one both, against exact visibility.
+        assert!(md.contains("| 4 | 10.0% (40 ms) | - | - | - |"), "{md}");
+        assert!(
+            md.contains("| 4 | 20.0% (40 ms) | 3.0% (40 ms) | - | - |"),
+            "{md}"
+        );
+        let csv = csv("dev", &rows);
+        assert!(csv.contains(",on,0.03000\n"), "{csv}");
     }
 }

@@ -55,7 +55,7 @@ pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
     for (orbit, filter, name, colour) in SERIES {
         let mine: Vec<&FramesRow> = rows
             .iter()
-            .filter(|r| r.orbit == orbit && r.filter == filter)
+            .filter(|r| r.orbit == orbit && r.filter == filter && !r.occlusion)
             .collect();
         let line: Vec<(f64, f64)> = mine
             .iter()

@@ -159,6 +159,7 @@ impl Sweep<'_> {
             light,
             &self.gather_params(Sampler::Whole, 0.0),
             &pixels,
+            None,
         )?;
         Ok(SizeReference {
             gbuffer,
@@ -288,6 +289,7 @@ impl Sweep<'_> {
                 light,
                 &self.gather_params(Sampler::Full, radius),
                 &sref.pixels,
+                None,
             )?);
         }
         let recomputed = match (&self.recompute_view, point.interp) {

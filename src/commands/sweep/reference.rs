@@ -3,7 +3,7 @@
 
 use anyhow::{Result, anyhow};
 use bounce_reference::{
-    GBuffer, GatherParams, Gatherer, Image4, LightSpace, Rsm, is_geometry, pcg_hash,
+    Bvh, GBuffer, GatherParams, Gatherer, Image4, LightSpace, Rsm, is_geometry, pcg_hash,
 };
 
 /// Up to `count` geometry pixels (row-major indices), chosen by a hash of the index so that the
@@ -24,17 +24,21 @@ pub fn choose_pixels(position: &Image4, count: usize) -> Vec<usize> {
     chosen
 }
 
-/// The reference indirect radiance at `pixels`, with `params` (the reference's sampler), spread
-/// over the machine's cores.
+/// The reference indirect radiance at `pixels`, with `params` (the reference's sampler) and,
+/// given `occluders`, exact visibility; spread over the machine's cores.
 pub fn radiance_at(
     gbuffer: &GBuffer,
     rsm: &Rsm,
     light: &LightSpace,
     params: &GatherParams,
     pixels: &[usize],
+    occluders: Option<&Bvh>,
 ) -> Result<Vec<[f64; 3]>> {
     gbuffer.validate()?;
-    let gatherer = Gatherer::new(rsm, light, params)?;
+    let mut gatherer = Gatherer::new(rsm, light, params)?;
+    if let Some(bvh) = occluders {
+        gatherer = gatherer.with_visibility(bvh);
+    }
     let width = gbuffer.width().max(1) as usize;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let chunk = pixels.len().div_ceil(threads).max(1);

@@ -131,28 +131,24 @@ fn main() {
     }
     println!("\n| difference of medians | ms |");
     println!("|---|---:|");
-    println!(
-        "| gather with `map` instead of `paper` | {:+.1} |",
-        medians[1] - medians[0]
-    );
-    println!(
-        "| four a-trous passes (on the grid) | {:+.1} |",
-        medians[4] - medians[3]
-    );
-    println!(
-        "| the grid (default against interp.factor=1, 32 samples) | {:+.1} |",
-        medians[4] - medians[2]
-    );
-    println!(
-        "| the edges at full resolution (edge.enabled) | {:+.1} |",
-        medians[5] - medians[4]
-    );
-    println!(
-        "| VPL visibility, seed (reservoir gather + one ray per pixel) | {:+.1} |",
-        medians[6] - medians[0]
-    );
-    println!(
-        "| VPL visibility, converge (one ray per grid pixel) | {:+.1} |",
-        medians[7] - medians[4]
-    );
+    // (what the difference is, the configuration with it, the one without), indices of CONFIGS.
+    let differences = [
+        ("gather with `map` instead of `paper`", 1, 0),
+        ("four a-trous passes (on the grid)", 4, 3),
+        (
+            "the grid (default against interp.factor=1, 32 samples)",
+            4,
+            2,
+        ),
+        ("the edges at full resolution (edge.enabled)", 5, 4),
+        (
+            "VPL visibility, seed (reservoir gather + one ray per pixel)",
+            6,
+            0,
+        ),
+        ("VPL visibility, converge (one ray per grid pixel)", 7, 4),
+    ];
+    for (what, with, without) in differences {
+        println!("| {what} | {:+.1} |", medians[with] - medians[without]);
+    }
 }

@@ -234,8 +234,10 @@ fn accumulated_against_exact(scene: &str, extra: &[&str], frames: u32) -> (f64, 
     (results[0].0, results[1].0, results[0].1)
 }
 
-fn the_sun_lit_box_converges_to_exact_visibility() {
-    let (on, off, ratio) = accumulated_against_exact(SUN, &[], 256);
+/// 256 accumulated frames with visibility within 5% of the exact reference and unbiased (mean
+/// within 2%), and the gather without it more than twice as far.
+fn assert_converges_to_exact_visibility(scene: &str, extra: &[&str]) {
+    let (on, off, ratio) = accumulated_against_exact(scene, extra, 256);
     assert!(on < 0.05, "visibility on: {on} from the exact reference");
     assert!(
         off > 2.0 * on,
@@ -247,18 +249,13 @@ fn the_sun_lit_box_converges_to_exact_visibility() {
     );
 }
 
+fn the_sun_lit_box_converges_to_exact_visibility() {
+    assert_converges_to_exact_visibility(SUN, &[]);
+}
+
 fn the_point_lit_closed_box_converges_to_exact_visibility() {
     // Unclamped on both sides (see light_maps).
-    let (on, off, ratio) = accumulated_against_exact(POINT_CLOSED, &["rsm.clamp_k=0"], 256);
-    assert!(on < 0.05, "visibility on: {on} from the exact reference");
-    assert!(
-        off > 2.0 * on,
-        "off ({off}) is not measurably worse than on ({on})"
-    );
-    assert!(
-        (ratio - 1.0).abs() < 0.02,
-        "visibility on: mean {ratio} of the exact"
-    );
+    assert_converges_to_exact_visibility(POINT_CLOSED, &["rsm.clamp_k=0"]);
 }
 
 /// One frame of the seed's pipeline with rsm.occlusion in a hard case: nothing non-finite in any

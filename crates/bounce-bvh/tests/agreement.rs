@@ -8,6 +8,24 @@ use glam::Vec3;
 use proptest::prelude::*;
 use support::{brute_force, brute_force_exact, closed_box, on_triangle, point, soup};
 
+/// The tree (f32 and f64) and its packed words answer like the loop over every triangle.
+fn agree(
+    bvh: &Bvh,
+    words: &[[f32; 4]],
+    triangles: &[[Vec3; 3]],
+    from: Vec3,
+    to: Vec3,
+) -> Result<(), TestCaseError> {
+    let expected = brute_force(triangles, from, to);
+    prop_assert_eq!(bvh.occluded(from, to), expected);
+    prop_assert_eq!(occluded_packed(words, from, to), expected);
+    prop_assert_eq!(
+        bvh.occluded_exact(from, to),
+        brute_force_exact(triangles, from, to)
+    );
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
@@ -19,10 +37,7 @@ proptest! {
         let bvh = Bvh::build(&triangles);
         let words = bvh.gpu_words();
         for (from, to) in segments {
-            let expected = brute_force(&triangles, from, to);
-            prop_assert_eq!(bvh.occluded(from, to), expected);
-            prop_assert_eq!(occluded_packed(&words, from, to), expected);
-            prop_assert_eq!(bvh.occluded_exact(from, to), brute_force_exact(&triangles, from, to));
+            agree(&bvh, &words, &triangles, from, to)?;
         }
     }
 
@@ -37,10 +52,7 @@ proptest! {
             let tri = &triangles[index.index(triangles.len())];
             let on = on_triangle(tri, a, b);
             for (from, to) in [(far, on), (on, far)] {
-                let expected = brute_force(&triangles, from, to);
-                prop_assert_eq!(bvh.occluded(from, to), expected);
-                prop_assert_eq!(occluded_packed(&words, from, to), expected);
-                prop_assert_eq!(bvh.occluded_exact(from, to), brute_force_exact(&triangles, from, to));
+                agree(&bvh, &words, &triangles, from, to)?;
             }
             // The triangle the segment ends on does not block it: exactly, unless the segment
             // grazes it; in f32 also unless it is a sliver, whose tiny determinant moves the
@@ -75,10 +87,7 @@ proptest! {
             let (a, b) = (tri[corner], tri[(corner + 1) % 3]);
             let target = a + (b - a) * along;
             let to = target + (target - from) * beyond;
-            let expected = brute_force(&triangles, from, to);
-            prop_assert_eq!(bvh.occluded(from, to), expected);
-            prop_assert_eq!(occluded_packed(&words, from, to), expected);
-            prop_assert_eq!(bvh.occluded_exact(from, to), brute_force_exact(&triangles, from, to));
+            agree(&bvh, &words, &triangles, from, to)?;
         }
     }
 
@@ -94,10 +103,7 @@ proptest! {
         let bvh = Bvh::build(&triangles);
         let words = bvh.gpu_words();
         for (from, to) in segments {
-            let expected = brute_force(&triangles, from, to);
-            prop_assert_eq!(bvh.occluded(from, to), expected);
-            prop_assert_eq!(occluded_packed(&words, from, to), expected);
-            prop_assert_eq!(bvh.occluded_exact(from, to), brute_force_exact(&triangles, from, to));
+            agree(&bvh, &words, &triangles, from, to)?;
             let outside = from * 3.0 + Vec3::splat(0.01);
             if outside.abs().max_element() > 1.0 + 1e-3 && from.abs().max_element() < 0.99 {
                 prop_assert!(bvh.occluded(from, outside), "{from} -> {outside}");

@@ -19,6 +19,7 @@ use glam::Vec3;
 
 const SUN: &str = "assets/scenes/cornell_box.ron";
 const POINT_CLOSED: &str = "assets/scenes/cornell_box_point_closed.ron";
+const MIXED: &str = "assets/scenes/cornell_box_mixed.ron";
 
 fn scene_bvh(s: &Session) -> Bvh {
     let positions: Vec<Vec3> = s
@@ -40,18 +41,32 @@ fn gbuffer(s: &Session, renderer: &Renderer, prefix: &str) -> GBuffer {
     }
 }
 
-/// The first light's maps as the CPU reference takes them. A point light's cube (six faces
-/// stacked, as read back) becomes one map whose texels carry their solid angle: the cube gather's
-/// sum `I * sum omega_t rho_p G` is then the reference's sum of `Phi_p G` (both unclamped: the
-/// cube's clamp grows with the VPL's distance from the lamp, the reference's does not).
-fn light_maps(
+/// The maps of every light with indirect light, as the CPU reference takes them. A point light's
+/// cube (six faces stacked, as read back) becomes one map whose texels carry their solid angle:
+/// the cube gather's sum `I * sum omega_t rho_p G` is then the reference's sum of `Phi_p G`
+/// (compare unclamped: the cube's and the spot's clamps grow with the VPL's distance from the
+/// lamp, the reference's does not).
+fn all_light_maps(
     s: &Session,
     renderer: &Renderer,
     req: &bounce::session::FrameRequest,
-) -> (Rsm, LightSpace) {
+) -> Vec<(Rsm, LightSpace)> {
     let inputs = s.frame_inputs(req).expect("inputs");
-    let light = inputs.lights.first().cloned().expect("a light");
-    let name = s.scene.lights.first().expect("a light").name().to_owned();
+    s.scene
+        .lights
+        .iter()
+        .zip(&inputs.lights)
+        .filter(|(l, _)| l.indirect())
+        .map(|(l, input)| light_maps(s, renderer, l.name(), input))
+        .collect()
+}
+
+fn light_maps(
+    s: &Session,
+    renderer: &Renderer,
+    name: &str,
+    light: &bounce_gpu::LightInput,
+) -> (Rsm, LightSpace) {
     let mut rsm = Rsm {
         flux: image4(read(s, renderer, &format!("rsm.{name}.flux"))),
         normal: image4(read(s, renderer, &format!("rsm.{name}.normal"))),
@@ -190,6 +205,7 @@ fn accumulated_against_exact(scene: &str, extra: &[&str], frames: u32) -> (f64, 
     let history = format!("temporal.max_history={frames}");
     let mut results = Vec::new();
     let mut exact: Option<(Image4, Vec<bool>)> = None;
+    let clamped = !extra.contains(&"rsm.clamp_k=0");
     for occlusion in ["rsm.occlusion=true", "rsm.occlusion=false"] {
         let mut sets = vec![
             occlusion,
@@ -207,19 +223,26 @@ fn accumulated_against_exact(scene: &str, extra: &[&str], frames: u32) -> (f64, 
         let lighting = image4(read(&s, &renderer, "temporal.lighting"));
         let (reference, mask) = exact.get_or_insert_with(|| {
             let g = gbuffer(&s, &renderer, "lo");
-            let (rsm, light) = light_maps(&s, &renderer, &req);
-            let clamp = if rsm.flux.height == 6 * rsm.flux.width {
-                0.0
-            } else {
-                1.0
-            };
-            let gatherer = Gatherer::new(&rsm, &light, &whole(clamp))
-                .expect("reference inputs")
-                .with_visibility(&bvh);
-            (
-                gatherer.image(&g).expect("reference image"),
-                geometry_mask(&g),
-            )
+            let params = whole(if clamped { 1.0 } else { 0.0 });
+            // The lights' references add up.
+            let mut sum: Option<Image4> = None;
+            for (rsm, light) in all_light_maps(&s, &renderer, &req) {
+                let gatherer = Gatherer::new(&rsm, &light, &params)
+                    .expect("reference inputs")
+                    .with_visibility(&bvh);
+                let image = gatherer.image(&g).expect("reference image");
+                match &mut sum {
+                    None => sum = Some(image),
+                    Some(total) => {
+                        for (t, p) in total.data.iter_mut().zip(&image.data) {
+                            for c in 0..3 {
+                                t[c] += p[c];
+                            }
+                        }
+                    }
+                }
+            }
+            (sum.expect("a light with indirect light"), geometry_mask(&g))
         });
         let mut rgb = lighting.clone();
         for p in &mut rgb.data {
@@ -254,8 +277,15 @@ fn the_sun_lit_box_converges_to_exact_visibility() {
 }
 
 fn the_point_lit_closed_box_converges_to_exact_visibility() {
-    // Unclamped on both sides (see light_maps).
+    // Unclamped on both sides (see all_light_maps).
     assert_converges_to_exact_visibility(POINT_CLOSED, &["rsm.clamp_k=0"]);
+}
+
+/// A sun and a spot light: one ray per pixel for both, to a sample of their merged reservoir,
+/// converges to the sum of their exact references (the merge draws each light in proportion to
+/// its share, without bias).
+fn two_lights_share_one_ray_without_bias() {
+    assert_converges_to_exact_visibility(MIXED, &["rsm.clamp_k=0"]);
 }
 
 /// One frame of the seed's pipeline with rsm.occlusion in a hard case: nothing non-finite in any
@@ -362,5 +392,6 @@ tests!(
         the_hard_cases_stay_stable_with_occlusion_on,
         the_sun_lit_box_converges_to_exact_visibility,
         the_point_lit_closed_box_converges_to_exact_visibility,
+        two_lights_share_one_ray_without_bias,
     ]
 );

@@ -13,7 +13,7 @@
 @group(0) @binding(1) var indirect: texture_2d<f32>;
 @group(0) @binding(2) var reservoir: texture_2d<f32>;
 @group(0) @binding(3) var ratio: texture_2d<f32>;
-// binding 4: the scene's BVH (lib/bvh.wgsl)
+// binding 17: the scene's BVH (lib/bvh.wgsl)
 @group(0) @binding(5) var out_indirect: texture_storage_2d<rgba32float, write>;
 
 fn visible_share(pixel: vec2<i32>) -> vec4<f32> {

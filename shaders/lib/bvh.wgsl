@@ -1,5 +1,5 @@
 // Visibility against the scene's triangles: an any-hit traversal of the BVH the engine builds
-// from the geometry (a `SceneBvh` resource, bound at binding 4). The layout and the algorithm are
+// from the geometry (a `SceneBvh` resource, bound at binding 17). The layout and the algorithm are
 // the `bounce-bvh` crate's (its docs are the contract; its `occluded_packed` is this function in
 // Rust, tested against a brute-force test of every triangle):
 //   word 0: (node count, triangle count, first triangle word, 0) as u32 bits;
@@ -7,7 +7,7 @@
 //     and `first`; else a leaf of triangles first .. first + count;
 //   triangle t: words tri + 3t .. tri + 3t + 2: v0, v1 - v0, v2 - v0.
 
-@group(0) @binding(4) var<storage, read> scene_bvh: array<vec4<f32>>;
+@group(0) @binding(17) var<storage, read> scene_bvh: array<vec4<f32>>;
 
 // The open segment's parametric range: the endpoints lie on surfaces (a VPL, a receiver), whose
 // own triangles must not block it.

@@ -107,7 +107,11 @@ fn basis(a: vec3<f32>) -> mat2x3<f32> {
 // The gather at G-buffer pixel `id`: (L_ind, 1), or 0 on the background, and its reservoir.
 // `shift`: a rotation of every sample pattern, and `draw`, as in lib/rsm_map.wgsl.
 fn gather_cube(id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gathered {
-    let s = surface(vec2<i32>(id));
+    return gather_cube_at(surface(vec2<i32>(id)), id, shift, draw);
+}
+
+// The same gather at receiver `s` (a G-buffer pixel, or a cube texel for the next bounce).
+fn gather_cube_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gathered {
     if !s.geometry {
         return nothing_gathered();
     }

@@ -65,8 +65,13 @@ fn block_size(l: u32, count: u32, strategies: u32) -> u32 {
 // zero for one frame on its own, a new one per frame when frames are accumulated
 // (indirect_frame.wgsl). `draw`: also draw the reservoir's sample (the `main_reservoir` entries).
 fn gather_map(id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gathered {
+    return gather_map_at(surface(vec2<i32>(id)), id, shift, draw);
+}
+
+// The same gather at receiver `s` (lib/gbuffer.wgsl's Surface: a G-buffer pixel, or an RSM texel
+// for the next bounce, lib/bounce.wgsl), whose per-pixel patterns follow `id`.
+fn gather_map_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gathered {
     // Normals are used as stored (unit length from the G-buffer and RSM passes), as the reference does.
-    let s = surface(vec2<i32>(id));
     if !s.geometry {
         return nothing_gathered();
     }

@@ -247,7 +247,7 @@ fn plan_prints_the_dump() {
         "{out}"
     );
     assert!(
-        out.contains("  shadow.{light}, rsm.{light}, direct.{light}, indirect.{light}, indirect_reservoir.{light}: template `directional_spot` has no spot instance: the scene has no spot light\n"),
+        out.contains("  shadow.{light}, rsm.{light}, bounce2.{light}, bounce3.{light}, direct.{light}, indirect.{light}, indirect_reservoir.{light}: template `directional_spot` has no spot instance: the scene has no spot light\n"),
         "{out}"
     );
 

@@ -29,6 +29,7 @@ mod common;
 mod hard_common;
 
 mod backends;
+mod bounces;
 mod change_driven;
 mod cli;
 mod golden;
@@ -55,6 +56,7 @@ mod viewer;
 fn main() -> std::process::ExitCode {
     let modules = [
         backends::trials(),
+        bounces::trials(),
         change_driven::trials(),
         cli::trials(),
         golden::trials(),

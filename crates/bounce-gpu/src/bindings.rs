@@ -114,6 +114,7 @@ pub(crate) fn group0(
                 }
                 let dim = match kind {
                     BindingKind::Texture { dim, .. } => *dim,
+                    BindingKind::StorageTexture { arrayed: true, .. } => TextureDim::D2Array,
                     _ => TextureDim::D2,
                 };
                 BindingSource::View(*physical, dim)

@@ -116,9 +116,11 @@ pub(crate) fn prepare_pass(
         (PassKind::Compute { entry, .. }, Some(dispatch)) => {
             let size = shader.workgroup_size(entry).unwrap_or([1, 1, 1]);
             let workgroups = match *dispatch {
-                PlannedDispatch::Texels(w, h) => {
-                    [w.div_ceil(size[0].max(1)), h.div_ceil(size[1].max(1)), 1]
-                }
+                PlannedDispatch::Texels(w, h, layers) => [
+                    w.div_ceil(size[0].max(1)),
+                    h.div_ceil(size[1].max(1)),
+                    layers.div_ceil(size[2].max(1)),
+                ],
                 PlannedDispatch::Workgroups(x, y, z) => [x, y, z],
             };
             (entry, workgroups).hash(&mut fixed);

@@ -64,8 +64,9 @@ pub enum PlannedStep {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PlannedDispatch {
-    /// One invocation per texel of this extent.
-    Texels(u32, u32),
+    /// One invocation per texel of this extent and layer (6 for a cube: `global_invocation_id.z`
+    /// is the face).
+    Texels(u32, u32, u32),
     Workgroups(u32, u32, u32),
 }
 
@@ -285,8 +286,9 @@ impl PlanParts<'_> {
                         PassKind::Compute { dispatch, .. } => Some(match dispatch {
                             crate::graph::ResolvedDispatch::PerTexel(r) => {
                                 let d = self.descs[*r].or(self.descs[alias[*r]]);
-                                let (w, h) = d.map_or((1, 1), |d| (d.width, d.height));
-                                PlannedDispatch::Texels(w, h)
+                                let (w, h, l) =
+                                    d.map_or((1, 1, 1), |d| (d.width, d.height, d.layers));
+                                PlannedDispatch::Texels(w, h, l)
                             }
                             crate::graph::ResolvedDispatch::Workgroups(x, y, z) => {
                                 PlannedDispatch::Workgroups(*x, *y, *z)

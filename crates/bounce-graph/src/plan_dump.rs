@@ -88,10 +88,15 @@ impl Plan {
                         let _ = writeln!(out, "       bind   {} = {what}", b.variable);
                     }
                     match dispatch {
-                        Some(PlannedDispatch::Texels(x, y)) => {
+                        Some(PlannedDispatch::Texels(x, y, layers)) => {
+                            let faces = if *layers > 1 {
+                                format!(", {layers} layers")
+                            } else {
+                                String::new()
+                            };
                             let _ = writeln!(
                                 out,
-                                "       dispatch one invocation per texel of {x}x{y}"
+                                "       dispatch one invocation per texel of {x}x{y}{faces}"
                             );
                         }
                         Some(PlannedDispatch::Workgroups(x, y, z)) => {

@@ -40,7 +40,10 @@ fn rsm_enabled_runs_every_pass_but_the_optional_occlusion() {
              `reservoir.ratio@start`"
         )
     );
-    assert_eq!(p.culled.len(), 2, "{:?}", p.culled);
+    // And the second and third bounces (rsm.bounces is 1).
+    assert!(culled_reason(&g, &p, "bounce2.sun").is_some());
+    assert!(culled_reason(&g, &p, "bounce3.sun").is_some());
+    assert_eq!(p.culled.len(), 4, "{:?}", p.culled);
     // On, the gather that draws the shadow rays' samples runs instead of the seed's, and the
     // rays between it and the composite.
     let on = plan(&g, None, &["rsm.occlusion=true"]);
@@ -57,7 +60,7 @@ fn rsm_enabled_runs_every_pass_but_the_optional_occlusion() {
             "display"
         ]
     );
-    assert_eq!(on.culled.len(), 1, "{:?}", on.culled);
+    assert_eq!(on.culled.len(), 3, "{:?}", on.culled);
     assert!(culled_reason(&g, &on, "indirect.sun").is_some());
 }
 
@@ -139,8 +142,8 @@ fn rsm_disabled_culls_the_rsm_and_indirect_work() {
             "{name} is allocated"
         );
     }
-    // rsm.sun, indirect.sun, and the occlusion and its gather (off by default).
-    assert_eq!(p.culled.len(), 4, "{:?}", p.culled);
+    // rsm.sun, indirect.sun, the occlusion and its gather (off by default), the bounces.
+    assert_eq!(p.culled.len(), 6, "{:?}", p.culled);
 }
 
 #[test]

@@ -84,7 +84,12 @@ fn dot_contains_every_pass_and_marks_the_culled_ones() {
             .unwrap_or_else(|| panic!("no node for {}:\n{dot}", pass.name));
         let culled = matches!(
             pass.name.as_str(),
-            "rsm.sun" | "indirect.sun" | "indirect_reservoir.sun" | "occlusion"
+            "rsm.sun"
+                | "indirect.sun"
+                | "indirect_reservoir.sun"
+                | "occlusion"
+                | "bounce2.sun"
+                | "bounce3.sun"
         );
         assert_eq!(line.contains("style=dashed"), culled, "{line}");
         if pass.name == "occlusion" {
@@ -108,7 +113,9 @@ fn dot_contains_every_pass_and_marks_the_culled_ones() {
         }
     }
     assert!(dot.contains("\"pass:gbuffer\" -> \"res:gbuffer.albedo\";"));
-    assert!(dot.contains("\"res:rsm.sun.flux\" -> \"pass:indirect.sun\";"));
+    // The gather reads the bounces' total, which is the map itself with rsm.bounces 1.
+    assert!(dot.contains("\"res:rsm.sun.total3\" -> \"pass:indirect.sun\";"));
+    assert!(dot.contains("\"res:rsm.sun.flux\" -> \"pass:bounce2.sun\";"));
     assert!(dot.contains("\"res:hdr\" -> \"pass:display\" [style=bold, label=\"view final\"];"));
     // Unused RSM textures are dashed.
     let flux = dot

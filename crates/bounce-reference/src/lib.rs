@@ -127,10 +127,13 @@
 //! - [`gather`](mod@gather): the whole computation; [`clamp_loss`](clamp_energy_loss).
 //! - [`visibility`]: the `V` of the optional exact visibility, and occluder triangles from an
 //!   indexed mesh.
+//! - [`bounce`](next_bounce): a further bounce of a light's map (`rsm.bounces`), as the GPU's
+//!   shaders/lib/bounce.wgsl computes it.
 //! - [`closed_form`]: analytic irradiance of lit disks and squares; [`metrics`]: image errors.
 //! - [`spot_plane`]: the exact one-bounce irradiance from a spot-lit Lambertian patch, by
 //!   [`quadrature`] (Gauss–Legendre, adaptive): what a spot light's gather converges to.
 
+pub mod bounce;
 pub mod clamp_loss;
 pub mod closed_form;
 mod error;
@@ -148,6 +151,7 @@ pub mod spot_plane;
 pub mod visibility;
 pub mod vpl;
 
+pub use bounce::next_bounce;
 pub use clamp_loss::{ClampEnergyLoss, clamp_energy_loss};
 pub use closed_form::{disk_irradiance, square_irradiance};
 pub use error::ReferenceError;

@@ -53,11 +53,30 @@ impl Checker<'_> {
                 }
             }
             (
-                ResourceKind::Texture { format, .. },
+                ResourceKind::Texture { format, cube, .. },
                 BindingKind::StorageTexture {
-                    format: sf, write, ..
+                    format: sf,
+                    write,
+                    arrayed,
+                    ..
                 },
             ) => {
+                if arrayed != cube {
+                    let wanted = if *cube {
+                        "texture_storage_2d_array (its six faces as layers)"
+                    } else {
+                        "texture_storage_2d"
+                    };
+                    self.in_shader(
+                        b.offset,
+                        format!(
+                            "storage texture `{}` does not match `{}` ({}): declare it as {wanted}",
+                            b.name,
+                            resource.name,
+                            if *cube { "a cube" } else { "not a cube" }
+                        ),
+                    );
+                }
                 match storage_format(*format) {
                     Some(expected) if expected == *sf => {}
                     Some(expected) => self.in_shader(

@@ -55,6 +55,8 @@ pub enum BindingKind {
         format: naga::StorageFormat,
         write: bool,
         read: bool,
+        /// `texture_storage_2d_array`: the six faces of a cube, written by layer.
+        arrayed: bool,
     },
     Sampler {
         comparison: bool,
@@ -341,7 +343,7 @@ fn reflect_bindings(module: &naga::Module, info: &ModuleInfo) -> Vec<ReflectedBi
                 (dim, arrayed, class),
                 (naga::ImageDimension::D2, _, _) | (naga::ImageDimension::Cube, false, _)
             ) && !(matches!(class, ImageClass::Storage { .. })
-                && (*arrayed || *dim != naga::ImageDimension::D2)) =>
+                && *dim != naga::ImageDimension::D2) =>
             {
                 let dim = match (dim, arrayed) {
                     (naga::ImageDimension::Cube, _) => TextureDim::Cube,
@@ -365,6 +367,7 @@ fn reflect_bindings(module: &naga::Module, info: &ModuleInfo) -> Vec<ReflectedBi
                         format: *format,
                         write: access.contains(naga::StorageAccess::STORE),
                         read: access.contains(naga::StorageAccess::LOAD),
+                        arrayed: *arrayed,
                     },
                     other => BindingKind::Other(format!("{other:?}")),
                 }

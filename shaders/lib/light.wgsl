@@ -32,6 +32,9 @@ struct Light {
     depth_range: f32,
     // (width, height, 1 / width, 1 / height) of the maps
     resolution: vec4<f32>,
+    // the cube face of a pass that runs once per face (a point light's raster passes, the cube's
+    // bounces), 0 otherwise
+    face: u32,
 }
 
 const KIND_DIRECTIONAL: u32 = 0u;

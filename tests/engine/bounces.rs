@@ -258,7 +258,95 @@ fn each_bounce_reflects_at_most_the_albedo_of_the_last() {
     }
 }
 
-tests!(Gpu: [
+/// With rsm.occlusion the second bounce tests one VPL per texel and frame (lib/bounce.wgsl):
+/// averaged over the frames of pipelines/converge.ron it reaches the CPU's iteration with exact
+/// visibility, which the bounce without visibility does not.
+fn the_second_bounce_with_visibility_converges_to_the_exact_iteration() {
+    let s = session("pipelines/converge.ron", POINT_CLOSED);
+    let bvh = {
+        let mesh = &s.scene.mesh;
+        let positions: Vec<Vec3> = mesh
+            .positions
+            .iter()
+            .map(|&p| Vec3::from_array(p))
+            .collect();
+        bounce_reference::Bvh::build(
+            &bounce_reference::indexed_triangles(&positions, &mesh.indices).expect("indices"),
+        )
+    };
+    let frames = 256;
+    let history = format!("temporal.max_history={frames}");
+    let sets = [
+        "rsm.bounces=2",
+        "rsm.occlusion=true",
+        "rsm.size=12",
+        "rsm.clamp_k=0",
+        history.as_str(),
+    ];
+    let req = request(&s, (32, 24), &sets);
+    let renderer = s.renderer(&req).expect("renderer");
+    let inputs = s.frame_inputs(&req).expect("inputs");
+    let mut mean: Option<Image4> = None;
+    for _ in 0..frames {
+        renderer.render(&s.gpu, &inputs).expect("frame renders");
+        let b = image4(read(&s, &renderer, "rsm.bulb.bounce2"));
+        match &mut mean {
+            None => mean = Some(b),
+            Some(m) => {
+                for (t, p) in m.data.iter_mut().zip(&b.data) {
+                    for c in 0..3 {
+                        t[c] += p[c];
+                    }
+                }
+            }
+        }
+    }
+    let mut mean = mean.expect("frames ran");
+    for t in &mut mean.data {
+        for c in &mut t[..3] {
+            *c /= frames as f32;
+        }
+    }
+    let light = inputs.lights.first().expect("a light");
+    let receivers = maps(&s, &renderer, "bulb", "flux");
+    let mut vpls = maps(&s, &renderer, "bulb", "flux");
+    let space = light_space(light, &mut vpls);
+    let exact = |occluders| {
+        next_bounce(
+            &receivers,
+            &vpls,
+            &space,
+            &whole(0.0),
+            occluders,
+            direct(light),
+        )
+        .expect("reference bounce")
+    };
+    let visible = compare(
+        &mean,
+        &exact(Some(&bvh)),
+        &receivers.position,
+        "bounce 2, visibility on",
+    );
+    let unoccluded = compare(
+        &exact(None),
+        &exact(Some(&bvh)),
+        &receivers.position,
+        "bounce 2 without visibility",
+    );
+    assert!(
+        visible < 0.05,
+        "bounce 2 with visibility: {visible} from the exact iteration"
+    );
+    assert!(
+        unoccluded > 2.0 * visible,
+        "without visibility {unoccluded}, with {visible}"
+    );
+}
+
+// Core: they run on OpenGL too, where a cube is written one face per dispatch.
+tests!(Core: [
+    the_second_bounce_with_visibility_converges_to_the_exact_iteration,
     the_sun_lit_box_bounces_match_the_cpu_iteration,
     the_point_lit_closed_box_bounces_match_the_cpu_iteration,
     each_bounce_reflects_at_most_the_albedo_of_the_last,

@@ -325,7 +325,8 @@ fn hard_case(frame: &Frame) -> f64 {
 /// The hard-case suite's stability cases with the VPLs' visibility on (tests/engine/hard_*.rs
 /// has them without): the 1/d^2 corner unclamped, grazing light, a camera inside a block, and
 /// the box at 1e-3 and 1e5 times its size, which block the same share of the rays; a spot light,
-/// and a spot, a point and a directional light together.
+/// and a spot, a point and a directional light together; three bounces at the scales and in
+/// grazing light.
 fn the_hard_cases_stay_stable_with_occlusion_on() {
     const SIZE: (u32, u32) = (64, 48);
     let on = [
@@ -371,6 +372,18 @@ fn the_hard_cases_stay_stable_with_occlusion_on() {
         &[],
     )
     .assert_finite();
+    // Three bounces with their shadow rays, at the scales and in grazing light.
+    for (scene, case) in [
+        (cornell(), "bounces_box"),
+        (scaled(cornell(), 1e-3), "bounces_scale_1e-3"),
+        (scaled(cornell(), 1e5), "bounces_scale_1e5"),
+        (
+            with_light(cornell(), Vec3::new(1.0, -0.0017, 0.0), Vec3::ONE),
+            "bounces_grazing",
+        ),
+    ] {
+        frame(scene, case, &["rsm.bounces=3"]).assert_finite();
+    }
     // A spot light, and the three kinds at once (their reservoirs merged into one).
     for (scene, case) in [
         ("assets/scenes/cornell_box_spot.ron", "occlusion_spot"),
@@ -387,11 +400,9 @@ tests!(
     Core: [
         each_shadow_ray_is_decided_as_the_cpu_decides_it,
         off_the_gather_passes_through_and_no_sample_is_drawn,
-    ],
-    Gpu: [
-        the_hard_cases_stay_stable_with_occlusion_on,
         the_sun_lit_box_converges_to_exact_visibility,
         the_point_lit_closed_box_converges_to_exact_visibility,
         two_lights_share_one_ray_without_bias,
-    ]
+    ],
+    Gpu: [the_hard_cases_stay_stable_with_occlusion_on]
 );

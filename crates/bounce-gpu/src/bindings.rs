@@ -28,6 +28,8 @@ pub(crate) struct UniformSlot {
 
 enum BindingSource {
     View(PhysicalId, TextureDim),
+    /// A cube written through a 2D storage binding: face `f`'s bind group takes layer `f`.
+    FaceView(PhysicalId),
     /// Looked up by binding in [`Group0::filters`].
     Sampler,
     Uniform {
@@ -49,6 +51,8 @@ pub(crate) struct Group0 {
     pub filters: Vec<(u32, Filter)>,
     /// Whether it binds the scene's BVH (its outputs depend on the geometry).
     pub binds_scene: bool,
+    /// Whether it writes a cube through a 2D storage binding: it runs once per face.
+    pub writes_faces: bool,
 }
 
 /// The layout entries and sources of a pass's group 0, in reflection order.
@@ -73,6 +77,7 @@ pub(crate) fn group0(
         reads: Vec::new(),
         filters: Vec::new(),
         binds_scene: false,
+        writes_faces: false,
     };
     let entries = node.kind.entry_points();
     // What the entry points use: a binding the pipeline makes for another entry of the module
@@ -112,12 +117,15 @@ pub(crate) fn group0(
                 if !written {
                     group.reads.push(*resource);
                 }
-                let dim = match kind {
-                    BindingKind::Texture { dim, .. } => *dim,
-                    BindingKind::StorageTexture { arrayed: true, .. } => TextureDim::D2Array,
-                    _ => TextureDim::D2,
-                };
-                BindingSource::View(*physical, dim)
+                let cube = plan.physical[*physical].desc.layers > 1;
+                match kind {
+                    BindingKind::StorageTexture { arrayed: false, .. } if cube => {
+                        group.writes_faces = true;
+                        BindingSource::FaceView(*physical)
+                    }
+                    BindingKind::Texture { dim, .. } => BindingSource::View(*physical, *dim),
+                    _ => BindingSource::View(*physical, TextureDim::D2),
+                }
             }
             (BoundResource::Sampler(f), _) => {
                 group.filters.push((b.binding, *f));
@@ -227,6 +235,10 @@ pub(crate) fn bind_groups(
             let resource = match source {
                 BindingSource::View(p, dim) => match views.get(*p) {
                     Some(v) => wgpu::BindingResource::TextureView(v.for_binding(*dim)),
+                    None => continue,
+                },
+                BindingSource::FaceView(p) => match views.get(*p) {
+                    Some(v) => wgpu::BindingResource::TextureView(v.layer(face)),
                     None => continue,
                 },
                 BindingSource::Sampler => match samplers.iter().find(|(b, _)| b == binding) {

@@ -117,6 +117,10 @@ const LIGHT: &[(&str, Fill)] = &[
     ("texel_area", |c| Some(U::F32(c.texel_area()?))),
     ("texel_size", |c| Some(U::F32(c.texel_area()?.sqrt()))),
     ("depth_range", |c| Some(U::F32(c.light()?.depth_range))),
+    ("face", |c| {
+        c.light()?;
+        Some(U::U32(c.slot.face.unwrap_or(0).min(5) as u32))
+    }),
     ("resolution", |c| {
         c.light()?;
         Some(U::Vec4(size_vec(c.resolution())))

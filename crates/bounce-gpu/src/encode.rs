@@ -112,7 +112,7 @@ impl Encoding<'_> {
                 PlannedStep::Pass { .. },
                 Prepared::Compute {
                     pipeline,
-                    bind_group,
+                    bind_groups,
                     workgroups,
                 },
             ) => {
@@ -125,10 +125,12 @@ impl Encoding<'_> {
                     }),
                 });
                 cp.set_pipeline(pipeline);
-                if let Some(bg) = bind_group {
-                    cp.set_bind_group(0, bg, &[]);
+                for bind_group in bind_groups {
+                    if let Some(bg) = bind_group {
+                        cp.set_bind_group(0, bg, &[]);
+                    }
+                    cp.dispatch_workgroups(workgroups[0], workgroups[1], workgroups[2]);
                 }
-                cp.dispatch_workgroups(workgroups[0], workgroups[1], workgroups[2]);
             }
             // prepare_pass never makes a Clear for a pass; keep the frame going regardless.
             (PlannedStep::Pass { .. }, Prepared::Clear) => {}

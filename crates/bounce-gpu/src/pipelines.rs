@@ -25,7 +25,8 @@ pub(crate) enum Prepared {
     },
     Compute {
         pipeline: wgpu::ComputePipeline,
-        bind_group: Option<wgpu::BindGroup>,
+        /// One per face for a pass that writes a cube's faces (see `prepare_pass`), else one.
+        bind_groups: Vec<Option<wgpu::BindGroup>>,
         workgroups: [u32; 3],
     },
     Clear,
@@ -72,14 +73,18 @@ pub(crate) fn prepare_pass(
         });
     };
     let node = &graph.passes[*pass];
+    let group = group0(graph, plan, node, bindings, shader)?;
+    // A point light's raster passes, and a compute pass that writes a cube through a 2D storage
+    // binding (one face per dispatch: OpenGL cannot store to a cube map as a 2D array), run once
+    // per face with the face's layer views and Light block.
     let faces = match node.kind {
         PassKind::Raster {
             view: RasterView::Light(kind),
             ..
         } => kind.faces() as usize,
+        PassKind::Compute { .. } if group.writes_faces => 6,
         _ => 1,
     };
-    let group = group0(graph, plan, node, bindings, shader)?;
     let layout0 = cache.bind_group_layout(gpu, &group.entries)?;
     let (bind_groups, slots) = bind_groups(
         gpu, cache, &node.name, &group, &layout0.1, faces, views, scene,
@@ -116,10 +121,15 @@ pub(crate) fn prepare_pass(
         (PassKind::Compute { entry, .. }, Some(dispatch)) => {
             let size = shader.workgroup_size(entry).unwrap_or([1, 1, 1]);
             let workgroups = match *dispatch {
+                // Per face, the faces are the dispatches.
                 PlannedDispatch::Texels(w, h, layers) => [
                     w.div_ceil(size[0].max(1)),
                     h.div_ceil(size[1].max(1)),
-                    layers.div_ceil(size[2].max(1)),
+                    if faces > 1 {
+                        1
+                    } else {
+                        layers.div_ceil(size[2].max(1))
+                    },
                 ],
                 PlannedDispatch::Workgroups(x, y, z) => [x, y, z],
             };
@@ -144,7 +154,7 @@ pub(crate) fn prepare_pass(
             })?;
             Prepared::Compute {
                 pipeline,
-                bind_group: bind_groups.into_iter().next().flatten(),
+                bind_groups,
                 workgroups,
             }
         }

@@ -61,19 +61,20 @@ impl Checker<'_> {
                     ..
                 },
             ) => {
-                if arrayed != cube {
-                    let wanted = if *cube {
-                        "texture_storage_2d_array (its six faces as layers)"
-                    } else {
-                        "texture_storage_2d"
-                    };
+                // A cube is written one face per dispatch (OpenGL stores to no cube map as a
+                // 2D array): texture_storage_2d, the face in the Light block's `face`.
+                if *arrayed {
                     self.in_shader(
                         b.offset,
                         format!(
-                            "storage texture `{}` does not match `{}` ({}): declare it as {wanted}",
+                            "storage texture `{}` is an array: write {} as texture_storage_2d{}",
                             b.name,
                             resource.name,
-                            if *cube { "a cube" } else { "not a cube" }
+                            if *cube {
+                                " (the pass runs once per face; `light.face` says which)"
+                            } else {
+                                ""
+                            }
                         ),
                     );
                 }

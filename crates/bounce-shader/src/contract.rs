@@ -53,6 +53,10 @@ pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] 
             ("depth_range", F32),
             // (width, height, 1 / width, 1 / height) of the light's maps
             ("resolution", Vec4),
+            // the cube face (0 to 5, order +X -X +Y -Y +Z -Z) of a pass that runs once per face
+            // (a point light's raster passes; a compute pass writing a cube through a 2D
+            // storage binding); 0 otherwise
+            ("face", U32),
         ],
         Builtin::View => &[
             ("bounds_min", Vec4),

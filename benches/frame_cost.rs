@@ -27,7 +27,7 @@ struct Config {
     sets: &'static [&'static str],
 }
 
-const CONFIGS: [Config; 8] = [
+const CONFIGS: [Config; 10] = [
     Config {
         name: "seed (rsm.ron)",
         pipeline: "pipelines/rsm.ron",
@@ -67,6 +67,16 @@ const CONFIGS: [Config; 8] = [
         name: "converge, rsm.occlusion=true",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.occlusion=true"],
+    },
+    Config {
+        name: "converge, rsm.bounces=2",
+        pipeline: "pipelines/converge.ron",
+        sets: &["rsm.bounces=2"],
+    },
+    Config {
+        name: "converge, rsm.bounces=3",
+        pipeline: "pipelines/converge.ron",
+        sets: &["rsm.bounces=3"],
     },
 ];
 
@@ -147,6 +157,8 @@ fn main() {
             0,
         ),
         ("VPL visibility, converge (one ray per grid pixel)", 7, 4),
+        ("the second bounce (the sun's 256² map, every frame)", 8, 4),
+        ("the third bounce", 9, 8),
     ];
     for (what, with, without) in differences {
         println!("| {what} | {:+.1} |", medians[with] - medians[without]);

@@ -6,6 +6,7 @@
 
 mod csv;
 mod frames;
+mod frames_bounces;
 mod frames_plot;
 mod grid;
 mod measure;
@@ -121,6 +122,11 @@ pub struct SweepArgs {
     /// still series with the whole map with exact visibility (the scene's triangles).
     #[arg(long)]
     frames_visibility: bool,
+    /// The frames axis also runs its still series (filter on) with `rsm.bounces` 1, 2 and 3
+    /// against the exact references of that many bounces (a directional first light); with
+    /// --frames-visibility, with `rsm.occlusion` and references with exact visibility.
+    #[arg(long)]
+    frames_bounces: bool,
 }
 
 pub(crate) fn describe(p: &Point) -> String {
@@ -261,8 +267,8 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     }
     progress.finish_and_clear();
     report::mark_fronts(&mut rows, time);
-    let frames_rows = if frame_counts.is_empty() {
-        Vec::new()
+    let (frames_rows, bounce_rows) = if frame_counts.is_empty() {
+        (Vec::new(), Vec::new())
     } else {
         let scene = bounce_scene::Scene::load(&scene_path)?;
         let frames_session = Session::with_gpu(
@@ -298,10 +304,35 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
                 ))
             );
         }
-        rows
+        let bounces = if args.frames_bounces {
+            let b = axis.bounces(|what| eprintln!("{what}"))?;
+            for r in &b {
+                eprintln!(
+                    "still  filter on  {} bounce(s) {:>3} frames  total {:>9.1} ms  error vs exact {:>6.2}%",
+                    r.bounces,
+                    r.frames,
+                    r.total_wall_ms,
+                    100.0 * r.err_indirect_exact
+                );
+            }
+            b
+        } else {
+            Vec::new()
+        };
+        (rows, bounces)
     };
-    write_outputs(&args, &device, ref_rsm, time, &rows, &frames_rows, started)?;
+    let frames = FramesResults {
+        rows: &frames_rows,
+        bounces: &bounce_rows,
+    };
+    write_outputs(&args, &device, ref_rsm, time, &rows, &frames, started)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// What the frames axis measured: its series, and the bounces series.
+struct FramesResults<'a> {
+    rows: &'a [frames::FramesRow],
+    bounces: &'a [frames_bounces::BouncesRow],
 }
 
 /// The CSV, the plot and the Markdown report.
@@ -311,9 +342,10 @@ fn write_outputs(
     ref_rsm: u32,
     time: TimeBase,
     rows: &[Row],
-    frames_rows: &[frames::FramesRow],
+    frames: &FramesResults<'_>,
     started: Instant,
 ) -> Result<()> {
+    let frames_rows = frames.rows;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
     let path = |ext: &str| args.out.join(format!("{}.{ext}", args.name));
@@ -356,6 +388,15 @@ fn write_outputs(
         text.push_str(&format!(
             "\n![error against accumulated frames]({frames_png})\n"
         ));
+    }
+    if !frames.bounces.is_empty() {
+        text.push_str(&frames_bounces::markdown(
+            frames.bounces,
+            args.frames_visibility,
+        ));
+        let bounces_csv = args.out.join(format!("{}_bounces.csv", args.name));
+        std::fs::write(&bounces_csv, frames_bounces::csv(device, frames.bounces))
+            .with_context(|| format!("{}: cannot write", bounces_csv.display()))?;
     }
     std::fs::write(&md, text).with_context(|| format!("{}: cannot write", md.display()))?;
     eprintln!(

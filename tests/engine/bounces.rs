@@ -7,16 +7,14 @@
 use crate::common::{image4, read, request, session};
 use bounce::session::Session;
 use bounce_gpu::{LightInput, Renderer};
+use bounce_graph::LightKind;
 use bounce_reference::{
-    GatherParams, Image4, LightSpace, Rsm, Sampler, next_bounce, relative_rmse,
+    DirectLight, GatherParams, Image4, LightSpace, Rsm, Sampler, next_bounce, relative_rmse,
 };
 use glam::Vec3;
 
 const SUN: &str = "assets/scenes/cornell_box.ron";
 const POINT_CLOSED: &str = "assets/scenes/cornell_box_point_closed.ron";
-
-/// lib/bounce.wgsl's floor on the direct irradiance's cosine.
-const BOUNCE_MIN_COS: f32 = 0.1;
 
 fn maps(s: &Session, renderer: &Renderer, name: &str, flux: &str) -> Rsm {
     Rsm {
@@ -60,16 +58,26 @@ fn light_space(light: &LightInput, vpls: &mut Rsm) -> LightSpace {
     }
 }
 
-/// The light's irradiance at a texel, as lib/bounce.wgsl floors it.
-fn direct(light: &LightInput) -> impl Fn(Vec3, Vec3) -> Vec3 + '_ {
-    move |x, n| {
-        if light.intensity() == Vec3::ZERO {
-            return light.irradiance() * n.dot(light.direction_to_light).max(BOUNCE_MIN_COS);
-        }
-        let to_lamp = light.position - x;
-        let d2 = to_lamp.length_squared();
-        light.intensity() * (n.dot(to_lamp / d2.sqrt()).max(BOUNCE_MIN_COS) / d2)
-    }
+/// The light's irradiance at a texel, as lib/bounce.wgsl computes it.
+fn direct(light: &LightInput) -> impl Fn(Vec3, Vec3) -> Vec3 + Sync + '_ {
+    let direct = match light.kind {
+        LightKind::Directional => DirectLight::Directional {
+            irradiance: light.irradiance(),
+            to_light: light.direction_to_light,
+        },
+        LightKind::Point => DirectLight::Point {
+            intensity: light.intensity(),
+            position: light.position,
+        },
+        LightKind::Spot => DirectLight::Spot {
+            intensity: light.intensity(),
+            position: light.position,
+            axis: -light.direction_to_light,
+            cos_outer: light.cone.x,
+            cos_inner: light.cone.y,
+        },
+    };
+    move |x, n| direct.at(x, n)
 }
 
 fn whole(clamp_k: f32) -> GatherParams {
@@ -154,6 +162,11 @@ fn bounces_match_the_cpu(scene: &str, rsm_size: u32, clamp_k: f32) {
 
 fn the_sun_lit_box_bounces_match_the_cpu_iteration() {
     bounces_match_the_cpu(SUN, 24, 1.0);
+}
+
+fn the_spot_lit_box_bounces_match_the_cpu_iteration() {
+    // Unclamped: the spot's clamp grows with the distance from the lamp, the reference's not.
+    bounces_match_the_cpu("assets/scenes/cornell_box_spot.ron", 24, 0.0);
 }
 
 fn the_point_lit_closed_box_bounces_match_the_cpu_iteration() {
@@ -348,6 +361,7 @@ fn the_second_bounce_with_visibility_converges_to_the_exact_iteration() {
 tests!(Core: [
     the_second_bounce_with_visibility_converges_to_the_exact_iteration,
     the_sun_lit_box_bounces_match_the_cpu_iteration,
+    the_spot_lit_box_bounces_match_the_cpu_iteration,
     the_point_lit_closed_box_bounces_match_the_cpu_iteration,
     each_bounce_reflects_at_most_the_albedo_of_the_last,
 ]);

@@ -196,6 +196,48 @@ fn off_the_gather_passes_through_and_no_sample_is_drawn() {
     }
 }
 
+/// A still view does not flicker: the seed's pipeline draws the same samples and rays every frame
+/// (its random numbers depend on the pixel and the light), and the converging pipeline's image
+/// stands still once its history is full (its frames run nothing).
+fn a_still_view_does_not_flicker() {
+    let s = session("pipelines/rsm.ron", SUN);
+    let req = request(&s, (64, 48), &["rsm.occlusion=true", "rsm.size=48"]);
+    let renderer = s.renderer(&req).expect("renderer");
+    let inputs = s.frame_inputs(&req).expect("inputs");
+    let mut images = Vec::new();
+    for _ in 0..2 {
+        renderer
+            .render_full(&s.gpu, &inputs)
+            .expect("frame renders");
+        images.push(read(&s, &renderer, "indirect.visible").data);
+    }
+    assert_eq!(
+        images[0], images[1],
+        "the seed's pipeline changed at a standstill"
+    );
+    let s = session("pipelines/converge.ron", SUN);
+    let req = request(
+        &s,
+        (64, 48),
+        &[
+            "rsm.occlusion=true",
+            "rsm.size=48",
+            "temporal.max_history=4",
+        ],
+    );
+    let renderer = s.renderer(&req).expect("renderer");
+    let inputs = s.frame_inputs(&req).expect("inputs");
+    let mut outputs = Vec::new();
+    for _ in 0..6 {
+        let report = renderer.render(&s.gpu, &inputs).expect("frame renders");
+        outputs.push((report.steps.len(), read(&s, &renderer, "output").data));
+    }
+    // Frames 5 and 6: the history is full, nothing runs, the image is the same.
+    assert_eq!(outputs[4].0, 0, "a frame after the cap ran steps");
+    assert_eq!(outputs[4].1, outputs[3].1);
+    assert_eq!(outputs[5].1, outputs[3].1);
+}
+
 /// pipelines/converge.ron on its grid (white albedo: the lighting), `frames` frames accumulated
 /// with the filter off, against the whole map with and without exact visibility on the grid's
 /// G-buffer. Returns (on vs exact, off vs exact, on's mean / exact's).
@@ -400,6 +442,7 @@ tests!(
     Core: [
         each_shadow_ray_is_decided_as_the_cpu_decides_it,
         off_the_gather_passes_through_and_no_sample_is_drawn,
+        a_still_view_does_not_flicker,
         the_sun_lit_box_converges_to_exact_visibility,
         the_point_lit_closed_box_converges_to_exact_visibility,
         two_lights_share_one_ray_without_bias,

@@ -151,7 +151,7 @@ pub mod spot_plane;
 pub mod visibility;
 pub mod vpl;
 
-pub use bounce::next_bounce;
+pub use bounce::{BOUNCE_MIN_COS, DirectLight, next_bounce};
 pub use clamp_loss::{ClampEnergyLoss, clamp_energy_loss};
 pub use closed_form::{disk_irradiance, square_irradiance};
 pub use error::ReferenceError;

@@ -63,7 +63,18 @@ fn image4(image: ImageF32) -> Image4 {
 }
 
 impl FramesSweep<'_> {
-    fn request(&self, filter: bool, occlusion: bool) -> Result<FrameRequest> {
+    /// The references' estimator: every texel of the map, with the sweep's strength and clamp.
+    pub(super) fn whole_params(&self) -> GatherParams {
+        GatherParams {
+            sampler: Sampler::Whole,
+            vpl_count: 0,
+            radius_texels: 0.0,
+            strength: self.base.float("rsm.strength").unwrap_or(1.0) as f32,
+            clamp_k: self.base.float("rsm.clamp_k").unwrap_or(1.0) as f32,
+        }
+    }
+
+    pub(super) fn request(&self, filter: bool, occlusion: bool) -> Result<FrameRequest> {
         let decls = &self.session.graph.loaded.pipeline.parameters;
         let mut params = self.base.clone();
         let last = self.frames.iter().copied().max().unwrap_or(1);
@@ -116,7 +127,7 @@ impl FramesSweep<'_> {
     }
 
     /// The scene's triangles, for the exact-visibility reference.
-    fn occluders(&self) -> Result<Bvh> {
+    pub(super) fn occluders(&self) -> Result<Bvh> {
         let mesh = &self.session.scene.mesh;
         let positions: Vec<Vec3> = mesh
             .positions
@@ -185,13 +196,7 @@ impl FramesSweep<'_> {
                 (Some(r), false) => r.clone(),
                 _ => {
                     let pixels = reference::choose_pixels(&gbuffer.position, self.ref_pixels);
-                    let params = GatherParams {
-                        sampler: Sampler::Whole,
-                        vpl_count: 0,
-                        radius_texels: 0.0,
-                        strength: self.base.float("rsm.strength").unwrap_or(1.0) as f32,
-                        clamp_k: self.base.float("rsm.clamp_k").unwrap_or(1.0) as f32,
-                    };
+                    let params = self.whole_params();
                     let radiance = |occluders: Option<&Bvh>| {
                         reference::radiance_at(&gbuffer, rsm, space, &params, &pixels, occluders)
                     };

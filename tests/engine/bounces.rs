@@ -4,59 +4,16 @@
 //! cube; in a closed room of one albedo each bounce reflects at most that albedo times the
 //! previous one's power, and nearly all of it (a geometric series).
 
+use crate::common::maps::{cube_texel_solid_angle, light_space, read_maps, scene_bvh, whole};
 use crate::common::{image4, read, request, session};
 use bounce::session::Session;
-use bounce_gpu::{LightInput, Renderer};
+use bounce_gpu::LightInput;
 use bounce_graph::LightKind;
-use bounce_reference::{
-    DirectLight, GatherParams, Image4, LightSpace, Rsm, Sampler, next_bounce, relative_rmse,
-};
+use bounce_reference::{DirectLight, Image4, next_bounce, relative_rmse};
 use glam::Vec3;
 
 const SUN: &str = "assets/scenes/cornell_box.ron";
 const POINT_CLOSED: &str = "assets/scenes/cornell_box_point_closed.ron";
-
-fn maps(s: &Session, renderer: &Renderer, name: &str, flux: &str) -> Rsm {
-    Rsm {
-        flux: image4(read(s, renderer, &format!("rsm.{name}.{flux}"))),
-        normal: image4(read(s, renderer, &format!("rsm.{name}.normal"))),
-        position: image4(read(s, renderer, &format!("rsm.{name}.position"))),
-    }
-}
-
-/// The solid angle of texel `i` of a cube's faces stacked (`res` wide).
-fn cube_texel_solid_angle(i: usize, res: u32) -> f32 {
-    let (tx, ty) = (i as u32 % res, (i as u32 / res) % res);
-    let delta = 2.0 / res as f32;
-    let u = (tx as f32 + 0.5) * delta - 1.0;
-    let v = 1.0 - (ty as f32 + 0.5) * delta;
-    let r2 = 1.0 + u * u + v * v;
-    delta * delta / (r2 * r2.sqrt())
-}
-
-/// The light space and the VPLs of `vpls` as the reference gathers them: a cube's texels carry
-/// their solid angle (the cube gather's `I * sum omega rho G`), a 2D map is taken as it is.
-fn light_space(light: &LightInput, vpls: &mut Rsm) -> LightSpace {
-    let res = vpls.flux.width;
-    if vpls.flux.height == 6 * res {
-        for (i, t) in vpls.flux.data.iter_mut().enumerate() {
-            let omega = cube_texel_solid_angle(i, res);
-            for c in &mut t[..3] {
-                *c *= omega;
-            }
-        }
-        return LightSpace {
-            view_projection: light.view_proj,
-            texel_area: 0.0,
-            texel_flux: light.intensity(),
-        };
-    }
-    LightSpace {
-        view_projection: light.view_proj,
-        texel_area: light.texel_area((res, res)),
-        texel_flux: light.texel_flux((res, res)),
-    }
-}
 
 /// The light's irradiance at a texel, as lib/bounce.wgsl computes it.
 fn direct(light: &LightInput) -> impl Fn(Vec3, Vec3) -> Vec3 + Sync + '_ {
@@ -78,16 +35,6 @@ fn direct(light: &LightInput) -> impl Fn(Vec3, Vec3) -> Vec3 + Sync + '_ {
         },
     };
     move |x, n| direct.at(x, n)
-}
-
-fn whole(clamp_k: f32) -> GatherParams {
-    GatherParams {
-        sampler: Sampler::Whole,
-        vpl_count: 1,
-        radius_texels: 0.0,
-        strength: 1.0,
-        clamp_k,
-    }
 }
 
 /// Relative RMSE of the GPU's stored bounce against the CPU's over the texels with a surface.
@@ -120,9 +67,9 @@ fn bounces_match_the_cpu(scene: &str, rsm_size: u32, clamp_k: f32) {
     let inputs = s.frame_inputs(&req).expect("inputs");
     let light = inputs.lights.first().expect("a light");
     let name = s.scene.lights.first().expect("a light").name().to_owned();
-    let receivers = maps(&s, &renderer, &name, "flux");
+    let receivers = read_maps(&s, &renderer, &name, "flux");
     for (k, vpl_flux) in [(2, "flux"), (3, "bounce2")] {
-        let mut vpls = maps(&s, &renderer, &name, vpl_flux);
+        let mut vpls = read_maps(&s, &renderer, &name, vpl_flux);
         let space = light_space(light, &mut vpls);
         let cpu = next_bounce(
             &receivers,
@@ -276,17 +223,7 @@ fn each_bounce_reflects_at_most_the_albedo_of_the_last() {
 /// visibility, which the bounce without visibility does not.
 fn the_second_bounce_with_visibility_converges_to_the_exact_iteration() {
     let s = session("pipelines/converge.ron", POINT_CLOSED);
-    let bvh = {
-        let mesh = &s.scene.mesh;
-        let positions: Vec<Vec3> = mesh
-            .positions
-            .iter()
-            .map(|&p| Vec3::from_array(p))
-            .collect();
-        bounce_reference::Bvh::build(
-            &bounce_reference::indexed_triangles(&positions, &mesh.indices).expect("indices"),
-        )
-    };
+    let bvh = scene_bvh(&s);
     let frames = 256;
     let history = format!("temporal.max_history={frames}");
     let sets = [
@@ -321,8 +258,8 @@ fn the_second_bounce_with_visibility_converges_to_the_exact_iteration() {
         }
     }
     let light = inputs.lights.first().expect("a light");
-    let receivers = maps(&s, &renderer, "bulb", "flux");
-    let mut vpls = maps(&s, &renderer, "bulb", "flux");
+    let receivers = read_maps(&s, &renderer, "bulb", "flux");
+    let mut vpls = read_maps(&s, &renderer, "bulb", "flux");
     let space = light_space(light, &mut vpls);
     let exact = |occluders| {
         next_bounce(

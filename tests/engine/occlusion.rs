@@ -6,13 +6,13 @@
 //! exact whole-map reference, for the sun-lit box and the point-lit closed box, where the gather
 //! without visibility does not.
 
+use crate::common::maps::{light_space, read_maps, scene_bvh, whole};
 use crate::common::{image4, read, request, session};
 use crate::hard_common::{self, Frame, cornell, scaled, with_camera, with_light};
 use bounce::session::Session;
 use bounce_gpu::Renderer;
 use bounce_reference::{
-    Bvh, GBuffer, GatherParams, Gatherer, Image4, LightSpace, Rsm, Sampler, geometry_mask,
-    indexed_triangles, mean_rgb, relative_rmse,
+    GBuffer, Gatherer, Image4, LightSpace, Rsm, geometry_mask, mean_rgb, relative_rmse,
 };
 use bounce_scene::Camera;
 use glam::Vec3;
@@ -20,18 +20,6 @@ use glam::Vec3;
 const SUN: &str = "assets/scenes/cornell_box.ron";
 const POINT_CLOSED: &str = "assets/scenes/cornell_box_point_closed.ron";
 const MIXED: &str = "assets/scenes/cornell_box_mixed.ron";
-
-fn scene_bvh(s: &Session) -> Bvh {
-    let positions: Vec<Vec3> = s
-        .scene
-        .mesh
-        .positions
-        .iter()
-        .map(|&p| Vec3::from_array(p))
-        .collect();
-    let triangles = indexed_triangles(&positions, &s.scene.mesh.indices).expect("the mesh indexes");
-    Bvh::build(&triangles)
-}
 
 fn gbuffer(s: &Session, renderer: &Renderer, prefix: &str) -> GBuffer {
     GBuffer {
@@ -41,11 +29,8 @@ fn gbuffer(s: &Session, renderer: &Renderer, prefix: &str) -> GBuffer {
     }
 }
 
-/// The maps of every light with indirect light, as the CPU reference takes them. A point light's
-/// cube (six faces stacked, as read back) becomes one map whose texels carry their solid angle:
-/// the cube gather's sum `I * sum omega_t rho_p G` is then the reference's sum of `Phi_p G`
-/// (compare unclamped: the cube's and the spot's clamps grow with the VPL's distance from the
-/// lamp, the reference's does not).
+/// The maps of every light with indirect light, as the CPU reference takes them
+/// (common::maps::light_space).
 fn all_light_maps(
     s: &Session,
     renderer: &Renderer,
@@ -67,52 +52,9 @@ fn light_maps(
     name: &str,
     light: &bounce_gpu::LightInput,
 ) -> (Rsm, LightSpace) {
-    let mut rsm = Rsm {
-        flux: image4(read(s, renderer, &format!("rsm.{name}.flux"))),
-        normal: image4(read(s, renderer, &format!("rsm.{name}.normal"))),
-        position: image4(read(s, renderer, &format!("rsm.{name}.position"))),
-    };
-    let res = rsm.flux.width;
-    if rsm.flux.height == 6 * res {
-        let delta = 2.0 / res as f32;
-        for (i, texel) in rsm.flux.data.iter_mut().enumerate() {
-            let (tx, ty) = (i as u32 % res, (i as u32 / res) % res);
-            let u = (tx as f32 + 0.5) * delta - 1.0;
-            let v = 1.0 - (ty as f32 + 0.5) * delta;
-            let r2 = 1.0 + u * u + v * v;
-            let omega = delta * delta / (r2 * r2.sqrt());
-            for c in &mut texel[..3] {
-                *c *= omega;
-            }
-        }
-        let intensity = light.intensity();
-        return (
-            rsm,
-            LightSpace {
-                view_projection: light.view_proj,
-                texel_area: 0.0,
-                texel_flux: intensity,
-            },
-        );
-    }
-    (
-        rsm,
-        LightSpace {
-            view_projection: light.view_proj,
-            texel_area: light.texel_area((res, res)),
-            texel_flux: light.texel_flux((res, res)),
-        },
-    )
-}
-
-fn whole(clamp_k: f32) -> GatherParams {
-    GatherParams {
-        sampler: Sampler::Whole,
-        vpl_count: 1,
-        radius_texels: 0.0,
-        strength: 1.0,
-        clamp_k,
-    }
+    let mut maps = read_maps(s, renderer, name, "flux");
+    let space = light_space(light, &mut maps);
+    (maps, space)
 }
 
 /// The seed's pipeline, one frame: where the ray to the reservoir's VPL is blocked (bounce-bvh's

@@ -2,6 +2,7 @@
 
 #![allow(dead_code)]
 
+pub mod maps;
 pub mod receiver;
 
 use bounce::session::{FrameRequest, Session};

@@ -155,10 +155,7 @@ pub fn cull(
                     {
                         format!("; `{}` is cleared instead", graph.resources[*r].name)
                     }
-                    Some(
-                        f @ (ResolvedFallback::Forward { .. } | ResolvedFallback::Forwards(_)),
-                    ) => f
-                        .forwards()
+                    Some(ResolvedFallback::Forward(pairs)) => pairs
                         .iter()
                         .map(|(from, to)| {
                             format!(
@@ -199,7 +196,7 @@ fn forward_aliases(graph: &Graph, enabled: &IdVec<PassId, bool>) -> IdVec<Resour
     let mut alias: IdVec<ResourceId, ResourceId> = graph.resources.ids().collect();
     for (id, pass) in graph.passes.enumerate() {
         if let (false, Some(fallback)) = (enabled[id], &pass.fallback) {
-            for (from, to) in fallback.forwards() {
+            for &(from, to) in fallback.forwards() {
                 alias[to] = from;
             }
         }

@@ -225,21 +225,17 @@ pub enum BindTarget {
 #[derive(Debug, Clone, PartialEq)]
 pub enum ResolvedFallback {
     Clear(ResourceId),
-    Forward {
-        from: ResourceId,
-        to: ResourceId,
-    },
-    /// Several forwards (`Fallback::Forwards`), in declaration order.
-    Forwards(Vec<(ResourceId, ResourceId)>),
+    /// `(from, to)` pairs, in declaration order: readers of `to` read `from` (one for
+    /// `Fallback::Forward`, several for `Fallback::Forwards`).
+    Forward(Vec<(ResourceId, ResourceId)>),
 }
 
 impl ResolvedFallback {
-    /// The `(from, to)` pairs it forwards: readers of `to` read `from` (none for a clear).
-    pub fn forwards(&self) -> Vec<(ResourceId, ResourceId)> {
+    /// The `(from, to)` pairs it forwards (none for a clear).
+    pub fn forwards(&self) -> &[(ResourceId, ResourceId)] {
         match self {
-            ResolvedFallback::Clear(_) => Vec::new(),
-            ResolvedFallback::Forward { from, to } => vec![(*from, *to)],
-            ResolvedFallback::Forwards(pairs) => pairs.clone(),
+            ResolvedFallback::Clear(_) => &[],
+            ResolvedFallback::Forward(pairs) => pairs,
         }
     }
 }

@@ -205,21 +205,15 @@ pub fn instantiate(
             && inst.pass.common().enabled_if.is_some()
             && inst.pass.common().fallback.is_none()
         {
-            let forward = |acc: &String| crate::schema::ForwardPair {
-                from: map[&format!("{acc}{PREVIOUS_SUFFIX}")].clone(),
-                to: map[acc].clone(),
-            };
-            let fallback = match inst.accumulates.as_slice() {
-                [acc] => {
-                    let p = forward(acc);
-                    Fallback::Forward {
-                        from: p.from,
-                        to: p.to,
-                    }
-                }
-                all => Fallback::Forwards(all.iter().map(forward).collect()),
-            };
-            set_fallback(&mut pass, fallback);
+            let forwards = inst
+                .accumulates
+                .iter()
+                .map(|acc| crate::schema::ForwardPair {
+                    from: map[&format!("{acc}{PREVIOUS_SUFFIX}")].clone(),
+                    to: map[acc].clone(),
+                })
+                .collect();
+            set_fallback(&mut pass, Fallback::Forwards(forwards));
         }
         passes.push(pass);
         pass_light.push(Some(inst.light));

@@ -362,7 +362,7 @@ impl Resolver<'_> {
                 Fallback::Forward { from, to } => {
                     let from = resolve(self, from)?;
                     let to = resolve(self, to)?;
-                    Some(ResolvedFallback::Forward { from, to })
+                    Some(ResolvedFallback::Forward(vec![(from, to)]))
                 }
                 Fallback::Forwards(pairs) => {
                     let mut resolved = Vec::with_capacity(pairs.len());
@@ -371,7 +371,7 @@ impl Resolver<'_> {
                         let to = resolve(self, &p.to);
                         resolved.push((from?, to?));
                     }
-                    Some(ResolvedFallback::Forwards(resolved))
+                    Some(ResolvedFallback::Forward(resolved))
                 }
             }
         });

@@ -273,12 +273,8 @@ impl Resolver<'_> {
                     resources[*r].name
                 ));
             }
-            let pairs = pass
-                .fallback
-                .as_ref()
-                .map(|f| f.forwards())
-                .unwrap_or_default();
-            for (from, to) in pairs {
+            let pairs = pass.fallback.as_ref().map_or(&[][..], |f| f.forwards());
+            for &(from, to) in pairs {
                 if !pass.writes.contains(&to) {
                     problems.push(format!(
                         "its fallback forwards to `{}`, which it does not write",

@@ -4,7 +4,6 @@
 use crate::allocate::TextureViews;
 use crate::cache::Inner;
 use crate::frame::LightSlot;
-use crate::geometry::SceneBuffers;
 use crate::layout::layout_entry;
 use crate::{Gpu, GpuError};
 use bounce_graph::graph::{BindTarget, PassKind, PassNode, ResourceKind};
@@ -182,7 +181,7 @@ pub(crate) fn bind_groups(
     layout: &wgpu::BindGroupLayout,
     faces: usize,
     views: &IdVec<PhysicalId, TextureViews>,
-    scene: &SceneBuffers,
+    bvh: Option<&wgpu::Buffer>,
 ) -> (Vec<Option<wgpu::BindGroup>>, Vec<UniformSlot>) {
     let mut slots: Vec<UniformSlot> = Vec::new();
     let mut bind_groups = Vec::with_capacity(faces);
@@ -249,7 +248,11 @@ pub(crate) fn bind_groups(
                     Some(&(_, i)) => slots[i].buffer.as_entire_binding(),
                     None => continue,
                 },
-                BindingSource::SceneBvh => scene.bvh.as_entire_binding(),
+                // Given whenever the group binds it (prepare_pass).
+                BindingSource::SceneBvh => match bvh {
+                    Some(b) => b.as_entire_binding(),
+                    None => continue,
+                },
             };
             entries.push(wgpu::BindGroupEntry {
                 binding: *binding,

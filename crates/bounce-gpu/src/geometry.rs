@@ -4,6 +4,7 @@
 
 use crate::Gpu;
 use bounce_scene::{Material, Mesh};
+use std::sync::OnceLock;
 use wgpu::util::DeviceExt;
 
 pub struct SceneBuffers {
@@ -13,8 +14,9 @@ pub struct SceneBuffers {
     pub draws: Vec<(std::ops::Range<u32>, usize)>,
     pub material_layout: wgpu::BindGroupLayout,
     pub materials: Vec<wgpu::BindGroup>,
-    /// `bounce_bvh::Bvh::gpu_words` of the scene's triangles (never empty: it has a header).
-    pub bvh: wgpu::Buffer,
+    /// `bounce_bvh::Bvh::gpu_words` of the scene's triangles (never empty: it has a header),
+    /// built the first time a pass binds it (see [`SceneBuffers::bvh`]).
+    bvh: OnceLock<wgpu::Buffer>,
 }
 
 /// The mesh's triangles, in world space (the scene has no transforms).
@@ -181,20 +183,27 @@ impl SceneBuffers {
             .filter(|d| d.index_count > 0)
             .map(|d| (d.first_index..d.first_index + d.index_count, d.material))
             .collect();
-        let bvh = bounce_bvh::Bvh::build(&triangles(mesh));
-        let bvh = buffer(
-            gpu,
-            "scene bvh",
-            bytemuck::cast_slice(&bvh.gpu_words()),
-            wgpu::BufferUsages::STORAGE,
-        );
         SceneBuffers {
             attributes,
             indices,
             draws,
             material_layout,
             materials: bind_groups,
-            bvh,
+            bvh: OnceLock::new(),
         }
+    }
+
+    /// The BVH of `mesh` (the mesh these buffers hold), built on the first call: a pipeline
+    /// that tests no visibility never pays for it.
+    pub fn bvh(&self, gpu: &Gpu, mesh: &Mesh) -> &wgpu::Buffer {
+        self.bvh.get_or_init(|| {
+            let bvh = bounce_bvh::Bvh::build(&triangles(mesh));
+            buffer(
+                gpu,
+                "scene bvh",
+                bytemuck::cast_slice(&bvh.gpu_words()),
+                wgpu::BufferUsages::STORAGE,
+            )
+        })
     }
 }

@@ -9,6 +9,7 @@ use crate::{Gpu, GpuError, formats};
 use bounce_graph::graph::PassKind;
 use bounce_graph::plan::{PlannedDispatch, PlannedStep};
 use bounce_graph::{Graph, IdVec, PhysicalId, Plan, RasterView, ResourceId};
+use bounce_scene::Mesh;
 use bounce_shader::{FieldType, Shader};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
@@ -54,7 +55,7 @@ pub(crate) fn prepare_pass(
     step: &PlannedStep,
     shader: &Shader,
     views: &IdVec<PhysicalId, TextureViews>,
-    (scene_key, scene): (u64, &SceneBuffers),
+    (scene_key, scene, mesh): (u64, &SceneBuffers, &Mesh),
 ) -> Result<PreparedPass, GpuError> {
     let PlannedStep::Pass {
         pass,
@@ -86,8 +87,9 @@ pub(crate) fn prepare_pass(
         _ => 1,
     };
     let layout0 = cache.bind_group_layout(gpu, &group.entries)?;
+    let bvh = group.binds_scene.then(|| scene.bvh(gpu, mesh));
     let (bind_groups, slots) = bind_groups(
-        gpu, cache, &node.name, &group, &layout0.1, faces, views, scene,
+        gpu, cache, &node.name, &group, &layout0.1, faces, views, bvh,
     );
     let material = shader
         .bindings

@@ -145,7 +145,7 @@ pub(crate) fn realise(
                             step,
                             shader,
                             &views,
-                            (scene_key, &scene),
+                            (scene_key, &scene, mesh),
                         )
                     })??;
                     keys.push(StepKey {

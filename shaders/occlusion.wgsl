@@ -7,24 +7,23 @@
 // is what this converges to.
 
 #import "lib/image.wgsl"
-#import "lib/bvh.wgsl"
+#import "lib/shadow_ray.wgsl"
 
 @group(0) @binding(0) var g_position: texture_2d<f32>;
 @group(0) @binding(1) var indirect: texture_2d<f32>;
 @group(0) @binding(2) var reservoir: texture_2d<f32>;
 @group(0) @binding(3) var ratio: texture_2d<f32>;
-// binding 17: the scene's BVH (lib/bvh.wgsl)
+// binding 17: the scene's BVH (lib/bvh.wgsl, through lib/shadow_ray.wgsl)
 @group(0) @binding(5) var out_indirect: texture_storage_2d<rgba32float, write>;
 
 fn visible_share(pixel: vec2<i32>) -> vec4<f32> {
     let unoccluded = textureLoad(indirect, pixel, 0);
     let x = textureLoad(g_position, pixel, 0);
-    let r = textureLoad(reservoir, pixel, 0);
-    if !(x.w > 0.5) || !(r.w > 0.0) || !occluded(r.xyz, x.xyz) {
+    if !(x.w > 0.5) {
         return unoccluded;
     }
-    let taken = textureLoad(ratio, pixel, 0).rgb * r.w;
-    return vec4<f32>(unoccluded.rgb - taken, unoccluded.a);
+    let r = reservoir_load(textureLoad(reservoir, pixel, 0), textureLoad(ratio, pixel, 0).rgb);
+    return vec4<f32>(visible_gather(unoccluded.rgb, r, x.xyz), unoccluded.a);
 }
 
 @compute @workgroup_size(8, 8, 1)

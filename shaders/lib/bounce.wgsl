@@ -18,7 +18,7 @@
 
 #import "gather.wgsl"
 #import "spot.wgsl"
-#import "bvh.wgsl"
+#import "shadow_ray.wgsl"
 
 const BOUNCE_MIN_COS: f32 = 0.1;
 const BOUNCE_MIN_FALLOFF: f32 = 1e-3;
@@ -58,11 +58,7 @@ fn next_bounce(s: Surface, g: Gathered) -> vec3<f32> {
     if !s.geometry || !all(e_direct > vec3<f32>(0.0)) || !(params.rsm_strength > 0.0) {
         return vec3<f32>(0.0);
     }
-    var radiance = g.radiance.rgb;
-    let r = g.reservoir;
-    if r.enabled && r.weight_sum > 0.0 && occluded(r.position, s.x) {
-        radiance -= r.ratio * r.weight_sum;
-    }
+    let radiance = visible_gather(g.radiance.rgb, g.reservoir, s.x);
     // radiance = strength * stored_1 / pi * E_prev: the bounce itself is not scaled by strength.
     return radiance * (PI / params.rsm_strength) / e_direct;
 }

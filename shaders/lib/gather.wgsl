@@ -77,8 +77,10 @@ fn store_gather(id: vec3<u32>, own: Gathered) {
     let pixel = vec2<i32>(id.xy);
     var merged = own.reservoir;
     if own.reservoir.enabled {
-        let p = textureLoad(previous_reservoir, pixel, 0);
-        let before = Reservoir(p.xyz, textureLoad(previous_ratio, pixel, 0).rgb, p.w, 0u, true);
+        let before = reservoir_load(
+            textureLoad(previous_reservoir, pixel, 0),
+            textureLoad(previous_ratio, pixel, 0).rgb,
+        );
         var r = own.reservoir;
         merged = reservoir_merge(before, own.reservoir, next_unit(&r));
     }

@@ -52,6 +52,11 @@ fn reservoir_add(r: ptr<function, Reservoir>, c: vec3<f32>, position: vec3<f32>)
     }
 }
 
+// A reservoir as the gathers store it: `stored` = (VPL position, W), `ratio` its rgb.
+fn reservoir_load(stored: vec4<f32>, ratio: vec3<f32>) -> Reservoir {
+    return Reservoir(stored.xyz, ratio, stored.w, 0u, true);
+}
+
 // The loop's samples were summed with a final factor `k` (>= 0): so is W.
 fn reservoir_scale(r: ptr<function, Reservoir>, k: f32) {
     (*r).weight_sum *= k;

@@ -242,13 +242,7 @@ fn the_second_bounce_with_visibility_converges_to_the_exact_iteration() {
         let b = image4(read(&s, &renderer, "rsm.bulb.bounce2"));
         match &mut mean {
             None => mean = Some(b),
-            Some(m) => {
-                for (t, p) in m.data.iter_mut().zip(&b.data) {
-                    for c in 0..3 {
-                        t[c] += p[c];
-                    }
-                }
-            }
+            Some(m) => m.add_rgb(&b),
         }
     }
     let mut mean = mean.expect("frames ran");

@@ -217,13 +217,7 @@ fn accumulated_against_exact(scene: &str, extra: &[&str], frames: u32) -> (f64, 
                 let image = gatherer.image(&g).expect("reference image");
                 match &mut sum {
                     None => sum = Some(image),
-                    Some(total) => {
-                        for (t, p) in total.data.iter_mut().zip(&image.data) {
-                            for c in 0..3 {
-                                t[c] += p[c];
-                            }
-                        }
-                    }
+                    Some(total) => total.add_rgb(&image),
                 }
             }
             (sum.expect("a light with indirect light"), geometry_mask(&g))

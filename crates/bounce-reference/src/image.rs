@@ -49,6 +49,16 @@ impl Image4 {
         }
     }
 
+    /// Adds `other`'s rgb to this image's, texel by texel (alpha kept; a shorter `other` adds to
+    /// as many texels as it has): summing lights, bounces or frames.
+    pub fn add_rgb(&mut self, other: &Image4) {
+        for (t, o) in self.data.iter_mut().zip(&other.data) {
+            for (a, b) in t.iter_mut().zip(o).take(3) {
+                *a += b;
+            }
+        }
+    }
+
     /// Texel `(x, y)`, or `None` outside the image (or past the end of a short `data`), so that a
     /// lookup never panics, whatever the readback held.
     pub fn get(&self, x: u32, y: u32) -> Option<[f32; 4]> {

@@ -269,20 +269,27 @@ pub fn csv(device: &str, rows: &[FramesRow]) -> String {
     out
 }
 
-/// The frames axis as a Markdown table: one row per frame count, a column per series.
-pub fn markdown(rows: &[FramesRow], orbit_step: f32) -> String {
-    let mut frames: Vec<u32> = rows.iter().map(|r| r.frames).collect();
+/// The frame counts of a table's rows, in order, each once.
+pub(super) fn frame_counts(counts: impl Iterator<Item = u32>) -> Vec<u32> {
+    let mut frames: Vec<u32> = counts.collect();
     frames.sort_unstable();
     frames.dedup();
+    frames
+}
+
+/// A table cell: the error, and in brackets the wall clock of the frames so far.
+pub(super) fn error_cell(err: f64, total_wall_ms: f64) -> String {
+    format!("{:.1}% ({total_wall_ms:.0} ms)", 100.0 * err)
+}
+
+/// The frames axis as a Markdown table: one row per frame count, a column per series.
+pub fn markdown(rows: &[FramesRow], orbit_step: f32) -> String {
+    let frames = frame_counts(rows.iter().map(|r| r.frames));
     let cell = |orbit: bool, filter: bool, n: u32| {
         rows.iter()
             .find(|r| r.orbit == orbit && r.filter == filter && !r.occlusion && r.frames == n)
             .map_or("-".to_owned(), |r| {
-                format!(
-                    "{:.1}% ({:.0} ms)",
-                    100.0 * r.err_indirect_whole,
-                    r.total_wall_ms
-                )
+                error_cell(r.err_indirect_whole, r.total_wall_ms)
             })
     };
     let mut out = format!(
@@ -323,7 +330,7 @@ fn visibility_table(rows: &[FramesRow], frames: &[u32]) -> String {
             .find(|r| !r.orbit && r.filter == filter && r.occlusion == occlusion && r.frames == n)
             .and_then(|r| {
                 r.err_indirect_visible
-                    .map(|e| format!("{:.1}% ({:.0} ms)", 100.0 * e, r.total_wall_ms))
+                    .map(|e| error_cell(e, r.total_wall_ms))
             })
             .unwrap_or_else(|| "-".to_owned())
     };

@@ -6,7 +6,7 @@
 //! and every reference gather (the bounces' and the final one) tests each segment against the
 //! scene's triangles.
 
-use super::frames::FramesSweep;
+use super::frames::{FramesSweep, error_cell, frame_counts};
 use super::reference;
 use anyhow::{Result, bail};
 use bounce_reference::{DirectLight, GBuffer, Image4, LightSpace, Rsm};
@@ -20,14 +20,6 @@ pub struct BouncesRow {
     pub total_wall_ms: f64,
     /// Relative RMSE against the whole map with as many exact bounces.
     pub err_indirect_exact: f64,
-}
-
-fn add(total: &mut Image4, bounce: &Image4) {
-    for (t, b) in total.data.iter_mut().zip(&bounce.data) {
-        for c in 0..3 {
-            t[c] += b[c];
-        }
-    }
 }
 
 impl FramesSweep<'_> {
@@ -111,7 +103,7 @@ impl FramesSweep<'_> {
                                 occluders.as_ref(),
                                 |x, n| direct.at(x, n),
                             )?;
-                            add(&mut total.flux, &next);
+                            total.flux.add_rgb(&next);
                             previous.flux = next;
                         }
                         references.push(reference::radiance_at(
@@ -172,9 +164,7 @@ pub fn csv(device: &str, rows: &[BouncesRow]) -> String {
 
 /// The bounces series as a Markdown table: a row per frame count, a column per bounce count.
 pub fn markdown(rows: &[BouncesRow], visibility: bool) -> String {
-    let mut frames: Vec<u32> = rows.iter().map(|r| r.frames).collect();
-    frames.sort_unstable();
-    frames.dedup();
+    let frames = frame_counts(rows.iter().map(|r| r.frames));
     let mut out = format!(
         "\nStill, filter on{}, against the whole map with as many exact bounces (bounce-reference's \
          iteration, every texel of the map gathering every other{}):\n\n\
@@ -195,11 +185,7 @@ pub fn markdown(rows: &[BouncesRow], visibility: bool) -> String {
             rows.iter()
                 .find(|r| r.bounces == b && r.frames == n)
                 .map_or("-".to_owned(), |r| {
-                    format!(
-                        "{:.1}% ({:.0} ms)",
-                        100.0 * r.err_indirect_exact,
-                        r.total_wall_ms
-                    )
+                    error_cell(r.err_indirect_exact, r.total_wall_ms)
                 })
         };
         let _ = writeln!(out, "| {n} | {} | {} | {} |", cell(1), cell(2), cell(3));

@@ -35,26 +35,15 @@ pub fn layout_entry(
             },
             multisampled: false,
         },
-        (
-            BindingKind::StorageTexture {
-                read,
-                write,
-                arrayed,
-                ..
-            },
-            _,
-        ) => wgpu::BindingType::StorageTexture {
+        // 2D only: the shader checks refuse storage arrays, and a cube is bound a face at a time.
+        (BindingKind::StorageTexture { read, write, .. }, _) => wgpu::BindingType::StorageTexture {
             access: match (read, write) {
                 (true, true) => wgpu::StorageTextureAccess::ReadWrite,
                 (true, false) => wgpu::StorageTextureAccess::ReadOnly,
                 _ => wgpu::StorageTextureAccess::WriteOnly,
             },
             format: texture_format(format?),
-            view_dimension: if *arrayed {
-                wgpu::TextureViewDimension::D2Array
-            } else {
-                wgpu::TextureViewDimension::D2
-            },
+            view_dimension: wgpu::TextureViewDimension::D2,
         },
         (BindingKind::Sampler { .. }, BoundResource::Sampler(filter)) => {
             wgpu::BindingType::Sampler(match filter {

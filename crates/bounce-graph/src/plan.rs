@@ -64,8 +64,8 @@ pub enum PlannedStep {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PlannedDispatch {
-    /// One invocation per texel of this extent and layer (6 for a cube: `global_invocation_id.z`
-    /// is the face).
+    /// One invocation per texel of this extent and layer (6 for a cube). A pass that writes a
+    /// cube through a 2D storage binding is dispatched once per face over one layer instead.
     Texels(u32, u32, u32),
     Workgroups(u32, u32, u32),
 }

@@ -8,9 +8,9 @@
 //! - converge, full resolution: pipelines/converge.ron with `interp.factor=1` and 32 samples per
 //!   frame (what the grid saves);
 //! - converge, filter off: its defaults with `denoise.enabled=false` (what the filter costs);
-//! - converge: pipelines/converge.ron with its defaults (grid factor 2, 64 samples per frame);
-//! - converge, edges: the same with `edge.enabled=true` (the grid's edges gathered at full
-//!   resolution too).
+//! - converge: pipelines/converge.ron with its defaults (grid factor 2, 64 samples per frame,
+//!   the grid's edges gathered at full resolution on a list);
+//! - converge, no edges: the same with `edge.enabled=false` (what the edges cost).
 //!
 //! `cargo bench --bench frame_cost` (release). Prints a Markdown table.
 
@@ -19,7 +19,7 @@ use bounce_gpu::{FrameInputs, GpuOptions, Renderer};
 use std::path::Path;
 
 const SIZE: (u32, u32) = (640, 360);
-const ROUNDS: usize = 9;
+const ROUNDS: usize = 21;
 
 struct Config {
     name: &'static str,
@@ -54,9 +54,9 @@ const CONFIGS: [Config; 10] = [
         sets: &[],
     },
     Config {
-        name: "converge, edge.enabled=true",
+        name: "converge, edge.enabled=false",
         pipeline: "pipelines/converge.ron",
-        sets: &["edge.enabled=true"],
+        sets: &["edge.enabled=false"],
     },
     Config {
         name: "seed, rsm.occlusion=true",
@@ -144,13 +144,13 @@ fn main() {
     // (what the difference is, the configuration with it, the one without), indices of CONFIGS.
     let differences = [
         ("gather with `map` instead of `paper`", 1, 0),
-        ("four a-trous passes (on the grid)", 4, 3),
+        ("three a-trous passes (on the grid)", 4, 3),
         (
             "the grid (default against interp.factor=1, 32 samples)",
             4,
             2,
         ),
-        ("the edges at full resolution (edge.enabled)", 5, 4),
+        ("the edges at full resolution (edge.enabled)", 4, 5),
         (
             "VPL visibility, seed (reservoir gather + one ray per pixel)",
             6,

@@ -2,7 +2,7 @@
 // on the accumulated, demodulated indirect lighting of temporal.wgsl.
 //
 // Iteration i convolves with the 3x3 B-spline kernel h = (1/4, 1/2, 1/4)^2 dilated by 2^i
-// pixels (the pipeline's passes run steps 1, 2, 4, 8: together a 31x31 footprint), each tap
+// pixels (the pipeline's passes run steps 1, 2, 4: together a 15x15 footprint of the grid), each tap
 // weighted by three edge stops:
 // - normal: max(0, n_p . n_q)^phi_normal, zero across a 90-degree edge;
 // - plane: exp(-|n_p . (x_q - x_p)| / (phi_plane * scene diagonal)), small for a surface in
@@ -12,8 +12,8 @@
 //   the history grows: it removes the noise of a short history and leaves the converged mean
 //   nearly untouched. Below four frames the moments say little, so sigma is taken as p's own
 //   luminance (a relative noise of one).
-// The weights are normalised: a constant image is left unchanged. Entry points step1, step2,
-// step4 and step8 write the filtered lighting with its history length (alpha) kept; it runs on
+// The weights are normalised: a constant image is left unchanged. Entry points step1, step2
+// and step4 write the filtered lighting with its history length (alpha) kept; it runs on
 // the grid the lighting was gathered on (bindings 0 to 2: that grid's G-buffer), and
 // upsample.wgsl multiplies the albedo back at full resolution.
 
@@ -97,5 +97,3 @@ fn step2(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 2); }
 @compute @workgroup_size(8, 8, 1)
 fn step4(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 4); }
 
-@compute @workgroup_size(8, 8, 1)
-fn step8(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 8); }

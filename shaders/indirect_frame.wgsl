@@ -6,6 +6,7 @@
 #import "lib/rsm_map.wgsl"
 #import "lib/frame.wgsl"
 #import "lib/image.wgsl"
+#import "lib/pixel_list.wgsl"
 
 @group(0) @binding(11) var<uniform> frame: Frame;
 
@@ -18,4 +19,22 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 @compute @workgroup_size(8, 8, 1)
 fn main_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
     if inside(id, textureDimensions(out_indirect)) { store_gather(id, gather_map(id.xy, frame_shift(frame.seed), true)); }
+}
+
+// The same two gathers at the pixels of a list (lib/pixel_list.wgsl: converge.ron's grid edges at
+// full resolution), one invocation per entry, stored in list space.
+@compute @workgroup_size(64, 1, 1)
+fn main_list(@builtin(global_invocation_id) id: vec3<u32>) {
+    let e = list_entry(id);
+    if e.valid {
+        store_sum(vec3<u32>(vec2<u32>(e.texel), 0u), gather_map(vec2<u32>(e.pixel), frame_shift(frame.seed), false));
+    }
+}
+
+@compute @workgroup_size(64, 1, 1)
+fn main_list_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
+    let e = list_entry(id);
+    if e.valid {
+        store_gather(vec3<u32>(vec2<u32>(e.texel), 0u), gather_map(vec2<u32>(e.pixel), frame_shift(frame.seed), true));
+    }
 }

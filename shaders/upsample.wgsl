@@ -2,14 +2,16 @@
 // resolution, times each pixel's own albedo: the indirect radiance.
 //
 // A pixel whose weighted grid samples (lib/grid.wgsl) all lie on its surface interpolates them
-// bilinearly. An edge pixel takes its on-surface samples, or, with none, the sample of the 4x4
-// around nearest its tangent plane among those facing its way (edge_merge.wgsl can replace it by
-// the pixel's own gathers). At f = 1 every pixel is its own sample.
+// bilinearly. An edge pixel (flagged in `out_flags`) shows its own history of full-resolution
+// gathers once it holds four frames (edge_accumulate.wgsl, with edge.enabled), else its
+// on-surface samples, or, with none, the sample of the 4x4 around nearest its tangent plane
+// among those facing its way. At f = 1 every pixel is its own sample.
 
 #import "lib/gbuffer.wgsl"
 #import "lib/grid.wgsl"
 #import "lib/image.wgsl"
 #import "lib/camera.wgsl"
+#import "lib/pixel_list.wgsl"
 
 @group(0) @binding(6) var<uniform> camera: Camera;
 @group(0) @binding(7) var<uniform> params: GridParams;
@@ -17,6 +19,14 @@
 @group(0) @binding(4) var lo_normal: texture_2d<f32>;
 @group(0) @binding(5) var lo_position: texture_2d<f32>;
 @group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
+// Every pixel's flag, 1 on an edge of the grid: next frame's edge list (edge_list.wgsl).
+@group(0) @binding(9) var out_flags: texture_storage_2d<rgba8unorm, write>;
+// The edge pixels with their own gathers (edge.enabled): the list (lib/pixel_list.wgsl), each
+// listed pixel's place in it (edge_index.wgsl), and in list space their history (rgb the mean
+// lighting, a the frames; edge_accumulate.wgsl). All empty without edge.enabled.
+@group(0) @binding(10) var edge_list: texture_2d<f32>;
+@group(0) @binding(11) var edge_index: texture_2d<f32>;
+@group(0) @binding(12) var edge_lighting: texture_2d<f32>;
 
 // The grid's lighting at an edge pixel: its on-surface taps, or the nearest plane's sample.
 fn from_grid(s: Surface, taps: Taps) -> vec3<f32> {
@@ -56,8 +66,10 @@ fn upsample_pixel(pixel: vec2<i32>) {
     let s = surface(pixel);
     if !s.geometry {
         textureStore(out_indirect, pixel, vec4<f32>(0.0));
+        textureStore(out_flags, pixel, vec4<f32>(0.0));
         return;
     }
+    var edge = 0.0;
     let taps = grid_taps(pixel, s.x, s.n, lo_normal, lo_position, params, camera.scene_diagonal);
     var value = vec3<f32>(0.0);
     if taps.on_surface == taps.weighted {
@@ -68,9 +80,20 @@ fn upsample_pixel(pixel: vec2<i32>) {
             value += bilinear_weight(o, taps.t) * textureLoad(lighting, q, 0).rgb;
         }
     } else {
-        value = from_grid(s, taps);
+        edge = 1.0;
+        let texel = list_find(edge_list, textureLoad(edge_index, pixel, 0).x, pixel);
+        var own = vec4<f32>(0.0);
+        if texel.x >= 0 {
+            own = textureLoad(edge_lighting, texel, 0);
+        }
+        if own.a >= 4.0 {
+            value = own.rgb;
+        } else {
+            value = from_grid(s, taps);
+        }
     }
     textureStore(out_indirect, pixel, vec4<f32>(value * s.rho, 1.0));
+    textureStore(out_flags, pixel, vec4<f32>(edge));
 }
 
 @compute @workgroup_size(8, 8, 1)

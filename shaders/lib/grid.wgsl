@@ -2,7 +2,7 @@
 // (i, j) * f + f / 2 (f = interp.factor, integer division; interp_gbuffer.wgsl copies it), and a
 // full-resolution position p (continuous, in pixels) has the grid coordinate (p - f / 2) / f.
 // What the passes that go between the two resolutions share (temporal.wgsl reprojects onto the
-// grid, edge_mask.wgsl and upsample.wgsl read it back at full resolution).
+// grid, upsample.wgsl reads it back at full resolution and flags the edges).
 
 #import "denoise.wgsl"
 

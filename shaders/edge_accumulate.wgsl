@@ -1,0 +1,43 @@
+// The history of the grid's edge pixels (pipelines/converge.ron with edge.enabled), one
+// invocation per entry of the edge list, in list space (lib/pixel_list.wgsl): the pixel's own
+// gathers at full resolution this frame (`edge_indirect`) averaged over the frames since the
+// camera last moved (`edge_history`: rgb the mean lighting, a the frames; no reprojection for
+// these few pixels), restarted by a reset, a camera move, or a list whose entry is another pixel
+// than the previous frame's (`previous_list`). upsample.wgsl shows it, times the albedo, once it
+// holds four frames.
+
+#import "lib/gbuffer.wgsl"
+#import "lib/denoise.wgsl"
+#import "lib/frame.wgsl"
+#import "lib/pixel_list.wgsl"
+
+struct EdgeParams {
+    temporal_max_history: i32,
+}
+
+@group(0) @binding(7) var<uniform> frame: Frame;
+@group(0) @binding(8) var<uniform> params: EdgeParams;
+@group(0) @binding(5) var edge_indirect: texture_2d<f32>;
+@group(0) @binding(6) var edge_history: texture_2d<f32>;
+@group(0) @binding(9) var previous_list: texture_2d<f32>;
+@group(0) @binding(10) var out_edge: texture_storage_2d<rgba32float, write>;
+
+fn accumulate(e: ListEntry) {
+    let s = surface(e.pixel);
+    let now = demodulate(textureLoad(edge_indirect, e.texel, 0).rgb, s.rho);
+    let prev = textureLoad(edge_history, e.texel, 0);
+    let same_pixel = list_holds(previous_list, e.texel)
+        && all(vec2<i32>(textureLoad(previous_list, e.texel, 0).xy) == e.pixel);
+    let keep = frame.index > 0u && frame.moved == 0u && same_pixel
+        && all(abs(prev) < vec4<f32>(3.0e38));
+    let length = select(0.0, prev.a, keep);
+    let n = min(length + 1.0, f32(max(params.temporal_max_history, 1)));
+    let mean = select(now, mix(prev.rgb, now, 1.0 / n), keep);
+    textureStore(out_edge, e.texel, vec4<f32>(mean, n));
+}
+
+@compute @workgroup_size(64, 1, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let e = list_entry(id);
+    if e.valid { accumulate(e); }
+}

@@ -1,0 +1,64 @@
+// The grid's edge pixels as a list (pipelines/converge.ron, edge.enabled; lib/pixel_list.wgsl
+// says how it is laid out): the pixels upsample.wgsl found on an edge of the grid in the
+// previous frame (`edge_flags`, its second output), so that the gathers, the shadow rays and the
+// accumulation at full resolution run once per edge pixel (about 1% of the frame) rather than
+// once per pixel. The previous frame's, because the edges are known once the frame has been
+// upsampled; a camera move restarts the edges' histories anyway, and the frame after it lists
+// the new edges.
+//
+// One workgroup, in raster order: each invocation counts the flags of its run of consecutive
+// pixels, a prefix sum over the runs gives each its first entry, and each writes its pixels
+// from there. The order is part of the contract: edge_accumulate.wgsl keeps an entry's history
+// when the entry holds the same pixel as in the previous frame, so a list must come out the
+// same from the same flags (appending through an atomic counter would not, on every GPU).
+// Pixels beyond the list's room are left out (texel 0's y counts them); they keep the grid's
+// value. (A list over several workgroups would need a storage buffer.)
+
+#import "lib/pixel_list.wgsl"
+
+@group(0) @binding(0) var edge_flags: texture_2d<f32>;
+@group(0) @binding(1) var out_list: texture_storage_2d<rgba32float, write>;
+
+const LANES: u32 = 256u;
+
+var<workgroup> first_entry: array<u32, LANES>;
+
+fn flagged(p: u32, width: u32) -> bool {
+    return textureLoad(edge_flags, vec2<u32>(p % width, p / width), 0).x > 0.5;
+}
+
+@compute @workgroup_size(256, 1, 1)
+fn main(@builtin(local_invocation_index) lane: u32) {
+    let size = textureDimensions(edge_flags);
+    let list = textureDimensions(out_list);
+    // Texel 0 is the count.
+    let room = list.x * list.y - 1u;
+    let pixels = size.x * size.y;
+    let run = (pixels + LANES - 1u) / LANES;
+    let start = min(lane * run, pixels);
+    let end = min(start + run, pixels);
+    var count = 0u;
+    for (var p = start; p < end; p++) {
+        count += u32(flagged(p, size.x));
+    }
+    first_entry[lane] = count;
+    workgroupBarrier();
+    if lane == 0u {
+        var sum = 0u;
+        for (var l = 0u; l < LANES; l++) {
+            let c = first_entry[l];
+            first_entry[l] = sum;
+            sum += c;
+        }
+        let listed = min(sum, room);
+        textureStore(out_list, vec2<i32>(0), vec4<f32>(f32(listed), f32(sum - listed), 0.0, 0.0));
+    }
+    workgroupBarrier();
+    var k = first_entry[lane];
+    for (var p = start; p < end && k < room; p++) {
+        if flagged(p, size.x) {
+            textureStore(out_list, list_texel(k + 1u, list.x), vec4<f32>(f32(p % size.x), f32(p / size.x), 0.0, 1.0));
+            k++;
+        }
+    }
+}

@@ -90,6 +90,37 @@ pub enum SceneError {
         reason: String,
     },
 
+    /// An entry of a scene file's `objects` list that parses but is unusable (a zero or
+    /// non-finite scale, a duplicate name, a mesh that cannot be loaded, ...); `line:col` is
+    /// where the entry starts.
+    #[error("{}:{line}:{col}: objects[{index}] ({name:?}): {reason}", path.display())]
+    InvalidObject {
+        path: PathBuf,
+        line: usize,
+        col: usize,
+        index: usize,
+        name: String,
+        reason: String,
+    },
+
+    /// A scene file with neither `mesh:` nor any `objects:`.
+    #[error(
+        "{}: the scene has no geometry: give it a `mesh: \"file.obj\"`, a list \
+         `objects: [(name: .., mesh: ..), ..]`, or both",
+        path.display()
+    )]
+    NoGeometry { path: PathBuf },
+
+    /// The objects' meshes, placed, do not fit one 32-bit index buffer, or a placed position
+    /// overflows f32.
+    #[error("{}: objects[{index}] ({name:?}): {reason}", path.display())]
+    WorldMesh {
+        path: PathBuf,
+        index: usize,
+        name: String,
+        reason: String,
+    },
+
     /// A scene file that parses but describes something unusable (a degenerate camera, a zero
     /// light direction, ...).
     #[error("{}: {reason}", path.display())]

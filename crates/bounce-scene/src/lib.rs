@@ -1,4 +1,5 @@
-//! Everything about the scene on the CPU: meshes, materials, textures, camera, lights, bounds and
+//! Everything about the scene on the CPU: meshes, the objects that place them (with their
+//! animations), materials, textures, camera, lights, bounds and
 //! the light-space math the renderer needs. This crate never sees wgpu: it hands the GPU crate
 //! plain arrays and matrices.
 //!
@@ -17,7 +18,9 @@ mod light;
 mod material;
 mod mesh;
 mod obj;
+mod object;
 mod orbit;
+mod ron_spans;
 mod scene;
 mod scene_file;
 pub mod stage;
@@ -34,6 +37,8 @@ pub use light::{
 pub use material::Material;
 pub use mesh::{Draw, LoadStats, Mesh};
 pub use obj::{LoadedObj, load_obj};
+pub use object::file::{AnimationFile, KeyframeFile, ObjectFile, ScaleFile, TransformFile};
+pub use object::{Animation, Keyframe, Object, SceneMesh, Transform, WorldGeometry};
 pub use orbit::Orbit;
 pub use scene::{FEATURE_VOCABULARY, LightInstance, Scene};
 pub use scene_file::SceneFile;

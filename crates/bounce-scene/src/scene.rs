@@ -1,5 +1,7 @@
-//! A loaded scene: mesh, materials, camera and lights, from a scene file or a bare OBJ.
+//! A loaded scene: meshes placed as objects, materials, camera and lights, from a scene file or
+//! a bare OBJ.
 
+use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::bounds::Bounds;
@@ -9,6 +11,7 @@ use crate::light::{DirectionalLight, Light, LightKind, assign_light_names, defau
 use crate::material::Material;
 use crate::mesh::{LoadStats, Mesh};
 use crate::obj::load_obj;
+use crate::object::{Object, Objects, SceneMesh, Transform, WorldGeometry, bake, load_objects};
 use crate::scene_file::SceneFile;
 use crate::stage::{Staging, stage};
 
@@ -25,11 +28,19 @@ const BARE_OBJ_FOV_DEGREES: f32 = 39.3;
 
 #[derive(Clone, Debug)]
 pub struct Scene {
+    /// Every object's triangles in world space, placed as at time 0: what the renderer, the
+    /// reference renderer and the BVH draw today ([`Scene::world_geometry_at`] bakes it).
     pub mesh: Mesh,
+    /// Every mesh file's materials, one list; `mesh`'s draws index it.
     pub materials: Vec<Material>,
     pub stats: LoadStats,
-    /// `None` when the mesh has no triangles.
+    /// Of `mesh` (the placed objects); `None` when it has no triangles.
     pub bounds: Option<Bounds>,
+    /// The mesh files, each loaded once however many objects draw it, in their own space.
+    pub meshes: Vec<SceneMesh>,
+    /// Names unique. A scene file's `mesh:` (and a bare OBJ) is the object named `mesh`, with the
+    /// identity transform.
+    pub objects: Vec<Object>,
     pub camera: Camera,
     /// Directions are unit length; every light has a unique name (given or assigned on load).
     /// Empty is fine: a scene with no light renders black (plus nothing indirect).
@@ -68,15 +79,8 @@ impl Scene {
         let staged = stage(&mut obj, staging);
         let mut lights = vec![Light::Directional(staged.light)];
         assign_light_names(&mut lights)?;
-        Ok(Scene {
-            camera: staged.camera,
-            lights,
-            mesh: obj.mesh,
-            materials: obj.materials,
-            stats: obj.stats,
-            bounds: obj.bounds,
-            source: path.to_path_buf(),
-        })
+        let objects = Objects::single(path.to_path_buf(), obj);
+        Self::assemble(path, objects, Some(staged.camera), lights)
     }
 
     /// Whether [`Scene::load`] reads `path` as a bare mesh (an `.obj`, in any case).
@@ -94,19 +98,85 @@ impl Scene {
             ..DirectionalLight::default_light()
         })];
         assign_light_names(&mut lights)?;
-        Ok(Scene {
-            camera: Camera::framing(obj.bounds.as_ref(), BARE_OBJ_FOV_DEGREES),
+        let objects = Objects::single(path.to_path_buf(), obj);
+        Self::assemble(path, objects, None, lights)
+    }
+
+    /// The scene with its world mesh baked at time 0, and `camera` or, without one, a camera
+    /// framing that mesh (so the framing sees the objects where they are placed).
+    fn assemble(
+        source: &Path,
+        objects: Objects,
+        camera: Option<Camera>,
+        lights: Vec<Light>,
+    ) -> Result<Scene, SceneError> {
+        let Objects {
+            meshes,
+            materials,
+            objects,
+        } = objects;
+        let framed = camera.is_none();
+        let mut scene = Scene {
+            mesh: Mesh::default(),
+            materials,
+            stats: LoadStats::default(),
+            bounds: None,
+            meshes,
+            objects,
+            camera: camera.unwrap_or_else(|| Camera::framing(None, BARE_OBJ_FOV_DEGREES)),
             lights,
-            mesh: obj.mesh,
-            materials: obj.materials,
-            stats: obj.stats,
-            bounds: obj.bounds,
-            source: path.to_path_buf(),
+            source: source.to_path_buf(),
+        };
+        let world = scene.world_geometry_at(0.0)?;
+        if framed {
+            scene.camera = Camera::framing(world.bounds.as_ref(), BARE_OBJ_FOV_DEGREES);
+        }
+        scene.mesh = world.mesh;
+        scene.stats = world.stats;
+        scene.bounds = world.bounds;
+        Ok(scene)
+    }
+
+    /// Every object's world transform at `t` seconds (its animation applied), in object order.
+    /// Deterministic, and finite for every `t` (a non-finite `t` is read as 0).
+    pub fn object_transforms_at(&self, t: f32) -> Vec<Transform> {
+        self.objects.iter().map(|o| o.transform_at(t)).collect()
+    }
+
+    /// The objects' meshes placed by their transforms at `t` seconds and concatenated into one
+    /// world-space mesh, with its bounds: what [`Scene::mesh`] and [`Scene::bounds`] hold for
+    /// `t = 0`. Normals go through the inverse transpose, so they stay perpendicular to their
+    /// surfaces under non-uniform scale; each object keeps its mesh's materials.
+    ///
+    /// This is the stand-in for per-object transforms on the GPU (a later step of issue 15):
+    /// every object is baked into one vertex buffer, so moving one means baking and uploading
+    /// the whole world again.
+    pub fn world_geometry_at(&self, t: f32) -> Result<WorldGeometry, SceneError> {
+        bake(&self.meshes, &self.objects, &self.object_transforms_at(t)).map_err(|e| {
+            SceneError::WorldMesh {
+                path: self.source.clone(),
+                index: e.object,
+                name: self
+                    .objects
+                    .get(e.object)
+                    .map_or_else(String::new, |o| o.name.clone()),
+                reason: e.reason,
+            }
         })
     }
 
+    /// The object named `name`, if there is one.
+    pub fn object(&self, name: &str) -> Option<&Object> {
+        self.objects.iter().find(|o| o.name == name)
+    }
+
     fn load_scene_file(path: &Path) -> Result<Scene, SceneError> {
-        let file = SceneFile::read(path)?;
+        // The text is kept, not only parsed: errors in objects are reported at their line.
+        let text = fs::read_to_string(path).map_err(|error| SceneError::Io {
+            path: path.to_path_buf(),
+            error,
+        })?;
+        let file = SceneFile::parse(&text, path)?;
         let invalid = |e: SceneError| SceneError::InvalidScene {
             path: path.to_path_buf(),
             reason: e.to_string(),
@@ -129,20 +199,8 @@ impl Scene {
         // Names are checked against each other, so after every light is known to be valid.
         assign_light_names(&mut lights).map_err(invalid)?;
 
-        let mesh_path = path.parent().unwrap_or(Path::new("")).join(&file.mesh);
-        let obj = load_obj(&mesh_path)?;
-        let camera = file
-            .camera
-            .unwrap_or_else(|| Camera::framing(obj.bounds.as_ref(), BARE_OBJ_FOV_DEGREES));
-        Ok(Scene {
-            mesh: obj.mesh,
-            materials: obj.materials,
-            stats: obj.stats,
-            bounds: obj.bounds,
-            camera,
-            lights,
-            source: path.to_path_buf(),
-        })
+        let objects = load_objects(path, &text, file.mesh.as_deref(), &file.objects)?;
+        Self::assemble(path, objects, file.camera, lights)
     }
 
     /// The names (from [`FEATURE_VOCABULARY`], in its order) of what this scene has, so the

@@ -14,7 +14,9 @@
 //!     ],
 //! )
 //! ```
-//! `camera` may be left out (the mesh is then framed, as for a bare OBJ), `up` defaults to +Y,
+//! Instead of (or besides) `mesh`, a scene may place meshes as `objects`, each with a name, a
+//! transform and optionally an animation; see `object/file.rs` for that syntax.
+//! `camera` may be left out (the geometry is then framed, as for a bare OBJ), `up` defaults to +Y,
 //! `lights` to none (an empty list is a scene without light), a light's `name` to its kind and
 //! index within its kind (`spot0`; see `assign_light_names`) and its `indirect` to `true`.
 //! Unknown fields are errors, so a typo does not silently fall back to a default.
@@ -28,12 +30,19 @@ use serde::{Deserialize, Serialize};
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::light::Light;
+use crate::object::file::ObjectFile;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename = "Scene", deny_unknown_fields)]
 pub struct SceneFile {
-    /// Relative paths are relative to the scene file's folder.
-    pub mesh: PathBuf,
+    /// Relative paths are relative to the scene file's folder. Becomes an object named `mesh`
+    /// with no transform; a scene needs this, `objects`, or both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<PathBuf>,
+    /// Placed meshes, each with a name, a transform and optionally an animation (the syntax is
+    /// in `object/file.rs` and in the README).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub objects: Vec<ObjectFile>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camera: Option<Camera>,
     #[serde(default)]
@@ -93,7 +102,7 @@ mod tests {
     #[test]
     fn reads_the_documented_shape() {
         let file = SceneFile::parse(TEXT, Path::new("s.ron")).unwrap();
-        assert_eq!(file.mesh, PathBuf::from("box.obj"));
+        assert_eq!(file.mesh, Some(PathBuf::from("box.obj")));
         let camera = file.camera.unwrap();
         assert_eq!(camera.up, Vec3::Y, "up defaults to +Y");
         assert_eq!(
@@ -115,7 +124,8 @@ mod tests {
     #[test]
     fn round_trips() {
         let file = SceneFile {
-            mesh: "m.obj".into(),
+            mesh: Some("m.obj".into()),
+            objects: Vec::new(),
             camera: None,
             lights: vec![Light::Directional(DirectionalLight::default_light())],
         };
@@ -142,7 +152,8 @@ mod tests {
             indirect: false,
         };
         let file = SceneFile {
-            mesh: "m.obj".into(),
+            mesh: Some("m.obj".into()),
+            objects: Vec::new(),
             camera: None,
             lights: vec![
                 Light::Spot(spot),

@@ -333,6 +333,18 @@ const SCENE_TOKENS: &[&str] = &[
     "camera: (position: (0, 1e38, 0), target: (0, -1e38, 0), fov_y_degrees: 40)",
     "up: (0, 0, 0)",
     "up: (0, 1, 0)",
+    "objects",
+    "name",
+    "transform",
+    "translation",
+    "rotation_degrees",
+    "scale",
+    "animation",
+    "objects: [(name: \"a\", mesh: \"../cornell_box_open.obj\")]",
+    "(name: \"b\", mesh: \"../cornell_box.obj\", transform: (scale: (1e-6, -1, 1e6)))",
+    "transform: (translation: (1e12, 0, -1e12), rotation_degrees: (1e38, 0, 0))",
+    "animation: Spin(axis: (0, 1e-45, 0), degrees_per_second: 1e38)",
+    "animation: Keyframes(loop: true, keys: [(time: 0), (time: 1e-45, scale: 1e-6)])",
     "é",
     "\u{0}",
 ];
@@ -357,12 +369,12 @@ fn check_scene(bytes: &[u8], file: &str) -> Result<(), TestCaseError> {
     // it, and its material library or texture along with it).
     let mut culprits = vec![name.clone()];
     match SceneFile::parse(&text, &path) {
-        Ok(parsed) => culprits.push(
-            path.parent()
-                .unwrap()
-                .join(&parsed.mesh)
-                .display()
-                .to_string(),
+        // A scene without `mesh:` (only `objects:`, or neither) names no mesh of its own: its
+        // errors name the scene file.
+        Ok(parsed) => culprits.extend(
+            parsed
+                .mesh
+                .map(|mesh| path.parent().unwrap().join(mesh).display().to_string()),
         ),
         Err(e) => {
             let message = e.to_string();

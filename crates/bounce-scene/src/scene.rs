@@ -10,7 +10,7 @@ use crate::error::SceneError;
 use crate::light::{DirectionalLight, Light, LightKind, assign_light_names, default_light_names};
 use crate::material::Material;
 use crate::mesh::{LoadStats, Mesh};
-use crate::obj::load_obj;
+use crate::obj::{LoadedObj, load_obj};
 use crate::object::{Object, Objects, SceneMesh, Transform, WorldGeometry, bake, load_objects};
 use crate::scene_file::SceneFile;
 use crate::stage::{Staging, stage};
@@ -100,6 +100,34 @@ impl Scene {
         assign_light_names(&mut lights)?;
         let objects = Objects::single(path.to_path_buf(), obj);
         Self::assemble(path, objects, None, lights)
+    }
+
+    /// A scene of one mesh built in code (tests, generators): the object `mesh`, untransformed,
+    /// with the bounds of its triangles. `source` names it in errors.
+    pub fn from_mesh(
+        source: PathBuf,
+        mesh: Mesh,
+        materials: Vec<Material>,
+        camera: Camera,
+        lights: Vec<Light>,
+    ) -> Result<Scene, SceneError> {
+        let bounds = Bounds::from_points(
+            mesh.indices
+                .iter()
+                .filter_map(|&i| mesh.positions.get(i as usize))
+                .map(|&p| glam::Vec3::from(p)),
+        );
+        let obj = LoadedObj {
+            stats: LoadStats {
+                triangles: mesh.triangle_count(),
+                ..LoadStats::default()
+            },
+            mesh,
+            materials,
+            bounds,
+        };
+        let objects = Objects::single(source.clone(), obj);
+        Self::assemble(&source, objects, Some(camera), lights)
     }
 
     /// The scene with its world mesh baked at time 0, and `camera` or, without one, a camera

@@ -5,7 +5,7 @@ use super::{read, repo};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::GpuOptions;
 use bounce_scene::glam::Vec3;
-use bounce_scene::{Bounds, Camera, Draw, Light, LoadStats, Material, Mesh, Scene};
+use bounce_scene::{Bounds, Camera, Draw, Light, Material, Mesh, Scene};
 
 /// The receiver's albedo: 1, so its indirect radiance times pi is the irradiance it gets.
 pub const RECEIVER_ALBEDO: f32 = 1.0;
@@ -49,27 +49,29 @@ pub fn floor_and_receiver(
         albedo: [rho; 3],
         albedo_texture: None,
     };
-    Scene {
+    let mut scene = Scene::from_mesh(
+        repo(source),
         mesh,
-        materials: vec![
+        vec![
             material("floor", floor_albedo),
             material("receiver", RECEIVER_ALBEDO),
         ],
-        stats: LoadStats::default(),
-        bounds: Some(Bounds::new(
-            Vec3::new(-half_side, 0.0, -half_side),
-            Vec3::new(half_side, height, half_side),
-        )),
         // From below the receiver and to the side, looking up at its downward face.
-        camera: Camera {
+        Camera {
             position: Vec3::new(camera_x, 0.3 * height, 0.0),
             target: Vec3::new(0.0, height, 0.0),
             up: Vec3::Y,
             fov_y_degrees: 2.0,
         },
-        lights: vec![light],
-        source: repo(source),
-    }
+        vec![light],
+    )
+    .expect("two squares make a scene");
+    // The light is fitted to the whole floor and the receiver's height, whatever their sizes.
+    scene.bounds = Some(Bounds::new(
+        Vec3::new(-half_side, 0.0, -half_side),
+        Vec3::new(half_side, height, half_side),
+    ));
+    scene
 }
 
 fn quad(positions: &mut Vec<[f32; 3]>, normals: &mut Vec<[f32; 3]>, y: f32, half: f32, n: f32) {

@@ -120,7 +120,7 @@ fn along_closed_path(points: &[Vec3], phase: f64) -> Vec3 {
         })
         .collect();
     let total: f64 = lengths.iter().sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return first;
     }
     let mut remaining = phase * total;

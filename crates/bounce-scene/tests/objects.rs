@@ -391,3 +391,47 @@ fn animations_move_objects_through_the_scene() {
     // Deterministic.
     assert_eq!(scene.world_geometry_at(0.5).unwrap().mesh, later.mesh);
 }
+
+#[test]
+fn the_cubes_scene_places_one_mesh_24_times() {
+    let scene = Scene::load(&assets().join("scenes/cornell_box_cubes.ron")).unwrap();
+    assert_eq!(scene.meshes.len(), 2, "the box and one cube file");
+    assert_eq!(scene.objects.len(), 25);
+    let cube = &scene.meshes[1].mesh;
+    assert_eq!(cube.triangle_count(), 12);
+    assert_eq!(
+        scene.mesh.triangle_count(),
+        scene.meshes[0].mesh.triangle_count() + 24 * 12
+    );
+    assert!(scene.objects[1..].iter().all(|o| o.mesh == 1));
+    // Every cube hangs inside the box, above the blocks (the tall one is 330 mm).
+    let box_bounds = scene.meshes[0].bounds.unwrap();
+    let placed = scene.world_geometry_at(0.0).unwrap();
+    let cubes = &placed.mesh.positions[scene.meshes[0].mesh.vertex_count()..];
+    for p in cubes {
+        let p = Vec3::from(*p);
+        assert!(p.y > 340.0 && p.y < box_bounds.max.y, "{p}");
+        assert!(p.x > box_bounds.min.x && p.x < box_bounds.max.x, "{p}");
+        assert!(p.z > box_bounds.min.z && p.z < box_bounds.max.z, "{p}");
+    }
+}
+
+#[test]
+fn a_scene_built_in_code_is_its_mesh_as_one_object() {
+    let dir = write_files("code", &[("q.obj", QUAD)]);
+    let obj = load_obj(&dir.join("q.obj")).unwrap();
+    let camera = Camera::framing(obj.bounds.as_ref(), 40.0);
+    let scene = Scene::from_mesh(
+        dir.join("code"),
+        obj.mesh.clone(),
+        obj.materials.clone(),
+        camera,
+        Vec::new(),
+    )
+    .unwrap();
+    assert_eq!(scene.mesh, obj.mesh);
+    assert_eq!(scene.bounds, obj.bounds);
+    assert_eq!(scene.camera, camera);
+    assert_eq!(scene.objects.len(), 1);
+    assert_eq!(scene.stats.triangles, 2);
+}

@@ -192,6 +192,65 @@ mod tests {
     }
 
     #[test]
+    fn objects_round_trip_in_every_form() {
+        use crate::object::file::{AnimationFile, KeyframeFile, ScaleFile, TransformFile};
+        let object = |name: &str, scale, animation| ObjectFile {
+            name: name.into(),
+            mesh: "m.obj".into(),
+            transform: TransformFile {
+                translation: Vec3::new(1.0, 2.0, 3.0),
+                rotation_degrees: Vec3::new(0.0, 90.0, 0.0),
+                scale,
+            },
+            animation,
+        };
+        let file = SceneFile {
+            mesh: None,
+            objects: vec![
+                object("a", ScaleFile::Uniform(2.0), None),
+                object(
+                    "b",
+                    ScaleFile::PerAxis(Vec3::new(1.0, 2.0, 3.0)),
+                    Some(AnimationFile::Spin {
+                        axis: Vec3::Y,
+                        degrees_per_second: 45.0,
+                    }),
+                ),
+                object(
+                    "c",
+                    ScaleFile::Uniform(1.0),
+                    Some(AnimationFile::Keyframes {
+                        looping: true,
+                        keys: vec![KeyframeFile {
+                            time: 0.5,
+                            translation: Vec3::X,
+                            rotation_degrees: Vec3::ZERO,
+                            scale: ScaleFile::Uniform(3.0),
+                        }],
+                    }),
+                ),
+                object(
+                    "d",
+                    ScaleFile::Uniform(1.0),
+                    Some(AnimationFile::Path {
+                        points: vec![Vec3::ZERO, Vec3::X],
+                        seconds_per_loop: 2.0,
+                    }),
+                ),
+            ],
+            camera: None,
+            lights: Vec::new(),
+        };
+        let text = file.to_ron().unwrap();
+        assert!(
+            text.contains("loop: true") && text.contains("Spin("),
+            "{text}"
+        );
+        assert!(!text.contains("mesh: None"), "{text}");
+        assert_eq!(SceneFile::parse(&text, Path::new("s.ron")).unwrap(), file);
+    }
+
+    #[test]
     fn errors_carry_file_line_and_column() {
         let text = "Scene(\n    mesh: \"a.obj\",\n    lihgts: [],\n)";
         let err = SceneFile::parse(text, Path::new("dir/s.ron")).unwrap_err();

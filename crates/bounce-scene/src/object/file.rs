@@ -66,12 +66,76 @@ pub struct TransformFile {
     pub scale: ScaleFile,
 }
 
-/// `scale: 2.0` or `scale: (1.0, 2.0, 1.0)`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+/// `scale: 2.0` or `scale: (1.0, 2.0, 1.0)`. Read and written by hand rather than as an
+/// untagged enum: serde's untagged error says only that no variant matched, and a `Vec3` would
+/// be written as `Vec3(..)`, which the untagged form does not read back.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ScaleFile {
     Uniform(f32),
     PerAxis(Vec3),
+}
+
+impl Serialize for ScaleFile {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeTuple;
+        match self {
+            ScaleFile::Uniform(s) => serializer.serialize_f32(*s),
+            ScaleFile::PerAxis(v) => {
+                let mut tuple = serializer.serialize_tuple(3)?;
+                for c in v.to_array() {
+                    tuple.serialize_element(&c)?;
+                }
+                tuple.end()
+            }
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ScaleFile {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(ScaleVisitor)
+    }
+}
+
+struct ScaleVisitor;
+
+impl<'de> serde::de::Visitor<'de> for ScaleVisitor {
+    type Value = ScaleFile;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a scale: one number, or three as (x, y, z)")
+    }
+
+    // The casts are what RON's own f32 fields do with these literals (1e39 becomes inf, which
+    // the transform's check then refuses by name).
+    fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<ScaleFile, E> {
+        Ok(ScaleFile::Uniform(v as f32))
+    }
+
+    fn visit_f32<E: serde::de::Error>(self, v: f32) -> Result<ScaleFile, E> {
+        Ok(ScaleFile::Uniform(v))
+    }
+
+    fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<ScaleFile, E> {
+        Ok(ScaleFile::Uniform(v as f32))
+    }
+
+    fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<ScaleFile, E> {
+        Ok(ScaleFile::Uniform(v as f32))
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<ScaleFile, A::Error> {
+        let mut axes = [0.0f32; 3];
+        for (i, axis) in axes.iter_mut().enumerate() {
+            *axis = seq
+                .next_element()?
+                .ok_or_else(|| serde::de::Error::invalid_length(i, &self))?;
+        }
+        if seq.next_element::<f32>()?.is_some() {
+            return Err(serde::de::Error::invalid_length(4, &self));
+        }
+        Ok(ScaleFile::PerAxis(Vec3::from(axes)))
+    }
 }
 
 impl Default for ScaleFile {
@@ -313,5 +377,30 @@ mod tests {
             ..TransformFile::default()
         };
         assert!(mirror.validate().unwrap().mirrors());
+    }
+
+    #[test]
+    fn a_scale_is_one_number_or_three() {
+        let read = |text: &str| ron::from_str::<TransformFile>(text);
+        assert_eq!(read("(scale: 2)").unwrap().scale, ScaleFile::Uniform(2.0));
+        assert_eq!(
+            read("(scale: -0.5)").unwrap().scale,
+            ScaleFile::Uniform(-0.5)
+        );
+        assert_eq!(
+            read("(scale: (1, 2.5, 3))").unwrap().scale,
+            ScaleFile::PerAxis(Vec3::new(1.0, 2.5, 3.0))
+        );
+        for bad in [
+            "(scale: (1, 2))",
+            "(scale: (1, 2, 3, 4))",
+            "(scale: \"big\")",
+        ] {
+            let err = read(bad).unwrap_err().to_string();
+            assert!(
+                err.contains("a scale: one number, or three"),
+                "{bad}: {err}"
+            );
+        }
     }
 }

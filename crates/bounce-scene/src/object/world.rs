@@ -73,11 +73,14 @@ pub fn bake(
         let object_bounds = if transform.is_identity() {
             source.bounds
         } else {
+            // The loader's indices are in range; a mesh built in code may not be, and an index
+            // past the end is skipped here as the loader's own bounds would not count it.
             Bounds::from_points(
                 placed
                     .indices
                     .iter()
-                    .map(|&i| Vec3::from(placed.positions[i as usize])),
+                    .filter_map(|&i| placed.positions.get(i as usize))
+                    .map(|&p| Vec3::from(p)),
             )
         };
         bounds = match (bounds, object_bounds) {
@@ -166,4 +169,119 @@ fn add_stats(total: &mut LoadStats, one: &LoadStats) {
     total.uvs_repaired += one.uvs_repaired;
     total.missing_materials |= one.missing_materials;
     total.albedo_clamped += one.albedo_clamped;
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{EulerRot, Quat};
+    use proptest::prelude::*;
+
+    use super::*;
+
+    /// One triangle with its geometric normal at every vertex, as the loader writes them.
+    fn triangle(corners: [Vec3; 3]) -> Mesh {
+        let n = (corners[1] - corners[0])
+            .cross(corners[2] - corners[0])
+            .normalize()
+            .to_array();
+        Mesh {
+            positions: corners.map(|c| c.to_array()).to_vec(),
+            normals: vec![n; 3],
+            uvs: vec![[0.0, 0.0]; 3],
+            indices: vec![0, 1, 2],
+            draws: vec![Draw {
+                first_index: 0,
+                index_count: 3,
+                material: 0,
+            }],
+        }
+    }
+
+    fn scene_mesh(mesh: Mesh) -> SceneMesh {
+        SceneMesh {
+            path: "t.obj".into(),
+            bounds: Bounds::from_points(mesh.positions.iter().map(|&p| Vec3::from(p))),
+            mesh,
+            first_material: 2,
+            material_count: 1,
+            stats: LoadStats::default(),
+        }
+    }
+
+    fn object(mesh: usize) -> Object {
+        Object {
+            name: format!("o{mesh}"),
+            mesh,
+            transform: Transform::IDENTITY,
+            animation: None,
+        }
+    }
+
+    fn axis_scale() -> impl Strategy<Value = f32> {
+        // Either sign, 1e-2 to 1e2 in magnitude.
+        (any::<bool>(), -2f32..2.0).prop_map(|(negative, e)| {
+            let s = 10f32.powf(e);
+            if negative { -s } else { s }
+        })
+    }
+
+    proptest! {
+        /// Under any rotation and any per-axis scale (mirrors included) the placed normal is
+        /// unit, perpendicular to the placed triangle and on its front side.
+        #[test]
+        fn placed_normals_are_the_placed_triangles_normals(
+            corners in prop::array::uniform3((-10f32..10.0, -10f32..10.0, -10f32..10.0)),
+            angles in (-3.2f32..3.2, -3.2f32..3.2, -3.2f32..3.2),
+            scale in (axis_scale(), axis_scale(), axis_scale()),
+            translation in (-1e3f32..1e3, -1e3f32..1e3, -1e3f32..1e3),
+        ) {
+            let corners = corners.map(|(x, y, z)| Vec3::new(x, y, z));
+            let area = (corners[1] - corners[0]).cross(corners[2] - corners[0]).length();
+            prop_assume!(area > 1.0);
+            let transform = Transform {
+                translation: Vec3::new(translation.0, translation.1, translation.2),
+                rotation: Quat::from_euler(EulerRot::ZYX, angles.0, angles.1, angles.2),
+                scale: Vec3::new(scale.0, scale.1, scale.2),
+            };
+            let world = bake(&[scene_mesh(triangle(corners))], &[object(0)], &[transform])
+                .map_err(|e| TestCaseError::fail(e.reason))?;
+            let p = |k: usize| Vec3::from(world.mesh.positions[world.mesh.indices[k] as usize]);
+            let (a, b, c) = (p(0), p(1), p(2));
+            let geometric = (b - a).cross(c - a).normalize();
+            prop_assume!(geometric.is_finite());
+            for n in &world.mesh.normals {
+                let n = Vec3::from(*n);
+                prop_assert!((n.length() - 1.0).abs() < 1e-4);
+                prop_assert!(n.dot(geometric) > 0.999, "{} vs {}", n, geometric);
+            }
+            prop_assert_eq!(world.mesh.draws[0].material, 2, "offset into the scene's list");
+        }
+    }
+
+    #[test]
+    fn instances_are_concatenated_with_offset_indices() {
+        let meshes = [scene_mesh(triangle([Vec3::ZERO, Vec3::X, Vec3::Y]))];
+        let moved = Transform {
+            translation: Vec3::new(0.0, 0.0, 5.0),
+            ..Transform::IDENTITY
+        };
+        let world = bake(
+            &meshes,
+            &[object(0), object(0)],
+            &[Transform::IDENTITY, moved],
+        )
+        .unwrap();
+        assert_eq!(world.mesh.indices, [0, 1, 2, 3, 4, 5]);
+        assert_eq!(world.mesh.draws.len(), 2);
+        assert_eq!(world.mesh.draws[1].first_index, 3);
+        assert_eq!(world.mesh.positions[3], [0.0, 0.0, 5.0]);
+        assert_eq!(world.stats.triangles, 2);
+        let bounds = world.bounds.unwrap();
+        assert_eq!(
+            (bounds.min, bounds.max),
+            (Vec3::ZERO, Vec3::new(1.0, 1.0, 5.0))
+        );
+        // An object naming a mesh that is not there is an error, not a panic.
+        assert_eq!(bake(&meshes, &[object(3)], &[moved]).unwrap_err().object, 0);
+    }
 }

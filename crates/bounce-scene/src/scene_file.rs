@@ -14,7 +14,9 @@
 //!     ],
 //! )
 //! ```
-//! `camera` may be left out (the mesh is then framed, as for a bare OBJ), `up` defaults to +Y,
+//! Instead of (or besides) `mesh`, a scene may place meshes as `objects`, each with a name, a
+//! transform and optionally an animation; see `object/file.rs` for that syntax.
+//! `camera` may be left out (the geometry is then framed, as for a bare OBJ), `up` defaults to +Y,
 //! `lights` to none (an empty list is a scene without light), a light's `name` to its kind and
 //! index within its kind (`spot0`; see `assign_light_names`) and its `indirect` to `true`.
 //! Unknown fields are errors, so a typo does not silently fall back to a default.
@@ -28,12 +30,19 @@ use serde::{Deserialize, Serialize};
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::light::Light;
+use crate::object::file::ObjectFile;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename = "Scene", deny_unknown_fields)]
 pub struct SceneFile {
-    /// Relative paths are relative to the scene file's folder.
-    pub mesh: PathBuf,
+    /// Relative paths are relative to the scene file's folder. Becomes an object named `mesh`
+    /// with no transform; a scene needs this, `objects`, or both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<PathBuf>,
+    /// Placed meshes, each with a name, a transform and optionally an animation (the syntax is
+    /// in `object/file.rs` and in the README).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub objects: Vec<ObjectFile>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camera: Option<Camera>,
     #[serde(default)]
@@ -93,7 +102,7 @@ mod tests {
     #[test]
     fn reads_the_documented_shape() {
         let file = SceneFile::parse(TEXT, Path::new("s.ron")).unwrap();
-        assert_eq!(file.mesh, PathBuf::from("box.obj"));
+        assert_eq!(file.mesh, Some(PathBuf::from("box.obj")));
         let camera = file.camera.unwrap();
         assert_eq!(camera.up, Vec3::Y, "up defaults to +Y");
         assert_eq!(
@@ -115,7 +124,8 @@ mod tests {
     #[test]
     fn round_trips() {
         let file = SceneFile {
-            mesh: "m.obj".into(),
+            mesh: Some("m.obj".into()),
+            objects: Vec::new(),
             camera: None,
             lights: vec![Light::Directional(DirectionalLight::default_light())],
         };
@@ -142,7 +152,8 @@ mod tests {
             indirect: false,
         };
         let file = SceneFile {
-            mesh: "m.obj".into(),
+            mesh: Some("m.obj".into()),
+            objects: Vec::new(),
             camera: None,
             lights: vec![
                 Light::Spot(spot),
@@ -178,6 +189,65 @@ mod tests {
         let missing = text.replace(", inner_angle_degrees: 10", "");
         let err = SceneFile::parse(&missing, Path::new("s.ron")).unwrap_err();
         assert!(err.to_string().contains("inner_angle_degrees"), "{err}");
+    }
+
+    #[test]
+    fn objects_round_trip_in_every_form() {
+        use crate::object::file::{AnimationFile, KeyframeFile, ScaleFile, TransformFile};
+        let object = |name: &str, scale, animation| ObjectFile {
+            name: name.into(),
+            mesh: "m.obj".into(),
+            transform: TransformFile {
+                translation: Vec3::new(1.0, 2.0, 3.0),
+                rotation_degrees: Vec3::new(0.0, 90.0, 0.0),
+                scale,
+            },
+            animation,
+        };
+        let file = SceneFile {
+            mesh: None,
+            objects: vec![
+                object("a", ScaleFile::Uniform(2.0), None),
+                object(
+                    "b",
+                    ScaleFile::PerAxis(Vec3::new(1.0, 2.0, 3.0)),
+                    Some(AnimationFile::Spin {
+                        axis: Vec3::Y,
+                        degrees_per_second: 45.0,
+                    }),
+                ),
+                object(
+                    "c",
+                    ScaleFile::Uniform(1.0),
+                    Some(AnimationFile::Keyframes {
+                        looping: true,
+                        keys: vec![KeyframeFile {
+                            time: 0.5,
+                            translation: Vec3::X,
+                            rotation_degrees: Vec3::ZERO,
+                            scale: ScaleFile::Uniform(3.0),
+                        }],
+                    }),
+                ),
+                object(
+                    "d",
+                    ScaleFile::Uniform(1.0),
+                    Some(AnimationFile::Path {
+                        points: vec![Vec3::ZERO, Vec3::X],
+                        seconds_per_loop: 2.0,
+                    }),
+                ),
+            ],
+            camera: None,
+            lights: Vec::new(),
+        };
+        let text = file.to_ron().unwrap();
+        assert!(
+            text.contains("loop: true") && text.contains("Spin("),
+            "{text}"
+        );
+        assert!(!text.contains("mesh: None"), "{text}");
+        assert_eq!(SceneFile::parse(&text, Path::new("s.ron")).unwrap(), file);
     }
 
     #[test]

@@ -59,6 +59,14 @@ pub struct RenderArgs {
     /// changed.
     #[arg(long)]
     full: bool,
+    /// The scene's time at the first frame, in seconds: where its animated objects stand.
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
+    time: f32,
+    /// Advance the scene's animations by this many seconds per frame (frame i shows time
+    /// `--time + i * S`). Each frame of a moving scene is rendered afresh: its history starts
+    /// again at every frame.
+    #[arg(long, value_name = "S")]
+    time_step: Option<f32>,
     /// Write a JSON record of the frames: the device, and per frame its wall clock, the steps
     /// that ran with their GPU times, and the steps skipped.
     #[arg(long, value_name = "FILE.json")]
@@ -74,6 +82,9 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     if args.orbit_step.is_some_and(|d| !d.is_finite()) {
         bail!("--orbit-step must be a finite number of degrees");
     }
+    if !args.time.is_finite() || args.time_step.is_some_and(|s| !s.is_finite()) {
+        bail!("--time and --time-step must be finite numbers of seconds");
+    }
 
     let scene_path = crate::load::existing(&args.scene);
     let mut scene = crate::scene_args::load_scene(&scene_path, &args.stage)?;
@@ -85,6 +96,13 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         light_irradiance: args.light_irradiance,
     }
     .apply(&mut scene)?;
+    let animated = scene.is_animated();
+    if animated && args.time != 0.0 {
+        scene.place_at(args.time)?;
+    }
+    if !animated && (args.time != 0.0 || args.time_step.is_some()) {
+        eprintln!("the scene has no animation: --time and --time-step change nothing");
+    }
     let pipeline = crate::load::existing(&args.pipeline);
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
         bail!("{}: a pipeline is a .ron file", pipeline.display());
@@ -94,7 +112,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let graph = bounce_graph::load_graph(&pipeline, &bounce::session::scene_lights(&scene))
         .map_err(|e| anyhow::anyhow!("{e}"))?;
     crate::load::params(&graph, &args.sets)?;
-    let session = Session::new(
+    let mut session = Session::new(
         &pipeline,
         scene,
         &GpuOptions {
@@ -110,7 +128,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         params,
         keep_all: false,
     };
-    let renderer = session.renderer(&request)?;
+    let mut renderer = session.renderer(&request)?;
     let frames = match args.frames {
         Some(n) => n,
         None if renderer.has_history() => {
@@ -123,7 +141,14 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         None => 1,
     };
     let mut reports = Vec::with_capacity(frames as usize);
+    // Until objects have transforms of their own on the GPU (issue 15), a moving scene is baked
+    // again and drawn by a renderer of its own each frame.
+    let moving = args.time_step.filter(|s| animated && *s != 0.0);
     for i in 0..frames {
+        if let (Some(step), true) = (moving, i > 0) {
+            session.scene.place_at(args.time + i as f32 * step)?;
+            renderer = session.renderer(&request)?;
+        }
         let camera = match args.orbit_step {
             Some(step) => session.scene.camera.orbited(i as f32 * step),
             None => session.scene.camera,

@@ -1,7 +1,8 @@
 //! `bounce render` writing files: the README's main job produces a picture, and `--out x.exr`
 //! holds the view's linear values (the indirect radiance), finite and not black; the default
 //! accumulates its pipeline's `still_frames` and says so; `--report` records each frame, and
-//! `--orbit-step` moves the camera between them; `bounce compare` measures two EXRs.
+//! `--orbit-step` moves the camera between them and `--time-step` the animated objects; `bounce
+//! compare` measures two EXRs.
 
 use crate::common::scratch;
 use std::process::{Command, Output};
@@ -154,6 +155,57 @@ fn an_orbit_step_moves_the_camera_between_frames() {
     }
 }
 
+/// `--time-step S`: frame i shows the scene at `--time + i S`, so the last of three frames half a
+/// second apart is the scene at one second, exactly as `--time 1` renders it, and not the scene
+/// at rest; a scene without animation says the flags change nothing; a non-finite step is refused.
+fn a_time_step_moves_the_animated_objects_between_frames() {
+    let dir = scratch("time");
+    let scene = ["--scene", "assets/scenes/cornell_box_cubes.ron"];
+    let with = |extra: &[&str], name: &str| {
+        let out = dir.join(name);
+        let args: Vec<&str> = scene.iter().chain(extra).copied().collect();
+        (render(&args, &out), out)
+    };
+    let (o, stepped) = with(&["--frames", "3", "--time-step", "0.5"], "stepped.exr");
+    if skipped(&o) {
+        return;
+    }
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (o, at_one) = with(&["--frames", "1", "--time", "1"], "at_one.exr");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (o, at_rest) = with(&["--frames", "1"], "at_rest.exr");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = |p: &std::path::Path| std::fs::read(p).expect("the EXR was written");
+    assert_eq!(
+        bytes(&stepped),
+        bytes(&at_one),
+        "frame 2 of steps of 0.5 s is the scene at 1 s"
+    );
+    assert_ne!(
+        bytes(&stepped),
+        bytes(&at_rest),
+        "the spinning cubes moved in a second"
+    );
+
+    let o = render(
+        &["--frames", "2", "--time-step", "0.5"],
+        &dir.join("still.png"),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("the scene has no animation"),
+        "the default scene does not move: {err}"
+    );
+    let o = render(&["--time-step", "NaN"], &dir.join("nan.png"));
+    assert!(!o.status.success(), "a NaN step is refused");
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("--time and --time-step must be finite"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 fn exr(path: &std::path::Path, scale: f32, size: (u32, u32)) {
     let image = image::Rgba32FImage::from_fn(size.0, size.1, |x, y| {
         let v = scale * (1.0 + x as f32 + 2.0 * y as f32);
@@ -197,6 +249,7 @@ tests!(Core: [
 ], Gpu: [
     the_default_render_accumulates_its_still_frames_and_reports_them,
     an_orbit_step_moves_the_camera_between_frames,
+    a_time_step_moves_the_animated_objects_between_frames,
 ], Cpu: [
     compare_measures_the_relative_error_and_refuses_other_sizes,
 ]);

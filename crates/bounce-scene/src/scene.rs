@@ -193,6 +193,21 @@ impl Scene {
         })
     }
 
+    /// Whether any object has an animation: only then does the scene change with time.
+    pub fn is_animated(&self) -> bool {
+        self.objects.iter().any(|o| o.animation.is_some())
+    }
+
+    /// Places the objects as at `t` seconds: [`Scene::mesh`], its bounds and statistics become
+    /// [`Scene::world_geometry_at`]`(t)` (the camera stays where it is).
+    pub fn place_at(&mut self, t: f32) -> Result<(), SceneError> {
+        let world = self.world_geometry_at(t)?;
+        self.mesh = world.mesh;
+        self.stats = world.stats;
+        self.bounds = world.bounds;
+        Ok(())
+    }
+
     /// The object named `name`, if there is one.
     pub fn object(&self, name: &str) -> Option<&Object> {
         self.objects.iter().find(|o| o.name == name)

@@ -12,6 +12,13 @@ trap 'rm -rf "$tmp"' EXIT
 # README: the default render (pipelines/converge.ron, 32 accumulated frames) and the seed's.
 "$bounce" render --out "$out/bounce.png"
 "$bounce" render --pipeline pipelines/rsm.ron --out "$out/seed.png"
+# README: the VPLs' visibility off and on, final and indirect light at +2 EV; the bunny in the box.
+"$bounce" render --out "$out/occlusion_off.png"
+"$bounce" render --set rsm.occlusion=true --out "$out/occlusion_on.png"
+"$bounce" render --view indirect --set display.exposure=2 --out "$out/occlusion_off_indirect.png"
+"$bounce" render --view indirect --set display.exposure=2 --set rsm.occlusion=true \
+    --out "$out/occlusion_on_indirect.png"
+"$bounce" render --scene assets/scenes/cornell_box_bunny.ron --out "$out/cornell_box_bunny.png"
 # docs/converging.md: what the filter and the grid's edges change, indirect light at +2 EV.
 "$bounce" render --size 640x360 --view indirect --set display.exposure=2 --out "$tmp/c-default.png"
 "$bounce" render --size 640x360 --view indirect --set display.exposure=2 \

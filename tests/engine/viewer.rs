@@ -254,6 +254,78 @@ fn toggling_rsm_changes_the_shadowed_floor() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A scripted move (what the Objects panel's position fields, or a drag, do): the bunny lifted
+/// off the floor at frame 2 is somewhere else in the last frame than in a run without the move,
+/// and a script that names no object of the scene is refused before a window opens.
+fn moving_an_object_moves_it_in_the_picture() {
+    let Some((display, _xvfb)) = display(176) else {
+        return;
+    };
+    let dir = temp_dir("objects");
+    let scene = "assets/scenes/cornell_box_bunny.ron";
+    let mut images = Vec::new();
+    let mut rect = None;
+    for script in [None, Some("2:move=bunny:437,150,131")] {
+        let shot = dir.join(format!("objects_{}.png", images.len()));
+        let mut args = vec![
+            "--scene",
+            scene,
+            "--frames",
+            "6",
+            "--screenshot",
+            shot.to_str().expect("utf-8"),
+        ];
+        if let Some(script) = script {
+            args.extend(["--script", script]);
+        }
+        let Some(log) = scripted(&display, &args) else {
+            return;
+        };
+        if script.is_some() {
+            assert!(
+                log.contains("script: frame 2: move=bunny:437,150,131"),
+                "the move ran:\n{log}"
+            );
+        }
+        rect = Some(scene_rect(&log));
+        images.push(image::open(&shot).expect("screenshot").to_rgba8());
+    }
+    let (x0, y0, w, h) = rect.expect("a rect");
+    let mut moved = 0;
+    for y in y0..(y0 + h).min(400) {
+        for x in x0..(x0 + w).min(640) {
+            let (a, b) = (images[0].get_pixel(x, y), images[1].get_pixel(x, y));
+            moved += usize::from((luminance(a) - luminance(b)).abs() > 30.0);
+        }
+    }
+    eprintln!("{moved} scene pixels changed by the move");
+    assert!(
+        moved > 200,
+        "only {moved} pixels changed: the bunny did not move"
+    );
+
+    let out = viewer(
+        &display,
+        &[
+            "--scene",
+            scene,
+            "--frames",
+            "2",
+            "--script",
+            "1:move=nobody:1,2,3",
+        ],
+    )
+    .output()
+    .expect("run bounce view");
+    assert!(!out.status.success(), "an unknown object is refused");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("the scene has no object `nobody` (it has: box, bunny)"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Copies `from` into `to` with its subfolders (`shaders/lib/` holds the imported modules).
 fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).expect("mkdir");
@@ -538,4 +610,5 @@ tests!(Gpu: [
     toggling_rsm_changes_the_shadowed_floor,
     hot_reload_keeps_the_last_good_pipeline_and_swaps_in_a_fixed_one,
     scripted_resize_minimize_and_restore_keep_rendering,
+    moving_an_object_moves_it_in_the_picture,
 ]);

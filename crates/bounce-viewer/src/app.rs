@@ -54,6 +54,17 @@ pub fn run(options: ViewerOptions, scene: Scene) -> Result<()> {
         Some(text) => script::parse(text)?,
         None => Vec::new(),
     };
+    for step in &script {
+        if let script::Action::Move { object, .. } = &step.action
+            && scene.object(object).is_none()
+        {
+            let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
+            bail!(
+                "--script: the scene has no object `{object}` (it has: {})",
+                names.join(", ")
+            );
+        }
+    }
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .context("opening the window system (is DISPLAY or WAYLAND_DISPLAY set?)")?;

@@ -2,6 +2,7 @@
 //! and camera (scene state, not pipeline parameters), plus the internal render scale.
 
 use crate::light_controls::LightEdit;
+use crate::object_controls::ObjectControls;
 use bounce_graph::{Graph, ParamValues};
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Camera, Orbit, Scene};
@@ -19,6 +20,8 @@ pub struct Controls {
     pub selected_light: usize,
     /// The scene renders at this fraction of the area it is shown in.
     pub render_scale: f32,
+    /// The scene's objects and the time their animations stand at.
+    pub objects: ObjectControls,
 }
 
 impl Controls {
@@ -40,6 +43,7 @@ impl Controls {
             lights,
             selected_light: 0,
             render_scale: 0.5,
+            objects: ObjectControls::new(scene),
         }
     }
 

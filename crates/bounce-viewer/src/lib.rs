@@ -1,6 +1,7 @@
 //! The interactive viewer of bounce: a winit window with wgpu and egui.
 //!
 //! - [`controls`]: what the panel and mouse change (parameters, view, light, camera, render scale)
+//! - [`object_controls`]: the scene's objects: pick, move, turn, scale; play or pause animations
 //! - [`panel`]: the control panel, generated from the pipeline's `parameters` and `views`
 //! - [`scene_view`]: renders the scene only when something it depends on changed
 //! - [`app`]: the event loop; `viewer`: the state and one frame; `surface`, `ui`, `paint`: the
@@ -8,12 +9,13 @@
 //!   when the new one parsed, validated, compiled and rendered; `scripted`: the scripted mode
 //! - [`watch`]: debounced file watching for hot reload
 //! - [`screenshot`]: the whole window to PNG (scripted mode)
-//! - [`script`]: the scripted mode's window steps (resize, minimise, restore)
+//! - [`script`]: the scripted mode's steps (resize, minimise, restore; move an object, play)
 
 pub mod app;
 pub mod controls;
 pub mod fonts;
 pub mod light_controls;
+pub mod object_controls;
 mod paint;
 pub mod panel;
 mod reload;

@@ -41,6 +41,9 @@ pub fn show(
             section(ui, "Light", |ui| light_section(ui, controls, &names));
         }
         section(ui, "Camera", |ui| camera_widgets(ui, &mut controls.orbit));
+        if controls.objects.worth_showing() {
+            section(ui, "Objects", |ui| controls.objects.ui(ui));
+        }
         parameter_sections(ui, controls, graph, features);
         section(ui, "Debug view", |ui| {
             for (name, view) in graph.loaded.pipeline.views.iter() {

@@ -1,11 +1,13 @@
-//! The scripted mode's window steps, `--script "3:resize=320x240,5:minimize,7:restore"`: at the
-//! start of the given frames the viewer resizes, minimises or restores its own window, so the
-//! paths for a new surface size and for a 0x0 window run under a test.
+//! The scripted mode's steps, `--script "3:resize=320x240,5:minimize,7:restore"`: at the start
+//! of the given frames the viewer resizes, minimises or restores its own window, so the paths for
+//! a new surface size and for a 0x0 window run under a test; `4:move=bunny:300,-33,131` moves an
+//! object as the panel's position fields (or a drag) would, and `play` / `pause` start and stop
+//! the animations.
 
 use anyhow::{Context, Result, bail};
 use std::fmt;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Action {
     /// winit's `request_inner_size` (the `Resized` event may come a frame or two later).
     Resize(u32, u32),
@@ -14,9 +16,16 @@ pub enum Action {
     Minimize,
     /// winit's `set_minimized(false)`, then a `Resized` with the window's inner size.
     Restore,
+    /// The object's translation becomes this (world units).
+    Move {
+        object: String,
+        to: [f32; 3],
+    },
+    Play,
+    Pause,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Step {
     /// Runs at the start of this frame (frames count from 1).
     pub frame: u64,
@@ -29,15 +38,30 @@ impl fmt::Display for Action {
             Action::Resize(w, h) => write!(f, "resize={w}x{h}"),
             Action::Minimize => f.write_str("minimize"),
             Action::Restore => f.write_str("restore"),
+            Action::Move { object, to } => write!(f, "move={object}:{},{},{}", to[0], to[1], to[2]),
+            Action::Play => f.write_str("play"),
+            Action::Pause => f.write_str("pause"),
         }
     }
 }
 
-/// `FRAME:ACTION` items separated by commas; ACTION is `resize=WxH`, `minimize` or `restore`.
-/// The steps come back in frame order (steps of one frame in the order given).
+/// `FRAME:ACTION` items separated by commas; ACTION is `resize=WxH`, `minimize`, `restore`,
+/// `move=OBJECT:x,y,z`, `play` or `pause` (a piece with no `:` continues the item before it: the
+/// commas of `move`'s coordinates). The steps come back in frame order (steps of one frame in
+/// the order given).
 pub fn parse(text: &str) -> Result<Vec<Step>> {
+    let mut items: Vec<String> = Vec::new();
+    for piece in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        match items.last_mut() {
+            Some(last) if !piece.contains(':') => {
+                last.push(',');
+                last.push_str(piece);
+            }
+            _ => items.push(piece.to_owned()),
+        }
+    }
     let mut steps = Vec::new();
-    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+    for item in items.iter().map(String::as_str) {
         let context = || format!("--script `{item}`");
         let (frame, action) = item
             .split_once(':')
@@ -52,6 +76,25 @@ pub fn parse(text: &str) -> Result<Vec<Step>> {
         let action = match action.trim() {
             "minimize" => Action::Minimize,
             "restore" => Action::Restore,
+            "play" => Action::Play,
+            "pause" => Action::Pause,
+            other if other.starts_with("move=") => {
+                let spec = &other["move=".len()..];
+                let parsed = spec.split_once(':').and_then(|(object, xyz)| {
+                    let v: Vec<f32> = xyz
+                        .split(',')
+                        .map(|c| c.trim().parse::<f32>().ok().filter(|c| c.is_finite()))
+                        .collect::<Option<_>>()?;
+                    let to: [f32; 3] = v.try_into().ok()?;
+                    (!object.is_empty()).then(|| Action::Move {
+                        object: object.to_owned(),
+                        to,
+                    })
+                });
+                parsed.with_context(|| {
+                    format!("{}: expected move=OBJECT:x,y,z (finite numbers)", context())
+                })?
+            }
             other => {
                 let Some(size) = other.strip_prefix("resize=") else {
                     bail!(
@@ -103,6 +146,31 @@ mod tests {
             ]
         );
         assert_eq!(steps[0].action.to_string(), "resize=320x240");
+    }
+
+    #[test]
+    fn parses_object_steps() {
+        let steps = parse("4:move=bunny:300,-33.5,131, 2:play,6:pause").unwrap();
+        assert_eq!(
+            steps.iter().map(|s| s.action.clone()).collect::<Vec<_>>(),
+            [
+                Action::Play,
+                Action::Move {
+                    object: "bunny".into(),
+                    to: [300.0, -33.5, 131.0]
+                },
+                Action::Pause
+            ]
+        );
+        assert_eq!(steps[1].action.to_string(), "move=bunny:300,-33.5,131");
+        for bad in [
+            "4:move=bunny:1,2",
+            "4:move=:1,2,3",
+            "4:move=bunny:1,2,NaN",
+            "4:move=bunny",
+        ] {
+            assert!(parse(bad).is_err(), "{bad}");
+        }
     }
 
     #[test]

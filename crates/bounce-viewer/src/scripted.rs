@@ -13,6 +13,12 @@ impl Viewer {
     pub(crate) fn script_step(&mut self, step: Step) {
         eprintln!("script: frame {}: {}", step.frame, step.action);
         match step.action {
+            Action::Move { object, to } => {
+                // The names were checked against the scene when the script was read.
+                self.controls.objects.move_to(&object, to.into());
+            }
+            Action::Play => self.controls.objects.set_playing(true),
+            Action::Pause => self.controls.objects.set_playing(false),
             Action::Resize(w, h) => {
                 // `None`: the size changes when the `Resized` event comes.
                 if let Some(size) = self.window.request_inner_size(PhysicalSize::new(w, h)) {

@@ -202,6 +202,13 @@ impl Viewer {
     }
 
     pub(crate) fn redraw(&mut self) -> Result<Flow> {
+        // Animations advance with the wall clock, or by one paced frame each in scripted mode
+        // (so a scripted run is the same on any machine).
+        let dt = if self.options.frames.is_some() {
+            crate::app::SCRIPTED_FRAME.as_secs_f32()
+        } else {
+            self.last_redraw.elapsed().as_secs_f32().min(0.1)
+        };
         self.last_redraw = Instant::now();
         while self
             .script
@@ -245,6 +252,16 @@ impl Viewer {
             self.scene_area = (w, h);
         }
         self.controls.apply_to_scene(&mut self.session.scene);
+        self.controls.objects.advance(dt);
+        match self.controls.objects.apply(&mut self.session.scene) {
+            // The world was baked again: render it with fresh GPU objects.
+            Ok(true) => self.scene_view.invalidate(),
+            Ok(false) => {}
+            Err(e) => self.scene_view.error = Some(format!("{e:#}")),
+        }
+        if self.controls.objects.playing && self.controls.objects.any_animated() {
+            self.window.request_redraw();
+        }
         let request = self.request();
         let rendered = self
             .scene_view

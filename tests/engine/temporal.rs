@@ -458,6 +458,31 @@ fn the_grids_edges_are_gathered_at_full_resolution_with_a_history_of_their_own()
     }
 }
 
+/// The default room (`edge.list_divisor` 8: 1.6% of the pixels) holds every edge of the default
+/// view at the size the converging pipeline is measured at, so its error (docs/converging.md)
+/// is the one with all its edges.
+fn the_default_room_holds_the_default_views_edges() {
+    let s = session(PIPELINE, SCENE);
+    let req = request(&s, (640, 360), &[]);
+    let renderer = s.renderer(&req).expect("renderer");
+    let camera = s.scene.camera;
+    for _ in 0..2 {
+        frame(&s, &renderer, &req, &camera);
+    }
+    let (listed, left_out) = edge_list(&s, &renderer);
+    assert_eq!(
+        left_out,
+        0,
+        "{} edge pixels listed, {left_out} left out",
+        listed.len()
+    );
+    assert!(
+        listed.len() > 1000,
+        "the box's edges at 640x360 are over a thousand pixels: {}",
+        listed.len()
+    );
+}
+
 fn edge_pixels_beyond_the_lists_room_keep_the_grids_value() {
     let render = |sets: &[&str]| {
         let (s, mut req) = converge(sets);
@@ -553,6 +578,7 @@ tests!(Core: [
     the_filter_keeps_a_constant_image_and_stops_at_a_right_angle,
     the_grids_edges_are_gathered_at_full_resolution_with_a_history_of_their_own,
     edge_pixels_beyond_the_lists_room_keep_the_grids_value,
+    the_default_room_holds_the_default_views_edges,
 ], Gpu: [
     reprojection_keeps_what_both_frames_see_and_restarts_what_appears,
     history_resets_on_a_new_renderer_a_light_move_and_a_parameter_but_not_the_camera,

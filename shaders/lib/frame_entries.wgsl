@@ -1,0 +1,42 @@
+// The entry points of one frame of an accumulated RSM gather (indirect_frame.wgsl for a 2D map,
+// indirect_point_frame.wgsl for a point light's cube): each rotates every sample pattern by a
+// Cranley-Patterson shift drawn from the Frame block's seed, so successive frames draw
+// independent samples and their mean converges to the gather's expectation. The importer
+// defines `frame_gather(pixel, shift, draw) -> Gathered`, its light kind's gather.
+//
+// - main: the gather at each pixel of the output;
+// - main_reservoir: the same, and the sample its shadow ray tests (rsm.occlusion, occlusion.wgsl);
+// - main_list, main_list_reservoir: the same at the pixels of a list (lib/pixel_list.wgsl:
+//   converge.ron's grid edges at full resolution), one invocation per entry, stored in list space.
+
+#import "frame.wgsl"
+#import "image.wgsl"
+#import "pixel_list.wgsl"
+
+@group(0) @binding(11) var<uniform> frame: Frame;
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_indirect)) { store_sum(id, frame_gather(id.xy, frame_shift(frame.seed), false)); }
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_indirect)) { store_gather(id, frame_gather(id.xy, frame_shift(frame.seed), true)); }
+}
+
+@compute @workgroup_size(64, 1, 1)
+fn main_list(@builtin(global_invocation_id) id: vec3<u32>) {
+    let e = list_entry(id);
+    if e.valid {
+        store_sum(vec3<u32>(vec2<u32>(e.texel), 0u), frame_gather(vec2<u32>(e.pixel), frame_shift(frame.seed), false));
+    }
+}
+
+@compute @workgroup_size(64, 1, 1)
+fn main_list_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
+    let e = list_entry(id);
+    if e.valid {
+        store_gather(vec3<u32>(vec2<u32>(e.texel), 0u), frame_gather(vec2<u32>(e.pixel), frame_shift(frame.seed), true));
+    }
+}

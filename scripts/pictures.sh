@@ -19,6 +19,11 @@ trap 'rm -rf "$tmp"' EXIT
 "$bounce" render --view indirect --set display.exposure=2 --set rsm.occlusion=true \
     --out "$out/occlusion_on_indirect.png"
 "$bounce" render --scene assets/scenes/cornell_box_bunny.ron --out "$out/cornell_box_bunny.png"
+# README: the point-lit closed box with one bounce and with three.
+"$bounce" render --scene assets/scenes/cornell_box_point_closed.ron --size 640x360 \
+    --out "$out/bounces_1.png"
+"$bounce" render --scene assets/scenes/cornell_box_point_closed.ron --size 640x360 \
+    --set rsm.bounces=3 --out "$out/bounces_3.png"
 # docs/converging.md: what the filter and the grid's edges change, indirect light at +2 EV.
 "$bounce" render --size 640x360 --view indirect --set display.exposure=2 --out "$tmp/c-default.png"
 "$bounce" render --size 640x360 --view indirect --set display.exposure=2 \

@@ -6,6 +6,9 @@
 //!
 //! `cargo bench --bench change_driven` (`-- --quick` for fewer samples).
 
+mod common;
+use common::median;
+
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::GpuOptions;
 use criterion::Criterion;
@@ -30,11 +33,6 @@ fn session() -> Option<Session> {
             None
         }
     }
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 fn main() {

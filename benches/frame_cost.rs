@@ -14,8 +14,11 @@
 //!
 //! `cargo bench --bench frame_cost` (release). Prints a Markdown table.
 
+mod common;
+use common::median;
+
 use bounce::session::{FrameRequest, Session};
-use bounce_gpu::{FrameInputs, GpuOptions, Renderer};
+use bounce_gpu::{FrameInputs, Renderer};
 use std::path::Path;
 
 const SIZE: (u32, u32) = (640, 360);
@@ -80,22 +83,11 @@ const CONFIGS: [Config; 10] = [
     },
 ];
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn main() {
     // SAFETY: the first statement of `main`, before this process starts any thread.
     unsafe { bounce_gpu::driver_env::prepare() };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let gpu = match bounce_gpu::Gpu::new(&GpuOptions::default()) {
-        Ok(gpu) => gpu,
-        Err(e) => {
-            eprintln!("no GPU, nothing to measure: {e}");
-            return;
-        }
-    };
+    let Some(gpu) = common::gpu() else { return };
     let scene = bounce_scene::Scene::load(&root.join("assets/scenes/cornell_box.ron"))
         .expect("the shipped scene loads");
     let mut sessions = Vec::new();

@@ -11,6 +11,9 @@
 //!
 //! `cargo bench --bench plan_change` prints a Markdown table with the device line.
 
+mod common;
+use common::median;
+
 use bounce::session::{FrameRequest, Session, load_pipeline, scene_lights};
 use bounce_gpu::{GpuOptions, Renderer};
 use std::path::{Path, PathBuf};
@@ -19,11 +22,6 @@ use std::time::Instant;
 
 const SIZE: (u32, u32) = (640, 360);
 const REPEATS: usize = 5;
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 /// A copy of the shipped pipelines and shaders, so a shader can be edited.
 fn copy_tree(root: &Path) -> PathBuf {

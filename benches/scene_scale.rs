@@ -12,8 +12,11 @@
 //!
 //! `cargo bench --bench scene_scale` (release). Prints a Markdown table.
 
+mod common;
+use common::median;
+
 use bounce::session::{FrameRequest, Session};
-use bounce_gpu::{FrameInputs, GpuOptions, Renderer};
+use bounce_gpu::{FrameInputs, Renderer};
 use bounce_scene::glam::{Quat, Vec3};
 use bounce_scene::{Object, Scene, Transform};
 use std::path::Path;
@@ -23,11 +26,6 @@ const SIZE: (u32, u32) = (640, 360);
 const ROUNDS: usize = 7;
 const CUBES: [usize; 3] = [10, 100, 1000];
 const BUNNIES: [usize; 3] = [1, 2, 4];
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
 
 /// `n` copies of `object` in place of it, on a grid over the box's floor plan, `height` above
 /// the floor, each turned a little and scaled by `scale`.
@@ -70,13 +68,7 @@ fn main() {
     // SAFETY: the first statement of `main`, before this process starts any thread.
     unsafe { bounce_gpu::driver_env::prepare() };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let gpu = match bounce_gpu::Gpu::new(&GpuOptions::default()) {
-        Ok(gpu) => gpu,
-        Err(e) => {
-            eprintln!("no GPU, nothing to measure: {e}");
-            return;
-        }
-    };
+    let Some(gpu) = common::gpu() else { return };
     let load = |name: &str| {
         Scene::load(&root.join("assets/scenes").join(name)).expect("the shipped scene loads")
     };

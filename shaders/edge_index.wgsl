@@ -11,7 +11,6 @@
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let e = list_entry(id);
     if e.valid {
-        let width = textureDimensions(pixel_list).x;
-        textureStore(out_index, e.pixel, vec4<f32>(f32(u32(e.texel.y) * width + u32(e.texel.x) - 1u), 0.0, 0.0, 0.0));
+        textureStore(out_index, e.pixel, vec4<f32>(f32(e.index), 0.0, 0.0, 0.0));
     }
 }

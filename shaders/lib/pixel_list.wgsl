@@ -14,6 +14,8 @@
 
 struct ListEntry {
     valid: bool,
+    // k: the entry's place in the list
+    index: u32,
     // the pixel in the frame
     pixel: vec2<i32>,
     // the entry's texel in list space
@@ -33,10 +35,10 @@ fn list_entry(id: vec3<u32>) -> ListEntry {
     let size = textureDimensions(pixel_list);
     let k = id.y * size.x + id.x;
     if id.x >= size.x || k >= list_count(pixel_list) {
-        return ListEntry(false, vec2<i32>(0), vec2<i32>(0));
+        return ListEntry(false, 0u, vec2<i32>(0), vec2<i32>(0));
     }
     let texel = list_texel(k + 1u, size.x);
-    return ListEntry(true, vec2<i32>(textureLoad(pixel_list, texel, 0).xy), texel);
+    return ListEntry(true, k, vec2<i32>(textureLoad(pixel_list, texel, 0).xy), texel);
 }
 
 // Where pixel `pixel` is in `list`, given the entry `index` an index texture holds for it

@@ -155,13 +155,10 @@ impl Scene {
             lights,
             source: source.to_path_buf(),
         };
-        let world = scene.world_geometry_at(0.0)?;
+        scene.place_at(0.0)?;
         if framed {
-            scene.camera = Camera::framing(world.bounds.as_ref(), BARE_OBJ_FOV_DEGREES);
+            scene.camera = Camera::framing(scene.bounds.as_ref(), BARE_OBJ_FOV_DEGREES);
         }
-        scene.mesh = world.mesh;
-        scene.stats = world.stats;
-        scene.bounds = world.bounds;
         Ok(scene)
     }
 

@@ -77,15 +77,14 @@ impl Bench {
 
     fn build(&self, path: Path2, request: &FrameRequest) -> Renderer {
         let plan = self.s.compile(request).expect("compiles");
-        let (mesh, materials) = (&self.s.scene.mesh, &self.s.scene.materials);
+        let geometry = bounce_gpu::SceneGeometry::of_scene(&self.s.scene);
         match path {
             Path2::Fresh => Renderer::new(
                 &self.s.gpu,
                 self.s.graph.clone(),
                 &self.s.shaders,
                 plan,
-                mesh,
-                materials,
+                &geometry,
             ),
             Path2::Cached => Renderer::with_cache(
                 &self.s.gpu,
@@ -93,8 +92,7 @@ impl Bench {
                 self.s.graph.clone(),
                 &self.s.shaders,
                 plan,
-                mesh,
-                materials,
+                &geometry,
             ),
         }
         .expect("the renderer builds")

@@ -6,8 +6,8 @@
 @group(0) @binding(0) var<uniform> camera: Camera;
 
 @vertex
-fn vs_main(v: VertexIn) -> VertexOut {
-    return scene_vertex(v, camera.view_proj);
+fn vs_main(v: VertexIn, i: Instance) -> VertexOut {
+    return scene_vertex(v, i, camera.view_proj);
 }
 
 @fragment

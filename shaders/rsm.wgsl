@@ -31,8 +31,8 @@
 @group(0) @binding(0) var<uniform> light: Light;
 
 @vertex
-fn vs_main(v: VertexIn) -> VertexOut {
-    return scene_vertex(v, light.view_proj);
+fn vs_main(v: VertexIn, i: Instance) -> VertexOut {
+    return scene_vertex(v, i, light.view_proj);
 }
 
 // The texel's share w in [0, 1] of the light's texel_flux (see the top comment). `frag` is the

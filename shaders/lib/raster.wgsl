@@ -1,5 +1,8 @@
 // What the scene's raster passes (gbuffer.wgsl from the camera, rsm.wgsl from a light) share:
-// the engine's vertex layout and group 1, the material, bound per draw (bounce_shader::contract).
+// the engine's vertex layout (lib/vertex.wgsl) and group 1, the material, bound per draw
+// (bounce_shader::contract).
+
+#import "vertex.wgsl"
 
 struct Material {
     albedo: vec4<f32>,
@@ -7,12 +10,6 @@ struct Material {
 @group(1) @binding(0) var<uniform> material: Material;
 @group(1) @binding(1) var albedo_map: texture_2d<f32>;
 @group(1) @binding(2) var albedo_sampler: sampler;
-
-struct VertexIn {
-    @location(0) position: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) uv: vec2<f32>,
-}
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -22,11 +19,11 @@ struct VertexOut {
 }
 
 // A scene vertex seen through `view_proj` (the camera's or the light's), world-space attributes.
-fn scene_vertex(v: VertexIn, view_proj: mat4x4<f32>) -> VertexOut {
+fn scene_vertex(v: VertexIn, i: Instance, view_proj: mat4x4<f32>) -> VertexOut {
     var out: VertexOut;
-    out.clip = view_proj * vec4<f32>(v.position, 1.0);
-    out.world = v.position;
-    out.normal = v.normal;
+    out.world = world_position(v, i);
+    out.clip = view_proj * vec4<f32>(out.world, 1.0);
+    out.normal = world_normal(v, i);
     out.uv = v.uv;
     return out;
 }

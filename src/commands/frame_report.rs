@@ -1,6 +1,7 @@
 //! What `bounce render` says of the frames it rendered: the timing summary on stderr and the
-//! `--report FILE.json` record, per frame: wall clock, the steps that ran with their GPU times,
-//! the steps skipped.
+//! `--report FILE.json` record, per frame: wall clock, the steps that ran with their GPU times
+//! (and, for a pass that re-rendered only part of its targets because objects moved, the
+//! rectangle per face), the steps skipped.
 
 use anyhow::{Context, Result};
 use bounce_gpu::FrameReport;
@@ -33,6 +34,16 @@ struct FrameRecord<'a> {
 struct StepRecord<'a> {
     step: &'a str,
     gpu_ms: Option<f64>,
+    /// Objects (instances) drawn, over all faces; absent for a step that draws none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    instances: Option<u32>,
+    /// Present (true) only for a pass that re-rendered part of its targets.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    partial: bool,
+    /// With `partial`: per face, the texels redone as `[x0, y0, x1, y1]` (rows from the top,
+    /// ends exclusive), `null` for a face left as it was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rects: Option<Vec<Option<[u32; 4]>>>,
 }
 
 /// What the report is about besides its frames.
@@ -61,9 +72,19 @@ pub fn write_report(
                 .steps
                 .iter()
                 .enumerate()
-                .map(|(k, step)| StepRecord {
-                    step,
-                    gpu_ms: r.gpu_ms.as_ref().and_then(|t| t.get(k)).copied(),
+                .map(|(k, step)| {
+                    let faces = r.partial.get(k).and_then(Option::as_ref);
+                    StepRecord {
+                        step,
+                        gpu_ms: r.gpu_ms.as_ref().and_then(|t| t.get(k)).copied(),
+                        instances: r.drawn.get(k).filter(|d| d.calls > 0).map(|d| d.instances),
+                        partial: faces.is_some(),
+                        rects: faces.map(|f| {
+                            f.iter()
+                                .map(|r| r.map(|r| [r.x0, r.y0, r.x1, r.y1]))
+                                .collect()
+                        }),
+                    }
                 })
                 .collect(),
             skipped: &r.skipped,

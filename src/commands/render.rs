@@ -63,8 +63,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
     time: f32,
     /// Advance the scene's animations by this many seconds per frame (frame i shows time
-    /// `--time + i * S`). Each frame of a moving scene is rendered afresh: its history starts
-    /// again at every frame.
+    /// `--time + i * S`). The objects move on the GPU: the history follows them, and a light
+    /// map is re-rendered only where what moved covers it (the report's `partial`).
     #[arg(long, value_name = "S")]
     time_step: Option<f32>,
     /// Write a JSON record of the frames: the device, and per frame its wall clock, the steps
@@ -128,7 +128,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         params,
         keep_all: false,
     };
-    let mut renderer = session.renderer(&request)?;
+    let renderer = session.renderer(&request)?;
     let frames = match args.frames {
         Some(n) => n,
         None if renderer.has_history() => {
@@ -141,13 +141,13 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         None => 1,
     };
     let mut reports = Vec::with_capacity(frames as usize);
-    // Until objects have transforms of their own on the GPU (issue 15), a moving scene is baked
-    // again and drawn by a renderer of its own each frame.
+    // A moving scene's objects move on the GPU: one renderer, whose history follows them, and
+    // frames that rerun only the passes that see what moved (light maps in part).
     let moving = args.time_step.filter(|s| animated && *s != 0.0);
     for i in 0..frames {
         if let (Some(step), true) = (moving, i > 0) {
             session.scene.place_at(args.time + i as f32 * step)?;
-            renderer = session.renderer(&request)?;
+            renderer.set_transforms(&session.scene.object_transforms())?;
         }
         let camera = match args.orbit_step {
             Some(step) => session.scene.camera.orbited(i as f32 * step),

@@ -211,7 +211,7 @@ fn mesh_zero_length_and_non_unit_normals() {
 /// faces is the clean normal up to the rounding of screen-space derivatives (1e-4).
 fn mesh_unrepaired_zero_and_nan_normals_in_code() {
     let mut broken = scene("in_code", &floor_and_cube(Normals::Unit, ""));
-    for (i, n) in broken.mesh.normals.iter_mut().enumerate() {
+    for (i, n) in broken.meshes[0].mesh.normals.iter_mut().enumerate() {
         *n = [
             [0.0; 3],
             [f32::NAN; 3],
@@ -219,6 +219,11 @@ fn mesh_unrepaired_zero_and_nan_normals_in_code() {
             [0.0, 3e30, 0.0],
         ][i % 4];
     }
+    broken.place_at(0.0).expect("places");
+    assert!(
+        broken.mesh.normals.iter().any(|n| n[0].is_nan()),
+        "the GPU draws the broken normals"
+    );
     let reference = clean();
     let frame = checked(broken, "mesh_unrepaired_normals_in_code");
     assert_same_image(&frame, &reference, 1e-4);

@@ -12,10 +12,10 @@
 //! refused pipeline is not handed to the next plan.
 
 use crate::geometry::{SceneBuffers, material_layout};
+use crate::objects::SceneGeometry;
 use crate::texture_pool::TexturePool;
 use crate::{Gpu, GpuError};
 use bounce_graph::Filter;
-use bounce_scene::{Material, Mesh};
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -79,6 +79,8 @@ pub(crate) struct Inner {
     render: HashMap<RenderKey, Entry<wgpu::RenderPipeline>>,
     samplers: HashMap<Filter, wgpu::Sampler>,
     scenes: HashMap<u64, Entry<Arc<SceneBuffers>>>,
+    /// The pipeline layout of no bind groups (the partial clear's).
+    empty_layout: Option<(u64, wgpu::PipelineLayout)>,
     material_layout: Option<wgpu::BindGroupLayout>,
     pub textures: TexturePool,
     pub stats: CacheStats,
@@ -112,6 +114,7 @@ impl GpuCache {
                 samplers: HashMap::new(),
                 scenes: HashMap::new(),
                 material_layout: None,
+                empty_layout: None,
                 textures: TexturePool::default(),
                 stats: CacheStats::default(),
             })),
@@ -272,6 +275,23 @@ impl Inner {
         Ok(value)
     }
 
+    /// The pipeline layout of no bind groups: one for the cache's life.
+    pub fn empty_pipeline_layout(&mut self, gpu: &Gpu) -> (u64, wgpu::PipelineLayout) {
+        if let Some(layout) = &self.empty_layout {
+            return layout.clone();
+        }
+        let layout = gpu
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("no bindings"),
+                bind_group_layouts: &[],
+                immediate_size: 0,
+            });
+        let value = (self.id(), layout);
+        self.empty_layout = Some(value.clone());
+        value
+    }
+
     pub fn compute_pipeline(
         &mut self,
         key: ComputeKey,
@@ -345,18 +365,17 @@ impl Inner {
     pub fn scene(
         &mut self,
         gpu: &Gpu,
-        mesh: &Mesh,
-        materials: &[Material],
+        geometry: &SceneGeometry<'_>,
     ) -> Result<(u64, Arc<SceneBuffers>), GpuError> {
         let now = self.generation;
-        let key = scene_key(mesh, materials);
+        let key = scene_key(geometry);
         if let Some(e) = self.scenes.get_mut(&key) {
             e.used = now;
             return Ok((key, e.value.clone()));
         }
         let layout = self.material_layout(gpu);
         let buffers = gpu.scoped("uploading the scene", || {
-            SceneBuffers::new(gpu, mesh, materials, layout)
+            SceneBuffers::new(gpu, geometry, layout)
         })?;
         let buffers = Arc::new(buffers);
         self.stats.scenes_uploaded += 1;
@@ -371,21 +390,27 @@ impl Inner {
     }
 }
 
-/// A hash of everything the scene's buffers are made from (the mesh and the materials).
-pub fn scene_key(mesh: &Mesh, materials: &[Material]) -> u64 {
+/// A hash of everything the scene's buffers are made from (the meshes, where their materials
+/// start, and the materials); not where the objects stand, which the renderer writes.
+pub fn scene_key(geometry: &SceneGeometry<'_>) -> u64 {
     let mut h = std::collections::hash_map::DefaultHasher::new();
     let bytes = |h: &mut std::collections::hash_map::DefaultHasher, b: &[u8]| {
         b.len().hash(h);
         h.write(b);
     };
-    bytes(&mut h, bytemuck::cast_slice(&mesh.positions));
-    bytes(&mut h, bytemuck::cast_slice(&mesh.normals));
-    bytes(&mut h, bytemuck::cast_slice(&mesh.uvs));
-    bytes(&mut h, bytemuck::cast_slice(&mesh.indices));
-    for d in &mesh.draws {
-        (d.first_index, d.index_count, d.material).hash(&mut h);
+    geometry.meshes.len().hash(&mut h);
+    for m in &geometry.meshes {
+        let mesh = m.mesh;
+        m.first_material.hash(&mut h);
+        bytes(&mut h, bytemuck::cast_slice(&mesh.positions));
+        bytes(&mut h, bytemuck::cast_slice(&mesh.normals));
+        bytes(&mut h, bytemuck::cast_slice(&mesh.uvs));
+        bytes(&mut h, bytemuck::cast_slice(&mesh.indices));
+        for d in &mesh.draws {
+            (d.first_index, d.index_count, d.material).hash(&mut h);
+        }
     }
-    for m in materials {
+    for m in geometry.materials {
         m.name.hash(&mut h);
         bytes(&mut h, bytemuck::cast_slice(&m.albedo));
         match &m.albedo_texture {

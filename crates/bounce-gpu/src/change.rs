@@ -4,7 +4,9 @@
 //! what defines its pipeline and targets (fixed when the renderer is built: the shader source,
 //! formats, sizes, load operations, dispatch, the scene's contents for a rasterising step), the
 //! bytes of its uniform blocks this frame (camera, light, parameters and view settings are
-//! exactly these bytes), the geometry version for a rasterising step, and the tags of the
+//! exactly these bytes), for a step that draws the objects or binds their BVH what it sees of
+//! them this frame ([`crate::step_geometry`]: the objects in its view and where they stand) and
+//! the geometry version, and the tags of the
 //! textures it reads. Output `k` of a step is tagged `hash(step tag, k)`. A physical texture
 //! records the tag of what it holds.
 //!
@@ -40,6 +42,8 @@ pub(crate) struct ChangeState {
     pub last_tag: IdVec<StepId, Option<u64>>,
     /// Per step, per uniform slot: the bytes last written to it.
     pub bytes: IdVec<StepId, Vec<Option<Vec<u8>>>>,
+    /// Per step that draws the objects: what its last run drew with.
+    pub drawn_with: IdVec<StepId, Option<crate::partial::DrawnWith>>,
     pub geometry_version: u64,
     /// The next frame runs every step.
     pub force_full: bool,
@@ -56,6 +60,7 @@ impl ChangeState {
             content,
             last_tag: IdVec::filled(None, slots_per_step.len()),
             bytes: slots_per_step.iter().map(|&n| vec![None; n]).collect(),
+            drawn_with: IdVec::filled(None, slots_per_step.len()),
             geometry_version: 0,
             force_full: false,
             history: Default::default(),
@@ -81,8 +86,8 @@ pub(crate) struct StepKey {
     /// The textures it reads, in binding order (as readers see them, after fallbacks).
     pub reads: Vec<ResourceId>,
     pub outputs: Vec<Output>,
-    /// Its outputs depend on the scene's geometry: it draws it or binds its BVH.
-    pub geometry: bool,
+    /// What its outputs depend on of the objects: it draws them or binds their BVH.
+    pub geometry: crate::pipelines::GeometryUse,
     pub always: bool,
 }
 
@@ -101,13 +106,16 @@ pub(crate) fn output_tag(step: u64, k: usize) -> u64 {
 /// what it reads (the outputs of earlier steps, or the `provided` tags of textures no step
 /// writes: the histories). A read with no producer in the plan and no provided tag cannot be
 /// vouched for: it gets a tag no texture holds, so its reader runs.
+///
+/// Also each step's *base*: its tag without what it sees of the objects, the same from frame to
+/// frame when only objects moved (what a partial re-render needs to know, [`crate::partial`]).
 pub(crate) fn step_tags(
     keys: &IdVec<StepId, StepKey>,
     uniform_bytes: &IdVec<StepId, Vec<Vec<u8>>>,
-    geometry_version: u64,
+    geometry: (u64, &IdVec<StepId, u64>),
     resources: usize,
     provided: &[(ResourceId, u64)],
-) -> IdVec<StepId, u64> {
+) -> (IdVec<StepId, u64>, IdVec<StepId, u64>) {
     let mut produced: IdVec<ResourceId, Option<u64>> = IdVec::filled(None, resources);
     for &(r, tag) in provided {
         if let Some(slot) = produced.get_mut(r) {
@@ -115,28 +123,32 @@ pub(crate) fn step_tags(
         }
     }
     let mut tags = IdVec::with_capacity(keys.len());
+    let mut bases = IdVec::with_capacity(keys.len());
     for (i, key) in keys.enumerate() {
         let mut h = DefaultHasher::new();
         key.fixed.hash(&mut h);
         uniform_bytes.get(i).hash(&mut h);
-        if key.geometry {
-            geometry_version.hash(&mut h);
-        }
         for r in &key.reads {
             match produced.get(*r).copied().flatten() {
                 Some(t) => t.hash(&mut h),
                 None => (u64::MAX, i.index(), r.index()).hash(&mut h),
             }
         }
-        let tag = h.finish();
+        let base = h.finish();
+        let tag = if key.geometry.any() {
+            hash_of((base, geometry.0, geometry.1.get(i)))
+        } else {
+            base
+        };
         for (k, o) in key.outputs.iter().enumerate() {
             if let Some(slot) = produced.get_mut(o.resource) {
                 *slot = Some(output_tag(tag, k));
             }
         }
         tags.push(tag);
+        bases.push(base);
     }
-    tags
+    (tags, bases)
 }
 
 /// The steps that must run for their own reasons (the first four rules of the module comment),
@@ -248,6 +260,7 @@ pub(crate) fn forget(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::pipelines::GeometryUse;
 
     fn input(resource: usize, producer: usize) -> StepInput {
         StepInput {
@@ -317,7 +330,10 @@ mod tests {
                     physical: PhysicalId::new(i),
                     tracked: true,
                 }],
-                geometry: i == 0,
+                geometry: GeometryUse {
+                    draws: i == 0,
+                    ..GeometryUse::default()
+                },
                 always: false,
             })
             .collect()
@@ -333,7 +349,14 @@ mod tests {
         state: &mut ChangeState,
         uniforms: [u8; 3],
     ) -> Vec<bool> {
-        let tags = step_tags(keys, &bytes(uniforms), state.geometry_version, 3, &[]);
+        let seen = IdVec::filled(0, keys.len());
+        let (tags, _) = step_tags(
+            keys,
+            &bytes(uniforms),
+            (state.geometry_version, &seen),
+            3,
+            &[],
+        );
         let own = own_reasons(keys, &tags, state, false);
         let inputs: IdVec<StepId, Vec<StepInput>> = keys
             .enumerate()
@@ -394,12 +417,13 @@ mod tests {
                 physical: PhysicalId::new(0),
                 tracked: false,
             }],
-            geometry: false,
+            geometry: GeometryUse::default(),
             always: false,
         }]);
         let mut state = new_state(vec![None]);
         let run = |state: &mut ChangeState, b: u8| {
-            let tags = step_tags(&keys, &IdVec::from(vec![vec![vec![b]]]), 0, 1, &[]);
+            let seen = IdVec::from(vec![0]);
+            let (tags, _) = step_tags(&keys, &IdVec::from(vec![vec![vec![b]]]), (0, &seen), 1, &[]);
             let own = own_reasons(&keys, &tags, state, false);
             record(state, &keys, &tags, &own);
             own.into_vec()
@@ -429,7 +453,8 @@ mod tests {
         let mut state = new_state(vec![None; 3]);
         frame(&keys, &mut state, [1, 1, 1]);
         assert_eq!(frame(&keys, &mut state, [1, 1, 1]), [false, true, true]);
-        let tags = step_tags(&keys, &bytes([1, 1, 1]), 0, 3, &[]);
+        let seen = IdVec::filled(0, keys.len());
+        let (tags, _) = step_tags(&keys, &bytes([1, 1, 1]), (0, &seen), 3, &[]);
         assert_eq!(
             own_reasons(&keys, &tags, &state, true).as_slice(),
             [true; 3]

@@ -3,7 +3,10 @@
 
 use crate::allocate::TextureViews;
 use crate::geometry::SceneBuffers;
-use crate::pipelines::Prepared;
+use crate::objects::Objects;
+use crate::partial::FaceRegion;
+use crate::pipelines::{Prepared, VertexSlots};
+use crate::step_geometry::FaceDraw;
 use bounce_graph::graph::ResourceKind;
 use bounce_graph::plan::{PlannedStep, Target};
 use bounce_graph::{Graph, IdVec, PhysicalId};
@@ -13,6 +16,15 @@ pub(crate) struct Encoding<'a> {
     pub graph: &'a Graph,
     pub views: &'a IdVec<PhysicalId, TextureViews>,
     pub scene: &'a SceneBuffers,
+    pub objects: &'a Objects,
+}
+
+/// What a step drew of the scene: the objects (instances), summed over faces, and the draw
+/// calls they took (one per mesh material and run of consecutive instances of one mesh).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct DrawCount {
+    pub instances: u32,
+    pub calls: u32,
 }
 
 pub(crate) fn step_name(graph: &Graph, step: &PlannedStep) -> String {
@@ -25,15 +37,18 @@ pub(crate) fn step_name(graph: &Graph, step: &PlannedStep) -> String {
 }
 
 impl Encoding<'_> {
-    /// Encodes `step`; `ts` is the query set and the index of its begin query.
+    /// Encodes `step`, drawing per face the objects `draws` lists; `ts` is the query set and
+    /// the index of its begin query.
     pub fn step(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         step: &PlannedStep,
         prepared: &Prepared,
+        draws: &[FaceDraw],
         ts: Option<(&wgpu::QuerySet, u32)>,
-    ) {
+    ) -> DrawCount {
         let name = step_name(self.graph, step);
+        let mut count = DrawCount::default();
         match (step, prepared) {
             (PlannedStep::Clear { physical, .. }, _) => {
                 self.clear(encoder, &name, &self.views[*physical], ts)
@@ -44,11 +59,26 @@ impl Encoding<'_> {
                     pipeline,
                     bind_groups,
                     geometry,
+                    partial_clear,
                     material,
                 },
             ) => {
                 let faces = bind_groups.len();
-                for (face, bind_group) in bind_groups.iter().enumerate() {
+                let region = |face: usize| draws.get(face).map(|d| d.region).unwrap_or_default();
+                // The faces rendered: all but those a partial render leaves untouched (and the
+                // first if it leaves all, as an empty pass that keeps the timestamps).
+                let mut encoded: Vec<usize> = (0..faces)
+                    .filter(|&f| region(f) != FaceRegion::Untouched)
+                    .collect();
+                if encoded.is_empty() && faces > 0 {
+                    encoded.push(0);
+                }
+                for (n, &face) in encoded.iter().enumerate() {
+                    let Some(bind_group) = bind_groups.get(face) else {
+                        continue;
+                    };
+                    let region = region(face);
+                    let keep = region != FaceRegion::Whole;
                     // A pass over six faces renders each into its layer of every target.
                     let view = |p: PhysicalId| {
                         if faces > 1 {
@@ -65,7 +95,11 @@ impl Encoding<'_> {
                                 depth_slice: None,
                                 resolve_target: None,
                                 ops: wgpu::Operations {
-                                    load: self.colour_load(t),
+                                    load: if keep {
+                                        wgpu::LoadOp::Load
+                                    } else {
+                                        self.colour_load(t)
+                                    },
                                     store: store_op(t),
                                 },
                             })
@@ -74,7 +108,7 @@ impl Encoding<'_> {
                     let depth = depth.map(|d| wgpu::RenderPassDepthStencilAttachment {
                         view: view(d.physical),
                         depth_ops: Some(wgpu::Operations {
-                            load: if d.clear {
+                            load: if d.clear && !keep {
                                 wgpu::LoadOp::Clear(1.0)
                             } else {
                                 wgpu::LoadOp::Load
@@ -85,14 +119,14 @@ impl Encoding<'_> {
                     });
                     // The timestamps bracket all faces: the first begins, the last ends. The
                     // faces between write none (wgpu rejects timestamp writes with neither index).
-                    let bracket = face == 0 || face + 1 == faces;
-                    let timestamp_writes =
-                        ts.filter(|_| bracket)
-                            .map(|(set, i)| wgpu::RenderPassTimestampWrites {
-                                query_set: set,
-                                beginning_of_pass_write_index: (face == 0).then_some(i),
-                                end_of_pass_write_index: (face + 1 == faces).then_some(i + 1),
-                            });
+                    let (first, last) = (n == 0, n + 1 == encoded.len());
+                    let timestamp_writes = ts.filter(|_| first || last).map(|(set, i)| {
+                        wgpu::RenderPassTimestampWrites {
+                            query_set: set,
+                            beginning_of_pass_write_index: first.then_some(i),
+                            end_of_pass_write_index: last.then_some(i + 1),
+                        }
+                    });
                     let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                         label: Some(&name),
                         color_attachments: &colour,
@@ -101,11 +135,31 @@ impl Encoding<'_> {
                         occlusion_query_set: None,
                         multiview_mask: None,
                     });
+                    match region {
+                        FaceRegion::Whole => {}
+                        FaceRegion::Untouched => continue,
+                        FaceRegion::Part(r) => {
+                            // The partial clear (crate::partial), then the objects, all inside
+                            // the region.
+                            rp.set_scissor_rect(r.x0, r.y0, r.width(), r.height());
+                            match partial_clear {
+                                Some(clear) => {
+                                    rp.set_pipeline(clear);
+                                    rp.draw(0..3, 0..1);
+                                }
+                                // The executor plans no partial render without one.
+                                None => continue,
+                            }
+                        }
+                    }
                     rp.set_pipeline(pipeline);
                     if let Some(bg) = bind_group {
                         rp.set_bind_group(0, bg, &[]);
                     }
-                    self.draw(&mut rp, geometry.as_deref(), *material);
+                    let visible = draws.get(face).map_or(&[][..], |d| &d.objects[..]);
+                    let drawn = self.draw(&mut rp, geometry.as_ref(), *material, visible);
+                    count.instances += drawn.instances;
+                    count.calls += drawn.calls;
                 }
             }
             (
@@ -135,6 +189,7 @@ impl Encoding<'_> {
             // prepare_pass never makes a Clear for a pass; keep the frame going regardless.
             (PlannedStep::Pass { .. }, Prepared::Clear) => {}
         }
+        count
     }
 
     /// Clears every layer of a texture to zero.
@@ -175,26 +230,67 @@ impl Encoding<'_> {
         }
     }
 
-    /// The scene's meshes (`slots`: the attribute bound at each vertex buffer slot), or the
-    /// full-screen triangle.
-    fn draw(&self, rp: &mut wgpu::RenderPass<'_>, slots: Option<&[usize]>, material: bool) {
+    /// The objects `visible` lists (`slots`: what each vertex buffer slot takes), or the
+    /// full-screen triangle. Consecutive instances of one mesh that mirror alike are one draw
+    /// per material.
+    fn draw(
+        &self,
+        rp: &mut wgpu::RenderPass<'_>,
+        slots: Option<&VertexSlots>,
+        material: bool,
+        visible: &[u32],
+    ) -> DrawCount {
         let Some(slots) = slots else {
             rp.draw(0..3, 0..1);
-            return;
+            return DrawCount::default();
         };
-        for (slot, &attribute) in slots.iter().enumerate() {
-            rp.set_vertex_buffer(slot as u32, self.scene.attributes[attribute].slice(..));
+        if let Some(slot) = slots.instance {
+            rp.set_vertex_buffer(slot, self.objects.instances.slice(..));
         }
-        rp.set_index_buffer(self.scene.indices.slice(..), wgpu::IndexFormat::Uint32);
-        for (range, m) in &self.scene.draws {
-            if material {
-                let Some(group) = self.scene.materials.get(*m) else {
-                    continue;
-                };
-                rp.set_bind_group(1, group, &[]);
+        let objects = self.objects;
+        let run_key = |i: u32| {
+            let i = i as usize;
+            (objects.meshes[i], objects.current[i].mirrors())
+        };
+        let mut count = DrawCount::default();
+        let mut start = 0;
+        while start < visible.len() {
+            let first = visible[start];
+            let (mesh, mirrored) = run_key(first);
+            let mut end = start + 1;
+            while end < visible.len()
+                && visible[end] == visible[end - 1] + 1
+                && run_key(visible[end]) == (mesh, mirrored)
+            {
+                end += 1;
             }
-            rp.draw_indexed(range.clone(), 0, 0..1);
+            let instances = first..first + (end - start) as u32;
+            start = end;
+            let Some(buffers) = self.scene.meshes.get(mesh) else {
+                continue;
+            };
+            for (slot, &attribute) in slots.mesh.iter().enumerate() {
+                rp.set_vertex_buffer(slot as u32, buffers.attributes[attribute].slice(..));
+            }
+            let indices = if mirrored {
+                &buffers.mirrored_indices
+            } else {
+                &buffers.indices
+            };
+            rp.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+            for (range, m) in &buffers.draws {
+                if material {
+                    let Some(group) = self.scene.materials.get(*m) else {
+                        continue;
+                    };
+                    rp.set_bind_group(1, group, &[]);
+                }
+                rp.draw_indexed(range.clone(), 0, instances.clone());
+                count.calls += 1;
+            }
+            count.instances += instances.len() as u32;
         }
+        count
     }
 
     fn colour_load(&self, t: &Target) -> wgpu::LoadOp<wgpu::Color> {

@@ -10,19 +10,24 @@ use crate::bindings::{UniformSlot, UniformSource};
 use crate::builtins::builtin_value;
 use crate::cache::{GpuCache, TEXTURE_PLANS};
 use crate::change::{ChangeState, StepKey, close_over, forget, own_reasons, record, step_tags};
-use crate::encode::{Encoding, step_name};
+use crate::culling::Rect;
+use crate::encode::{DrawCount, Encoding, step_name};
 use crate::frame::{FrameInputs, FrameSizes};
 use crate::geometry::SceneBuffers;
 use crate::history::{Clock, Histories};
+use crate::objects::{Objects, SceneGeometry};
+use crate::partial::FaceRegion;
 use crate::pipelines::Prepared;
 use crate::readback::{ImageF32, read_texture};
 use crate::realise::{Realised, light_resolutions, realise};
+use crate::scene_bvh::SceneBvh;
+use crate::step_geometry::frame_geometry;
 use crate::texture_pool::Leased;
 use crate::timing::Timestamps;
 use crate::uniforms::{fill_block, parameter_value};
 use crate::{Gpu, GpuError};
 use bounce_graph::{Builtin, Graph, IdVec, PhysicalId, Plan, StepId};
-use bounce_scene::{Material, Mesh};
+use bounce_scene::Transform;
 use bounce_shader::PipelineShaders;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -32,6 +37,13 @@ use std::sync::{Arc, Mutex, MutexGuard};
 pub struct FrameReport {
     /// The steps executed, in order (passes, and `clear <resource>` steps).
     pub steps: Vec<String>,
+    /// What each executed step drew of the scene (aligned with `steps`; zero for the steps
+    /// that draw no objects).
+    pub drawn: Vec<DrawCount>,
+    /// Per executed step, `Some` for a pass that re-rendered only part of its targets because
+    /// objects moved ([`crate::partial`]): per face, the rectangle it redid (`None`: a face it
+    /// left as it was). `None` for a step that ran whole.
+    pub partial: Vec<Option<Vec<Option<Rect>>>>,
     /// The steps of the plan not executed this frame (nothing they depend on changed), in order.
     pub skipped: Vec<String>,
     /// The frame clock the frame ran with (its history's frame index; see [`crate::history`]).
@@ -70,6 +82,9 @@ pub struct Renderer {
     uniforms: IdVec<StepId, Vec<UniformSlot>>,
     keys: IdVec<StepId, StepKey>,
     scene: Arc<SceneBuffers>,
+    /// The objects and the BVH of their triangles (if a step binds it), behind a lock for the
+    /// same reason as `change`.
+    objects: Mutex<(Objects, Option<SceneBvh>)>,
     timestamps: Option<Timestamps>,
     sizes: FrameSizes,
     histories: Histories,
@@ -88,10 +103,9 @@ impl Renderer {
         graph: Arc<Graph>,
         shaders: &PipelineShaders,
         plan: Plan,
-        mesh: &Mesh,
-        materials: &[Material],
+        geometry: &SceneGeometry<'_>,
     ) -> Result<Renderer, GpuError> {
-        Renderer::with_cache(gpu, &GpuCache::new(), graph, shaders, plan, mesh, materials)
+        Renderer::with_cache(gpu, &GpuCache::new(), graph, shaders, plan, geometry)
     }
 
     /// A renderer that takes what it can from `cache` and adds what it creates.
@@ -101,8 +115,7 @@ impl Renderer {
         graph: Arc<Graph>,
         shaders: &PipelineShaders,
         plan: Plan,
-        mesh: &Mesh,
-        materials: &[Material],
+        geometry: &SceneGeometry<'_>,
     ) -> Result<Renderer, GpuError> {
         let Realised {
             generation,
@@ -110,10 +123,12 @@ impl Renderer {
             content,
             views,
             scene,
+            objects,
+            bvh,
             steps,
             uniforms,
             keys,
-        } = realise(gpu, cache, &graph, shaders, &plan, mesh, materials)?;
+        } = realise(gpu, cache, &graph, shaders, &plan, geometry)?;
         let sizes = FrameSizes {
             output: plan.output_size,
             lights: light_resolutions(&graph, &plan),
@@ -136,6 +151,7 @@ impl Renderer {
             uniforms,
             keys,
             scene,
+            objects: Mutex::new((objects, bvh)),
             timestamps,
             sizes,
             histories,
@@ -169,6 +185,24 @@ impl Renderer {
     /// runs on the next frame. Whoever replaces the scene's buffers calls it.
     pub fn geometry_changed(&self) {
         self.change_state().geometry_version += 1;
+    }
+
+    fn objects(&self) -> MutexGuard<'_, (Objects, Option<SceneBvh>)> {
+        // The objects are plain values, valid whatever a panic interrupted.
+        self.objects.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Moves the objects: one transform per object of the geometry the renderer was built with,
+    /// in its order. The next frame reruns the passes that see an object that moved (where it
+    /// was or where it is) and those downstream of them, and the passes that read motion see
+    /// the transforms of the frame before. Non-finite or zero-scale transforms are refused.
+    pub fn set_transforms(&self, transforms: &[Transform]) -> Result<(), GpuError> {
+        self.objects().0.set(transforms)
+    }
+
+    /// Where the objects stand (one transform per object).
+    pub fn transforms(&self) -> Vec<Transform> {
+        self.objects().0.current.clone()
     }
 
     pub fn plan(&self) -> &Plan {
@@ -272,10 +306,13 @@ impl Renderer {
             }
         }
         let full = state.force_full || !self.plan.change_driven;
-        let tags = step_tags(
+        let mut objects = self.objects();
+        let (objects, bvh) = &mut *objects;
+        let mut geometry = frame_geometry(&self.graph, &self.plan, &self.keys, frame, objects);
+        let (tags, bases) = step_tags(
             &self.keys,
             &blocks,
-            state.geometry_version,
+            (state.geometry_version, &geometry.seen),
             self.graph.resources.len(),
             &self.histories.tags(&clock),
         );
@@ -296,6 +333,30 @@ impl Renderer {
                 .physical_of(r)
                 .is_some_and(|p| self.plan.physical[p].residents.len() > 1)
         });
+        let partial = if full {
+            IdVec::filled(None, self.keys.len())
+        } else {
+            crate::partial::plan_frame(
+                &self.graph,
+                &self.plan,
+                &self.keys,
+                &bases,
+                |i| {
+                    matches!(
+                        self.steps.get(i),
+                        Some(Prepared::Render {
+                            partial_clear: Some(_),
+                            ..
+                        })
+                    )
+                },
+                &run,
+                &state,
+                objects,
+                frame,
+                &mut geometry.draws,
+            )
+        };
         for (i, slots) in self.uniforms.enumerate() {
             if !run[i] {
                 continue;
@@ -307,6 +368,12 @@ impl Renderer {
                     state.bytes[i][k] = Some(data.clone());
                 }
             }
+        }
+        objects.upload(gpu);
+        if let Some(bvh) = bvh
+            && self.keys.enumerate().any(|(i, k)| run[i] && k.geometry.bvh)
+        {
+            bvh.update(gpu, objects, &self.scene);
         }
         // Until the frame is known to have been accepted, what ran is unknown: a failure below
         // leaves the next frame full.
@@ -321,6 +388,7 @@ impl Renderer {
             graph: &self.graph,
             views: &self.views,
             scene: &self.scene,
+            objects,
         };
         let ran = run.iter().filter(|&&r| r).count();
         let slot = self
@@ -329,6 +397,8 @@ impl Renderer {
             .filter(|_| ran > 0)
             .and_then(|t| t.free_slot().map(|s| (t, s)));
         let mut names = Vec::with_capacity(ran);
+        let mut drawn = Vec::with_capacity(ran);
+        let mut regions = Vec::with_capacity(ran);
         let mut skipped = Vec::new();
         for ((i, step), prepared) in self.plan.steps.enumerate().zip(&self.steps) {
             if !run[i] {
@@ -337,7 +407,16 @@ impl Renderer {
             }
             // Queries are numbered by executed step, so the times line up with `names`.
             let ts = slot.map(|(t, _)| (&t.set, names.len() as u32 * 2));
-            encoding.step(&mut encoder, step, prepared, ts);
+            drawn.push(encoding.step(&mut encoder, step, prepared, &geometry.draws[i], ts));
+            regions.push(partial[i].as_ref().map(|faces| {
+                faces
+                    .iter()
+                    .map(|r| match r {
+                        FaceRegion::Part(rect) => Some(*rect),
+                        FaceRegion::Whole | FaceRegion::Untouched => None,
+                    })
+                    .collect()
+            }));
             names.push(step_name(&self.graph, step));
         }
         let textures: IdVec<PhysicalId, &wgpu::Texture> =
@@ -394,7 +473,9 @@ impl Renderer {
             return failed(&mut state, e);
         }
         record(&mut state, &self.keys, &tags, &run);
+        state.record_drawn(&self.keys, &bases, &run, objects);
         state.force_full = false;
+        objects.frame_done();
         drop(state);
         let gpu_ms = match (&self.timestamps, wait) {
             (Some(_), _) if names.is_empty() => Some(Vec::new()),
@@ -404,6 +485,8 @@ impl Renderer {
         Ok(FrameReport {
             clock,
             steps: names,
+            drawn,
+            partial: regions,
             skipped,
             gpu_ms,
             wall_ms,

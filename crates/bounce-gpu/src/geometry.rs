@@ -1,39 +1,56 @@
-//! The scene on the GPU: one vertex buffer per attribute, one index buffer, one bind group per
-//! material (group 1 of raster passes), and the triangles' BVH (a storage buffer for compute
-//! passes that test visibility, in `bounce-bvh`'s packed layout).
+//! The scene's meshes on the GPU, each mesh file once however many objects draw it: one vertex
+//! buffer per attribute in the mesh's own space, its index buffer (and the same with every
+//! triangle's winding reversed, for objects that mirror it), and one bind group per material
+//! (group 1 of raster passes). Where the objects stand is the renderer's
+//! ([`crate::objects`]).
 
 use crate::Gpu;
-use bounce_scene::{Material, Mesh};
-use std::sync::OnceLock;
+use crate::objects::SceneGeometry;
+use bounce_scene::{Bounds, Mesh};
 use wgpu::util::DeviceExt;
 
-pub struct SceneBuffers {
+/// One mesh file's buffers.
+pub struct MeshBuffers {
     /// By vertex attribute location: position, normal, uv.
     pub attributes: [wgpu::Buffer; 3],
     pub indices: wgpu::Buffer,
+    /// `indices` with the second and third index of every triangle swapped: a mirroring
+    /// transform turns a mesh inside out, and reversing the winding keeps `front_facing`
+    /// meaning the outside.
+    pub mirrored_indices: wgpu::Buffer,
+    /// Index range and the scene's material index (the mesh's own plus its first material).
     pub draws: Vec<(std::ops::Range<u32>, usize)>,
+    /// Of the triangles' vertices in the mesh's space; `None` without triangles.
+    pub bounds: Option<Bounds>,
+    pub triangles: usize,
+    /// The positions and indices, kept on the CPU: the visibility BVH is built from the objects'
+    /// world triangles, which move.
+    pub cpu_positions: Vec<[f32; 3]>,
+    pub cpu_indices: Vec<u32>,
+}
+
+pub struct SceneBuffers {
+    pub meshes: Vec<MeshBuffers>,
     pub material_layout: wgpu::BindGroupLayout,
     pub materials: Vec<wgpu::BindGroup>,
-    /// `bounce_bvh::Bvh::gpu_words` of the scene's triangles (never empty: it has a header),
-    /// built the first time a pass binds it (see [`SceneBuffers::bvh`]).
-    bvh: OnceLock<wgpu::Buffer>,
 }
 
-/// The mesh's triangles, in world space (the scene has no transforms).
-fn triangles(mesh: &Mesh) -> Vec<[glam::Vec3; 3]> {
-    let vertex = |i: u32| {
-        mesh.positions
-            .get(i as usize)
-            .map_or(glam::Vec3::NAN, |&p| glam::Vec3::from_array(p))
-    };
-    // A dangling index gives a NaN vertex, which the BVH skips like any non-finite triangle.
-    mesh.indices
-        .chunks_exact(3)
-        .map(|t| [vertex(t[0]), vertex(t[1]), vertex(t[2])])
-        .collect()
+/// The bounds of the vertices that `mesh`'s triangles use (a dangling index counts nothing).
+pub fn mesh_bounds(mesh: &Mesh) -> Option<Bounds> {
+    Bounds::from_points(
+        mesh.indices
+            .iter()
+            .filter_map(|&i| mesh.positions.get(i as usize))
+            .map(|&p| glam::Vec3::from(p)),
+    )
 }
 
-fn buffer(gpu: &Gpu, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+pub(crate) fn buffer(
+    gpu: &Gpu,
+    label: &str,
+    bytes: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
     // wgpu refuses zero-sized vertex/index buffers being bound; an empty mesh draws nothing,
     // but still gets a 4-byte buffer so every binding is valid.
     let padded;
@@ -87,14 +104,8 @@ pub fn material_layout(gpu: &Gpu) -> wgpu::BindGroupLayout {
         })
 }
 
-impl SceneBuffers {
-    /// Uploads the scene; `material_layout` is the layout of group 1 its bind groups take.
-    pub fn new(
-        gpu: &Gpu,
-        mesh: &Mesh,
-        materials: &[Material],
-        material_layout: wgpu::BindGroupLayout,
-    ) -> SceneBuffers {
+impl MeshBuffers {
+    fn new(gpu: &Gpu, mesh: &Mesh, first_material: usize) -> MeshBuffers {
         let vertex = wgpu::BufferUsages::VERTEX;
         let attributes = [
             buffer(
@@ -106,12 +117,56 @@ impl SceneBuffers {
             buffer(gpu, "normals", bytemuck::cast_slice(&mesh.normals), vertex),
             buffer(gpu, "uvs", bytemuck::cast_slice(&mesh.uvs), vertex),
         ];
-        let indices = buffer(
+        let index = wgpu::BufferUsages::INDEX;
+        let indices = buffer(gpu, "indices", bytemuck::cast_slice(&mesh.indices), index);
+        let mut reversed = mesh.indices.clone();
+        for triangle in reversed.chunks_exact_mut(3) {
+            triangle.swap(1, 2);
+        }
+        let mirrored_indices = buffer(
             gpu,
-            "indices",
-            bytemuck::cast_slice(&mesh.indices),
-            wgpu::BufferUsages::INDEX,
+            "mirrored indices",
+            bytemuck::cast_slice(&reversed),
+            index,
         );
+        let draws = mesh
+            .draws
+            .iter()
+            .filter(|d| d.index_count > 0)
+            .map(|d| {
+                (
+                    d.first_index..d.first_index + d.index_count,
+                    first_material.saturating_add(d.material),
+                )
+            })
+            .collect();
+        MeshBuffers {
+            attributes,
+            indices,
+            mirrored_indices,
+            draws,
+            bounds: mesh_bounds(mesh),
+            triangles: mesh.triangle_count(),
+            cpu_positions: mesh.positions.clone(),
+            cpu_indices: mesh.indices.clone(),
+        }
+    }
+}
+
+impl SceneBuffers {
+    /// Uploads the scene's meshes and materials; `material_layout` is the layout of group 1 its
+    /// bind groups take.
+    pub fn new(
+        gpu: &Gpu,
+        geometry: &SceneGeometry<'_>,
+        material_layout: wgpu::BindGroupLayout,
+    ) -> SceneBuffers {
+        let meshes = geometry
+            .meshes
+            .iter()
+            .map(|m| MeshBuffers::new(gpu, m.mesh, m.first_material))
+            .collect();
+        let materials = geometry.materials;
         let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("albedo map"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -177,33 +232,10 @@ impl SceneBuffers {
                 })
             })
             .collect();
-        let draws = mesh
-            .draws
-            .iter()
-            .filter(|d| d.index_count > 0)
-            .map(|d| (d.first_index..d.first_index + d.index_count, d.material))
-            .collect();
         SceneBuffers {
-            attributes,
-            indices,
-            draws,
+            meshes,
             material_layout,
             materials: bind_groups,
-            bvh: OnceLock::new(),
         }
-    }
-
-    /// The BVH of `mesh` (the mesh these buffers hold), built on the first call: a pipeline
-    /// that tests no visibility never pays for it.
-    pub fn bvh(&self, gpu: &Gpu, mesh: &Mesh) -> &wgpu::Buffer {
-        self.bvh.get_or_init(|| {
-            let bvh = bounce_bvh::Bvh::build(&triangles(mesh));
-            buffer(
-                gpu,
-                "scene bvh",
-                bytemuck::cast_slice(&bvh.gpu_words()),
-                wgpu::BufferUsages::STORAGE,
-            )
-        })
     }
 }

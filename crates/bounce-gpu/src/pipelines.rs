@@ -4,15 +4,42 @@
 use crate::allocate::TextureViews;
 use crate::bindings::{UniformSlot, bind_groups, group0};
 use crate::cache::{ComputeKey, Inner, RenderKey};
-use crate::geometry::SceneBuffers;
+use crate::scene_bvh::SceneBvh;
 use crate::{Gpu, GpuError, formats};
 use bounce_graph::graph::PassKind;
 use bounce_graph::plan::{PlannedDispatch, PlannedStep};
 use bounce_graph::{Graph, IdVec, PhysicalId, Plan, RasterView, ResourceId};
-use bounce_scene::Mesh;
+use bounce_shader::contract::{INSTANCE_ATTRIBUTES, PREVIOUS_MODEL_ATTRIBUTES};
 use bounce_shader::{FieldType, Shader};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
+use std::sync::OnceLock;
+
+/// Which vertex buffer slot takes what, for a pass that draws the scene.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct VertexSlots {
+    /// The mesh attribute (by location: position, normal, uv) bound at each of the first slots.
+    pub mesh: Vec<usize>,
+    /// The slot of the instance buffer, after the mesh's, if the shader reads the instance.
+    pub instance: Option<u32>,
+}
+
+/// What a pass's outputs depend on of the objects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct GeometryUse {
+    /// It draws the objects its view sees (a raster pass).
+    pub draws: bool,
+    /// Its vertex stage reads the previous frame's model matrices (motion).
+    pub previous: bool,
+    /// It binds the BVH of every object's triangles.
+    pub bvh: bool,
+}
+
+impl GeometryUse {
+    pub fn any(&self) -> bool {
+        self.draws || self.bvh
+    }
+}
 
 pub(crate) enum Prepared {
     Render {
@@ -20,8 +47,11 @@ pub(crate) enum Prepared {
         /// One per face: a point light's raster passes render the six layers of their targets,
         /// each with its own Light block.
         bind_groups: Vec<Option<wgpu::BindGroup>>,
-        /// Scene attribute index bound at each vertex buffer slot; `None` for fullscreen passes.
-        geometry: Option<Vec<usize>>,
+        /// What each vertex buffer slot takes; `None` for fullscreen passes.
+        geometry: Option<VertexSlots>,
+        /// For a pass that draws the objects into targets it clears: the pipeline that clears a
+        /// region of them by drawing ([`crate::partial`]); `None` where that cannot be exact.
+        partial_clear: Option<wgpu::RenderPipeline>,
         material: bool,
     },
     Compute {
@@ -40,12 +70,13 @@ pub(crate) struct PreparedPass {
     /// Hash of its pipeline, targets, dispatch, samplers and (if it draws) the scene's contents.
     pub fixed: u64,
     pub reads: Vec<ResourceId>,
-    /// Whether its outputs depend on the scene's geometry (it draws it or binds its BVH).
-    pub geometry: bool,
+    /// What its outputs depend on of the objects.
+    pub geometry: GeometryUse,
 }
 
 /// `scene_key` names the scene's contents: the outputs of a pass that rasterises the scene or
-/// binds its BVH depend on them.
+/// binds its BVH depend on them. `bvh` is created (for `triangles` triangles) by the first pass
+/// that binds it.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn prepare_pass(
     gpu: &Gpu,
@@ -55,7 +86,7 @@ pub(crate) fn prepare_pass(
     step: &PlannedStep,
     shader: &Shader,
     views: &IdVec<PhysicalId, TextureViews>,
-    (scene_key, scene, mesh): (u64, &SceneBuffers, &Mesh),
+    (scene_key, bvh, triangles): (u64, &OnceLock<SceneBvh>, usize),
 ) -> Result<PreparedPass, GpuError> {
     let PlannedStep::Pass {
         pass,
@@ -70,7 +101,7 @@ pub(crate) fn prepare_pass(
             slots: Vec::new(),
             fixed: 0,
             reads: Vec::new(),
-            geometry: false,
+            geometry: GeometryUse::default(),
         });
     };
     let node = &graph.passes[*pass];
@@ -87,7 +118,9 @@ pub(crate) fn prepare_pass(
         _ => 1,
     };
     let layout0 = cache.bind_group_layout(gpu, &group.entries)?;
-    let bvh = group.binds_scene.then(|| scene.bvh(gpu, mesh));
+    let bvh = group
+        .binds_scene
+        .then(|| &bvh.get_or_init(|| SceneBvh::new(gpu, triangles)).buffer);
     let (bind_groups, slots) = bind_groups(
         gpu, cache, &node.name, &group, &layout0.1, faces, views, bvh,
     );
@@ -119,6 +152,8 @@ pub(crate) fn prepare_pass(
         }
     }
 
+    // Whether the vertex stage reads last frame's model matrices (set for raster passes below).
+    let mut previous = false;
     let prepared = match (&node.kind, dispatch) {
         (PassKind::Compute { entry, .. }, Some(dispatch)) => {
             let size = shader.workgroup_size(entry).unwrap_or([1, 1, 1]);
@@ -173,6 +208,9 @@ pub(crate) fn prepare_pass(
             } else {
                 Vec::new()
             };
+            previous = inputs
+                .iter()
+                .any(|(l, _)| PREVIOUS_MODEL_ATTRIBUTES.contains(l));
             let colour_formats: Vec<wgpu::TextureFormat> = targets
                 .iter()
                 .map(|t| {
@@ -210,15 +248,16 @@ pub(crate) fn prepare_pass(
                     create_render_pipeline(gpu, &node.name, &key, &layout.1, &module)
                 })
             })?;
+            let partial_clear = if geometry {
+                partial_clear(gpu, cache, graph, plan, targets, *depth, &key)?
+            } else {
+                None
+            };
             Prepared::Render {
                 pipeline,
                 bind_groups,
-                geometry: geometry.then(|| {
-                    inputs
-                        .iter()
-                        .map(|(location, _)| *location as usize)
-                        .collect()
-                }),
+                geometry: geometry.then(|| vertex_slots(&key.vertex_inputs)),
+                partial_clear,
                 material,
             }
         }
@@ -229,13 +268,94 @@ pub(crate) fn prepare_pass(
             )));
         }
     };
+    let draws = matches!(node.kind, PassKind::Raster { .. });
     Ok(PreparedPass {
         prepared,
         slots,
         fixed: fixed.finish(),
         reads: group.reads,
-        geometry: group.binds_scene || matches!(node.kind, PassKind::Raster { .. }),
+        geometry: GeometryUse {
+            draws,
+            previous,
+            bvh: group.binds_scene,
+        },
     })
+}
+
+/// The partial clear of a raster pass's targets: `None` unless it clears every target (and
+/// its depth) on load, to values a shader writes exactly as the clear does, in formats a
+/// float-writing fragment stage can fill.
+fn partial_clear(
+    gpu: &Gpu,
+    cache: &mut Inner,
+    graph: &Graph,
+    plan: &Plan,
+    targets: &[bounce_graph::plan::Target],
+    depth: Option<bounce_graph::plan::Target>,
+    pass: &RenderKey,
+) -> Result<Option<wgpu::RenderPipeline>, GpuError> {
+    if !targets.iter().chain(depth.iter()).all(|t| t.clear) {
+        return Ok(None);
+    }
+    let mut values = Vec::with_capacity(targets.len());
+    for (t, format) in targets.iter().zip(&pass.colour_formats) {
+        let float = matches!(
+            format.sample_type(None, None),
+            Some(wgpu::TextureSampleType::Float { .. })
+        );
+        if !float || plan.texture(t.resource).is_none() {
+            return Ok(None);
+        }
+        let clear = match &graph.resources[t.resource].kind {
+            bounce_graph::graph::ResourceKind::Texture { clear: Some(c), .. } => *c,
+            _ => [0.0; 4],
+        };
+        let normalised = !matches!(
+            format,
+            wgpu::TextureFormat::R16Float
+                | wgpu::TextureFormat::Rg16Float
+                | wgpu::TextureFormat::Rgba16Float
+                | wgpu::TextureFormat::R32Float
+                | wgpu::TextureFormat::Rg32Float
+                | wgpu::TextureFormat::Rgba32Float
+                | wgpu::TextureFormat::Rg11b10Ufloat
+        );
+        values.push((clear, normalised));
+    }
+    let Some(source) = crate::partial::clear_source(&values) else {
+        return Ok(None);
+    };
+    let (module_id, module) = cache.module(gpu, &source, "partial clear")?;
+    let layout = cache.empty_pipeline_layout(gpu);
+    let key = RenderKey {
+        module: module_id,
+        layout: layout.0,
+        vertex: "partial_clear_vs".into(),
+        fragment: (!targets.is_empty()).then(|| "partial_clear_fs".into()),
+        vertex_inputs: Vec::new(),
+        colour_formats: pass.colour_formats.clone(),
+        depth: pass.depth,
+    };
+    let pipeline = cache.render_pipeline(key.clone(), || {
+        gpu.scoped("creating a partial clear", || {
+            create_pipeline(gpu, "partial clear", &key, &layout.1, &module, true)
+        })
+    })?;
+    Ok(Some(pipeline))
+}
+
+/// The mesh's attributes one buffer each, in location order, then the instance buffer.
+fn vertex_slots(inputs: &[(u32, bool)]) -> VertexSlots {
+    let mesh: Vec<usize> = inputs
+        .iter()
+        .filter(|(l, _)| *l < INSTANCE_ATTRIBUTES.start)
+        .map(|(l, _)| *l as usize)
+        .collect();
+    let instance = inputs
+        .iter()
+        .any(|(l, _)| INSTANCE_ATTRIBUTES.contains(l))
+        .then_some(mesh.len() as u32);
+    VertexSlots { mesh, instance }
 }
 
 fn create_render_pipeline(
@@ -245,9 +365,25 @@ fn create_render_pipeline(
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
 ) -> wgpu::RenderPipeline {
-    let attributes: Vec<[wgpu::VertexAttribute; 1]> = key
+    create_pipeline(gpu, name, key, layout, module, false)
+}
+
+/// `overwrite`: depth is written whatever is there (the partial clear), not tested.
+fn create_pipeline(
+    gpu: &Gpu,
+    name: &str,
+    key: &RenderKey,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    overwrite: bool,
+) -> wgpu::RenderPipeline {
+    // The mesh's attributes, one buffer each (they are separate arrays in the mesh), then every
+    // instance location the shader reads from the one instance buffer, at its column's offset.
+    let slots = vertex_slots(&key.vertex_inputs);
+    let mesh_attributes: Vec<[wgpu::VertexAttribute; 1]> = key
         .vertex_inputs
         .iter()
+        .filter(|(l, _)| *l < INSTANCE_ATTRIBUTES.start)
         .map(|&(location, two)| {
             [wgpu::VertexAttribute {
                 format: if two {
@@ -260,10 +396,21 @@ fn create_render_pipeline(
             }]
         })
         .collect();
-    let buffers: Vec<Option<wgpu::VertexBufferLayout>> = key
+    let instance_attributes: Vec<wgpu::VertexAttribute> = key
         .vertex_inputs
         .iter()
-        .zip(&attributes)
+        .filter(|(l, _)| INSTANCE_ATTRIBUTES.contains(l))
+        .map(|&(location, _)| wgpu::VertexAttribute {
+            format: wgpu::VertexFormat::Float32x4,
+            offset: u64::from(location - INSTANCE_ATTRIBUTES.start) * 16,
+            shader_location: location,
+        })
+        .collect();
+    let mut buffers: Vec<Option<wgpu::VertexBufferLayout>> = key
+        .vertex_inputs
+        .iter()
+        .filter(|(l, _)| *l < INSTANCE_ATTRIBUTES.start)
+        .zip(&mesh_attributes)
         .map(|(&(_, two), attrs)| {
             Some(wgpu::VertexBufferLayout {
                 array_stride: if two { 8 } else { 12 },
@@ -272,6 +419,13 @@ fn create_render_pipeline(
             })
         })
         .collect();
+    if slots.instance.is_some() {
+        buffers.push(Some(wgpu::VertexBufferLayout {
+            array_stride: crate::objects::INSTANCE_STRIDE,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &instance_attributes,
+        }));
+    }
     let colour_targets: Vec<Option<wgpu::ColorTargetState>> = key
         .colour_formats
         .iter()
@@ -302,7 +456,11 @@ fn create_render_pipeline(
             depth_stencil: key.depth.then(|| wgpu::DepthStencilState {
                 format: wgpu::TextureFormat::Depth32Float,
                 depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
+                depth_compare: Some(if overwrite {
+                    wgpu::CompareFunction::Always
+                } else {
+                    wgpu::CompareFunction::Less
+                }),
                 stencil: Default::default(),
                 bias: Default::default(),
             }),

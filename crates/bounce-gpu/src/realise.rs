@@ -6,17 +6,18 @@ use crate::bindings::UniformSlot;
 use crate::cache::GpuCache;
 use crate::change::{Output, StepKey};
 use crate::geometry::SceneBuffers;
-use crate::pipelines::{Prepared, prepare_pass};
+use crate::objects::{Objects, SceneGeometry};
+use crate::pipelines::{GeometryUse, Prepared, prepare_pass};
+use crate::scene_bvh::SceneBvh;
 use crate::texture_pool::Leased;
 use crate::{Gpu, GpuError, formats};
 use bounce_graph::graph::PassKind;
 use bounce_graph::plan::PlannedStep;
 use bounce_graph::{Graph, IdVec, PhysicalId, Plan, RasterView, StepId};
-use bounce_scene::{Material, Mesh};
 use bounce_shader::PipelineShaders;
 use std::collections::BTreeMap;
 use std::hash::{Hash, Hasher};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// A plan's GPU objects, ready for a renderer.
 pub(crate) struct Realised {
@@ -26,6 +27,9 @@ pub(crate) struct Realised {
     pub content: IdVec<PhysicalId, Option<u64>>,
     pub views: IdVec<PhysicalId, TextureViews>,
     pub scene: Arc<SceneBuffers>,
+    pub objects: Objects,
+    /// Created when a step binds it.
+    pub bvh: Option<SceneBvh>,
     /// By step.
     pub steps: IdVec<StepId, Prepared>,
     pub uniforms: IdVec<StepId, Vec<UniformSlot>>,
@@ -40,10 +44,12 @@ pub(crate) fn realise(
     graph: &Graph,
     shaders: &PipelineShaders,
     plan: &Plan,
-    mesh: &Mesh,
-    materials: &[Material],
+    geometry: &SceneGeometry<'_>,
 ) -> Result<Realised, GpuError> {
     check_sizes(gpu, graph, plan)?;
+    let objects = gpu.scoped("uploading the objects' transforms", || {
+        Objects::new(gpu, geometry)
+    })??;
     crate::support::check_plan(gpu, graph, plan)?;
     let mut inner = cache.lock();
     let generation = inner.begin_plan();
@@ -101,7 +107,9 @@ pub(crate) fn realise(
     }
     let views: IdVec<PhysicalId, TextureViews> = textures.iter().map(|t| t.views.clone()).collect();
     let prepared = (|| {
-        let (scene_key, scene) = inner.scene(gpu, mesh, materials)?;
+        let (scene_key, scene) = inner.scene(gpu, geometry)?;
+        let bvh = OnceLock::new();
+        let triangles = objects.triangle_count(&scene);
         let mut steps = IdVec::new();
         let mut uniforms = IdVec::new();
         let mut keys = IdVec::new();
@@ -124,7 +132,7 @@ pub(crate) fn realise(
                         fixed: h.finish(),
                         reads: Vec::new(),
                         outputs: vec![track(*resource, *physical, false)],
-                        geometry: false,
+                        geometry: GeometryUse::default(),
                         always,
                     });
                 }
@@ -145,7 +153,7 @@ pub(crate) fn realise(
                             step,
                             shader,
                             &views,
-                            (scene_key, &scene, mesh),
+                            (scene_key, &bvh, triangles),
                         )
                     })??;
                     keys.push(StepKey {
@@ -164,9 +172,9 @@ pub(crate) fn realise(
                 }
             }
         }
-        Ok::<_, GpuError>((scene, steps, uniforms, keys))
+        Ok::<_, GpuError>((scene, bvh.into_inner(), steps, uniforms, keys))
     })();
-    let (scene, steps, uniforms, keys) = match prepared {
+    let (scene, bvh, steps, uniforms, keys) = match prepared {
         Ok(parts) => parts,
         Err(e) => {
             for (t, c) in textures.into_iter().zip(content) {
@@ -183,6 +191,8 @@ pub(crate) fn realise(
         content,
         views,
         scene,
+        objects,
+        bvh,
         steps,
         uniforms,
         keys,

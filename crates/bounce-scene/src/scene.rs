@@ -41,6 +41,9 @@ pub struct Scene {
     /// Names unique. A scene file's `mesh:` (and a bare OBJ) is the object named `mesh`, with the
     /// identity transform.
     pub objects: Vec<Object>,
+    /// The time in seconds the objects are placed at ([`Scene::place_at`]): `mesh` holds them
+    /// there, and [`Scene::object_transforms`] says where each stands.
+    pub time: f32,
     pub camera: Camera,
     /// Directions are unit length; every light has a unique name (given or assigned on load).
     /// Empty is fine: a scene with no light renders black (plus nothing indirect).
@@ -151,6 +154,7 @@ impl Scene {
             bounds: None,
             meshes,
             objects,
+            time: 0.0,
             camera: camera.unwrap_or_else(|| Camera::framing(None, BARE_OBJ_FOV_DEGREES)),
             lights,
             source: source.to_path_buf(),
@@ -173,9 +177,8 @@ impl Scene {
     /// `t = 0`. Normals go through the inverse transpose, so they stay perpendicular to their
     /// surfaces under non-uniform scale; each object keeps its mesh's materials.
     ///
-    /// This is the stand-in for per-object transforms on the GPU (a later step of issue 15):
-    /// every object is baked into one vertex buffer, so moving one means baking and uploading
-    /// the whole world again.
+    /// The GPU draws each object from its mesh and transform (`bounce_gpu::SceneGeometry`);
+    /// this baked mesh is what the CPU reference renderer and the scene's bounds are made of.
     pub fn world_geometry_at(&self, t: f32) -> Result<WorldGeometry, SceneError> {
         bake(&self.meshes, &self.objects, &self.object_transforms_at(t)).map_err(|e| {
             SceneError::WorldMesh {
@@ -202,7 +205,13 @@ impl Scene {
         self.mesh = world.mesh;
         self.stats = world.stats;
         self.bounds = world.bounds;
+        self.time = t;
         Ok(())
+    }
+
+    /// Every object's world transform where [`Scene::place_at`] placed them.
+    pub fn object_transforms(&self) -> Vec<Transform> {
+        self.object_transforms_at(self.time)
     }
 
     /// The object named `name`, if there is one.

@@ -131,8 +131,7 @@ impl Session {
             self.graph.clone(),
             &self.shaders,
             plan,
-            &self.scene.mesh,
-            &self.scene.materials,
+            &bounce_gpu::SceneGeometry::of_scene(&self.scene),
         )?)
     }
 }

@@ -50,8 +50,7 @@ fn fresh_output(s: &Session, request: &FrameRequest) -> ImageF32 {
         s.graph.clone(),
         &s.shaders,
         plan,
-        &s.scene.mesh,
-        &s.scene.materials,
+        &bounce_gpu::SceneGeometry::of_scene(&s.scene),
     )
     .expect("builds");
     r.render(&s.gpu, &s.frame_inputs(request).expect("inputs"))

@@ -5,7 +5,8 @@
 //! with the location of the shader declaration or of the pipeline's binding.
 
 use crate::contract::{
-    MATERIAL_GROUP, MATERIAL_SAMPLER, MATERIAL_TEXTURE, MATERIAL_UNIFORM, VERTEX_ATTRIBUTES,
+    MATERIAL_GROUP, MATERIAL_SAMPLER, MATERIAL_TEXTURE, MATERIAL_UNIFORM, MODEL_ATTRIBUTES,
+    VERTEX_ATTRIBUTES,
 };
 use crate::{BindingError, BindingKind, FieldType, Shader, ShaderError, TextureSample};
 use bounce_graph::Format;
@@ -139,7 +140,22 @@ impl Checker<'_> {
 
     fn check_vertex_inputs(&mut self, entry: &str, scene_geometry: bool) {
         let offset = self.shader.source.find(&format!("fn {entry}")).unwrap_or(0) as u32;
-        for (location, ty) in self.shader.vertex_inputs(entry) {
+        let inputs = self.shader.vertex_inputs(entry);
+        let reads = |l: u32| inputs.iter().any(|(location, _)| *location == l);
+        if scene_geometry && reads(0) && !MODEL_ATTRIBUTES.clone().all(reads) {
+            self.in_shader(
+                offset,
+                format!(
+                    "`{entry}` reads the vertex position but not the object's model matrix \
+                     (@location({}) to @location({})): every object would be drawn where its \
+                     mesh was modelled; take lib/vertex.wgsl's `Instance` and place the vertex \
+                     with `world_position`",
+                    MODEL_ATTRIBUTES.start,
+                    MODEL_ATTRIBUTES.end - 1
+                ),
+            );
+        }
+        for (location, ty) in inputs {
             let expected = VERTEX_ATTRIBUTES.iter().find(|(l, _, _)| *l == location);
             match expected {
                 Some((_, _, t)) if scene_geometry && *t == ty => {}

@@ -117,9 +117,34 @@ pub const MATERIAL_UNIFORM: u32 = 0;
 pub const MATERIAL_TEXTURE: u32 = 1;
 pub const MATERIAL_SAMPLER: u32 = 2;
 
-/// Vertex attributes of scene geometry, by location.
+/// Vertex attributes of scene geometry, by location: the mesh's, one per vertex (in the mesh's
+/// own space), then the object's instance, one per object drawn ([`INSTANCE_ATTRIBUTES`]).
 pub const VERTEX_ATTRIBUTES: &[(u32, &str, FieldType)] = &[
     (0, "position", FieldType::Vec3),
     (1, "normal", FieldType::Vec3),
     (2, "uv", FieldType::Vec2),
+    (3, "model column 0", FieldType::Vec4),
+    (4, "model column 1", FieldType::Vec4),
+    (5, "model column 2", FieldType::Vec4),
+    (6, "model column 3", FieldType::Vec4),
+    (
+        7,
+        "normal matrix column 0 (w: 1 if the scale is not uniform)",
+        FieldType::Vec4,
+    ),
+    (8, "normal matrix column 1", FieldType::Vec4),
+    (9, "normal matrix column 2", FieldType::Vec4),
+    (10, "previous frame's model column 0", FieldType::Vec4),
+    (11, "previous frame's model column 1", FieldType::Vec4),
+    (12, "previous frame's model column 2", FieldType::Vec4),
+    (13, "previous frame's model column 3", FieldType::Vec4),
 ];
+
+/// The instance's locations: `INSTANCE_ATTRIBUTES.start..` are one vec4 each, in this order,
+/// in one buffer stepped per instance (lib/vertex.wgsl's `Instance`).
+pub const INSTANCE_ATTRIBUTES: std::ops::Range<u32> = 3..14;
+/// The model matrix's columns: a pass that reads positions must read these too, or it would
+/// draw every object where its mesh was modelled.
+pub const MODEL_ATTRIBUTES: std::ops::Range<u32> = 3..7;
+/// The previous frame's model matrix: a pass that reads it depends on last frame's motion.
+pub const PREVIOUS_MODEL_ATTRIBUTES: std::ops::Range<u32> = 10..14;

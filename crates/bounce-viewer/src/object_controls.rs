@@ -1,8 +1,7 @@
 //! The panel's objects: pick one of the scene's objects, move, turn or scale it, and play or
-//! pause the animations. A change is written into the scene and the world is baked again
-//! ([`Scene::place_at`]); the viewer then renders it with fresh GPU objects. Until objects have
-//! transforms of their own on the GPU (issue 15), moving one restarts the converging pipeline's
-//! history.
+//! pause the animations. A change is written into the scene ([`Scene::place_at`], which keeps
+//! the CPU's world mesh and bounds up to date); the scene view hands the renderer the objects'
+//! new transforms, and the passes that see the moved object rerun.
 
 use bounce_scene::glam::{EulerRot, Quat, Vec3};
 use bounce_scene::{Scene, SceneError, Transform};

@@ -381,6 +381,8 @@ mod tests {
         let report = FrameReport {
             clock: Default::default(),
             steps: vec!["gbuffer".into(), "direct".into(), "display".into()],
+            drawn: vec![Default::default(); 3],
+            partial: vec![None; 3],
             skipped: vec!["shadow".into(), "rsm".into()],
             gpu_ms: None,
             wall_ms: 1.0,

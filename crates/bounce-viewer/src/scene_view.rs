@@ -3,6 +3,7 @@
 
 use anyhow::{Context, Result};
 use bounce_gpu::{FrameInputs, FrameReport, Renderer};
+use bounce_scene::Transform;
 use bounce_session::session::{FrameRequest, Session};
 
 /// The last frame's output, in a texture egui can sample. The pipeline's output is Rgba8Unorm
@@ -19,6 +20,8 @@ struct Display {
 struct Key {
     request: FrameRequest,
     inputs: FrameInputs,
+    /// Where the objects stand: a move renders a frame with the same renderer.
+    objects: Vec<Transform>,
     generation: u64,
 }
 
@@ -70,6 +73,7 @@ impl SceneView {
         let key = Key {
             request: request.clone(),
             inputs,
+            objects: session.scene.object_transforms(),
             generation: self.generation,
         };
         if self.last.as_ref() == Some(&key) && !self.converging() {
@@ -100,6 +104,7 @@ impl SceneView {
         let key = Key {
             inputs: session.frame_inputs(request)?,
             request: request.clone(),
+            objects: session.scene.object_transforms(),
             generation: self.generation + 1,
         };
         if let Err(e) = self.render(session, &key, true, egui) {
@@ -162,11 +167,11 @@ impl SceneView {
                 session.graph.clone(),
                 &session.shaders,
                 plan,
-                &session.scene.mesh,
-                &session.scene.materials,
+                &bounce_gpu::SceneGeometry::of_scene(&session.scene),
             )?);
         }
         let renderer = self.renderer.as_ref().context("internal: no renderer")?;
+        renderer.set_transforms(&key.objects)?;
         let report = renderer.render_async(&session.gpu, &key.inputs)?;
         self.shown_frame = renderer.frames();
         let output = renderer

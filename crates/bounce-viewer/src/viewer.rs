@@ -253,11 +253,10 @@ impl Viewer {
         }
         self.controls.apply_to_scene(&mut self.session.scene);
         self.controls.objects.advance(dt);
-        match self.controls.objects.apply(&mut self.session.scene) {
-            // The world was baked again: render it with fresh GPU objects.
-            Ok(true) => self.scene_view.invalidate(),
-            Ok(false) => {}
-            Err(e) => self.scene_view.error = Some(format!("{e:#}")),
+        // A move reaches the renderer as the objects' new transforms (the scene view's key
+        // holds them): the passes that see the object rerun, nothing is rebuilt.
+        if let Err(e) = self.controls.objects.apply(&mut self.session.scene) {
+            self.scene_view.error = Some(format!("{e:#}"));
         }
         if self.controls.objects.playing && self.controls.objects.any_animated() {
             self.window.request_redraw();

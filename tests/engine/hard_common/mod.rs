@@ -448,14 +448,21 @@ pub fn with_camera(mut scene: Scene, camera: Camera) -> Scene {
     scene
 }
 
-/// The same scene with every length multiplied by `factor` (mesh, bounds, camera).
+/// The same scene with every length multiplied by `factor` (meshes, where the objects stand,
+/// camera).
 pub fn scaled(mut scene: Scene, factor: f32) -> Scene {
-    for p in &mut scene.mesh.positions {
-        for c in p.iter_mut() {
-            *c *= factor;
+    for m in &mut scene.meshes {
+        for p in &mut m.mesh.positions {
+            for c in p.iter_mut() {
+                *c *= factor;
+            }
         }
+        m.bounds = m.bounds.map(|b| b.scaled(factor));
     }
-    scene.bounds = scene.bounds.map(|b| b.scaled(factor));
+    for o in &mut scene.objects {
+        o.transform.translation *= factor;
+    }
+    scene.place_at(scene.time).expect("the scaled scene places");
     scene.camera.position *= factor;
     scene.camera.target *= factor;
     scene

@@ -1,0 +1,305 @@
+//! Re-rendering only the part of a raster pass's targets that moved objects cover.
+//!
+//! When the only thing that changed for a pass that draws the objects is where some of them
+//! stand (its uniforms and inputs are those of its last run, and its targets still hold what
+//! that run wrote), the texels that can differ from the last run are those the moved objects
+//! covered or cover now: their old and new bounds' footprints ([`crate::culling::footprint`]).
+//! The pass then loads its targets, and per face, inside the union of those footprints only
+//! (a scissor), clears them to their clear values (a full-screen triangle at depth 1, the
+//! *partial clear* pipeline) and draws every object whose footprint meets the region, in the
+//! order a full render draws them. Inside the region that is the full render's computation for
+//! every texel; outside it nothing that covers a texel changed. So the targets equal a full
+//! re-render's, bit for bit (tested per light kind). A face no moved object touches is not
+//! rendered at all; when the region is more than [`WORTH_IT`] of the targets, the pass renders
+//! whole, as before.
+
+use crate::change::{ChangeState, StepKey, output_tag};
+use crate::culling::{Rect, footprint};
+use crate::objects::Objects;
+use bounce_graph::{IdVec, StepId};
+use bounce_scene::Transform;
+use glam::Mat4;
+
+/// Above this share of its texels, a region is re-rendered whole: the scissor saves little and
+/// the objects it would cull are few.
+pub const WORTH_IT: f64 = 0.5;
+
+/// What a drawing step's last run drew with.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct DrawnWith {
+    /// Its tag without what it saw of the objects ([`crate::change::step_tags`]).
+    pub base: u64,
+    pub current: Vec<Transform>,
+    pub previous: Vec<Transform>,
+}
+
+/// What one face of a drawing step renders this frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FaceRegion {
+    /// All of it, cleared by its load operation (the usual render).
+    #[default]
+    Whole,
+    /// Only this rectangle of texels; the rest keeps the last run's.
+    Part(Rect),
+    /// Nothing: no moved object touches it.
+    Untouched,
+}
+
+/// What decides a step's partial re-render.
+pub(crate) struct Candidate<'a> {
+    pub step: StepId,
+    pub key: &'a StepKey,
+    pub base: u64,
+    /// The step has a partial clear pipeline (its targets can be cleared by drawing).
+    pub clearable: bool,
+    /// Its targets' size.
+    pub size: (u32, u32),
+    /// It has a depth target (its last output) that it discards.
+    pub discarded_depth: bool,
+    /// Its view-projection per face (`None`: unknown, no partial render).
+    pub views: Vec<Option<Mat4>>,
+}
+
+/// Per face, the region a step renders this frame, or `None` when it renders whole.
+pub(crate) fn plan(
+    c: &Candidate<'_>,
+    state: &ChangeState,
+    objects: &Objects,
+) -> Option<Vec<FaceRegion>> {
+    if !c.clearable || !c.key.geometry.draws || c.key.geometry.bvh || c.key.outputs.is_empty() {
+        return None;
+    }
+    let drawn = state.drawn_with.get(c.step)?.as_ref()?;
+    if drawn.base != c.base || drawn.current.len() != objects.current.len() {
+        return None;
+    }
+    // The targets hold what the last run wrote, each in a texture of its own. A depth target
+    // the pass discards need not: the region's depth is cleared and drawn again, and no texel
+    // outside it is tested.
+    let last = state.last_tag.get(c.step).copied().flatten()?;
+    let holds = c.key.outputs.iter().enumerate().all(|(k, o)| {
+        let transient_depth = c.discarded_depth && k + 1 == c.key.outputs.len();
+        transient_depth
+            || (o.tracked
+                && state.content.get(o.physical).copied().flatten() == Some(output_tag(last, k)))
+    });
+    if !holds {
+        return None;
+    }
+    let moved: Vec<usize> = (0..objects.current.len())
+        .filter(|&j| {
+            drawn.current[j] != objects.current[j]
+                || (c.key.geometry.previous && drawn.previous[j] != objects.previous[j])
+        })
+        .collect();
+    if moved.is_empty() {
+        return None;
+    }
+    let mut regions = Vec::with_capacity(c.views.len());
+    let mut area = 0u64;
+    for view in &c.views {
+        let view = view.as_ref()?;
+        let mut rect: Option<Rect> = None;
+        for &j in &moved {
+            let old = objects.bounds_at(j, &drawn.current[j]);
+            for b in [old, objects.bounds[j]].iter().flatten() {
+                if let Some(r) = footprint(view, b, c.size) {
+                    rect = Some(rect.map_or(r, |u| u.union(&r)));
+                }
+            }
+        }
+        match rect {
+            Some(r) => {
+                area += r.area();
+                regions.push(FaceRegion::Part(r));
+            }
+            None => regions.push(FaceRegion::Untouched),
+        }
+    }
+    let whole = Rect::whole(c.size).area() * c.views.len() as u64;
+    (area as f64 <= WORTH_IT * whole as f64).then_some(regions)
+}
+
+/// Plans the frame's partial re-renders: for each drawing step that runs (in a frame that is
+/// not full), its faces' regions, and only the objects that meet them left in `draws`. Returns
+/// per step the regions (`None`: rendered whole).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn plan_frame(
+    graph: &bounce_graph::Graph,
+    plan_: &bounce_graph::Plan,
+    keys: &IdVec<StepId, StepKey>,
+    bases: &IdVec<StepId, u64>,
+    clearable: impl Fn(StepId) -> bool,
+    run: &IdVec<StepId, bool>,
+    state: &ChangeState,
+    objects: &Objects,
+    frame: &crate::frame::FrameInputs,
+    draws: &mut IdVec<StepId, Vec<crate::step_geometry::FaceDraw>>,
+) -> IdVec<StepId, Option<Vec<FaceRegion>>> {
+    use bounce_graph::plan::PlannedStep;
+    let mut out = IdVec::filled(None, keys.len());
+    for ((i, key), step) in keys.enumerate().zip(&plan_.steps) {
+        if !run[i] || !key.geometry.draws {
+            continue;
+        }
+        let PlannedStep::Pass { targets, depth, .. } = step else {
+            continue;
+        };
+        let Some(size) = depth
+            .iter()
+            .chain(targets.iter())
+            .next()
+            .and_then(|t| plan_.texture(t.resource))
+            .map(|t| (t.desc.width, t.desc.height))
+        else {
+            continue;
+        };
+        let views: Vec<Option<Mat4>> = (0..crate::step_geometry::faces(graph, step))
+            .map(|f| crate::step_geometry::view_proj(graph, step, frame, f))
+            .collect();
+        let candidate = Candidate {
+            step: i,
+            key,
+            base: bases[i],
+            clearable: clearable(i),
+            size,
+            discarded_depth: depth.is_some_and(|d| d.discard),
+            views,
+        };
+        let Some(regions) = plan(&candidate, state, objects) else {
+            continue;
+        };
+        for (f, region) in regions.iter().enumerate() {
+            let (Some(face), Some(Some(view))) = (draws[i].get_mut(f), candidate.views.get(f))
+            else {
+                continue;
+            };
+            face.region = *region;
+            if let FaceRegion::Part(rect) = region {
+                face.objects = objects_in(&face.objects, rect, view, size, objects);
+            }
+        }
+        out[i] = Some(regions);
+    }
+    out
+}
+
+/// Of the objects a face sees, those whose footprint meets `rect` (in order).
+pub(crate) fn objects_in(
+    visible: &[u32],
+    rect: &Rect,
+    view: &Mat4,
+    size: (u32, u32),
+    objects: &Objects,
+) -> Vec<u32> {
+    visible
+        .iter()
+        .copied()
+        .filter(|&j| {
+            objects.bounds[j as usize]
+                .as_ref()
+                .and_then(|b| footprint(view, b, size))
+                .is_some_and(|r| r.intersects(rect))
+        })
+        .collect()
+}
+
+/// The WGSL of the partial clear of targets with these clear values (a full-screen triangle at
+/// depth 1, each colour target written its clear value). `None` when a value could be written
+/// otherwise than the load operation's clear writes it: the clear converts an f64, the shader an
+/// f32, so only values both convert alike (f16-exact; 0 or 1 for a normalised format) qualify.
+pub(crate) fn clear_source(targets: &[([f64; 4], bool)]) -> Option<String> {
+    let exact = |v: f64, normalised: bool| {
+        if normalised {
+            v == 0.0 || v == 1.0
+        } else {
+            v.is_finite() && half::f16::from_f64(v).to_f64() == v
+        }
+    };
+    if !targets
+        .iter()
+        .all(|(c, normalised)| c.iter().all(|&v| exact(v, *normalised)))
+    {
+        return None;
+    }
+    let mut source = String::from(
+        "// Generated: the partial clear (bounce-gpu partial.rs).\n\
+         @vertex\n\
+         fn partial_clear_vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {\n    \
+         let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));\n    \
+         return vec4<f32>(uv * 2.0 - 1.0, 1.0, 1.0);\n}\n",
+    );
+    if !targets.is_empty() {
+        source.push_str("struct Cleared {\n");
+        for k in 0..targets.len() {
+            source.push_str(&format!("    @location({k}) t{k}: vec4<f32>,\n"));
+        }
+        source.push_str("}\n@fragment\nfn partial_clear_fs() -> Cleared {\n    return Cleared(");
+        let values: Vec<String> = targets
+            .iter()
+            .map(|(c, _)| {
+                let v: Vec<String> = c.iter().map(|&x| format!("{:?}", x as f32)).collect();
+                format!("vec4<f32>({})", v.join(", "))
+            })
+            .collect();
+        source.push_str(&values.join(", "));
+        source.push_str(");\n}\n");
+    }
+    Some(source)
+}
+
+impl ChangeState {
+    /// After a frame: what each drawing step that ran drew with.
+    pub(crate) fn record_drawn(
+        &mut self,
+        keys: &IdVec<StepId, StepKey>,
+        bases: &IdVec<StepId, u64>,
+        run: &IdVec<StepId, bool>,
+        objects: &Objects,
+    ) {
+        for (i, key) in keys.enumerate() {
+            if run.get(i).copied().unwrap_or(false)
+                && key.geometry.draws
+                && let Some(slot) = self.drawn_with.get_mut(i)
+            {
+                *slot = Some(DrawnWith {
+                    base: bases[i],
+                    current: objects.current.clone(),
+                    previous: objects.previous.clone(),
+                });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_clear_shader_writes_each_targets_value_and_refuses_inexact_ones() {
+        let source = clear_source(&[([0.0, 0.0, 0.0, 0.0], false), ([1.0, 0.5, 0.0, 1.0], true)]);
+        assert!(
+            source.is_none(),
+            "0.5 in a normalised target may round otherwise"
+        );
+        let source = clear_source(&[([0.0; 4], false), ([0.25, 1.0, 0.0, 1.0], false)])
+            .expect("exact values");
+        let module = naga::front::wgsl::parse_str(&source).expect("valid WGSL");
+        assert_eq!(module.entry_points.len(), 2);
+        assert!(
+            source.contains("vec4<f32>(0.25, 1.0, 0.0, 1.0)"),
+            "{source}"
+        );
+        // Depth only: no fragment stage.
+        let depth = clear_source(&[]).expect("depth only");
+        assert_eq!(
+            naga::front::wgsl::parse_str(&depth)
+                .expect("valid")
+                .entry_points
+                .len(),
+            1
+        );
+        assert!(clear_source(&[([1e-9, 0.0, 0.0, 0.0], false)]).is_none());
+    }
+}

@@ -10,4 +10,6 @@ struct Frame {
     prev_view_proj: mat4x4<f32>,
     // 1 if the camera moved since the previous frame
     moved: u32,
+    // 1 if an object moved since the previous frame (the lighting may have changed anywhere)
+    objects_moved: u32,
 }

@@ -143,6 +143,9 @@ const FRAME: &[(&str, Fill)] = &[
     ("seed", |c| Some(U::U32(c.clock.seed()))),
     ("prev_view_proj", |c| Some(U::Mat4(c.clock.prev_view_proj))),
     ("moved", |c| Some(U::U32(u32::from(c.clock.moved)))),
+    ("objects_moved", |c| {
+        Some(U::U32(u32::from(c.clock.objects_moved)))
+    }),
 ];
 
 /// The fields the engine fills for `builtin`, by name.

@@ -294,7 +294,9 @@ impl Renderer {
             .reset_key(&self.uniforms, &blocks, state.geometry_version);
         let camera = frame.camera.projection * frame.camera.view;
         let still = self.histories.still_frames(&frame.params);
-        let clock = state.history.next(key, camera, still);
+        // Taken before the clock, which says whether they moved.
+        let mut objects = self.objects();
+        let clock = state.history.next(key, camera, objects.0.moved(), still);
         if clock != last {
             // Only the Frame blocks show the clock.
             for (i, slots) in self.uniforms.enumerate() {
@@ -306,7 +308,6 @@ impl Renderer {
             }
         }
         let full = state.force_full || !self.plan.change_driven;
-        let mut objects = self.objects();
         let (objects, bvh) = &mut *objects;
         let mut geometry = frame_geometry(&self.graph, &self.plan, &self.keys, frame, objects);
         let (tags, bases) = step_tags(

@@ -11,6 +11,11 @@
 //!   left out because reprojection follows it.
 //! - A camera move **advances** the clock and tells shaders where the camera was
 //!   (`prev_view_proj`, `moved`), so they keep the history reprojection validates.
+//! - A frame in which objects moved ([`crate::objects::Objects::moved`]) advances it too and
+//!   says so (`objects_moved`): the G-buffer tells shaders where each point was, and they
+//!   shorten the history while the lighting moves with the objects. Like a camera move it
+//!   starts a still view's count again, so the histories grow back to their cap after the
+//!   objects stop.
 //! - A still view advances the clock for `still_frames` frames (the pipeline's
 //!   [`bounce_graph::Pipeline::still_frames`] parameter, 1 without it), then **stands still**:
 //!   the Frame blocks and the history tags repeat the last frame's, so change-driven execution
@@ -34,6 +39,8 @@ pub struct Clock {
     /// The camera's view-projection of the previous frame (the current one at index 0).
     pub prev_view_proj: Mat4,
     pub moved: bool,
+    /// Whether an object moved since the previous frame.
+    pub objects_moved: bool,
     /// How many times the history was reset: two histories never share a tag.
     pub epoch: u64,
 }
@@ -64,33 +71,46 @@ pub(crate) struct FrameHistory {
 
 impl FrameHistory {
     /// This frame's clock, from the reset `key` (see [`Histories::reset_key`]), the camera's
-    /// view-projection, and how many frames a still view renders.
-    pub fn next(&mut self, key: u64, camera: Mat4, still_frames: u32) -> Clock {
+    /// view-projection, whether objects moved since the last frame, and how many frames a still
+    /// view renders.
+    pub fn next(
+        &mut self,
+        key: u64,
+        camera: Mat4,
+        objects_moved: bool,
+        still_frames: u32,
+    ) -> Clock {
         let epoch = self.clock.epoch;
+        let index = self.clock.index.saturating_add(1);
         match self.camera {
             _ if self.key != Some(key) => {
                 self.clock = Clock {
                     index: 0,
                     prev_view_proj: camera,
                     moved: false,
+                    objects_moved: false,
                     epoch: epoch + 1,
                 };
                 self.still = 1;
             }
-            Some(last) if last != camera => {
+            Some(last) if last != camera || objects_moved => {
                 self.clock = Clock {
-                    index: self.clock.index.saturating_add(1),
+                    index,
                     prev_view_proj: last,
-                    moved: true,
+                    moved: last != camera,
+                    objects_moved,
                     epoch,
                 };
                 self.still = 1;
             }
-            _ if self.still < still_frames.max(1) => {
+            // The frame after a motion always advances: its passes rerun (the instances' last
+            // transforms changed), and must not see this frame's `objects_moved` again.
+            _ if self.still < still_frames.max(1) || self.clock.objects_moved => {
                 self.clock = Clock {
-                    index: self.clock.index.saturating_add(1),
+                    index,
                     prev_view_proj: camera,
                     moved: false,
+                    objects_moved: false,
                     epoch,
                 };
                 self.still += 1;
@@ -253,36 +273,62 @@ mod tests {
     #[test]
     fn a_still_view_advances_for_its_frames_then_stands_still() {
         let mut h = FrameHistory::default();
-        let indices: Vec<u32> = (0..6).map(|_| h.next(7, camera(0.0), 4).index).collect();
+        let indices: Vec<u32> = (0..6)
+            .map(|_| h.next(7, camera(0.0), false, 4).index)
+            .collect();
         assert_eq!(indices, [0, 1, 2, 3, 3, 3]);
     }
 
     #[test]
     fn a_camera_move_advances_and_remembers_the_last_camera() {
         let mut h = FrameHistory::default();
-        h.next(7, camera(0.0), 2);
-        h.next(7, camera(0.0), 2);
-        let moved = h.next(7, camera(1.0), 2);
+        h.next(7, camera(0.0), false, 2);
+        h.next(7, camera(0.0), false, 2);
+        let moved = h.next(7, camera(1.0), false, 2);
         assert_eq!(moved.index, 2);
         assert!(moved.moved);
         assert_eq!(moved.prev_view_proj, camera(0.0));
         // A still camera after the move accumulates again, up to the cap.
-        let still = h.next(7, camera(1.0), 2);
+        let still = h.next(7, camera(1.0), false, 2);
         assert_eq!((still.index, still.moved), (3, false));
         assert_eq!(still.prev_view_proj, camera(1.0));
-        assert_eq!(h.next(7, camera(1.0), 2).index, 3);
+        assert_eq!(h.next(7, camera(1.0), false, 2).index, 3);
+    }
+
+    #[test]
+    fn moved_objects_advance_the_clock_and_start_the_still_count_again() {
+        let mut h = FrameHistory::default();
+        for _ in 0..3 {
+            h.next(7, camera(0.0), false, 2);
+        }
+        // Standing still (two frames of a still view), until an object moves.
+        assert_eq!(h.clock().index, 1);
+        let moved = h.next(7, camera(0.0), true, 2);
+        assert_eq!(
+            (moved.index, moved.moved, moved.objects_moved),
+            (2, false, true)
+        );
+        assert_eq!(moved.prev_view_proj, camera(0.0));
+        // Stopped: a still view's frames again, then the clock stands still.
+        let indices: Vec<(u32, bool)> = (0..3)
+            .map(|_| {
+                let c = h.next(7, camera(0.0), false, 2);
+                (c.index, c.objects_moved)
+            })
+            .collect();
+        assert_eq!(indices, [(3, false), (3, false), (3, false)]);
     }
 
     #[test]
     fn another_key_resets_the_history() {
         let mut h = FrameHistory::default();
-        let first = h.next(7, camera(0.0), 8);
-        h.next(7, camera(0.0), 8);
-        let reset = h.next(8, camera(0.0), 8);
+        let first = h.next(7, camera(0.0), false, 8);
+        h.next(7, camera(0.0), false, 8);
+        let reset = h.next(8, camera(0.0), false, 8);
         assert_eq!(reset.index, 0);
         assert!(reset.epoch > first.epoch);
         h.forget();
-        assert_eq!(h.next(8, camera(0.0), 8).index, 0);
+        assert_eq!(h.next(8, camera(0.0), false, 8).index, 0);
     }
 
     #[test]

@@ -75,6 +75,9 @@ pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] 
             ("prev_view_proj", Mat4),
             // 1 if the camera moved since the previous frame, else 0
             ("moved", U32),
+            // 1 if an object stands elsewhere than in the previous frame, else 0: the lighting
+            // may have changed anywhere its light or shadow reaches
+            ("objects_moved", U32),
         ],
     }
 }

@@ -1,9 +1,11 @@
 // The history of the grid's edge pixels (pipelines/converge.ron with edge.enabled), one
 // invocation per entry of the edge list, in list space (lib/pixel_list.wgsl): the pixel's own
 // gathers at full resolution this frame (`edge_indirect`) averaged over the frames since the
-// camera last moved (`edge_history`: rgb the mean lighting, a the frames; no reprojection for
-// these few pixels), restarted by a reset, a camera move, or a list whose entry is another pixel
-// than the previous frame's (`previous_list`). upsample.wgsl shows it, times the albedo, once it
+// camera and the objects last moved (`edge_history`: rgb the mean lighting, a the frames; no
+// reprojection for these few pixels), restarted by a reset, a camera move, a frame in which an
+// object moved (its surfaces and its light moved with it: the grid's value shows there while
+// anything moves, as while the camera moves), or a list whose entry is another pixel than the
+// previous frame's (`previous_list`). upsample.wgsl shows it, times the albedo, once it
 // holds four frames.
 
 #import "lib/gbuffer.wgsl"
@@ -28,7 +30,7 @@ fn accumulate(e: ListEntry) {
     let prev = textureLoad(edge_history, e.texel, 0);
     let same_pixel = list_holds(previous_list, e.texel)
         && all(vec2<i32>(textureLoad(previous_list, e.texel, 0).xy) == e.pixel);
-    let keep = frame.index > 0u && frame.moved == 0u && same_pixel
+    let keep = frame.index > 0u && frame.moved == 0u && frame.objects_moved == 0u && same_pixel
         && all(abs(prev) < vec4<f32>(3.0e38));
     let length = select(0.0, prev.a, keep);
     let n = min(length + 1.0, f32(max(params.temporal_max_history, 1)));

@@ -4,20 +4,33 @@
 // previous frame.
 //
 // History: `index == 0` (a new plan, a resize, a reload, a light or parameter change) starts
-// every pixel again. A still camera reads the same pixel, whose surface is unchanged (a change
-// of geometry resets). A moved camera projects x through the previous view-projection and reads
-// the 2x2 texels around it, keeping those whose previous G-buffer sample lies on x's surface
-// (lib/denoise.wgsl same_surface) with their bilinear weights; off screen, or none kept (a
-// disocclusion), the pixel starts again.
+// every pixel again. A still camera over still objects reads the same pixel, whose surface is
+// unchanged. Otherwise (the camera or an object moved) the pixel's surface point as it stood in
+// the previous frame (`g_previous`, the G-buffer's fourth target: its world position under last
+// frame's model matrix; x itself for a still object) is projected through the previous
+// view-projection, and the 2x2 texels around it are read, keeping those whose previous G-buffer
+// sample lies on that point's surface (lib/denoise.wgsl same_surface) with their bilinear
+// weights; off screen, or none kept (a disocclusion: the floor a moving block uncovers saw the
+// block there), the pixel starts again. The normal tested is this frame's: an object turning
+// less than temporal.max_angle per frame keeps its history.
 //
-// Blend: with n = min(history length + 1, temporal.max_history), mean' = mean + (x - mean) / n:
-// up to the cap the exact mean of the frames (the frames' samples are independent: each rotates
-// its pattern by the frame's seed), then a moving average. The first two moments of the
-// luminance are kept the same way; the filter (atrous.wgsl) reads the variance they give.
+// Blend: with n = min(history length + 1, cap), mean' = mean + (x - mean) / n: up to the cap
+// the exact mean of the frames (the frames' samples are independent: each rotates its pattern
+// by the frame's seed), then a moving average. The cap is temporal.max_history, and
+// temporal.motion_frames in a frame where an object moved: a moving object changes the
+// indirect light wherever its bounce or its shadow falls, which no per-pixel test of the
+// geometry sees, so while anything moves every history is a short moving average, and the
+// stale part of it decays by (1 - 1/n) per frame (docs/converging.md measures the trail). Once
+// the objects stop, the histories grow from there to temporal.max_history again. The first two
+// moments of the luminance are kept the same way; the filter (atrous.wgsl) reads the variance
+// they give.
 //
 // It runs on the grid the gather ran on (lib/grid.wgsl; lib/gbuffer.wgsl's bindings hold that
 // grid's G-buffer, whose albedo is white, so the gather's output is already the lighting), and
 // a reprojected full-resolution coordinate is mapped onto the grid.
+//
+// Inputs beyond lib/gbuffer.wgsl's: `g_previous` at full resolution (read at the pixel the
+// grid sample copies, lib/grid.wgsl grid_source).
 //
 // Outputs: `out_lighting` (rgb the accumulated lighting, a the history length), `out_moments`
 // (luminance mean and mean square).
@@ -38,6 +51,7 @@
 @group(0) @binding(10) var<uniform> params: GridParams;
 @group(0) @binding(11) var out_lighting: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(12) var out_moments: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(13) var g_previous: texture_2d<f32>;
 
 // What the previous frame knew of a surface point: its mean lighting and history length, and
 // its luminance moments; `weight` 0 when it had none.
@@ -52,10 +66,15 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
     if frame.index == 0u {
         return none;
     }
-    if frame.moved == 0u {
+    if frame.moved == 0u && frame.objects_moved == 0u {
         return Previous(textureLoad(history, pixel, 0), textureLoad(prev_moments, pixel, 0).xy, 1.0);
     }
-    let clip = frame.prev_view_proj * vec4<f32>(s.x, 1.0);
+    let full_size = vec2<i32>(textureDimensions(g_previous));
+    let was = textureLoad(g_previous, grid_source(pixel, params.interp_factor, full_size), 0);
+    // A G-buffer that has no previous position here (never: both targets are written by the
+    // same fragments) reprojects where the point is now.
+    let x_prev = select(s.x, was.xyz, was.w > 0.5);
+    let clip = frame.prev_view_proj * vec4<f32>(x_prev, 1.0);
     if !(clip.w > 0.0) {
         return none;
     }
@@ -80,7 +99,7 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
         }
         let xq = textureLoad(prev_position, q, 0);
         let nq = textureLoad(prev_normal, q, 0).xyz;
-        if xq.w < 0.5 || !same_surface(s.x, s.n, xq.xyz, nq, max_distance, min_cos) {
+        if xq.w < 0.5 || !same_surface(x_prev, s.n, xq.xyz, nq, max_distance, min_cos) {
             continue;
         }
         let w = bilinear_weight(o, f);
@@ -114,7 +133,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let usable = previous.weight > 0.0 && all(abs(previous.lighting) < vec4<f32>(3.0e38))
         && all(abs(previous.moments) < vec2<f32>(3.0e38));
     let length = select(0.0, previous.lighting.a, usable);
-    let n = min(length + 1.0, f32(max(params.temporal_max_history, 1)));
+    let cap = select(params.temporal_max_history,
+        min(params.temporal_motion_frames, params.temporal_max_history), frame.objects_moved != 0u);
+    let n = min(length + 1.0, f32(max(cap, 1)));
     let alpha = 1.0 / n;
     let lighting = select(now, mix(previous.lighting.rgb, now, alpha), usable);
     let moments = select(vec2<f32>(l, l * l), mix(previous.moments, vec2<f32>(l, l * l), alpha), usable);

@@ -13,6 +13,15 @@ struct GridParams {
     // degrees
     temporal_max_angle: f32,
     interp_factor: i32,
+    // the history cap while objects move (temporal.wgsl)
+    temporal_motion_frames: i32,
+}
+
+// The full-resolution pixel grid sample `texel` copies (interp_gbuffer.wgsl's rule), for a
+// full-resolution image of `full` pixels.
+fn grid_source(texel: vec2<i32>, factor: i32, full: vec2<i32>) -> vec2<i32> {
+    let f = max(factor, 1);
+    return min(texel * f + vec2<i32>(f / 2), full - 1);
 }
 
 fn grid_coordinate(p: vec2<f32>, factor: i32) -> vec2<f32> {

@@ -41,6 +41,16 @@ fn world_position(v: VertexIn, i: Instance) -> vec3<f32> {
     return (instance_model(i) * vec4<f32>(v.position, 1.0)).xyz;
 }
 
+// Where the same vertex stood in the previous frame, in world space (its position under last
+// frame's model matrix): interpolated like `world_position`, it is where the surface point a
+// fragment sees was a frame ago, which the temporal passes reproject instead of its position
+// now, so a moving object's history follows it. For an object that did not move it is
+// `world_position` (the same matrix, the same arithmetic; tests/engine/motion.rs checks it to
+// 1e-6 of the scene's diagonal).
+fn previous_world_position(v: VertexIn, i: Instance) -> vec3<f32> {
+    return (instance_previous_model(i) * vec4<f32>(v.position, 1.0)).xyz;
+}
+
 // The vertex normal in world space. Under uniform scale its length is the same at every vertex,
 // and the fragment's normalisation (vertex_normal) takes care of it; under non-uniform scale it
 // is renormalised here, so that interpolation weighs the vertices as their unit normals would.

@@ -158,9 +158,16 @@ fn an_orbit_step_moves_the_camera_between_frames() {
 /// `--time-step S`: frame i shows the scene at `--time + i S`, so the last of three frames half a
 /// second apart is the scene at one second, exactly as `--time 1` renders it, and not the scene
 /// at rest; a scene without animation says the flags change nothing; a non-finite step is refused.
+/// Compared in the G-buffer's normals: the lit image of the stepped frames carries a history
+/// across the motion (docs/converging.md#motion), which one frame at `--time 1` does not have.
 fn a_time_step_moves_the_animated_objects_between_frames() {
     let dir = scratch("time");
-    let scene = ["--scene", "assets/scenes/cornell_box_cubes.ron"];
+    let scene = [
+        "--scene",
+        "assets/scenes/cornell_box_cubes.ron",
+        "--view",
+        "normal",
+    ];
     let with = |extra: &[&str], name: &str| {
         let out = dir.join(name);
         let args: Vec<&str> = scene.iter().chain(extra).copied().collect();

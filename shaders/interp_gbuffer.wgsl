@@ -5,6 +5,9 @@
 // on this grid then yields strength / pi * S, and the interpolation multiplies each pixel's own
 // albedo back, so texture detail is never blurred.
 
+// grid_source: the sample position above, which converge.ron's temporal pass reads too.
+#import "lib/grid.wgsl"
+
 struct InterpParams {
     interp_factor: i32,
 }
@@ -22,10 +25,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= size.x || id.y >= size.y {
         return;
     }
-    let f = u32(max(params.interp_factor, 1));
-    let full = textureDimensions(g_position);
-    let source = vec2<i32>(min(id.xy * f + vec2<u32>(f / 2u), full - 1u));
     let texel = vec2<i32>(id.xy);
+    let source = grid_source(texel, params.interp_factor, vec2<i32>(textureDimensions(g_position)));
     textureStore(out_albedo, texel, vec4<f32>(1.0));
     textureStore(out_normal, texel, textureLoad(g_normal, source, 0));
     textureStore(out_position, texel, textureLoad(g_position, source, 0));

@@ -17,8 +17,9 @@ struct GridParams {
     temporal_motion_frames: i32,
 }
 
-// The full-resolution pixel grid sample `texel` copies (interp_gbuffer.wgsl's rule), for a
-// full-resolution image of `full` pixels.
+// The full-resolution pixel grid sample `texel` copies (interp_gbuffer.wgsl copies it; the
+// temporal pass reads the previous positions there), for a full-resolution image of `full`
+// pixels.
 fn grid_source(texel: vec2<i32>, factor: i32, full: vec2<i32>) -> vec2<i32> {
     let f = max(factor, 1);
     return min(texel * f + vec2<i32>(f / 2), full - 1);

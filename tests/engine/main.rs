@@ -44,6 +44,7 @@ mod hard_params;
 mod hard_scene;
 mod interpolation;
 mod lights;
+mod objects;
 mod occlusion;
 mod render_errors;
 mod render_outputs;
@@ -71,6 +72,7 @@ fn main() -> std::process::ExitCode {
         hard_scene::trials(),
         interpolation::trials(),
         lights::trials(),
+        objects::trials(),
         occlusion::trials(),
         render_errors::trials(),
         render_outputs::trials(),

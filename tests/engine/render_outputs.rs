@@ -156,21 +156,47 @@ fn an_orbit_step_moves_the_camera_between_frames() {
 }
 
 /// `--time-step S`: frame i shows the scene at `--time + i S`, so the last of three frames half a
-/// second apart is the scene at one second, exactly as `--time 1` renders it, and not the scene
-/// at rest; a scene without animation says the flags change nothing; a non-finite step is refused.
+/// second apart is the scene at one second, exactly as `--time 1` renders it (a pipeline without
+/// history: its frames do not accumulate), and not the scene at rest; the frames after the first
+/// re-render the sun's maps only where the spinning cubes are, which the report says with the
+/// rectangle; a scene without animation says the flags change nothing; a non-finite step is
+/// refused.
 fn a_time_step_moves_the_animated_objects_between_frames() {
     let dir = scratch("time");
-    let scene = ["--scene", "assets/scenes/cornell_box_cubes.ron"];
+    let json = dir.join("stepped.json");
+    let scene = [
+        "--scene",
+        "assets/scenes/cornell_box_cubes.ron",
+        "--pipeline",
+        "pipelines/rsm.ron",
+    ];
     let with = |extra: &[&str], name: &str| {
         let out = dir.join(name);
         let args: Vec<&str> = scene.iter().chain(extra).copied().collect();
         (render(&args, &out), out)
     };
-    let (o, stepped) = with(&["--frames", "3", "--time-step", "0.5"], "stepped.exr");
+    let report_arg = json.to_str().expect("utf-8");
+    let (o, stepped) = with(
+        &["--frames", "3", "--time-step", "0.5", "--report", report_arg],
+        "stepped.exr",
+    );
     if skipped(&o) {
         return;
     }
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let frames = report(&json)["frames"].as_array().expect("frames").clone();
+    for (i, f) in frames.iter().enumerate().skip(1) {
+        let ran = f["ran"].as_array().expect("ran");
+        let shadow = ran
+            .iter()
+            .find(|s| s["step"] == "shadow.sun")
+            .unwrap_or_else(|| panic!("frame {i}: the cubes moved, the shadow map reruns"));
+        assert_eq!(shadow["partial"], true, "frame {i}: {shadow}");
+        let rect = &shadow["rects"][0];
+        let [x0, y0, x1, y1] = [0, 1, 2, 3].map(|k| rect[k].as_u64().expect("a rect"));
+        assert!(x0 < x1 && y0 < y1, "frame {i}: {rect}");
+        assert_eq!(shadow["instances"].as_u64(), Some(25), "frame {i}: {shadow}");
+    }
     let (o, at_one) = with(&["--frames", "1", "--time", "1"], "at_one.exr");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (o, at_rest) = with(&["--frames", "1"], "at_rest.exr");

@@ -1,0 +1,264 @@
+//! Objects on the GPU: instancing, per-pass culling and change tracking, and light maps (and
+//! any raster pass) re-rendered only where a moved object covers them, equal to a full render.
+
+use crate::common::{read, repo, request};
+use bounce::session::Session;
+use bounce_gpu::{FrameReport, GpuOptions, ImageF32, Renderer};
+use bounce_scene::Scene;
+use bounce_scene::glam::Vec3;
+
+const PIPELINE: &str = "pipelines/rsm.ron";
+const SIZE: (u32, u32) = (160, 120);
+
+/// One more object for a test scene: `(name, mesh file in the repository, translation, scale)`.
+type Extra<'a> = (&'a str, &'a str, Vec3, f32);
+
+/// `scene` (a shipped scene of the open box: its `mesh:` line) with the box as the object `box`
+/// and the `extra` objects after it, written to a temporary scene file and loaded.
+fn scene_with(scene: &str, case: &str, extra: &[Extra<'_>]) -> Scene {
+    let text = std::fs::read_to_string(repo(scene)).expect("the shipped scene");
+    let line = "mesh: \"../cornell_box_open.obj\",";
+    assert!(text.contains(line), "{scene} places the open box with `{line}`");
+    let mut objects = format!(
+        "objects: [(name: \"box\", mesh: {:?}),",
+        repo("assets/cornell_box_open.obj")
+    );
+    for (name, mesh, t, scale) in extra {
+        objects.push_str(&format!(
+            "(name: {name:?}, mesh: {:?}, transform: (translation: ({}, {}, {}), scale: {scale})),",
+            repo(mesh),
+            t.x,
+            t.y,
+            t.z
+        ));
+    }
+    objects.push_str("],");
+    let dir = std::env::temp_dir().join(format!("bounce-objects-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(format!("{case}.ron"));
+    std::fs::write(&path, text.replace(line, &objects)).expect("write the scene");
+    Scene::load(&path).unwrap_or_else(|e| panic!("{case}: {e}"))
+}
+
+fn session_of(scene: Scene) -> Session {
+    Session::new(&repo(PIPELINE), scene, &GpuOptions::default())
+        .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
+}
+
+fn frame(s: &Session, r: &Renderer) -> FrameReport {
+    let inputs = s.frame_inputs(&request(s, SIZE, &[])).expect("inputs");
+    r.render(&s.gpu, &inputs).expect("renders")
+}
+
+/// Moves object `name` by `by` in the session's scene (and its baked world) and returns every
+/// object's transform.
+fn move_object(s: &mut Session, name: &str, by: Vec3) -> Vec<bounce_scene::Transform> {
+    let o = s
+        .scene
+        .objects
+        .iter_mut()
+        .find(|o| o.name == name)
+        .expect("the object");
+    o.transform.translation += by;
+    s.scene.place_at(0.0).expect("places");
+    s.scene.object_transforms()
+}
+
+fn bits(image: &ImageF32) -> Vec<u32> {
+    image.data.iter().flatten().map(|v| v.to_bits()).collect()
+}
+
+/// The resources a step writes (its colour targets and depth).
+fn written(s: &Session, r: &Renderer, step: &str) -> Vec<String> {
+    let graph = r.graph();
+    let pass = graph
+        .passes
+        .iter()
+        .find(|p| p.name == step)
+        .unwrap_or_else(|| panic!("no pass {step}"));
+    pass.writes
+        .iter()
+        .chain(pass.depth.iter())
+        .map(|&id| graph.resources[id].name.clone())
+        .filter(|n| s.graph.resource_id(n).is_some())
+        .collect()
+}
+
+/// For each light kind: a block on the floor moves by a few centimetres. The light's shadow map
+/// and RSM (and the camera's G-buffer) are re-rendered only in part (the report says which
+/// rectangle of which face), and every texture of the frame, maps included, is bit for bit what
+/// a fresh renderer draws with the block where it now stands.
+fn light_maps_updated_in_part_equal_a_full_render() {
+    for (scene, light) in [
+        ("assets/scenes/cornell_box.ron", "sun"),
+        ("assets/scenes/cornell_box_spot.ron", ""),
+        ("assets/scenes/cornell_box_point.ron", ""),
+    ] {
+        let block = ("block", "assets/models/cube.obj", Vec3::new(180.0, 30.0, 120.0), 30.0);
+        let case = scene.rsplit('/').next().expect("a name");
+        let mut s = session_of(scene_with(scene, case, &[block]));
+        let light = if light.is_empty() {
+            s.scene.lights[0].name().to_owned()
+        } else {
+            light.to_owned()
+        };
+        let req = request(&s, SIZE, &[]);
+        let r = s.renderer(&req).expect("builds");
+        frame(&s, &r);
+        let moved = move_object(&mut s, "block", Vec3::new(40.0, 0.0, 25.0));
+        r.set_transforms(&moved).expect("moves");
+        let report = frame(&s, &r);
+        let maps = [format!("shadow.{light}"), format!("rsm.{light}")];
+        let mut parts = 0;
+        for (k, step) in report.steps.iter().enumerate() {
+            let Some(faces) = &report.partial[k] else {
+                continue;
+            };
+            parts += 1;
+            let redone = faces.iter().flatten().count();
+            assert!(redone > 0, "{case} {step}: a partial render redoes some face");
+            eprintln!("{case}: {step} redid {faces:?}");
+        }
+        for map in &maps {
+            let k = report
+                .steps
+                .iter()
+                .position(|s| s == map)
+                .unwrap_or_else(|| panic!("{case}: {map} reran: {:?}", report.steps));
+            assert!(
+                report.partial[k].is_some(),
+                "{case}: {map} is re-rendered in part, not whole"
+            );
+        }
+        if case.contains("point") {
+            let k = report.steps.iter().position(|s| *s == maps[1]).expect("rsm");
+            let faces = report.partial[k].as_ref().expect("partial");
+            assert!(
+                faces.iter().any(Option::is_none),
+                "{case}: the block on the floor is not in every cube face: {faces:?}"
+            );
+        }
+        assert!(parts >= 2, "{case}: shadow map and RSM at least");
+
+        let fresh = s.renderer(&req).expect("builds");
+        let full = frame(&s, &fresh);
+        assert!(full.partial.iter().all(Option::is_none), "a first frame is whole");
+        let mut compared = 0;
+        for step in maps.iter().map(String::as_str).chain(["gbuffer"]) {
+            for name in written(&s, &r, step) {
+                let (a, b) = (read(&s, &r, &name), read(&s, &fresh, &name));
+                assert!(
+                    bits(&a) == bits(&b),
+                    "{case}: `{name}` after the partial update differs from a full render"
+                );
+                compared += 1;
+            }
+        }
+        let (a, b) = (read(&s, &r, "hdr"), read(&s, &fresh, "hdr"));
+        assert!(a.data.iter().flatten().any(|&v| v > 0.0), "{case}: the image is lit");
+        assert!(bits(&a) == bits(&b), "{case}: the final image equals a full render");
+        eprintln!("{case}: {compared} textures equal");
+    }
+}
+
+/// An object behind the camera and behind the spot light (inside the scene's bounds, which a
+/// second object far behind keeps as they are) moves: nothing sees it, so no pass runs and the
+/// image is what it was. The same move of a block in the box reruns the passes that draw.
+fn moving_an_object_nothing_sees_runs_no_pass() {
+    let cube = "assets/models/cube.obj";
+    let scene = scene_with(
+        "assets/scenes/cornell_box_spot.ron",
+        "unseen",
+        &[
+            ("block", cube, Vec3::new(180.0, 30.0, 120.0), 30.0),
+            ("marker", cube, Vec3::new(278.0, 273.0, -2400.0), 20.0),
+            ("hidden", cube, Vec3::new(400.0, 273.0, -2000.0), 20.0),
+        ],
+    );
+    let mut s = session_of(scene);
+    let req = request(&s, SIZE, &[]);
+    let r = s.renderer(&req).expect("builds");
+    frame(&s, &r);
+    let still = frame(&s, &r);
+    assert!(still.steps.is_empty(), "a still frame runs nothing: {:?}", still.steps);
+    let before = read(&s, &r, "hdr");
+    let bounds = s.scene.bounds;
+    let moved = move_object(&mut s, "hidden", Vec3::new(-100.0, 0.0, 0.0));
+    assert_eq!(s.scene.bounds, bounds, "the move keeps the scene's bounds");
+    r.set_transforms(&moved).expect("moves");
+    let report = frame(&s, &r);
+    assert!(
+        report.steps.is_empty(),
+        "nothing sees the hidden object, yet {:?} ran",
+        report.steps
+    );
+    assert!(bits(&read(&s, &r, "hdr")) == bits(&before));
+
+    let moved = move_object(&mut s, "block", Vec3::new(30.0, 0.0, 0.0));
+    r.set_transforms(&moved).expect("moves");
+    let report = frame(&s, &r);
+    for step in ["gbuffer", "shadow.", "rsm."] {
+        assert!(
+            report.steps.iter().any(|s| s.starts_with(step)),
+            "moving the block reruns {step}: {:?}",
+            report.steps
+        );
+    }
+}
+
+/// The 24 cubes of cornell_box_cubes.ron share one mesh: every pass that draws them draws each
+/// instance once (25 objects with the box), in one draw call per material of a run of
+/// instances; and each cube is where its own transform puts it (positions of the G-buffer or the
+/// RSM fall in every cube's bounds).
+fn instancing_draws_each_instance_once_per_pass() {
+    let scene = Scene::load(&repo("assets/scenes/cornell_box_cubes.ron")).expect("loads");
+    let s = session_of(scene);
+    let req = request(&s, (320, 240), &[]);
+    let r = s.renderer(&req).expect("builds");
+    let inputs = s.frame_inputs(&req).expect("inputs");
+    let report = r.render(&s.gpu, &inputs).expect("renders");
+    let objects = s.scene.objects.len() as u32;
+    assert_eq!(objects, 25);
+    let box_draws = s.scene.meshes[s.scene.objects[0].mesh].mesh.draws.len() as u32;
+    let cube_draws = s.scene.meshes[s.scene.objects[1].mesh].mesh.draws.len() as u32;
+    for step in ["gbuffer", "shadow.sun", "rsm.sun"] {
+        let k = report.steps.iter().position(|s| s == step).expect("ran");
+        let drawn = report.drawn[k];
+        assert_eq!(drawn.instances, objects, "{step} draws each instance once");
+        assert_eq!(
+            drawn.calls,
+            box_draws + cube_draws,
+            "{step}: the 24 cubes are one instanced draw per material"
+        );
+    }
+    // Seen from the camera, some cubes of the ring hide behind others; from the sun, above,
+    // none does: a cube counts if either view has it.
+    let mut positions = read(&s, &r, "gbuffer.position").data;
+    positions.extend(read(&s, &r, "rsm.sun.position").data);
+    let mut seen = vec![0usize; s.scene.objects.len()];
+    let transforms = s.scene.object_transforms();
+    let cube_bounds = s.scene.meshes[s.scene.objects[1].mesh]
+        .bounds
+        .expect("the cube has bounds");
+    for p in positions.iter().filter(|p| p[3] > 0.0) {
+        let p = Vec3::new(p[0], p[1], p[2]);
+        for (i, t) in transforms.iter().enumerate().skip(1) {
+            let local = t.matrix().inverse().transform_point3(p);
+            if cube_bounds.padded(0.01).contains(local) {
+                seen[i] += 1;
+            }
+        }
+    }
+    let missing: Vec<&str> = (1..seen.len())
+        .filter(|&i| seen[i] == 0)
+        .map(|i| s.scene.objects[i].name.as_str())
+        .collect();
+    eprintln!("G-buffer and RSM texels per cube: {:?}", &seen[1..]);
+    assert!(missing.is_empty(), "cubes not drawn where they stand: {missing:?}");
+}
+
+tests!(Gpu: [
+    light_maps_updated_in_part_equal_a_full_render,
+    moving_an_object_nothing_sees_runs_no_pass,
+    instancing_draws_each_instance_once_per_pass,
+]);

@@ -132,7 +132,10 @@ fn main() {
                     .iter()
                     .find(|p| p.name == name)
                     .expect("the map pass");
-                let target = pass.depth.or(pass.writes.first().copied()).expect("a target");
+                let target = pass
+                    .depth
+                    .or(pass.writes.first().copied())
+                    .expect("a target");
                 let plan = renderer.plan();
                 let desc = plan.texture(target).expect("in the plan").desc;
                 u64::from(desc.width) * u64::from(desc.height) * faces
@@ -169,7 +172,9 @@ fn main() {
             p / w
         ));
     }
-    println!("Device: {device}; pipelines/rsm.ron at 640x360, default map sizes; {ROUNDS} rounds.\n");
+    println!(
+        "Device: {device}; pipelines/rsm.ron at 640x360, default map sizes; {ROUNDS} rounds.\n"
+    );
     println!("| light | texels redone | partial ms | whole ms | partial / whole |");
     println!("|---|---|---|---|---|");
     for row in rows {

@@ -4,11 +4,13 @@
 //!   triangles with it, 12 each);
 //! - K Stanford bunnies: one 69 451-triangle file placed K times (the triangles grow).
 //!
-//! Per configuration: the CPU time to bake the world (`Scene::place_at`, what moving an object
-//! costs today), and the full frame (every step) as the median of alternated rounds, with the
-//! GPU time of the raster passes that draw the scene (G-buffer, shadow map, RSM) from timestamp
-//! queries where the device has them. Objects are baked into one world mesh (docs/scenes.md), so
-//! the object count costs only through its triangles and the bake.
+//! Per configuration: the CPU time to bake the world (`Scene::place_at`: the CPU reference's
+//! mesh and the scene's bounds, which a move updates), the full frame (every step) as the median
+//! of alternated rounds, with the GPU time of the raster passes that draw the scene (G-buffer,
+//! shadow map, RSM) from timestamp queries where the device has them, and the frame after moving
+//! one object (the last; change-driven: the passes that see it rerun, the raster ones in part).
+//! Each object is one instance on the GPU (docs/scenes.md): instances of one mesh in a row are
+//! one draw call per material, and every pass culls the objects outside its view.
 //!
 //! `cargo bench --bench scene_scale` (release). Prints a Markdown table.
 
@@ -125,6 +127,7 @@ fn main() {
     }
     let raster = ["gbuffer", "shadow.sun", "rsm.sun"];
     let mut frames = vec![Vec::new(); configs.len()];
+    let mut moves = vec![Vec::new(); configs.len()];
     let mut passes = vec![vec![Vec::new(); raster.len()]; configs.len()];
     for _ in 0..ROUNDS {
         for (i, ((renderer, inputs), c)) in runs.iter().zip(&configs).enumerate() {
@@ -132,6 +135,18 @@ fn main() {
                 .render_full(&c.session.gpu, inputs)
                 .expect("renders");
             frames[i].push(report.wall_ms);
+            let mut transforms = c.session.scene.object_transforms();
+            if let Some(last) = transforms.last_mut() {
+                // Back and forth by a centimetre: the next full frame starts from either.
+                last.translation.x += if frames[i].len() % 2 == 1 { 10.0 } else { 0.0 };
+            }
+            renderer.set_transforms(&transforms).expect("moves");
+            moves[i].push(
+                renderer
+                    .render(&c.session.gpu, inputs)
+                    .expect("renders")
+                    .wall_ms,
+            );
             if let Some(ms) = &report.gpu_ms {
                 for (k, pass) in raster.iter().enumerate() {
                     if let Some(j) = report.steps.iter().position(|s| s == pass) {
@@ -143,9 +158,9 @@ fn main() {
     }
     println!("device: {}", gpu.description());
     println!(
-        "\n| scene (640x360, full frames) | objects | triangles | bake (ms) | frame, median of {ROUNDS} (ms) | G-buffer (ms) | shadow map (ms) | RSM (ms) |"
+        "\n| scene (640x360, full frames) | objects | triangles | bake (ms) | frame, median of {ROUNDS} (ms) | G-buffer (ms) | shadow map (ms) | RSM (ms) | frame after moving one object (ms) |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (i, c) in configs.iter().enumerate() {
         let pass = |k: usize| {
             let v = passes[i][k].clone();
@@ -156,7 +171,7 @@ fn main() {
             }
         };
         println!(
-            "| {} | {} | {} | {:.1} | {:.1} | {} | {} | {} |",
+            "| {} | {} | {} | {:.1} | {:.1} | {} | {} | {} | {:.1} |",
             c.name,
             c.objects,
             c.triangles,
@@ -164,7 +179,8 @@ fn main() {
             median(frames[i].clone()),
             pass(0),
             pass(1),
-            pass(2)
+            pass(2),
+            median(moves[i].clone())
         );
     }
 }

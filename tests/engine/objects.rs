@@ -18,7 +18,10 @@ type Extra<'a> = (&'a str, &'a str, Vec3, f32);
 fn scene_with(scene: &str, case: &str, extra: &[Extra<'_>]) -> Scene {
     let text = std::fs::read_to_string(repo(scene)).expect("the shipped scene");
     let line = "mesh: \"../cornell_box_open.obj\",";
-    assert!(text.contains(line), "{scene} places the open box with `{line}`");
+    assert!(
+        text.contains(line),
+        "{scene} places the open box with `{line}`"
+    );
     let mut objects = format!(
         "objects: [(name: \"box\", mesh: {:?}),",
         repo("assets/cornell_box_open.obj")
@@ -94,7 +97,12 @@ fn light_maps_updated_in_part_equal_a_full_render() {
         ("assets/scenes/cornell_box_spot.ron", ""),
         ("assets/scenes/cornell_box_point.ron", ""),
     ] {
-        let block = ("block", "assets/models/cube.obj", Vec3::new(180.0, 30.0, 120.0), 30.0);
+        let block = (
+            "block",
+            "assets/models/cube.obj",
+            Vec3::new(180.0, 30.0, 120.0),
+            30.0,
+        );
         let case = scene.rsplit('/').next().expect("a name");
         let mut s = session_of(scene_with(scene, case, &[block]));
         let light = if light.is_empty() {
@@ -116,7 +124,10 @@ fn light_maps_updated_in_part_equal_a_full_render() {
             };
             parts += 1;
             let redone = faces.iter().flatten().count();
-            assert!(redone > 0, "{case} {step}: a partial render redoes some face");
+            assert!(
+                redone > 0,
+                "{case} {step}: a partial render redoes some face"
+            );
             eprintln!("{case}: {step} redid {faces:?}");
         }
         for map in &maps {
@@ -131,7 +142,11 @@ fn light_maps_updated_in_part_equal_a_full_render() {
             );
         }
         if case.contains("point") {
-            let k = report.steps.iter().position(|s| *s == maps[1]).expect("rsm");
+            let k = report
+                .steps
+                .iter()
+                .position(|s| *s == maps[1])
+                .expect("rsm");
             let faces = report.partial[k].as_ref().expect("partial");
             assert!(
                 faces.iter().any(Option::is_none),
@@ -142,7 +157,10 @@ fn light_maps_updated_in_part_equal_a_full_render() {
 
         let fresh = s.renderer(&req).expect("builds");
         let full = frame(&s, &fresh);
-        assert!(full.partial.iter().all(Option::is_none), "a first frame is whole");
+        assert!(
+            full.partial.iter().all(Option::is_none),
+            "a first frame is whole"
+        );
         let mut compared = 0;
         for step in maps.iter().map(String::as_str).chain(["gbuffer"]) {
             for name in written(&s, &r, step) {
@@ -155,10 +173,57 @@ fn light_maps_updated_in_part_equal_a_full_render() {
             }
         }
         let (a, b) = (read(&s, &r, "hdr"), read(&s, &fresh, "hdr"));
-        assert!(a.data.iter().flatten().any(|&v| v > 0.0), "{case}: the image is lit");
-        assert!(bits(&a) == bits(&b), "{case}: the final image equals a full render");
+        assert!(
+            a.data.iter().flatten().any(|&v| v > 0.0),
+            "{case}: the image is lit"
+        );
+        assert!(
+            bits(&a) == bits(&b),
+            "{case}: the final image equals a full render"
+        );
         eprintln!("{case}: {compared} textures equal");
     }
+}
+
+/// With VPL visibility on (a shadow ray per gather sample against the BVH of the scene's
+/// triangles), the block moves: the BVH is built again from where the objects stand, so the
+/// frame equals a fresh renderer's with the block there; and the block's move changed the
+/// occluded light (the frame is not the one before the move).
+fn the_visibility_bvh_follows_a_moved_object() {
+    let block = (
+        "block",
+        "assets/models/cube.obj",
+        Vec3::new(300.0, 60.0, 200.0),
+        60.0,
+    );
+    let mut s = session_of(scene_with("assets/scenes/cornell_box.ron", "bvh", &[block]));
+    let req = request(&s, SIZE, &["rsm.occlusion=true"]);
+    let render = |s: &Session, r: &Renderer| {
+        let inputs = s.frame_inputs(&req).expect("inputs");
+        r.render(&s.gpu, &inputs).expect("renders")
+    };
+    let r = s.renderer(&req).expect("builds");
+    render(&s, &r);
+    let before = read(&s, &r, "indirect.visible");
+    let moved = move_object(&mut s, "block", Vec3::new(-150.0, 0.0, 150.0));
+    r.set_transforms(&moved).expect("moves");
+    let report = render(&s, &r);
+    assert!(
+        report.steps.iter().any(|s| s == "occlusion"),
+        "the occlusion pass reran: {:?}",
+        report.steps
+    );
+    let after = read(&s, &r, "indirect.visible");
+    assert!(
+        bits(&after) != bits(&before),
+        "the move changed the indirect light"
+    );
+    let fresh = s.renderer(&req).expect("builds");
+    render(&s, &fresh);
+    assert!(
+        bits(&after) == bits(&read(&s, &fresh, "indirect.visible")),
+        "the indirect light after the move equals a fresh renderer's"
+    );
 }
 
 /// An object behind the camera and behind the spot light (inside the scene's bounds, which a
@@ -180,7 +245,11 @@ fn moving_an_object_nothing_sees_runs_no_pass() {
     let r = s.renderer(&req).expect("builds");
     frame(&s, &r);
     let still = frame(&s, &r);
-    assert!(still.steps.is_empty(), "a still frame runs nothing: {:?}", still.steps);
+    assert!(
+        still.steps.is_empty(),
+        "a still frame runs nothing: {:?}",
+        still.steps
+    );
     let before = read(&s, &r, "hdr");
     let bounds = s.scene.bounds;
     let moved = move_object(&mut s, "hidden", Vec3::new(-100.0, 0.0, 0.0));
@@ -254,11 +323,17 @@ fn instancing_draws_each_instance_once_per_pass() {
         .map(|i| s.scene.objects[i].name.as_str())
         .collect();
     eprintln!("G-buffer and RSM texels per cube: {:?}", &seen[1..]);
-    assert!(missing.is_empty(), "cubes not drawn where they stand: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "cubes not drawn where they stand: {missing:?}"
+    );
 }
 
-tests!(Gpu: [
-    light_maps_updated_in_part_equal_a_full_render,
-    moving_an_object_nothing_sees_runs_no_pass,
-    instancing_draws_each_instance_once_per_pass,
-]);
+tests!(
+    Core: [light_maps_updated_in_part_equal_a_full_render],
+    Gpu: [
+        the_visibility_bvh_follows_a_moved_object,
+        moving_an_object_nothing_sees_runs_no_pass,
+        instancing_draws_each_instance_once_per_pass,
+    ],
+);

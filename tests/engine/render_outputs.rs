@@ -177,7 +177,14 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
     };
     let report_arg = json.to_str().expect("utf-8");
     let (o, stepped) = with(
-        &["--frames", "3", "--time-step", "0.5", "--report", report_arg],
+        &[
+            "--frames",
+            "3",
+            "--time-step",
+            "0.5",
+            "--report",
+            report_arg,
+        ],
         "stepped.exr",
     );
     if skipped(&o) {
@@ -195,7 +202,11 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
         let rect = &shadow["rects"][0];
         let [x0, y0, x1, y1] = [0, 1, 2, 3].map(|k| rect[k].as_u64().expect("a rect"));
         assert!(x0 < x1 && y0 < y1, "frame {i}: {rect}");
-        assert_eq!(shadow["instances"].as_u64(), Some(25), "frame {i}: {shadow}");
+        assert_eq!(
+            shadow["instances"].as_u64(),
+            Some(25),
+            "frame {i}: {shadow}"
+        );
     }
     let (o, at_one) = with(&["--frames", "1", "--time", "1"], "at_one.exr");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -126,6 +126,11 @@ const BROKEN: &[(&str, &str, &[&str])] = &[
         &["`blur.radius`", "64"],
     ),
     (
+        "raster_without_model.ron",
+        "shaders/unplaced.wgsl:10:",
+        &["model matrix", "`vs_main`"],
+    ),
+    (
         "size_mismatch.ron",
         "size_mismatch.ron:",
         &["`split`", "`full`", "`half`"],

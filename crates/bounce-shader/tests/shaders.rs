@@ -166,6 +166,17 @@ fn wgsl_that_parses_but_fails_validation() {
 }
 
 #[test]
+fn a_raster_stage_that_ignores_the_model_matrix() {
+    let (_, message) = the_error("raster_without_model.ron");
+    let (path, text) = shader_text("unplaced.wgsl");
+    assert_located(&message, &path, position(&text, "fn vs_main", "fn vs_main"));
+    assert!(
+        message.contains("reads the vertex position but not the object's model matrix"),
+        "{message}"
+    );
+}
+
+#[test]
 fn a_shader_variable_the_pipeline_does_not_bind() {
     let (e, message) = the_error("unbound_shader_variable.ron");
     assert!(matches!(e, ShaderError::Binding(_)), "{message}");

@@ -319,10 +319,14 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
     }
     match &report.gpu_ms {
         Some(times) => {
-            egui::Grid::new("pass times").striped(true).show(ui, |ui| {
-                for (name, ms) in report.steps.iter().zip(times) {
+            egui::Grid::new("pass times").num_columns(3).striped(true).show(ui, |ui| {
+                for (k, (name, ms)) in report.steps.iter().zip(times).enumerate() {
                     ui.label(name);
                     ui.label(format!("{ms:.2} ms"));
+                    match report.partial.get(k).and_then(Option::as_ref) {
+                        Some(faces) => ui.label(partial_note(faces)),
+                        None => ui.label(""),
+                    };
                     ui.end_row();
                 }
             });
@@ -357,6 +361,27 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
     }
 }
 
+/// What part of its targets a pass re-rendered because objects moved: `part: 214x199` (the
+/// rectangle of texels), or for a cube `part: 2 of 6 faces, 96x80 + 40x12`.
+pub fn partial_note(faces: &[Option<bounce_gpu::culling::Rect>]) -> String {
+    let rects: Vec<String> = faces
+        .iter()
+        .flatten()
+        .map(|r| format!("{}x{}", r.width(), r.height()))
+        .collect();
+    if faces.len() == 1 {
+        format!("part: {}", rects.join(""))
+    } else {
+        format!(
+            "part: {} of {} faces{}{}",
+            rects.len(),
+            faces.len(),
+            if rects.is_empty() { "" } else { ", " },
+            rects.join(" + ")
+        )
+    }
+}
+
 /// `passes run 3 / skipped 4`: how much of the plan the last scene frame executed, and for a
 /// frame of an accumulation its place in the history (`· history frame 12`).
 pub fn pass_counts(report: &FrameReport) -> String {
@@ -388,5 +413,17 @@ mod tests {
             wall_ms: 1.0,
         };
         assert_eq!(pass_counts(&report), "passes run 3 / skipped 2");
+    }
+
+    #[test]
+    fn a_partial_pass_says_which_part() {
+        use bounce_gpu::culling::Rect;
+        let r = |x0, y0, x1, y1| Some(Rect { x0, y0, x1, y1 });
+        assert_eq!(partial_note(&[r(10, 20, 30, 25)]), "part: 20x5");
+        let mut cube = vec![None; 6];
+        cube[3] = r(0, 0, 96, 80);
+        cube[5] = r(4, 4, 44, 16);
+        assert_eq!(partial_note(&cube), "part: 2 of 6 faces, 96x80 + 40x12");
+        assert_eq!(partial_note(&[None; 6]), "part: 0 of 6 faces");
     }
 }

@@ -166,8 +166,8 @@ fn main() {
         s.scene.place_at(0.0).expect("places");
         let (p, w) = (median_sum(&partial), median_sum(&whole));
         rows.push(format!(
-            "| {} (`{light}`) | {:.1}% | {p:.2} | {w:.2} | {:.2} |",
-            format!("{:?}", s.scene.lights[0].kind()),
+            "| {:?} (`{light}`) | {:.1}% | {p:.2} | {w:.2} | {:.2} |",
+            s.scene.lights[0].kind(),
             100.0 * texels as f64 / map_texels as f64,
             p / w
         ));

@@ -40,10 +40,10 @@ struct StepRecord<'a> {
     /// Present (true) only for a pass that re-rendered part of its targets.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     partial: bool,
-    /// With `partial`: per face, the texels redone as `[x0, y0, x1, y1]` (rows from the top,
-    /// ends exclusive), `null` for a face left as it was.
+    /// With `partial`: per face, the rectangles of texels redone, each `[x0, y0, x1, y1]` (rows
+    /// from the top, ends exclusive); none for a face left as it was.
     #[serde(skip_serializing_if = "Option::is_none")]
-    rects: Option<Vec<Option<[u32; 4]>>>,
+    rects: Option<Vec<Vec<[u32; 4]>>>,
 }
 
 /// What the report is about besides its frames.
@@ -81,7 +81,9 @@ pub fn write_report(
                         partial: faces.is_some(),
                         rects: faces.map(|f| {
                             f.iter()
-                                .map(|r| r.map(|r| [r.x0, r.y0, r.x1, r.y1]))
+                                .map(|rects| {
+                                    rects.iter().map(|r| [r.x0, r.y0, r.x1, r.y1]).collect()
+                                })
                                 .collect()
                         }),
                     }

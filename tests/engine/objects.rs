@@ -149,7 +149,7 @@ fn light_maps_updated_in_part_equal_a_full_render() {
                 .expect("rsm");
             let faces = report.partial[k].as_ref().expect("partial");
             assert!(
-                faces.iter().any(Option::is_none),
+                faces.iter().any(Vec::is_empty),
                 "{case}: the block on the floor is not in every cube face: {faces:?}"
             );
         }

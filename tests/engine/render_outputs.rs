@@ -158,8 +158,8 @@ fn an_orbit_step_moves_the_camera_between_frames() {
 /// `--time-step S`: frame i shows the scene at `--time + i S`, so the last of three frames half a
 /// second apart is the scene at one second, exactly as `--time 1` renders it (a pipeline without
 /// history: its frames do not accumulate), and not the scene at rest; the frames after the first
-/// re-render the sun's maps only where the spinning cubes are, which the report says with the
-/// rectangle; a scene without animation says the flags change nothing; a non-finite step is
+/// re-render the sun's maps only where the spinning cubes are, which the report says with a
+/// rectangle per cube; a scene without animation says the flags change nothing; a non-finite step is
 /// refused.
 fn a_time_step_moves_the_animated_objects_between_frames() {
     let dir = scratch("time");
@@ -199,12 +199,17 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
             .find(|s| s["step"] == "shadow.sun")
             .unwrap_or_else(|| panic!("frame {i}: the cubes moved, the shadow map reruns"));
         assert_eq!(shadow["partial"], true, "frame {i}: {shadow}");
-        let rect = &shadow["rects"][0];
-        let [x0, y0, x1, y1] = [0, 1, 2, 3].map(|k| rect[k].as_u64().expect("a rect"));
-        assert!(x0 < x1 && y0 < y1, "frame {i}: {rect}");
-        assert_eq!(
-            shadow["instances"].as_u64(),
-            Some(25),
+        // The eight spinning cubes are apart round the ring: a rectangle each.
+        let rects = shadow["rects"][0]
+            .as_array()
+            .expect("the face's rectangles");
+        assert_eq!(rects.len(), 8, "frame {i}: {shadow}");
+        for rect in rects {
+            let [x0, y0, x1, y1] = [0, 1, 2, 3].map(|k| rect[k].as_u64().expect("a rect"));
+            assert!(x0 < x1 && y0 < y1, "frame {i}: {rect}");
+        }
+        assert!(
+            shadow["instances"].as_u64() > Some(8),
             "frame {i}: {shadow}"
         );
     }

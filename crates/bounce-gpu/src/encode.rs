@@ -64,11 +64,12 @@ impl Encoding<'_> {
                 },
             ) => {
                 let faces = bind_groups.len();
-                let region = |face: usize| draws.get(face).map(|d| d.region).unwrap_or_default();
+                let whole = FaceRegion::Whole;
+                let region = |face: usize| draws.get(face).map_or(&whole, |d| &d.region);
                 // The faces rendered: all but those a partial render leaves untouched (and the
                 // first if it leaves all, as an empty pass that keeps the timestamps).
                 let mut encoded: Vec<usize> = (0..faces)
-                    .filter(|&f| region(f) != FaceRegion::Untouched)
+                    .filter(|&f| *region(f) != FaceRegion::Untouched)
                     .collect();
                 if encoded.is_empty() && faces > 0 {
                     encoded.push(0);
@@ -78,7 +79,7 @@ impl Encoding<'_> {
                         continue;
                     };
                     let region = region(face);
-                    let keep = region != FaceRegion::Whole;
+                    let keep = *region != FaceRegion::Whole;
                     // A pass over six faces renders each into its layer of every target.
                     let view = |p: PhysicalId| {
                         if faces > 1 {
@@ -135,31 +136,37 @@ impl Encoding<'_> {
                         occlusion_query_set: None,
                         multiview_mask: None,
                     });
+                    let mut draw_objects = |rp: &mut wgpu::RenderPass<'_>, visible: &[u32]| {
+                        rp.set_pipeline(pipeline);
+                        if let Some(bg) = bind_group {
+                            rp.set_bind_group(0, bg, &[]);
+                        }
+                        let drawn = self.draw(rp, geometry.as_ref(), *material, visible);
+                        count.instances += drawn.instances;
+                        count.calls += drawn.calls;
+                    };
                     match region {
-                        FaceRegion::Whole => {}
-                        FaceRegion::Untouched => continue,
-                        FaceRegion::Part(r) => {
-                            // The partial clear (crate::partial), then the objects, all inside
-                            // the region.
-                            rp.set_scissor_rect(r.x0, r.y0, r.width(), r.height());
-                            match partial_clear {
-                                Some(clear) => {
+                        FaceRegion::Whole => {
+                            let visible = draws.get(face).map_or(&[][..], |d| &d.objects[..]);
+                            draw_objects(&mut rp, visible);
+                        }
+                        FaceRegion::Untouched => {}
+                        // The executor plans no partial render without a partial clear.
+                        FaceRegion::Parts(_) if partial_clear.is_none() => {}
+                        FaceRegion::Parts(parts) => {
+                            // Per rectangle, the partial clear (crate::partial), then the objects
+                            // that meet it, all inside it.
+                            for part in parts {
+                                let r = part.rect;
+                                rp.set_scissor_rect(r.x0, r.y0, r.width(), r.height());
+                                if let Some(clear) = partial_clear {
                                     rp.set_pipeline(clear);
                                     rp.draw(0..3, 0..1);
                                 }
-                                // The executor plans no partial render without one.
-                                None => continue,
+                                draw_objects(&mut rp, &part.objects);
                             }
                         }
                     }
-                    rp.set_pipeline(pipeline);
-                    if let Some(bg) = bind_group {
-                        rp.set_bind_group(0, bg, &[]);
-                    }
-                    let visible = draws.get(face).map_or(&[][..], |d| &d.objects[..]);
-                    let drawn = self.draw(&mut rp, geometry.as_ref(), *material, visible);
-                    count.instances += drawn.instances;
-                    count.calls += drawn.calls;
                 }
             }
             (

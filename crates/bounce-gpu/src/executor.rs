@@ -16,7 +16,6 @@ use crate::frame::{FrameInputs, FrameSizes};
 use crate::geometry::SceneBuffers;
 use crate::history::{Clock, Histories};
 use crate::objects::{Objects, SceneGeometry};
-use crate::partial::FaceRegion;
 use crate::pipelines::Prepared;
 use crate::readback::{ImageF32, read_texture};
 use crate::realise::{Realised, light_resolutions, realise};
@@ -41,9 +40,9 @@ pub struct FrameReport {
     /// that draw no objects).
     pub drawn: Vec<DrawCount>,
     /// Per executed step, `Some` for a pass that re-rendered only part of its targets because
-    /// objects moved ([`crate::partial`]): per face, the rectangle it redid (`None`: a face it
+    /// objects moved ([`crate::partial`]): per face, the rectangles it redid (none: a face it
     /// left as it was). `None` for a step that ran whole.
-    pub partial: Vec<Option<Vec<Option<Rect>>>>,
+    pub partial: Vec<Option<Vec<Vec<Rect>>>>,
     /// The steps of the plan not executed this frame (nothing they depend on changed), in order.
     pub skipped: Vec<String>,
     /// The frame clock the frame ran with (its history's frame index; see [`crate::history`]).
@@ -408,15 +407,7 @@ impl Renderer {
             // Queries are numbered by executed step, so the times line up with `names`.
             let ts = slot.map(|(t, _)| (&t.set, names.len() as u32 * 2));
             drawn.push(encoding.step(&mut encoder, step, prepared, &geometry.draws[i], ts));
-            regions.push(partial[i].as_ref().map(|faces| {
-                faces
-                    .iter()
-                    .map(|r| match r {
-                        FaceRegion::Part(rect) => Some(*rect),
-                        FaceRegion::Whole | FaceRegion::Untouched => None,
-                    })
-                    .collect()
-            }));
+            regions.push(partial[i].clone());
             names.push(step_name(&self.graph, step));
         }
         let textures: IdVec<PhysicalId, &wgpu::Texture> =

@@ -242,11 +242,6 @@ impl Objects {
         }
     }
 
-    /// Whether any object stands elsewhere than in the last frame rendered.
-    pub fn moved(&self) -> bool {
-        self.previous != self.current
-    }
-
     /// Object `j`'s world bounds if it stood at `transform`.
     pub fn bounds_at(&self, j: usize, transform: &Transform) -> Option<Bounds> {
         let mesh = *self.meshes.get(j)?;

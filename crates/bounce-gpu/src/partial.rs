@@ -4,10 +4,11 @@
 //! stand (its uniforms and inputs are those of its last run, and its targets still hold what
 //! that run wrote), the texels that can differ from the last run are those the moved objects
 //! covered or cover now: their old and new bounds' footprints ([`crate::culling::footprint`]).
-//! The pass then loads its targets, and per face, inside the union of those footprints only
-//! (a scissor), clears them to their clear values (a full-screen triangle at depth 1, the
-//! *partial clear* pipeline) and draws every object whose footprint meets the region, in the
-//! order a full render draws them. Inside the region that is the full render's computation for
+//! The footprints that overlap are merged into one rectangle, until the rest are apart. The
+//! pass then loads its targets, and per face, inside each rectangle only (a scissor), clears
+//! them to their clear values (a full-screen triangle at depth 1, the *partial clear* pipeline)
+//! and draws every object whose footprint meets the rectangle, in the order a full render draws
+//! them. Inside the region that is the full render's computation for
 //! every texel; outside it nothing that covers a texel changed. So the targets equal a full
 //! re-render's, bit for bit (tested per light kind). A face no moved object touches is not
 //! rendered at all; when the region is more than [`WORTH_IT`] of the targets, the pass renders
@@ -33,16 +34,60 @@ pub(crate) struct DrawnWith {
     pub previous: Vec<Transform>,
 }
 
+/// At most this many rectangles per face: beyond it they are united into one (each costs a
+/// clear and a draw of what meets it).
+pub const MAX_PARTS: usize = 16;
+
 /// What one face of a drawing step renders this frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub enum FaceRegion {
     /// All of it, cleared by its load operation (the usual render).
     #[default]
     Whole,
-    /// Only this rectangle of texels; the rest keeps the last run's.
-    Part(Rect),
+    /// Only these rectangles of texels (apart from each other), each with the objects that meet
+    /// it; the rest keeps the last run's.
+    Parts(Vec<Part>),
     /// Nothing: no moved object touches it.
     Untouched,
+}
+
+/// One rectangle a partial render redoes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Part {
+    pub rect: Rect,
+    /// The objects whose footprint meets it, in object order.
+    pub objects: Vec<u32>,
+}
+
+/// `rects` with every two that overlap replaced by the rectangle around both, until none
+/// overlaps; more than [`MAX_PARTS`] become one.
+pub(crate) fn merge(mut rects: Vec<Rect>) -> Vec<Rect> {
+    loop {
+        let mut merged = false;
+        let mut i = 0;
+        while i < rects.len() {
+            let mut j = i + 1;
+            while j < rects.len() {
+                if rects[i].intersects(&rects[j]) {
+                    let other = rects.swap_remove(j);
+                    rects[i] = rects[i].union(&other);
+                    merged = true;
+                } else {
+                    j += 1;
+                }
+            }
+            i += 1;
+        }
+        if !merged {
+            break;
+        }
+    }
+    if rects.len() > MAX_PARTS {
+        let all = rects.iter().skip(1).fold(rects[0], |u, r| u.union(r));
+        return vec![all];
+    }
+    rects.sort_by_key(|r| (r.y0, r.x0));
+    rects
 }
 
 /// What decides a step's partial re-render.
@@ -60,12 +105,13 @@ pub(crate) struct Candidate<'a> {
     pub views: Vec<Option<Mat4>>,
 }
 
-/// Per face, the region a step renders this frame, or `None` when it renders whole.
+/// Per face, the rectangles a step redoes this frame (empty: the face is left as it is), or
+/// `None` when it renders whole.
 pub(crate) fn plan(
     c: &Candidate<'_>,
     state: &ChangeState,
     objects: &Objects,
-) -> Option<Vec<FaceRegion>> {
+) -> Option<Vec<Vec<Rect>>> {
     if !c.clearable || !c.key.geometry.draws || c.key.geometry.bvh || c.key.outputs.is_empty() {
         return None;
     }
@@ -99,22 +145,16 @@ pub(crate) fn plan(
     let mut area = 0u64;
     for view in &c.views {
         let view = view.as_ref()?;
-        let mut rect: Option<Rect> = None;
+        let mut rects = Vec::new();
         for &j in &moved {
             let old = objects.bounds_at(j, &drawn.current[j]);
             for b in [old, objects.bounds[j]].iter().flatten() {
-                if let Some(r) = footprint(view, b, c.size) {
-                    rect = Some(rect.map_or(r, |u| u.union(&r)));
-                }
+                rects.extend(footprint(view, b, c.size));
             }
         }
-        match rect {
-            Some(r) => {
-                area += r.area();
-                regions.push(FaceRegion::Part(r));
-            }
-            None => regions.push(FaceRegion::Untouched),
-        }
+        let rects = merge(rects);
+        area += rects.iter().map(Rect::area).sum::<u64>();
+        regions.push(rects);
     }
     let whole = Rect::whole(c.size).area() * c.views.len() as u64;
     (area as f64 <= WORTH_IT * whole as f64).then_some(regions)
@@ -122,7 +162,7 @@ pub(crate) fn plan(
 
 /// Plans the frame's partial re-renders: for each drawing step that runs (in a frame that is
 /// not full), its faces' regions, and only the objects that meet them left in `draws`. Returns
-/// per step the regions (`None`: rendered whole).
+/// per step the rectangles per face (`None`: rendered whole).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plan_frame(
     graph: &bounce_graph::Graph,
@@ -135,7 +175,7 @@ pub(crate) fn plan_frame(
     objects: &Objects,
     frame: &crate::frame::FrameInputs,
     draws: &mut IdVec<StepId, Vec<crate::step_geometry::FaceDraw>>,
-) -> IdVec<StepId, Option<Vec<FaceRegion>>> {
+) -> IdVec<StepId, Option<Vec<Vec<Rect>>>> {
     use bounce_graph::plan::PlannedStep;
     let mut out = IdVec::filled(None, keys.len());
     for ((i, key), step) in keys.enumerate().zip(&plan_.steps) {
@@ -169,15 +209,24 @@ pub(crate) fn plan_frame(
         let Some(regions) = plan(&candidate, state, objects) else {
             continue;
         };
-        for (f, region) in regions.iter().enumerate() {
+        for (f, rects) in regions.iter().enumerate() {
             let (Some(face), Some(Some(view))) = (draws[i].get_mut(f), candidate.views.get(f))
             else {
                 continue;
             };
-            face.region = *region;
-            if let FaceRegion::Part(rect) = region {
-                face.objects = objects_in(&face.objects, rect, view, size, objects);
-            }
+            face.region = if rects.is_empty() {
+                FaceRegion::Untouched
+            } else {
+                FaceRegion::Parts(
+                    rects
+                        .iter()
+                        .map(|rect| Part {
+                            rect: *rect,
+                            objects: objects_in(&face.objects, rect, view, size, objects),
+                        })
+                        .collect(),
+                )
+            };
         }
         out[i] = Some(regions);
     }
@@ -275,6 +324,25 @@ impl ChangeState {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn rect(x0: u32, y0: u32, x1: u32, y1: u32) -> Rect {
+        Rect { x0, y0, x1, y1 }
+    }
+
+    #[test]
+    fn overlapping_rectangles_merge_and_apart_ones_stay_apart() {
+        // a and b overlap; c overlaps the union of a and b only; d is apart.
+        let (a, b) = (rect(0, 0, 4, 4), rect(3, 3, 6, 6));
+        let (c, d) = (rect(5, 0, 8, 4), rect(20, 20, 22, 22));
+        assert_eq!(merge(vec![d, a, c, b]), vec![rect(0, 0, 8, 6), d]);
+        assert_eq!(merge(vec![a, d]), vec![a, d]);
+        // Too many apart: one rectangle round them all.
+        let many: Vec<Rect> = (0..MAX_PARTS as u32 + 1)
+            .map(|i| rect(3 * i, 0, 3 * i + 1, 1))
+            .collect();
+        assert_eq!(merge(many), vec![rect(0, 0, 3 * MAX_PARTS as u32 + 1, 1)]);
+        assert!(merge(Vec::new()).is_empty());
+    }
 
     #[test]
     fn the_clear_shader_writes_each_targets_value_and_refuses_inexact_ones() {

@@ -319,17 +319,20 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
     }
     match &report.gpu_ms {
         Some(times) => {
-            egui::Grid::new("pass times").num_columns(3).striped(true).show(ui, |ui| {
-                for (k, (name, ms)) in report.steps.iter().zip(times).enumerate() {
-                    ui.label(name);
-                    ui.label(format!("{ms:.2} ms"));
-                    match report.partial.get(k).and_then(Option::as_ref) {
-                        Some(faces) => ui.label(partial_note(faces)),
-                        None => ui.label(""),
-                    };
-                    ui.end_row();
-                }
-            });
+            egui::Grid::new("pass times")
+                .num_columns(3)
+                .striped(true)
+                .show(ui, |ui| {
+                    for (k, (name, ms)) in report.steps.iter().zip(times).enumerate() {
+                        ui.label(name);
+                        ui.label(format!("{ms:.2} ms"));
+                        match report.partial.get(k).and_then(Option::as_ref) {
+                            Some(faces) => ui.label(partial_note(faces)),
+                            None => ui.label(""),
+                        };
+                        ui.end_row();
+                    }
+                });
             ui.small("GPU time per pass from timestamp queries (software drivers may misreport short passes)");
         }
         None => {
@@ -362,19 +365,19 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
 }
 
 /// What part of its targets a pass re-rendered because objects moved: `part: 214x199` (the
-/// rectangle of texels), or for a cube `part: 2 of 6 faces, 96x80 + 40x12`.
-pub fn partial_note(faces: &[Option<bounce_gpu::culling::Rect>]) -> String {
+/// rectangles of texels), or for a cube `part: 2 of 6 faces, 96x80 + 40x12`.
+pub fn partial_note(faces: &[Vec<bounce_gpu::culling::Rect>]) -> String {
     let rects: Vec<String> = faces
         .iter()
         .flatten()
         .map(|r| format!("{}x{}", r.width(), r.height()))
         .collect();
     if faces.len() == 1 {
-        format!("part: {}", rects.join(""))
+        format!("part: {}", rects.join(" + "))
     } else {
+        let touched = faces.iter().filter(|f| !f.is_empty()).count();
         format!(
-            "part: {} of {} faces{}{}",
-            rects.len(),
+            "part: {touched} of {} faces{}{}",
             faces.len(),
             if rects.is_empty() { "" } else { ", " },
             rects.join(" + ")
@@ -418,12 +421,15 @@ mod tests {
     #[test]
     fn a_partial_pass_says_which_part() {
         use bounce_gpu::culling::Rect;
-        let r = |x0, y0, x1, y1| Some(Rect { x0, y0, x1, y1 });
-        assert_eq!(partial_note(&[r(10, 20, 30, 25)]), "part: 20x5");
-        let mut cube = vec![None; 6];
-        cube[3] = r(0, 0, 96, 80);
-        cube[5] = r(4, 4, 44, 16);
-        assert_eq!(partial_note(&cube), "part: 2 of 6 faces, 96x80 + 40x12");
-        assert_eq!(partial_note(&[None; 6]), "part: 0 of 6 faces");
+        let r = |x0, y0, x1, y1| Rect { x0, y0, x1, y1 };
+        assert_eq!(partial_note(&[vec![r(10, 20, 30, 25)]]), "part: 20x5");
+        let mut cube = vec![Vec::new(); 6];
+        cube[3] = vec![r(0, 0, 96, 80)];
+        cube[5] = vec![r(4, 4, 44, 16), r(50, 4, 52, 5)];
+        assert_eq!(
+            partial_note(&cube),
+            "part: 2 of 6 faces, 96x80 + 40x12 + 2x1"
+        );
+        assert_eq!(partial_note(&vec![Vec::new(); 6]), "part: 0 of 6 faces");
     }
 }

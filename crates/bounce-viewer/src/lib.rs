@@ -2,6 +2,7 @@
 //!
 //! - [`controls`]: what the panel and mouse change (parameters, view, light, camera, render scale)
 //! - [`object_controls`]: the scene's objects: pick, move, turn, scale; play or pause animations
+//! - [`pick`]: the ray through a pixel of the scene view and the nearest object it hits
 //! - [`panel`]: the control panel, generated from the pipeline's `parameters` and `views`
 //! - [`scene_view`]: renders the scene only when something it depends on changed
 //! - [`app`]: the event loop; `viewer`: the state and one frame; `surface`, `ui`, `paint`: the
@@ -18,6 +19,7 @@ pub mod light_controls;
 pub mod object_controls;
 mod paint;
 pub mod panel;
+pub mod pick;
 mod reload;
 pub mod scene_view;
 pub mod screenshot;

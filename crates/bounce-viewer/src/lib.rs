@@ -2,7 +2,8 @@
 //!
 //! - [`controls`]: what the panel and mouse change (parameters, view, light, camera, render scale)
 //! - [`object_controls`]: the scene's objects: pick, move, turn, scale; play or pause animations
-//! - [`pick`]: the ray through a pixel of the scene view and the nearest object it hits
+//! - [`pick`]: the ray through a pixel of the scene view and the nearest object it hits (clicks
+//!   select, Ctrl-drags move; `object_drag` holds the gestures)
 //! - [`panel`]: the control panel, generated from the pipeline's `parameters` and `views`
 //! - [`scene_view`]: renders the scene only when something it depends on changed
 //! - [`app`]: the event loop; `viewer`: the state and one frame; `surface`, `ui`, `paint`: the
@@ -10,13 +11,15 @@
 //!   when the new one parsed, validated, compiled and rendered; `scripted`: the scripted mode
 //! - [`watch`]: debounced file watching for hot reload
 //! - [`screenshot`]: the whole window to PNG (scripted mode)
-//! - [`script`]: the scripted mode's steps (resize, minimise, restore; move an object, play)
+//! - [`script`]: the scripted mode's steps (resize, minimise, restore; move or drag an
+//!   object, play)
 
 pub mod app;
 pub mod controls;
 pub mod fonts;
 pub mod light_controls;
 pub mod object_controls;
+mod object_drag;
 mod paint;
 pub mod panel;
 pub mod pick;

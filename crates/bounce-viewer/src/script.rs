@@ -1,8 +1,9 @@
 //! The scripted mode's steps, `--script "3:resize=320x240,5:minimize,7:restore"`: at the start
 //! of the given frames the viewer resizes, minimises or restores its own window, so the paths for
 //! a new surface size and for a 0x0 window run under a test; `4:move=bunny:300,-33,131` moves an
-//! object as the panel's position fields (or a drag) would, and `play` / `pause` start and stop
-//! the animations.
+//! object as the panel's position fields would, `6:drag=120,300:120,220` drags whatever is under
+//! window pixel (120, 300) to (120, 220) as a Ctrl-drag of the mouse does (the same code), and
+//! `play` / `pause` start and stop the animations.
 
 use anyhow::{Context, Result, bail};
 use std::fmt;
@@ -20,6 +21,12 @@ pub enum Action {
     Move {
         object: String,
         to: [f32; 3],
+    },
+    /// A Ctrl-drag from one window pixel to another (physical pixels, the scene view's
+    /// `scene rect` in the log says where it is): picks the object under `from` and moves it.
+    Drag {
+        from: [f32; 2],
+        to: [f32; 2],
     },
     Play,
     Pause,
@@ -39,6 +46,9 @@ impl fmt::Display for Action {
             Action::Minimize => f.write_str("minimize"),
             Action::Restore => f.write_str("restore"),
             Action::Move { object, to } => write!(f, "move={object}:{},{},{}", to[0], to[1], to[2]),
+            Action::Drag { from, to } => {
+                write!(f, "drag={},{}:{},{}", from[0], from[1], to[0], to[1])
+            }
             Action::Play => f.write_str("play"),
             Action::Pause => f.write_str("pause"),
         }
@@ -46,14 +56,22 @@ impl fmt::Display for Action {
 }
 
 /// `FRAME:ACTION` items separated by commas; ACTION is `resize=WxH`, `minimize`, `restore`,
-/// `move=OBJECT:x,y,z`, `play` or `pause` (a piece with no `:` continues the item before it: the
-/// commas of `move`'s coordinates). The steps come back in frame order (steps of one frame in
-/// the order given).
+/// `move=OBJECT:x,y,z`, `drag=X0,Y0:X1,Y1`, `play` or `pause`. A piece that is not `FRAME:`
+/// followed by a letter continues the item before it: the commas of `move`'s coordinates and
+/// `drag`'s pixels (whose `Y0:X1` looks like a frame and an action but for the digit). The
+/// steps come back in frame order (steps of one frame in the order given).
 pub fn parse(text: &str) -> Result<Vec<Step>> {
+    let starts_item = |piece: &str| {
+        piece.split_once(':').is_some_and(|(_, action)| {
+            action
+                .trim_start()
+                .starts_with(|c: char| c.is_ascii_alphabetic())
+        })
+    };
     let mut items: Vec<String> = Vec::new();
     for piece in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         match items.last_mut() {
-            Some(last) if !piece.contains(':') => {
+            Some(last) if !starts_item(piece) => {
                 last.push(',');
                 last.push_str(piece);
             }
@@ -95,10 +113,21 @@ pub fn parse(text: &str) -> Result<Vec<Step>> {
                     format!("{}: expected move=OBJECT:x,y,z (finite numbers)", context())
                 })?
             }
+            other if other == "drag" || other.starts_with("drag=") => {
+                let spec = other.strip_prefix("drag=").unwrap_or_default();
+                let (from, to) = parse_drag(spec).with_context(|| {
+                    format!(
+                        "{}: expected drag=X0,Y0:X1,Y1 (window pixels, finite and not negative)",
+                        context()
+                    )
+                })?;
+                Action::Drag { from, to }
+            }
             other => {
                 let Some(size) = other.strip_prefix("resize=") else {
                     bail!(
-                        "{}: unknown action `{other}` (resize=WxH, minimize, restore)",
+                        "{}: unknown action `{other}` (resize=WxH, minimize, restore, \
+                         move=OBJECT:x,y,z, drag=X0,Y0:X1,Y1, play, pause)",
                         context()
                     );
                 };
@@ -119,6 +148,22 @@ pub fn parse(text: &str) -> Result<Vec<Step>> {
     }
     steps.sort_by_key(|s| s.frame);
     Ok(steps)
+}
+
+/// `X0,Y0:X1,Y1`: two window pixels.
+fn parse_drag(spec: &str) -> Option<([f32; 2], [f32; 2])> {
+    let pixel = |text: &str| -> Option<[f32; 2]> {
+        let (x, y) = text.split_once(',')?;
+        let coordinate = |c: &str| {
+            c.trim()
+                .parse::<f32>()
+                .ok()
+                .filter(|c| c.is_finite() && *c >= 0.0)
+        };
+        Some([coordinate(x)?, coordinate(y)?])
+    };
+    let (from, to) = spec.split_once(':')?;
+    Some((pixel(from)?, pixel(to)?))
 }
 
 #[cfg(test)]
@@ -170,6 +215,44 @@ mod tests {
             "4:move=bunny",
         ] {
             assert!(parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn parses_drag_steps_among_others() {
+        let steps = parse("6:drag=120,300:120.5,220, 2:move=bunny:1,2,3,7:play").unwrap();
+        assert_eq!(
+            steps.iter().map(|s| s.action.clone()).collect::<Vec<_>>(),
+            [
+                Action::Move {
+                    object: "bunny".into(),
+                    to: [1.0, 2.0, 3.0]
+                },
+                Action::Drag {
+                    from: [120.0, 300.0],
+                    to: [120.5, 220.0]
+                },
+                Action::Play
+            ]
+        );
+        assert_eq!(steps[1].frame, 6);
+        assert_eq!(steps[1].action.to_string(), "drag=120,300:120.5,220");
+        for bad in [
+            "4:drag=1,2:3",
+            "4:drag=1,2",
+            "4:drag=1,2:3,4,5",
+            "4:drag=1,2:3,x",
+            "4:drag=-1,2:3,4",
+            "4:drag=1,2:3,NaN",
+            "4:drag=1,2:inf,4",
+            "4:drag=",
+            "4:drag",
+        ] {
+            let error = parse(bad).expect_err(bad);
+            assert!(
+                format!("{error:#}").contains("expected drag=X0,Y0:X1,Y1"),
+                "{bad}: {error:#}"
+            );
         }
     }
 

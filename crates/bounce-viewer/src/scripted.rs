@@ -17,6 +17,7 @@ impl Viewer {
                 // The names were checked against the scene when the script was read.
                 self.controls.objects.move_to(&object, to.into());
             }
+            Action::Drag { from, to } => self.scripted_drag(from, to),
             Action::Play => self.controls.objects.set_playing(true),
             Action::Pause => self.controls.objects.set_playing(false),
             Action::Resize(w, h) => {
@@ -34,6 +35,31 @@ impl Viewer {
                 self.resize(self.window.inner_size());
             }
         }
+    }
+
+    /// `drag=`: the mouse's Ctrl-drag, pressed at one pixel's centre and released at another's
+    /// (the log says what it picked and where the object went).
+    fn scripted_drag(&mut self, from: [f32; 2], to: [f32; 2]) {
+        let ppp = self.pixels_per_point;
+        let at = |p: [f32; 2]| egui::pos2((p[0] + 0.5) / ppp, (p[1] + 0.5) / ppp);
+        match self.begin_drag(at(from)) {
+            Err(miss) => eprintln!("drag: picked nothing ({miss})"),
+            Ok(picked) => {
+                let p = picked.point;
+                eprintln!(
+                    "drag: picked {} at ({:.1}, {:.1}, {:.1})",
+                    picked.name, p.x, p.y, p.z
+                );
+                match self.drag_to(at(to)) {
+                    Some(t) => eprintln!(
+                        "drag: {} moved to ({:.1}, {:.1}, {:.1})",
+                        picked.name, t.x, t.y, t.z
+                    ),
+                    None => eprintln!("drag: {} stays (no place under the end point)", picked.name),
+                }
+            }
+        }
+        self.end_drag();
     }
 
     pub(crate) fn log_frame(&self, rendered: bool, request: &FrameRequest) {

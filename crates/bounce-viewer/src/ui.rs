@@ -29,6 +29,7 @@ impl Viewer {
         let mut rect = egui::Rect::NOTHING;
         egui::CentralPanel::no_frame().show(ui, |ui| {
             rect = ui.max_rect();
+            self.scene_rect = rect;
             let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
             match texture {
                 Some(id) => {
@@ -79,16 +80,20 @@ impl Viewer {
         rect
     }
 
-    /// Drag rotates, shift-drag or right/middle-drag pans, the wheel zooms.
+    /// A click selects the object under it, Ctrl-drag moves it ([`crate::object_drag`]); drag
+    /// rotates, shift-drag or right/middle-drag pans, the wheel zooms.
     pub(crate) fn mouse(&mut self, ui: &egui::Ui, response: &egui::Response, rect: egui::Rect) {
+        // The camera stays put while an object is dragged: the drag's plane is fixed to it.
+        let holding = self.object_gestures(ui, response);
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
         let orbit = &mut self.controls.orbit;
-        if response.dragged_by(egui::PointerButton::Primary) && !shift {
+        let dragged = |button| !holding && response.dragged_by(button);
+        if dragged(egui::PointerButton::Primary) && !shift {
             orbit.rotate(-delta.x * 0.3, delta.y * 0.3);
-        } else if response.dragged_by(egui::PointerButton::Secondary)
-            || response.dragged_by(egui::PointerButton::Middle)
-            || (response.dragged_by(egui::PointerButton::Primary) && shift)
+        } else if dragged(egui::PointerButton::Secondary)
+            || dragged(egui::PointerButton::Middle)
+            || (dragged(egui::PointerButton::Primary) && shift)
         {
             self.controls.pan(delta.x, delta.y, rect.height());
         }

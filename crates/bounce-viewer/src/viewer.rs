@@ -3,6 +3,7 @@
 
 use crate::app::{Flow, UserEvent, ViewerOptions};
 use crate::controls::{Controls, render_size};
+use crate::object_drag::Grab;
 use crate::scene_view::SceneView;
 use crate::script::Step;
 use crate::watch::Watch;
@@ -35,6 +36,13 @@ pub(crate) struct Viewer {
     pub(crate) features: Features,
     /// Scene area in physical pixels, from the last frame's layout.
     pub(crate) scene_area: (u32, u32),
+    /// The same area in egui points, where the last frame laid it out: where a click or a
+    /// scripted drag lands on the image.
+    pub(crate) scene_rect: egui::Rect,
+    /// The last frame's egui scale (a scripted drag's pixels become points with it).
+    pub(crate) pixels_per_point: f32,
+    /// A Ctrl-drag in progress on the scene view.
+    pub(crate) grab: Option<Grab>,
     pub(crate) minimized: bool,
     /// Scripted mode: the window steps not yet run, in frame order.
     pub(crate) script: Vec<Step>,
@@ -181,6 +189,9 @@ impl Viewer {
             reload_error: None,
             features,
             scene_area: (1, 1),
+            scene_rect: egui::Rect::NOTHING,
+            pixels_per_point: window.scale_factor() as f32,
+            grab: None,
             minimized,
             script: Vec::new(),
             needs_configure: false,
@@ -240,6 +251,7 @@ impl Viewer {
         });
         if let Some(rect) = area {
             let ppp = output.pixels_per_point;
+            self.pixels_per_point = ppp;
             let w = (rect.width() * ppp).round().max(1.0) as u32;
             let h = (rect.height() * ppp).round().max(1.0) as u32;
             if (self.frame == 1 || self.scene_area != (w, h)) && self.options.frames.is_some() {

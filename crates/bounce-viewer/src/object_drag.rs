@@ -173,12 +173,15 @@ impl Viewer {
         if self.grab.is_none() {
             return false;
         }
-        if response.dragged_by(primary)
-            && let Some(pos) = response.interact_pointer_pos()
-        {
-            self.drag_to(pos);
+        // The release's frame too: a slow frame gets the last move and the release together,
+        // and the object should end where the pointer let go of it.
+        if response.dragged_by(primary) || response.drag_stopped() {
+            let latest = ui.input(|i| i.pointer.latest_pos());
+            if let Some(pos) = response.interact_pointer_pos().or(latest) {
+                self.drag_to(pos);
+            }
         }
-        if response.drag_stopped() || !response.dragged() {
+        if !response.dragged() {
             self.end_drag();
         }
         true

@@ -3,7 +3,7 @@
 //! - [`controls`]: what the panel and mouse change (parameters, view, light, camera, render scale)
 //! - [`object_controls`]: the scene's objects: pick, move, turn, scale; play or pause animations
 //! - [`pick`]: the ray through a pixel of the scene view and the nearest object it hits (clicks
-//!   select, Ctrl-drags move; `object_drag` holds the gestures)
+//!   select, Ctrl-drags move; `gesture` reads them from egui, `object_drag` acts on them)
 //! - [`panel`]: the control panel, generated from the pipeline's `parameters` and `views`
 //! - [`scene_view`]: renders the scene only when something it depends on changed
 //! - [`app`]: the event loop; `viewer`: the state and one frame; `surface`, `ui`, `paint`: the
@@ -17,6 +17,7 @@
 pub mod app;
 pub mod controls;
 pub mod fonts;
+mod gesture;
 pub mod light_controls;
 pub mod object_controls;
 mod object_drag;

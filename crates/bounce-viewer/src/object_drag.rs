@@ -8,6 +8,7 @@
 //! [`Viewer::drag_to`], [`Viewer::end_drag`]), so a test of the script tests the gesture.
 
 use crate::controls::render_size;
+use crate::gesture::{self, ObjectGesture};
 use crate::pick::{self, Ray};
 use crate::viewer::Viewer;
 use bounce_scene::glam::{Vec2, Vec3};
@@ -153,37 +154,20 @@ impl Viewer {
         self.grab = None;
     }
 
-    /// The scene view's mouse gestures on objects; returns whether a Ctrl-drag owns the pointer
-    /// (then the camera does not move).
+    /// The scene view's mouse gestures on objects ([`gesture::read`]); returns whether a
+    /// Ctrl-drag owns the pointer this frame (then the camera does not move).
     pub(crate) fn object_gestures(&mut self, ui: &egui::Ui, response: &egui::Response) -> bool {
-        let primary = egui::PointerButton::Primary;
-        if response.clicked_by(primary)
-            && let Some(pos) = response.interact_pointer_pos()
-        {
-            // A click on nothing keeps the selection: the panel still shows something.
-            let _ = self.select_at(pos);
-        }
-        if response.drag_started_by(primary) && ui.input(|i| i.modifiers.command) {
-            // The press, not where the pointer is once it has moved past egui's drag threshold.
-            let origin = ui.input(|i| i.pointer.press_origin());
-            if let Some(pos) = origin.or(response.interact_pointer_pos()) {
-                let _ = self.begin_drag(pos);
+        let holding = self.grab.is_some();
+        for g in gesture::read(ui, response, holding) {
+            // What a gesture picked or missed matters only to the scripted log; a click or a
+            // Ctrl-drag on nothing simply does nothing.
+            match g {
+                ObjectGesture::Select(pos) => drop(self.select_at(pos)),
+                ObjectGesture::Begin(pos) => drop(self.begin_drag(pos)),
+                ObjectGesture::DragTo(pos) => drop(self.drag_to(pos)),
+                ObjectGesture::End => self.end_drag(),
             }
         }
-        if self.grab.is_none() {
-            return false;
-        }
-        // The release's frame too: a slow frame gets the last move and the release together,
-        // and the object should end where the pointer let go of it.
-        if response.dragged_by(primary) || response.drag_stopped() {
-            let latest = ui.input(|i| i.pointer.latest_pos());
-            if let Some(pos) = response.interact_pointer_pos().or(latest) {
-                self.drag_to(pos);
-            }
-        }
-        if !response.dragged() {
-            self.end_drag();
-        }
-        true
+        holding || self.grab.is_some()
     }
 }

@@ -4,8 +4,10 @@
 //! cursor. A plain drag still orbits: in a Cornell box every pixel shows some object (the box
 //! is one), so "drag on an object moves it" would leave nowhere to orbit from.
 //!
-//! The mouse and the scripted `drag=` step call the same three methods ([`Viewer::begin_drag`],
-//! [`Viewer::drag_to`], [`Viewer::end_drag`]), so a test of the script tests the gesture.
+//! The mouse (once [`crate::gesture`] has read egui's pointer) and the scripted `drag=` step
+//! call the same three methods ([`Viewer::begin_drag`], [`Viewer::drag_to`],
+//! [`Viewer::end_drag`]): the scripted viewer test covers what a Ctrl-drag does to the scene,
+//! the gesture tests how one is recognised.
 
 use crate::controls::render_size;
 use crate::gesture::{self, ObjectGesture};

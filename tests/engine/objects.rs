@@ -185,6 +185,88 @@ fn light_maps_updated_in_part_equal_a_full_render() {
     }
 }
 
+/// The bunny under a non-uniform scale (x 1.4, y 0.6, z 1.0 times its 1000) and a rotation,
+/// drawn through its instance, fills the G-buffer as the same world baked on the CPU (positions by
+/// the model matrix, normals by the inverse transpose, renormalised per vertex) drawn as one
+/// untransformed mesh: positions and normals agree at the bunny's pixels to rounding (through
+/// the model matrix instead, a third of them tilt by more than 0.8 degrees).
+fn an_instance_draws_what_the_cpu_bake_places() {
+    let mut scene = Scene::load(&repo("assets/scenes/cornell_box_bunny.ron")).expect("loads");
+    let bunny = scene
+        .objects
+        .iter_mut()
+        .find(|o| o.name == "bunny")
+        .expect("the bunny");
+    bunny.transform.scale = Vec3::new(1400.0, 600.0, 1000.0);
+    bunny.transform.rotation =
+        bounce_scene::glam::Quat::from_euler(bounce_scene::glam::EulerRot::ZYX, 0.3, 0.8, -0.2);
+    scene.place_at(0.0).expect("places");
+    // The bunny's pixels: those whose position is inside its placed bounds.
+    let bunny = scene.object("bunny").expect("the bunny");
+    let model = bunny.transform.matrix();
+    let bounds = bounce_scene::Bounds::from_points(
+        scene.meshes[bunny.mesh]
+            .bounds
+            .expect("bounds")
+            .corners()
+            .map(|c| model.transform_point3(c)),
+    )
+    .expect("bounds");
+    let baked = Scene::from_mesh(
+        "baked".into(),
+        scene.mesh.clone(),
+        scene.materials.clone(),
+        scene.camera,
+        scene.lights.clone(),
+    )
+    .expect("a scene of the baked world");
+    let gbuffer = |scene: Scene| {
+        let s = session_of(scene);
+        let req = request(&s, SIZE, &[]);
+        let r = s.renderer(&req).expect("builds");
+        frame(&s, &r);
+        (
+            read(&s, &r, "gbuffer.position"),
+            read(&s, &r, "gbuffer.normal"),
+        )
+    };
+    let (p_instanced, n_instanced) = gbuffer(scene);
+    let (p_baked, n_baked) = gbuffer(baked);
+    let diagonal = 900.0;
+    let (mut compared, mut tilted) = (0, 0);
+    for i in 0..p_baked.data.len() {
+        let (a, b) = (p_instanced.data[i], p_baked.data[i]);
+        if a[3] == 0.0 || b[3] == 0.0 {
+            assert_eq!(a[3], b[3], "pixel {i}: geometry in both or neither");
+            continue;
+        }
+        let (pa, pb) = (Vec3::new(a[0], a[1], a[2]), Vec3::new(b[0], b[1], b[2]));
+        // An edge pixel may see another surface after a rounding of the rasteriser.
+        if pa.distance(pb) > 1e-3 * diagonal || !bounds.contains(pb) {
+            continue;
+        }
+        compared += 1;
+        let (na, nb) = (n_instanced.data[i], n_baked.data[i]);
+        let (na, nb) = (
+            Vec3::new(na[0], na[1], na[2]),
+            Vec3::new(nb[0], nb[1], nb[2]),
+        );
+        // The target holds f16s: compare directions, not lengths.
+        if na.normalize().dot(nb.normalize()) < 0.9999 {
+            if tilted < 5 {
+                eprintln!("{i}: {na} vs {nb} at {pa}");
+            }
+            tilted += 1;
+        }
+    }
+    eprintln!("{compared} bunny pixels compared, {tilted} normals apart by more than 0.8 degrees");
+    assert!(compared > 300, "the bunny is in the picture: {compared}");
+    assert!(
+        tilted * 1000 <= compared,
+        "{tilted} of {compared} normals differ from the CPU bake's"
+    );
+}
+
 /// With VPL visibility on (a shadow ray per gather sample against the BVH of the scene's
 /// triangles), the block moves: the BVH is built again from where the objects stand, so the
 /// frame equals a fresh renderer's with the block there; and the block's move changed the
@@ -332,6 +414,7 @@ fn instancing_draws_each_instance_once_per_pass() {
 tests!(
     Core: [light_maps_updated_in_part_equal_a_full_render],
     Gpu: [
+        an_instance_draws_what_the_cpu_bake_places,
         the_visibility_bvh_follows_a_moved_object,
         moving_an_object_nothing_sees_runs_no_pass,
         instancing_draws_each_instance_once_per_pass,

@@ -45,6 +45,7 @@ mod hard_scene;
 mod interpolation;
 mod lights;
 mod motion;
+mod objects;
 mod occlusion;
 mod render_errors;
 mod render_outputs;
@@ -73,6 +74,7 @@ fn main() -> std::process::ExitCode {
         interpolation::trials(),
         lights::trials(),
         motion::trials(),
+        objects::trials(),
         occlusion::trials(),
         render_errors::trials(),
         render_outputs::trials(),

@@ -242,7 +242,8 @@ impl Objects {
         }
     }
 
-    /// Whether any object stands elsewhere than in the last frame rendered.
+    /// Whether any object stands elsewhere than in the last frame rendered: the frame clock's
+    /// `objects_moved` ([`crate::history`]), which shortens the histories while objects move.
     pub fn moved(&self) -> bool {
         self.previous != self.current
     }

@@ -73,6 +73,6 @@ if [ -z "${DISPLAY:-}" ]; then
 fi
 "$bounce" view --size 1280x1200 --frames 40 --screenshot "$out/viewer.png" --no-watch
 # docs/scenes.md: the viewer's Objects section, the bunny lifted off the floor.
-"$bounce" view --scene assets/scenes/cornell_box_bunny.ron --size 1280x1000 --frames 8 \
+"$bounce" view --scene assets/scenes/cornell_box_bunny.ron --size 1280x1000 --frames 40 \
     --script "2:move=bunny:437,150,131" --screenshot "$out/viewer_objects.png" --no-watch
 echo "wrote the pictures in $out; look at each one"

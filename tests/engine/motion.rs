@@ -5,7 +5,7 @@
 //! the block; once it stops, the image converges to a fresh renderer's at its new place within
 //! the history's cap; nothing turns NaN or Inf over 200 frames of motion.
 
-use crate::common::{image4, read, request, session};
+use crate::common::{assert_finite_resources, image4, read, request, session};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameReport, ImageF32, Renderer};
 use bounce_reference::metrics;
@@ -460,20 +460,14 @@ fn no_history_turns_nan_or_inf_over_200_frames_of_motion() {
         };
         m.frame(&renderer, &camera);
         if i % 10 == 9 {
-            for name in [
+            let histories = [
                 "temporal.lighting",
                 "temporal.moments",
                 "edge.lighting",
                 "indirect.denoised",
                 "gbuffer.previous",
-            ] {
-                let image = m.read(&renderer, name);
-                let bad = image.data.iter().flatten().position(|v| !v.is_finite());
-                assert!(
-                    bad.is_none(),
-                    "frame {i}: {name} has a non-finite value at {bad:?}"
-                );
-            }
+            ];
+            assert_finite_resources(&m.s, &renderer, &histories, i);
         }
     }
 }

@@ -8,7 +8,7 @@
 //! gathered at full resolution, and those beyond the list's room keep the grid's value; nothing
 //! turns NaN or Inf over 200 frames.
 
-use crate::common::{read, request, session};
+use crate::common::{assert_finite_resources, read, request, session};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameReport, ImageF32, Renderer};
 use bounce_scene::{Camera, Light};
@@ -555,19 +555,13 @@ fn no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts() {
         };
         frame(&s, &renderer, &req, &camera);
         if i % 10 == 9 {
-            for name in [
+            let histories = [
                 "temporal.lighting",
                 "temporal.moments",
                 "edge.lighting",
                 "indirect.denoised",
-            ] {
-                let image = read(&s, &renderer, name);
-                let bad = image.data.iter().flatten().position(|v| !v.is_finite());
-                assert!(
-                    bad.is_none(),
-                    "frame {i}: {name} has a non-finite value at {bad:?}"
-                );
-            }
+            ];
+            assert_finite_resources(&s, &renderer, &histories, i);
         }
     }
 }

@@ -110,6 +110,22 @@ fn scripted(display: &str, args: &[&str]) -> Option<String> {
     Some(stderr)
 }
 
+/// [`scripted`]: the bunny scene for six frames with `script`, its last frame written to `shot`.
+fn bunny_run(display: &str, script: Option<&str>, shot: &Path) -> Option<String> {
+    let mut args = vec![
+        "--scene",
+        "assets/scenes/cornell_box_bunny.ron",
+        "--frames",
+        "6",
+        "--screenshot",
+        shot.to_str().expect("utf-8"),
+    ];
+    if let Some(script) = script {
+        args.extend(["--script", script]);
+    }
+    scripted(display, &args)
+}
+
 /// `scene rect: x y w h (pixels)` from the log.
 fn scene_rect(log: &str) -> (u32, u32, u32, u32) {
     let line = log
@@ -262,23 +278,11 @@ fn moving_an_object_moves_it_in_the_picture() {
         return;
     };
     let dir = temp_dir("objects");
-    let scene = "assets/scenes/cornell_box_bunny.ron";
     let mut images = Vec::new();
     let mut rect = None;
     for script in [None, Some("2:move=bunny:437,150,131")] {
         let shot = dir.join(format!("objects_{}.png", images.len()));
-        let mut args = vec![
-            "--scene",
-            scene,
-            "--frames",
-            "6",
-            "--screenshot",
-            shot.to_str().expect("utf-8"),
-        ];
-        if let Some(script) = script {
-            args.extend(["--script", script]);
-        }
-        let Some(log) = scripted(&display, &args) else {
+        let Some(log) = bunny_run(&display, script, &shot) else {
             return;
         };
         if script.is_some() {
@@ -308,7 +312,7 @@ fn moving_an_object_moves_it_in_the_picture() {
         &display,
         &[
             "--scene",
-            scene,
+            "assets/scenes/cornell_box_bunny.ron",
             "--frames",
             "2",
             "--script",
@@ -360,21 +364,7 @@ fn dragging_an_object_moves_it_in_the_picture() {
         return;
     };
     let dir = temp_dir("drag");
-    let scene = "assets/scenes/cornell_box_bunny.ron";
-    let run = |script: Option<&str>, shot: &Path| {
-        let mut args = vec![
-            "--scene",
-            scene,
-            "--frames",
-            "6",
-            "--screenshot",
-            shot.to_str().expect("utf-8"),
-        ];
-        if let Some(script) = script {
-            args.extend(["--script", script]);
-        }
-        scripted(&display, &args)
-    };
+    let run = |script: Option<&str>, shot: &Path| bunny_run(&display, script, shot);
     let still = dir.join("still.png");
     let Some(log) = run(None, &still) else {
         return;

@@ -60,6 +60,18 @@ pub fn read(session: &Session, renderer: &Renderer, name: &str) -> ImageF32 {
         .unwrap_or_else(|e| panic!("read back {name}: {e}"))
 }
 
+/// Every value of every resource in `names` is finite (the message names the frame).
+pub fn assert_finite_resources(session: &Session, renderer: &Renderer, names: &[&str], frame: u32) {
+    for name in names {
+        let image = read(session, renderer, name);
+        let bad = image.data.iter().flatten().position(|v| !v.is_finite());
+        assert!(
+            bad.is_none(),
+            "frame {frame}: {name} has a non-finite value at {bad:?}"
+        );
+    }
+}
+
 pub fn image4(image: ImageF32) -> Image4 {
     Image4 {
         width: image.width,

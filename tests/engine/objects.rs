@@ -268,9 +268,10 @@ fn an_instance_draws_what_the_cpu_bake_places() {
 }
 
 /// With VPL visibility on (a shadow ray per gather sample against the BVH of the scene's
-/// triangles), the block moves: the BVH is built again from where the objects stand, so the
-/// frame equals a fresh renderer's with the block there; and the block's move changed the
-/// occluded light (the frame is not the one before the move).
+/// triangles), the block moves a little, then jumps across the box: the BVH follows it (refitted,
+/// the box's walls being most of the tree, both times), so each frame equals a fresh renderer's
+/// with the block there (it fails with a tree left as it was); and the moves change the occluded
+/// light.
 fn the_visibility_bvh_follows_a_moved_object() {
     let block = (
         "block",
@@ -286,26 +287,34 @@ fn the_visibility_bvh_follows_a_moved_object() {
     };
     let r = s.renderer(&req).expect("builds");
     render(&s, &r);
-    let before = read(&s, &r, "indirect.visible");
-    let moved = move_object(&mut s, "block", Vec3::new(-150.0, 0.0, 150.0));
-    r.set_transforms(&moved).expect("moves");
-    let report = render(&s, &r);
-    assert!(
-        report.steps.iter().any(|s| s == "occlusion"),
-        "the occlusion pass reran: {:?}",
-        report.steps
-    );
-    let after = read(&s, &r, "indirect.visible");
-    assert!(
-        bits(&after) != bits(&before),
-        "the move changed the indirect light"
-    );
-    let fresh = s.renderer(&req).expect("builds");
-    render(&s, &fresh);
-    assert!(
-        bits(&after) == bits(&read(&s, &fresh, "indirect.visible")),
-        "the indirect light after the move equals a fresh renderer's"
-    );
+    assert_eq!(r.bvh_updates(), Some((1, 0)), "built for the first frame");
+    let mut before = read(&s, &r, "indirect.visible");
+    for (by, updates) in [
+        (Vec3::new(-30.0, 0.0, 20.0), (1, 1)),
+        (Vec3::new(-200.0, 0.0, 200.0), (1, 2)),
+    ] {
+        let moved = move_object(&mut s, "block", by);
+        r.set_transforms(&moved).expect("moves");
+        let report = render(&s, &r);
+        assert!(
+            report.steps.iter().any(|s| s == "occlusion"),
+            "the occlusion pass reran: {:?}",
+            report.steps
+        );
+        assert_eq!(r.bvh_updates(), Some(updates), "after moving by {by}");
+        let after = read(&s, &r, "indirect.visible");
+        assert!(
+            bits(&after) != bits(&before),
+            "the move changed the indirect light"
+        );
+        let fresh = s.renderer(&req).expect("builds");
+        render(&s, &fresh);
+        assert!(
+            bits(&after) == bits(&read(&s, &fresh, "indirect.visible")),
+            "the indirect light after moving by {by} equals a fresh renderer's"
+        );
+        before = after;
+    }
 }
 
 /// An object behind the camera and behind the spot light (inside the scene's bounds, which a

@@ -1,5 +1,6 @@
-//! Times `Bvh::build` on an OBJ mesh (the Stanford bunny, say) and a few thousand
-//! occlusion queries through it:
+//! Times `Bvh::build` on an OBJ mesh (the Stanford bunny, say), a refit after the mesh moved
+//! (what a moving object costs the visibility BVH), and a few thousand occlusion queries through
+//! it:
 //! `cargo run --release -p bounce-bvh --example build_time -- path/to/stanford-bunny.obj`.
 
 use std::time::Instant;
@@ -54,7 +55,7 @@ fn main() -> Result<(), String> {
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{path}: {e}"))?;
     let triangles = read_obj(&text)?;
     let start = Instant::now();
-    let bvh = Bvh::build(&triangles);
+    let mut bvh = Bvh::build(&triangles);
     let build = start.elapsed();
     println!(
         "{path}: {} triangles ({} skipped), {} nodes, depth {}, built in {:.1} ms",
@@ -63,6 +64,24 @@ fn main() -> Result<(), String> {
         bvh.node_count(),
         bvh.depth(),
         build.as_secs_f64() * 1e3
+    );
+    // The mesh moved by a tenth of its size and back: the refit's cost, and how loose it left
+    // the tree (the same shape, so as tight as built).
+    let moved: Vec<[Vec3; 3]> = triangles
+        .iter()
+        .map(|t| t.map(|v| v + Vec3::new(0.01, 0.0, 0.005)))
+        .collect();
+    let start = Instant::now();
+    let refitted = bvh.refit(&moved);
+    let refit = start.elapsed();
+    let cost = bvh.box_cost();
+    bvh.refit(&triangles);
+    println!(
+        "refit after a move: {} in {:.2} ms ({:.1}% of the build), box cost {cost:.2} (built {:.2})",
+        if refitted { "refitted" } else { "refused" },
+        refit.as_secs_f64() * 1e3,
+        100.0 * refit.as_secs_f64() / build.as_secs_f64(),
+        bvh.box_cost()
     );
     // Segments between points on a sphere around the mesh, through its middle.
     let (lo, hi) = triangles

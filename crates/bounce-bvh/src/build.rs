@@ -99,7 +99,7 @@ impl Bvh {
 /// Widens every box by `BOX_PAD` times the largest coordinate magnitude of the root box, so
 /// that rounding in the f32 slab test (and the GPU's less exact division) cannot cull a triangle
 /// the triangle test hits; returns that magnitude after padding.
-fn pad(nodes: &mut [Node]) -> f32 {
+pub(crate) fn pad(nodes: &mut [Node]) -> f32 {
     let Some(root) = nodes.first() else {
         return 0.0;
     };

@@ -109,6 +109,7 @@
 mod build;
 mod bvh;
 mod pack;
+mod refit;
 mod traverse;
 pub mod triangle;
 

@@ -199,6 +199,11 @@ impl Renderer {
         self.objects().0.set(transforms)
     }
 
+    /// How often the visibility BVH was built and refitted so far (`None`: no pass binds it).
+    pub fn bvh_updates(&self) -> Option<(u64, u64)> {
+        self.objects().1.as_ref().map(|b| (b.builds, b.refits))
+    }
+
     /// Where the objects stand (one transform per object).
     pub fn transforms(&self) -> Vec<Transform> {
         self.objects().0.current.clone()

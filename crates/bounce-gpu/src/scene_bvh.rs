@@ -1,18 +1,31 @@
 //! The visibility BVH of the objects' world triangles, for compute passes that trace shadow
 //! rays (`bounce-bvh`'s packed layout). It is built on the CPU from where the objects stand
-//! when a pass that binds it runs, and rebuilt only after they moved; its buffer is sized for
-//! the largest tree of the scene's triangles, so a rebuild rewrites it in place and the bind
-//! groups that hold it stay valid.
+//! when a pass that binds it runs. After objects moved it is refitted (the same tree, its boxes
+//! following the triangles: a pass over the nodes instead of a build), until the refits have
+//! loosened it to [`REBUILD_AT`] times its built looseness ([`bounce_bvh::Bvh::box_cost`]), when
+//! it is built again. Either way its answers are a fresh build's. Its buffer is sized for the
+//! largest tree of the scene's triangles, so an update rewrites it in place and the bind groups
+//! that hold it stay valid.
 
 use crate::Gpu;
 use crate::geometry::SceneBuffers;
 use crate::objects::Objects;
 use bounce_scene::Transform;
 
+/// A refitted tree is built again once its interior boxes are this many times as loose as
+/// when it was built: the traversal's cost grows with them, and a build of the bunny's 69k
+/// triangles (about 60 ms) is then worth it.
+pub const REBUILD_AT: f64 = 1.5;
+
 pub(crate) struct SceneBvh {
     pub buffer: wgpu::Buffer,
-    /// The transforms the buffer's tree was built for; `None` before the first build.
+    /// The transforms the buffer's tree is for; `None` before the first build.
     built_for: Option<Vec<Transform>>,
+    /// The tree, to refit, and its box cost when it was built.
+    tree: Option<(bounce_bvh::Bvh, f64)>,
+    /// Updates so far that rebuilt and that refitted (tests, measurements).
+    pub builds: u64,
+    pub refits: u64,
 }
 
 /// The most `vec4` words a tree of `triangles` triangles packs into: the header, at most
@@ -34,15 +47,34 @@ impl SceneBvh {
         SceneBvh {
             buffer,
             built_for: None,
+            tree: None,
+            builds: 0,
+            refits: 0,
         }
     }
 
-    /// Builds the tree for where the objects stand, unless it is built for that already.
+    /// The tree for where the objects stand, unless it is for that already: refitted if there
+    /// is one to refit and it stays tight enough, else built.
     pub fn update(&mut self, gpu: &Gpu, objects: &Objects, scene: &SceneBuffers) {
         if self.built_for.as_ref() == Some(&objects.current) {
             return;
         }
-        let bvh = bounce_bvh::Bvh::build(&objects.world_triangles(scene));
+        let triangles = objects.world_triangles(scene);
+        let refitted = match &mut self.tree {
+            Some((tree, built)) => tree.refit(&triangles) && tree.box_cost() <= REBUILD_AT * *built,
+            None => false,
+        };
+        if refitted {
+            self.refits += 1;
+        } else {
+            let tree = bounce_bvh::Bvh::build(&triangles);
+            let cost = tree.box_cost();
+            self.tree = Some((tree, cost));
+            self.builds += 1;
+        }
+        let Some((bvh, _)) = &self.tree else {
+            return;
+        };
         let words = bvh.gpu_words();
         let bytes: &[u8] = bytemuck::cast_slice(&words);
         if bytes.len() as u64 <= self.buffer.size() {

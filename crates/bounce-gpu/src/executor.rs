@@ -342,10 +342,8 @@ impl Renderer {
             IdVec::filled(None, self.keys.len())
         } else {
             crate::partial::plan_frame(
-                &self.graph,
                 &self.plan,
-                &self.keys,
-                &bases,
+                (&self.keys, &bases),
                 |i| {
                     matches!(
                         self.steps.get(i),
@@ -358,7 +356,6 @@ impl Renderer {
                 &run,
                 &state,
                 objects,
-                frame,
                 &mut geometry.draws,
             )
         };

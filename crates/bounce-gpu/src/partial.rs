@@ -161,19 +161,16 @@ pub(crate) fn plan(
 }
 
 /// Plans the frame's partial re-renders: for each drawing step that runs (in a frame that is
-/// not full), its faces' regions, and only the objects that meet them left in `draws`. Returns
-/// per step the rectangles per face (`None`: rendered whole).
-#[allow(clippy::too_many_arguments)]
+/// not full), its faces' regions, and only the objects that meet them left in `draws` (whose
+/// views [`crate::step_geometry::frame_geometry`] found). Returns per step the rectangles per
+/// face (`None`: rendered whole).
 pub(crate) fn plan_frame(
-    graph: &bounce_graph::Graph,
     plan_: &bounce_graph::Plan,
-    keys: &IdVec<StepId, StepKey>,
-    bases: &IdVec<StepId, u64>,
+    (keys, bases): (&IdVec<StepId, StepKey>, &IdVec<StepId, u64>),
     clearable: impl Fn(StepId) -> bool,
     run: &IdVec<StepId, bool>,
     state: &ChangeState,
     objects: &Objects,
-    frame: &crate::frame::FrameInputs,
     draws: &mut IdVec<StepId, Vec<crate::step_geometry::FaceDraw>>,
 ) -> IdVec<StepId, Option<Vec<Vec<Rect>>>> {
     use bounce_graph::plan::PlannedStep;
@@ -194,9 +191,6 @@ pub(crate) fn plan_frame(
         else {
             continue;
         };
-        let views: Vec<Option<Mat4>> = (0..crate::step_geometry::faces(graph, step))
-            .map(|f| crate::step_geometry::view_proj(graph, step, frame, f))
-            .collect();
         let candidate = Candidate {
             step: i,
             key,
@@ -204,28 +198,16 @@ pub(crate) fn plan_frame(
             clearable: clearable(i),
             size,
             discarded_depth: depth.is_some_and(|d| d.discard),
-            views,
+            views: draws[i].iter().map(|d| d.view).collect(),
         };
         let Some(regions) = plan(&candidate, state, objects) else {
             continue;
         };
-        for (f, rects) in regions.iter().enumerate() {
-            let (Some(face), Some(Some(view))) = (draws[i].get_mut(f), candidate.views.get(f))
-            else {
-                continue;
-            };
+        for (face, rects) in draws[i].iter_mut().zip(&regions) {
             face.region = if rects.is_empty() {
                 FaceRegion::Untouched
             } else {
-                FaceRegion::Parts(
-                    rects
-                        .iter()
-                        .map(|rect| Part {
-                            rect: *rect,
-                            objects: objects_in(&face.objects, rect, view, size, objects),
-                        })
-                        .collect(),
-                )
+                parts(face, rects, size, objects)
             };
         }
         out[i] = Some(regions);
@@ -233,24 +215,35 @@ pub(crate) fn plan_frame(
     out
 }
 
-/// Of the objects a face sees, those whose footprint meets `rect` (in order).
-pub(crate) fn objects_in(
-    visible: &[u32],
-    rect: &Rect,
-    view: &Mat4,
+/// The face's rectangles, each with the objects the face sees whose footprint meets it (in
+/// order); every object's footprint is found once for all the rectangles.
+fn parts(
+    face: &crate::step_geometry::FaceDraw,
+    rects: &[Rect],
     size: (u32, u32),
     objects: &Objects,
-) -> Vec<u32> {
-    visible
+) -> FaceRegion {
+    let footprints: Vec<(u32, Rect)> = face
+        .objects
         .iter()
-        .copied()
-        .filter(|&j| {
-            objects.bounds[j as usize]
-                .as_ref()
-                .and_then(|b| footprint(view, b, size))
-                .is_some_and(|r| r.intersects(rect))
+        .filter_map(|&j| {
+            let bounds = objects.bounds[j as usize].as_ref()?;
+            Some((j, footprint(face.view.as_ref()?, bounds, size)?))
         })
-        .collect()
+        .collect();
+    FaceRegion::Parts(
+        rects
+            .iter()
+            .map(|rect| Part {
+                rect: *rect,
+                objects: footprints
+                    .iter()
+                    .filter(|(_, r)| r.intersects(rect))
+                    .map(|&(j, _)| j)
+                    .collect(),
+            })
+            .collect(),
+    )
 }
 
 /// The WGSL of the partial clear of targets with these clear values (a full-screen triangle at

@@ -21,6 +21,8 @@ pub(crate) struct FaceDraw {
     /// Objects in its view, in object order (the order every pass draws in, so that a depth
     /// tie resolves the same way whatever else is drawn).
     pub objects: Vec<u32>,
+    /// The view-projection it draws through (`None`: unknown, everything drawn).
+    pub view: Option<Mat4>,
     /// Whole, or the part a partial re-render redoes ([`crate::partial`]).
     pub region: crate::partial::FaceRegion,
 }
@@ -126,6 +128,7 @@ pub(crate) fn frame_geometry(
                 u32::MAX.hash(&mut h);
                 faces.push(FaceDraw {
                     objects: visible,
+                    view,
                     region: Default::default(),
                 });
             }

@@ -6,7 +6,7 @@
 
 use crate::Gpu;
 use crate::objects::SceneGeometry;
-use bounce_scene::{Bounds, Mesh};
+use bounce_scene::Mesh;
 use wgpu::util::DeviceExt;
 
 /// One mesh file's buffers.
@@ -20,8 +20,6 @@ pub struct MeshBuffers {
     pub mirrored_indices: wgpu::Buffer,
     /// Index range and the scene's material index (the mesh's own plus its first material).
     pub draws: Vec<(std::ops::Range<u32>, usize)>,
-    /// Of the triangles' vertices in the mesh's space; `None` without triangles.
-    pub bounds: Option<Bounds>,
     pub triangles: usize,
     /// The positions and indices, kept on the CPU: the visibility BVH is built from the objects'
     /// world triangles, which move.
@@ -33,16 +31,6 @@ pub struct SceneBuffers {
     pub meshes: Vec<MeshBuffers>,
     pub material_layout: wgpu::BindGroupLayout,
     pub materials: Vec<wgpu::BindGroup>,
-}
-
-/// The bounds of the vertices that `mesh`'s triangles use (a dangling index counts nothing).
-pub fn mesh_bounds(mesh: &Mesh) -> Option<Bounds> {
-    Bounds::from_points(
-        mesh.indices
-            .iter()
-            .filter_map(|&i| mesh.positions.get(i as usize))
-            .map(|&p| glam::Vec3::from(p)),
-    )
 }
 
 pub(crate) fn buffer(
@@ -145,7 +133,6 @@ impl MeshBuffers {
             indices,
             mirrored_indices,
             draws,
-            bounds: mesh_bounds(mesh),
             triangles: mesh.triangle_count(),
             cpu_positions: mesh.positions.clone(),
             cpu_indices: mesh.indices.clone(),

@@ -6,7 +6,7 @@
 //! writes 176 bytes instead of baking and uploading the world. What each pass sees of them is
 //! [`crate::culling`]'s.
 
-use crate::geometry::{SceneBuffers, buffer, mesh_bounds};
+use crate::geometry::{SceneBuffers, buffer};
 use crate::{Gpu, GpuError};
 use bounce_scene::{Bounds, Material, Mesh, Scene, Transform};
 use glam::{Mat4, Vec3};
@@ -164,11 +164,8 @@ impl Objects {
     pub fn new(gpu: &Gpu, geometry: &SceneGeometry<'_>) -> Result<Objects, GpuError> {
         geometry.check()?;
         let current: Vec<Transform> = geometry.objects.iter().map(|o| o.transform).collect();
-        let mesh_bounds: Vec<Option<Bounds>> = geometry
-            .meshes
-            .iter()
-            .map(|m| mesh_bounds(m.mesh))
-            .collect();
+        let mesh_bounds: Vec<Option<Bounds>> =
+            geometry.meshes.iter().map(|m| m.mesh.bounds()).collect();
         let meshes: Vec<usize> = geometry.objects.iter().map(|o| o.mesh).collect();
         let rows: Vec<InstanceRow> = current.iter().map(|t| instance_row(t, t)).collect();
         let instances = buffer(

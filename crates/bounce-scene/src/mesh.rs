@@ -1,6 +1,8 @@
 //! The scene's geometry in the shape the GPU wants it: one vertex buffer, one index buffer, and
 //! one draw per material range of that index buffer.
 
+use crate::bounds::Bounds;
+
 /// A range of `Mesh::indices` drawn with one material.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Draw {
@@ -28,6 +30,17 @@ impl Mesh {
 
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
+    }
+
+    /// The bounds of the vertices its triangles use (a dangling index, possible in a mesh built
+    /// in code, counts nothing); `None` without triangles.
+    pub fn bounds(&self) -> Option<Bounds> {
+        Bounds::from_points(
+            self.indices
+                .iter()
+                .filter_map(|&i| self.positions.get(i as usize))
+                .map(|&p| glam::Vec3::from(p)),
+        )
     }
 
     /// The triangles of one draw, as vertex indices.

@@ -114,12 +114,7 @@ impl Scene {
         camera: Camera,
         lights: Vec<Light>,
     ) -> Result<Scene, SceneError> {
-        let bounds = Bounds::from_points(
-            mesh.indices
-                .iter()
-                .filter_map(|&i| mesh.positions.get(i as usize))
-                .map(|&p| glam::Vec3::from(p)),
-        );
+        let bounds = mesh.bounds();
         let obj = LoadedObj {
             stats: LoadStats {
                 triangles: mesh.triangle_count(),

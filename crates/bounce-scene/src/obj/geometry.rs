@@ -4,7 +4,7 @@
 use std::cmp::Ordering;
 use std::path::Path;
 
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 use super::{diagnose, normals};
 use crate::bounds::Bounds;
@@ -69,11 +69,7 @@ pub(super) fn assemble(
         mesh.indices.extend_from_slice(bucket);
     }
     let uses_default_material = !buckets[default_material].is_empty();
-    let bounds = Bounds::from_points(
-        mesh.indices
-            .iter()
-            .map(|&i| Vec3::from(mesh.positions[i as usize])),
-    );
+    let bounds = mesh.bounds();
     Ok(Assembled {
         mesh,
         bounds,

@@ -73,15 +73,7 @@ pub fn bake(
         let object_bounds = if transform.is_identity() {
             source.bounds
         } else {
-            // The loader's indices are in range; a mesh built in code may not be, and an index
-            // past the end is skipped here as the loader's own bounds would not count it.
-            Bounds::from_points(
-                placed
-                    .indices
-                    .iter()
-                    .filter_map(|&i| placed.positions.get(i as usize))
-                    .map(|&p| Vec3::from(p)),
-            )
+            placed.bounds()
         };
         bounds = match (bounds, object_bounds) {
             (Some(a), Some(b)) => Some(a.union(&b)),

@@ -258,11 +258,8 @@ fn main() {
         for (i, ((renderer, inputs), (_, s))) in runs.iter().zip(&sessions).enumerate() {
             let report = renderer.render_full(&s.gpu, inputs).expect("renders");
             frame[i].push(report.wall_ms);
-            if let (Some(ms), Some(j)) = (
-                &report.gpu_ms,
-                report.steps.iter().position(|n| n == "gbuffer"),
-            ) {
-                gbuffer[i].push(ms[j]);
+            if let Some(j) = report.steps.iter().position(|n| n == "gbuffer") {
+                gbuffer[i].push(common::step_ms(&report, j));
             }
         }
     }

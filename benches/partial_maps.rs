@@ -52,7 +52,6 @@ fn with_block(scene: &str) -> Scene {
 /// GPU ms of each of the light's map passes in `report` (shadow map, RSM), and the texels they
 /// redid (`None`: whole).
 fn maps(report: &FrameReport, light: &str) -> ([f64; 2], Option<u64>) {
-    let ms = report.gpu_ms.as_ref().expect("timestamp queries");
     let mut times = [0.0; 2];
     let mut redone: Option<u64> = Some(0);
     for (k, step) in report.steps.iter().enumerate() {
@@ -62,7 +61,7 @@ fn maps(report: &FrameReport, light: &str) -> ([f64; 2], Option<u64>) {
         else {
             continue;
         };
-        times[m] = ms[k];
+        times[m] = common::step_ms(report, k);
         match &report.partial[k] {
             Some(faces) => {
                 if let Some(r) = redone.as_mut() {

@@ -147,11 +147,9 @@ fn main() {
                     .expect("renders")
                     .wall_ms,
             );
-            if let Some(ms) = &report.gpu_ms {
-                for (k, pass) in raster.iter().enumerate() {
-                    if let Some(j) = report.steps.iter().position(|s| s == pass) {
-                        passes[i][k].push(ms[j]);
-                    }
+            for (k, pass) in raster.iter().enumerate() {
+                if let Some(j) = report.steps.iter().position(|s| s == pass) {
+                    passes[i][k].push(common::step_ms(&report, j));
                 }
             }
         }

@@ -2,7 +2,7 @@
 //! uses what it needs of it (a bench that opens a `Session` opens its own GPU).
 #![allow(dead_code)]
 
-use bounce_gpu::{Gpu, GpuOptions};
+use bounce_gpu::{FrameReport, Gpu, GpuOptions};
 
 /// The default adapter, or `None` (said on stderr) where there is none: nothing to measure.
 pub fn gpu() -> Option<Gpu> {
@@ -18,4 +18,15 @@ pub fn gpu() -> Option<Gpu> {
 pub fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+/// The measured time of the `k`th executed step of `report`, or NaN where it has none (no
+/// timestamp queries, or a kind of pass this device's timestamps do not measure): a median
+/// over it is then no number rather than a wrong one.
+pub fn step_ms(report: &FrameReport, k: usize) -> f64 {
+    report
+        .times
+        .as_ref()
+        .and_then(|t| t.ms.get(k).copied().flatten())
+        .unwrap_or(f64::NAN)
 }

@@ -71,6 +71,19 @@ pub struct RenderArgs {
     /// that ran with their GPU times, and the steps skipped.
     #[arg(long, value_name = "FILE.json")]
     report: Option<PathBuf>,
+    /// How each pass is timed: `auto` uses the timestamp queries where this device's
+    /// timestamps measure that kind of pass and otherwise submits each pass alone and times
+    /// its wall clock; `timestamps` marks the passes they do not measure; `wall-clock` always
+    /// submits each pass alone.
+    #[arg(long, value_enum, default_value_t = Timing::Auto)]
+    timing: Timing,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Timing {
+    Auto,
+    Timestamps,
+    WallClock,
 }
 
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
@@ -140,6 +153,25 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         }
         None => 1,
     };
+    let per_pass = match (args.timing, renderer.pass_timers()) {
+        (Timing::WallClock, _) => true,
+        (Timing::Timestamps, _) => false,
+        (Timing::Auto, timers) => {
+            let untrusted = timers.filter(|t| !t.all_trusted());
+            if let Some(t) = untrusted {
+                let found = if t.compute == t.render {
+                    t.compute.finding.clone()
+                } else {
+                    format!(
+                        "compute: {}; render: {}",
+                        t.compute.finding, t.render.finding
+                    )
+                };
+                eprintln!("timing each pass alone by the wall clock: {found}");
+            }
+            untrusted.is_some()
+        }
+    };
     let mut reports = Vec::with_capacity(frames as usize);
     // A moving scene's objects move on the GPU: one renderer, whose history follows them, and
     // frames that rerun only the passes that see what moved (light maps in part).
@@ -154,13 +186,16 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             None => session.scene.camera,
         };
         let inputs = session.frame_inputs_with_camera(&request, &camera)?;
-        reports.push(if args.full {
-            renderer.render_full(&session.gpu, &inputs)?
+        if args.full {
+            renderer.invalidate();
+        }
+        reports.push(if per_pass {
+            renderer.render_timed(&session.gpu, &inputs)?
         } else {
             renderer.render(&session.gpu, &inputs)?
         });
     }
-    print_timings(&reports);
+    print_timings(&reports, renderer.pass_timers());
     if let Some(path) = &args.report {
         let context = ReportContext {
             device: &session.gpu.description(),

@@ -63,8 +63,12 @@ fn frame(
         .filter(|p| !expected.contains(p))
         .collect();
     assert_eq!(report.skipped, skipped, "{what}: skipped");
-    if let Some(ms) = &report.gpu_ms {
-        assert_eq!(ms.len(), report.steps.len(), "{what}: one time per step");
+    if let Some(times) = &report.times {
+        assert_eq!(
+            times.ms.len(),
+            report.steps.len(),
+            "{what}: one time per step"
+        );
     }
 
     let (fresh, full) = s.render(req).expect("a from-scratch frame renders");

@@ -53,6 +53,7 @@ mod shadow_size;
 mod staging;
 mod sweep;
 mod temporal;
+mod timing;
 mod viewer;
 
 fn main() -> std::process::ExitCode {
@@ -82,6 +83,7 @@ fn main() -> std::process::ExitCode {
         staging::trials(),
         sweep::trials(),
         temporal::trials(),
+        timing::trials(),
         viewer::trials(),
     ];
     harness::run(modules.into_iter().flatten().collect())

@@ -36,6 +36,16 @@ pub(crate) fn step_name(graph: &Graph, step: &PlannedStep) -> String {
     }
 }
 
+/// A render step's prepared pipeline and what it draws.
+struct RenderStep<'p> {
+    pipeline: &'p wgpu::RenderPipeline,
+    /// One per face.
+    bind_groups: &'p [Option<wgpu::BindGroup>],
+    geometry: Option<&'p VertexSlots>,
+    partial_clear: Option<&'p wgpu::RenderPipeline>,
+    material: bool,
+}
+
 impl Encoding<'_> {
     /// Encodes `step`, drawing per face the objects `draws` lists; `ts` is the query set and
     /// the index of its begin query.
@@ -48,10 +58,10 @@ impl Encoding<'_> {
         ts: Option<(&wgpu::QuerySet, u32)>,
     ) -> DrawCount {
         let name = step_name(self.graph, step);
-        let mut count = DrawCount::default();
         match (step, prepared) {
             (PlannedStep::Clear { physical, .. }, _) => {
-                self.clear(encoder, &name, &self.views[*physical], ts)
+                self.clear(encoder, &name, &self.views[*physical], ts);
+                DrawCount::default()
             }
             (
                 PlannedStep::Pass { targets, depth, .. },
@@ -63,111 +73,15 @@ impl Encoding<'_> {
                     material,
                 },
             ) => {
-                let faces = bind_groups.len();
-                let whole = FaceRegion::Whole;
-                let region = |face: usize| draws.get(face).map_or(&whole, |d| &d.region);
-                // The faces rendered: all but those a partial render leaves untouched (and the
-                // first if it leaves all, as an empty pass that keeps the timestamps).
-                let mut encoded: Vec<usize> = (0..faces)
-                    .filter(|&f| *region(f) != FaceRegion::Untouched)
-                    .collect();
-                if encoded.is_empty() && faces > 0 {
-                    encoded.push(0);
-                }
-                for (n, &face) in encoded.iter().enumerate() {
-                    let Some(bind_group) = bind_groups.get(face) else {
-                        continue;
-                    };
-                    let region = region(face);
-                    let keep = *region != FaceRegion::Whole;
-                    // A pass over six faces renders each into its layer of every target.
-                    let view = |p: PhysicalId| {
-                        if faces > 1 {
-                            self.views[p].layer(face)
-                        } else {
-                            &self.views[p].whole
-                        }
-                    };
-                    let colour: Vec<Option<wgpu::RenderPassColorAttachment>> = targets
-                        .iter()
-                        .map(|t| {
-                            Some(wgpu::RenderPassColorAttachment {
-                                view: view(t.physical),
-                                depth_slice: None,
-                                resolve_target: None,
-                                ops: wgpu::Operations {
-                                    load: if keep {
-                                        wgpu::LoadOp::Load
-                                    } else {
-                                        self.colour_load(t)
-                                    },
-                                    store: store_op(t),
-                                },
-                            })
-                        })
-                        .collect();
-                    let depth = depth.map(|d| wgpu::RenderPassDepthStencilAttachment {
-                        view: view(d.physical),
-                        depth_ops: Some(wgpu::Operations {
-                            load: if d.clear && !keep {
-                                wgpu::LoadOp::Clear(1.0)
-                            } else {
-                                wgpu::LoadOp::Load
-                            },
-                            store: store_op(&d),
-                        }),
-                        stencil_ops: None,
-                    });
-                    // The timestamps bracket all faces: the first begins, the last ends. The
-                    // faces between write none (wgpu rejects timestamp writes with neither index).
-                    let (first, last) = (n == 0, n + 1 == encoded.len());
-                    let timestamp_writes = ts.filter(|_| first || last).map(|(set, i)| {
-                        wgpu::RenderPassTimestampWrites {
-                            query_set: set,
-                            beginning_of_pass_write_index: first.then_some(i),
-                            end_of_pass_write_index: last.then_some(i + 1),
-                        }
-                    });
-                    let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some(&name),
-                        color_attachments: &colour,
-                        depth_stencil_attachment: depth,
-                        timestamp_writes,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    });
-                    let mut draw_objects = |rp: &mut wgpu::RenderPass<'_>, visible: &[u32]| {
-                        rp.set_pipeline(pipeline);
-                        if let Some(bg) = bind_group {
-                            rp.set_bind_group(0, bg, &[]);
-                        }
-                        let drawn = self.draw(rp, geometry.as_ref(), *material, visible);
-                        count.instances += drawn.instances;
-                        count.calls += drawn.calls;
-                    };
-                    match region {
-                        FaceRegion::Whole => {
-                            let visible = draws.get(face).map_or(&[][..], |d| &d.objects[..]);
-                            draw_objects(&mut rp, visible);
-                        }
-                        FaceRegion::Untouched => {}
-                        // The executor plans no partial render without a partial clear.
-                        FaceRegion::Parts(_) if partial_clear.is_none() => {}
-                        FaceRegion::Parts(parts) => {
-                            // Per rectangle, the partial clear (crate::partial), then the objects
-                            // that meet it, all inside it.
-                            for part in parts {
-                                let r = part.rect;
-                                rp.set_scissor_rect(r.x0, r.y0, r.width(), r.height());
-                                if let Some(clear) = partial_clear {
-                                    rp.set_pipeline(clear);
-                                    rp.draw(0..3, 0..1);
-                                }
-                                draw_objects(&mut rp, &part.objects);
-                            }
-                        }
-                    }
-                }
+                let render = RenderStep {
+                    pipeline,
+                    bind_groups,
+                    geometry: geometry.as_ref(),
+                    partial_clear: partial_clear.as_ref(),
+                    material: *material,
+                };
+                let attachments = (&targets[..], depth.as_ref());
+                self.render_faces(encoder, &name, &render, attachments, draws, ts)
             }
             (
                 PlannedStep::Pass { .. },
@@ -192,9 +106,160 @@ impl Encoding<'_> {
                     }
                     cp.dispatch_workgroups(workgroups[0], workgroups[1], workgroups[2]);
                 }
+                DrawCount::default()
             }
             // prepare_pass never makes a Clear for a pass; keep the frame going regardless.
-            (PlannedStep::Pass { .. }, Prepared::Clear) => {}
+            (PlannedStep::Pass { .. }, Prepared::Clear) => DrawCount::default(),
+        }
+    }
+
+    /// A raster step: one render pass per face it renders (a point light's maps have six),
+    /// each drawing the objects `draws` lists for it, whole or in the rectangles a partial
+    /// render redoes.
+    fn render_faces(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        name: &str,
+        render: &RenderStep<'_>,
+        (targets, depth): (&[Target], Option<&Target>),
+        draws: &[FaceDraw],
+        ts: Option<(&wgpu::QuerySet, u32)>,
+    ) -> DrawCount {
+        let mut count = DrawCount::default();
+        let bind_groups = render.bind_groups;
+        let faces = bind_groups.len();
+        let whole = FaceRegion::Whole;
+        let region = |face: usize| draws.get(face).map_or(&whole, |d| &d.region);
+        // The faces rendered: all but those a partial render leaves untouched (and the first
+        // if it leaves all, as an empty pass that keeps the timestamps).
+        let mut encoded: Vec<usize> = (0..faces)
+            .filter(|&f| *region(f) != FaceRegion::Untouched)
+            .collect();
+        if encoded.is_empty() && faces > 0 {
+            encoded.push(0);
+        }
+        for (n, &face) in encoded.iter().enumerate() {
+            let Some(bind_group) = bind_groups.get(face) else {
+                continue;
+            };
+            let region = region(face);
+            let keep = *region != FaceRegion::Whole;
+            let (colour, depth) = self.attachments((targets, depth), faces, face, keep);
+            // The timestamps bracket all faces: the first begins, the last ends. The faces
+            // between write none (wgpu rejects timestamp writes with neither index).
+            let (first, last) = (n == 0, n + 1 == encoded.len());
+            let timestamp_writes =
+                ts.filter(|_| first || last)
+                    .map(|(set, i)| wgpu::RenderPassTimestampWrites {
+                        query_set: set,
+                        beginning_of_pass_write_index: first.then_some(i),
+                        end_of_pass_write_index: last.then_some(i + 1),
+                    });
+            let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some(name),
+                color_attachments: &colour,
+                depth_stencil_attachment: depth,
+                timestamp_writes,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            let visible = draws.get(face).map_or(&[][..], |d| &d.objects[..]);
+            let drawn = self.draw_region(&mut rp, render, bind_group.as_ref(), region, visible);
+            count.instances += drawn.instances;
+            count.calls += drawn.calls;
+        }
+        count
+    }
+
+    /// The colour and depth attachments of one face (a pass over six faces renders each into
+    /// its layer of every target); `keep` loads what a partial render leaves as it was.
+    fn attachments<'v>(
+        &'v self,
+        (targets, depth): (&[Target], Option<&Target>),
+        faces: usize,
+        face: usize,
+        keep: bool,
+    ) -> (
+        Vec<Option<wgpu::RenderPassColorAttachment<'v>>>,
+        Option<wgpu::RenderPassDepthStencilAttachment<'v>>,
+    ) {
+        let view = |p: PhysicalId| {
+            if faces > 1 {
+                self.views[p].layer(face)
+            } else {
+                &self.views[p].whole
+            }
+        };
+        let colour = targets
+            .iter()
+            .map(|t| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view: view(t.physical),
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: if keep {
+                            wgpu::LoadOp::Load
+                        } else {
+                            self.colour_load(t)
+                        },
+                        store: store_op(t),
+                    },
+                })
+            })
+            .collect();
+        let depth = depth.map(|d| wgpu::RenderPassDepthStencilAttachment {
+            view: view(d.physical),
+            depth_ops: Some(wgpu::Operations {
+                load: if d.clear && !keep {
+                    wgpu::LoadOp::Clear(1.0)
+                } else {
+                    wgpu::LoadOp::Load
+                },
+                store: store_op(d),
+            }),
+            stencil_ops: None,
+        });
+        (colour, depth)
+    }
+
+    /// Draws one face: the objects `visible` lists over the whole face, or per rectangle of a
+    /// partial render its clear (crate::partial) and then the objects that meet it, all inside
+    /// it.
+    fn draw_region(
+        &self,
+        rp: &mut wgpu::RenderPass<'_>,
+        render: &RenderStep<'_>,
+        bind_group: Option<&wgpu::BindGroup>,
+        region: &FaceRegion,
+        visible: &[u32],
+    ) -> DrawCount {
+        let mut count = DrawCount::default();
+        let mut draw_objects = |rp: &mut wgpu::RenderPass<'_>, objects: &[u32]| {
+            rp.set_pipeline(render.pipeline);
+            if let Some(bg) = bind_group {
+                rp.set_bind_group(0, bg, &[]);
+            }
+            let drawn = self.draw(rp, render.geometry, render.material, objects);
+            count.instances += drawn.instances;
+            count.calls += drawn.calls;
+        };
+        match region {
+            FaceRegion::Whole => draw_objects(rp, visible),
+            FaceRegion::Untouched => {}
+            // The executor plans no partial render without a partial clear.
+            FaceRegion::Parts(_) if render.partial_clear.is_none() => {}
+            FaceRegion::Parts(parts) => {
+                for part in parts {
+                    let r = part.rect;
+                    rp.set_scissor_rect(r.x0, r.y0, r.width(), r.height());
+                    if let Some(clear) = render.partial_clear {
+                        rp.set_pipeline(clear);
+                        rp.draw(0..3, 0..1);
+                    }
+                    draw_objects(rp, &part.objects);
+                }
+            }
         }
         count
     }

@@ -6,13 +6,13 @@
 //! encodes, in plan order, the steps whose inputs changed ([`crate::change`]).
 
 use crate::allocate::TextureViews;
-use crate::bindings::{UniformSlot, UniformSource};
-use crate::builtins::builtin_value;
+use crate::bindings::UniformSlot;
 use crate::cache::{GpuCache, TEXTURE_PLANS};
-use crate::change::{ChangeState, StepKey, close_over, forget, own_reasons, record, step_tags};
+use crate::change::{ChangeState, StepKey};
 use crate::culling::Rect;
-use crate::encode::{DrawCount, Encoding, step_name};
+use crate::encode::DrawCount;
 use crate::frame::{FrameInputs, FrameSizes};
+use crate::frame_run::Submission;
 use crate::geometry::SceneBuffers;
 use crate::history::{Clock, Histories};
 use crate::objects::{Objects, SceneGeometry};
@@ -20,12 +20,11 @@ use crate::pipelines::Prepared;
 use crate::readback::{ImageF32, read_texture};
 use crate::realise::{Realised, light_resolutions, realise};
 use crate::scene_bvh::SceneBvh;
-use crate::step_geometry::frame_geometry;
 use crate::texture_pool::Leased;
+use crate::timer_check::PassTimers;
 use crate::timing::Timestamps;
-use crate::uniforms::{fill_block, parameter_value};
 use crate::{Gpu, GpuError};
-use bounce_graph::{Builtin, Graph, IdVec, PhysicalId, Plan, StepId};
+use bounce_graph::{Graph, IdVec, PhysicalId, Plan, StepId};
 use bounce_scene::Transform;
 use bounce_shader::PipelineShaders;
 use std::collections::VecDeque;
@@ -47,51 +46,88 @@ pub struct FrameReport {
     pub skipped: Vec<String>,
     /// The frame clock the frame ran with (its history's frame index; see [`crate::history`]).
     pub clock: Clock,
-    /// GPU milliseconds per executed step (aligned with `steps`), from timestamp queries; `None`
-    /// without them, or for a frame that did not wait ([`Renderer::late_timings`] has them).
-    pub gpu_ms: Option<Vec<f64>>,
+    /// The executed steps' times: `None` for a frame that did not wait
+    /// ([`Renderer::late_timings`] has them) or on a device without timestamp queries.
+    pub times: Option<PassTimes>,
     /// Wall-clock milliseconds from submission to completion of the frame's commands; for a
     /// frame that did not wait, the time to encode and submit them.
     pub wall_ms: f64,
 }
 
-/// The GPU times of an earlier frame that did not wait for them.
+/// How a frame's step times were taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimeSource {
+    /// Timestamp queries around each pass, read only where the device's timestamps measure
+    /// that kind of pass ([`crate::timer_check`]).
+    Timestamps,
+    /// Each step submitted alone and waited for: the wall clock of its submission
+    /// ([`Renderer::render_timed`]).
+    WallClock,
+}
+
+/// The times of a frame's executed steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassTimes {
+    pub source: TimeSource,
+    /// Milliseconds per executed step (aligned with the report's `steps`); `None` for a step
+    /// whose kind of pass this device's timestamps do not measure: no number is better than a
+    /// wrong one.
+    pub ms: Vec<Option<f64>>,
+}
+
+impl PassTimes {
+    /// The sum over the steps, if every step was measured.
+    pub fn total(&self) -> Option<f64> {
+        self.ms.iter().copied().sum()
+    }
+
+    /// Whether every step was measured.
+    pub fn complete(&self) -> bool {
+        self.ms.iter().all(Option::is_some)
+    }
+}
+
+/// The timestamp times of an earlier frame that did not wait for them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LateTimings {
     /// The frame's number ([`Renderer::frames`] after it was submitted).
     pub frame: u64,
     pub steps: Vec<String>,
-    pub gpu_ms: Vec<f64>,
+    /// As [`PassTimes::ms`].
+    pub ms: Vec<Option<f64>>,
 }
 
-/// Frames submitted, and the step names of each frame whose timings are not read yet.
-type FrameLog = (u64, VecDeque<(u64, Vec<String>)>);
+/// Frames submitted, and of each frame whose timestamps are not read yet its step names and
+/// whether the device's timestamps measure each of them.
+type FrameLog = (u64, VecDeque<(u64, Vec<String>, Vec<bool>)>);
 
 pub struct Renderer {
-    graph: Arc<Graph>,
-    plan: Plan,
-    cache: GpuCache,
+    pub(crate) graph: Arc<Graph>,
+    pub(crate) plan: Plan,
+    pub(crate) cache: GpuCache,
     /// The cache generation this renderer was built in.
-    generation: u64,
+    pub(crate) generation: u64,
     /// By physical texture.
-    textures: IdVec<PhysicalId, Leased>,
-    views: IdVec<PhysicalId, TextureViews>,
+    pub(crate) textures: IdVec<PhysicalId, Leased>,
+    pub(crate) views: IdVec<PhysicalId, TextureViews>,
     /// By step.
-    steps: IdVec<StepId, Prepared>,
-    uniforms: IdVec<StepId, Vec<UniformSlot>>,
-    keys: IdVec<StepId, StepKey>,
-    scene: Arc<SceneBuffers>,
+    pub(crate) steps: IdVec<StepId, Prepared>,
+    pub(crate) uniforms: IdVec<StepId, Vec<UniformSlot>>,
+    pub(crate) keys: IdVec<StepId, StepKey>,
+    pub(crate) scene: Arc<SceneBuffers>,
     /// The objects and the BVH of their triangles (if a step binds it), behind a lock for the
     /// same reason as `change`.
-    objects: Mutex<(Objects, Option<SceneBvh>)>,
-    timestamps: Option<Timestamps>,
-    sizes: FrameSizes,
-    histories: Histories,
+    pub(crate) objects: Mutex<(Objects, Option<SceneBvh>)>,
+    pub(crate) timestamps: Option<Timestamps>,
+    /// Whether the device's timestamps measure compute and render passes (with `timestamps`).
+    pub(crate) timers: Option<PassTimers>,
+    pub(crate) sizes: FrameSizes,
+    pub(crate) histories: Histories,
     /// What ran with which uniforms, for change-driven frames. Behind a lock so that rendering
     /// stays `&self`: callers hold the renderer by reference while they read textures back.
-    change: Mutex<ChangeState>,
+    pub(crate) change: Mutex<ChangeState>,
     /// Frames submitted, and the step names of those whose timings are not read yet.
-    frames: Mutex<FrameLog>,
+    pub(crate) frames: Mutex<FrameLog>,
 }
 
 impl Renderer {
@@ -134,6 +170,7 @@ impl Renderer {
             view_mode: plan.view_mode.index(),
         };
         let timestamps = Timestamps::new(gpu, plan.steps.len());
+        let timers = timestamps.as_ref().map(|_| gpu.pass_timers());
         let histories = Histories::new(&graph, &plan);
         let change = Mutex::new(ChangeState::new(
             &uniforms.iter().map(Vec::len).collect(),
@@ -152,6 +189,7 @@ impl Renderer {
             scene,
             objects: Mutex::new((objects, bvh)),
             timestamps,
+            timers,
             sizes,
             histories,
             change,
@@ -160,7 +198,7 @@ impl Renderer {
     }
 
     /// The change state; a panic while it was held leaves it unknown, so the next frame is full.
-    fn change_state(&self) -> MutexGuard<'_, ChangeState> {
+    pub(crate) fn change_state(&self) -> MutexGuard<'_, ChangeState> {
         self.change.lock().unwrap_or_else(|poisoned| {
             let mut state = poisoned.into_inner();
             state.force_full = true;
@@ -186,7 +224,7 @@ impl Renderer {
         self.change_state().geometry_version += 1;
     }
 
-    fn objects(&self) -> MutexGuard<'_, (Objects, Option<SceneBvh>)> {
+    pub(crate) fn objects(&self) -> MutexGuard<'_, (Objects, Option<SceneBvh>)> {
         // The objects are plain values, valid whatever a panic interrupted.
         self.objects.lock().unwrap_or_else(|p| p.into_inner())
     }
@@ -232,44 +270,47 @@ impl Renderer {
     /// plan not compiled for change-driven execution): writes their changed uniforms, encodes
     /// them in plan order, submits and waits. The others keep their outputs of an earlier frame.
     pub fn render(&self, gpu: &Gpu, frame: &FrameInputs) -> Result<FrameReport, GpuError> {
-        self.run(gpu, frame, true)
+        self.run(gpu, frame, Submission::Wait)
+    }
+
+    /// Like [`Renderer::render`], but submits each step alone and waits for it, so that each
+    /// step's time is the wall clock of its own submission: a measurement on any device, for
+    /// those whose timestamps do not measure some kind of pass ([`Gpu::pass_timers`]), at the
+    /// cost of the overlap between passes a GPU would otherwise have.
+    pub fn render_timed(&self, gpu: &Gpu, frame: &FrameInputs) -> Result<FrameReport, GpuError> {
+        self.run(gpu, frame, Submission::PerStep)
+    }
+
+    /// What the check of this device's timestamps found (`None`: it has no timestamp queries).
+    pub fn pass_timers(&self) -> Option<&PassTimers> {
+        self.timers.as_ref()
     }
 
     /// Like [`Renderer::render`], but does not wait for the GPU: the report has no GPU times
     /// ([`Renderer::late_timings`] reads them when they are ready) and its `wall_ms` is the time
     /// to encode and submit. Reading a texture back still waits for it.
     pub fn render_async(&self, gpu: &Gpu, frame: &FrameInputs) -> Result<FrameReport, GpuError> {
-        self.run(gpu, frame, false)
+        self.run(gpu, frame, Submission::Async)
     }
 
-    /// The GPU times of the oldest frame rendered with [`Renderer::render_async`] whose queries
-    /// the GPU has finished, if any. Polls the device without waiting.
+    /// The timestamp times of the oldest frame rendered with [`Renderer::render_async`] whose
+    /// queries the GPU has finished, if any. Polls the device without waiting.
     pub fn late_timings(&self, gpu: &Gpu) -> Option<LateTimings> {
         let ts = self.timestamps.as_ref()?;
         let _ = gpu.device.poll(wgpu::PollType::Poll);
-        let (frame, gpu_ms) = ts.take(gpu)?;
+        let (frame, stamped_ms) = ts.take(gpu)?;
         let mut frames = self.frames.lock().ok()?;
-        frames.1.retain(|(f, _)| *f >= frame);
-        let steps = match frames.1.front() {
-            Some((f, _)) if *f == frame => frames.1.pop_front().map(|(_, s)| s)?,
+        frames.1.retain(|(f, _, _)| *f >= frame);
+        let (steps, trusted) = match frames.1.front() {
+            Some((f, _, _)) if *f == frame => frames.1.pop_front().map(|(_, s, t)| (s, t))?,
             _ => return None,
         };
-        Some(LateTimings {
-            frame,
-            steps,
-            gpu_ms,
-        })
-    }
-
-    /// One uniform slot's bytes this frame, with this clock in a Frame block.
-    fn block(&self, slot: &UniformSlot, frame: &FrameInputs, clock: &Clock) -> Vec<u8> {
-        let decls = &self.graph.loaded.pipeline.parameters;
-        fill_block(slot.size, &slot.members, |member| match &slot.source {
-            UniformSource::Params(list) => parameter_value(&frame.params, decls, list, member),
-            UniformSource::Builtin(b, light) => {
-                builtin_value(*b, member, frame, &self.sizes, *light, clock)
-            }
-        })
+        let ms = stamped_ms
+            .into_iter()
+            .zip(trusted)
+            .map(|(ms, trusted)| trusted.then_some(ms))
+            .collect();
+        Some(LateTimings { frame, steps, ms })
     }
 
     /// How many frames a still view of this plan renders before a frame runs nothing: the
@@ -281,220 +322,6 @@ impl Renderer {
     /// Whether the plan keeps textures of the previous frame (`NAME@last_frame`).
     pub fn has_history(&self) -> bool {
         !self.histories.is_empty()
-    }
-
-    fn run(&self, gpu: &Gpu, frame: &FrameInputs, wait: bool) -> Result<FrameReport, GpuError> {
-        let mut state = self.change_state();
-        // The blocks the clock does not show decide the clock (Frame blocks are left out of
-        // the reset key); then the Frame blocks are filled with it.
-        let last = state.history.clock();
-        let mut blocks: IdVec<StepId, Vec<Vec<u8>>> = self
-            .uniforms
-            .iter()
-            .map(|slots| slots.iter().map(|s| self.block(s, frame, &last)).collect())
-            .collect();
-        let key = self
-            .histories
-            .reset_key(&self.uniforms, &blocks, state.geometry_version);
-        let camera = frame.camera.projection * frame.camera.view;
-        let still = self.histories.still_frames(&frame.params);
-        // Taken before the clock, which says whether they moved.
-        let mut objects = self.objects();
-        let clock = state.history.next(key, camera, objects.0.moved(), still);
-        if clock != last {
-            // Only the Frame blocks show the clock.
-            for (i, slots) in self.uniforms.enumerate() {
-                for (k, slot) in slots.iter().enumerate() {
-                    if matches!(slot.source, UniformSource::Builtin(Builtin::Frame, _)) {
-                        blocks[i][k] = self.block(slot, frame, &clock);
-                    }
-                }
-            }
-        }
-        let full = state.force_full || !self.plan.change_driven;
-        let (objects, bvh) = &mut *objects;
-        let mut geometry = frame_geometry(&self.graph, &self.plan, &self.keys, frame, objects);
-        let (tags, bases) = step_tags(
-            &self.keys,
-            &blocks,
-            (state.geometry_version, &geometry.seen),
-            self.graph.resources.len(),
-            &self.histories.tags(&clock),
-        );
-        let own = own_reasons(&self.keys, &tags, &state, full);
-        let inputs: IdVec<StepId, Vec<bounce_graph::depends::StepInput>> = self
-            .steps
-            .ids()
-            .map(|i| {
-                self.plan
-                    .dependencies
-                    .get(i)
-                    .map(|d| d.inputs.clone())
-                    .unwrap_or_default()
-            })
-            .collect();
-        let run = close_over(&own, &inputs, |r| {
-            self.plan
-                .physical_of(r)
-                .is_some_and(|p| self.plan.physical[p].residents.len() > 1)
-        });
-        let partial = if full {
-            IdVec::filled(None, self.keys.len())
-        } else {
-            crate::partial::plan_frame(
-                &self.plan,
-                (&self.keys, &bases),
-                |i| {
-                    matches!(
-                        self.steps.get(i),
-                        Some(Prepared::Render {
-                            partial_clear: Some(_),
-                            ..
-                        })
-                    )
-                },
-                &run,
-                &state,
-                objects,
-                &mut geometry.draws,
-            )
-        };
-        for (i, slots) in self.uniforms.enumerate() {
-            if !run[i] {
-                continue;
-            }
-            for (k, slot) in slots.iter().enumerate() {
-                let data = &blocks[i][k];
-                if state.bytes[i][k].as_deref() != Some(data.as_slice()) {
-                    gpu.queue.write_buffer(&slot.buffer, 0, data);
-                    state.bytes[i][k] = Some(data.clone());
-                }
-            }
-        }
-        objects.upload(gpu);
-        if let Some(bvh) = bvh
-            && self.keys.enumerate().any(|(i, k)| run[i] && k.geometry.bvh)
-        {
-            bvh.update(gpu, objects, &self.scene);
-        }
-        // Until the frame is known to have been accepted, what ran is unknown: a failure below
-        // leaves the next frame full.
-        state.force_full = true;
-        let started = std::time::Instant::now();
-        let mut encoder = gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("frame"),
-            });
-        let encoding = Encoding {
-            graph: &self.graph,
-            views: &self.views,
-            scene: &self.scene,
-            objects,
-        };
-        let ran = run.iter().filter(|&&r| r).count();
-        let slot = self
-            .timestamps
-            .as_ref()
-            .filter(|_| ran > 0)
-            .and_then(|t| t.free_slot().map(|s| (t, s)));
-        let mut names = Vec::with_capacity(ran);
-        let mut drawn = Vec::with_capacity(ran);
-        let mut regions = Vec::with_capacity(ran);
-        let mut skipped = Vec::new();
-        for ((i, step), prepared) in self.plan.steps.enumerate().zip(&self.steps) {
-            if !run[i] {
-                skipped.push(step_name(&self.graph, step));
-                continue;
-            }
-            // Queries are numbered by executed step, so the times line up with `names`.
-            let ts = slot.map(|(t, _)| (&t.set, names.len() as u32 * 2));
-            drawn.push(encoding.step(&mut encoder, step, prepared, &geometry.draws[i], ts));
-            regions.push(partial[i].clone());
-            names.push(step_name(&self.graph, step));
-        }
-        let textures: IdVec<PhysicalId, &wgpu::Texture> =
-            self.textures.iter().map(|t| &t.texture).collect();
-        self.histories.encode_copies(&mut encoder, &textures, &run);
-        if let Some((t, s)) = slot {
-            t.resolve(&mut encoder, s, names.len());
-        }
-        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let submitted = std::time::Instant::now();
-        gpu.queue.submit([encoder.finish()]);
-        let error = pollster::block_on(scope.pop());
-        let number = {
-            let mut frames = self.frames.lock().unwrap_or_else(|p| p.into_inner());
-            frames.0 += 1;
-            let number = frames.0;
-            if slot.is_some() {
-                frames.1.push_back((number, names.clone()));
-            }
-            number
-        };
-        if let Some((t, s)) = slot {
-            t.map(s, number, names.len());
-        }
-        let failed = |state: &mut ChangeState, e: GpuError| {
-            forget(state, &self.keys, &run);
-            state.history.forget();
-            Err(e)
-        };
-        if wait && let Err(e) = gpu.device.poll(wgpu::PollType::wait_indefinitely()) {
-            return failed(
-                &mut state,
-                GpuError::Validation {
-                    context: "waiting for the frame".to_owned(),
-                    message: e.to_string(),
-                },
-            );
-        }
-        let wall_ms = if wait {
-            submitted.elapsed().as_secs_f64() * 1e3
-        } else {
-            started.elapsed().as_secs_f64() * 1e3
-        };
-        if let Some(e) = error {
-            return failed(
-                &mut state,
-                GpuError::Validation {
-                    context: "rendering the frame".to_owned(),
-                    message: e.to_string(),
-                },
-            );
-        }
-        if let Err(e) = gpu.take_uncaptured("rendering the frame") {
-            return failed(&mut state, e);
-        }
-        record(&mut state, &self.keys, &tags, &run);
-        state.record_drawn(&self.keys, &bases, &run, objects);
-        state.force_full = false;
-        objects.frame_done();
-        drop(state);
-        let gpu_ms = match (&self.timestamps, wait) {
-            (Some(_), _) if names.is_empty() => Some(Vec::new()),
-            (None, _) | (_, false) => None,
-            (Some(_), true) => self.own_timings(gpu, number),
-        };
-        Ok(FrameReport {
-            clock,
-            steps: names,
-            drawn,
-            partial: regions,
-            skipped,
-            gpu_ms,
-            wall_ms,
-        })
-    }
-
-    /// This (waited-for) frame's GPU times; older frames' are dropped on the way.
-    fn own_timings(&self, gpu: &Gpu, number: u64) -> Option<Vec<f64>> {
-        loop {
-            let late = self.late_timings(gpu)?;
-            if late.frame == number {
-                return Some(late.gpu_ms);
-            }
-        }
     }
 
     /// Reads back a resource by name, as readers of it see it (after fallbacks).

@@ -317,15 +317,18 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
         // Change-driven execution: nothing these depend on changed, their outputs are reused.
         ui.label(format!("skipped: {}", report.skipped.join(", ")));
     }
-    match &report.gpu_ms {
+    match &report.times {
         Some(times) => {
             egui::Grid::new("pass times")
                 .num_columns(3)
                 .striped(true)
                 .show(ui, |ui| {
-                    for (k, (name, ms)) in report.steps.iter().zip(times).enumerate() {
+                    for (k, (name, ms)) in report.steps.iter().zip(&times.ms).enumerate() {
                         ui.label(name);
-                        ui.label(format!("{ms:.2} ms"));
+                        match ms {
+                            Some(ms) => ui.label(format!("{ms:.2} ms")),
+                            None => ui.label("unreliable"),
+                        };
                         match report.partial.get(k).and_then(Option::as_ref) {
                             Some(faces) => ui.label(partial_note(faces)),
                             None => ui.label(""),
@@ -333,7 +336,14 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
                         ui.end_row();
                     }
                 });
-            ui.small("GPU time per pass from timestamp queries (software drivers may misreport short passes)");
+            ui.small("GPU time per pass from timestamp queries");
+            if !times.complete() {
+                // Never a number that is not a measurement (docs/backends.md#timings).
+                ui.small(
+                    "unreliable: this device's timestamps do not measure that kind of pass; \
+                     `bounce render --timing wall-clock` times each pass alone",
+                );
+            }
         }
         None => {
             let why = if frame.timestamps {
@@ -412,7 +422,7 @@ mod tests {
             drawn: vec![Default::default(); 3],
             partial: vec![None; 3],
             skipped: vec!["shadow".into(), "rsm".into()],
-            gpu_ms: None,
+            times: None,
             wall_ms: 1.0,
         };
         assert_eq!(pass_counts(&report), "passes run 3 / skipped 2");

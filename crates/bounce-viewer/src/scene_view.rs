@@ -128,7 +128,10 @@ impl SceneView {
         let mut updated = false;
         while let Some(late) = renderer.late_timings(&session.gpu) {
             if late.frame == self.shown_frame && late.steps == report.steps {
-                report.gpu_ms = Some(late.gpu_ms);
+                report.times = Some(bounce_gpu::PassTimes {
+                    source: bounce_gpu::TimeSource::Timestamps,
+                    ms: late.ms,
+                });
                 updated = true;
             }
         }

@@ -222,12 +222,23 @@ impl Sweep<'_> {
         let (renderer, _) = session.render(&request)?;
         let inputs = session.frame_inputs(&request)?;
         let (mut reports, mut base_ms, mut diffs) = (Vec::new(), Vec::new(), Vec::new());
+        // Where this device's timestamps do not measure every kind of pass, each pass is
+        // submitted alone and timed by the wall clock (bounce_gpu::timer_check).
+        let per_pass = renderer.pass_timers().is_some_and(|t| !t.all_trusted());
+        // Full frames: the sweep times whole frames, which change-driven execution would skip
+        // for an unchanged scene.
+        let full_frame = |r: &bounce_gpu::Renderer, i: &bounce_gpu::FrameInputs| {
+            r.invalidate();
+            if per_pass {
+                r.render_timed(&session.gpu, i)
+            } else {
+                r.render(&session.gpu, i)
+            }
+        };
         for rep in 0..(self.args.warmup + self.args.reps) {
-            // Full frames: the sweep times whole frames, which change-driven execution would
-            // skip for an unchanged scene.
-            let report = renderer.render_full(&session.gpu, &inputs)?;
+            let report = full_frame(&renderer, &inputs)?;
             let base = match &memo.baseline {
-                Some((_, r, i)) => r.render_full(&session.gpu, i)?.wall_ms,
+                Some((_, r, i)) => full_frame(r, i)?.wall_ms,
                 None => f64::NAN,
             };
             if rep >= self.args.warmup {
@@ -241,7 +252,13 @@ impl Sweep<'_> {
         let indirect_wall_ms = Spread::of(&diffs).median;
         let timed = &reports[..];
         let names = &timed[0].steps;
-        let gpu: Vec<&Vec<f64>> = timed.iter().filter_map(|r| r.gpu_ms.as_ref()).collect();
+        // A step no timer measured counts as NaN: the sum is then no number rather than a
+        // wrong one.
+        let gpu: Vec<Vec<f64>> = timed
+            .iter()
+            .filter_map(|r| r.times.as_ref())
+            .map(|t| t.ms.iter().map(|ms| ms.unwrap_or(f64::NAN)).collect())
+            .collect();
         let sum_of = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> {
             gpu.iter()
                 .map(|t| {

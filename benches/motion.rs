@@ -256,7 +256,7 @@ fn main() {
     let mut frame = vec![Vec::new(); runs.len()];
     for _ in 0..ROUNDS {
         for (i, ((renderer, inputs), (_, s))) in runs.iter().zip(&sessions).enumerate() {
-            let report = renderer.render_full(&s.gpu, inputs).expect("renders");
+            let report = common::timed_frame(renderer, &s.gpu, inputs, true).expect("renders");
             frame[i].push(report.wall_ms);
             if let Some(j) = report.steps.iter().position(|n| n == "gbuffer") {
                 gbuffer[i].push(common::step_ms(&report, j));

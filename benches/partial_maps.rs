@@ -148,7 +148,8 @@ fn main() {
                 if full {
                     renderer.invalidate();
                 }
-                let report = renderer.render(&s.gpu, &inputs).expect("renders");
+                let report =
+                    common::timed_frame(&renderer, &s.gpu, &inputs, false).expect("renders");
                 let (ms, redone) = maps(&report, &light);
                 // Round 0 warms the pipelines up.
                 if round == 0 {

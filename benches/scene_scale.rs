@@ -131,9 +131,8 @@ fn main() {
     let mut passes = vec![vec![Vec::new(); raster.len()]; configs.len()];
     for _ in 0..ROUNDS {
         for (i, ((renderer, inputs), c)) in runs.iter().zip(&configs).enumerate() {
-            let report = renderer
-                .render_full(&c.session.gpu, inputs)
-                .expect("renders");
+            let report =
+                common::timed_frame(renderer, &c.session.gpu, inputs, true).expect("renders");
             frames[i].push(report.wall_ms);
             let mut transforms = c.session.scene.object_transforms();
             if let Some(last) = transforms.last_mut() {

@@ -2,7 +2,7 @@
 //! uses what it needs of it (a bench that opens a `Session` opens its own GPU).
 #![allow(dead_code)]
 
-use bounce_gpu::{FrameReport, Gpu, GpuOptions};
+use bounce_gpu::{FrameInputs, FrameReport, Gpu, GpuError, GpuOptions, Renderer};
 
 /// The default adapter, or `None` (said on stderr) where there is none: nothing to measure.
 pub fn gpu() -> Option<Gpu> {
@@ -29,4 +29,23 @@ pub fn step_ms(report: &FrameReport, k: usize) -> f64 {
         .as_ref()
         .and_then(|t| t.ms.get(k).copied().flatten())
         .unwrap_or(f64::NAN)
+}
+
+/// A frame whose steps are timed: by timestamps where this device's measure its passes, else
+/// each step submitted alone and timed by the wall clock (bounce_gpu::timer_check). `full` runs
+/// every step.
+pub fn timed_frame(
+    renderer: &Renderer,
+    gpu: &Gpu,
+    inputs: &FrameInputs,
+    full: bool,
+) -> Result<FrameReport, GpuError> {
+    if full {
+        renderer.invalidate();
+    }
+    if renderer.pass_timers().is_some_and(|t| !t.all_trusted()) {
+        renderer.render_timed(gpu, inputs)
+    } else {
+        renderer.render(gpu, inputs)
+    }
 }

@@ -7,7 +7,7 @@
 //! by `insert` is therefore a copy of the pass as patched.
 
 use crate::file::{Insertion, PassPatch, PipelineFile};
-use crate::patch::{apply_patch, set_name};
+use crate::patch::apply_patch;
 use crate::provenance::{How, Provenance, Section, spelling};
 use crate::{GraphError, Location, OrderedMap, Pass, Pipeline, SourceFile};
 
@@ -301,7 +301,7 @@ impl Composer<'_> {
         replace: &[Pass],
     ) {
         for name in remove {
-            match passes.iter().position(|p| p.common().name == name) {
+            match passes.iter().position(|p| p.name == *name) {
                 Some(i) => {
                     passes.remove(i);
                     self.prov.forget(t, Section::Pass, name);
@@ -310,8 +310,8 @@ impl Composer<'_> {
             }
         }
         for pass in replace {
-            let name = pass.common().name.clone();
-            match passes.iter().position(|p| *p.common().name == name) {
+            let name = pass.name.clone();
+            match passes.iter().position(|p| *p.name == name) {
                 Some(i) => {
                     passes[i] = pass.clone();
                     self.prov.declare(t, Section::Pass, &name, self.file);
@@ -328,7 +328,7 @@ impl Composer<'_> {
         patches: &OrderedMap<PassPatch>,
     ) {
         for (name, patch) in patches.iter() {
-            let Some(pass) = passes.iter_mut().find(|p| p.common().name == name) else {
+            let Some(pass) = passes.iter_mut().find(|p| p.name == name) else {
                 self.missing(Section::Pass, t, name, "patch");
                 continue;
             };
@@ -363,9 +363,8 @@ impl Composer<'_> {
 
     pub(crate) fn add_passes(&mut self, t: Option<&str>, passes: &mut Vec<Pass>, added: &[Pass]) {
         for pass in added {
-            let name = pass.common().name.clone();
-            if passes.iter().any(|p| *p.common().name == name)
-                && self.is_inherited(Section::Pass, t, &name)
+            let name = pass.name.clone();
+            if passes.iter().any(|p| *p.name == name) && self.is_inherited(Section::Pass, t, &name)
             {
                 self.exists(Section::Pass, t, &name);
                 continue;
@@ -397,7 +396,7 @@ impl Composer<'_> {
                     continue;
                 }
             };
-            let Some(at) = passes.iter().position(|p| p.common().name == anchor) else {
+            let Some(at) = passes.iter().position(|p| p.name == *anchor) else {
                 self.missing(Section::Pass, t, anchor, "insert");
                 continue;
             };
@@ -407,8 +406,8 @@ impl Composer<'_> {
             };
             let mut at = if after { at + 1 } else { at };
             for (pass, steps) in new {
-                let name = pass.common().name.clone();
-                if passes.iter().any(|p| *p.common().name == name) {
+                let name = pass.name.clone();
+                if passes.iter().any(|p| *p.name == name) {
                     self.exists(Section::Pass, t, &name);
                     continue;
                 }
@@ -434,13 +433,13 @@ impl Composer<'_> {
                     .map(|p| {
                         (
                             p.clone(),
-                            vec![spelling(self.file, t, p.common().name, How::Declared)],
+                            vec![spelling(self.file, t, &p.name, How::Declared)],
                         )
                     })
                     .collect(),
             ),
             (Some(source), Some(with), true) => {
-                let Some(original) = passes.iter().find(|p| p.common().name == source) else {
+                let Some(original) = passes.iter().find(|p| p.name == *source) else {
                     self.missing(Section::Pass, t, source, "copy");
                     return None;
                 };
@@ -461,7 +460,7 @@ impl Composer<'_> {
                     self.bad_pass(source, problem, "copy");
                     return None;
                 }
-                set_name(&mut copy, name);
+                copy.name = name.clone();
                 let mut steps = self.prov.origin(t, Section::Pass, source).to_vec();
                 steps.push(spelling(self.file, t, name, How::Copied));
                 Some(vec![(copy, steps)])

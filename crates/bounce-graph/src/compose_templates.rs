@@ -16,7 +16,7 @@ impl Composer<'_> {
         }
         for p in &t.passes {
             self.prov
-                .declare(Some(&t.name), Section::Pass, p.common().name, self.file);
+                .declare(Some(&t.name), Section::Pass, &p.name, self.file);
         }
     }
 

@@ -185,11 +185,7 @@ fn light_of_resource(graph: &Graph, resource: ResourceId) -> Option<usize> {
 
 /// What `pass` declared in `depends_on`.
 pub fn declared(pass: &Pass) -> &[DeclaredDependency] {
-    match pass {
-        Pass::Raster { depends_on, .. }
-        | Pass::Fullscreen { depends_on, .. }
-        | Pass::Compute { depends_on, .. } => depends_on,
-    }
+    &pass.depends_on
 }
 
 /// The textures a pass reads as its readers see them: explicit and bound reads after forwarding,

@@ -15,8 +15,8 @@ use crate::graph::{AbsentTemplate, SceneLight};
 use crate::provenance::Section;
 use crate::template_checks::{check_template, set_instance_view};
 use crate::{
-    Dispatch, Fallback, GraphError, KIND_PLACEHOLDER, LIGHT_PLACEHOLDER, LoadedPipeline,
-    OrderedMap, PREVIOUS_SUFFIX, Pass, Pipeline, Resource, Size,
+    DeclaredKind, Dispatch, Fallback, GraphError, KIND_PLACEHOLDER, LIGHT_PLACEHOLDER,
+    LoadedPipeline, OrderedMap, PREVIOUS_SUFFIX, Pass, Pipeline, Resource, Size,
 };
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -52,31 +52,75 @@ pub fn instantiate(
     lights: &[SceneLight],
 ) -> Result<Instantiated, Vec<GraphError>> {
     let pipeline = &loaded.pipeline;
-    let prov = &loaded.provenance;
-    let mut errors = check_lights(loaded, lights);
-    let mut resources = pipeline.resources.clone();
-    let mut resource_light = BTreeMap::new();
-    let mut origin = BTreeMap::new();
-    let mut template_of = BTreeMap::new();
-    let mut absent = Vec::new();
-    let mut instances: Vec<Instance> = Vec::new();
-
+    let mut x = Expansion {
+        loaded,
+        lights,
+        errors: check_lights(loaded, lights),
+        resources: pipeline.resources.clone(),
+        resource_light: BTreeMap::new(),
+        origin: BTreeMap::new(),
+        template_of: BTreeMap::new(),
+        cleared: BTreeMap::new(),
+        absent: Vec::new(),
+        instances: Vec::new(),
+    };
     for (t, template) in pipeline.templates.iter().enumerate() {
-        errors.extend(check_template(loaded, template));
+        x.errors.extend(check_template(loaded, template));
+        x.template(t, template);
+    }
+    let renames = x.chains();
+    let (passes, pass_light) = x.passes(&renames);
+    let views = instance_views(pipeline, lights);
+
+    if !x.errors.is_empty() {
+        return Err(x.errors);
+    }
+    Ok(Instantiated {
+        // The templates stay, as the declarations the instances came from (the plan dump lists
+        // them); resolving this pipeline again would instantiate them twice.
+        pipeline: Pipeline {
+            resources: x.resources,
+            passes,
+            views,
+            ..pipeline.clone()
+        },
+        pass_light,
+        resource_light: x.resource_light,
+        cleared: x.cleared,
+        origin: x.origin,
+        template_of: x.template_of,
+        absent: x.absent,
+    })
+}
+
+/// The pieces of [`Instantiated`] while the templates are expanded.
+struct Expansion<'a> {
+    loaded: &'a LoadedPipeline,
+    lights: &'a [SceneLight],
+    errors: Vec<GraphError>,
+    resources: OrderedMap<Resource>,
+    resource_light: BTreeMap<String, usize>,
+    origin: BTreeMap<String, String>,
+    template_of: BTreeMap<String, String>,
+    cleared: BTreeMap<String, String>,
+    absent: Vec<AbsentTemplate>,
+    instances: Vec<Instance>,
+}
+
+impl Expansion<'_> {
+    /// The resources and passes of template `t` for each light of its kinds.
+    fn template(&mut self, t: usize, template: &crate::Template) {
+        let lights = self.lights;
         let members: Vec<usize> = (0..lights.len())
             .filter(|&l| template.for_each.contains(&lights[l].kind))
             .collect();
         for &kind in &template.for_each {
             if !members.iter().any(|&l| lights[l].kind == kind) {
-                absent.push(AbsentTemplate {
+                self.absent.push(AbsentTemplate {
                     template: template.name.clone(),
                     kind,
                     serves: template.for_each.clone(),
-                    passes: template
-                        .passes
-                        .iter()
-                        .map(|p| p.common().name.clone())
-                        .collect(),
+                    passes: template.passes.iter().map(|p| p.name.clone()).collect(),
                 });
             }
         }
@@ -86,9 +130,12 @@ pub fn instantiate(
             for (name, decl) in template.resources.iter() {
                 let instanced = spell(name);
                 let decl = with_kind(decl, lights[l].kind);
-                if resources.insert(instanced.clone(), decl).is_some() {
-                    errors.push(GraphError::BadResource {
-                        location: prov.locate_key(tname, Section::Resource, name),
+                if self.resources.insert(instanced.clone(), decl).is_some() {
+                    self.errors.push(GraphError::BadResource {
+                        location: self
+                            .loaded
+                            .provenance
+                            .locate_key(tname, Section::Resource, name),
                         resource: instanced.clone(),
                         problem: format!(
                             "template `{}` declares it for light `{}`, but the pipeline already \
@@ -97,149 +144,148 @@ pub fn instantiate(
                         ),
                     });
                 }
-                resource_light.insert(instanced.clone(), l);
-                template_of.insert(instanced.clone(), template.name.clone());
-                origin.insert(instanced, name.to_owned());
+                self.resource_light.insert(instanced.clone(), l);
+                self.template_of
+                    .insert(instanced.clone(), template.name.clone());
+                self.origin.insert(instanced, name.to_owned());
             }
             for pass in &template.passes {
-                let mut instanced = rename(pass, &spell);
-                set_instance_view(&mut instanced, lights[l].kind);
-                origin.insert(instanced.common().name.clone(), pass.common().name.clone());
-                template_of.insert(instanced.common().name.clone(), template.name.clone());
-                let accumulates: Vec<String> = instanced
-                    .common()
-                    .writes
-                    .iter()
-                    .filter(|w| pipeline.resources.contains_key(w))
-                    .cloned()
-                    .collect();
-                instances.push(Instance {
-                    pass: instanced,
-                    light: l,
-                    template: t,
-                    accumulates,
-                });
+                self.instance(t, template, pass, l, &spell);
             }
         }
     }
 
-    let accumulators = accumulators(pipeline);
-    let mut cleared = BTreeMap::new();
-    // The passes of each chain in instance order; the last writes the pipeline's own texture.
-    let mut chains: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
-    for (i, inst) in instances.iter().enumerate() {
-        for acc in &inst.accumulates {
-            chains.entry(acc.as_str()).or_default().push(i);
-        }
-    }
-    for acc in &accumulators {
-        if !chains.contains_key(acc.as_str()) {
-            cleared.insert(
-                acc.clone(),
-                "no light of the scene contributes to it".to_owned(),
-            );
-        }
-    }
-    let mut renames: Vec<BTreeMap<String, String>> = vec![BTreeMap::new(); instances.len()];
-    for (acc, chain) in &chains {
-        let Some(decl) = pipeline.resources.get(acc) else {
-            continue;
-        };
-        let start = format!("{acc}@start");
-        resources.insert(start.clone(), decl.clone());
-        cleared.insert(
-            start.clone(),
-            format!("`{acc}` before its first light: the accumulation starts from zero"),
-        );
-        let mut previous = start;
-        for (k, &i) in chain.iter().enumerate() {
-            let version = if k + 1 == chain.len() {
-                (*acc).to_owned()
-            } else {
-                let v = format!("{acc}@{}", instances[i].pass.common().name);
-                resources.insert(v.clone(), decl.clone());
-                origin.insert(v.clone(), (*acc).to_owned());
-                v
-            };
-            renames[i].insert(format!("{acc}{PREVIOUS_SUFFIX}"), previous.clone());
-            renames[i].insert((*acc).to_owned(), version.clone());
-            previous = version;
-        }
-    }
-
-    let mut passes = Vec::new();
-    let mut pass_light = Vec::new();
-    // Instances go after the pipeline's own passes; the order phase sorts by dependencies and
-    // only breaks ties by this order.
-    for pass in &pipeline.passes {
-        passes.push(pass.clone());
-        pass_light.push(None);
-    }
-    for (i, inst) in instances.iter().enumerate() {
-        let map = &renames[i];
-        let mut pass = rename(&inst.pass, &|s: &str| {
-            map.get(s).cloned().unwrap_or_else(|| s.to_owned())
+    fn instance(
+        &mut self,
+        t: usize,
+        template: &crate::Template,
+        pass: &Pass,
+        light: usize,
+        spell: &dyn Fn(&str) -> String,
+    ) {
+        let mut instanced = rename(pass, spell);
+        set_instance_view(&mut instanced, self.lights[light].kind);
+        self.origin
+            .insert(instanced.name.clone(), pass.name.clone());
+        self.template_of
+            .insert(instanced.name.clone(), template.name.clone());
+        let accumulates: Vec<String> = instanced
+            .writes
+            .iter()
+            .filter(|w| self.loaded.pipeline.resources.contains_key(w))
+            .cloned()
+            .collect();
+        self.instances.push(Instance {
+            pass: instanced,
+            light,
+            template: t,
+            accumulates,
         });
-        let template = &pipeline.templates[inst.template];
-        for acc in &inst.accumulates {
-            let previous = format!("{acc}{PREVIOUS_SUFFIX}");
-            let reads_previous = inst.pass.common().bind.values().any(|v| *v == previous)
-                || inst.pass.common().reads.contains(&previous);
-            if !reads_previous {
-                errors.push(GraphError::BadPass {
-                    location: prov.locate_pass(
-                        Some(&template.name),
-                        &origin_of(&origin, inst.pass.common().name),
-                    ),
-                    pass: inst.pass.common().name.clone(),
-                    problem: format!(
-                        "writes `{acc}`, a texture of the pipeline, so it adds to it for each light \
-                         of template `{}`; it must read the sum so far as `{previous}`",
-                        template.name
-                    ),
-                });
+    }
+
+    /// Links each accumulated texture's instances into a chain of partial sums: for each
+    /// instance, what its names of the sum (`NAME`, `NAME@previous`) stand for.
+    fn chains(&mut self) -> Vec<BTreeMap<String, String>> {
+        let pipeline = &self.loaded.pipeline;
+        // The passes of each chain in instance order; the last writes the pipeline's own texture.
+        let mut chains: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
+        for (i, inst) in self.instances.iter().enumerate() {
+            for acc in &inst.accumulates {
+                chains.entry(acc.as_str()).or_default().push(i);
             }
         }
-        // Off for this light: the sums pass through unchanged.
-        if !inst.accumulates.is_empty()
-            && inst.pass.common().enabled_if.is_some()
-            && inst.pass.common().fallback.is_none()
-        {
-            let forwards = inst
-                .accumulates
-                .iter()
-                .map(|acc| crate::schema::ForwardPair {
-                    from: map[&format!("{acc}{PREVIOUS_SUFFIX}")].clone(),
-                    to: map[acc].clone(),
-                })
-                .collect();
-            set_fallback(&mut pass, Fallback::Forwards(forwards));
+        for acc in &accumulators(pipeline) {
+            if !chains.contains_key(acc.as_str()) {
+                self.cleared.insert(
+                    acc.clone(),
+                    "no light of the scene contributes to it".to_owned(),
+                );
+            }
         }
-        passes.push(pass);
-        pass_light.push(Some(inst.light));
+        let mut renames: Vec<BTreeMap<String, String>> =
+            vec![BTreeMap::new(); self.instances.len()];
+        for (acc, chain) in &chains {
+            let Some(decl) = pipeline.resources.get(acc) else {
+                continue;
+            };
+            let start = format!("{acc}@start");
+            self.resources.insert(start.clone(), decl.clone());
+            self.cleared.insert(
+                start.clone(),
+                format!("`{acc}` before its first light: the accumulation starts from zero"),
+            );
+            let mut previous = start;
+            for (k, &i) in chain.iter().enumerate() {
+                let version = if k + 1 == chain.len() {
+                    (*acc).to_owned()
+                } else {
+                    let v = format!("{acc}@{}", self.instances[i].pass.name);
+                    self.resources.insert(v.clone(), decl.clone());
+                    self.origin.insert(v.clone(), (*acc).to_owned());
+                    v
+                };
+                renames[i].insert(format!("{acc}{PREVIOUS_SUFFIX}"), previous.clone());
+                renames[i].insert((*acc).to_owned(), version.clone());
+                previous = version;
+            }
+        }
+        renames
     }
 
-    let views = instance_views(pipeline, lights);
-
-    if !errors.is_empty() {
-        return Err(errors);
+    /// The pipeline's own passes, then every instance's with its sums renamed, and the light of
+    /// each.
+    fn passes(&mut self, renames: &[BTreeMap<String, String>]) -> (Vec<Pass>, Vec<Option<usize>>) {
+        let pipeline = &self.loaded.pipeline;
+        // Instances go after the pipeline's own passes; the order phase sorts by dependencies and
+        // only breaks ties by this order.
+        let mut passes = pipeline.passes.clone();
+        let mut pass_light = vec![None; passes.len()];
+        for (i, inst) in self.instances.iter().enumerate() {
+            let map = &renames[i];
+            let mut pass = rename(&inst.pass, &|s: &str| {
+                map.get(s).cloned().unwrap_or_else(|| s.to_owned())
+            });
+            let template = &pipeline.templates[inst.template];
+            for acc in &inst.accumulates {
+                let previous = format!("{acc}{PREVIOUS_SUFFIX}");
+                let reads_previous = inst.pass.bind.values().any(|v| *v == previous)
+                    || inst.pass.reads.contains(&previous);
+                if !reads_previous {
+                    self.errors.push(GraphError::BadPass {
+                        location: self.loaded.provenance.locate_pass(
+                            Some(&template.name),
+                            &origin_of(&self.origin, &inst.pass.name),
+                        ),
+                        pass: inst.pass.name.clone(),
+                        problem: format!(
+                            "writes `{acc}`, a texture of the pipeline, so it adds to it for \
+                             each light of template `{}`; it must read the sum so far as \
+                             `{previous}`",
+                            template.name
+                        ),
+                    });
+                }
+            }
+            // Off for this light: the sums pass through unchanged.
+            if !inst.accumulates.is_empty()
+                && inst.pass.enabled_if.is_some()
+                && inst.pass.fallback.is_none()
+            {
+                let forwards = inst
+                    .accumulates
+                    .iter()
+                    .map(|acc| crate::schema::ForwardPair {
+                        from: map[&format!("{acc}{PREVIOUS_SUFFIX}")].clone(),
+                        to: map[acc].clone(),
+                    })
+                    .collect();
+                pass.fallback = Some(Fallback::Forwards(forwards));
+            }
+            passes.push(pass);
+            pass_light.push(Some(inst.light));
+        }
+        (passes, pass_light)
     }
-    Ok(Instantiated {
-        // The templates stay, as the declarations the instances came from (the plan dump lists
-        // them); resolving this pipeline again would instantiate them twice.
-        pipeline: Pipeline {
-            resources,
-            passes,
-            views,
-            ..pipeline.clone()
-        },
-        pass_light,
-        resource_light,
-        cleared,
-        origin,
-        template_of,
-        absent,
-    })
 }
 
 /// A view may show a template's texture (`rsm.{light}.flux`): it shows the first light's that has
@@ -277,7 +323,7 @@ fn accumulators(pipeline: &Pipeline) -> BTreeSet<String> {
         .templates
         .iter()
         .flat_map(|t| &t.passes)
-        .flat_map(|p| p.common().writes)
+        .flat_map(|p| &p.writes)
         .filter(|w| pipeline.resources.contains_key(w))
         .cloned()
         .collect()
@@ -344,65 +390,20 @@ fn rename(pass: &Pass, f: &dyn Fn(&str) -> String) -> Pass {
         })
     };
     let mut out = pass.clone();
-    match &mut out {
-        Pass::Raster {
-            name,
-            writes,
-            depth,
-            reads,
-            bind,
-            fallback: fb,
+    out.name = f(&out.name);
+    out.writes = list(&out.writes);
+    out.reads = list(&out.reads);
+    out.bind = map(&out.bind);
+    out.fallback = fallback(&out.fallback);
+    match &mut out.kind {
+        DeclaredKind::Raster { depth, .. } => *depth = depth.as_deref().map(f),
+        DeclaredKind::Compute {
+            dispatch: Dispatch::PerTexel(r),
             ..
-        } => {
-            *name = f(name);
-            *writes = list(writes);
-            *depth = depth.as_deref().map(f);
-            *reads = list(reads);
-            *bind = map(bind);
-            *fb = fallback(fb);
-        }
-        Pass::Fullscreen {
-            name,
-            writes,
-            reads,
-            bind,
-            fallback: fb,
-            ..
-        } => {
-            *name = f(name);
-            *writes = list(writes);
-            *reads = list(reads);
-            *bind = map(bind);
-            *fb = fallback(fb);
-        }
-        Pass::Compute {
-            name,
-            dispatch,
-            writes,
-            reads,
-            bind,
-            fallback: fb,
-            ..
-        } => {
-            *name = f(name);
-            if let Dispatch::PerTexel(r) = dispatch {
-                *r = f(r);
-            }
-            *writes = list(writes);
-            *reads = list(reads);
-            *bind = map(bind);
-            *fb = fallback(fb);
-        }
+        } => *r = f(r),
+        DeclaredKind::Compute { .. } | DeclaredKind::Fullscreen { .. } => {}
     }
     out
-}
-
-fn set_fallback(pass: &mut Pass, value: Fallback) {
-    match pass {
-        Pass::Raster { fallback, .. }
-        | Pass::Fullscreen { fallback, .. }
-        | Pass::Compute { fallback, .. } => *fallback = Some(value),
-    }
 }
 
 /// `decl` with [`KIND_PLACEHOLDER`] in its size parameter spelled as `kind`.

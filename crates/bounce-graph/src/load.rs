@@ -134,9 +134,7 @@ fn rebase_shaders(pipeline: &mut Pipeline, dir: &Path) {
             .flat_map(|t| t.passes.iter_mut()),
     );
     for pass in passes {
-        let (crate::Pass::Raster { shader, .. }
-        | crate::Pass::Fullscreen { shader, .. }
-        | crate::Pass::Compute { shader, .. }) = pass;
+        let shader = &mut pass.shader;
         if Path::new(shader.as_str()).is_relative() {
             *shader = paths::clean(&dir.join(shader.as_str()))
                 .display()

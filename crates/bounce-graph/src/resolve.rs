@@ -7,8 +7,8 @@ use crate::handles::IdVec;
 use crate::instantiate::{Instantiated, instantiate};
 use crate::provenance::Section;
 use crate::{
-    Dispatch, Fallback, GraphError, GraphErrors, LoadedPipeline, Location, Parameter, Pass,
-    PassCommon, Resource, Size, VIEW_BINDING,
+    DeclaredKind, Dispatch, Fallback, GraphError, GraphErrors, LoadedPipeline, Location, Parameter,
+    Pass, Resource, Size, VIEW_BINDING,
 };
 
 /// Resolves `loaded` for a scene with these lights: the templates are instantiated once per light
@@ -249,23 +249,73 @@ impl Resolver<'_> {
         decl: &Pass,
         resources: &IdVec<ResourceId, ResourceNode>,
     ) -> Option<PassNode> {
-        let PassCommon {
-            name,
-            shader,
+        let name = &decl.name;
+        let (kind, depth) = self.kind(decl, resources);
+        let errors_before = self.errors.len();
+
+        let writes: Vec<ResourceId> = decl
+            .writes
+            .iter()
+            .filter_map(|w| self.texture(name, w, resources))
+            .collect();
+        let depth = depth.and_then(|d| self.texture(name, d, resources));
+        let mut reads: Vec<ResourceId> = decl
+            .reads
+            .iter()
+            .filter_map(|r| self.texture(name, r, resources))
+            .collect();
+        let bindings = self.bindings(decl, &writes, &mut reads, resources);
+
+        self.check_targets(name, decl, &writes, depth, resources);
+        if let Some(c) = &decl.enabled_if {
+            let mut errs = Vec::new();
+            self.condition_errors(c, Owner::Pass(name), &mut errs);
+            self.errors.extend(errs);
+        }
+        let fallback = decl
+            .fallback
+            .as_ref()
+            .and_then(|f| self.fallback(name, f, resources));
+        if fallback.is_some() && decl.enabled_if.is_none() {
+            self.errors.push(GraphError::BadPass {
+                location: self.pass_at(name),
+                pass: name.clone(),
+                problem: "has a fallback but no `enabled_if`, so the fallback can never apply"
+                    .to_owned(),
+            });
+        }
+
+        if self.errors.len() > errors_before {
+            return None;
+        }
+        Some(PassNode {
+            name: name.clone(),
+            kind: kind?,
+            shader: decl.shader.clone(),
             writes,
+            depth,
             reads,
-            bind,
-            enabled_if: condition,
+            bindings,
+            condition: decl.enabled_if.clone(),
             fallback,
-            side_effect,
-        } = decl.common();
-        let (kind, depth) = match decl {
-            Pass::Raster {
+            side_effect: decl.side_effect,
+            light: None,
+        })
+    }
+
+    /// The resolved kind of a pass (`None` after an error) and the name of its depth target.
+    fn kind<'d>(
+        &mut self,
+        decl: &'d Pass,
+        resources: &IdVec<ResourceId, ResourceNode>,
+    ) -> (Option<PassKind>, Option<&'d String>) {
+        let name = &decl.name;
+        match &decl.kind {
+            DeclaredKind::Raster {
                 view,
                 vertex,
                 fragment,
                 depth,
-                ..
             } => {
                 let view = view.for_light(None);
                 if view.is_none() {
@@ -284,18 +334,14 @@ impl Resolver<'_> {
                 });
                 (kind, depth.as_ref())
             }
-            Pass::Fullscreen {
-                vertex, fragment, ..
-            } => (
+            DeclaredKind::Fullscreen { vertex, fragment } => (
                 Some(PassKind::Fullscreen {
                     vertex: vertex.clone(),
                     fragment: fragment.clone(),
                 }),
                 None,
             ),
-            Pass::Compute {
-                entry, dispatch, ..
-            } => {
+            DeclaredKind::Compute { entry, dispatch } => {
                 let dispatch = match dispatch {
                     Dispatch::PerTexel(r) => self
                         .texture(name, r, resources)
@@ -308,28 +354,27 @@ impl Resolver<'_> {
                 });
                 (kind, None)
             }
-        };
-        let errors_before = self.errors.len();
+        }
+    }
 
-        let writes: Vec<ResourceId> = writes
-            .iter()
-            .filter_map(|w| self.texture(name, w, resources))
-            .collect();
-        let depth = depth.and_then(|d| self.texture(name, d, resources));
-        let mut reads: Vec<ResourceId> = reads
-            .iter()
-            .filter_map(|r| self.texture(name, r, resources))
-            .collect();
-
+    /// The pass's bindings; a texture it binds and does not write is one more read.
+    fn bindings(
+        &mut self,
+        decl: &Pass,
+        writes: &[ResourceId],
+        reads: &mut Vec<ResourceId>,
+        resources: &IdVec<ResourceId, ResourceNode>,
+    ) -> Vec<Binding> {
+        let name = &decl.name;
         let mut bindings = Vec::new();
-        for (variable, target) in bind.iter() {
+        for (variable, target) in decl.bind.iter() {
             let target = if target == VIEW_BINDING {
                 BindTarget::View
             } else {
                 match resources.position(|r| r.name == *target) {
                     Some(id) => {
                         if resources[id].kind.is_texture() && !writes.contains(&id) {
-                            push_unique(&mut reads, id);
+                            push_unique(reads, id);
                         }
                         BindTarget::Resource(id)
                     }
@@ -348,58 +393,33 @@ impl Resolver<'_> {
                 target,
             });
         }
+        bindings
+    }
 
-        self.check_targets(name, decl, &writes, depth, resources);
-        if let Some(c) = condition {
-            let mut errs = Vec::new();
-            self.condition_errors(c, Owner::Pass(name), &mut errs);
-            self.errors.extend(errs);
-        }
-        let fallback = fallback.as_ref().and_then(|f| {
-            let resolve = |this: &mut Self, r: &String| this.texture(name, r, resources);
-            match f {
-                Fallback::Clear(r) => resolve(self, r).map(ResolvedFallback::Clear),
-                Fallback::Forward { from, to } => {
-                    let from = resolve(self, from)?;
-                    let to = resolve(self, to)?;
-                    Some(ResolvedFallback::Forward(vec![(from, to)]))
-                }
-                Fallback::Forwards(pairs) => {
-                    let mut resolved = Vec::with_capacity(pairs.len());
-                    for p in pairs {
-                        let from = resolve(self, &p.from);
-                        let to = resolve(self, &p.to);
-                        resolved.push((from?, to?));
-                    }
-                    Some(ResolvedFallback::Forward(resolved))
-                }
+    fn fallback(
+        &mut self,
+        name: &str,
+        fallback: &Fallback,
+        resources: &IdVec<ResourceId, ResourceNode>,
+    ) -> Option<ResolvedFallback> {
+        let mut resolve = |r: &String| self.texture(name, r, resources);
+        match fallback {
+            Fallback::Clear(r) => resolve(r).map(ResolvedFallback::Clear),
+            Fallback::Forward { from, to } => {
+                let from = resolve(from)?;
+                let to = resolve(to)?;
+                Some(ResolvedFallback::Forward(vec![(from, to)]))
             }
-        });
-        if fallback.is_some() && condition.is_none() {
-            self.errors.push(GraphError::BadPass {
-                location: self.pass_at(name),
-                pass: name.clone(),
-                problem: "has a fallback but no `enabled_if`, so the fallback can never apply"
-                    .to_owned(),
-            });
+            Fallback::Forwards(pairs) => {
+                let mut resolved = Vec::with_capacity(pairs.len());
+                for p in pairs {
+                    let from = resolve(&p.from);
+                    let to = resolve(&p.to);
+                    resolved.push((from?, to?));
+                }
+                Some(ResolvedFallback::Forward(resolved))
+            }
         }
-
-        if self.errors.len() > errors_before {
-            return None;
-        }
-        Some(PassNode {
-            name: name.clone(),
-            kind: kind?,
-            shader: shader.clone(),
-            writes,
-            depth,
-            reads,
-            bindings,
-            condition: condition.clone(),
-            fallback,
-            side_effect,
-            light: None,
-        })
     }
 
     /// Resolves a name a pass uses as a texture.
@@ -438,5 +458,5 @@ pub(crate) fn push_unique<T: PartialEq>(v: &mut Vec<T>, x: T) {
 }
 
 pub(crate) fn pass_name(p: &Pass) -> &str {
-    p.common().name
+    &p.name
 }

@@ -6,7 +6,7 @@ use crate::graph::*;
 use crate::handles::IdVec;
 use crate::provenance::Section;
 use crate::resolve::{Owner, Resolver, pass_name};
-use crate::{Condition, GraphError, Parameter, Pass, SCENE_FEATURES};
+use crate::{Condition, DeclaredKind, GraphError, Parameter, Pass, SCENE_FEATURES};
 use petgraph::graph::DiGraph;
 
 impl Resolver<'_> {
@@ -157,7 +157,7 @@ impl Resolver<'_> {
                 ),
             });
         }
-        if matches!(decl, Pass::Compute { .. }) {
+        if matches!(decl.kind, DeclaredKind::Compute { .. }) {
             return;
         }
         let attachments: Vec<ResourceId> = writes.iter().copied().chain(depth).collect();

@@ -16,10 +16,9 @@ impl Resolver<'_> {
     pub(crate) fn history_resources(&mut self, resources: &mut IdVec<ResourceId, ResourceNode>) {
         let mut named: Vec<(String, String)> = Vec::new();
         for pass in &self.loaded.pipeline.passes {
-            let common = pass.common();
-            for name in common.bind.values().chain(common.reads) {
+            for name in pass.bind.values().chain(&pass.reads) {
                 if name.ends_with(HISTORY_SUFFIX) && !named.iter().any(|(n, _)| n == name) {
-                    named.push((name.clone(), common.name.clone()));
+                    named.push((name.clone(), pass.name.clone()));
                 }
             }
         }

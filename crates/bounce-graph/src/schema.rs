@@ -97,11 +97,59 @@ fn default_output() -> String {
     "output".to_owned()
 }
 
-/// A pass, as declared. All kinds share `name`, `shader`, `writes`, `bind` and the conditions.
+/// A pass, as declared: the fields every kind has, and what only its kind has.
+///
+/// A file writes `Raster(name: ..., view: ..., ...)`: [`PassForm`] is that spelling, with
+/// unknown fields an error at their line, converted into this one type.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum Pass {
+#[serde(from = "PassForm")]
+pub struct Pass {
+    pub name: String,
+    pub shader: String,
+    pub writes: Vec<String>,
+    pub reads: Vec<String>,
+    pub bind: OrderedMap<String>,
+    pub enabled_if: Option<Condition>,
+    pub fallback: Option<Fallback>,
+    pub side_effect: bool,
+    /// Extra reasons to run, beyond what the declaration implies (see [`crate::depends`]).
+    pub depends_on: Vec<crate::depends::DeclaredDependency>,
+    pub kind: DeclaredKind,
+}
+
+/// What one kind of pass declares beyond the fields all kinds share.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DeclaredKind {
     /// Draws the scene's geometry from a view into colour targets (in location order) and depth.
+    Raster {
+        view: DeclaredView,
+        vertex: String,
+        fragment: String,
+        depth: Option<String>,
+    },
+    /// One full-screen triangle into colour targets.
+    Fullscreen { vertex: String, fragment: String },
+    /// A compute dispatch; its storage-texture bindings are what it writes.
+    Compute { entry: String, dispatch: Dispatch },
+}
+
+impl DeclaredKind {
+    /// How an error message names the kind.
+    pub fn noun(&self) -> &'static str {
+        match self {
+            DeclaredKind::Raster { .. } => "raster",
+            DeclaredKind::Fullscreen { .. } => "fullscreen",
+            DeclaredKind::Compute { .. } => "compute",
+        }
+    }
+}
+
+/// A pass as the file spells it: one variant per kind, each with every field it accepts. The
+/// shared fields are spelled in each variant because serde's `flatten` would turn off
+/// `deny_unknown_fields` (a misspelt field must stay an error at its line).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Pass")]
+pub enum PassForm {
     Raster {
         name: String,
         view: DeclaredView,
@@ -123,11 +171,9 @@ pub enum Pass {
         fallback: Option<Fallback>,
         #[serde(default)]
         side_effect: bool,
-        /// Extra reasons to run, beyond what the declaration implies (see [`crate::depends`]).
         #[serde(default)]
         depends_on: Vec<crate::depends::DeclaredDependency>,
     },
-    /// One full-screen triangle into colour targets.
     Fullscreen {
         name: String,
         shader: String,
@@ -146,11 +192,9 @@ pub enum Pass {
         fallback: Option<Fallback>,
         #[serde(default)]
         side_effect: bool,
-        /// Extra reasons to run, beyond what the declaration implies (see [`crate::depends`]).
         #[serde(default)]
         depends_on: Vec<crate::depends::DeclaredDependency>,
     },
-    /// A compute dispatch; its storage-texture bindings are what it writes.
     Compute {
         name: String,
         shader: String,
@@ -168,71 +212,34 @@ pub enum Pass {
         fallback: Option<Fallback>,
         #[serde(default)]
         side_effect: bool,
-        /// Extra reasons to run, beyond what the declaration implies (see [`crate::depends`]).
         #[serde(default)]
         depends_on: Vec<crate::depends::DeclaredDependency>,
     },
 }
-
-/// The fields every kind of pass has, borrowed.
-#[derive(Debug, Clone, Copy)]
-pub struct PassCommon<'a> {
-    pub name: &'a String,
-    pub shader: &'a String,
-    pub writes: &'a [String],
-    pub reads: &'a [String],
-    pub bind: &'a OrderedMap<String>,
-    pub enabled_if: &'a Option<Condition>,
-    pub fallback: &'a Option<Fallback>,
-    pub side_effect: bool,
+/// Moves the fields every variant of [`PassForm`] shares into [`Pass`], and the others, by name,
+/// into its kind.
+macro_rules! from_form {
+    ($form:expr, $($variant:ident { $($own:ident),* } => $kind:expr),* $(,)?) => {
+        match $form {
+            $(PassForm::$variant {
+                name, shader, writes, reads, bind, enabled_if, fallback, side_effect,
+                depends_on, $($own),*
+            } => Pass {
+                name, shader, writes, reads, bind, enabled_if, fallback, side_effect,
+                depends_on, kind: $kind,
+            }),*
+        }
+    };
 }
 
-impl Pass {
-    pub fn common(&self) -> PassCommon<'_> {
-        match self {
-            Pass::Raster {
-                name,
-                shader,
-                writes,
-                reads,
-                bind,
-                enabled_if,
-                fallback,
-                side_effect,
-                ..
-            }
-            | Pass::Fullscreen {
-                name,
-                shader,
-                writes,
-                reads,
-                bind,
-                enabled_if,
-                fallback,
-                side_effect,
-                ..
-            }
-            | Pass::Compute {
-                name,
-                shader,
-                writes,
-                reads,
-                bind,
-                enabled_if,
-                fallback,
-                side_effect,
-                ..
-            } => PassCommon {
-                name,
-                shader,
-                writes,
-                reads,
-                bind,
-                enabled_if,
-                fallback,
-                side_effect: *side_effect,
-            },
-        }
+impl From<PassForm> for Pass {
+    fn from(form: PassForm) -> Pass {
+        from_form!(form,
+            Raster { view, vertex, fragment, depth } =>
+                DeclaredKind::Raster { view, vertex, fragment, depth },
+            Fullscreen { vertex, fragment } => DeclaredKind::Fullscreen { vertex, fragment },
+            Compute { entry, dispatch } => DeclaredKind::Compute { entry, dispatch },
+        )
     }
 }
 

@@ -3,7 +3,8 @@
 
 use crate::provenance::Section;
 use crate::{
-    DeclaredView, GraphError, LIGHT_PLACEHOLDER, LightKind, LoadedPipeline, Pass, RasterView,
+    DeclaredKind, DeclaredView, GraphError, LIGHT_PLACEHOLDER, LightKind, LoadedPipeline, Pass,
+    RasterView,
 };
 
 /// Every name a template declares must carry the light, or two instances would collide; a
@@ -52,7 +53,7 @@ pub(crate) fn check_template(
         }
     }
     for pass in &template.passes {
-        let name = pass.common().name;
+        let name = &pass.name;
         if !name.contains(LIGHT_PLACEHOLDER) {
             errors.push(GraphError::BadPass {
                 location: prov.locate_pass(t, name),
@@ -64,10 +65,10 @@ pub(crate) fn check_template(
                 ),
             });
         }
-        if let Pass::Raster {
+        if let DeclaredKind::Raster {
             view: DeclaredView::Explicit(RasterView::Light(kind)),
             ..
-        } = pass
+        } = &pass.kind
             && template.for_each != [*kind]
         {
             let problem = if template.for_each.contains(kind) {
@@ -120,7 +121,7 @@ fn view_location(loaded: &LoadedPipeline, template: Option<&str>, pass: &str) ->
 
 /// `view: Light` in a template's pass is the light of the instance.
 pub(crate) fn set_instance_view(pass: &mut Pass, kind: LightKind) {
-    if let Pass::Raster { view, .. } = pass
+    if let DeclaredKind::Raster { view, .. } = &mut pass.kind
         && let DeclaredView::InstanceLight(_) = view
     {
         *view = DeclaredView::Explicit(RasterView::Light(kind));

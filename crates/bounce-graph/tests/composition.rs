@@ -5,8 +5,8 @@
 mod common;
 
 use bounce_graph::{
-    GraphError, GraphErrors, LightKind, LoadedPipeline, Pass, RasterView, SceneLight, SourceFile,
-    parse_with, resolve,
+    DeclaredKind, GraphError, GraphErrors, LightKind, LoadedPipeline, Pass, RasterView, SceneLight,
+    SourceFile, parse_with, resolve,
 };
 use common::{at, pass_at, plan, text};
 use std::collections::BTreeMap;
@@ -35,7 +35,7 @@ fn child() -> LoadedPipeline {
 }
 
 fn pass_names(passes: &[Pass]) -> Vec<&str> {
-    passes.iter().map(|p| p.common().name.as_str()).collect()
+    passes.iter().map(|p| p.name.as_str()).collect()
 }
 
 fn lights() -> Vec<SceneLight> {
@@ -98,15 +98,15 @@ fn a_child_inserts_before_and_after_replaces_patches_and_appends_passes() {
     let shader = |name: &str| {
         p.passes
             .iter()
-            .find(|q| q.common().name == name)
-            .map(|q| q.common().shader.clone())
+            .find(|q| q.name == name)
+            .map(|q| q.shader.clone())
     };
     assert_eq!(shader("blur").as_deref(), Some("shaders/blur2.wgsl"));
     // A patch changes the fields it names and keeps the others.
     assert_eq!(shader("display").as_deref(), Some("shaders/display2.wgsl"));
-    let display = p.passes.iter().find(|q| q.common().name == "display");
+    let display = p.passes.iter().find(|q| q.name == "display");
     assert_eq!(
-        display.map(|d| d.common().bind.get("src").cloned()),
+        display.map(|d| d.bind.get("src").cloned()),
         Some(Some("@view".to_owned()))
     );
 }
@@ -127,9 +127,9 @@ fn a_child_adds_removes_and_edits_templates_and_their_passes() {
         ["shadow.{light}", "soft.{light}", "shadow2.{light}"]
     );
     // The copy is of the pass as patched, with the fields `with` names changed.
-    match &lit.passes[1] {
-        Pass::Raster { shader, depth, .. } => {
-            assert_eq!(shader, "shaders/shadow2.wgsl");
+    match &lit.passes[1].kind {
+        DeclaredKind::Raster { depth, .. } => {
+            assert_eq!(lit.passes[1].shader, "shaders/shadow2.wgsl");
             assert_eq!(depth.as_deref(), Some("shadow2.{light}"));
         }
         other => panic!("the copy should be a raster pass: {other:?}"),
@@ -401,16 +401,13 @@ fn shaders_of_a_base_in_another_folder_stay_relative_to_it() {
             .pipeline
             .passes
             .iter()
-            .find(|p| p.common().name == name)
-            .map(|p| p.common().shader.clone())
+            .find(|p| p.name == name)
+            .map(|p| p.shader.clone())
     };
     // Seen from p/user/: the base's `shaders/scene.wgsl` is `../shaders/scene.wgsl`.
     assert_eq!(shader("scene").as_deref(), Some("../shaders/scene.wgsl"));
     assert_eq!(shader("blur").as_deref(), Some("own.wgsl"));
-    let template_shader = loaded.pipeline.templates[0].passes[0]
-        .common()
-        .shader
-        .clone();
+    let template_shader = loaded.pipeline.templates[0].passes[0].shader.clone();
     assert_eq!(template_shader, "../shaders/shadow.wgsl");
     assert_eq!(
         loaded.files(),

@@ -6,7 +6,7 @@
 //! `insert`, then `edit_templates` (each edit: the same order inside its templates). A copy made
 //! by `insert` is therefore a copy of the pass as patched.
 
-use crate::file::{Insertion, PassPatch, PipelineFile};
+use crate::file::{Insertion, PassPatch, PipelineFile, Removals, Replacements};
 use crate::patch::apply_patch;
 use crate::provenance::{How, Provenance, Section, spelling};
 use crate::{GraphError, Location, OrderedMap, Pass, Pipeline, SourceFile};
@@ -30,6 +30,7 @@ impl Composed {
                 output: "output".to_owned(),
                 templates: Vec::new(),
                 still_frames: None,
+                bind_sets: OrderedMap::new(),
             },
             provenance: Provenance::default(),
         }
@@ -37,7 +38,7 @@ impl Composed {
 }
 
 /// Applies the file `source` (parsed as `file`) to `base`; every problem is reported.
-pub fn apply(base: &mut Composed, source: SourceFile, file: PipelineFile) -> Vec<GraphError> {
+pub fn apply(base: &mut Composed, source: SourceFile, mut file: PipelineFile) -> Vec<GraphError> {
     base.provenance.files.push(source);
     let index = base.provenance.files.len() - 1;
     let mut c = Composer {
@@ -46,69 +47,20 @@ pub fn apply(base: &mut Composed, source: SourceFile, file: PipelineFile) -> Vec
         file: index,
         errors: Vec::new(),
     };
-    if let Some(d) = file.description {
+    if let Some(d) = file.description.take() {
         c.p.description = d;
     }
-    if let Some(o) = file.output {
+    if let Some(o) = file.output.take() {
         c.p.output = o;
         c.prov.output_file = index;
     }
-    if let Some(s) = file.still_frames {
+    if let Some(s) = file.still_frames.take() {
         c.p.still_frames = Some(s);
     }
-    let r = &file.remove;
-    c.remove_keys(Section::Parameter, &r.parameters);
-    c.remove_keys(Section::Resource, &r.resources);
-    c.remove_keys(Section::View, &r.views);
-    for name in &r.templates {
-        match c.p.templates.iter().position(|t| t.name == *name) {
-            Some(i) => {
-                c.p.templates.remove(i);
-                c.prov.forget_template(name);
-            }
-            None => c.missing(Section::Template, None, name, "remove"),
-        }
-    }
-    let mut passes = std::mem::take(&mut c.p.passes);
-    c.passes(None, &mut passes, &file.remove.passes, &file.replace.passes);
-    c.p.passes = passes;
-    let mut parameters = std::mem::take(&mut c.p.parameters);
-    for (name, decl) in file.replace.parameters.iter() {
-        replace_entry(
-            &mut parameters,
-            name,
-            decl.clone(),
-            &mut c,
-            Section::Parameter,
-        );
-    }
-    c.p.parameters = parameters;
-    let mut resources = std::mem::take(&mut c.p.resources);
-    for (name, decl) in file.replace.resources.iter() {
-        replace_entry(
-            &mut resources,
-            name,
-            decl.clone(),
-            &mut c,
-            Section::Resource,
-        );
-    }
-    c.p.resources = resources;
-    let mut views = std::mem::take(&mut c.p.views);
-    for (name, decl) in file.replace.views.iter() {
-        replace_entry(&mut views, name, decl.clone(), &mut c, Section::View);
-    }
-    c.p.views = views;
-    for t in &file.replace.templates {
-        match c.p.templates.iter().position(|old| old.name == t.name) {
-            Some(i) => {
-                c.prov.forget_template(&t.name);
-                c.declare_template(t);
-                c.p.templates[i] = t.clone();
-            }
-            None => c.missing(Section::Template, None, &t.name, "replace"),
-        }
-    }
+    c.add_bind_sets(&file.bind_sets);
+    c.expand_sets(&mut file);
+    c.remove(&file.remove);
+    c.replace(&file.replace);
 
     let mut passes = std::mem::take(&mut c.p.passes);
     c.patch(None, &mut passes, &file.patch);
@@ -121,6 +73,7 @@ pub fn apply(base: &mut Composed, source: SourceFile, file: PipelineFile) -> Vec
         Section::Parameter,
     );
     c.p.parameters = parameters;
+    c.defaults(&file.defaults);
     let mut resources = std::mem::take(&mut c.p.resources);
     add_entries(
         &mut resources,
@@ -168,16 +121,6 @@ pub(crate) fn add_entries<V: Clone>(
         map.insert(name.to_owned(), decl.clone());
         c.prov.declare(template, section, name, c.file);
     }
-}
-
-fn replace_entry<V>(
-    map: &mut OrderedMap<V>,
-    name: &str,
-    decl: V,
-    c: &mut Composer<'_>,
-    section: Section,
-) {
-    replace_in(map, name, decl, c, None, section);
 }
 
 pub(crate) fn replace_in<V>(
@@ -274,6 +217,71 @@ impl Composer<'_> {
             what: Self::what(section, template, name),
             problem: format!("is not declared, so `{field}` cannot name it{add}"),
         });
+    }
+
+    /// What the file's `remove` names.
+    fn remove(&mut self, r: &Removals) {
+        self.remove_keys(Section::Parameter, &r.parameters);
+        self.remove_keys(Section::Resource, &r.resources);
+        self.remove_keys(Section::View, &r.views);
+        for name in &r.templates {
+            match self.p.templates.iter().position(|t| t.name == *name) {
+                Some(i) => {
+                    self.p.templates.remove(i);
+                    self.prov.forget_template(name);
+                }
+                None => self.missing(Section::Template, None, name, "remove"),
+            }
+        }
+        let mut passes = std::mem::take(&mut self.p.passes);
+        self.passes(None, &mut passes, &r.passes, &[]);
+        self.p.passes = passes;
+    }
+
+    /// What the file's `replace` declares anew.
+    fn replace(&mut self, r: &Replacements) {
+        let mut passes = std::mem::take(&mut self.p.passes);
+        self.passes(None, &mut passes, &[], &r.passes);
+        self.p.passes = passes;
+        let mut parameters = std::mem::take(&mut self.p.parameters);
+        for (name, decl) in r.parameters.iter() {
+            replace_in(
+                &mut parameters,
+                name,
+                decl.clone(),
+                self,
+                None,
+                Section::Parameter,
+            );
+        }
+        self.p.parameters = parameters;
+        let mut resources = std::mem::take(&mut self.p.resources);
+        for (name, decl) in r.resources.iter() {
+            replace_in(
+                &mut resources,
+                name,
+                decl.clone(),
+                self,
+                None,
+                Section::Resource,
+            );
+        }
+        self.p.resources = resources;
+        let mut views = std::mem::take(&mut self.p.views);
+        for (name, decl) in r.views.iter() {
+            replace_in(&mut views, name, decl.clone(), self, None, Section::View);
+        }
+        self.p.views = views;
+        for t in &r.templates {
+            match self.p.templates.iter().position(|old| old.name == t.name) {
+                Some(i) => {
+                    self.prov.forget_template(&t.name);
+                    self.declare_template(t);
+                    self.p.templates[i] = t.clone();
+                }
+                None => self.missing(Section::Template, None, &t.name, "replace"),
+            }
+        }
     }
 
     fn remove_keys(&mut self, section: Section, names: &[String]) {

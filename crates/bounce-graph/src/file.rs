@@ -38,6 +38,14 @@ pub struct PipelineFile {
     /// See [`crate::Pipeline::still_frames`].
     #[serde(default)]
     pub still_frames: Option<String>,
+    /// New defaults for parameters declared here or in the files before this one, by name:
+    /// `{"rsm.vpl_count": 64}`, checked against the declaration's type and range.
+    #[serde(default)]
+    pub defaults: OrderedMap<DefaultValue>,
+    /// Named sets of bindings, `{"gbuffer": {"g_albedo": "gbuffer.albedo", ...}}`, that a pass
+    /// takes whole with `use: ["gbuffer"]`.
+    #[serde(default)]
+    pub bind_sets: OrderedMap<OrderedMap<String>>,
     #[serde(default)]
     pub replace: Replacements,
     #[serde(default)]
@@ -50,6 +58,20 @@ pub struct PipelineFile {
     /// Changes inside templates of the base.
     #[serde(default)]
     pub edit_templates: Vec<TemplateEdit>,
+}
+
+/// A parameter's new default as a file writes it; its declaration says which it must be.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a default: `true`, a number, a string (an enum's option) or `(x, y, z)`"
+)]
+pub enum DefaultValue {
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+    Text(String),
+    Vec3((f32, f32, f32)),
 }
 
 /// Declarations that take the place of the base's of the same name, where those stood.

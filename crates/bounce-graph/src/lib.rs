@@ -11,6 +11,7 @@
 
 pub mod compile;
 pub mod compose;
+pub mod compose_shared;
 pub mod compose_templates;
 pub mod conditions;
 pub mod cull;
@@ -46,7 +47,7 @@ pub use conditions::Features;
 pub use depends::{DeclaredDependency, Dependency, Signature, StepDependencies};
 pub use dot::to_dot;
 pub use error::{GraphError, GraphErrors};
-pub use file::PipelineFile;
+pub use file::{DefaultValue, PipelineFile};
 pub use graph::{AbsentTemplate, Graph, SceneLight};
 pub use handles::{Handle, IdVec, PassId, PhysicalId, ResourceId, StepId};
 pub use load::{LoadedPipeline, load, load_with, parse, parse_with};

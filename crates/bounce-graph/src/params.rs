@@ -1,5 +1,6 @@
 //! Parameter values: the defaults a file declares, overridden by `--set name=value` or a widget.
 
+use crate::file::DefaultValue;
 use crate::{OrderedMap, Parameter};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -164,6 +165,49 @@ pub(crate) fn default_value(p: &Parameter) -> ParamValue {
             ParamValue::Enum(default.clone(), index as u32)
         }
     }
+}
+
+/// `declared` with its default set to `value`, which must have the declared type and lie in its
+/// range (what a file's `defaults` does); otherwise why not.
+pub(crate) fn with_default(
+    declared: &Parameter,
+    name: &str,
+    value: &DefaultValue,
+) -> Result<Parameter, String> {
+    let typed = match (declared, value) {
+        (Parameter::Bool { .. }, DefaultValue::Bool(b)) => Some(ParamValue::Bool(*b)),
+        (Parameter::Int { .. }, DefaultValue::Int(i)) => Some(ParamValue::Int(*i)),
+        (Parameter::Float { .. }, DefaultValue::Float(x)) => Some(ParamValue::Float(*x)),
+        (Parameter::Float { .. }, DefaultValue::Int(i)) => Some(ParamValue::Float(*i as f64)),
+        (Parameter::Color { .. } | Parameter::Vec3 { .. }, DefaultValue::Vec3((x, y, z))) => {
+            Some(ParamValue::Vec3([*x, *y, *z]))
+        }
+        (Parameter::Enum { options, .. }, DefaultValue::Text(t)) => {
+            let index = options.iter().position(|o| o == t).unwrap_or(options.len());
+            Some(ParamValue::Enum(t.clone(), index as u32))
+        }
+        _ => None,
+    };
+    let Some(typed) = typed else {
+        return Err(format!(
+            "is declared {}, so its default cannot be {value:?}",
+            declared.kind_name()
+        ));
+    };
+    check_value(declared, name, &typed).map_err(|e| format!("cannot default to it: {e}"))?;
+    let mut changed = declared.clone();
+    match (&mut changed, typed) {
+        (Parameter::Bool { default, .. }, ParamValue::Bool(b)) => *default = b,
+        (Parameter::Int { default, .. }, ParamValue::Int(i)) => *default = i,
+        (Parameter::Float { default, .. }, ParamValue::Float(x)) => *default = x,
+        (
+            Parameter::Color { default, .. } | Parameter::Vec3 { default, .. },
+            ParamValue::Vec3([x, y, z]),
+        ) => *default = (x, y, z),
+        (Parameter::Enum { default, .. }, ParamValue::Enum(t, _)) => *default = t,
+        _ => {}
+    }
+    Ok(changed)
 }
 
 fn bad(name: &str, value: &str, expected: &str) -> SetError {

@@ -1,7 +1,7 @@
 //! A pass changed field by field: what `patch` and the `with` of a copy do.
 
 use crate::file::PassPatch;
-use crate::{DeclaredKind, Pass};
+use crate::{DeclaredKind, OrderedMap, Pass};
 
 /// Sets the fields `patch` gives; a field the kind of pass does not have is an error.
 pub(crate) fn apply_patch(pass: &mut Pass, patch: &PassPatch) -> Result<(), String> {
@@ -88,4 +88,61 @@ fn set<T: Clone>(field: &mut T, value: &Option<T>) {
     if let Some(v) = value {
         *field = v.clone();
     }
+}
+
+/// Puts the bindings of the sets `pass` uses (in the order it names them) before its own, and
+/// empties its `use`. Each problem comes with the set it concerns.
+pub(crate) fn expand_sets(
+    pass: &mut Pass,
+    sets: &OrderedMap<OrderedMap<String>>,
+) -> Vec<(String, String)> {
+    if pass.sets.is_empty() {
+        return Vec::new();
+    }
+    let mut problems = Vec::new();
+    let mut bind = OrderedMap::new();
+    let mut from_set: Vec<(String, String)> = Vec::new();
+    for name in std::mem::take(&mut pass.sets) {
+        let Some(set) = sets.get(&name) else {
+            let known: Vec<&str> = sets.keys().collect();
+            problems.push((
+                name.clone(),
+                format!(
+                    "uses binding set `{name}`, which is not declared (bind_sets: {})",
+                    if known.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        known.join(", ")
+                    }
+                ),
+            ));
+            continue;
+        };
+        for (variable, target) in set.iter() {
+            if let Some((_, first)) = from_set.iter().find(|(v, _)| v == variable) {
+                problems.push((
+                    name.clone(),
+                    format!("binds `{variable}` in two of its sets, `{first}` and `{name}`"),
+                ));
+                continue;
+            }
+            from_set.push((variable.to_owned(), name.clone()));
+            bind.insert(variable.to_owned(), target.clone());
+        }
+    }
+    for (variable, target) in pass.bind.iter() {
+        if let Some((_, set)) = from_set.iter().find(|(v, _)| v == variable) {
+            problems.push((
+                set.clone(),
+                format!(
+                    "binds `{variable}` both in `bind` and in binding set `{set}`: drop one \
+                     (`patch` changes a binding a set made)"
+                ),
+            ));
+            continue;
+        }
+        bind.insert(variable.to_owned(), target.clone());
+    }
+    pass.bind = bind;
+    problems
 }

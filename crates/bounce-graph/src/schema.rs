@@ -33,6 +33,9 @@ pub struct Pipeline {
     /// many; without it a still view renders once, as any change-driven frame does.
     #[serde(default)]
     pub still_frames: Option<String>,
+    /// Named sets of bindings (shader variable -> resource) a pass takes whole with `use`.
+    #[serde(default)]
+    pub bind_sets: OrderedMap<OrderedMap<String>>,
 }
 
 /// Passes and resources written once and instantiated for each light of the scene of one kind.
@@ -108,6 +111,9 @@ pub struct Pass {
     pub shader: String,
     pub writes: Vec<String>,
     pub reads: Vec<String>,
+    /// The binding sets (`bind_sets`) the pass uses (`use: ["gbuffer"]`); composition expands
+    /// them into `bind`, before the pass's own bindings, and leaves this empty.
+    pub sets: Vec<String>,
     pub bind: OrderedMap<String>,
     pub enabled_if: Option<Condition>,
     pub fallback: Option<Fallback>,
@@ -163,6 +169,8 @@ pub enum PassForm {
         depth: Option<String>,
         #[serde(default)]
         reads: Vec<String>,
+        #[serde(default, rename = "use")]
+        sets: Vec<String>,
         #[serde(default)]
         bind: OrderedMap<String>,
         #[serde(default)]
@@ -184,6 +192,8 @@ pub enum PassForm {
         writes: Vec<String>,
         #[serde(default)]
         reads: Vec<String>,
+        #[serde(default, rename = "use")]
+        sets: Vec<String>,
         #[serde(default)]
         bind: OrderedMap<String>,
         #[serde(default)]
@@ -204,6 +214,8 @@ pub enum PassForm {
         writes: Vec<String>,
         #[serde(default)]
         reads: Vec<String>,
+        #[serde(default, rename = "use")]
+        sets: Vec<String>,
         #[serde(default)]
         bind: OrderedMap<String>,
         #[serde(default)]
@@ -222,10 +234,10 @@ macro_rules! from_form {
     ($form:expr, $($variant:ident { $($own:ident),* } => $kind:expr),* $(,)?) => {
         match $form {
             $(PassForm::$variant {
-                name, shader, writes, reads, bind, enabled_if, fallback, side_effect,
+                name, shader, writes, reads, sets, bind, enabled_if, fallback, side_effect,
                 depends_on, $($own),*
             } => Pass {
-                name, shader, writes, reads, bind, enabled_if, fallback, side_effect,
+                name, shader, writes, reads, sets, bind, enabled_if, fallback, side_effect,
                 depends_on, kind: $kind,
             }),*
         }

@@ -73,3 +73,168 @@ fn a_misspelt_pass_field_is_an_error_at_its_line() {
     let line = line.rsplit_once(':').map_or(line.as_str(), |(l, _)| l);
     assert!(message.starts_with(&format!("{line}:")), "{message}");
 }
+
+const BASE: &str = r#"Pipeline(
+    parameters: {
+        "n": Int(default: 32, range: (1, 1024), label: "N"),
+        "x": Float(default: 1.0, range: (0.0, 20.0), label: "X"),
+        "on": Bool(default: false, label: "On"),
+        "mode": Enum(default: "a", options: ["a", "b"], label: "Mode"),
+    },
+    resources: {
+        "g.albedo": Texture(format: Rgba16Float, size: Output(1.0)),
+        "g.normal": Texture(format: Rgba16Float, size: Output(1.0)),
+        "lo.albedo": Texture(format: Rgba16Float, size: Output(0.5)),
+        "output": Texture(format: Rgba8Unorm, size: Output(1.0)),
+    },
+    bind_sets: {
+        "g": { "g_albedo": "g.albedo", "g_normal": "g.normal" },
+        "lo": { "g_albedo": "lo.albedo" },
+    },
+    passes: [
+        Compute(name: "shade", shader: "s.wgsl", dispatch: PerTexel("output"), writes: ["output"],
+            use: ["g"], bind: { "out": "output" }),
+    ],
+    views: { "final": (resource: "output") },
+)"#;
+
+fn with_child(child: &str) -> Result<LoadedPipeline, GraphErrors> {
+    compose(&[("base.ron", BASE), ("child.ron", child)], "child.ron")
+}
+
+fn default_of(loaded: &LoadedPipeline, name: &str) -> String {
+    match loaded.pipeline.parameters.get(name) {
+        Some(bounce_graph::Parameter::Int { default, .. }) => default.to_string(),
+        Some(bounce_graph::Parameter::Float { default, .. }) => default.to_string(),
+        Some(bounce_graph::Parameter::Bool { default, .. }) => default.to_string(),
+        Some(bounce_graph::Parameter::Enum { default, .. }) => default.clone(),
+        other => panic!("{name}: {other:?}"),
+    }
+}
+
+#[test]
+fn defaults_change_a_declared_parameter_without_restating_it() {
+    let child = r#"Pipeline(extends: "base.ron",
+        defaults: {"n": 64, "x": 2, "on": true, "mode": "b"})"#;
+    let loaded = with_child(child).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(default_of(&loaded, "n"), "64");
+    assert_eq!(default_of(&loaded, "x"), "2");
+    assert_eq!(default_of(&loaded, "on"), "true");
+    assert_eq!(default_of(&loaded, "mode"), "b");
+    // The declaration keeps everything else, and its place.
+    let names: Vec<&str> = loaded.pipeline.parameters.keys().collect();
+    assert_eq!(names, ["n", "x", "on", "mode"]);
+    assert!(matches!(loaded.pipeline.parameters.get("n"),
+        Some(bounce_graph::Parameter::Int { range: (1, 1024), label, .. }) if label == "N"));
+}
+
+#[test]
+fn a_default_of_the_wrong_type_or_out_of_range_is_an_error_at_its_key() {
+    for (defaults, says) in [
+        (r#"{"n": 2000}"#, "outside its range 1..=1024"),
+        (r#"{"n": 1.5}"#, "is declared int"),
+        (r#"{"on": 1}"#, "is declared bool"),
+        (r#"{"mode": "c"}"#, "choice of a/b"),
+        (r#"{"x": -1.0}"#, "outside its range"),
+    ] {
+        let child = format!("Pipeline(extends: \"base.ron\",\n    defaults: {defaults})");
+        let e = the_error(with_child(&child));
+        let key = defaults.split('"').nth(1).unwrap_or_default();
+        assert!(
+            matches!(&e, GraphError::BadParameter { name, .. } if name == key),
+            "{e}"
+        );
+        let message = e.to_string();
+        let location = at("child.ron", &child, &[&format!("\"{key}\"")]);
+        assert!(message.starts_with(&format!("{location}: ")), "{message}");
+        assert!(message.contains(says), "{says} not in: {message}");
+    }
+    let child = "Pipeline(extends: \"base.ron\", defaults: {\"m\": 1})";
+    let e = the_error(with_child(child));
+    assert!(
+        matches!(&e, GraphError::UnknownParameter { name, .. } if name == "m"),
+        "{e}"
+    );
+    assert!(e.to_string().starts_with("child.ron:1:"), "{e}");
+}
+
+#[test]
+fn a_binding_set_expands_to_its_bindings_before_the_pass_own() {
+    let loaded = compose(&[("base.ron", BASE)], "base.ron").unwrap_or_else(|e| panic!("{e}"));
+    let shade = &loaded.pipeline.passes[0];
+    let bind: Vec<(&str, &str)> = shade.bind.iter().map(|(k, v)| (k, v.as_str())).collect();
+    assert_eq!(
+        bind,
+        [
+            ("g_albedo", "g.albedo"),
+            ("g_normal", "g.normal"),
+            ("out", "output")
+        ]
+    );
+    assert!(shade.sets.is_empty());
+    // A later file uses the sets of the files before it, and patches what a set bound.
+    let child = r#"Pipeline(extends: "base.ron",
+        passes: [
+            Compute(name: "lo", shader: "s.wgsl", dispatch: PerTexel("lo.albedo"),
+                writes: ["lo.albedo"], use: ["g"], bind: { "out": "lo.albedo" }),
+        ],
+        patch: { "shade": (bind: { "g_albedo": "lo.albedo" }) })"#;
+    let loaded = with_child(child).unwrap_or_else(|e| panic!("{e}"));
+    let [shade, lo] = &loaded.pipeline.passes[..] else {
+        panic!("two passes")
+    };
+    assert_eq!(
+        shade.bind.get("g_albedo").map(String::as_str),
+        Some("lo.albedo")
+    );
+    assert_eq!(
+        lo.bind.get("g_normal").map(String::as_str),
+        Some("g.normal")
+    );
+}
+
+#[test]
+fn a_binding_set_misused_is_an_error_at_its_name() {
+    for (uses, says) in [
+        (
+            r#"use: ["gg"]"#,
+            "binding set `gg`, which is not declared (bind_sets: g, lo)",
+        ),
+        (
+            r#"use: ["g", "lo"]"#,
+            "binds `g_albedo` in two of its sets, `g` and `lo`",
+        ),
+        (
+            r#"use: ["lo"], bind: { "g_albedo": "g.albedo" }"#,
+            "binds `g_albedo` both in `bind`",
+        ),
+    ] {
+        let child = format!(
+            "Pipeline(extends: \"base.ron\", passes: [\n    Compute(name: \"p\", shader: \
+             \"s.wgsl\", dispatch: PerTexel(\"lo.albedo\"),\n        writes: [], {uses})])"
+        );
+        let e = the_error(with_child(&child));
+        assert!(
+            matches!(&e, GraphError::BadPass { pass, .. } if pass == "p"),
+            "{e}"
+        );
+        let message = e.to_string();
+        let set = uses
+            .split('"')
+            .nth(if says.contains("two") { 3 } else { 1 });
+        let location = at(
+            "child.ron",
+            &child,
+            &["use:", &format!("\"{}\"", set.unwrap_or(""))],
+        );
+        assert!(message.starts_with(&format!("{location}: ")), "{message}");
+        assert!(message.contains(says), "{says} not in: {message}");
+    }
+    let child = r#"Pipeline(extends: "base.ron", bind_sets: { "g": {} })"#;
+    let e = the_error(with_child(child));
+    assert!(
+        e.to_string()
+            .contains("binding set `g` is already declared"),
+        "{e}"
+    );
+}

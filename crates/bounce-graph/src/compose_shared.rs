@@ -34,29 +34,7 @@ impl Composer<'_> {
                 problems.push((template.map(str::to_owned), pass.name.clone(), set, problem));
             }
         };
-        for pass in file.passes.iter_mut().chain(&mut file.replace.passes) {
-            visit(None, pass);
-        }
-        for pass in file.insert.iter_mut().flat_map(|i| &mut i.passes) {
-            visit(None, pass);
-        }
-        for t in &mut file.replace.templates {
-            for pass in &mut t.passes {
-                visit(Some(&t.name), pass);
-            }
-        }
-        for t in &mut file.templates {
-            let passes = t.passes.iter_mut().chain(&mut t.replace.passes);
-            for pass in passes.chain(t.insert.iter_mut().flat_map(|i| &mut i.passes)) {
-                visit(Some(&t.name), pass);
-            }
-        }
-        for e in &mut file.edit_templates {
-            let passes = e.passes.iter_mut().chain(&mut e.replace.passes);
-            for pass in passes.chain(e.insert.iter_mut().flat_map(|i| &mut i.passes)) {
-                visit(e.templates.first().map(String::as_str), pass);
-            }
-        }
+        file.for_each_pass(&mut visit);
         for (template, pass, set, problem) in problems {
             let f = self.here();
             let from = template

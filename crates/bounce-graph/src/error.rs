@@ -93,6 +93,19 @@ pub enum GraphError {
         files: Vec<String>,
     },
 
+    #[error("{location}: cannot read `{}`, which this file includes: {reason}", file.display())]
+    BadInclude {
+        location: Location,
+        file: std::path::PathBuf,
+        reason: String,
+    },
+
+    #[error("{location}: `include` makes a cycle: {}", files.join(" -> "))]
+    IncludeCycle {
+        location: Location,
+        files: Vec<String>,
+    },
+
     /// A change by name that cannot apply: adding a name that exists, replacing, removing or
     /// patching one that does not.
     #[error("{location}: {what} {problem}")]
@@ -128,6 +141,8 @@ impl GraphError {
             | GraphError::UnknownView { location, .. }
             | GraphError::BadBase { location, .. }
             | GraphError::ExtendsCycle { location, .. }
+            | GraphError::BadInclude { location, .. }
+            | GraphError::IncludeCycle { location, .. }
             | GraphError::Compose { location, .. } => location,
         }
     }

@@ -20,6 +20,11 @@ pub struct PipelineFile {
     /// The pipeline this file changes, relative to this file.
     #[serde(default)]
     pub extends: Option<String>,
+    /// Files of shared declarations, relative to this file, applied in this order after the
+    /// base (`extends`) and before this file's own sections. An included file may include
+    /// others; it does not extend one.
+    #[serde(default)]
+    pub include: Vec<String>,
     #[serde(default)]
     pub description: Option<String>,
     #[serde(default)]
@@ -226,4 +231,59 @@ pub struct PassPatch {
     pub side_effect: Option<bool>,
     #[serde(default)]
     pub depends_on: Option<Vec<DeclaredDependency>>,
+}
+
+impl PipelineFile {
+    /// Calls `f` with every pass the file declares anywhere, and the template it is in.
+    pub(crate) fn for_each_pass(&mut self, f: &mut dyn FnMut(Option<&str>, &mut Pass)) {
+        for pass in self.passes.iter_mut().chain(&mut self.replace.passes) {
+            f(None, pass);
+        }
+        for pass in self.insert.iter_mut().flat_map(|i| &mut i.passes) {
+            f(None, pass);
+        }
+        for t in &mut self.replace.templates {
+            for pass in &mut t.passes {
+                f(Some(&t.name), pass);
+            }
+        }
+        for t in &mut self.templates {
+            let passes = t.passes.iter_mut().chain(&mut t.replace.passes);
+            for pass in passes.chain(t.insert.iter_mut().flat_map(|i| &mut i.passes)) {
+                f(Some(&t.name), pass);
+            }
+        }
+        for e in &mut self.edit_templates {
+            let passes = e.passes.iter_mut().chain(&mut e.replace.passes);
+            for pass in passes.chain(e.insert.iter_mut().flat_map(|i| &mut i.passes)) {
+                f(e.templates.first().map(String::as_str), pass);
+            }
+        }
+    }
+
+    /// Calls `f` with every patch of a pass the file gives (`patch`, and the `with` of copies).
+    pub(crate) fn for_each_patch(&mut self, f: &mut dyn FnMut(&mut PassPatch)) {
+        for p in self.patch.values_mut() {
+            f(p);
+        }
+        for i in self.insert.iter_mut().filter_map(|i| i.with.as_mut()) {
+            f(i);
+        }
+        for t in &mut self.templates {
+            for p in t.patch.values_mut() {
+                f(p);
+            }
+            for i in t.insert.iter_mut().filter_map(|i| i.with.as_mut()) {
+                f(i);
+            }
+        }
+        for e in &mut self.edit_templates {
+            for p in e.patch.values_mut() {
+                f(p);
+            }
+            for i in e.insert.iter_mut().filter_map(|i| i.with.as_mut()) {
+                f(i);
+            }
+        }
+    }
 }

@@ -4,7 +4,7 @@
 use crate::compose::{Composed, apply};
 use crate::paths;
 use crate::{GraphError, GraphErrors, LineCol, Pipeline, PipelineFile, Provenance, SourceFile};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A composed pipeline together with the text of every file it came from (for error locations).
 #[derive(Debug, Clone)]
@@ -87,12 +87,21 @@ pub fn parse_with(source: SourceFile, read: ReadFile<'_>) -> Result<LoadedPipeli
 
     let mut composed = Composed::empty();
     let mut errors = Vec::new();
-    for (source, file) in chain.into_iter().rev() {
+    let mut included = Vec::new();
+    for (source, mut file) in chain.into_iter().rev() {
         // The passes so far spell their shaders relative to the file they came from; this file
         // reaches that file's folder through the folder of its `extends` path.
         if let Some(dir) = file.extends.as_deref().and_then(|e| Path::new(e).parent()) {
             rebase_shaders(&mut composed.pipeline, dir);
         }
+        let includes = std::mem::take(&mut file.include);
+        let mut inc = Includes {
+            read,
+            stack: vec![source.path.clone()],
+            done: &mut included,
+            errors: &mut errors,
+        };
+        inc.apply(&mut composed, &source, &includes, Path::new(""))?;
         errors.extend(apply(&mut composed, source, file));
     }
     if !errors.is_empty() {
@@ -103,6 +112,69 @@ pub fn parse_with(source: SourceFile, read: ReadFile<'_>) -> Result<LoadedPipeli
         pipeline: composed.pipeline,
         provenance: composed.provenance,
     })
+}
+
+/// The files of one file's `include`, applied depth first.
+struct Includes<'a, 'r> {
+    read: ReadFile<'r>,
+    /// The files including the one being applied, outermost first (a repeat is a cycle).
+    stack: Vec<PathBuf>,
+    /// Every file included so far: a second `include` of one (two pieces that both need a
+    /// third) applies nothing, as the first already declared its names.
+    done: &'a mut Vec<PathBuf>,
+    errors: &'a mut Vec<GraphError>,
+}
+
+impl Includes<'_, '_> {
+    /// Applies the files `names` (spelled in `including`, whose folder is `dir` seen from the
+    /// file whose `include` started this) to `composed`.
+    fn apply(
+        &mut self,
+        composed: &mut Composed,
+        including: &SourceFile,
+        names: &[String],
+        dir: &Path,
+    ) -> Result<(), GraphError> {
+        for name in names {
+            let location = including.locate_after_field("include", name);
+            let path = paths::clean(&including.dir().join(name));
+            let id = paths::identity(&path);
+            if let Some(first) = self.stack.iter().position(|p| paths::identity(p) == id) {
+                let mut files: Vec<String> = self.stack[first..]
+                    .iter()
+                    .map(|f| f.display().to_string())
+                    .collect();
+                files.push(path.display().to_string());
+                return Err(GraphError::IncludeCycle { location, files });
+            }
+            if self.done.iter().any(|p| paths::identity(p) == id) {
+                continue;
+            }
+            let text = (self.read)(&path).map_err(|e| GraphError::BadInclude {
+                location: location.clone(),
+                file: path.clone(),
+                reason: e.to_string(),
+            })?;
+            let source = SourceFile::new(path.clone(), text);
+            let mut file = parse_file(&source)?;
+            if let Some(base) = &file.extends {
+                return Err(GraphError::Compose {
+                    location: source.locate_after_field("extends", base),
+                    what: format!("`{}`, an included file,", path.display()),
+                    problem: "cannot `extends` another: include that file instead".to_owned(),
+                });
+            }
+            let dir = dir.join(Path::new(name).parent().unwrap_or(Path::new("")));
+            self.done.push(path.clone());
+            self.stack.push(path);
+            let nested = std::mem::take(&mut file.include);
+            self.apply(composed, &source, &nested, &dir)?;
+            self.stack.pop();
+            rebase_file(&mut file, &dir);
+            self.errors.extend(apply(composed, source, file));
+        }
+        Ok(())
+    }
 }
 
 /// One file, without following its `extends`.
@@ -124,9 +196,6 @@ fn parse_file(source: &SourceFile) -> Result<PipelineFile, GraphError> {
 /// Prefixes every relative shader path with `dir` (the base's folder seen from the including
 /// file), in the pipeline's passes and its templates'.
 fn rebase_shaders(pipeline: &mut Pipeline, dir: &Path) {
-    if dir.as_os_str().is_empty() {
-        return;
-    }
     let passes = pipeline.passes.iter_mut().chain(
         pipeline
             .templates
@@ -134,12 +203,26 @@ fn rebase_shaders(pipeline: &mut Pipeline, dir: &Path) {
             .flat_map(|t| t.passes.iter_mut()),
     );
     for pass in passes {
-        let shader = &mut pass.shader;
-        if Path::new(shader.as_str()).is_relative() {
-            *shader = paths::clean(&dir.join(shader.as_str()))
-                .display()
-                .to_string();
+        rebase(&mut pass.shader, dir);
+    }
+}
+
+/// [`rebase_shaders`] for the passes and patches of a file not yet applied (an included file's
+/// shaders are spelled relative to it).
+fn rebase_file(file: &mut PipelineFile, dir: &Path) {
+    file.for_each_pass(&mut |_, pass| rebase(&mut pass.shader, dir));
+    file.for_each_patch(&mut |patch| {
+        if let Some(shader) = &mut patch.shader {
+            rebase(shader, dir);
         }
+    });
+}
+
+fn rebase(shader: &mut String, dir: &Path) {
+    if !dir.as_os_str().is_empty() && Path::new(shader.as_str()).is_relative() {
+        *shader = paths::clean(&dir.join(shader.as_str()))
+            .display()
+            .to_string();
     }
 }
 

@@ -238,3 +238,148 @@ fn a_binding_set_misused_is_an_error_at_its_name() {
         "{e}"
     );
 }
+
+const PIECE: &str = r#"// A piece: what two pipelines share.
+Pipeline(
+    parameters: { "n": Int(default: 32, range: (1, 1024), label: "N") },
+    resources: {
+        "g.albedo": Texture(format: Rgba16Float, size: Output(1.0)),
+        "output": Texture(format: Rgba8Unorm, size: Output(1.0)),
+    },
+    bind_sets: { "g": { "g_albedo": "g.albedo" } },
+    passes: [
+        Compute(name: "fill", shader: "../shaders/fill.wgsl", dispatch: PerTexel("g.albedo"),
+            writes: ["g.albedo"], bind: { "out": "g.albedo" }),
+    ],
+)"#;
+
+const TOP: &str = r#"Pipeline(
+    include: ["parts/piece.ron"],
+    defaults: { "n": 8 },
+    passes: [
+        Compute(name: "shade", shader: "shaders/shade.wgsl", dispatch: PerTexel("output"),
+            writes: ["output"], use: ["g"], bind: { "out": "output" }),
+    ],
+    views: { "final": (resource: "output") },
+)"#;
+
+#[test]
+fn an_included_file_declares_what_the_including_file_uses() {
+    let loaded = compose(
+        &[("p/top.ron", TOP), ("p/parts/piece.ron", PIECE)],
+        "p/top.ron",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let p = &loaded.pipeline;
+    let names: Vec<&str> = p.passes.iter().map(|q| q.name.as_str()).collect();
+    assert_eq!(names, ["fill", "shade"]);
+    // The piece's shader, spelled from parts/, is seen from the including file's folder.
+    assert_eq!(p.passes[0].shader, "shaders/fill.wgsl");
+    assert_eq!(
+        p.passes[1].bind.get("g_albedo").map(String::as_str),
+        Some("g.albedo")
+    );
+    assert_eq!(default_of(&loaded, "n"), "8");
+    let files: Vec<String> = loaded
+        .files()
+        .iter()
+        .map(|f| f.display().to_string())
+        .collect();
+    assert_eq!(files, ["p/parts/piece.ron", "p/top.ron"]);
+}
+
+#[test]
+fn an_error_in_an_included_file_is_reported_at_its_line() {
+    // A syntax error.
+    let broken = PIECE.replace("writes: [\"g.albedo\"]", "writes: [\"g.albedo\"");
+    let e = the_error(compose(
+        &[("top.ron", TOP), ("parts/piece.ron", &broken)],
+        "top.ron",
+    ));
+    assert!(matches!(e, GraphError::Parse { .. }), "{e}");
+    assert!(e.to_string().starts_with("parts/piece.ron:11:"), "{e}");
+    // A name declared again by the including file points at both files.
+    let twice = TOP.replace(
+        "defaults:",
+        "parameters: { \"n\": Int(default: 1, range: (1, 2), label: \"N\") },\n    defaults:",
+    );
+    let e = the_error(compose(
+        &[("top.ron", &twice), ("parts/piece.ron", PIECE)],
+        "top.ron",
+    ));
+    let message = e.to_string();
+    let here = at("top.ron", &twice, &["parameters:", "\"n\""]);
+    let there = at("parts/piece.ron", PIECE, &["\"n\""]);
+    assert!(
+        message.starts_with(&format!("{here}: parameter `n`")),
+        "{message}"
+    );
+    assert!(
+        message.contains(&format!("already declared (at {there})")),
+        "{message}"
+    );
+    // A pass of the piece that binds an unknown resource is resolved at the piece's line.
+    let unknown = PIECE.replace(
+        "\"out\": \"g.albedo\"",
+        "\"out\": \"g.albedo\", \"x\": \"nope\"",
+    );
+    let loaded = compose(
+        &[("top.ron", TOP), ("parts/piece.ron", &unknown)],
+        "top.ron",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let errors = bounce_graph::resolve(&loaded, &[])
+        .expect_err("unknown resource")
+        .0;
+    let location = at("parts/piece.ron", &unknown, &["\"nope\""]);
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.to_string().starts_with(&format!("{location}: "))),
+        "{errors:#?}"
+    );
+}
+
+#[test]
+fn a_missing_included_file_and_an_include_cycle_are_errors() {
+    let e = the_error(compose(&[("top.ron", TOP)], "top.ron"));
+    assert!(matches!(&e, GraphError::BadInclude { .. }), "{e}");
+    let location = at("top.ron", TOP, &["\"parts/piece.ron\""]);
+    assert!(
+        e.to_string()
+            .starts_with(&format!("{location}: cannot read `parts/piece.ron`")),
+        "{e}"
+    );
+
+    let looped = PIECE.replace("Pipeline(\n", "Pipeline(\n    include: [\"../top.ron\"],\n");
+    let e = the_error(compose(
+        &[("top.ron", TOP), ("parts/piece.ron", &looped)],
+        "top.ron",
+    ));
+    assert!(matches!(&e, GraphError::IncludeCycle { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .ends_with("`include` makes a cycle: top.ron -> parts/piece.ron -> top.ron"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_file_two_pieces_include_is_applied_once() {
+    let shared = "Pipeline(resources: { \"camera\": Builtin(Camera) })";
+    let one = "Pipeline(include: [\"shared.ron\"], resources: { \"a\": Sampler(Linear) })";
+    let two = "Pipeline(include: [\"shared.ron\"], resources: { \"b\": Sampler(Linear) })";
+    let top = "Pipeline(include: [\"one.ron\", \"two.ron\"], passes: [], views: {})";
+    let loaded = compose(
+        &[
+            ("shared.ron", shared),
+            ("one.ron", one),
+            ("two.ron", two),
+            ("top.ron", top),
+        ],
+        "top.ron",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let names: Vec<&str> = loaded.pipeline.resources.keys().collect();
+    assert_eq!(names, ["camera", "a", "b"]);
+}

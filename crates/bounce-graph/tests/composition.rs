@@ -543,17 +543,27 @@ fn an_explicit_light_kind_outside_for_each_is_an_error_at_its_line() {
 }
 
 #[test]
-fn the_shipped_pipelines_extend_rsm() {
+fn the_shipped_pipelines_share_parts_and_the_small_variants_extend_rsm() {
+    let parts = [
+        "pipelines/parts/gbuffer.ron",
+        "pipelines/parts/lights.ron",
+        "pipelines/parts/display.ron",
+    ];
+    // Neither the default nor the seed pipeline is a diff of the other: both include the parts.
+    for rel in ["pipelines/rsm.ron", "pipelines/converge.ron"] {
+        let loaded = common::loaded(rel);
+        let mut files: Vec<&Path> = parts.iter().map(Path::new).collect();
+        files.push(Path::new(rel));
+        assert_eq!(loaded.files(), files, "{rel}");
+    }
     for rel in [
         "pipelines/rsm_interpolated.ron",
         "pipelines/direct_only.ron",
     ] {
         let loaded = common::loaded(rel);
-        assert_eq!(
-            loaded.files(),
-            [Path::new("pipelines/rsm.ron"), Path::new(rel)],
-            "{rel}"
-        );
+        let mut files: Vec<&Path> = parts.iter().map(Path::new).collect();
+        files.extend([Path::new("pipelines/rsm.ron"), Path::new(rel)]);
+        assert_eq!(loaded.files(), files, "{rel}");
     }
     let g = common::graph("pipelines/rsm_interpolated.ron");
     let from = g.pass_provenance(

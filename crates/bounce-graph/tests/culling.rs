@@ -185,13 +185,13 @@ fn a_view_of_a_disabled_pass_without_fallback_is_an_error() {
     o.view = Some("rsm-flux".to_owned());
     let e = compile(&g, &o).expect_err("rsm is off, so there is no flux to show");
     assert!(matches!(&e, GraphError::BadPass { pass, .. } if pass == "rsm.sun"));
-    let text = text(RSM);
-    // The location is the template's declaration of the pass.
+    // The location is the template's declaration of the pass, in the file rsm.ron includes.
+    let lights = "pipelines/parts/lights.ron";
     assert_eq!(
         e.to_string(),
         format!(
             "{}: pass `rsm.sun`: is disabled ((`rsm.enabled` and the light's `indirect`) is false) and has no fallback for `rsm.sun.flux`, which pass `display` needs",
-            pass_at(RSM, &text, "rsm.{light}")
+            pass_at(lights, &text(lights), "rsm.{light}")
         )
     );
 }

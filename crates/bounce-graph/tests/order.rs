@@ -65,8 +65,9 @@ fn independent_passes_keep_the_file_order() {
             "display"
         ]
     );
-    // Declaring rsm before shadow in the template swaps them, and nothing else.
-    let rel = "pipelines/rsm.ron";
+    // Declaring rsm before shadow in the template (in the file rsm.ron includes) swaps them, and
+    // nothing else.
+    let rel = "pipelines/parts/lights.ron";
     let text = text(rel);
     let start = text
         .find("                Raster(name: \"rsm.{light}\"")
@@ -86,7 +87,13 @@ fn independent_passes_keep_the_file_order() {
         &text[shadow..start],
         &text[end..]
     );
-    let g = graph_from_text(rel, &moved);
+    let read = |path: &std::path::Path| match path == std::path::Path::new(rel) {
+        true => Ok(moved.clone()),
+        false => std::fs::read_to_string(common::root().join(path)),
+    };
+    let loaded = bounce_graph::parse_with(common::source("pipelines/rsm.ron"), &read)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let g = bounce_graph::resolve(&loaded, &common::sun()).unwrap_or_else(|e| panic!("{e}"));
     let p = plan(&g, None, &[]);
     assert_eq!(
         p.pass_names(&g),

@@ -299,18 +299,22 @@ fn a_pass_declared_twice_is_located_at_the_second() {
 
 #[test]
 fn errors_about_a_pass_named_like_a_resource_point_at_the_pass() {
-    // In rsm.ron `direct` is a resource (declared first) and a view, and `direct.{light}` a
-    // template's pass. A fallback without `enabled_if` on the pass must point at the pass in its
-    // template, not at the resource.
-    let rel = "pipelines/rsm.ron";
+    // In parts/lights.ron (which rsm.ron includes) `direct` is a resource (declared first), and
+    // `direct.{light}` a template's pass. A fallback without `enabled_if` on the pass must point
+    // at the pass in its template, not at the resource.
+    let rel = "pipelines/parts/lights.ron";
     let text = text(rel).replacen(
         "dispatch: PerTexel(\"direct\"), writes: [\"direct\"],",
         "dispatch: PerTexel(\"direct\"), writes: [\"direct\"], fallback: Clear(\"direct\"),",
         1,
     );
     assert_ne!(text, common::text(rel), "the edit applies");
+    let read = |path: &std::path::Path| match path == std::path::Path::new(rel) {
+        true => Ok(text.clone()),
+        false => std::fs::read_to_string(common::root().join(path)),
+    };
     let loaded =
-        bounce_graph::parse(bounce_graph::SourceFile::new(rel, text.as_str())).expect("parses");
+        bounce_graph::parse_with(common::source("pipelines/rsm.ron"), &read).expect("parses");
     let errors = bounce_graph::resolve(&loaded, &common::sun())
         .expect_err("fallback without condition")
         .0;

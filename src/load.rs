@@ -130,7 +130,8 @@ pub fn parse_lights(args: &[String]) -> Result<Vec<SceneLight>> {
             let n = lights.iter().filter(|l| l.kind == kind).count();
             format!("{}{n}", kind.as_str())
         });
-        lights.push(SceneLight::new(&name, kind, indirect));
+        let parts: &[&str] = if indirect { &["indirect"] } else { &[] };
+        lights.push(SceneLight::new(&name, kind, parts));
     }
     Ok(lights)
 }

@@ -56,7 +56,11 @@ impl PlanArgs {
                 scene_lights(&scene)
             }
             None if self.lights.is_empty() => {
-                vec![SceneLight::new("sun", LightKind::Directional, true)]
+                vec![SceneLight::new(
+                    "sun",
+                    LightKind::Directional,
+                    &["indirect"],
+                )]
             }
             None => parse_lights(&self.lights)?,
         };

@@ -165,7 +165,11 @@ mod tests {
 
     fn seed_plan() -> (Graph, Plan) {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../pipelines/rsm.ron");
-        let lights = [SceneLight::new("sun", LightKind::Directional, true)];
+        let lights = [SceneLight::new(
+            "sun",
+            LightKind::Directional,
+            &["indirect"],
+        )];
         let graph = bounce_graph::load_graph(&path, &lights).expect("rsm.ron resolves");
         let plan = bounce_graph::compile(&graph, &CompileOptions::new(&graph, (64, 32)))
             .expect("rsm.ron compiles");

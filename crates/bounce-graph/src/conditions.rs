@@ -19,10 +19,26 @@ pub fn evaluate(
         Condition::Param(p) => params.bool(p).unwrap_or(false),
         Condition::Is(p, v) => params.enum_value(p) == Some(v.as_str()),
         Condition::Feature(f) => features.contains(f),
-        Condition::LightIndirect => light.is_some_and(|l| l.indirect),
+        Condition::LightHas(part) => light.is_some_and(|l| l.has(part)),
         Condition::Not(inner) => !eval(inner),
         Condition::All(list) => list.iter().all(eval),
         Condition::Any(list) => list.iter().any(eval),
+    }
+}
+
+/// The light parts (`LightHas`) `c` tests, added to `out`.
+pub fn light_parts(c: &Condition, out: &mut BTreeSet<String>) {
+    match c {
+        Condition::LightHas(part) => {
+            out.insert(part.clone());
+        }
+        Condition::Not(inner) => light_parts(inner, out),
+        Condition::All(list) | Condition::Any(list) => {
+            for c in list {
+                light_parts(c, out);
+            }
+        }
+        Condition::Param(_) | Condition::Is(..) | Condition::Feature(_) => {}
     }
 }
 
@@ -59,7 +75,7 @@ impl fmt::Display for Condition {
             Condition::Param(p) => write!(f, "`{p}`"),
             Condition::Is(p, v) => write!(f, "`{p}` is `{v}`"),
             Condition::Feature(x) => write!(f, "the scene has a {}", x.replace('_', " ")),
-            Condition::LightIndirect => write!(f, "the light's `indirect`"),
+            Condition::LightHas(part) => write!(f, "the light's `{part}`"),
             Condition::Not(inner) => write!(f, "not {inner}"),
             Condition::All(list) => join(f, list, "and"),
             Condition::Any(list) => join(f, list, "or"),

@@ -7,6 +7,7 @@ pub use crate::handles::{PassId, ResourceId};
 use crate::{
     Builtin, Condition, Filter, Format, LightKind, LoadedPipeline, Pass, RasterView, Size, View,
 };
+use std::collections::BTreeSet;
 
 #[derive(Debug, Clone)]
 pub struct Graph {
@@ -32,25 +33,32 @@ pub struct SceneLight {
     /// Unique in the scene; part of the instanced passes' and textures' names.
     pub name: String,
     pub kind: LightKind,
-    /// Takes part in the indirect bounce (an RSM and a gather), not only direct light.
-    pub indirect: bool,
+    /// The parts of its light the scene gives it, by name, which a template's passes test with
+    /// `LightHas("name")`: the pipeline names them, the scene decides (a scene light written
+    /// with `indirect: false` lacks `"indirect"`).
+    pub parts: BTreeSet<String>,
 }
 
 impl SceneLight {
-    pub fn new(name: &str, kind: LightKind, indirect: bool) -> Self {
+    pub fn new(name: &str, kind: LightKind, parts: &[&str]) -> Self {
         SceneLight {
             name: name.to_owned(),
             kind,
-            indirect,
+            parts: parts.iter().map(|&p| p.to_owned()).collect(),
         }
     }
 
+    pub fn has(&self, part: &str) -> bool {
+        self.parts.contains(part)
+    }
+
     /// One light of each kind (`directional0`, `spot0`, `point0`), so that validating a pipeline
-    /// without a scene (`bounce check`) instantiates, and so checks, every template.
+    /// without a scene (`bounce check`) instantiates, and so checks, every template. They have
+    /// no parts: validation checks every pass whatever its condition.
     pub fn probe() -> Vec<SceneLight> {
         LightKind::ALL
             .iter()
-            .map(|&kind| SceneLight::new(&format!("{}0", kind.as_str()), kind, true))
+            .map(|&kind| SceneLight::new(&format!("{}0", kind.as_str()), kind, &[]))
             .collect()
     }
 }
@@ -241,6 +249,21 @@ impl ResolvedFallback {
 }
 
 impl Graph {
+    /// How the plan dump names a light: its kind, and each part the passes' conditions test
+    /// that it lacks (`bulb (point, no indirect)`).
+    pub fn describe_light(&self, light: &SceneLight) -> String {
+        let mut tested = BTreeSet::new();
+        for c in self.passes.iter().filter_map(|p| p.condition.as_ref()) {
+            crate::conditions::light_parts(c, &mut tested);
+        }
+        let lacks: String = tested
+            .iter()
+            .filter(|p| !light.has(p))
+            .map(|p| format!(", no {p}"))
+            .collect();
+        format!("{} ({}{lacks})", light.name, light.kind.as_str())
+    }
+
     pub fn resource_id(&self, name: &str) -> Option<ResourceId> {
         self.resources.position(|r| r.name == name)
     }

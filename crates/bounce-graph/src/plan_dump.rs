@@ -21,10 +21,7 @@ impl Plan {
             let lights: Vec<String> = graph
                 .lights
                 .iter()
-                .map(|l| {
-                    let indirect = if l.indirect { "" } else { ", no indirect" };
-                    format!("{} ({}{indirect})", l.name, l.kind.as_str())
-                })
+                .map(|l| graph.describe_light(l))
                 .collect();
             let lights = if lights.is_empty() {
                 "(none)".to_owned()

@@ -99,7 +99,7 @@ impl Resolver<'_> {
                     });
                 }
             }
-            Condition::LightIndirect => {}
+            Condition::LightHas(_) => {}
             Condition::Not(inner) => self.condition_errors(inner, owner, out),
             Condition::All(list) | Condition::Any(list) => {
                 for c in list {

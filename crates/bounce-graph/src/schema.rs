@@ -382,9 +382,9 @@ pub enum Condition {
     Not(Box<Condition>),
     All(Vec<Condition>),
     Any(Vec<Condition>),
-    /// In a template: the instance's light takes part in the indirect bounce (`indirect: true`
-    /// in the scene file). False outside templates.
-    LightIndirect,
+    /// In a template: the instance's light has this part (see [`crate::SceneLight::parts`]; a
+    /// scene light with `indirect: false` lacks `"indirect"`). False outside templates.
+    LightHas(String),
 }
 
 /// A named output: which texture, and how the display pass should map it to the screen.

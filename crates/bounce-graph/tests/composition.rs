@@ -40,9 +40,9 @@ fn pass_names(passes: &[Pass]) -> Vec<&str> {
 
 fn lights() -> Vec<SceneLight> {
     vec![
-        SceneLight::new("sun", LightKind::Directional, true),
-        SceneLight::new("lamp", LightKind::Spot, true),
-        SceneLight::new("bulb", LightKind::Point, true),
+        SceneLight::new("sun", LightKind::Directional, &["indirect"]),
+        SceneLight::new("lamp", LightKind::Spot, &["indirect"]),
+        SceneLight::new("bulb", LightKind::Point, &["indirect"]),
     ]
 }
 
@@ -469,7 +469,11 @@ fn a_template_for_several_kinds_renders_each_light_from_its_kind() {
     assert_eq!(view("shadow.lamp"), RasterView::Light(LightKind::Spot));
     assert!(g.pass_id("shadow.bulb").is_none());
     // A kind of the template with no light in the scene is named in the dump.
-    let only_sun = vec![SceneLight::new("sun", LightKind::Directional, true)];
+    let only_sun = vec![SceneLight::new(
+        "sun",
+        LightKind::Directional,
+        &["indirect"],
+    )];
     let g = resolve(&common::loaded(BASE), &only_sun).unwrap_or_else(|e| panic!("{e}"));
     let dump = plan(&g, None, &[]).dump(&g);
     assert!(

@@ -144,10 +144,10 @@ fn dot_of_the_albedo_view() {
 #[test]
 fn snapshots_per_scene_lights() {
     let rel = "pipelines/rsm.ron";
-    let sun = SceneLight::new("sun", LightKind::Directional, true);
-    let lamp = SceneLight::new("lamp", LightKind::Spot, true);
-    let bulb = SceneLight::new("bulb", LightKind::Point, true);
-    let dim_bulb = SceneLight::new("bulb", LightKind::Point, false);
+    let sun = SceneLight::new("sun", LightKind::Directional, &["indirect"]);
+    let lamp = SceneLight::new("lamp", LightKind::Spot, &["indirect"]);
+    let bulb = SceneLight::new("bulb", LightKind::Point, &["indirect"]);
+    let dim_bulb = SceneLight::new("bulb", LightKind::Point, &[]);
     let scenes: [(&str, Vec<SceneLight>); 5] = [
         ("rsm_no_light", vec![]),
         ("rsm_directional", vec![sun.clone()]),

@@ -37,14 +37,14 @@ const PIPELINE: &str = r#"Pipeline(
                 Raster(name: "shadow.{light}", view: Light(Spot), shader: "s.wgsl", writes: [],
                        depth: "shadow.{light}", bind: { "light": "light.{light}" }),
                 Raster(name: "rsm.{light}", view: Light(Spot), shader: "r.wgsl",
-                       writes: ["rsm.{light}"], enabled_if: LightIndirect,
+                       writes: ["rsm.{light}"], enabled_if: LightHas("indirect"),
                        bind: { "light": "light.{light}" }),
                 Compute(name: "shade.{light}", shader: "c.wgsl", dispatch: PerTexel("lit"),
                         writes: ["lit"],
                         bind: { "previous": "lit@previous", "out": "lit", "g": "gbuffer",
                                 "shadow": "shadow.{light}", "light": "light.{light}" }),
                 Compute(name: "bounce.{light}", shader: "b.wgsl", dispatch: PerTexel("lit"),
-                        writes: ["lit"], enabled_if: LightIndirect,
+                        writes: ["lit"], enabled_if: LightHas("indirect"),
                         bind: { "previous": "lit@previous", "out": "lit", "g": "gbuffer",
                                 "rsm": "rsm.{light}", "light": "light.{light}" }),
             ]),
@@ -65,11 +65,12 @@ const PIPELINE: &str = r#"Pipeline(
 )"#;
 
 fn spot(name: &str) -> SceneLight {
-    SceneLight::new(name, LightKind::Spot, true)
+    SceneLight::new(name, LightKind::Spot, &["indirect"])
 }
 
 fn point(name: &str, indirect: bool) -> SceneLight {
-    SceneLight::new(name, LightKind::Point, indirect)
+    let parts: &[&str] = if indirect { &["indirect"] } else { &[] };
+    SceneLight::new(name, LightKind::Point, parts)
 }
 
 /// The name of what each step runs, clears shown as `clear NAME`.
@@ -178,7 +179,7 @@ fn the_accumulation_chains_through_every_instance_in_order() {
 
 #[test]
 fn a_light_without_indirect_gets_shadows_but_no_flux_or_gather() {
-    let lights = [spot("lamp"), SceneLight::new("dim", LightKind::Spot, false)];
+    let lights = [spot("lamp"), SceneLight::new("dim", LightKind::Spot, &[])];
     let (g, names) = steps(&lights);
     assert!(names.contains(&"shadow.dim".to_owned()), "{names:?}");
     assert!(names.contains(&"shade.dim".to_owned()), "{names:?}");

@@ -141,7 +141,10 @@ pub fn scene_lights(scene: &Scene) -> Vec<SceneLight> {
     scene
         .light_instances()
         .into_iter()
-        .map(|l| SceneLight::new(&l.name, l.kind, l.indirect))
+        .map(|l| {
+            let parts: &[&str] = if l.indirect { &["indirect"] } else { &[] };
+            SceneLight::new(&l.name, l.kind, parts)
+        })
         .collect()
 }
 

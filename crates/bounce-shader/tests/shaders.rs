@@ -283,7 +283,8 @@ fn a_binding_error_of_a_pass_named_like_a_resource_points_into_that_pass() {
         1,
     );
     let loaded = parse(SourceFile::new(&path, text.clone())).expect("parses");
-    let sun = bounce_graph::SceneLight::new("sun", bounce_graph::LightKind::Directional, true);
+    let sun =
+        bounce_graph::SceneLight::new("sun", bounce_graph::LightKind::Directional, &["indirect"]);
     let g = resolve(&loaded, &[sun]).expect("resolves");
     let errors = load_pipeline_shaders(&g, baseline_capabilities()).expect_err("no such variable");
     // The pass and its copy that draws the reservoir (`indirect_reservoir.sun`, rsm.occlusion)

@@ -38,7 +38,11 @@ pub fn loaded(rel: &str) -> LoadedPipeline {
 
 /// The default scene's lights: one directional light, `sun` (assets/scenes/cornell_box.ron).
 pub fn sun() -> Vec<SceneLight> {
-    vec![SceneLight::new("sun", LightKind::Directional, true)]
+    vec![SceneLight::new(
+        "sun",
+        LightKind::Directional,
+        &["indirect"],
+    )]
 }
 
 /// Parses and resolves in-memory text named `rel`, for the default scene's lights.

@@ -340,7 +340,7 @@ const BAD_PLANS: &[(&[&str], &str)] = &[
     ),
     (
         &["--set", "rsm.enabled=false", "--view", "rsm-flux"],
-        "error: pipelines/rsm.ron:",
+        "error: pipelines/parts/lights.ron:",
     ),
 ];
 

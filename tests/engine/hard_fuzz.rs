@@ -232,8 +232,12 @@ fn check_pipeline(bytes: &[u8]) -> Result<(), TestCaseError> {
             prop_assert!(!errors.0.is_empty(), "an empty error list");
             for e in &errors.0 {
                 let message = e.to_string();
+                // In the fuzzed file or one it includes (parts/*.ron).
+                let files = loaded.files();
                 prop_assert!(
-                    message.starts_with(&name),
+                    files
+                        .iter()
+                        .any(|f| message.starts_with(&f.display().to_string())),
                     "resolve error without the file: {}",
                     message
                 );

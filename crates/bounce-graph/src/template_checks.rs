@@ -65,35 +65,49 @@ pub(crate) fn check_template(
                 ),
             });
         }
-        if let DeclaredKind::Raster {
-            view: DeclaredView::Explicit(RasterView::Light(kind)),
-            ..
-        } = &pass.kind
-            && template.for_each != [*kind]
-        {
-            let problem = if template.for_each.contains(kind) {
-                format!(
-                    "renders from `Light({kind:?})`, but template `{}` serves {}: write `view: \
-                     Light` to render each light from its own kind",
-                    template.name,
-                    kinds(&template.for_each)
-                )
-            } else {
-                format!(
-                    "renders from `Light({kind:?})`, but template `{}` is instantiated for {} \
-                     (`for_each`); write `view: Light` to take the instance's kind",
-                    template.name,
-                    kinds(&template.for_each)
-                )
-            };
-            errors.push(GraphError::BadPass {
-                location: view_location(loaded, t, name),
-                pass: name.clone(),
-                problem,
-            });
+        if let Some(e) = view_error(loaded, template, pass) {
+            errors.push(e);
         }
     }
     errors
+}
+
+/// A raster pass's explicit light kind must be the one kind its template serves.
+fn view_error(
+    loaded: &LoadedPipeline,
+    template: &crate::Template,
+    pass: &Pass,
+) -> Option<GraphError> {
+    let DeclaredKind::Raster {
+        view: DeclaredView::Explicit(RasterView::Light(kind)),
+        ..
+    } = &pass.kind
+    else {
+        return None;
+    };
+    if template.for_each == [*kind] {
+        return None;
+    }
+    let problem = if template.for_each.contains(kind) {
+        format!(
+            "renders from `Light({kind:?})`, but template `{}` serves {}: write `view: \
+             Light` to render each light from its own kind",
+            template.name,
+            kinds(&template.for_each)
+        )
+    } else {
+        format!(
+            "renders from `Light({kind:?})`, but template `{}` is instantiated for {} \
+             (`for_each`); write `view: Light` to take the instance's kind",
+            template.name,
+            kinds(&template.for_each)
+        )
+    };
+    Some(GraphError::BadPass {
+        location: view_location(loaded, Some(template.name.as_str()), &pass.name),
+        pass: pass.name.clone(),
+        problem,
+    })
 }
 
 fn kinds(list: &[LightKind]) -> String {

@@ -287,18 +287,15 @@ fn a_binding_error_of_a_pass_named_like_a_resource_points_into_that_pass() {
         bounce_graph::SceneLight::new("sun", bounce_graph::LightKind::Directional, &["indirect"]);
     let g = resolve(&loaded, &[sun]).expect("resolves");
     let errors = load_pipeline_shaders(&g, baseline_capabilities()).expect_err("no such variable");
-    // The pass and its copy that draws the reservoir (`indirect_reservoir.sun`, rsm.occlusion)
-    // inherit the binding: both errors point at the line that spells it.
-    assert_eq!(errors.len(), 2, "{errors:#?}");
+    // The gather that draws the reservoir (`indirect_reservoir.sun`, rsm.occlusion) is a pass of
+    // its own, without the binding.
+    assert_eq!(errors.len(), 1, "{errors:#?}");
     let (line, col, source) = position(
         &text,
         "\"out_indirect\": \"indirect\", \"shadow_map\"",
         "\"shadow_map\"",
     );
-    for (e, pass) in errors
-        .iter()
-        .zip(["indirect.sun", "indirect_reservoir.sun"])
-    {
+    for (e, pass) in errors.iter().zip(["indirect.sun"]) {
         let message = e.to_string();
         assert_located(&message, &path, (line, col, source.clone()));
         assert!(

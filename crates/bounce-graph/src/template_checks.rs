@@ -3,7 +3,8 @@
 
 use crate::provenance::Section;
 use crate::{
-    DeclaredView, GraphError, LIGHT_PLACEHOLDER, LightKind, LoadedPipeline, Pass, RasterView,
+    DeclaredKind, DeclaredView, GraphError, LIGHT_PLACEHOLDER, LightKind, LoadedPipeline, Pass,
+    RasterView,
 };
 
 /// Every name a template declares must carry the light, or two instances would collide; a
@@ -52,7 +53,7 @@ pub(crate) fn check_template(
         }
     }
     for pass in &template.passes {
-        let name = pass.common().name;
+        let name = &pass.name;
         if !name.contains(LIGHT_PLACEHOLDER) {
             errors.push(GraphError::BadPass {
                 location: prov.locate_pass(t, name),
@@ -64,35 +65,49 @@ pub(crate) fn check_template(
                 ),
             });
         }
-        if let Pass::Raster {
-            view: DeclaredView::Explicit(RasterView::Light(kind)),
-            ..
-        } = pass
-            && template.for_each != [*kind]
-        {
-            let problem = if template.for_each.contains(kind) {
-                format!(
-                    "renders from `Light({kind:?})`, but template `{}` serves {}: write `view: \
-                     Light` to render each light from its own kind",
-                    template.name,
-                    kinds(&template.for_each)
-                )
-            } else {
-                format!(
-                    "renders from `Light({kind:?})`, but template `{}` is instantiated for {} \
-                     (`for_each`); write `view: Light` to take the instance's kind",
-                    template.name,
-                    kinds(&template.for_each)
-                )
-            };
-            errors.push(GraphError::BadPass {
-                location: view_location(loaded, t, name),
-                pass: name.clone(),
-                problem,
-            });
+        if let Some(e) = view_error(loaded, template, pass) {
+            errors.push(e);
         }
     }
     errors
+}
+
+/// A raster pass's explicit light kind must be the one kind its template serves.
+fn view_error(
+    loaded: &LoadedPipeline,
+    template: &crate::Template,
+    pass: &Pass,
+) -> Option<GraphError> {
+    let DeclaredKind::Raster {
+        view: DeclaredView::Explicit(RasterView::Light(kind)),
+        ..
+    } = &pass.kind
+    else {
+        return None;
+    };
+    if template.for_each == [*kind] {
+        return None;
+    }
+    let problem = if template.for_each.contains(kind) {
+        format!(
+            "renders from `Light({kind:?})`, but template `{}` serves {}: write `view: \
+             Light` to render each light from its own kind",
+            template.name,
+            kinds(&template.for_each)
+        )
+    } else {
+        format!(
+            "renders from `Light({kind:?})`, but template `{}` is instantiated for {} \
+             (`for_each`); write `view: Light` to take the instance's kind",
+            template.name,
+            kinds(&template.for_each)
+        )
+    };
+    Some(GraphError::BadPass {
+        location: view_location(loaded, Some(template.name.as_str()), &pass.name),
+        pass: pass.name.clone(),
+        problem,
+    })
 }
 
 fn kinds(list: &[LightKind]) -> String {
@@ -120,7 +135,7 @@ fn view_location(loaded: &LoadedPipeline, template: Option<&str>, pass: &str) ->
 
 /// `view: Light` in a template's pass is the light of the instance.
 pub(crate) fn set_instance_view(pass: &mut Pass, kind: LightKind) {
-    if let Pass::Raster { view, .. } = pass
+    if let DeclaredKind::Raster { view, .. } = &mut pass.kind
         && let DeclaredView::InstanceLight(_) = view
     {
         *view = DeclaredView::Explicit(RasterView::Light(kind));

@@ -5,8 +5,8 @@
 mod common;
 
 use bounce_graph::{
-    GraphError, GraphErrors, LightKind, LoadedPipeline, Pass, RasterView, SceneLight, SourceFile,
-    parse_with, resolve,
+    DeclaredKind, GraphError, GraphErrors, LightKind, LoadedPipeline, Pass, RasterView, SceneLight,
+    SourceFile, parse_with, resolve,
 };
 use common::{at, pass_at, plan, text};
 use std::collections::BTreeMap;
@@ -35,14 +35,14 @@ fn child() -> LoadedPipeline {
 }
 
 fn pass_names(passes: &[Pass]) -> Vec<&str> {
-    passes.iter().map(|p| p.common().name.as_str()).collect()
+    passes.iter().map(|p| p.name.as_str()).collect()
 }
 
 fn lights() -> Vec<SceneLight> {
     vec![
-        SceneLight::new("sun", LightKind::Directional, true),
-        SceneLight::new("lamp", LightKind::Spot, true),
-        SceneLight::new("bulb", LightKind::Point, true),
+        SceneLight::new("sun", LightKind::Directional, &["indirect"]),
+        SceneLight::new("lamp", LightKind::Spot, &["indirect"]),
+        SceneLight::new("bulb", LightKind::Point, &["indirect"]),
     ]
 }
 
@@ -98,15 +98,15 @@ fn a_child_inserts_before_and_after_replaces_patches_and_appends_passes() {
     let shader = |name: &str| {
         p.passes
             .iter()
-            .find(|q| q.common().name == name)
-            .map(|q| q.common().shader.clone())
+            .find(|q| q.name == name)
+            .map(|q| q.shader.clone())
     };
     assert_eq!(shader("blur").as_deref(), Some("shaders/blur2.wgsl"));
     // A patch changes the fields it names and keeps the others.
     assert_eq!(shader("display").as_deref(), Some("shaders/display2.wgsl"));
-    let display = p.passes.iter().find(|q| q.common().name == "display");
+    let display = p.passes.iter().find(|q| q.name == "display");
     assert_eq!(
-        display.map(|d| d.common().bind.get("src").cloned()),
+        display.map(|d| d.bind.get("src").cloned()),
         Some(Some("@view".to_owned()))
     );
 }
@@ -127,9 +127,9 @@ fn a_child_adds_removes_and_edits_templates_and_their_passes() {
         ["shadow.{light}", "soft.{light}", "shadow2.{light}"]
     );
     // The copy is of the pass as patched, with the fields `with` names changed.
-    match &lit.passes[1] {
-        Pass::Raster { shader, depth, .. } => {
-            assert_eq!(shader, "shaders/shadow2.wgsl");
+    match &lit.passes[1].kind {
+        DeclaredKind::Raster { depth, .. } => {
+            assert_eq!(lit.passes[1].shader, "shaders/shadow2.wgsl");
             assert_eq!(depth.as_deref(), Some("shadow2.{light}"));
         }
         other => panic!("the copy should be a raster pass: {other:?}"),
@@ -401,16 +401,13 @@ fn shaders_of_a_base_in_another_folder_stay_relative_to_it() {
             .pipeline
             .passes
             .iter()
-            .find(|p| p.common().name == name)
-            .map(|p| p.common().shader.clone())
+            .find(|p| p.name == name)
+            .map(|p| p.shader.clone())
     };
     // Seen from p/user/: the base's `shaders/scene.wgsl` is `../shaders/scene.wgsl`.
     assert_eq!(shader("scene").as_deref(), Some("../shaders/scene.wgsl"));
     assert_eq!(shader("blur").as_deref(), Some("own.wgsl"));
-    let template_shader = loaded.pipeline.templates[0].passes[0]
-        .common()
-        .shader
-        .clone();
+    let template_shader = loaded.pipeline.templates[0].passes[0].shader.clone();
     assert_eq!(template_shader, "../shaders/shadow.wgsl");
     assert_eq!(
         loaded.files(),
@@ -472,7 +469,11 @@ fn a_template_for_several_kinds_renders_each_light_from_its_kind() {
     assert_eq!(view("shadow.lamp"), RasterView::Light(LightKind::Spot));
     assert!(g.pass_id("shadow.bulb").is_none());
     // A kind of the template with no light in the scene is named in the dump.
-    let only_sun = vec![SceneLight::new("sun", LightKind::Directional, true)];
+    let only_sun = vec![SceneLight::new(
+        "sun",
+        LightKind::Directional,
+        &["indirect"],
+    )];
     let g = resolve(&common::loaded(BASE), &only_sun).unwrap_or_else(|e| panic!("{e}"));
     let dump = plan(&g, None, &[]).dump(&g);
     assert!(
@@ -546,17 +547,27 @@ fn an_explicit_light_kind_outside_for_each_is_an_error_at_its_line() {
 }
 
 #[test]
-fn the_shipped_pipelines_extend_rsm() {
+fn the_shipped_pipelines_share_parts_and_the_small_variants_extend_rsm() {
+    let parts = [
+        "pipelines/parts/gbuffer.ron",
+        "pipelines/parts/lights.ron",
+        "pipelines/parts/display.ron",
+    ];
+    // Neither the default nor the seed pipeline is a diff of the other: both include the parts.
+    for rel in ["pipelines/rsm.ron", "pipelines/converge.ron"] {
+        let loaded = common::loaded(rel);
+        let mut files: Vec<&Path> = parts.iter().map(Path::new).collect();
+        files.push(Path::new(rel));
+        assert_eq!(loaded.files(), files, "{rel}");
+    }
     for rel in [
         "pipelines/rsm_interpolated.ron",
         "pipelines/direct_only.ron",
     ] {
         let loaded = common::loaded(rel);
-        assert_eq!(
-            loaded.files(),
-            [Path::new("pipelines/rsm.ron"), Path::new(rel)],
-            "{rel}"
-        );
+        let mut files: Vec<&Path> = parts.iter().map(Path::new).collect();
+        files.extend([Path::new("pipelines/rsm.ron"), Path::new(rel)]);
+        assert_eq!(loaded.files(), files, "{rel}");
     }
     let g = common::graph("pipelines/rsm_interpolated.ron");
     let from = g.pass_provenance(

@@ -2,7 +2,10 @@
 
 use crate::cull::Step;
 use crate::depends::StepDependencies;
-use crate::graph::{BindTarget, Graph, PassId, PassKind, ResourceId, ResourceKind};
+use crate::graph::{
+    BindTarget, Binding, Graph, PassId, PassKind, PassNode, ResolvedDispatch, ResourceId,
+    ResourceKind,
+};
 use crate::handles::{IdVec, PhysicalId, StepId};
 use crate::lifetime::Lifetime;
 use crate::pool::TextureDesc;
@@ -208,101 +211,25 @@ impl PlanParts<'_> {
     pub fn build(self) -> Plan {
         let graph = self.graph;
         let alias = &self.alias;
-        let phys = |r: ResourceId| self.assignment[alias[r]].unwrap_or(PhysicalId::new(0));
-        let lifetime = |r: ResourceId| self.lifetimes[alias[r]];
-        let n = self.ordered.len();
         let exported: Vec<ResourceId> = self.exported.iter().map(|&r| alias[r]).collect();
-        let target = |r: ResourceId, step: StepId| Target {
-            resource: r,
-            physical: phys(r),
-            clear: lifetime(r).is_some_and(|l| l.first == step),
-            discard: lifetime(r).is_some_and(|l| l.last == step) && !exported.contains(&r),
-        };
-
-        let mut usage = IdVec::filled(Usage::default(), self.physical.len());
-        let mut steps = IdVec::with_capacity(n);
+        let mut usage: IdVec<PhysicalId, Usage> =
+            IdVec::filled(Usage::default(), self.physical.len());
+        let mut steps: IdVec<StepId, PlannedStep> = IdVec::with_capacity(self.ordered.len());
         for (i, step) in self.ordered.enumerate() {
             match *step {
                 Step::Clear {
                     resource,
                     instead_of,
                 } => {
-                    usage[phys(resource)].cleared = true;
+                    usage[self.phys(resource)].cleared = true;
                     steps.push(PlannedStep::Clear {
                         resource,
-                        physical: phys(resource),
+                        physical: self.phys(resource),
                         instead_of,
                     });
                 }
                 Step::Pass(p) => {
-                    let pass = &graph.passes[p];
-                    let is_compute = matches!(pass.kind, PassKind::Compute { .. });
-                    let targets: Vec<Target> = pass.writes.iter().map(|&r| target(r, i)).collect();
-                    for t in &targets {
-                        let u = &mut usage[t.physical];
-                        if is_compute {
-                            u.storage_write = true;
-                        } else {
-                            u.render_target = true;
-                        }
-                    }
-                    let depth = pass.depth.map(|d| target(d, i));
-                    if let Some(d) = depth {
-                        usage[d.physical].render_target = true;
-                    }
-                    let bindings = pass
-                        .bindings
-                        .iter()
-                        .map(|b| {
-                            let r = match b.target {
-                                BindTarget::View => alias[self.view_resource],
-                                BindTarget::Resource(r) => r,
-                            };
-                            let resource = match &graph.resources[r].kind {
-                                ResourceKind::Texture { .. } => {
-                                    let written = pass.writes.contains(&r);
-                                    let r = if written { r } else { alias[r] };
-                                    if !written {
-                                        usage[phys(r)].read = true;
-                                    }
-                                    BoundResource::Texture {
-                                        resource: r,
-                                        physical: phys(r),
-                                        written,
-                                    }
-                                }
-                                ResourceKind::Uniform { .. } => BoundResource::Uniform(r),
-                                ResourceKind::Builtin(b) => BoundResource::Builtin(*b),
-                                ResourceKind::Sampler(f) => BoundResource::Sampler(*f),
-                                ResourceKind::SceneBvh => BoundResource::SceneBvh,
-                            };
-                            PlannedBinding {
-                                variable: b.variable.clone(),
-                                resource,
-                            }
-                        })
-                        .collect();
-                    let dispatch = match &pass.kind {
-                        PassKind::Compute { dispatch, .. } => Some(match dispatch {
-                            crate::graph::ResolvedDispatch::PerTexel(r) => {
-                                let d = self.descs[*r].or(self.descs[alias[*r]]);
-                                let (w, h, l) =
-                                    d.map_or((1, 1, 1), |d| (d.width, d.height, d.layers));
-                                PlannedDispatch::Texels(w, h, l)
-                            }
-                            crate::graph::ResolvedDispatch::Workgroups(x, y, z) => {
-                                PlannedDispatch::Workgroups(*x, *y, *z)
-                            }
-                        }),
-                        _ => None,
-                    };
-                    steps.push(PlannedStep::Pass {
-                        pass: p,
-                        targets,
-                        depth,
-                        bindings,
-                        dispatch,
-                    });
+                    steps.push(self.pass_step(p, i, &exported, &mut usage));
                 }
             }
         }
@@ -311,36 +238,11 @@ impl PlanParts<'_> {
                 usage[p].exported = true;
             }
         }
-        let history: Vec<HistoryCopy> = self
-            .history
-            .iter()
-            .filter_map(|&(source, history)| {
-                Some(HistoryCopy {
-                    source,
-                    history,
-                    from: self.assignment[source]?,
-                    to: self.assignment[history]?,
-                })
-            })
-            .collect();
+        let history = self.history_copies();
         for h in &history {
             usage[h.to].history = true;
         }
-
-        let mut textures: Vec<PlannedTexture> = graph
-            .resources
-            .ids()
-            .filter_map(|r| {
-                Some(PlannedTexture {
-                    resource: r,
-                    desc: self.descs[r]?,
-                    lifetime: self.lifetimes[r]?,
-                    physical: self.assignment[r]?,
-                    persistent: self.persistent.get(r).copied().unwrap_or(false),
-                })
-            })
-            .collect();
-        textures.sort_by_key(|t| (t.lifetime.first, t.resource));
+        let textures = self.textures();
         let physical = self
             .physical
             .enumerate()
@@ -374,5 +276,149 @@ impl PlanParts<'_> {
             dependencies: self.dependencies,
             history,
         }
+    }
+
+    /// The physical texture of a resource (through its alias).
+    fn phys(&self, r: ResourceId) -> PhysicalId {
+        self.assignment[self.alias[r]].unwrap_or(PhysicalId::new(0))
+    }
+
+    /// A texture written at `step`: cleared by its first write, discarded after its last read
+    /// unless exported.
+    fn target(&self, r: ResourceId, step: StepId, exported: &[ResourceId]) -> Target {
+        let lifetime = self.lifetimes[self.alias[r]];
+        Target {
+            resource: r,
+            physical: self.phys(r),
+            clear: lifetime.is_some_and(|l| l.first == step),
+            discard: lifetime.is_some_and(|l| l.last == step) && !exported.contains(&r),
+        }
+    }
+
+    /// A pass's step: its targets, depth, bindings and dispatch, noting how it uses each
+    /// physical texture in `usage`.
+    fn pass_step(
+        &self,
+        p: PassId,
+        i: StepId,
+        exported: &[ResourceId],
+        usage: &mut IdVec<PhysicalId, Usage>,
+    ) -> PlannedStep {
+        let pass = &self.graph.passes[p];
+        let is_compute = matches!(pass.kind, PassKind::Compute { .. });
+        let targets: Vec<Target> = pass
+            .writes
+            .iter()
+            .map(|&r| self.target(r, i, exported))
+            .collect();
+        for t in &targets {
+            let u = &mut usage[t.physical];
+            if is_compute {
+                u.storage_write = true;
+            } else {
+                u.render_target = true;
+            }
+        }
+        let depth = pass.depth.map(|d| self.target(d, i, exported));
+        if let Some(d) = depth {
+            usage[d.physical].render_target = true;
+        }
+        let bindings = pass
+            .bindings
+            .iter()
+            .map(|b| self.binding(pass, b, usage))
+            .collect();
+        PlannedStep::Pass {
+            pass: p,
+            targets,
+            depth,
+            bindings,
+            dispatch: self.dispatch(pass),
+        }
+    }
+
+    /// What a binding of `pass` is bound to; a texture it reads is noted as read in `usage`.
+    fn binding(
+        &self,
+        pass: &PassNode,
+        b: &Binding,
+        usage: &mut IdVec<PhysicalId, Usage>,
+    ) -> PlannedBinding {
+        let r = match b.target {
+            BindTarget::View => self.alias[self.view_resource],
+            BindTarget::Resource(r) => r,
+        };
+        let resource = match &self.graph.resources[r].kind {
+            ResourceKind::Texture { .. } => {
+                let written = pass.writes.contains(&r);
+                let r = if written { r } else { self.alias[r] };
+                if !written {
+                    usage[self.phys(r)].read = true;
+                }
+                BoundResource::Texture {
+                    resource: r,
+                    physical: self.phys(r),
+                    written,
+                }
+            }
+            ResourceKind::Uniform { .. } => BoundResource::Uniform(r),
+            ResourceKind::Builtin(b) => BoundResource::Builtin(*b),
+            ResourceKind::Sampler(f) => BoundResource::Sampler(*f),
+            ResourceKind::SceneBvh => BoundResource::SceneBvh,
+        };
+        PlannedBinding {
+            variable: b.variable.clone(),
+            resource,
+        }
+    }
+
+    /// A compute pass's dispatch: per texel of a texture, or fixed workgroups.
+    fn dispatch(&self, pass: &PassNode) -> Option<PlannedDispatch> {
+        let PassKind::Compute { dispatch, .. } = &pass.kind else {
+            return None;
+        };
+        Some(match dispatch {
+            ResolvedDispatch::PerTexel(r) => {
+                let d = self.descs[*r].or(self.descs[self.alias[*r]]);
+                let (w, h, l) = d.map_or((1, 1, 1), |d| (d.width, d.height, d.layers));
+                PlannedDispatch::Texels(w, h, l)
+            }
+            ResolvedDispatch::Workgroups(x, y, z) => PlannedDispatch::Workgroups(*x, *y, *z),
+        })
+    }
+
+    /// The history copies of textures that have a physical texture, as has their history.
+    fn history_copies(&self) -> Vec<HistoryCopy> {
+        self.history
+            .iter()
+            .filter_map(|&(source, history)| {
+                Some(HistoryCopy {
+                    source,
+                    history,
+                    from: self.assignment[source]?,
+                    to: self.assignment[history]?,
+                })
+            })
+            .collect()
+    }
+
+    /// The textures with a lifetime and a physical texture, in order of first use.
+    fn textures(&self) -> Vec<PlannedTexture> {
+        let mut textures: Vec<PlannedTexture> = self
+            .graph
+            .resources
+            .ids()
+            .filter_map(|r| {
+                Some(PlannedTexture {
+                    resource: r,
+                    desc: self.descs[r]?,
+                    lifetime: self.lifetimes[r]?,
+                    physical: self.assignment[r]?,
+                    persistent: self.persistent.get(r).copied().unwrap_or(false),
+                })
+            })
+            .collect();
+        textures.sort_by_key(|t| (t.lifetime.first, t.resource));
+        textures
     }
 }

@@ -1,38 +1,17 @@
 //! The plan's text dump: what `bounce plan` prints, stable so that it can be snapshot-tested.
 
-use crate::graph::{Graph, PassKind, ResourceId};
-use crate::plan::{BoundResource, Plan, PlannedDispatch, PlannedStep, Target, format_bytes};
+use crate::graph::{Graph, PassId, PassKind, ResourceId};
+use crate::handles::{PhysicalId, StepId};
+use crate::plan::{
+    BoundResource, Plan, PlannedBinding, PlannedDispatch, PlannedStep, Target, format_bytes,
+};
 use std::fmt::Write;
 
 impl Plan {
     /// A stable, human-readable dump (what `bounce plan` prints; snapshot-tested).
     pub fn dump(&self, graph: &Graph) -> String {
-        let name = |r: ResourceId| graph.resources[r].name.as_str();
         let mut out = String::new();
-        let (w, h) = self.output_size;
-        let _ = writeln!(
-            out,
-            "plan of {} for view `{}` ({:?}) at {w}x{h}",
-            graph.loaded.source.path.display(),
-            self.view,
-            self.view_mode
-        );
-        if !graph.loaded.pipeline.templates.is_empty() {
-            let lights: Vec<String> = graph
-                .lights
-                .iter()
-                .map(|l| {
-                    let indirect = if l.indirect { "" } else { ", no indirect" };
-                    format!("{} ({}{indirect})", l.name, l.kind.as_str())
-                })
-                .collect();
-            let lights = if lights.is_empty() {
-                "(none)".to_owned()
-            } else {
-                lights.join(", ")
-            };
-            let _ = writeln!(out, "lights: {lights}");
-        }
+        self.dump_header(graph, &mut out);
         let _ = writeln!(out, "\norder:");
         for (i, step) in self.steps.enumerate() {
             match step {
@@ -43,96 +22,100 @@ impl Plan {
                     bindings,
                     dispatch,
                 } => {
-                    let p = &graph.passes[*pass];
-                    let _ = writeln!(
-                        out,
-                        "  {i}. {} [{}] {}",
-                        p.name,
-                        p.kind.describe(),
-                        p.shader
-                    );
-                    let _ = writeln!(out, "       from: {}", graph.pass_provenance(*pass));
-                    let is_compute = matches!(p.kind, PassKind::Compute { .. });
-                    let target_text = |t: &Target| {
-                        let ops = match (t.clear, t.discard) {
-                            _ if is_compute => "storage",
-                            (true, true) => "clear, discard",
-                            (true, false) => "clear, store",
-                            (false, true) => "load, discard",
-                            (false, false) => "load, store",
-                        };
-                        format!("{} -> t{} ({ops})", name(t.resource), t.physical)
+                    let pass_step = PassStep {
+                        pass: *pass,
+                        targets,
+                        depth: depth.as_ref(),
+                        bindings,
+                        dispatch: dispatch.as_ref(),
                     };
-                    for t in targets {
-                        let _ = writeln!(out, "       writes {}", target_text(t));
-                    }
-                    if let Some(d) = depth {
-                        let _ = writeln!(out, "       depth  {}", target_text(d));
-                    }
-                    for b in bindings {
-                        let what = match b.resource {
-                            BoundResource::Texture {
-                                resource,
-                                physical,
-                                written,
-                            } => format!(
-                                "{} {} (t{physical})",
-                                if written { "storage" } else { "texture" },
-                                name(resource)
-                            ),
-                            BoundResource::Uniform(r) => format!("uniform {}", name(r)),
-                            BoundResource::Builtin(b) => format!("builtin {b:?}"),
-                            BoundResource::Sampler(f) => format!("sampler {f:?}"),
-                            BoundResource::SceneBvh => "the scene's BVH".to_owned(),
-                        };
-                        let _ = writeln!(out, "       bind   {} = {what}", b.variable);
-                    }
-                    match dispatch {
-                        Some(PlannedDispatch::Texels(x, y, layers)) => {
-                            let faces = if *layers > 1 {
-                                format!(", {layers} layers")
-                            } else {
-                                String::new()
-                            };
-                            let _ = writeln!(
-                                out,
-                                "       dispatch one invocation per texel of {x}x{y}{faces}"
-                            );
-                        }
-                        Some(PlannedDispatch::Workgroups(x, y, z)) => {
-                            let _ = writeln!(out, "       dispatch {x}x{y}x{z} workgroups");
-                        }
-                        None => {}
-                    }
-                    if let Some(d) = self.dependencies.get(i) {
-                        let _ = writeln!(out, "       {}", crate::depends::describe(graph, d));
-                        let _ = writeln!(
-                            out,
-                            "       {}",
-                            crate::depends::describe_signature(graph, &d.signature)
-                        );
-                    }
+                    self.dump_pass_step(graph, i, &pass_step, &mut out);
                 }
                 PlannedStep::Clear {
                     resource,
                     physical,
                     instead_of,
-                } => {
-                    let why = match instead_of {
-                        Some(p) => format!("fallback of `{}`", graph.passes[*p].name),
-                        None => graph.resources[*resource]
-                            .cleared
-                            .clone()
-                            .unwrap_or_default(),
-                    };
-                    let _ = writeln!(
-                        out,
-                        "  {i}. clear {} -> t{physical} ({why})",
-                        name(*resource)
-                    );
-                }
+                } => dump_clear_step(graph, i, *resource, *physical, *instead_of, &mut out),
             }
         }
+        self.dump_culled(graph, &mut out);
+        self.dump_textures(graph, &mut out);
+        self.dump_history(graph, &mut out);
+        self.dump_physical(graph, &mut out);
+        self.dump_memory(&mut out);
+        out
+    }
+
+    /// The first lines: the pipeline, the view, the size, and the lights where templates expand.
+    fn dump_header(&self, graph: &Graph, out: &mut String) {
+        let (w, h) = self.output_size;
+        let _ = writeln!(
+            out,
+            "plan of {} for view `{}` ({:?}) at {w}x{h}",
+            graph.loaded.source.path.display(),
+            self.view,
+            self.view_mode
+        );
+        if graph.loaded.pipeline.templates.is_empty() {
+            return;
+        }
+        let lights: Vec<String> = graph
+            .lights
+            .iter()
+            .map(|l| {
+                let indirect = if l.indirect { "" } else { ", no indirect" };
+                format!("{} ({}{indirect})", l.name, l.kind.as_str())
+            })
+            .collect();
+        let lights = if lights.is_empty() {
+            "(none)".to_owned()
+        } else {
+            lights.join(", ")
+        };
+        let _ = writeln!(out, "lights: {lights}");
+    }
+
+    /// One pass of the order: its shader, provenance, targets, bindings, dispatch and dependencies.
+    fn dump_pass_step(&self, graph: &Graph, i: StepId, step: &PassStep, out: &mut String) {
+        let p = &graph.passes[step.pass];
+        let _ = writeln!(
+            out,
+            "  {i}. {} [{}] {}",
+            p.name,
+            p.kind.describe(),
+            p.shader
+        );
+        let _ = writeln!(out, "       from: {}", graph.pass_provenance(step.pass));
+        let is_compute = matches!(p.kind, PassKind::Compute { .. });
+        for t in step.targets {
+            let _ = writeln!(out, "       writes {}", target_text(graph, t, is_compute));
+        }
+        if let Some(d) = step.depth {
+            let _ = writeln!(out, "       depth  {}", target_text(graph, d, is_compute));
+        }
+        for b in step.bindings {
+            let _ = writeln!(
+                out,
+                "       bind   {} = {}",
+                b.variable,
+                binding_text(graph, b)
+            );
+        }
+        if let Some(dispatch) = step.dispatch {
+            let _ = writeln!(out, "       {}", dispatch_text(dispatch));
+        }
+        if let Some(d) = self.dependencies.get(i) {
+            let _ = writeln!(out, "       {}", crate::depends::describe(graph, d));
+            let _ = writeln!(
+                out,
+                "       {}",
+                crate::depends::describe_signature(graph, &d.signature)
+            );
+        }
+    }
+
+    /// The passes culled from the frame and the templates absent from it, with why.
+    fn dump_culled(&self, graph: &Graph, out: &mut String) {
         let _ = writeln!(out, "\nculled:");
         if self.culled.is_empty() && graph.absent.is_empty() {
             let _ = writeln!(out, "  (none)");
@@ -143,6 +126,10 @@ impl Plan {
         for t in &graph.absent {
             let _ = writeln!(out, "  {}", t.describe());
         }
+    }
+
+    /// Each logical texture with its format, size, lifetime and physical texture.
+    fn dump_textures(&self, graph: &Graph, out: &mut String) {
         let _ = writeln!(
             out,
             "\ntextures (lifetime in steps; `end` = read after the frame{}):",
@@ -161,7 +148,7 @@ impl Plan {
             let _ = writeln!(
                 out,
                 "  {:<20} {:?} {}x{}  {}..{last}  -> t{}{}",
-                name(t.resource),
+                resource_name(graph, t.resource),
                 t.desc.format,
                 t.desc.width,
                 t.desc.height,
@@ -170,22 +157,35 @@ impl Plan {
                 if t.persistent { "  persistent" } else { "" }
             );
         }
-        if !self.history.is_empty() {
-            let _ = writeln!(out, "\nhistory (copied after each frame that writes it):");
-            for h in &self.history {
-                let _ = writeln!(
-                    out,
-                    "  {} -> {} (t{} -> t{})",
-                    name(h.source),
-                    name(h.history),
-                    h.from,
-                    h.to
-                );
-            }
+    }
+
+    /// The history copies made after each frame, if any.
+    fn dump_history(&self, graph: &Graph, out: &mut String) {
+        if self.history.is_empty() {
+            return;
         }
+        let _ = writeln!(out, "\nhistory (copied after each frame that writes it):");
+        for h in &self.history {
+            let _ = writeln!(
+                out,
+                "  {} -> {} (t{} -> t{})",
+                resource_name(graph, h.source),
+                resource_name(graph, h.history),
+                h.from,
+                h.to
+            );
+        }
+    }
+
+    /// The physical textures and the logical textures that share each.
+    fn dump_physical(&self, graph: &Graph, out: &mut String) {
         let _ = writeln!(out, "\nphysical textures:");
         for (i, p) in self.physical.enumerate() {
-            let residents: Vec<&str> = p.residents.iter().map(|&r| name(r)).collect();
+            let residents: Vec<&str> = p
+                .residents
+                .iter()
+                .map(|&r| resource_name(graph, r))
+                .collect();
             let _ = writeln!(
                 out,
                 "  t{i} {:?} {}x{} {}: {}",
@@ -196,6 +196,10 @@ impl Plan {
                 residents.join(", ")
             );
         }
+    }
+
+    /// The last line: memory with and without pooling.
+    fn dump_memory(&self, out: &mut String) {
         let (pooled, unpooled) = (self.bytes_pooled(), self.bytes_unpooled());
         let saved = if unpooled > 0 {
             100.0 * (unpooled - pooled) as f64 / unpooled as f64
@@ -213,6 +217,90 @@ impl Plan {
                 ""
             }
         );
-        out
     }
+}
+
+/// The parts of a `PlannedStep::Pass`, borrowed for the dump.
+struct PassStep<'a> {
+    pass: PassId,
+    targets: &'a [Target],
+    depth: Option<&'a Target>,
+    bindings: &'a [PlannedBinding],
+    dispatch: Option<&'a PlannedDispatch>,
+}
+
+fn resource_name(graph: &Graph, r: ResourceId) -> &str {
+    graph.resources[r].name.as_str()
+}
+
+/// A target with its physical texture and load/store operations (`storage` for compute passes).
+fn target_text(graph: &Graph, t: &Target, is_compute: bool) -> String {
+    let ops = match (t.clear, t.discard) {
+        _ if is_compute => "storage",
+        (true, true) => "clear, discard",
+        (true, false) => "clear, store",
+        (false, true) => "load, discard",
+        (false, false) => "load, store",
+    };
+    format!(
+        "{} -> t{} ({ops})",
+        resource_name(graph, t.resource),
+        t.physical
+    )
+}
+
+/// What a binding is bound to.
+fn binding_text(graph: &Graph, b: &PlannedBinding) -> String {
+    match b.resource {
+        BoundResource::Texture {
+            resource,
+            physical,
+            written,
+        } => format!(
+            "{} {} (t{physical})",
+            if written { "storage" } else { "texture" },
+            resource_name(graph, resource)
+        ),
+        BoundResource::Uniform(r) => format!("uniform {}", resource_name(graph, r)),
+        BoundResource::Builtin(b) => format!("builtin {b:?}"),
+        BoundResource::Sampler(f) => format!("sampler {f:?}"),
+        BoundResource::SceneBvh => "the scene's BVH".to_owned(),
+    }
+}
+
+fn dispatch_text(dispatch: &PlannedDispatch) -> String {
+    match dispatch {
+        PlannedDispatch::Texels(x, y, layers) => {
+            let faces = if *layers > 1 {
+                format!(", {layers} layers")
+            } else {
+                String::new()
+            };
+            format!("dispatch one invocation per texel of {x}x{y}{faces}")
+        }
+        PlannedDispatch::Workgroups(x, y, z) => format!("dispatch {x}x{y}x{z} workgroups"),
+    }
+}
+
+/// A clear step: the texture cleared and why (a culled pass's fallback, or the resource's own reason).
+fn dump_clear_step(
+    graph: &Graph,
+    i: StepId,
+    resource: ResourceId,
+    physical: PhysicalId,
+    instead_of: Option<PassId>,
+    out: &mut String,
+) {
+    let why = match instead_of {
+        Some(p) => format!("fallback of `{}`", graph.passes[p].name),
+        None => graph.resources[resource]
+            .cleared
+            .clone()
+            .unwrap_or_default(),
+    };
+    let _ = writeln!(
+        out,
+        "  {i}. clear {} -> t{physical} ({why})",
+        resource_name(graph, resource)
+    );
 }

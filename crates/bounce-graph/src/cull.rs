@@ -74,13 +74,13 @@ pub fn cull(
                 continue;
             }
             if graph.resources[resource].cleared.is_some() {
-                let step = Step::Clear {
-                    resource,
-                    instead_of: None,
-                };
-                if !steps.contains(&step) {
-                    steps.push(step);
-                }
+                push_once(
+                    &mut steps,
+                    Step::Clear {
+                        resource,
+                        instead_of: None,
+                    },
+                );
             }
             continue; // builtins, uniforms, samplers: provided by the engine
         };
@@ -90,32 +90,20 @@ pub fn cull(
         if !enabled[writer] {
             match &graph.passes[writer].fallback {
                 Some(ResolvedFallback::Clear(r)) if *r == resource => {
-                    let step = Step::Clear {
-                        resource,
-                        instead_of: Some(writer),
-                    };
-                    if !steps.contains(&step) {
-                        steps.push(step);
-                    }
+                    push_once(
+                        &mut steps,
+                        Step::Clear {
+                            resource,
+                            instead_of: Some(writer),
+                        },
+                    );
                     continue;
                 }
                 _ => {
                     let reader = needed_by[resource]
                         .map(|p| format!("pass `{}`", graph.passes[p].name))
                         .unwrap_or_else(|| format!("view `{view_name}`"));
-                    let pass = &graph.passes[writer];
-                    return Err(GraphError::BadPass {
-                        location: graph.locate_pass(&pass.name),
-                        pass: pass.name.clone(),
-                        problem: format!(
-                            "is disabled ({} is false) and has no fallback for `{}`, which {reader} needs",
-                            pass.condition
-                                .as_ref()
-                                .map(|c| c.to_string())
-                                .unwrap_or_default(),
-                            graph.resources[resource].name
-                        ),
-                    });
+                    return Err(no_fallback(graph, writer, resource, &reader));
                 }
             }
         }
@@ -137,50 +125,14 @@ pub fn cull(
     let reasons = graph
         .passes
         .enumerate()
-        .map(|(id, pass)| {
+        .map(|(id, _)| {
             if visited[id] {
-                return None;
+                None
+            } else if !enabled[id] {
+                Some(disabled_reason(graph, id, &steps))
+            } else {
+                Some(unneeded_reason(graph, id, view_name))
             }
-            if !enabled[id] {
-                let cond = pass
-                    .condition
-                    .as_ref()
-                    .map(|c| c.to_string())
-                    .unwrap_or_default();
-                let instead = match &pass.fallback {
-                    Some(ResolvedFallback::Clear(r))
-                        if steps.iter().any(
-                            |s| matches!(s, Step::Clear { resource, .. } if resource == r),
-                        ) =>
-                    {
-                        format!("; `{}` is cleared instead", graph.resources[*r].name)
-                    }
-                    Some(ResolvedFallback::Forward(pairs)) => pairs
-                        .iter()
-                        .map(|(from, to)| {
-                            format!(
-                                "; readers of `{}` read `{}`",
-                                graph.resources[*to].name, graph.resources[*from].name
-                            )
-                        })
-                        .collect(),
-                    _ => String::new(),
-                };
-                let light = graph
-                    .pass_light(id)
-                    .map(|l| format!(" for light `{}`", l.name))
-                    .unwrap_or_default();
-                return Some(format!("disabled{light}: {cond} is false{instead}"));
-            }
-            let outputs: Vec<String> = pass
-                .all_writes()
-                .map(|r| format!("`{}`", graph.resources[r].name))
-                .collect();
-            Some(format!(
-                "not needed for view `{view_name}`: no pass on the way to `{}` reads {}",
-                graph.resources[graph.output].name,
-                outputs.join(", ")
-            ))
         })
         .collect();
 
@@ -189,6 +141,76 @@ pub fn cull(
         alias,
         reasons,
     })
+}
+
+fn push_once(steps: &mut Vec<Step>, step: Step) {
+    if !steps.contains(&step) {
+        steps.push(step);
+    }
+}
+
+/// The error for a disabled pass whose output `resource`, which `reader` needs, has no fallback.
+fn no_fallback(graph: &Graph, writer: PassId, resource: ResourceId, reader: &str) -> GraphError {
+    let pass = &graph.passes[writer];
+    GraphError::BadPass {
+        location: graph.locate_pass(&pass.name),
+        pass: pass.name.clone(),
+        problem: format!(
+            "is disabled ({} is false) and has no fallback for `{}`, which {reader} needs",
+            pass.condition
+                .as_ref()
+                .map(|c| c.to_string())
+                .unwrap_or_default(),
+            graph.resources[resource].name
+        ),
+    }
+}
+
+/// Why a disabled pass does not run, and what stands in for it.
+fn disabled_reason(graph: &Graph, id: PassId, steps: &[Step]) -> String {
+    let pass = &graph.passes[id];
+    let cond = pass
+        .condition
+        .as_ref()
+        .map(|c| c.to_string())
+        .unwrap_or_default();
+    let instead = match &pass.fallback {
+        Some(ResolvedFallback::Clear(r))
+            if steps
+                .iter()
+                .any(|s| matches!(s, Step::Clear { resource, .. } if resource == r)) =>
+        {
+            format!("; `{}` is cleared instead", graph.resources[*r].name)
+        }
+        Some(ResolvedFallback::Forward(pairs)) => pairs
+            .iter()
+            .map(|(from, to)| {
+                format!(
+                    "; readers of `{}` read `{}`",
+                    graph.resources[*to].name, graph.resources[*from].name
+                )
+            })
+            .collect(),
+        _ => String::new(),
+    };
+    let light = graph
+        .pass_light(id)
+        .map(|l| format!(" for light `{}`", l.name))
+        .unwrap_or_default();
+    format!("disabled{light}: {cond} is false{instead}")
+}
+
+/// Why an enabled pass does not run: nothing on the way to the output reads what it writes.
+fn unneeded_reason(graph: &Graph, id: PassId, view_name: &str) -> String {
+    let outputs: Vec<String> = graph.passes[id]
+        .all_writes()
+        .map(|r| format!("`{}`", graph.resources[r].name))
+        .collect();
+    format!(
+        "not needed for view `{view_name}`: no pass on the way to `{}` reads {}",
+        graph.resources[graph.output].name,
+        outputs.join(", ")
+    )
 }
 
 /// Follows `Forward` fallbacks of disabled passes to the resource readers really get.

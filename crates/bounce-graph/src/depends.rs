@@ -235,50 +235,6 @@ pub fn step_dependencies(
             out.push(StepDependencies::default());
             continue;
         };
-        let node = &graph.passes[p];
-        let (mut camera, mut geometry, mut view_settings) = (false, false, false);
-        let mut frame = node
-            .reads
-            .iter()
-            .any(|&r| graph.resources[r].history_of.is_some());
-        let mut lights: BTreeSet<Option<usize>> = BTreeSet::new();
-        let mut params: Vec<String> = Vec::new();
-        if let PassKind::Raster { view, .. } = &node.kind {
-            geometry = true;
-            match view {
-                RasterView::Camera => camera = true,
-                RasterView::Light(_) => {
-                    lights.insert(light_of_pass(node));
-                }
-            }
-        }
-        for b in &node.bindings {
-            let BindTarget::Resource(r) = b.target else {
-                continue;
-            };
-            match &graph.resources[r].kind {
-                ResourceKind::Builtin(Builtin::Camera) => camera = true,
-                ResourceKind::Builtin(Builtin::Light) => {
-                    lights.insert(light_of_resource(graph, r));
-                }
-                ResourceKind::Builtin(Builtin::View) => view_settings = true,
-                ResourceKind::Builtin(Builtin::Frame) => frame = true,
-                // Its contents are the scene's triangles.
-                ResourceKind::SceneBvh => geometry = true,
-                ResourceKind::Uniform { params: list } => {
-                    for name in list {
-                        if !params.contains(name) {
-                            params.push(name.clone());
-                        }
-                    }
-                }
-                ResourceKind::Texture { .. } | ResourceKind::Sampler(_) => {}
-            }
-        }
-        let always = graph
-            .declared_pass(p)
-            .is_some_and(|d| declared(d).contains(&DeclaredDependency::Always));
-
         let mut inputs: Vec<StepInput> = pass_reads(graph, p, alias, view_resource)
             .into_iter()
             .filter_map(|resource| {
@@ -294,27 +250,7 @@ pub fn step_dependencies(
                 input_passes.push(q);
             }
         }
-
-        let mut direct = Vec::new();
-        if camera {
-            direct.push(Dependency::Camera);
-        }
-        direct.extend(lights.into_iter().map(Dependency::Light));
-        if geometry {
-            direct.push(Dependency::Geometry);
-        }
-        if !params.is_empty() {
-            direct.push(Dependency::Params(params));
-        }
-        if view_settings {
-            direct.push(Dependency::ViewSettings);
-        }
-        if frame {
-            direct.push(Dependency::Frame);
-        }
-        if always {
-            direct.push(Dependency::Always);
-        }
+        let mut direct = direct_dependencies(graph, p);
         if !input_passes.is_empty() {
             direct.push(Dependency::Inputs(input_passes));
         }
@@ -334,6 +270,76 @@ pub fn step_dependencies(
         });
     }
     out
+}
+
+/// What pass `p` depends on directly besides its inputs: the camera, its lights, the geometry,
+/// its parameters, the view settings, the frame, and `Always` where declared, in that order.
+fn direct_dependencies(graph: &Graph, p: PassId) -> Vec<Dependency> {
+    let node = &graph.passes[p];
+    let (mut camera, mut geometry, mut view_settings) = (false, false, false);
+    let mut frame = node
+        .reads
+        .iter()
+        .any(|&r| graph.resources[r].history_of.is_some());
+    let mut lights: BTreeSet<Option<usize>> = BTreeSet::new();
+    let mut params: Vec<String> = Vec::new();
+    if let PassKind::Raster { view, .. } = &node.kind {
+        geometry = true;
+        match view {
+            RasterView::Camera => camera = true,
+            RasterView::Light(_) => {
+                lights.insert(light_of_pass(node));
+            }
+        }
+    }
+    for b in &node.bindings {
+        let BindTarget::Resource(r) = b.target else {
+            continue;
+        };
+        match &graph.resources[r].kind {
+            ResourceKind::Builtin(Builtin::Camera) => camera = true,
+            ResourceKind::Builtin(Builtin::Light) => {
+                lights.insert(light_of_resource(graph, r));
+            }
+            ResourceKind::Builtin(Builtin::View) => view_settings = true,
+            ResourceKind::Builtin(Builtin::Frame) => frame = true,
+            // Its contents are the scene's triangles.
+            ResourceKind::SceneBvh => geometry = true,
+            ResourceKind::Uniform { params: list } => {
+                for name in list {
+                    if !params.contains(name) {
+                        params.push(name.clone());
+                    }
+                }
+            }
+            ResourceKind::Texture { .. } | ResourceKind::Sampler(_) => {}
+        }
+    }
+    let always = graph
+        .declared_pass(p)
+        .is_some_and(|d| declared(d).contains(&DeclaredDependency::Always));
+
+    let mut direct = Vec::new();
+    if camera {
+        direct.push(Dependency::Camera);
+    }
+    direct.extend(lights.into_iter().map(Dependency::Light));
+    if geometry {
+        direct.push(Dependency::Geometry);
+    }
+    if !params.is_empty() {
+        direct.push(Dependency::Params(params));
+    }
+    if view_settings {
+        direct.push(Dependency::ViewSettings);
+    }
+    if frame {
+        direct.push(Dependency::Frame);
+    }
+    if always {
+        direct.push(Dependency::Always);
+    }
+    direct
 }
 
 /// For every resource, whether it is a persistent texture (see the module documentation).

@@ -10,7 +10,7 @@
 // A texture rather than a storage buffer with an indirect dispatch: the graph's passes write
 // textures, whose lifetimes, change tracking and histories the graph keeps.
 
-@group(0) @binding(16) var pixel_list: texture_2d<f32>;
+@group(0) @binding(24) var pixel_list: texture_2d<f32>;
 
 struct ListEntry {
     valid: bool,

@@ -10,6 +10,8 @@ pub mod contract;
 mod diagnostic;
 pub mod error;
 pub mod import;
+#[cfg(test)]
+mod lib_bindings;
 pub mod pipeline;
 pub mod reflect;
 

@@ -24,6 +24,7 @@ pub mod partial;
 mod pipelines;
 pub mod readback;
 mod realise;
+mod render_pipeline;
 mod scene_bvh;
 pub mod shader_copy;
 mod step_geometry;

@@ -2,14 +2,15 @@
 //! [`GpuCache`](crate::GpuCache) when an earlier plan made the same one.
 
 use crate::allocate::TextureViews;
-use crate::bindings::{UniformSlot, bind_groups, group0};
+use crate::bindings::{Group0, UniformSlot, bind_groups, group0};
 use crate::cache::{ComputeKey, Inner, RenderKey};
+use crate::render_pipeline::{create_render_pipeline, partial_clear, vertex_slots};
 use crate::scene_bvh::SceneBvh;
 use crate::{Gpu, GpuError, formats};
-use bounce_graph::graph::PassKind;
-use bounce_graph::plan::{PlannedDispatch, PlannedStep};
+use bounce_graph::graph::{PassKind, PassNode, ResourceKind};
+use bounce_graph::plan::{PlannedDispatch, PlannedStep, Target};
 use bounce_graph::{Graph, IdVec, PhysicalId, Plan, RasterView, ResourceId};
-use bounce_shader::contract::{INSTANCE_ATTRIBUTES, PREVIOUS_MODEL_ATTRIBUTES};
+use bounce_shader::contract::PREVIOUS_MODEL_ATTRIBUTES;
 use bounce_shader::{FieldType, Shader};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
@@ -106,17 +107,7 @@ pub(crate) fn prepare_pass(
     };
     let node = &graph.passes[*pass];
     let group = group0(graph, plan, node, bindings, shader)?;
-    // A point light's raster passes, and a compute pass that writes a cube through a 2D storage
-    // binding (one face per dispatch: OpenGL cannot store to a cube map as a 2D array), run once
-    // per face with the face's layer views and Light block.
-    let faces = match node.kind {
-        PassKind::Raster {
-            view: RasterView::Light(kind),
-            ..
-        } => kind.faces() as usize,
-        PassKind::Compute { .. } if group.writes_faces => 6,
-        _ => 1,
-    };
+    let faces = pass_faces(node, &group);
     let layout0 = cache.bind_group_layout(gpu, &group.entries)?;
     let bvh = group
         .binds_scene
@@ -131,6 +122,18 @@ pub(crate) fn prepare_pass(
     let layout = cache.pipeline_layout(gpu, &layout0, material)?;
     let label = shader.path.display().to_string();
     let (module_id, module) = cache.module(gpu, &shader.source, &label)?;
+    let cx = PassContext {
+        gpu,
+        graph,
+        plan,
+        node,
+        shader,
+        module_id,
+        module,
+        layout,
+        material,
+        scene_key,
+    };
 
     // What the outputs depend on, beyond uniforms and inputs (module ids are cache-local, so the
     // source itself is hashed: a recreated module of the same source keeps the outputs valid).
@@ -142,58 +145,14 @@ pub(crate) fn prepare_pass(
     if group.binds_scene {
         scene_key.hash(&mut fixed);
     }
-    for t in targets.iter().chain(depth.iter()) {
-        let desc = plan.texture(t.resource).map(|t| t.desc);
-        (desc, t.clear).hash(&mut fixed);
-        if let bounce_graph::graph::ResourceKind::Texture { clear: Some(c), .. } =
-            &graph.resources[t.resource].kind
-        {
-            c.map(f64::to_bits).hash(&mut fixed);
-        }
-    }
+    hash_targets(&cx, targets, depth.as_ref(), &mut fixed);
 
-    // Whether the vertex stage reads last frame's model matrices (set for raster passes below).
-    let mut previous = false;
-    let prepared = match (&node.kind, dispatch) {
+    // Whether the vertex stage reads last frame's model matrices (raster passes only).
+    let (prepared, previous) = match (&node.kind, dispatch) {
         (PassKind::Compute { entry, .. }, Some(dispatch)) => {
-            let size = shader.workgroup_size(entry).unwrap_or([1, 1, 1]);
-            let workgroups = match *dispatch {
-                // Per face, the faces are the dispatches.
-                PlannedDispatch::Texels(w, h, layers) => [
-                    w.div_ceil(size[0].max(1)),
-                    h.div_ceil(size[1].max(1)),
-                    if faces > 1 {
-                        1
-                    } else {
-                        layers.div_ceil(size[2].max(1))
-                    },
-                ],
-                PlannedDispatch::Workgroups(x, y, z) => [x, y, z],
-            };
-            (entry, workgroups).hash(&mut fixed);
-            let key = ComputeKey {
-                module: module_id,
-                layout: layout.0,
-                entry: entry.clone(),
-            };
-            let pipeline = cache.compute_pipeline(key, || {
-                gpu.scoped(&format!("creating pass `{}`", node.name), || {
-                    gpu.device
-                        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                            label: Some(&node.name),
-                            layout: Some(&layout.1),
-                            module: &module,
-                            entry_point: Some(entry),
-                            compilation_options: Default::default(),
-                            cache: None,
-                        })
-                })
-            })?;
-            Prepared::Compute {
-                pipeline,
-                bind_groups,
-                workgroups,
-            }
+            let workgroups = workgroups(shader, entry, *dispatch, faces);
+            let prepared = prepare_compute(&cx, cache, entry, workgroups, bind_groups, &mut fixed)?;
+            (prepared, false)
         }
         (
             PassKind::Raster {
@@ -201,66 +160,15 @@ pub(crate) fn prepare_pass(
             }
             | PassKind::Fullscreen { vertex, fragment },
             _,
-        ) => {
-            let geometry = matches!(node.kind, PassKind::Raster { .. });
-            let inputs = if geometry {
-                shader.vertex_inputs(vertex)
-            } else {
-                Vec::new()
-            };
-            previous = inputs
-                .iter()
-                .any(|(l, _)| PREVIOUS_MODEL_ATTRIBUTES.contains(l));
-            let colour_formats: Vec<wgpu::TextureFormat> = targets
-                .iter()
-                .map(|t| {
-                    plan.texture(t.resource)
-                        .map(|t| formats::texture_format(t.desc.format))
-                        .unwrap_or(wgpu::TextureFormat::Rgba8Unorm)
-                })
-                .collect();
-            let fragment = shader.entry_point(fragment).is_some().then_some(fragment);
-            let key = RenderKey {
-                module: module_id,
-                layout: layout.0,
-                vertex: vertex.clone(),
-                fragment: fragment.cloned(),
-                vertex_inputs: inputs
-                    .iter()
-                    .map(|(location, ty)| (*location, *ty == FieldType::Vec2))
-                    .collect(),
-                colour_formats,
-                depth: depth.is_some(),
-            };
-            (
-                &key.vertex,
-                &key.fragment,
-                &key.vertex_inputs,
-                &key.colour_formats,
-                key.depth,
-            )
-                .hash(&mut fixed);
-            if geometry {
-                scene_key.hash(&mut fixed);
-            }
-            let pipeline = cache.render_pipeline(key.clone(), || {
-                gpu.scoped(&format!("creating pass `{}`", node.name), || {
-                    create_render_pipeline(gpu, &node.name, &key, &layout.1, &module)
-                })
-            })?;
-            let partial_clear = if geometry {
-                partial_clear(gpu, cache, graph, plan, targets, *depth, &key)?
-            } else {
-                None
-            };
-            Prepared::Render {
-                pipeline,
-                bind_groups,
-                geometry: geometry.then(|| vertex_slots(&key.vertex_inputs)),
-                partial_clear,
-                material,
-            }
-        }
+        ) => prepare_raster(
+            &cx,
+            cache,
+            (vertex, fragment),
+            targets,
+            *depth,
+            bind_groups,
+            &mut fixed,
+        )?,
         (PassKind::Compute { .. }, None) => {
             return Err(GpuError::Input(format!(
                 "compute pass `{}` has no dispatch size",
@@ -282,196 +190,178 @@ pub(crate) fn prepare_pass(
     })
 }
 
-/// The partial clear of a raster pass's targets: `None` unless it clears every target (and
-/// its depth) on load, to values a shader writes exactly as the clear does, in formats a
-/// float-writing fragment stage can fill.
-fn partial_clear(
-    gpu: &Gpu,
-    cache: &mut Inner,
-    graph: &Graph,
-    plan: &Plan,
-    targets: &[bounce_graph::plan::Target],
-    depth: Option<bounce_graph::plan::Target>,
-    pass: &RenderKey,
-) -> Result<Option<wgpu::RenderPipeline>, GpuError> {
-    if !targets.iter().chain(depth.iter()).all(|t| t.clear) {
-        return Ok(None);
+/// What a pass's pipeline is made from, shared by its compute and raster preparations.
+struct PassContext<'a> {
+    gpu: &'a Gpu,
+    graph: &'a Graph,
+    plan: &'a Plan,
+    node: &'a PassNode,
+    shader: &'a Shader,
+    module_id: u64,
+    module: wgpu::ShaderModule,
+    layout: (u64, wgpu::PipelineLayout),
+    /// It binds the material group (group 1).
+    material: bool,
+    scene_key: u64,
+}
+
+/// How many times the pass runs per frame: a point light's raster passes, and a compute pass
+/// that writes a cube through a 2D storage binding (one face per dispatch: OpenGL cannot store
+/// to a cube map as a 2D array), run once per face with the face's layer views and Light block.
+fn pass_faces(node: &PassNode, group: &Group0) -> usize {
+    match node.kind {
+        PassKind::Raster {
+            view: RasterView::Light(kind),
+            ..
+        } => kind.faces() as usize,
+        PassKind::Compute { .. } if group.writes_faces => 6,
+        _ => 1,
     }
-    let mut values = Vec::with_capacity(targets.len());
-    for (t, format) in targets.iter().zip(&pass.colour_formats) {
-        let float = matches!(
-            format.sample_type(None, None),
-            Some(wgpu::TextureSampleType::Float { .. })
-        );
-        if !float || plan.texture(t.resource).is_none() {
-            return Ok(None);
+}
+
+/// Hashes the size, format and clear of each target (the outputs depend on them).
+fn hash_targets(
+    cx: &PassContext,
+    targets: &[Target],
+    depth: Option<&Target>,
+    fixed: &mut DefaultHasher,
+) {
+    for t in targets.iter().chain(depth) {
+        let desc = cx.plan.texture(t.resource).map(|t| t.desc);
+        (desc, t.clear).hash(fixed);
+        if let ResourceKind::Texture { clear: Some(c), .. } = &cx.graph.resources[t.resource].kind {
+            c.map(f64::to_bits).hash(fixed);
         }
-        let clear = match &graph.resources[t.resource].kind {
-            bounce_graph::graph::ResourceKind::Texture { clear: Some(c), .. } => *c,
-            _ => [0.0; 4],
-        };
-        let normalised = !matches!(
-            format,
-            wgpu::TextureFormat::R16Float
-                | wgpu::TextureFormat::Rg16Float
-                | wgpu::TextureFormat::Rgba16Float
-                | wgpu::TextureFormat::R32Float
-                | wgpu::TextureFormat::Rg32Float
-                | wgpu::TextureFormat::Rgba32Float
-                | wgpu::TextureFormat::Rg11b10Ufloat
-        );
-        values.push((clear, normalised));
     }
-    let Some(source) = crate::partial::clear_source(&values) else {
-        return Ok(None);
+}
+
+/// The workgroups of a compute dispatch; per face, the faces are the dispatches.
+fn workgroups(shader: &Shader, entry: &str, dispatch: PlannedDispatch, faces: usize) -> [u32; 3] {
+    let size = shader.workgroup_size(entry).unwrap_or([1, 1, 1]);
+    match dispatch {
+        PlannedDispatch::Texels(w, h, layers) => [
+            w.div_ceil(size[0].max(1)),
+            h.div_ceil(size[1].max(1)),
+            if faces > 1 {
+                1
+            } else {
+                layers.div_ceil(size[2].max(1))
+            },
+        ],
+        PlannedDispatch::Workgroups(x, y, z) => [x, y, z],
+    }
+}
+
+fn prepare_compute(
+    cx: &PassContext,
+    cache: &mut Inner,
+    entry: &String,
+    workgroups: [u32; 3],
+    bind_groups: Vec<Option<wgpu::BindGroup>>,
+    fixed: &mut DefaultHasher,
+) -> Result<Prepared, GpuError> {
+    (entry, workgroups).hash(fixed);
+    let key = ComputeKey {
+        module: cx.module_id,
+        layout: cx.layout.0,
+        entry: entry.clone(),
     };
-    let (module_id, module) = cache.module(gpu, &source, "partial clear")?;
-    let layout = cache.empty_pipeline_layout(gpu);
-    let key = RenderKey {
-        module: module_id,
-        layout: layout.0,
-        vertex: "partial_clear_vs".into(),
-        fragment: (!targets.is_empty()).then(|| "partial_clear_fs".into()),
-        vertex_inputs: Vec::new(),
-        colour_formats: pass.colour_formats.clone(),
-        depth: pass.depth,
-    };
-    let pipeline = cache.render_pipeline(key.clone(), || {
-        gpu.scoped("creating a partial clear", || {
-            create_pipeline(gpu, "partial clear", &key, &layout.1, &module, true)
+    let name = &cx.node.name;
+    let pipeline = cache.compute_pipeline(key, || {
+        cx.gpu.scoped(&format!("creating pass `{name}`"), || {
+            cx.gpu
+                .device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(name),
+                    layout: Some(&cx.layout.1),
+                    module: &cx.module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                })
         })
     })?;
-    Ok(Some(pipeline))
+    Ok(Prepared::Compute {
+        pipeline,
+        bind_groups,
+        workgroups,
+    })
 }
 
-/// The mesh's attributes one buffer each, in location order, then the instance buffer.
-fn vertex_slots(inputs: &[(u32, bool)]) -> VertexSlots {
-    let mesh: Vec<usize> = inputs
+/// A raster or fullscreen pass's pipeline (and its partial clear), and whether its vertex stage
+/// reads last frame's model matrices.
+fn prepare_raster(
+    cx: &PassContext,
+    cache: &mut Inner,
+    (vertex, fragment): (&String, &String),
+    targets: &[Target],
+    depth: Option<Target>,
+    bind_groups: Vec<Option<wgpu::BindGroup>>,
+    fixed: &mut DefaultHasher,
+) -> Result<(Prepared, bool), GpuError> {
+    let geometry = matches!(cx.node.kind, PassKind::Raster { .. });
+    let inputs = if geometry {
+        cx.shader.vertex_inputs(vertex)
+    } else {
+        Vec::new()
+    };
+    let previous = inputs
         .iter()
-        .filter(|(l, _)| *l < INSTANCE_ATTRIBUTES.start)
-        .map(|(l, _)| *l as usize)
-        .collect();
-    let instance = inputs
+        .any(|(l, _)| PREVIOUS_MODEL_ATTRIBUTES.contains(l));
+    let colour_formats: Vec<wgpu::TextureFormat> = targets
         .iter()
-        .any(|(l, _)| INSTANCE_ATTRIBUTES.contains(l))
-        .then_some(mesh.len() as u32);
-    VertexSlots { mesh, instance }
-}
-
-fn create_render_pipeline(
-    gpu: &Gpu,
-    name: &str,
-    key: &RenderKey,
-    layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
-) -> wgpu::RenderPipeline {
-    create_pipeline(gpu, name, key, layout, module, false)
-}
-
-/// `overwrite`: depth is written whatever is there (the partial clear), not tested.
-fn create_pipeline(
-    gpu: &Gpu,
-    name: &str,
-    key: &RenderKey,
-    layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
-    overwrite: bool,
-) -> wgpu::RenderPipeline {
-    // The mesh's attributes, one buffer each (they are separate arrays in the mesh), then every
-    // instance location the shader reads from the one instance buffer, at its column's offset.
-    let slots = vertex_slots(&key.vertex_inputs);
-    let mesh_attributes: Vec<[wgpu::VertexAttribute; 1]> = key
-        .vertex_inputs
-        .iter()
-        .filter(|(l, _)| *l < INSTANCE_ATTRIBUTES.start)
-        .map(|&(location, two)| {
-            [wgpu::VertexAttribute {
-                format: if two {
-                    wgpu::VertexFormat::Float32x2
-                } else {
-                    wgpu::VertexFormat::Float32x3
-                },
-                offset: 0,
-                shader_location: location,
-            }]
+        .map(|t| {
+            cx.plan
+                .texture(t.resource)
+                .map(|t| formats::texture_format(t.desc.format))
+                .unwrap_or(wgpu::TextureFormat::Rgba8Unorm)
         })
         .collect();
-    let instance_attributes: Vec<wgpu::VertexAttribute> = key
-        .vertex_inputs
-        .iter()
-        .filter(|(l, _)| INSTANCE_ATTRIBUTES.contains(l))
-        .map(|&(location, _)| wgpu::VertexAttribute {
-            format: wgpu::VertexFormat::Float32x4,
-            offset: u64::from(location - INSTANCE_ATTRIBUTES.start) * 16,
-            shader_location: location,
-        })
-        .collect();
-    let mut buffers: Vec<Option<wgpu::VertexBufferLayout>> = key
-        .vertex_inputs
-        .iter()
-        .filter(|(l, _)| *l < INSTANCE_ATTRIBUTES.start)
-        .zip(&mesh_attributes)
-        .map(|(&(_, two), attrs)| {
-            Some(wgpu::VertexBufferLayout {
-                array_stride: if two { 8 } else { 12 },
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: attrs,
-            })
-        })
-        .collect();
-    if slots.instance.is_some() {
-        buffers.push(Some(wgpu::VertexBufferLayout {
-            array_stride: crate::objects::INSTANCE_STRIDE,
-            step_mode: wgpu::VertexStepMode::Instance,
-            attributes: &instance_attributes,
-        }));
+    let fragment = cx
+        .shader
+        .entry_point(fragment)
+        .is_some()
+        .then_some(fragment);
+    let key = RenderKey {
+        module: cx.module_id,
+        layout: cx.layout.0,
+        vertex: vertex.clone(),
+        fragment: fragment.cloned(),
+        vertex_inputs: inputs
+            .iter()
+            .map(|(location, ty)| (*location, *ty == FieldType::Vec2))
+            .collect(),
+        colour_formats,
+        depth: depth.is_some(),
+    };
+    (
+        &key.vertex,
+        &key.fragment,
+        &key.vertex_inputs,
+        &key.colour_formats,
+        key.depth,
+    )
+        .hash(fixed);
+    if geometry {
+        cx.scene_key.hash(fixed);
     }
-    let colour_targets: Vec<Option<wgpu::ColorTargetState>> = key
-        .colour_formats
-        .iter()
-        .map(|&format| {
-            Some(wgpu::ColorTargetState {
-                format,
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })
+    let name = &cx.node.name;
+    let pipeline = cache.render_pipeline(key.clone(), || {
+        cx.gpu.scoped(&format!("creating pass `{name}`"), || {
+            create_render_pipeline(cx.gpu, name, &key, &cx.layout.1, &cx.module)
         })
-        .collect();
-    gpu.device
-        .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(name),
-            layout: Some(layout),
-            vertex: wgpu::VertexState {
-                module,
-                entry_point: Some(&key.vertex),
-                compilation_options: Default::default(),
-                buffers: &buffers,
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                // Two-sided: shaders face normals towards the viewer or the light.
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: key.depth.then(|| wgpu::DepthStencilState {
-                format: wgpu::TextureFormat::Depth32Float,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(if overwrite {
-                    wgpu::CompareFunction::Always
-                } else {
-                    wgpu::CompareFunction::Less
-                }),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: key.fragment.as_ref().map(|entry| wgpu::FragmentState {
-                module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                targets: &colour_targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        })
+    })?;
+    let partial_clear = if geometry {
+        partial_clear(cx.gpu, cache, cx.graph, cx.plan, targets, depth, &key)?
+    } else {
+        None
+    };
+    let prepared = Prepared::Render {
+        pipeline,
+        bind_groups,
+        geometry: geometry.then(|| vertex_slots(&key.vertex_inputs)),
+        partial_clear,
+        material: cx.material,
+    };
+    Ok((prepared, previous))
 }

@@ -134,30 +134,11 @@ pub(crate) fn group0(
                 group.binds_scene = true;
                 BindingSource::SceneBvh
             }
-            (resource, BindingKind::Uniform { members, size }) => {
-                let source = match resource {
-                    BoundResource::Builtin(builtin) => {
-                        // The block's resource tells whose light it is.
-                        let light = node.bindings.iter().find_map(|nb| match nb.target {
-                            BindTarget::Resource(r) if nb.variable == b.name => {
-                                graph.resources[r].light
-                            }
-                            _ => None,
-                        });
-                        UniformSource::Builtin(*builtin, LightSlot { light, face: None })
-                    }
-                    BoundResource::Uniform(r) => match &graph.resources[*r].kind {
-                        ResourceKind::Uniform { params } => UniformSource::Params(params.clone()),
-                        _ => UniformSource::Params(Vec::new()),
-                    },
-                    _ => UniformSource::Params(Vec::new()),
-                };
-                BindingSource::Uniform {
-                    size: *size,
-                    members: members.clone(),
-                    source,
-                }
-            }
+            (resource, BindingKind::Uniform { members, size }) => BindingSource::Uniform {
+                size: *size,
+                members: members.clone(),
+                source: uniform_source(graph, node, &b.name, resource),
+            },
             _ => {
                 return Err(GpuError::Input(format!(
                     "pass `{}`: `{}` is a uniform bound to a non-uniform resource",
@@ -168,6 +149,31 @@ pub(crate) fn group0(
         group.sources.push((b.binding, source));
     }
     Ok(group)
+}
+
+/// Where a uniform block bound to `resource` takes its values: a builtin (of the light the
+/// block's resource belongs to) or a parameter block.
+fn uniform_source(
+    graph: &Graph,
+    node: &PassNode,
+    variable: &str,
+    resource: &BoundResource,
+) -> UniformSource {
+    match resource {
+        BoundResource::Builtin(builtin) => {
+            // The block's resource tells whose light it is.
+            let light = node.bindings.iter().find_map(|nb| match nb.target {
+                BindTarget::Resource(r) if nb.variable == variable => graph.resources[r].light,
+                _ => None,
+            });
+            UniformSource::Builtin(*builtin, LightSlot { light, face: None })
+        }
+        BoundResource::Uniform(r) => match &graph.resources[*r].kind {
+            ResourceKind::Uniform { params } => UniformSource::Params(params.clone()),
+            _ => UniformSource::Params(Vec::new()),
+        },
+        _ => UniformSource::Params(Vec::new()),
+    }
 }
 
 /// The pass's uniform buffers and bind groups: `faces` of each (one per cube face, each face

@@ -3,7 +3,7 @@
 
 use crate::allocate::{TextureViews, allocate_texture, check_sizes};
 use crate::bindings::UniformSlot;
-use crate::cache::GpuCache;
+use crate::cache::{GpuCache, Inner};
 use crate::change::{Output, StepKey};
 use crate::geometry::SceneBuffers;
 use crate::objects::{Objects, SceneGeometry};
@@ -53,133 +53,26 @@ pub(crate) fn realise(
     crate::support::check_plan(gpu, graph, plan)?;
     let mut inner = cache.lock();
     let generation = inner.begin_plan();
-    let carry = inner.carry_contents;
-    let mut textures: IdVec<PhysicalId, Leased> = IdVec::with_capacity(plan.physical.len());
-    let mut content = IdVec::with_capacity(plan.physical.len());
-    let mut failure = None;
-    for p in &plan.physical {
-        let names: Vec<&str> = p
-            .residents
-            .iter()
-            .map(|&r| graph.resources[r].name.as_str())
-            .collect();
-        let names = names.join(", ");
-        let key = (p.desc, formats::texture_usage(p.usage));
-        if let Some((leased, held)) = inner.textures.take(&key, &names) {
-            inner.stats.textures_reused += 1;
-            content.push(if carry { held } else { None });
-            textures.push(Leased { names, ..leased });
-            continue;
-        }
-        match allocate_texture(gpu, &p.desc, key.1, &names) {
-            Ok(texture) => {
-                inner.stats.textures_created += 1;
-                let views = gpu.scoped("creating the plan's texture views", || {
-                    TextureViews::new(&texture, p.desc.layers)
-                });
-                match views {
-                    Ok(views) => {
-                        content.push(None);
-                        textures.push(Leased {
-                            key,
-                            texture,
-                            views,
-                            names,
-                        });
-                    }
-                    Err(e) => {
-                        failure = Some(e);
-                        break;
-                    }
-                }
-            }
-            Err(e) => {
-                failure = Some(e);
-                break;
-            }
-        }
-    }
-    if let Some(e) = failure {
-        for (t, c) in textures.into_iter().zip(content) {
-            inner.textures.give(t, c, generation);
-        }
-        return Err(e);
-    }
+    let (textures, content) = lease_textures(gpu, &mut inner, graph, plan, generation)?;
     let views: IdVec<PhysicalId, TextureViews> = textures.iter().map(|t| t.views.clone()).collect();
     let prepared = (|| {
         let (scene_key, scene) = inner.scene(gpu, geometry)?;
         let bvh = OnceLock::new();
         let triangles = objects.triangle_count(&scene);
-        let mut steps = IdVec::new();
-        let mut uniforms = IdVec::new();
-        let mut keys = IdVec::new();
-        for (i, step) in plan.steps.enumerate() {
-            let always = plan.dependencies.get(i).is_some_and(|d| d.always());
-            let track = |resource, physical: PhysicalId, discard: bool| Output {
-                resource,
-                physical,
-                tracked: !discard && plan.physical[physical].residents.len() == 1,
-            };
-            match step {
-                PlannedStep::Clear {
-                    resource, physical, ..
-                } => {
-                    let mut h = std::collections::hash_map::DefaultHasher::new();
-                    ("clear", plan.physical[*physical].desc).hash(&mut h);
-                    steps.push(Prepared::Clear);
-                    uniforms.push(Vec::new());
-                    keys.push(StepKey {
-                        fixed: h.finish(),
-                        reads: Vec::new(),
-                        outputs: vec![track(*resource, *physical, false)],
-                        geometry: GeometryUse::default(),
-                        always,
-                    });
-                }
-                PlannedStep::Pass {
-                    pass,
-                    targets,
-                    depth,
-                    ..
-                } => {
-                    let name = &graph.passes[*pass].name;
-                    let shader = &shaders.by_pass[*pass];
-                    let p = gpu.scoped(&format!("creating pass `{name}`"), || {
-                        prepare_pass(
-                            gpu,
-                            &mut inner,
-                            graph,
-                            plan,
-                            step,
-                            shader,
-                            &views,
-                            (scene_key, &bvh, triangles),
-                        )
-                    })??;
-                    keys.push(StepKey {
-                        fixed: p.fixed,
-                        reads: p.reads,
-                        outputs: targets
-                            .iter()
-                            .chain(depth.iter())
-                            .map(|t| track(t.resource, t.physical, t.discard))
-                            .collect(),
-                        geometry: p.geometry,
-                        always,
-                    });
-                    steps.push(p.prepared);
-                    uniforms.push(p.slots);
-                }
-            }
-        }
-        Ok::<_, GpuError>((scene, bvh.into_inner(), steps, uniforms, keys))
+        let context = StepsContext {
+            gpu,
+            graph,
+            shaders,
+            plan,
+            views: &views,
+        };
+        let steps = prepare_steps(&context, &mut inner, (scene_key, &bvh, triangles))?;
+        Ok::<_, GpuError>((scene, bvh.into_inner(), steps))
     })();
-    let (scene, bvh, steps, uniforms, keys) = match prepared {
+    let (scene, bvh, (steps, uniforms, keys)) = match prepared {
         Ok(parts) => parts,
         Err(e) => {
-            for (t, c) in textures.into_iter().zip(content) {
-                inner.textures.give(t, c, generation);
-            }
+            give_back(&mut inner, textures, content, generation);
             return Err(e);
         }
     };
@@ -197,6 +90,160 @@ pub(crate) fn realise(
         uniforms,
         keys,
     })
+}
+
+/// Returns leased textures (and what they hold) to the pool.
+fn give_back(
+    inner: &mut Inner,
+    textures: IdVec<PhysicalId, Leased>,
+    content: IdVec<PhysicalId, Option<u64>>,
+    generation: u64,
+) {
+    for (t, c) in textures.into_iter().zip(content) {
+        inner.textures.give(t, c, generation);
+    }
+}
+
+/// The leased textures by physical texture, and what each holds (`None`: unknown).
+type Leases = (IdVec<PhysicalId, Leased>, IdVec<PhysicalId, Option<u64>>);
+
+/// Each physical texture of the plan, from the pool where one fits (with what it holds, if the
+/// cache carries contents) or newly allocated. On failure the textures taken go back.
+fn lease_textures(
+    gpu: &Gpu,
+    inner: &mut Inner,
+    graph: &Graph,
+    plan: &Plan,
+    generation: u64,
+) -> Result<Leases, GpuError> {
+    let carry = inner.carry_contents;
+    let mut textures: IdVec<PhysicalId, Leased> = IdVec::with_capacity(plan.physical.len());
+    let mut content = IdVec::with_capacity(plan.physical.len());
+    for p in &plan.physical {
+        let names: Vec<&str> = p
+            .residents
+            .iter()
+            .map(|&r| graph.resources[r].name.as_str())
+            .collect();
+        let names = names.join(", ");
+        let key = (p.desc, formats::texture_usage(p.usage));
+        if let Some((leased, held)) = inner.textures.take(&key, &names) {
+            inner.stats.textures_reused += 1;
+            content.push(if carry { held } else { None });
+            textures.push(Leased { names, ..leased });
+            continue;
+        }
+        let allocated = allocate_texture(gpu, &p.desc, key.1, &names).and_then(|texture| {
+            inner.stats.textures_created += 1;
+            let views = gpu.scoped("creating the plan's texture views", || {
+                TextureViews::new(&texture, p.desc.layers)
+            })?;
+            Ok((texture, views))
+        });
+        match allocated {
+            Ok((texture, views)) => {
+                content.push(None);
+                textures.push(Leased {
+                    key,
+                    texture,
+                    views,
+                    names,
+                });
+            }
+            Err(e) => {
+                give_back(inner, textures, content, generation);
+                return Err(e);
+            }
+        }
+    }
+    Ok((textures, content))
+}
+
+/// What every step of a plan is prepared from.
+struct StepsContext<'a> {
+    gpu: &'a Gpu,
+    graph: &'a Graph,
+    shaders: &'a PipelineShaders,
+    plan: &'a Plan,
+    views: &'a IdVec<PhysicalId, TextureViews>,
+}
+
+/// Each step's prepared pass, uniform slots and change key.
+type PreparedSteps = (
+    IdVec<StepId, Prepared>,
+    IdVec<StepId, Vec<UniformSlot>>,
+    IdVec<StepId, StepKey>,
+);
+
+fn prepare_steps(
+    cx: &StepsContext,
+    inner: &mut Inner,
+    (scene_key, bvh, triangles): (u64, &OnceLock<SceneBvh>, usize),
+) -> Result<PreparedSteps, GpuError> {
+    let (gpu, graph, plan) = (cx.gpu, cx.graph, cx.plan);
+    let mut steps = IdVec::new();
+    let mut uniforms = IdVec::new();
+    let mut keys = IdVec::new();
+    for (i, step) in plan.steps.enumerate() {
+        let always = plan.dependencies.get(i).is_some_and(|d| d.always());
+        let track = |resource, physical: PhysicalId, discard: bool| Output {
+            resource,
+            physical,
+            tracked: !discard && plan.physical[physical].residents.len() == 1,
+        };
+        match step {
+            PlannedStep::Clear {
+                resource, physical, ..
+            } => {
+                let mut h = std::collections::hash_map::DefaultHasher::new();
+                ("clear", plan.physical[*physical].desc).hash(&mut h);
+                steps.push(Prepared::Clear);
+                uniforms.push(Vec::new());
+                keys.push(StepKey {
+                    fixed: h.finish(),
+                    reads: Vec::new(),
+                    outputs: vec![track(*resource, *physical, false)],
+                    geometry: GeometryUse::default(),
+                    always,
+                });
+            }
+            PlannedStep::Pass {
+                pass,
+                targets,
+                depth,
+                ..
+            } => {
+                let name = &graph.passes[*pass].name;
+                let shader = &cx.shaders.by_pass[*pass];
+                let p = gpu.scoped(&format!("creating pass `{name}`"), || {
+                    prepare_pass(
+                        gpu,
+                        inner,
+                        graph,
+                        plan,
+                        step,
+                        shader,
+                        cx.views,
+                        (scene_key, bvh, triangles),
+                    )
+                })??;
+                keys.push(StepKey {
+                    fixed: p.fixed,
+                    reads: p.reads,
+                    outputs: targets
+                        .iter()
+                        .chain(depth.iter())
+                        .map(|t| track(t.resource, t.physical, t.discard))
+                        .collect(),
+                    geometry: p.geometry,
+                    always,
+                });
+                steps.push(p.prepared);
+                uniforms.push(p.slots);
+            }
+        }
+    }
+    Ok((steps, uniforms, keys))
 }
 
 /// The resolution of each light's maps: the targets of its light-view raster passes, keyed like

@@ -108,32 +108,18 @@ pub fn copy(
     let layers = source.depth_or_array_layers().max(1);
     let shape = shape(width, height, layers);
     let depth = source.format().is_depth_stencil_format();
-    let (format, wgsl_format, texel) = if depth {
-        (
-            wgpu::TextureFormat::R32Float,
-            "r32float",
-            "vec4<f32>(v.r, 0.0, 0.0, 1.0)",
-        )
+    let format = if depth {
+        wgpu::TextureFormat::R32Float
     } else {
-        (wgpu::TextureFormat::Rgba32Float, "rgba32float", "v")
+        wgpu::TextureFormat::Rgba32Float
     };
     gpu.scoped(&format!("copying texture `{name}` for readback"), || {
-        let (body, dimension) = match shape {
-            Shape::Single => (SINGLE, wgpu::TextureViewDimension::D2),
-            Shape::Cube => (CUBE, wgpu::TextureViewDimension::Cube),
-            Shape::Array => (ARRAY, wgpu::TextureViewDimension::D2Array),
+        let dimension = match shape {
+            Shape::Single => wgpu::TextureViewDimension::D2,
+            Shape::Cube => wgpu::TextureViewDimension::Cube,
+            Shape::Array => wgpu::TextureViewDimension::D2Array,
         };
-        let module = gpu
-            .device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("shader copy"),
-                source: wgpu::ShaderSource::Wgsl(
-                    format!("{COMMON}{body}")
-                        .replace("FORMAT", wgsl_format)
-                        .replace("TEXEL", texel)
-                        .into(),
-                ),
-            });
+        let (pipeline, bind_layout) = copy_pipeline(gpu, shape, dimension, depth);
         let copy = gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("shader copy"),
             size: wgpu::Extent3d {
@@ -158,87 +144,8 @@ pub fn copy(
             },
             ..Default::default()
         });
-        let nearest = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shader copy"),
-            ..Default::default()
-        });
-        // Explicit, because a derived layout would take a sampled float texture for filterable,
-        // which a depth texture is not.
-        let mut layout_entries = vec![
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: dimension,
-                    multisampled: false,
-                },
-                count: None,
-            },
-            wgpu::BindGroupLayoutEntry {
-                binding: 1,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::StorageTexture {
-                    access: wgpu::StorageTextureAccess::WriteOnly,
-                    format,
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                },
-                count: None,
-            },
-        ];
-        if shape == Shape::Cube {
-            layout_entries.push(wgpu::BindGroupLayoutEntry {
-                binding: 2,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
-                count: None,
-            });
-        }
-        let bind_layout = gpu
-            .device
-            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("shader copy"),
-                entries: &layout_entries,
-            });
-        let pipeline_layout = gpu
-            .device
-            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("shader copy"),
-                bind_group_layouts: &[Some(&bind_layout)],
-                immediate_size: 0,
-            });
-        let pipeline = gpu
-            .device
-            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("shader copy"),
-                layout: Some(&pipeline_layout),
-                module: &module,
-                entry_point: Some("main"),
-                compilation_options: Default::default(),
-                cache: None,
-            });
         let target = copy.create_view(&wgpu::TextureViewDescriptor::default());
-        let mut entries = vec![
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(&source_view),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(&target),
-            },
-        ];
-        if shape == Shape::Cube {
-            entries.push(wgpu::BindGroupEntry {
-                binding: 2,
-                resource: wgpu::BindingResource::Sampler(&nearest),
-            });
-        }
-        let bind_group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shader copy"),
-            layout: &bind_layout,
-            entries: &entries,
-        });
+        let bind_group = copy_bind_group(gpu, &bind_layout, shape, &source_view, &target);
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -252,6 +159,132 @@ pub fn copy(
         }
         gpu.queue.submit([encoder.finish()]);
         (copy, depth)
+    })
+}
+
+/// The copy's compute pipeline for a source of `shape` (read through a view of `dimension`)
+/// and its bind group layout.
+fn copy_pipeline(
+    gpu: &Gpu,
+    shape: Shape,
+    dimension: wgpu::TextureViewDimension,
+    depth: bool,
+) -> (wgpu::ComputePipeline, wgpu::BindGroupLayout) {
+    let (format, wgsl_format, texel) = if depth {
+        (
+            wgpu::TextureFormat::R32Float,
+            "r32float",
+            "vec4<f32>(v.r, 0.0, 0.0, 1.0)",
+        )
+    } else {
+        (wgpu::TextureFormat::Rgba32Float, "rgba32float", "v")
+    };
+    let body = match shape {
+        Shape::Single => SINGLE,
+        Shape::Cube => CUBE,
+        Shape::Array => ARRAY,
+    };
+    let module = gpu
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shader copy"),
+            source: wgpu::ShaderSource::Wgsl(
+                format!("{COMMON}{body}")
+                    .replace("FORMAT", wgsl_format)
+                    .replace("TEXEL", texel)
+                    .into(),
+            ),
+        });
+    // Explicit, because a derived layout would take a sampled float texture for filterable,
+    // which a depth texture is not.
+    let mut layout_entries = vec![
+        wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: dimension,
+                multisampled: false,
+            },
+            count: None,
+        },
+        wgpu::BindGroupLayoutEntry {
+            binding: 1,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::StorageTexture {
+                access: wgpu::StorageTextureAccess::WriteOnly,
+                format,
+                view_dimension: wgpu::TextureViewDimension::D2,
+            },
+            count: None,
+        },
+    ];
+    if shape == Shape::Cube {
+        layout_entries.push(wgpu::BindGroupLayoutEntry {
+            binding: 2,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+            count: None,
+        });
+    }
+    let bind_layout = gpu
+        .device
+        .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shader copy"),
+            entries: &layout_entries,
+        });
+    let pipeline_layout = gpu
+        .device
+        .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shader copy"),
+            bind_group_layouts: &[Some(&bind_layout)],
+            immediate_size: 0,
+        });
+    let pipeline = gpu
+        .device
+        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("shader copy"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("main"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+    (pipeline, bind_layout)
+}
+
+/// The source, the target and (for a cube) the nearest sampler, bound for the copy.
+fn copy_bind_group(
+    gpu: &Gpu,
+    layout: &wgpu::BindGroupLayout,
+    shape: Shape,
+    source: &wgpu::TextureView,
+    target: &wgpu::TextureView,
+) -> wgpu::BindGroup {
+    let nearest = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("shader copy"),
+        ..Default::default()
+    });
+    let mut entries = vec![
+        wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::TextureView(source),
+        },
+        wgpu::BindGroupEntry {
+            binding: 1,
+            resource: wgpu::BindingResource::TextureView(target),
+        },
+    ];
+    if shape == Shape::Cube {
+        entries.push(wgpu::BindGroupEntry {
+            binding: 2,
+            resource: wgpu::BindingResource::Sampler(&nearest),
+        });
+    }
+    gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("shader copy"),
+        layout,
+        entries: &entries,
     })
 }
 

@@ -48,23 +48,43 @@ pub fn read_texture(
         image.width = texture.width();
         return Ok(image);
     }
+    let texel = format.bytes_per_texel() as u32;
+    let bytes = read_bytes(&gpu.device, &gpu.queue, texture, texel, name)?;
+    let data = bytes
+        .chunks_exact(texel as usize)
+        .map(|t| decode(format, t))
+        .collect();
+    Ok(ImageF32 {
+        width: texture.width(),
+        height: texture.height() * texture.depth_or_array_layers().max(1),
+        data,
+    })
+}
+
+/// The bytes of every texel of `texture` (of `texel` bytes each), its layers stacked, top row
+/// first, rows unpadded. The copy goes through a buffer whose rows are padded to wgpu's
+/// `COPY_BYTES_PER_ROW_ALIGNMENT`; `name` names the texture in the error.
+pub fn read_bytes(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    texel: u32,
+    name: &str,
+) -> Result<Vec<u8>, GpuError> {
     let (width, height) = (texture.width(), texture.height());
     let layers = texture.depth_or_array_layers().max(1);
-    let texel = format.bytes_per_texel() as u32;
     let row = width * texel;
     let padded =
         row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size: u64::from(padded) * u64::from(height) * u64::from(layers),
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
-    let mut encoder = gpu
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("readback"),
-        });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("readback"),
+    });
     encoder.copy_texture_to_buffer(
         wgpu::TexelCopyTextureInfo {
             texture,
@@ -86,7 +106,7 @@ pub fn read_texture(
             depth_or_array_layers: layers,
         },
     );
-    gpu.queue.submit([encoder.finish()]);
+    queue.submit([encoder.finish()]);
     let failed = |reason: String| GpuError::Readback {
         resource: name.to_owned(),
         reason,
@@ -96,7 +116,7 @@ pub fn read_texture(
     slice.map_async(wgpu::MapMode::Read, move |r| {
         let _ = tx.send(r);
     });
-    gpu.device
+    device
         .poll(wgpu::PollType::wait_indefinitely())
         .map_err(|e| failed(e.to_string()))?;
     rx.recv()
@@ -106,21 +126,14 @@ pub fn read_texture(
         .get_mapped_range()
         .map_err(|e| failed(e.to_string()))?;
     let rows = height * layers;
-    let mut data = Vec::with_capacity((width * rows) as usize);
+    let mut bytes = Vec::with_capacity((row * rows) as usize);
     for y in 0..rows {
         let start = (y * padded) as usize;
-        let line = &mapped[start..start + row as usize];
-        for t in line.chunks_exact(texel as usize) {
-            data.push(decode(format, t));
-        }
+        bytes.extend_from_slice(&mapped[start..start + row as usize]);
     }
     drop(mapped);
     buffer.unmap();
-    Ok(ImageF32 {
-        width,
-        height: rows,
-        data,
-    })
+    Ok(bytes)
 }
 
 fn decode(format: Format, t: &[u8]) -> [f32; 4] {

@@ -40,54 +40,16 @@ pub fn save(
         wgpu::TextureFormat::Rgba8Unorm | wgpu::TextureFormat::Rgba8UnormSrgb => false,
         other => bail!("cannot write a screenshot of a {other:?} surface"),
     };
-    let row = width * 4;
-    let padded =
-        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("viewer screenshot readback"),
-        size: u64::from(padded) * u64::from(height),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("viewer screenshot copy"),
-    });
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: Some(height),
-            },
-        },
-        wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-    );
-    queue.submit([encoder.finish()]);
-    let slice = buffer.slice(..);
-    slice.map_async(wgpu::MapMode::Read, |_| {});
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .context("waiting for the screenshot")?;
-    let mapped = slice.get_mapped_range().context("mapping the screenshot")?;
-    let mut pixels = Vec::with_capacity((row * height) as usize);
-    for y in 0..height as usize {
-        let start = y * padded as usize;
-        for p in mapped[start..start + row as usize].chunks_exact(4) {
-            if bgra {
-                pixels.extend_from_slice(&[p[2], p[1], p[0], 255]);
-            } else {
-                pixels.extend_from_slice(&[p[0], p[1], p[2], 255]);
-            }
+    let bytes = bounce_gpu::readback::read_bytes(device, queue, texture, 4, "the screenshot")
+        .context("reading the screenshot back")?;
+    let mut pixels = Vec::with_capacity(bytes.len());
+    for p in bytes.chunks_exact(4) {
+        if bgra {
+            pixels.extend_from_slice(&[p[2], p[1], p[0], 255]);
+        } else {
+            pixels.extend_from_slice(&[p[0], p[1], p[2], 255]);
         }
     }
-    drop(mapped);
-    buffer.unmap();
     let image = image::RgbaImage::from_raw(width, height, pixels)
         .context("internal: screenshot size mismatch")?;
     image

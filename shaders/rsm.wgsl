@@ -2,20 +2,20 @@
 // per texel, the reflected flux, the normal and the world position of the surface the light hits
 // (RADIOMETRY.md, "Flux of one RSM texel").
 //
-// The flux of a texel is Phi_p = rho * w * texel_flux. The 16-bit flux target stores only the
+// The flux of a texel is Phi_p = rho * w * texel_scale. The 16-bit flux target stores only the
 // reflectance part rho * w, a value in 0..1 whatever the scene's scale and the light's colour and
 // brightness: w in [0, 1] is the light's geometric weight of the texel. The gather multiplies by
-// the per-channel texel flux (light.texel_flux, an f32 uniform), so no channel of the light can
+// the per-channel texel flux (light.texel_scale, an f32 uniform), so no channel of the light can
 // underflow f16 (a channel 1e-9 of the others would: the smallest subnormal is 6e-8).
 //
-// - Directional: texel_flux = E_L * A_t, the power through a texel's area A_t perpendicular to
+// - Directional: texel_scale = E_L * A_t, the power through a texel's area A_t perpendicular to
 //   the light, the same for every texel: w = 1.
 // - Spot: the lamp sends the intensity I f(cos theta) (f the cone's smoothstep falloff, theta
 //   the angle from the axis) into every direction, so into the texel's solid angle Omega_t goes
 //   the flux I f Omega_t. All of it is intercepted by the surface the texel sees (the solid
 //   angle already holds the distance and the surface's tilt: E dA = I cos / d^2 dA = I dOmega,
 //   so there is no cosine and no distance here), and rho of it is reflected:
-//   Phi_p = rho I f Omega_t. With texel_flux = I Omega_0, Omega_0 = (2 tan_half / res)^2 the
+//   Phi_p = rho I f Omega_t. With texel_scale = I Omega_0, Omega_0 = (2 tan_half / res)^2 the
 //   solid angle of a texel on the axis, the stored weight is w = f * Omega_t / Omega_0. A texel
 //   centred at (x, y) on the tan plane (the plane at unit distance along the axis, where the map
 //   covers [-tan_half, tan_half]^2) is at distance r = sqrt(1 + x^2 + y^2) from the lamp and
@@ -35,7 +35,7 @@ fn vs_main(v: VertexIn, i: Instance) -> VertexOut {
     return scene_vertex(v, i, light.view_proj);
 }
 
-// The texel's share w in [0, 1] of the light's texel_flux (see the top comment). `frag` is the
+// The texel's share w in [0, 1] of the light's texel_scale (see the top comment). `frag` is the
 // fragment's framebuffer position: the texel's centre, (column + 0.5, row + 0.5).
 fn geometric_weight(frag: vec2<f32>) -> f32 {
     if light.kind != KIND_SPOT {

@@ -20,9 +20,9 @@ struct Light {
     cone: vec4<f32>,
     // spot and point: (near, far, 0, 0) of the projection (of each face's, for a point light)
     near_far: vec4<f32>,
-    // the power through one RSM texel per unit of stored value: directional E_L A_t, spot and
-    // point I Omega_0 (rsm.wgsl)
-    texel_flux: vec4<f32>,
+    // the power through one texel of the light's maps per unit of stored value: directional
+    // E_L A_t, spot and point I Omega_0 (rsm.wgsl stores its flux scaled down by it)
+    texel_scale: vec4<f32>,
     // directional: A_t, the world area of a texel perpendicular to the light; spot and point:
     // Omega_0 = (2 tan_half / res)^2, the solid angle of a texel on the (face's) axis
     texel_area: f32,

@@ -37,9 +37,9 @@ fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c
     if !(m > 0.0) {
         return none;
     }
-    // Phi_p = stored reflectance * texel_flux per channel: E_L A_t, or a spot's I Omega_0 (the
+    // Phi_p = stored reflectance * texel_scale per channel: E_L A_t, or a spot's I Omega_0 (the
     // stored value holds f Omega_t / Omega_0; see rsm.wgsl).
-    let phi = textureLoad(rsm_flux, p, 0).rgb * light.texel_flux.rgb;
+    let phi = textureLoad(rsm_flux, p, 0).rgb * light.texel_scale.rgb;
     // (num / m) / (pi m), never m^2: num <= d2 <= m, so no intermediate leaves f32's range for
     // any distance whose square is finite (m^2 overflows beyond 1.8e9 units, underflows below 3e-10).
     return VplTerm(phi * ((num / m) / (PI * m)), xp.xyz);

@@ -50,7 +50,7 @@ fn gpu_indirect_matches_cpu_reference_per_sampler() {
         let space = LightSpace {
             view_projection: light.view_proj,
             texel_area: light.texel_area(rsm_size),
-            texel_flux: light.texel_flux(rsm_size),
+            texel_flux: light.texel_scale(rsm_size),
         };
         let cpu = gather(&gbuffer, &rsm, &space, &params).expect("reference gather");
         let gpu = image4(read(&s, &renderer, "indirect"));

@@ -35,7 +35,7 @@ fn maps(
         LightSpace {
             view_projection: light.view_proj,
             texel_area: light.texel_area((res, res)),
-            texel_flux: light.texel_flux((res, res)),
+            texel_flux: light.texel_scale((res, res)),
         },
     )
 }

@@ -2,7 +2,7 @@
 //! from the RSM's `rsm.size`:
 //! - the shadow outline of a cube on a plane approaches its analytic outline as the shadow map
 //!   grows (the cube's silhouette projected along the light onto the plane);
-//! - the RSM's radiometry (the Light block's `texel_flux`, `texel_area`) follows the RSM's size,
+//! - the RSM's radiometry (the Light block's `texel_scale`, `texel_area`) follows the RSM's size,
 //!   not the shadow map's: the indirect image does not change with the shadow map.
 
 use bounce::session::Session;
@@ -192,7 +192,7 @@ fn the_shadow_outline_converges_to_the_analytic_one() {
 }
 
 /// The Light block's RSM fields come from the RSM's size whatever the shadow map's: the
-/// indirect image (which multiplies the RSM by `texel_flux = E_L A_t`) is the same for a
+/// indirect image (which multiplies the RSM by `texel_scale = E_L A_t`) is the same for a
 /// shadow map 4 times smaller and 16 times larger than the RSM.
 fn the_rsm_does_not_depend_on_the_shadow_map_size() {
     let s = session();

@@ -110,9 +110,9 @@ const LIGHT: &[(&str, Fill)] = &[
     ("near_far", |c| {
         Some(U::Vec4(c.light()?.near_far.extend(0.0).extend(0.0)))
     }),
-    ("texel_flux", |c| {
+    ("texel_scale", |c| {
         let l = c.light()?;
-        Some(U::Vec4(l.texel_flux(c.resolution()).extend(0.0)))
+        Some(U::Vec4(l.texel_scale(c.resolution()).extend(0.0)))
     }),
     ("texel_area", |c| Some(U::F32(c.texel_area()?))),
     ("texel_size", |c| Some(U::F32(c.texel_area()?.sqrt()))),

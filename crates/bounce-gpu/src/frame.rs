@@ -69,10 +69,11 @@ impl LightInput {
         self.extent.x * self.extent.y / (rx * ry)
     }
 
-    /// The power through one light texel per unit of stored RSM value (the Light block's
-    /// `texel_flux`): `E_L * A_t`, or `I * Omega_0`. The RSM stores reflectance times a weight of at
-    /// most 1, so no channel of the 16-bit flux underflows whatever the light's colour.
-    pub fn texel_flux(&self, resolution: (u32, u32)) -> Vec3 {
+    /// The power through one texel of the light's maps per unit of stored value (the Light
+    /// block's `texel_scale`): `E_L * A_t`, or `I * Omega_0`. A light map may store values of at
+    /// most 1 and scale them back by this, so no channel of a 16-bit map underflows whatever the
+    /// light's colour.
+    pub fn texel_scale(&self, resolution: (u32, u32)) -> Vec3 {
         self.radiometry * self.texel_area(resolution)
     }
 

@@ -249,11 +249,11 @@ fn prepare_steps(
 /// The resolution of each light's maps: the targets of its light-view raster passes, keyed like
 /// the Light blocks (`None` for passes outside templates).
 ///
-/// A light's shadow map may have a size of its own: a pass with colour targets (the RSM, whose
-/// `texel_flux`, `texel_area` and `resolution` the gather and the RSM pass read) wins over a
-/// depth-only one (the shadow map, which the shadow tests measure with `textureDimensions`).
-/// Without an RSM (RSM off, `indirect: false`, a direct-only pipeline) the shadow map's size
-/// is used, which nothing reads for radiometry.
+/// A light's depth-only map may have a size of its own: a pass with colour targets (a light map
+/// whose `texel_scale`, `texel_area` and `resolution` the shaders read for radiometry) wins over
+/// a depth-only one (a shadow map, which shaders measure with `textureDimensions`). Without a
+/// colour light map (disabled, or a pipeline that has none) the depth map's size is used, which
+/// nothing reads for radiometry.
 pub(crate) fn light_resolutions(graph: &Graph, plan: &Plan) -> BTreeMap<Option<usize>, (u32, u32)> {
     let mut out = BTreeMap::new();
     let mut from_colour = std::collections::BTreeSet::new();

@@ -52,7 +52,8 @@ pub fn fill_block(
     data
 }
 
-/// The uniform value of the parameter a block member names (`rsm_vpl_count` -> `rsm.vpl_count`).
+/// The uniform value of the parameter a block member names (`light_sample_count` ->
+/// `light.sample_count`).
 pub fn parameter_value(
     params: &ParamValues,
     decls: &OrderedMap<Parameter>,

@@ -91,7 +91,7 @@ fn a_plan_change_reruns_only_what_it_changed_with_a_fresh_renderers_image() {
     assert_eq!(image, fresh_output(&s, &final_view));
 
     // RSM off: the G-buffer stays. The shadow map and the direct light rerun once: the Light
-    // block's map fields (texel_flux, texel_area, resolution) are the RSM's while an RSM is
+    // block's map fields (texel_scale, texel_area, resolution) are the RSM's while an RSM is
     // planned and the shadow map's once none is (`realise::light_resolutions`), and every shader
     // declares the whole block (shaders/lib/light.wgsl), so their uniform bytes change.
     let off = request(&s, "final", &["rsm.enabled=false"]);

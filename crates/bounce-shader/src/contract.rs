@@ -40,10 +40,10 @@ pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] 
             ("cone", Vec4),
             // spot and point: the projection's (near, far, 0, 0)
             ("near_far", Vec4),
-            // the power through one RSM texel per unit of stored value, w = 0: directional
-            // E_L * A_t; spot and point I * Omega_0, Omega_0 the solid angle of a texel on the map's
-            // axis (the RSM stores reflectance times a weight <= 1; the gather multiplies this back)
-            ("texel_flux", Vec4),
+            // the power through one texel of the light's maps per unit of stored value, w = 0:
+            // directional E_L * A_t; spot and point I * Omega_0, Omega_0 the solid angle of a texel
+            // on the map's axis (a map may store values <= 1 and scale them back by this)
+            ("texel_scale", Vec4),
             // directional: world area of a light texel perpendicular to the light; spot and point:
             // Omega_0 = (2 tan(half angle) / resolution)^2, the area at unit distance
             ("texel_area", F32),

@@ -182,7 +182,7 @@ impl FramesSweep<'_> {
                     LightSpace {
                         view_projection: l.view_proj,
                         texel_area: l.texel_area(res),
-                        texel_flux: l.texel_flux(res),
+                        texel_flux: l.texel_scale(res),
                     },
                 ));
             }

@@ -74,7 +74,7 @@ impl FramesSweep<'_> {
                     let space = LightSpace {
                         view_projection: light.view_proj,
                         texel_area: light.texel_area(res),
-                        texel_flux: light.texel_flux(res),
+                        texel_flux: light.texel_scale(res),
                     };
                     let direct = DirectLight::Directional {
                         irradiance: light.irradiance(),

@@ -107,7 +107,7 @@ impl Sweep<'_> {
         let space = LightSpace {
             view_projection: light.view_proj,
             texel_area: light.texel_area((res, res)),
-            texel_flux: light.texel_flux((res, res)),
+            texel_flux: light.texel_scale((res, res)),
         };
         self.maps.insert(res, (rsm, space));
         Ok(())

@@ -71,6 +71,6 @@ pub fn light_space(light: &LightInput, maps: &mut Rsm) -> LightSpace {
     LightSpace {
         view_projection: light.view_proj,
         texel_area: light.texel_area((res, res)),
-        texel_flux: light.texel_flux((res, res)),
+        texel_flux: light.texel_scale((res, res)),
     }
 }

@@ -215,7 +215,7 @@ impl Frame {
 
     /// `E_L * A_t` per channel, as the renderer computes it for the Light block.
     pub fn texel_flux(&self) -> Vec3 {
-        self.light().texel_flux(self.rsm_size())
+        self.light().texel_scale(self.rsm_size())
     }
 
     pub fn sampler(&self) -> Sampler {

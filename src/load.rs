@@ -1,7 +1,7 @@
 //! Loading a pipeline for a command: parse, resolve, check shaders, apply `--set` values.
 
 use anyhow::{Context, Result, bail};
-use bounce_graph::{CompileOptions, Graph, LightKind, ParamValues, SceneLight};
+use bounce_graph::{CompileOptions, Graph, LightKind, SceneLight};
 use bounce_shader::PipelineShaders;
 use std::path::{Path, PathBuf};
 
@@ -35,18 +35,6 @@ pub fn load_pipeline(path: &Path, lights: &[SceneLight]) -> Result<CheckedPipeli
     check_pipeline(path, lights).map_err(|errors| anyhow::anyhow!(errors.join("\n")))
 }
 
-/// Parses `--set name=value` arguments against the pipeline's parameters.
-pub fn params(graph: &Graph, sets: &[String]) -> Result<ParamValues> {
-    let decls = &graph.loaded.pipeline.parameters;
-    let mut values = ParamValues::defaults(decls);
-    for arg in sets {
-        values
-            .set_assignment(decls, arg)
-            .with_context(|| format!("--set {arg}"))?;
-    }
-    Ok(values)
-}
-
 /// Parses `WxH`.
 pub fn parse_size(text: &str) -> Result<(u32, u32)> {
     let (w, h) = text
@@ -77,7 +65,7 @@ pub fn compile_options(
 ) -> Result<CompileOptions> {
     let mut options = CompileOptions::new(graph, size);
     options.view = view.map(str::to_owned);
-    options.params = params(graph, sets)?;
+    options.params = bounce_session::sets::parse_sets(graph, sets)?;
     for f in features {
         if !bounce_graph::SCENE_FEATURES.contains(&f.as_str()) {
             bail!(

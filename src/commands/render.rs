@@ -76,33 +76,9 @@ pub struct RenderArgs {
 pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let size = crate::load::parse_size(&args.size)?;
     let kind = output_kind(&args.out)?;
-    if args.frames == Some(0) {
-        bail!("--frames must be at least 1");
-    }
-    if args.orbit_step.is_some_and(|d| !d.is_finite()) {
-        bail!("--orbit-step must be a finite number of degrees");
-    }
-    if !args.time.is_finite() || args.time_step.is_some_and(|s| !s.is_finite()) {
-        bail!("--time and --time-step must be finite numbers of seconds");
-    }
-
-    let scene_path = crate::load::existing(&args.scene);
-    let mut scene = crate::scene_args::load_scene(&scene_path, &args.stage)?;
-    SceneOverrides {
-        camera_pos: args.camera_pos,
-        camera_target: args.camera_target,
-        fov: args.fov,
-        light_dir: args.light_dir,
-        light_irradiance: args.light_irradiance,
-    }
-    .apply(&mut scene)?;
+    check_numbers(&args)?;
+    let scene = load_scene(&args)?;
     let animated = scene.is_animated();
-    if animated && args.time != 0.0 {
-        scene.place_at(args.time)?;
-    }
-    if !animated && (args.time != 0.0 || args.time_step.is_some()) {
-        eprintln!("the scene has no animation: --time and --time-step change nothing");
-    }
     let pipeline = crate::load::existing(&args.pipeline);
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
         bail!("{}: a pipeline is a .ron file", pipeline.display());
@@ -111,55 +87,25 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     // reported as itself on any machine, with or without a GPU.
     let graph = bounce_graph::load_graph(&pipeline, &bounce::session::scene_lights(&scene))
         .map_err(|e| anyhow::anyhow!("{e}"))?;
-    crate::load::params(&graph, &args.sets)?;
+    bounce_session::sets::parse_sets(&graph, &args.sets)?;
     let mut session = Session::new(
         &pipeline,
         scene,
         &GpuOptions {
-            backend: args.backend,
+            backend: args.backend.clone(),
             force_fallback: false,
         },
     )?;
     eprintln!("device: {}", session.gpu.description());
-    let params = crate::load::params(&session.graph, &args.sets)?;
+    let params = bounce_session::sets::parse_sets(&session.graph, &args.sets)?;
     let request = FrameRequest {
-        view: args.view,
+        view: args.view.clone(),
         size,
         params,
         keep_all: false,
     };
     let renderer = session.renderer(&request)?;
-    let frames = match args.frames {
-        Some(n) => n,
-        None if renderer.has_history() => {
-            let n = renderer.still_frames(&request.params);
-            eprintln!(
-                "accumulating {n} frames (the pipeline's `still_frames`: a still view converges in them)"
-            );
-            n
-        }
-        None => 1,
-    };
-    let mut reports = Vec::with_capacity(frames as usize);
-    // A moving scene's objects move on the GPU: one renderer, whose history follows them, and
-    // frames that rerun only the passes that see what moved (light maps in part).
-    let moving = args.time_step.filter(|s| animated && *s != 0.0);
-    for i in 0..frames {
-        if let (Some(step), true) = (moving, i > 0) {
-            session.scene.place_at(args.time + i as f32 * step)?;
-            renderer.set_transforms(&session.scene.object_transforms())?;
-        }
-        let camera = match args.orbit_step {
-            Some(step) => session.scene.camera.orbited(i as f32 * step),
-            None => session.scene.camera,
-        };
-        let inputs = session.frame_inputs_with_camera(&request, &camera)?;
-        reports.push(if args.full {
-            renderer.render_full(&session.gpu, &inputs)?
-        } else {
-            renderer.render(&session.gpu, &inputs)?
-        });
-    }
+    let reports = render_frames(&args, &mut session, &renderer, &request, animated)?;
     print_timings(&reports);
     if let Some(path) = &args.report {
         let context = ReportContext {
@@ -194,4 +140,83 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         plan.view
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The counts, angles and times of the flags are usable.
+fn check_numbers(args: &RenderArgs) -> Result<()> {
+    if args.frames == Some(0) {
+        bail!("--frames must be at least 1");
+    }
+    if args.orbit_step.is_some_and(|d| !d.is_finite()) {
+        bail!("--orbit-step must be a finite number of degrees");
+    }
+    if !args.time.is_finite() || args.time_step.is_some_and(|s| !s.is_finite()) {
+        bail!("--time and --time-step must be finite numbers of seconds");
+    }
+    Ok(())
+}
+
+/// The scene with the flags' overrides, its animated objects placed at `--time`.
+fn load_scene(args: &RenderArgs) -> Result<bounce_scene::Scene> {
+    let scene_path = crate::load::existing(&args.scene);
+    let mut scene = crate::scene_args::load_scene(&scene_path, &args.stage)?;
+    SceneOverrides {
+        camera_pos: args.camera_pos.clone(),
+        camera_target: args.camera_target.clone(),
+        fov: args.fov,
+        light_dir: args.light_dir.clone(),
+        light_irradiance: args.light_irradiance.clone(),
+    }
+    .apply(&mut scene)?;
+    let animated = scene.is_animated();
+    if animated && args.time != 0.0 {
+        scene.place_at(args.time)?;
+    }
+    if !animated && (args.time != 0.0 || args.time_step.is_some()) {
+        eprintln!("the scene has no animation: --time and --time-step change nothing");
+    }
+    Ok(scene)
+}
+
+/// Renders `--frames` frames (by default the pipeline's `still_frames` where it has history),
+/// orbiting the camera and moving the scene's objects as the flags say.
+fn render_frames(
+    args: &RenderArgs,
+    session: &mut Session,
+    renderer: &bounce_gpu::Renderer,
+    request: &FrameRequest,
+    animated: bool,
+) -> Result<Vec<bounce_gpu::FrameReport>> {
+    let frames = match args.frames {
+        Some(n) => n,
+        None if renderer.has_history() => {
+            let n = renderer.still_frames(&request.params);
+            eprintln!(
+                "accumulating {n} frames (the pipeline's `still_frames`: a still view converges in them)"
+            );
+            n
+        }
+        None => 1,
+    };
+    let mut reports = Vec::with_capacity(frames as usize);
+    // A moving scene's objects move on the GPU: one renderer, whose history follows them, and
+    // frames that rerun only the passes that see what moved (light maps in part).
+    let moving = args.time_step.filter(|s| animated && *s != 0.0);
+    for i in 0..frames {
+        if let (Some(step), true) = (moving, i > 0) {
+            session.scene.place_at(args.time + i as f32 * step)?;
+            renderer.set_transforms(&session.scene.object_transforms())?;
+        }
+        let camera = match args.orbit_step {
+            Some(step) => session.scene.camera.orbited(i as f32 * step),
+            None => session.scene.camera,
+        };
+        let inputs = session.frame_inputs_with_camera(request, &camera)?;
+        reports.push(if args.full {
+            renderer.render_full(&session.gpu, &inputs)?
+        } else {
+            renderer.render(&session.gpu, &inputs)?
+        });
+    }
+    Ok(reports)
 }

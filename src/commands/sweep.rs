@@ -211,7 +211,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         );
     }
     let view_resource = |view: &str| pipeline_decl.views.get(view).map(|v| v.resource.clone());
-    let base = crate::load::params(&session.graph, &args.sets)?;
+    let base = bounce_session::sets::parse_sets(&session.graph, &args.sets)?;
     let float = |name: &str, default: f64| base.float(name).unwrap_or(default) as f32;
     let ref_rsm = args
         .ref_rsm
@@ -276,7 +276,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
             &crate::load::existing(&args.frames_pipeline),
             scene,
         )?;
-        let base = crate::load::params(&frames_session.graph, &args.sets)?;
+        let base = bounce_session::sets::parse_sets(&frames_session.graph, &args.sets)?;
         let axis = frames::FramesSweep {
             session: &frames_session,
             base,

@@ -10,7 +10,7 @@ use crate::watch::Watch;
 use crate::{fonts, reload, surface};
 use anyhow::{Context, Result, bail};
 use bounce_gpu::{Gpu, GpuOptions};
-use bounce_graph::{Features, Graph, ParamValues};
+use bounce_graph::Features;
 use bounce_scene::Scene;
 use bounce_session::session::{FrameRequest, Session};
 use std::sync::Arc;
@@ -73,28 +73,7 @@ impl Viewer {
                 .create_window(attributes)
                 .context("creating the window")?,
         );
-        let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
-            event_loop.owned_display_handle(),
-        ));
-        if let Some(name) = &options.backend {
-            desc.backends = wgpu::Backends::from_comma_list(name);
-            if desc.backends.is_empty() {
-                bail!("unknown backend `{name}` (try vulkan, gl)");
-            }
-        }
-        let instance = wgpu::Instance::new(desc);
-        let surface = instance
-            .create_surface(window.clone())
-            .context("creating the window's surface")?;
-        let gpu = Gpu::with_instance(
-            instance,
-            &GpuOptions {
-                backend: options.backend.clone(),
-                force_fallback: false,
-            },
-            Some(&surface),
-        )
-        .context("opening the GPU")?;
+        let (gpu, surface) = open_gpu(event_loop, &window, options)?;
         eprintln!("device: {}", gpu.description());
         let size = window.inner_size();
         let config = surface::configuration(&surface, &gpu, size)?;
@@ -108,22 +87,8 @@ impl Viewer {
         // A plan change reruns only what it changed: textures given back to the cache keep the
         // record of what they hold.
         session.cache.set_carry_contents(true);
-        let params = parse_sets(&session.graph, &options.sets)?;
-        if let Some(view) = &options.view
-            && session.graph.view(view).is_none()
-        {
-            bail!(
-                "--view {view}: the pipeline has no such view (views: {})",
-                session
-                    .graph
-                    .loaded
-                    .pipeline
-                    .views
-                    .keys()
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        }
+        let params = bounce_session::sets::parse_sets(&session.graph, &options.sets)?;
+        check_view(&session, options)?;
         let mut controls = Controls::new(
             &session.graph,
             &session.scene,
@@ -153,27 +118,10 @@ impl Viewer {
             format,
             egui_wgpu::RendererOptions::default(),
         );
-
-        let watch = if options.hot_reload {
-            match Watch::new(move |paths| {
-                let _ = proxy.send_event(UserEvent::FilesChanged(paths));
-            }) {
-                Ok(mut w) => {
-                    w.set_dirs(reload::watched_dirs(
-                        &options.pipeline,
-                        &session.graph,
-                        &session.shaders,
-                    ));
-                    Some(w)
-                }
-                Err(e) => {
-                    eprintln!("warning: hot reload is off: cannot watch files: {e}");
-                    None
-                }
-            }
-        } else {
-            None
-        };
+        let watch = options
+            .hot_reload
+            .then(|| start_watch(options, &session, proxy))
+            .flatten();
         window.request_redraw();
         Ok(Viewer {
             options: options.clone(),
@@ -306,14 +254,78 @@ impl Viewer {
     }
 }
 
-/// `name=value` assignments against the pipeline's parameters.
-fn parse_sets(graph: &Graph, sets: &[String]) -> Result<ParamValues> {
-    let decls = &graph.loaded.pipeline.parameters;
-    let mut values = ParamValues::defaults(decls);
-    for arg in sets {
-        values
-            .set_assignment(decls, arg)
-            .with_context(|| format!("--set {arg}"))?;
+/// The window's surface and a device that can present to it, on `--backend` if given.
+fn open_gpu(
+    event_loop: &ActiveEventLoop,
+    window: &Arc<Window>,
+    options: &ViewerOptions,
+) -> Result<(Gpu, wgpu::Surface<'static>)> {
+    let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+        event_loop.owned_display_handle(),
+    ));
+    if let Some(name) = &options.backend {
+        desc.backends = wgpu::Backends::from_comma_list(name);
+        if desc.backends.is_empty() {
+            bail!("unknown backend `{name}` (try vulkan, gl)");
+        }
     }
-    Ok(values)
+    let instance = wgpu::Instance::new(desc);
+    let surface = instance
+        .create_surface(window.clone())
+        .context("creating the window's surface")?;
+    let gpu = Gpu::with_instance(
+        instance,
+        &GpuOptions {
+            backend: options.backend.clone(),
+            force_fallback: false,
+        },
+        Some(&surface),
+    )
+    .context("opening the GPU")?;
+    Ok((gpu, surface))
+}
+
+/// `--view` names one of the pipeline's views.
+fn check_view(session: &Session, options: &ViewerOptions) -> Result<()> {
+    if let Some(view) = &options.view
+        && session.graph.view(view).is_none()
+    {
+        bail!(
+            "--view {view}: the pipeline has no such view (views: {})",
+            session
+                .graph
+                .loaded
+                .pipeline
+                .views
+                .keys()
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// Watches the pipeline's and shaders' folders, sending each change to the event loop; `None`
+/// (with a warning) where files cannot be watched.
+fn start_watch(
+    options: &ViewerOptions,
+    session: &Session,
+    proxy: EventLoopProxy<UserEvent>,
+) -> Option<Watch> {
+    match Watch::new(move |paths| {
+        let _ = proxy.send_event(UserEvent::FilesChanged(paths));
+    }) {
+        Ok(mut w) => {
+            w.set_dirs(reload::watched_dirs(
+                &options.pipeline,
+                &session.graph,
+                &session.shaders,
+            ));
+            Some(w)
+        }
+        Err(e) => {
+            eprintln!("warning: hot reload is off: cannot watch files: {e}");
+            None
+        }
+    }
 }

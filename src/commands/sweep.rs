@@ -4,6 +4,7 @@
 //! error against CPU references, and writes a CSV, a Markdown report and a PNG plot with the
 //! Pareto front.
 
+mod config;
 mod csv;
 mod frames;
 mod frames_bounces;
@@ -35,7 +36,7 @@ pub struct SweepArgs {
     #[arg(long, default_value = "assets/scenes/cornell_box.ron")]
     scene: PathBuf,
     /// A pipeline with the parameters rsm.size, rsm.vpl_count, rsm.radius, rsm.sampler (and
-    /// interp.enabled for interpolated points).
+    /// interp.enabled for interpolated points): the names are those of sweep/config.rs.
     #[arg(long, default_value = "pipelines/rsm_interpolated.ron")]
     pipeline: PathBuf,
     /// VPL counts, comma-separated.
@@ -89,11 +90,9 @@ pub struct SweepArgs {
     sets: Vec<String>,
     /// The passes whose GPU time is the "indirect" time, comma-separated (those that run; a
     /// per-light pass counts under its name before the light's, `indirect.sun` as `indirect`).
-    #[arg(
-        long,
-        default_value = "indirect,interp_gbuffer,indirect_lowres,interpolate,interp_merge"
-    )]
-    indirect_passes: String,
+    /// Default: the passes that write the indirect light's textures (sweep/config.rs).
+    #[arg(long)]
+    indirect_passes: Option<String>,
     /// wgpu backend: vulkan, gl, ... (default: WGPU_BACKEND, else any).
     #[arg(long)]
     backend: Option<String>,
@@ -154,29 +153,13 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let Some(time) = TimeBase::parse(&args.time) else {
         bail!("--time {}: expected gpu or wall", args.time);
     };
-    let axes = Axes {
-        vpl: parse_list(&args.vpl, parse_u32).context("--vpl")?,
-        rsm: parse_list(&args.rsm, parse_u32).context("--rsm")?,
-        radius: parse_list(&args.radius, parse_fraction).context("--radius")?,
-        sampler: parse_list(&args.sampler, parse_sampler).context("--sampler")?,
-        interp: parse_list(&args.interp, parse_interp).context("--interp")?,
-        size: parse_list(&args.size, parse_size).context("--size")?,
-    };
+    let axes = parse_axes(&args)?;
     let points = if args.frames_only {
         Vec::new()
     } else {
         grid::points(&axes, &args.grids)?
     };
-    let frame_counts = match &args.frames {
-        Some(list) => parse_list(list, parse_u32).context("--frames")?,
-        None => Vec::new(),
-    };
-    if args.frames_only && frame_counts.is_empty() {
-        bail!("--frames-only needs --frames LIST");
-    }
-    if frame_counts.contains(&0) {
-        bail!("--frames: a frame count is at least 1");
-    }
+    let frame_counts = parse_frame_counts(&args)?;
     let scene_path = crate::load::existing(&args.scene);
     let scene = bounce_scene::Scene::load(&scene_path)?;
     let pipeline = crate::load::existing(&args.pipeline);
@@ -194,48 +177,108 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     eprintln!("device: {device}");
-    let pipeline_decl = &session.graph.loaded.pipeline;
-    for name in ["rsm.size", "rsm.vpl_count", "rsm.radius", "rsm.sampler"] {
-        if !pipeline_decl.parameters.contains_key(name) {
-            bail!(
-                "{}: the pipeline has no parameter `{name}`",
-                pipeline.display()
-            );
-        }
-    }
-    let has_interp = pipeline_decl.parameters.contains_key("interp.enabled");
-    if !has_interp && points.iter().any(|p| p.interp) {
-        bail!(
-            "{}: interpolated points need the parameter `interp.enabled` (pipelines/rsm_interpolated.ron has it)",
-            pipeline.display()
-        );
-    }
-    let view_resource = |view: &str| pipeline_decl.views.get(view).map(|v| v.resource.clone());
-    let base = bounce_session::sets::parse_sets(&session.graph, &args.sets)?;
-    let float = |name: &str, default: f64| base.float(name).unwrap_or(default) as f32;
     let ref_rsm = args
         .ref_rsm
         .unwrap_or_else(|| points.iter().map(|p| p.rsm).max().unwrap_or(256));
-    let mut sweep = Sweep {
-        has_rsm_switch: pipeline_decl.parameters.contains_key("rsm.enabled"),
-        session: &session,
-        args: &args,
-        strength: float("rsm.strength", 1.0),
-        clamp_k: float("rsm.clamp_k", 1.0),
-        base,
-        has_interp,
-        indirect_view: view_resource("indirect").unwrap_or_else(|| "indirect".to_owned()),
-        recompute_view: view_resource("recomputed"),
-        indirect_passes: args
-            .indirect_passes
-            .split(',')
-            .map(|s| s.trim().to_owned())
-            .filter(|s| !s.is_empty())
-            .collect(),
-        maps: Default::default(),
+    let mut sweep = new_sweep(&session, &args, &pipeline, &points)?;
+    let mut rows = run_points(&mut sweep, &points, ref_rsm)?;
+    report::mark_fronts(&mut rows, time);
+    let (frames_rows, bounce_rows) = if frame_counts.is_empty() {
+        (Vec::new(), Vec::new())
+    } else {
+        let size = axes.size.first().copied().unwrap_or((1280, 720));
+        run_frames_axis(&session, &args, &scene_path, size, ref_rsm, frame_counts)?
     };
+    let frames = FramesResults {
+        rows: &frames_rows,
+        bounces: &bounce_rows,
+    };
+    write_outputs(&args, &device, ref_rsm, time, &rows, &frames, started)?;
+    Ok(ExitCode::SUCCESS)
+}
 
-    let progress = if args.no_progress {
+/// The single-frame axes from the flags.
+fn parse_axes(args: &SweepArgs) -> Result<Axes> {
+    Ok(Axes {
+        vpl: parse_list(&args.vpl, parse_u32).context("--vpl")?,
+        rsm: parse_list(&args.rsm, parse_u32).context("--rsm")?,
+        radius: parse_list(&args.radius, parse_fraction).context("--radius")?,
+        sampler: parse_list(&args.sampler, parse_sampler).context("--sampler")?,
+        interp: parse_list(&args.interp, parse_interp).context("--interp")?,
+        size: parse_list(&args.size, parse_size).context("--size")?,
+    })
+}
+
+/// The frames axis's frame counts (none without `--frames`).
+fn parse_frame_counts(args: &SweepArgs) -> Result<Vec<u32>> {
+    let frame_counts = match &args.frames {
+        Some(list) => parse_list(list, parse_u32).context("--frames")?,
+        None => Vec::new(),
+    };
+    if args.frames_only && frame_counts.is_empty() {
+        bail!("--frames-only needs --frames LIST");
+    }
+    if frame_counts.contains(&0) {
+        bail!("--frames: a frame count is at least 1");
+    }
+    Ok(frame_counts)
+}
+
+/// The sweep of the single-frame points, once the pipeline has the names it varies and reads.
+fn new_sweep<'a>(
+    session: &'a Session,
+    args: &'a SweepArgs,
+    pipeline: &std::path::Path,
+    points: &[Point],
+) -> Result<Sweep<'a>> {
+    let names = &config::POINTS;
+    let interpolated = points.iter().any(|p| p.interp);
+    let swept = names.resolve(pipeline, &session.graph, interpolated)?;
+    let indirect_passes = match &args.indirect_passes {
+        Some(list) => passes_named(&session.graph, list),
+        None => swept.timed_passes,
+    };
+    let base = bounce_session::sets::parse_sets(&session.graph, &args.sets)?;
+    let float = |name: &str, default: f64| base.float(name).unwrap_or(default) as f32;
+    Ok(Sweep {
+        names,
+        has_rsm_switch: swept.has_switch,
+        session,
+        args,
+        strength: float(names.strength, 1.0),
+        clamp_k: float(names.clamp, 1.0),
+        base,
+        has_interp: swept.has_interpolation,
+        indirect_view: swept.indirect_view,
+        recompute_view: swept.recompute_view,
+        indirect_passes,
+        maps: Default::default(),
+    })
+}
+
+/// The passes `--indirect-passes` names: each name, or a per-light pass under it (`indirect`
+/// names `indirect.sun`).
+fn passes_named(graph: &bounce_graph::Graph, list: &str) -> Vec<String> {
+    let names: Vec<&str> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
+    graph
+        .passes
+        .iter()
+        .map(|p| p.name.clone())
+        .filter(|n| {
+            names
+                .iter()
+                .any(|p| n == p || n.strip_prefix(p).is_some_and(|r| r.starts_with('.')))
+        })
+        .collect()
+}
+
+/// Measures every single-frame point, printing a line for each, under a progress bar.
+fn run_points(sweep: &mut Sweep, points: &[Point], ref_rsm: u32) -> Result<Vec<Row>> {
+    let progress = if sweep.args.no_progress {
         ProgressBar::hidden()
     } else {
         ProgressBar::new(points.len() as u64)
@@ -246,7 +289,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     );
     let mut memo = Memo::default();
     let mut rows = Vec::new();
-    for point in &points {
+    for point in points {
         progress.set_message(describe(point));
         let row = sweep.point(point, &mut memo, ref_rsm, &progress)?;
         progress.suspend(|| {
@@ -266,67 +309,72 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         progress.inc(1);
     }
     progress.finish_and_clear();
-    report::mark_fronts(&mut rows, time);
-    let (frames_rows, bounce_rows) = if frame_counts.is_empty() {
-        (Vec::new(), Vec::new())
-    } else {
-        let scene = bounce_scene::Scene::load(&scene_path)?;
-        let frames_session = Session::with_gpu(
-            session.gpu.clone(),
-            &crate::load::existing(&args.frames_pipeline),
-            scene,
-        )?;
-        let base = bounce_session::sets::parse_sets(&frames_session.graph, &args.sets)?;
-        let axis = frames::FramesSweep {
-            session: &frames_session,
-            base,
-            size: axes.size.first().copied().unwrap_or((1280, 720)),
-            rsm: ref_rsm,
-            frames: frame_counts,
-            orbit_step: args.orbit_step,
-            ref_pixels: args.ref_pixels,
-            visibility: args.frames_visibility,
-        };
-        let rows = axis.run(|what| eprintln!("{what}"))?;
-        for r in &rows {
-            eprintln!(
-                "{:<6} filter {:<3}{} {:>3} frames  frame {:>8.2} ms  total {:>9.1} ms  error vs whole {:>6.2}%{}",
-                if r.orbit { "orbit" } else { "still" },
-                if r.filter { "on" } else { "off" },
-                if r.occlusion { " occlusion" } else { "" },
-                r.frames,
-                r.frame_wall_ms,
-                r.total_wall_ms,
-                100.0 * r.err_indirect_whole,
-                r.err_indirect_visible.map_or(String::new(), |e| format!(
-                    "  vs exact visibility {:>6.2}%",
-                    100.0 * e
-                ))
-            );
-        }
-        let bounces = if args.frames_bounces {
-            let b = axis.bounces(|what| eprintln!("{what}"))?;
-            for r in &b {
-                eprintln!(
-                    "still  filter on  {} bounce(s) {:>3} frames  total {:>9.1} ms  error vs exact {:>6.2}%",
-                    r.bounces,
-                    r.frames,
-                    r.total_wall_ms,
-                    100.0 * r.err_indirect_exact
-                );
-            }
-            b
-        } else {
-            Vec::new()
-        };
-        (rows, bounces)
+    Ok(rows)
+}
+
+/// The frames axis (and its bounces series with `--frames-bounces`) on the converging pipeline.
+fn run_frames_axis(
+    session: &Session,
+    args: &SweepArgs,
+    scene_path: &std::path::Path,
+    size: (u32, u32),
+    ref_rsm: u32,
+    frame_counts: Vec<u32>,
+) -> Result<(Vec<frames::FramesRow>, Vec<frames_bounces::BouncesRow>)> {
+    let scene = bounce_scene::Scene::load(scene_path)?;
+    let frames_session = Session::with_gpu(
+        session.gpu.clone(),
+        &crate::load::existing(&args.frames_pipeline),
+        scene,
+    )?;
+    config::FRAMES.check(
+        &args.frames_pipeline,
+        &frames_session.graph,
+        args.frames_visibility,
+        args.frames_bounces,
+    )?;
+    let base = bounce_session::sets::parse_sets(&frames_session.graph, &args.sets)?;
+    let axis = frames::FramesSweep {
+        session: &frames_session,
+        base,
+        size,
+        rsm: ref_rsm,
+        frames: frame_counts,
+        orbit_step: args.orbit_step,
+        ref_pixels: args.ref_pixels,
+        visibility: args.frames_visibility,
     };
-    let frames = FramesResults {
-        rows: &frames_rows,
-        bounces: &bounce_rows,
-    };
-    write_outputs(&args, &device, ref_rsm, time, &rows, &frames, started)?;
-    Ok(ExitCode::SUCCESS)
+    let rows = axis.run(|what| eprintln!("{what}"))?;
+    for r in &rows {
+        eprintln!(
+            "{:<6} filter {:<3}{} {:>3} frames  frame {:>8.2} ms  total {:>9.1} ms  error vs whole {:>6.2}%{}",
+            if r.orbit { "orbit" } else { "still" },
+            if r.filter { "on" } else { "off" },
+            if r.occlusion { " occlusion" } else { "" },
+            r.frames,
+            r.frame_wall_ms,
+            r.total_wall_ms,
+            100.0 * r.err_indirect_whole,
+            r.err_indirect_visible.map_or(String::new(), |e| format!(
+                "  vs exact visibility {:>6.2}%",
+                100.0 * e
+            ))
+        );
+    }
+    if !args.frames_bounces {
+        return Ok((rows, Vec::new()));
+    }
+    let bounces = axis.bounces(|what| eprintln!("{what}"))?;
+    for r in &bounces {
+        eprintln!(
+            "still  filter on  {} bounce(s) {:>3} frames  total {:>9.1} ms  error vs exact {:>6.2}%",
+            r.bounces,
+            r.frames,
+            r.total_wall_ms,
+            100.0 * r.err_indirect_exact
+        );
+    }
+    Ok((rows, bounces))
 }
 
 /// What the frames axis measured: its series, and the bounces series.

@@ -7,6 +7,7 @@
 //! also compared with the whole map with exact visibility (bounce-reference, the scene's
 //! triangles in a BVH).
 
+use super::config::{FRAMES, light_map};
 use super::reference;
 use anyhow::{Context as _, Result, bail};
 use bounce::session::{FrameRequest, Session};
@@ -69,8 +70,8 @@ impl FramesSweep<'_> {
             sampler: Sampler::Whole,
             vpl_count: 0,
             radius_texels: 0.0,
-            strength: self.base.float("rsm.strength").unwrap_or(1.0) as f32,
-            clamp_k: self.base.float("rsm.clamp_k").unwrap_or(1.0) as f32,
+            strength: self.base.float(FRAMES.strength).unwrap_or(1.0) as f32,
+            clamp_k: self.base.float(FRAMES.clamp).unwrap_or(1.0) as f32,
         }
     }
 
@@ -79,13 +80,13 @@ impl FramesSweep<'_> {
         let mut params = self.base.clone();
         let last = self.frames.iter().copied().max().unwrap_or(1);
         let mut sets = vec![
-            format!("rsm.size={}", self.rsm),
-            format!("denoise.enabled={filter}"),
+            format!("{}={}", FRAMES.map_size, self.rsm),
+            format!("{}={filter}", FRAMES.filter),
             // The cap is at least the longest accumulation: every frame counts 1/n.
-            format!("temporal.max_history={}", last.max(1)),
+            format!("{}={}", FRAMES.max_history, last.max(1)),
         ];
         if self.visibility {
-            sets.push(format!("rsm.occlusion={occlusion}"));
+            sets.push(format!("{}={occlusion}", FRAMES.occlusion));
         }
         for s in sets {
             params
@@ -93,7 +94,7 @@ impl FramesSweep<'_> {
                 .with_context(|| format!("the frames axis: {s}"))?;
         }
         Ok(FrameRequest {
-            view: Some("indirect".to_owned()),
+            view: Some(FRAMES.indirect_view.to_owned()),
             size: self.size,
             params,
             keep_all: true,
@@ -173,11 +174,12 @@ impl FramesSweep<'_> {
                     bail!("the scene has no light: nothing to gather");
                 };
                 let res = (self.rsm, self.rsm);
+                let [flux, normal, position] = FRAMES.light_maps.map(|m| light_map(m, &light));
                 maps = Some((
                     Rsm {
-                        flux: read(&format!("rsm.{light}.flux"))?,
-                        normal: read(&format!("rsm.{light}.normal"))?,
-                        position: read(&format!("rsm.{light}.position"))?,
+                        flux: read(&flux)?,
+                        normal: read(&normal)?,
+                        position: read(&position)?,
                     },
                     LightSpace {
                         view_projection: l.view_proj,
@@ -187,10 +189,11 @@ impl FramesSweep<'_> {
                 ));
             }
             let Some((rsm, space)) = &maps else { continue };
+            let [albedo, normal, position] = FRAMES.gbuffer;
             let gbuffer = GBuffer {
-                albedo: read("gbuffer.albedo")?,
-                normal: read("gbuffer.normal")?,
-                position: read("gbuffer.position")?,
+                albedo: read(albedo)?,
+                normal: read(normal)?,
+                position: read(position)?,
             };
             let (pixels, whole, visible) = match (&*still_reference, orbit) {
                 (Some(r), false) => r.clone(),

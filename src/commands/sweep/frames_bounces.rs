@@ -6,6 +6,7 @@
 //! and every reference gather (the bounces' and the final one) tests each segment against the
 //! scene's triangles.
 
+use super::config::{FRAMES, light_map};
 use super::frames::{FramesSweep, error_cell, frame_counts};
 use super::reference;
 use anyhow::{Result, bail};
@@ -26,10 +27,8 @@ impl FramesSweep<'_> {
     /// The three series, each frame count of `frames`.
     pub fn bounces(&self, progress: impl Fn(&str)) -> Result<Vec<BouncesRow>> {
         let s = self.session;
-        let params = self.whole_params();
         // Per bounce count: the reference radiance at the pixels (from the first series' maps).
-        let mut references: Vec<Vec<[f64; 3]>> = Vec::new();
-        let mut pixels: Vec<usize> = Vec::new();
+        let mut references: Option<BounceReferences> = None;
         let mut rows = Vec::new();
         let last = self.frames.iter().copied().max().unwrap_or(0);
         for bounces in 1..=3u32 {
@@ -37,7 +36,7 @@ impl FramesSweep<'_> {
             let mut request = self.request(true, self.visibility)?;
             request.params.set_assignment(
                 &s.graph.loaded.pipeline.parameters,
-                &format!("rsm.bounces={bounces}"),
+                &format!("{}={bounces}", FRAMES.bounces),
             )?;
             let renderer = s.renderer(&request)?;
             let inputs = s.frame_inputs(&request)?;
@@ -52,76 +51,18 @@ impl FramesSweep<'_> {
             let mut wall = 0.0;
             for i in 0..last {
                 wall += renderer.render_full(&s.gpu, &inputs)?.wall_ms;
-                if references.is_empty() {
-                    let (Some(light), Some(scene_light)) =
-                        (inputs.lights.first(), s.scene.lights.first())
-                    else {
-                        bail!("the scene has no light: nothing to gather");
-                    };
-                    if light.intensity() != glam::Vec3::ZERO {
-                        bail!("--frames-bounces: the reference covers a directional first light");
-                    }
-                    let name = scene_light.name();
-                    let map = |flux: &str| -> Result<Rsm> {
-                        Ok(Rsm {
-                            flux: read(&format!("rsm.{name}.{flux}"))?,
-                            normal: read(&format!("rsm.{name}.normal"))?,
-                            position: read(&format!("rsm.{name}.position"))?,
-                        })
-                    };
-                    let rsm = map("flux")?;
-                    let res = (self.rsm, self.rsm);
-                    let space = LightSpace {
-                        view_projection: light.view_proj,
-                        texel_area: light.texel_area(res),
-                        texel_flux: light.texel_scale(res),
-                    };
-                    let direct = DirectLight::Directional {
-                        irradiance: light.irradiance(),
-                        to_light: light.direction_to_light,
-                    };
-                    let gbuffer = GBuffer {
-                        albedo: read("gbuffer.albedo")?,
-                        normal: read("gbuffer.normal")?,
-                        position: read("gbuffer.position")?,
-                    };
-                    pixels = reference::choose_pixels(&gbuffer.position, self.ref_pixels);
-                    let occluders = if self.visibility {
-                        Some(self.occluders()?)
-                    } else {
-                        None
-                    };
-                    let mut total = rsm.clone();
-                    let mut previous = rsm.clone();
-                    for k in 1..=3 {
-                        if k > 1 {
-                            let next = bounce_reference::next_bounce(
-                                &rsm,
-                                &previous,
-                                &space,
-                                &params,
-                                occluders.as_ref(),
-                                |x, n| direct.at(x, n),
-                            )?;
-                            total.flux.add_rgb(&next);
-                            previous.flux = next;
-                        }
-                        references.push(reference::radiance_at(
-                            &gbuffer,
-                            &total,
-                            &space,
-                            &params,
-                            &pixels,
-                            occluders.as_ref(),
-                        )?);
-                    }
+                if references.is_none() {
+                    references = Some(self.bounce_references(&inputs, &read)?);
                 }
                 if !self.frames.contains(&(i + 1)) {
                     continue;
                 }
+                let Some((pixels, exact)) = &references else {
+                    continue;
+                };
                 let view = renderer.plan().view_resource;
                 let indirect = read(&renderer.graph().resources[view].name)?;
-                let exact = &references[bounces as usize - 1];
+                let exact = &exact[bounces as usize - 1];
                 let at = |k: usize, c: usize| {
                     indirect
                         .data
@@ -143,7 +84,82 @@ impl FramesSweep<'_> {
         }
         Ok(rows)
     }
+
+    /// The reference pixels and, for 1, 2 and 3 bounces, the exact radiance at them: the first
+    /// light's maps as this frame left them, iterated by `next_bounce` and gathered whole.
+    fn bounce_references(
+        &self,
+        inputs: &bounce_gpu::FrameInputs,
+        read: &dyn Fn(&str) -> Result<Image4>,
+    ) -> Result<BounceReferences> {
+        let params = self.whole_params();
+        let (Some(light), Some(scene_light)) =
+            (inputs.lights.first(), self.session.scene.lights.first())
+        else {
+            bail!("the scene has no light: nothing to gather");
+        };
+        if light.intensity() != glam::Vec3::ZERO {
+            bail!("--frames-bounces: the reference covers a directional first light");
+        }
+        let [flux, normal, position] = FRAMES.light_maps.map(|m| light_map(m, scene_light.name()));
+        let rsm = Rsm {
+            flux: read(&flux)?,
+            normal: read(&normal)?,
+            position: read(&position)?,
+        };
+        let res = (self.rsm, self.rsm);
+        let space = LightSpace {
+            view_projection: light.view_proj,
+            texel_area: light.texel_area(res),
+            texel_flux: light.texel_scale(res),
+        };
+        let direct = DirectLight::Directional {
+            irradiance: light.irradiance(),
+            to_light: light.direction_to_light,
+        };
+        let [albedo, normal, position] = FRAMES.gbuffer;
+        let gbuffer = GBuffer {
+            albedo: read(albedo)?,
+            normal: read(normal)?,
+            position: read(position)?,
+        };
+        let pixels = reference::choose_pixels(&gbuffer.position, self.ref_pixels);
+        let occluders = if self.visibility {
+            Some(self.occluders()?)
+        } else {
+            None
+        };
+        let mut references = Vec::new();
+        let mut total = rsm.clone();
+        let mut previous = rsm.clone();
+        for k in 1..=3 {
+            if k > 1 {
+                let next = bounce_reference::next_bounce(
+                    &rsm,
+                    &previous,
+                    &space,
+                    &params,
+                    occluders.as_ref(),
+                    |x, n| direct.at(x, n),
+                )?;
+                total.flux.add_rgb(&next);
+                previous.flux = next;
+            }
+            references.push(reference::radiance_at(
+                &gbuffer,
+                &total,
+                &space,
+                &params,
+                &pixels,
+                occluders.as_ref(),
+            )?);
+        }
+        Ok((pixels, references))
+    }
 }
+
+/// The reference pixels, and per bounce count the exact radiance at each.
+type BounceReferences = (Vec<usize>, Vec<Vec<[f64; 3]>>);
 
 /// The bounces series as CSV.
 pub fn csv(device: &str, rows: &[BouncesRow]) -> String {

@@ -1,6 +1,7 @@
 //! One sweep point: its frames timed (alternately with the same frame without indirect light),
 //! and its errors against the CPU references of its output size.
 
+use super::config::{PointNames, light_map};
 use super::grid::Point;
 use super::reference;
 use super::report::Row;
@@ -8,7 +9,7 @@ use super::stats::Spread;
 use super::{SweepArgs, describe};
 use anyhow::{Context as _, Result, bail};
 use bounce::session::{FrameRequest, Session};
-use bounce_gpu::{ImageF32, Renderer};
+use bounce_gpu::{FrameReport, ImageF32, Renderer};
 use bounce_graph::ParamValues;
 use bounce_reference::{GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler, is_geometry};
 use indicatif::ProgressBar;
@@ -35,6 +36,8 @@ pub struct SizeReference {
 }
 
 pub struct Sweep<'a> {
+    /// What the points vary and read, by role.
+    pub names: &'static PointNames,
     /// The pipeline has `rsm.enabled`: each point is timed against the frame without RSM.
     pub has_rsm_switch: bool,
     pub session: &'a Session,
@@ -43,6 +46,7 @@ pub struct Sweep<'a> {
     pub has_interp: bool,
     pub indirect_view: String,
     pub recompute_view: Option<String>,
+    /// The timed passes, by name.
     pub indirect_passes: Vec<String>,
     pub strength: f32,
     pub clamp_k: f32,
@@ -58,14 +62,15 @@ impl Sweep<'_> {
     fn request(&self, point: &Point) -> Result<FrameRequest> {
         let decls = &self.session.graph.loaded.pipeline.parameters;
         let mut params = self.base.clone();
+        let n = self.names;
         let mut sets = vec![
-            format!("rsm.size={}", point.rsm),
-            format!("rsm.vpl_count={}", point.vpl.max(1)),
-            format!("rsm.radius={}", Self::radius(point)),
-            format!("rsm.sampler={}", point.sampler.name()),
+            format!("{}={}", n.map_size, point.rsm),
+            format!("{}={}", n.sample_count, point.vpl.max(1)),
+            format!("{}={}", n.radius, Self::radius(point)),
+            format!("{}={}", n.sampler, point.sampler.name()),
         ];
         if self.has_interp {
-            sets.push(format!("interp.enabled={}", point.interp));
+            sets.push(format!("{}={}", n.interpolation, point.interp));
         }
         for s in &sets {
             params
@@ -99,10 +104,11 @@ impl Sweep<'_> {
         let Some(name) = renderer.graph().lights.first().map(|l| l.name.clone()) else {
             bail!("the scene has no light: nothing to gather");
         };
+        let [flux, normal, position] = self.names.light_maps.map(|m| light_map(m, &name));
         let rsm = Rsm {
-            flux: self.read(renderer, &format!("rsm.{name}.flux"))?,
-            normal: self.read(renderer, &format!("rsm.{name}.normal"))?,
-            position: self.read(renderer, &format!("rsm.{name}.position"))?,
+            flux: self.read(renderer, &flux)?,
+            normal: self.read(renderer, &normal)?,
+            position: self.read(renderer, &position)?,
         };
         let space = LightSpace {
             view_projection: light.view_proj,
@@ -135,12 +141,13 @@ impl Sweep<'_> {
         };
         let request = self.request(&point)?;
         let (renderer, _) = self.session.render(&request)?;
+        let [albedo, normal, position] = self.names.gbuffer;
         let gbuffer = GBuffer {
-            albedo: self.read(&renderer, "gbuffer.albedo")?,
-            normal: self.read(&renderer, "gbuffer.normal")?,
-            position: self.read(&renderer, "gbuffer.position")?,
+            albedo: self.read(&renderer, albedo)?,
+            normal: self.read(&renderer, normal)?,
+            position: self.read(&renderer, position)?,
         };
-        let direct = self.read(&renderer, "direct")?;
+        let direct = self.read(&renderer, self.names.direct)?;
         self.read_maps(&renderer, &request, ref_rsm)?;
         let pixels = reference::choose_pixels(&gbuffer.position, self.args.ref_pixels);
         if pixels.is_empty() {
@@ -203,95 +210,20 @@ impl Sweep<'_> {
             slot.insert(self.size_reference(point.size, ref_rsm)?);
             progress.set_message(describe(point));
         }
-        // The same frame without indirect light (no RSM pass, no gather), rendered in turn with
-        // the point's frames: each repetition's wall-clock difference is measured under the same
-        // load on the machine, and their median is the wall-clock cost of the indirect light.
-        let key = (point.size, point.rsm);
-        if self.has_rsm_switch && memo.baseline.as_ref().is_none_or(|(k, _, _)| *k != key) {
-            let mut request = self.request(point)?;
-            request.keep_all = false;
-            request.params.set_assignment(
-                &session.graph.loaded.pipeline.parameters,
-                "rsm.enabled=false",
-            )?;
-            let (renderer, _) = session.render(&request)?;
-            let inputs = session.frame_inputs(&request)?;
-            memo.baseline = Some((key, renderer, inputs));
-        }
+        self.baseline(point, memo)?;
         let request = self.request(point)?;
         let (renderer, _) = session.render(&request)?;
-        let inputs = session.frame_inputs(&request)?;
-        let (mut reports, mut base_ms, mut diffs) = (Vec::new(), Vec::new(), Vec::new());
-        for rep in 0..(self.args.warmup + self.args.reps) {
-            // Full frames: the sweep times whole frames, which change-driven execution would
-            // skip for an unchanged scene.
-            let report = renderer.render_full(&session.gpu, &inputs)?;
-            let base = match &memo.baseline {
-                Some((_, r, i)) => r.render_full(&session.gpu, i)?.wall_ms,
-                None => f64::NAN,
-            };
-            if rep >= self.args.warmup {
-                base_ms.push(base);
-                diffs.push(report.wall_ms - base);
-                reports.push(report);
-            }
-        }
-
-        let baseline_wall_ms = Spread::of(&base_ms).median;
-        let indirect_wall_ms = Spread::of(&diffs).median;
-        let timed = &reports[..];
-        let names = &timed[0].steps;
-        let gpu: Vec<&Vec<f64>> = timed.iter().filter_map(|r| r.gpu_ms.as_ref()).collect();
-        let sum_of = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> {
-            gpu.iter()
-                .map(|t| {
-                    names
-                        .iter()
-                        .zip(t.iter())
-                        .filter(|(n, _)| keep(n))
-                        .map(|(_, ms)| ms)
-                        .sum()
-                })
-                .collect()
-        };
-        // A per-light pass counts under its template name (`indirect.sun` is `indirect`).
-        let is_indirect = |n: &str| {
-            self.indirect_passes.iter().any(|p| {
-                n == p
-                    || n.strip_prefix(p.as_str())
-                        .is_some_and(|r| r.starts_with('.'))
-            })
-        };
-        let indirect_ms = Spread::of(&sum_of(&is_indirect));
-        let frame_gpu_ms = Spread::of(&sum_of(&|_| true)).median;
-        let frame_wall_ms = Spread::of(&timed.iter().map(|r| r.wall_ms).collect::<Vec<_>>());
-        let steps: Vec<(String, f64)> = names
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| is_indirect(n))
-            .map(|(i, n)| {
-                let per: Vec<f64> = gpu.iter().filter_map(|t| t.get(i).copied()).collect();
-                (n.clone(), Spread::of(&per).median)
-            })
-            .collect();
+        let timed = self.time_frames(&renderer, &request, memo)?;
+        let gpu = self.gpu_times(&timed.reports);
+        let frame_wall_ms =
+            Spread::of(&timed.reports.iter().map(|r| r.wall_ms).collect::<Vec<_>>());
 
         let indirect = self.read(&renderer, &self.indirect_view)?;
-        let direct = self.read(&renderer, "direct")?;
+        let direct = self.read(&renderer, self.names.direct)?;
         self.read_maps(&renderer, &request, point.rsm)?;
-        let sref = &memo.sizes[&point.size];
         let radius = Sweep::radius(point);
-        let key = (point.size, point.rsm, point.radius.to_bits());
-        if let Entry::Vacant(slot) = memo.fulls.entry(key) {
-            let (rsm, light) = &self.maps[&point.rsm];
-            slot.insert(reference::radiance_at(
-                &sref.gbuffer,
-                rsm,
-                light,
-                &self.gather_params(Sampler::Full, radius),
-                &sref.pixels,
-                None,
-            )?);
-        }
+        let key = self.full_reference(point, memo)?;
+        let sref = &memo.sizes[&point.size];
         let recomputed = match (&self.recompute_view, point.interp) {
             (Some(view), true) => {
                 let mask = self.read(&renderer, view)?;
@@ -311,13 +243,13 @@ impl Sweep<'_> {
         let row = Row {
             point: point.clone(),
             radius_texels: radius,
-            factor: self.base.int("interp.factor").unwrap_or(1).max(1) as u32,
+            factor: self.base.int(self.names.factor).unwrap_or(1).max(1) as u32,
             warmup: self.args.warmup,
             reps: self.args.reps,
-            indirect_ms,
-            frame_gpu_ms,
-            indirect_wall_ms,
-            baseline_wall_ms,
+            indirect_ms: gpu.indirect_ms,
+            frame_gpu_ms: gpu.frame_gpu_ms,
+            indirect_wall_ms: Spread::of(&timed.diffs).median,
+            baseline_wall_ms: Spread::of(&timed.base_ms).median,
             frame_wall_ms,
             recomputed,
             err_indirect_full: errors.indirect_full,
@@ -327,8 +259,127 @@ impl Sweep<'_> {
             ref_pixels: sref.pixels.len(),
             pareto_indirect: false,
             pareto_final: false,
-            steps,
+            steps: gpu.steps,
         };
         Ok(row)
     }
+
+    /// The same frame without indirect light (no RSM pass, no gather), rendered in turn with the
+    /// point's frames: each repetition's wall-clock difference is measured under the same load on
+    /// the machine, and their median is the wall-clock cost of the indirect light. Kept in `memo`
+    /// while the (size, RSM resolution) stays the same.
+    fn baseline(&self, point: &Point, memo: &mut Memo) -> Result<()> {
+        let session = self.session;
+        let key = (point.size, point.rsm);
+        if !self.has_rsm_switch || memo.baseline.as_ref().is_some_and(|(k, _, _)| *k == key) {
+            return Ok(());
+        }
+        let mut request = self.request(point)?;
+        request.keep_all = false;
+        request.params.set_assignment(
+            &session.graph.loaded.pipeline.parameters,
+            &format!("{}=false", self.names.switch),
+        )?;
+        let (renderer, _) = session.render(&request)?;
+        let inputs = session.frame_inputs(&request)?;
+        memo.baseline = Some((key, renderer, inputs));
+        Ok(())
+    }
+
+    /// The point's frames after the warm-up, each with the baseline frame's time after it.
+    fn time_frames(
+        &self,
+        renderer: &Renderer,
+        request: &FrameRequest,
+        memo: &Memo,
+    ) -> Result<TimedFrames> {
+        let session = self.session;
+        let inputs = session.frame_inputs(request)?;
+        let mut timed = TimedFrames::default();
+        for rep in 0..(self.args.warmup + self.args.reps) {
+            // Full frames: the sweep times whole frames, which change-driven execution would
+            // skip for an unchanged scene.
+            let report = renderer.render_full(&session.gpu, &inputs)?;
+            let base = match &memo.baseline {
+                Some((_, r, i)) => r.render_full(&session.gpu, i)?.wall_ms,
+                None => f64::NAN,
+            };
+            if rep >= self.args.warmup {
+                timed.base_ms.push(base);
+                timed.diffs.push(report.wall_ms - base);
+                timed.reports.push(report);
+            }
+        }
+        Ok(timed)
+    }
+
+    /// The indirect passes' GPU time per frame, the frame's, and each indirect pass's median.
+    fn gpu_times(&self, timed: &[FrameReport]) -> GpuTimes {
+        let names = &timed[0].steps;
+        let gpu: Vec<&Vec<f64>> = timed.iter().filter_map(|r| r.gpu_ms.as_ref()).collect();
+        let sum_of = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> {
+            gpu.iter()
+                .map(|t| {
+                    names
+                        .iter()
+                        .zip(t.iter())
+                        .filter(|(n, _)| keep(n))
+                        .map(|(_, ms)| ms)
+                        .sum()
+                })
+                .collect()
+        };
+        let is_indirect = |n: &str| self.is_indirect_pass(n);
+        let steps = names
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| is_indirect(n))
+            .map(|(i, n)| {
+                let per: Vec<f64> = gpu.iter().filter_map(|t| t.get(i).copied()).collect();
+                (n.clone(), Spread::of(&per).median)
+            })
+            .collect();
+        GpuTimes {
+            indirect_ms: Spread::of(&sum_of(&is_indirect)),
+            frame_gpu_ms: Spread::of(&sum_of(&|_| true)).median,
+            steps,
+        }
+    }
+
+    fn is_indirect_pass(&self, n: &str) -> bool {
+        self.indirect_passes.iter().any(|p| p == n)
+    }
+
+    /// The `full` reference of the point's (size, RSM, radius), computed once; returns its key.
+    fn full_reference(&self, point: &Point, memo: &mut Memo) -> Result<FullKey> {
+        let key = (point.size, point.rsm, point.radius.to_bits());
+        if let Entry::Vacant(slot) = memo.fulls.entry(key) {
+            let sref = &memo.sizes[&point.size];
+            let (rsm, light) = &self.maps[&point.rsm];
+            slot.insert(reference::radiance_at(
+                &sref.gbuffer,
+                rsm,
+                light,
+                &self.gather_params(Sampler::Full, Sweep::radius(point)),
+                &sref.pixels,
+                None,
+            )?);
+        }
+        Ok(key)
+    }
+}
+
+/// A point's timed frames, the baseline's wall-clock time after each, and their differences.
+#[derive(Default)]
+struct TimedFrames {
+    reports: Vec<FrameReport>,
+    base_ms: Vec<f64>,
+    diffs: Vec<f64>,
+}
+
+/// What the timestamps measured of a point's frames.
+struct GpuTimes {
+    indirect_ms: Spread,
+    frame_gpu_ms: f64,
+    steps: Vec<(String, f64)>,
 }

@@ -291,6 +291,13 @@ pub fn targets(rows: &[Row], time: TimeBase) -> String {
         return out;
     };
     let at_size: Vec<&Row> = rows.iter().filter(|r| r.point.size == size).collect();
+    interpolation_target(&mut out, &at_size, size, time);
+    sampler_target(&mut out, &at_size, size, time);
+    out
+}
+
+/// Target 1: each interpolated point against the same point without interpolation.
+fn interpolation_target(out: &mut String, at_size: &[&Row], size: (u32, u32), time: TimeBase) {
     let _ = writeln!(
         out,
         "\n## Interpolation against the full-resolution gather ({}x{})\n",
@@ -355,7 +362,11 @@ pub fn targets(rows: &[Row], time: TimeBase) -> String {
         );
     }
     let _ = writeln!(out, "\n{met} of {pairs} pairs meet the target.");
+}
 
+/// Target 2: per (RSM, radius, interpolation), each of paper's points against the best other
+/// stochastic sampler's error at the same time.
+fn sampler_target(out: &mut String, at_size: &[&Row], size: (u32, u32), time: TimeBase) {
     let _ = writeln!(out, "\n## Samplers at equal time ({}x{})\n", size.0, size.1);
     let _ = writeln!(
         out,
@@ -371,37 +382,19 @@ pub fn targets(rows: &[Row], time: TimeBase) -> String {
     let _ = writeln!(out, "|---:|---:|---|---:|---:|---:|---|---:|---:|---|");
     let (mut compared, mut reached) = (0, 0);
     let mut groups: Vec<(u32, f64, bool)> = Vec::new();
-    for r in &at_size {
+    for r in at_size {
         let g = (r.point.rsm, r.point.radius, r.point.interp);
         if !groups.contains(&g) {
             groups.push(g);
         }
     }
     for (rsm, radius, interp) in groups {
-        let group: Vec<&&Row> = at_size
+        let group: Vec<&Row> = at_size
             .iter()
+            .copied()
             .filter(|r| r.point.rsm == rsm && r.point.radius == radius && r.point.interp == interp)
             .collect();
-        let mut samplers: Vec<Sampler> = Vec::new();
-        for r in &group {
-            if r.point.sampler != Sampler::Paper
-                && r.point.sampler.is_stochastic()
-                && !samplers.contains(&r.point.sampler)
-            {
-                samplers.push(r.point.sampler);
-            }
-        }
-        let fronts: Vec<(Sampler, Vec<(f64, f64)>)> = samplers
-            .iter()
-            .map(|&s| {
-                let pts: Vec<(f64, f64)> = group
-                    .iter()
-                    .filter(|r| r.point.sampler == s)
-                    .map(|r| (time.of(r), r.err_indirect_full))
-                    .collect();
-                (s, front(&pts))
-            })
-            .collect();
+        let fronts = sampler_fronts(&group, time);
         for paper in group.iter().filter(|r| r.point.sampler == Sampler::Paper) {
             let t = time.of(paper);
             let best = fronts
@@ -441,5 +434,28 @@ pub fn targets(rows: &[Row], time: TimeBase) -> String {
         out,
         "\nAt {reached} of {compared} of paper's points the best sampler's error is at least 2x lower."
     );
-    out
+}
+
+/// The Pareto front (time, error) of each stochastic sampler other than paper's in `group`.
+fn sampler_fronts(group: &[&Row], time: TimeBase) -> Vec<(Sampler, Vec<(f64, f64)>)> {
+    let mut samplers: Vec<Sampler> = Vec::new();
+    for r in group {
+        if r.point.sampler != Sampler::Paper
+            && r.point.sampler.is_stochastic()
+            && !samplers.contains(&r.point.sampler)
+        {
+            samplers.push(r.point.sampler);
+        }
+    }
+    samplers
+        .iter()
+        .map(|&s| {
+            let pts: Vec<(f64, f64)> = group
+                .iter()
+                .filter(|r| r.point.sampler == s)
+                .map(|r| (time.of(r), r.err_indirect_full))
+                .collect();
+            (s, front(&pts))
+        })
+        .collect()
 }

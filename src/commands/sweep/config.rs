@@ -1,0 +1,254 @@
+//! What the sweep varies, times and reads, by role: the names of parameters, views and textures
+//! of the pipeline it sweeps (pipelines/rsm_interpolated.ron and the files it extends). The
+//! sweep looks each one up in the loaded pipeline and fails, naming the file, where one is
+//! missing; the timed passes are those that write the named textures, whatever they are called.
+
+use anyhow::{Result, bail};
+use bounce_graph::Graph;
+use std::path::Path;
+
+/// The names of the swept pipeline the single-frame points use.
+pub struct PointNames {
+    /// The light map's side in texels (the RSM resolution).
+    pub map_size: &'static str,
+    /// The number of map texels each pixel gathers (VPLs).
+    pub sample_count: &'static str,
+    /// The gather radius in texels.
+    pub radius: &'static str,
+    /// The sampler that picks the texels.
+    pub sampler: &'static str,
+    /// Optional: the indirect light's switch; each point is timed against the frame with it off.
+    pub switch: &'static str,
+    /// Optional: the gather's strength and clamp, which the CPU reference repeats.
+    pub strength: &'static str,
+    pub clamp: &'static str,
+    /// Optional: screen-space interpolation's switch, needed by interpolated points.
+    pub interpolation: &'static str,
+    /// Optional: interpolation's grid factor, reported per row.
+    pub factor: &'static str,
+    /// The view of the indirect light the errors are computed on (its resource, else this name).
+    pub indirect_view: &'static str,
+    /// Optional: the view of the pixels interpolation recomputed.
+    pub recompute_view: &'static str,
+    /// The passes that write any of these textures (or, for an accumulation over the lights, a
+    /// version `NAME@PASS` of one) are the timed ("indirect") passes; a texture the pipeline
+    /// lacks is skipped, but one pass at least must write one.
+    pub timed_writes: &'static [&'static str],
+    /// The G-buffer's albedo, normal and position, which the references read.
+    pub gbuffer: [&'static str; 3],
+    /// The direct light, which the final image's error adds.
+    pub direct: &'static str,
+    /// The first light's flux, normal and position maps (`{light}`: its name).
+    pub light_maps: [&'static str; 3],
+}
+
+/// The single-frame points of pipelines/rsm_interpolated.ron (and of rsm.ron, without
+/// interpolation).
+pub const POINTS: PointNames = PointNames {
+    map_size: "rsm.size",
+    sample_count: "rsm.vpl_count",
+    radius: "rsm.radius",
+    sampler: "rsm.sampler",
+    switch: "rsm.enabled",
+    strength: "rsm.strength",
+    clamp: "rsm.clamp_k",
+    interpolation: "interp.enabled",
+    factor: "interp.factor",
+    indirect_view: "indirect",
+    recompute_view: "recomputed",
+    timed_writes: &[
+        "indirect",
+        "interp.position",
+        "indirect.lowres",
+        "indirect.interpolated",
+        "indirect.final",
+    ],
+    gbuffer: ["gbuffer.albedo", "gbuffer.normal", "gbuffer.position"],
+    direct: "direct",
+    light_maps: [
+        "rsm.{light}.flux",
+        "rsm.{light}.normal",
+        "rsm.{light}.position",
+    ],
+};
+
+/// The names of the converging pipeline the frames axis uses (pipelines/converge.ron).
+pub struct FramesNames {
+    pub map_size: &'static str,
+    /// The edge-aware filter's switch.
+    pub filter: &'static str,
+    /// The temporal accumulation's cap on history, set to the longest accumulation.
+    pub max_history: &'static str,
+    /// Optional unless the axis runs with visibility: the gather's occlusion switch.
+    pub occlusion: &'static str,
+    /// Needed by the bounces series: the number of light bounces.
+    pub bounces: &'static str,
+    pub strength: &'static str,
+    pub clamp: &'static str,
+    /// The view the axis renders.
+    pub indirect_view: &'static str,
+    pub gbuffer: [&'static str; 3],
+    pub light_maps: [&'static str; 3],
+}
+
+pub const FRAMES: FramesNames = FramesNames {
+    map_size: "rsm.size",
+    filter: "denoise.enabled",
+    max_history: "temporal.max_history",
+    occlusion: "rsm.occlusion",
+    bounces: "rsm.bounces",
+    strength: "rsm.strength",
+    clamp: "rsm.clamp_k",
+    indirect_view: "indirect",
+    gbuffer: POINTS.gbuffer,
+    light_maps: POINTS.light_maps,
+};
+
+/// A light map's texture name for the light `light`.
+pub fn light_map(pattern: &str, light: &str) -> String {
+    pattern.replace("{light}", light)
+}
+
+/// `POINTS` looked up in a loaded pipeline.
+pub struct Swept {
+    /// The pipeline has the indirect light's switch.
+    pub has_switch: bool,
+    /// The pipeline has interpolation's switch.
+    pub has_interpolation: bool,
+    /// The resource of the indirect view.
+    pub indirect_view: String,
+    /// The resource of the recompute view, if the pipeline has it.
+    pub recompute_view: Option<String>,
+    /// The names of the passes that write a timed texture, in declaration order.
+    pub timed_passes: Vec<String>,
+}
+
+impl PointNames {
+    /// Looks the names up in `graph` (loaded from `path`): the parameters the points vary, the
+    /// textures the references read, and the passes to time. `interpolated`: some point needs
+    /// interpolation.
+    pub fn resolve(&self, path: &Path, graph: &Graph, interpolated: bool) -> Result<Swept> {
+        let pipeline = &graph.loaded.pipeline;
+        for name in [self.map_size, self.sample_count, self.radius, self.sampler] {
+            if !pipeline.parameters.contains_key(name) {
+                bail!("{}: the pipeline has no parameter `{name}`", path.display());
+            }
+        }
+        let has_interpolation = pipeline.parameters.contains_key(self.interpolation);
+        if !has_interpolation && interpolated {
+            bail!(
+                "{}: interpolated points need the parameter `{}` (pipelines/rsm_interpolated.ron has it)",
+                path.display(),
+                self.interpolation
+            );
+        }
+        let view_resource = |view: &str| pipeline.views.get(view).map(|v| v.resource.clone());
+        let indirect_view =
+            view_resource(self.indirect_view).unwrap_or_else(|| self.indirect_view.to_owned());
+        let light = graph.lights.first().map(|l| l.name.as_str());
+        let maps = light
+            .into_iter()
+            .flat_map(|l| self.light_maps.map(|m| light_map(m, l)));
+        let read: Vec<String> = self
+            .gbuffer
+            .iter()
+            .chain([&self.direct])
+            .map(|n| n.to_string())
+            .chain([indirect_view.clone()])
+            .chain(maps)
+            .collect();
+        require_textures(path, graph, &read)?;
+        Ok(Swept {
+            has_switch: pipeline.parameters.contains_key(self.switch),
+            has_interpolation,
+            recompute_view: view_resource(self.recompute_view),
+            indirect_view,
+            timed_passes: writers(path, graph, self.timed_writes)?,
+        })
+    }
+}
+
+impl FramesNames {
+    /// Checks that the converging pipeline at `path` has what the axis sets and reads.
+    pub fn check(&self, path: &Path, graph: &Graph, visibility: bool, bounces: bool) -> Result<()> {
+        let pipeline = &graph.loaded.pipeline;
+        let mut needed = vec![self.map_size, self.filter, self.max_history];
+        if visibility {
+            needed.push(self.occlusion);
+        }
+        if bounces {
+            needed.push(self.bounces);
+        }
+        for name in needed {
+            if !pipeline.parameters.contains_key(name) {
+                bail!(
+                    "{}: the frames axis needs the parameter `{name}`",
+                    path.display()
+                );
+            }
+        }
+        if graph.view(self.indirect_view).is_none() {
+            bail!(
+                "{}: the frames axis renders the view `{}`, which the pipeline lacks",
+                path.display(),
+                self.indirect_view
+            );
+        }
+        let light = graph.lights.first().map(|l| l.name.as_str());
+        let maps = light
+            .into_iter()
+            .flat_map(|l| self.light_maps.map(|m| light_map(m, l)));
+        let read: Vec<String> = self
+            .gbuffer
+            .iter()
+            .map(|n| n.to_string())
+            .chain(maps)
+            .collect();
+        require_textures(path, graph, &read)
+    }
+}
+
+/// Fails, naming the file, where the pipeline lacks one of `names`' textures.
+fn require_textures(path: &Path, graph: &Graph, names: &[String]) -> Result<()> {
+    for name in names {
+        if !graph.resources.iter().any(|r| is_version_of(&r.name, name)) {
+            bail!(
+                "{}: the sweep reads the texture `{name}`, which the pipeline lacks",
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `resource` is the texture `name` or one of its versions: an accumulation over the lights
+/// writes `NAME@PASS` once per light before `NAME`.
+fn is_version_of(resource: &str, name: &str) -> bool {
+    resource
+        .strip_prefix(name)
+        .is_some_and(|rest| rest.is_empty() || rest.starts_with('@'))
+}
+
+/// The passes that write any of `textures` (or a version of one), in declaration order.
+fn writers(path: &Path, graph: &Graph, textures: &[&str]) -> Result<Vec<String>> {
+    let ids: Vec<_> = graph
+        .resources
+        .enumerate()
+        .filter(|(_, r)| textures.iter().any(|t| is_version_of(&r.name, t)))
+        .map(|(id, _)| id)
+        .collect();
+    let passes: Vec<String> = graph
+        .passes
+        .iter()
+        .filter(|p| p.writes.iter().any(|w| ids.contains(w)))
+        .map(|p| p.name.clone())
+        .collect();
+    if passes.is_empty() {
+        bail!(
+            "{}: no pass writes any of {} (the sweep times the passes that do)",
+            path.display(),
+            textures.join(", ")
+        );
+    }
+    Ok(passes)
+}

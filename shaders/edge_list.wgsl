@@ -1,10 +1,10 @@
 // The grid's edge pixels as a list (pipelines/converge.ron, edge.enabled; lib/pixel_list.wgsl
 // says how it is laid out): the pixels upsample.wgsl found on an edge of the grid in the
 // previous frame (`edge_flags`, its second output), so that the gathers, the shadow rays and the
-// accumulation at full resolution run once per edge pixel (about 1% of the frame) rather than
-// once per pixel. The previous frame's, because the edges are known once the frame has been
-// upsampled; a camera move restarts the edges' histories anyway, and the frame after it lists
-// the new edges.
+// accumulation at full resolution run once per edge pixel (a small share of the frame, which
+// docs/converging.md measures) rather than once per pixel. The previous frame's, because the
+// edges are known once the frame has been upsampled; a camera move restarts the edges'
+// histories anyway, and the frame after it lists the new edges.
 //
 // One workgroup, in raster order: each invocation counts the flags of its run of consecutive
 // pixels, a prefix sum over the runs gives each its first entry, and each writes its pixels

@@ -1,6 +1,7 @@
 //! Refitting: the same tree over moved triangles. Objects that move keep their triangles (and
 //! their order), so the tree's topology can stay and only its boxes follow, bottom up: a pass
-//! over the nodes instead of a build (the Stanford bunny's 69k triangles build in about 60 ms).
+//! over the nodes instead of a build, which costs many times more (docs/visibility.md has the
+//! build and refit times of the Stanford bunny).
 //! The tree then grows looser as things move apart from what they were built with;
 //! [`Bvh::box_cost`] says how much, and the caller rebuilds when it has grown too much.
 

@@ -13,8 +13,8 @@ use crate::objects::Objects;
 use bounce_scene::Transform;
 
 /// A refitted tree is built again once its interior boxes are this many times as loose as
-/// when it was built: the traversal's cost grows with them, and a build of the bunny's 69k
-/// triangles (about 60 ms) is then worth it.
+/// when it was built: the traversal's cost grows with them, and a build (docs/visibility.md
+/// times one against a refit) is then worth it.
 pub const REBUILD_AT: f64 = 1.5;
 
 pub(crate) struct SceneBvh {

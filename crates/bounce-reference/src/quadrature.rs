@@ -173,11 +173,10 @@ pub struct AdaptiveOptions {
 }
 
 /// The defaults suit a reference for GPU comparisons (percent-level tolerances), for smooth and
-/// for discontinuous integrands alike: order 6 (orders 3 and 4 were measured to converge to values
-/// 3e-5 off across a hard spot edge, their nodes too few to see every cut cell), a relative
-/// tolerance of 1e-5 (the estimate is conservative: actual errors were 1e-10 for smooth spot
-/// integrands and 1e-7 to 5e-7 across a hard edge), and 10^8 evaluations (a few seconds; a hard
-/// edge at 1e-5 takes about 4e7).
+/// for discontinuous integrands alike: order 6 (lower orders have too few nodes to see every cell
+/// a hard spot edge cuts), a relative tolerance of 1e-5 (the estimate is conservative), and 10^8
+/// evaluations, well above what a hard edge takes. docs/rendering.md has the measured errors and
+/// costs behind these choices.
 impl Default for AdaptiveOptions {
     fn default() -> Self {
         Self {
@@ -240,6 +239,7 @@ const INITIAL_CELLS: usize = 4;
 /// [`Integral::error_estimate`]), and keep splitting the cell with the largest score until the
 /// summed score is within tolerance. Smooth integrands converge like the product rule
 /// (exponentially in the order); an edge or kink costs cells along it.
+// Whole: one subdivision loop; its heap of cells and running sums are its state.
 pub fn integrate_adaptive(
     f: &impl Fn(f64, f64) -> f64,
     options: &AdaptiveOptions,

@@ -55,6 +55,7 @@ pub(crate) struct Group0 {
 }
 
 /// The layout entries and sources of a pass's group 0, in reflection order.
+// Whole: one loop turning each of the shader's bindings into its layout entry and source.
 pub(crate) fn group0(
     graph: &Graph,
     plan: &Plan,
@@ -178,6 +179,7 @@ fn uniform_source(
 
 /// The pass's uniform buffers and bind groups: `faces` of each (one per cube face, each face
 /// with its own Light blocks), or none for an empty group.
+// Whole: one loop per face that fills that face's uniform buffers and entries together.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn bind_groups(
     gpu: &Gpu,

@@ -143,6 +143,7 @@ impl MeshBuffers {
 impl SceneBuffers {
     /// Uploads the scene's meshes and materials; `material_layout` is the layout of group 1 its
     /// bind groups take.
+    // Whole: the scene's buffers and material bind groups uploaded one after another.
     pub fn new(
         gpu: &Gpu,
         geometry: &SceneGeometry<'_>,

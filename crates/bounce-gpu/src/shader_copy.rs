@@ -164,6 +164,7 @@ pub fn copy(
 
 /// The copy's compute pipeline for a source of `shape` (read through a view of `dimension`)
 /// and its bind group layout.
+// Whole: the copy's module, layout entries and pipeline, declared as wgpu takes them.
 fn copy_pipeline(
     gpu: &Gpu,
     shape: Shape,

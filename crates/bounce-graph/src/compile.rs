@@ -46,6 +46,7 @@ impl CompileOptions {
     }
 }
 
+// Whole: the compiler's phases in order, each a call; the rest passes results between them.
 pub fn compile(graph: &Graph, options: &CompileOptions) -> Result<Plan, GraphError> {
     let views = &graph.loaded.pipeline.views;
     let view_name = match &options.view {

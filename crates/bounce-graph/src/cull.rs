@@ -47,6 +47,7 @@ pub struct CullResult {
 }
 
 /// `view_resource` is the texture bound to `@view` bindings.
+// Whole: one walk back from the output; the stack, `visited` and `needed_by` are its state.
 pub fn cull(
     graph: &Graph,
     enabled: &IdVec<PassId, bool>,

@@ -4,6 +4,7 @@ use crate::graph::{BindTarget, Graph, PassId, ResourceKind};
 use crate::plan::{Plan, PlannedStep};
 use std::fmt::Write;
 
+// Whole: one Graphviz document written statement by statement, in the order it is read.
 pub fn to_dot(graph: &Graph, plan: &Plan) -> String {
     let mut out = String::new();
     // Graphviz breaks label lines at the escape `\n`; a raw newline would split the statement.

@@ -13,6 +13,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 /// Orders `steps` so every step runs after the producers of what it reads.
+// Whole: one dependency graph built and sorted; the edges and the sort share its node indices.
 pub fn order(
     graph: &Graph,
     steps: &[Step],

@@ -314,6 +314,7 @@ pub(crate) fn field_type(module: &naga::Module, ty: naga::Handle<naga::Type>) ->
     }
 }
 
+// Whole: one match from naga's variable types to binding kinds, a case per kind.
 fn reflect_bindings(module: &naga::Module, info: &ModuleInfo) -> Vec<ReflectedBinding> {
     let mut out = Vec::new();
     for (handle, var) in module.global_variables.iter() {

@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 
 impl Viewer {
     /// Draws the panel and the scene to the surface (and, for a screenshot, to a texture).
+    // Whole: one frame's GPU work in submission order (egui's textures, the pass, present).
     pub(crate) fn paint(
         &mut self,
         mut output: egui::FullOutput,

@@ -60,6 +60,7 @@ impl fmt::Display for Action {
 /// followed by a letter continues the item before it: the commas of `move`'s coordinates and
 /// `drag`'s pixels (whose `Y0:X1` looks like a frame and an action but for the digit). The
 /// steps come back in frame order (steps of one frame in the order given).
+// Whole: one tokenizer over the items; each action's case is a few lines.
 pub fn parse(text: &str) -> Result<Vec<Step>> {
     let starts_item = |piece: &str| {
         piece.split_once(':').is_some_and(|(_, action)| {

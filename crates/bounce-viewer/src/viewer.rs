@@ -56,6 +56,7 @@ pub(crate) struct Viewer {
 }
 
 impl Viewer {
+    // Whole: the viewer's parts made in dependency order (window, device, session, egui).
     pub(crate) fn new(
         event_loop: &ActiveEventLoop,
         options: &ViewerOptions,
@@ -160,6 +161,7 @@ impl Viewer {
         }
     }
 
+    // Whole: one frame's steps in order: animate, run the panel, render if needed, paint.
     pub(crate) fn redraw(&mut self) -> Result<Flow> {
         // Animations advance with the wall clock, or by one paced frame each in scripted mode
         // (so a scripted run is the same on any machine).

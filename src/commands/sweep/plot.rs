@@ -52,6 +52,7 @@ struct Panel<'a> {
 }
 
 /// Writes the plot of the rows at the sweep's largest output size to `path` (PNG).
+// Whole: one figure, its panels, axes, points and legend drawn in order on one canvas.
 pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<()> {
     register()?;
     let Some(size) = largest_size(rows) else {

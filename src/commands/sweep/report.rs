@@ -176,6 +176,7 @@ pub struct Context<'a> {
     pub time: TimeBase,
 }
 
+// Whole: the report's header and tables in the order a reader meets them.
 pub fn markdown(ctx: &Context, rows: &[Row]) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "# bounce sweep\n");

@@ -93,6 +93,7 @@ struct Object {
     triangles: Vec<[u32; 3]>,
 }
 
+// Whole: one pass over the model's faces; its vertex map and counters are shared by every corner.
 fn convert_object(
     path: &Path,
     text: &str,

@@ -200,6 +200,7 @@ impl TransformFile {
 }
 
 impl AnimationFile {
+    // Whole: one case per animation kind, each checking its own fields.
     pub fn validate(&self) -> Result<Animation, String> {
         match self {
             AnimationFile::Keyframes { looping, keys } => {

@@ -60,6 +60,7 @@ impl Objects {
 /// Loads the scene file `path`'s geometry: its `mesh` (an error there is the OBJ's own, as it
 /// always was) and its `objects`, whose errors name `path`, the object's line and column (found
 /// in `text`, the file's contents), its index and its name. Neither is [`SceneError::NoGeometry`].
+// Whole: one loop over the entries; the loaded meshes and names it keeps serve every error.
 pub fn load_objects(
     path: &Path,
     text: &str,

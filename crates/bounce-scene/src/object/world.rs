@@ -30,6 +30,7 @@ pub struct BakeError {
 /// triangle winding reversed for a mirroring transform, draws kept per object with their
 /// materials offset into the scene's list. An object with the identity transform is copied bit
 /// for bit, so a scene of one untransformed mesh is exactly that mesh.
+// Whole: one loop over the objects appending each transformed mesh; the offsets are its state.
 pub fn bake(
     meshes: &[SceneMesh],
     objects: &[Object],

@@ -78,6 +78,7 @@ pub(crate) struct PreparedPass {
 /// `scene_key` names the scene's contents: the outputs of a pass that rasterises the scene or
 /// binds its BVH depend on them. `bvh` is created (for `triangles` triangles) by the first pass
 /// that binds it.
+// Whole: the pass's group, layouts and module, each made from the last, then its pipeline.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn prepare_pass(
     gpu: &Gpu,
@@ -134,19 +135,7 @@ pub(crate) fn prepare_pass(
         material,
         scene_key,
     };
-
-    // What the outputs depend on, beyond uniforms and inputs (module ids are cache-local, so the
-    // source itself is hashed: a recreated module of the same source keeps the outputs valid).
-    let mut fixed = DefaultHasher::new();
-    shader.source.hash(&mut fixed);
-    group.entries.hash(&mut fixed);
-    group.filters.hash(&mut fixed);
-    (faces, material).hash(&mut fixed);
-    if group.binds_scene {
-        scene_key.hash(&mut fixed);
-    }
-    hash_targets(&cx, targets, depth.as_ref(), &mut fixed);
-
+    let mut fixed = fixed_hash(&cx, &group, faces, targets, depth.as_ref());
     // Whether the vertex stage reads last frame's model matrices (raster passes only).
     let (prepared, previous) = match (&node.kind, dispatch) {
         (PassKind::Compute { entry, .. }, Some(dispatch)) => {
@@ -217,6 +206,29 @@ fn pass_faces(node: &PassNode, group: &Group0) -> usize {
         PassKind::Compute { .. } if group.writes_faces => 6,
         _ => 1,
     }
+}
+
+/// What the outputs depend on, beyond uniforms and inputs: the shader's source (module ids are
+/// cache-local, so a recreated module of the same source keeps the outputs valid), the group's
+/// layout and samplers, the faces, the material, the scene where the pass binds it, and the
+/// targets.
+fn fixed_hash(
+    cx: &PassContext,
+    group: &Group0,
+    faces: usize,
+    targets: &[Target],
+    depth: Option<&Target>,
+) -> DefaultHasher {
+    let mut fixed = DefaultHasher::new();
+    cx.shader.source.hash(&mut fixed);
+    group.entries.hash(&mut fixed);
+    group.filters.hash(&mut fixed);
+    (faces, cx.material).hash(&mut fixed);
+    if group.binds_scene {
+        cx.scene_key.hash(&mut fixed);
+    }
+    hash_targets(cx, targets, depth, &mut fixed);
+    fixed
 }
 
 /// Hashes the size, format and clear of each target (the outputs depend on them).

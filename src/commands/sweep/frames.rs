@@ -138,6 +138,29 @@ impl FramesSweep<'_> {
         Ok(Bvh::build(&indexed_triangles(&positions, &mesh.indices)?))
     }
 
+    /// The reference pixels and the whole map's radiance at them (with exact visibility too,
+    /// for a still series of a sweep with `visibility`; each orbit frame would need its own).
+    fn reference(
+        &self,
+        gbuffer: &GBuffer,
+        rsm: &Rsm,
+        space: &LightSpace,
+        orbit: bool,
+    ) -> Result<StillReference> {
+        let pixels = reference::choose_pixels(&gbuffer.position, self.ref_pixels);
+        let params = self.whole_params();
+        let radiance = |occluders: Option<&Bvh>| {
+            reference::radiance_at(gbuffer, rsm, space, &params, &pixels, occluders)
+        };
+        let whole = radiance(None)?;
+        let visible = match (self.visibility, orbit) {
+            (true, false) => Some(radiance(Some(&self.occluders()?))?),
+            _ => None,
+        };
+        Ok((pixels, whole, visible))
+    }
+
+    // Whole: one series' frames in order, each rendered, then compared at the counts asked for.
     fn series(
         &self,
         orbit: bool,
@@ -198,21 +221,11 @@ impl FramesSweep<'_> {
             let (pixels, whole, visible) = match (&*still_reference, orbit) {
                 (Some(r), false) => r.clone(),
                 _ => {
-                    let pixels = reference::choose_pixels(&gbuffer.position, self.ref_pixels);
-                    let params = self.whole_params();
-                    let radiance = |occluders: Option<&Bvh>| {
-                        reference::radiance_at(&gbuffer, rsm, space, &params, &pixels, occluders)
-                    };
-                    let whole = radiance(None)?;
-                    // Exact visibility for the still series (each orbit frame would need its own).
-                    let visible = match (self.visibility, orbit) {
-                        (true, false) => Some(radiance(Some(&self.occluders()?))?),
-                        _ => None,
-                    };
+                    let r = self.reference(&gbuffer, rsm, space, orbit)?;
                     if !orbit {
-                        *still_reference = Some((pixels.clone(), whole.clone(), visible.clone()));
+                        *still_reference = Some(r.clone());
                     }
-                    (pixels, whole, visible)
+                    r
                 }
             };
             let view = renderer.plan().view_resource;
@@ -228,17 +241,12 @@ impl FramesSweep<'_> {
             let err_visible = visible.as_ref().map(|v| {
                 reference::relative_rmse(pixels.len(), at, |k, c| v[k][c], |k, c| v[k][c])
             });
-            let mut warm: Vec<f64> = walls.iter().skip(1).copied().collect();
-            if warm.is_empty() {
-                warm = walls.clone();
-            }
-            warm.sort_by(f64::total_cmp);
             rows.push(FramesRow {
                 orbit,
                 filter,
                 occlusion,
                 frames: i + 1,
-                frame_wall_ms: warm[warm.len() / 2],
+                frame_wall_ms: warm_median(&walls),
                 total_wall_ms: walls.iter().sum(),
                 err_indirect_whole: err,
                 err_indirect_visible: err_visible,
@@ -246,6 +254,16 @@ impl FramesSweep<'_> {
         }
         Ok(rows)
     }
+}
+
+/// The median wall clock of the frames after the first (of all of them when there is one).
+fn warm_median(walls: &[f64]) -> f64 {
+    let mut warm: Vec<f64> = walls.iter().skip(1).copied().collect();
+    if warm.is_empty() {
+        warm = walls.to_vec();
+    }
+    warm.sort_by(f64::total_cmp);
+    warm[warm.len() / 2]
 }
 
 /// The frames axis as CSV.

@@ -110,6 +110,7 @@ pub fn light_map(pattern: &str, light: &str) -> String {
 }
 
 /// `POINTS` looked up in a loaded pipeline.
+#[derive(Debug)]
 pub struct Swept {
     /// The pipeline has the indirect light's switch.
     pub has_switch: bool,
@@ -251,4 +252,98 @@ fn writers(path: &Path, graph: &Graph, textures: &[&str]) -> Result<Vec<String>>
         );
     }
     Ok(passes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bounce_graph::{LightKind, SceneLight};
+
+    fn load(name: &str) -> (std::path::PathBuf, Graph) {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("pipelines")
+            .join(name);
+        let lights = [SceneLight::new("sun", LightKind::Directional, true)];
+        let graph = bounce_graph::load_graph(&path, &lights).expect("the pipeline loads");
+        (path, graph)
+    }
+
+    #[test]
+    fn the_timed_passes_are_those_that_write_the_indirect_light() {
+        let (path, graph) = load("rsm_interpolated.ron");
+        let swept = POINTS
+            .resolve(&path, &graph, true)
+            .expect("the names resolve");
+        for pass in [
+            "interp_gbuffer",
+            "indirect_lowres.sun",
+            "interpolate",
+            "indirect.sun",
+            "interp_merge",
+        ] {
+            assert!(
+                swept.timed_passes.iter().any(|p| p == pass),
+                "{pass}: {swept:?}"
+            );
+        }
+        for pass in [
+            "gbuffer",
+            "rsm.sun",
+            "shadow.sun",
+            "direct.sun",
+            "composite",
+        ] {
+            assert!(
+                !swept.timed_passes.iter().any(|p| p == pass),
+                "{pass}: {swept:?}"
+            );
+        }
+        assert!(swept.has_switch && swept.has_interpolation);
+        assert_eq!(swept.indirect_view, "indirect.final");
+        assert_eq!(swept.recompute_view.as_deref(), Some("interp.recompute"));
+    }
+
+    #[test]
+    fn a_missing_name_is_an_error_naming_the_file() {
+        let (path, graph) = load("direct_only.ron");
+        let err = POINTS
+            .resolve(&path, &graph, false)
+            .expect_err("direct_only has no RSM parameters")
+            .to_string();
+        assert!(
+            err.contains("direct_only.ron") && err.contains("`rsm.size`"),
+            "{err}"
+        );
+        let (path, graph) = load("rsm.ron");
+        let err = POINTS
+            .resolve(&path, &graph, true)
+            .expect_err("rsm.ron does not interpolate")
+            .to_string();
+        assert!(
+            err.contains("rsm.ron") && err.contains("`interp.enabled`"),
+            "{err}"
+        );
+        assert!(POINTS.resolve(&path, &graph, false).is_ok());
+    }
+
+    #[test]
+    fn the_frames_axis_finds_its_names_in_the_converging_pipeline() {
+        let (path, graph) = load("converge.ron");
+        FRAMES
+            .check(&path, &graph, true, true)
+            .expect("converge.ron has them");
+        let (path, graph) = load("direct_only.ron");
+        let err = FRAMES
+            .check(&path, &graph, false, false)
+            .expect_err("it has none");
+        assert!(err.to_string().contains("direct_only.ron"), "{err}");
+    }
+
+    #[test]
+    fn versions_of_a_texture_are_its_accumulations() {
+        assert!(is_version_of("indirect", "indirect"));
+        assert!(is_version_of("indirect@indirect.sun", "indirect"));
+        assert!(!is_version_of("indirect.lowres", "indirect"));
+        assert!(!is_version_of("indirect_lowres", "indirect"));
+    }
 }

@@ -3,7 +3,7 @@
 //! its frame count.
 
 use super::frames::FramesRow;
-use super::plot::{legend, log_axis, padded_ranges, register, titled};
+use super::plot::{LogAxes, legend, log_chart, padded_ranges, register, titled};
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 use std::path::Path;
@@ -26,7 +26,7 @@ pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
     if points.is_empty() {
         return Err(anyhow!("{}: nothing to plot", path.display()));
     }
-    let (t0, t1, e0, e1) = padded_ranges(points.iter().copied());
+    let ranges = padded_ranges(points.iter().copied());
     let root = BitMapBackend::new(path, (1000, 640)).into_drawing_area();
     let body = titled(
         &root,
@@ -34,24 +34,14 @@ pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
         &format!("device: {device}    labels: frames accumulated"),
     )
     .map_err(|e| fail(&e))?;
-    let mut chart = ChartBuilder::on(&body)
-        .margin(14)
-        .x_label_area_size(48)
-        .y_label_area_size(64)
-        .build_cartesian_2d(log_axis(t0, t1), log_axis(e0, e1))
-        .map_err(|e| fail(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc("wall clock of the frames so far, ms")
-        .y_desc("indirect vs whole map, relative RMSE")
-        .label_style(("sans-serif", 14))
-        .axis_desc_style(("sans-serif", 15))
-        .light_line_style(BLACK.mix(0.04))
-        .bold_line_style(BLACK.mix(0.15))
-        .y_label_formatter(&|v| format!("{:.0}%", v * 100.0))
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .draw()
-        .map_err(|e| fail(&e))?;
+    let axes = LogAxes {
+        caption: None,
+        ranges,
+        x_desc: "wall clock of the frames so far, ms",
+        y_desc: "indirect vs whole map, relative RMSE",
+        y_format: &|v| format!("{:.0}%", v * 100.0),
+    };
+    let mut chart = log_chart(&body, &axes).map_err(|e| fail(&e))?;
     for (orbit, filter, name, colour) in SERIES {
         let mine: Vec<&FramesRow> = rows
             .iter()

@@ -52,7 +52,6 @@ struct Panel<'a> {
 }
 
 /// Writes the plot of the rows at the sweep's largest output size to `path` (PNG).
-// Whole: one figure, its panels, axes, points and legend drawn in order on one canvas.
 pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<()> {
     register()?;
     let Some(size) = largest_size(rows) else {
@@ -83,90 +82,137 @@ pub fn plot(path: &Path, device: &str, time: TimeBase, rows: &[Row]) -> Result<(
     .map_err(|e| fail(&e))?;
     let areas = body.split_evenly((1, 2));
     for (area, panel) in areas.iter().zip(&panels) {
-        let values: Vec<(f64, f64, bool, &Row)> = rows
-            .iter()
-            .map(|r| {
-                let (t, e, f) = (panel.value)(r);
-                (t, e, f, *r)
-            })
-            .filter(|(t, e, _, _)| t.is_finite() && *t > 0.0 && e.is_finite() && *e > 0.0)
-            .collect();
-        if values.is_empty() {
-            continue;
-        }
-        let (t0, t1, e0, e1) = padded_ranges(values.iter().map(|v| (v.0, v.1)));
-        let mut chart = ChartBuilder::on(area)
-            .caption(panel.title, ("sans-serif", 19))
-            .margin(14)
-            .x_label_area_size(48)
-            .y_label_area_size(64)
-            .build_cartesian_2d(log_axis(t0, t1), log_axis(e0, e1))
-            .map_err(|e| fail(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_label)
-            .y_desc(panel.y_label)
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 15))
-            .light_line_style(BLACK.mix(0.04))
-            .bold_line_style(BLACK.mix(0.15))
-            .y_label_formatter(&|v| {
-                if *v >= 0.01 {
-                    format!("{:.0}%", v * 100.0)
-                } else {
-                    format!("{:.2}%", v * 100.0)
-                }
-            })
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .draw()
-            .map_err(|e| fail(&e))?;
-        let mut samplers: Vec<Sampler> = Vec::new();
-        for (_, _, _, r) in &values {
-            if !samplers.contains(&r.point.sampler) {
-                samplers.push(r.point.sampler);
-            }
-        }
-        for &sampler in &samplers {
-            let c = colour(sampler);
-            let mine = values.iter().filter(|v| v.3.point.sampler == sampler);
-            chart
-                .draw_series(
-                    mine.clone()
-                        .filter(|v| !v.3.point.interp)
-                        .map(|v| Circle::new((v.0, v.1), 5, c.filled())),
-                )
-                .map_err(|e| fail(&e))?
-                .label(sampler.name())
-                .legend(move |(x, y)| Circle::new((x, y), 5, c.filled()));
-            chart
-                .draw_series(
-                    mine.filter(|v| v.3.point.interp)
-                        .map(|v| TriangleMarker::new((v.0, v.1), 7, c.filled())),
-                )
-                .map_err(|e| fail(&e))?;
-        }
-        let pts: Vec<(f64, f64)> = values.iter().map(|v| (v.0, v.1)).collect();
-        let line = front(&pts);
-        chart
-            .draw_series(LineSeries::new(line, BLACK.stroke_width(2)))
-            .map_err(|e| fail(&e))?
-            .label("Pareto front")
-            .legend(|(x, y)| PathElement::new([(x - 10, y), (x + 10, y)], BLACK.stroke_width(2)));
-        // The VPL count beside each point on the front.
-        chart
-            .draw_series(values.iter().filter(|v| v.2).map(|v| {
-                let label = if v.3.point.vpl == 0 {
-                    v.3.point.sampler.name().to_owned()
-                } else {
-                    v.3.point.vpl.to_string()
-                };
-                Text::new(label, (v.0 * 1.04, v.1 * 1.06), ("sans-serif", 13))
-            }))
-            .map_err(|e| fail(&e))?;
-        legend(&mut chart).map_err(|e| fail(&e))?;
+        draw_panel(path, area, panel, &rows)?;
     }
     root.present().map_err(|e| fail(&e))?;
     Ok(())
+}
+
+/// One panel: each row's (time, error) by sampler, its Pareto front, and the VPL count beside
+/// each point on the front.
+fn draw_panel(
+    path: &Path,
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    panel: &Panel,
+    rows: &[&Row],
+) -> Result<()> {
+    let fail = |e: &dyn std::fmt::Display| anyhow!("{}: {e}", path.display());
+    let values: Vec<(f64, f64, bool, &Row)> = rows
+        .iter()
+        .map(|r| {
+            let (t, e, f) = (panel.value)(r);
+            (t, e, f, *r)
+        })
+        .filter(|(t, e, _, _)| t.is_finite() && *t > 0.0 && e.is_finite() && *e > 0.0)
+        .collect();
+    if values.is_empty() {
+        return Ok(());
+    }
+    let ranges = padded_ranges(values.iter().map(|v| (v.0, v.1)));
+    let axes = LogAxes {
+        caption: Some(panel.title),
+        ranges,
+        x_desc: panel.x_label,
+        y_desc: panel.y_label,
+        y_format: &|v| {
+            if *v >= 0.01 {
+                format!("{:.0}%", v * 100.0)
+            } else {
+                format!("{:.2}%", v * 100.0)
+            }
+        },
+    };
+    let mut chart = log_chart(area, &axes).map_err(|e| fail(&e))?;
+    let mut samplers: Vec<Sampler> = Vec::new();
+    for (_, _, _, r) in &values {
+        if !samplers.contains(&r.point.sampler) {
+            samplers.push(r.point.sampler);
+        }
+    }
+    for &sampler in &samplers {
+        let c = colour(sampler);
+        let mine = values.iter().filter(|v| v.3.point.sampler == sampler);
+        chart
+            .draw_series(
+                mine.clone()
+                    .filter(|v| !v.3.point.interp)
+                    .map(|v| Circle::new((v.0, v.1), 5, c.filled())),
+            )
+            .map_err(|e| fail(&e))?
+            .label(sampler.name())
+            .legend(move |(x, y)| Circle::new((x, y), 5, c.filled()));
+        chart
+            .draw_series(
+                mine.filter(|v| v.3.point.interp)
+                    .map(|v| TriangleMarker::new((v.0, v.1), 7, c.filled())),
+            )
+            .map_err(|e| fail(&e))?;
+    }
+    let pts: Vec<(f64, f64)> = values.iter().map(|v| (v.0, v.1)).collect();
+    let line = front(&pts);
+    chart
+        .draw_series(LineSeries::new(line, BLACK.stroke_width(2)))
+        .map_err(|e| fail(&e))?
+        .label("Pareto front")
+        .legend(|(x, y)| PathElement::new([(x - 10, y), (x + 10, y)], BLACK.stroke_width(2)));
+    // The VPL count beside each point on the front.
+    chart
+        .draw_series(values.iter().filter(|v| v.2).map(|v| {
+            let label = if v.3.point.vpl == 0 {
+                v.3.point.sampler.name().to_owned()
+            } else {
+                v.3.point.vpl.to_string()
+            };
+            Text::new(label, (v.0 * 1.04, v.1 * 1.06), ("sans-serif", 13))
+        }))
+        .map_err(|e| fail(&e))?;
+    legend(&mut chart).map_err(|e| fail(&e))?;
+    Ok(())
+}
+
+/// The log-log axes of a sweep plot: an optional caption, the padded ranges (x0, x1, y0, y1),
+/// the axis descriptions and the error axis's label format (the time axis's is whole ms).
+pub(super) struct LogAxes<'a> {
+    pub caption: Option<&'a str>,
+    pub ranges: (f64, f64, f64, f64),
+    pub x_desc: &'a str,
+    pub y_desc: &'a str,
+    pub y_format: &'a dyn Fn(&f64) -> String,
+}
+
+/// The chart coordinates of [`log_chart`].
+pub(super) type LogLog = Cartesian2d<WithKeyPoints<LogCoord<f64>>, WithKeyPoints<LogCoord<f64>>>;
+
+/// A log-log chart on `area`, its mesh drawn in the style every sweep plot shares.
+pub(super) fn log_chart<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    axes: &LogAxes,
+) -> Result<
+    ChartContext<'a, BitMapBackend<'b>, LogLog>,
+    DrawingAreaErrorKind<<BitMapBackend<'b> as DrawingBackend>::ErrorType>,
+> {
+    let (t0, t1, e0, e1) = axes.ranges;
+    let mut builder = ChartBuilder::on(area);
+    if let Some(caption) = axes.caption {
+        builder.caption(caption, ("sans-serif", 19));
+    }
+    let mut chart = builder
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(64)
+        .build_cartesian_2d(log_axis(t0, t1), log_axis(e0, e1))?;
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_desc)
+        .y_desc(axes.y_desc)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(BLACK.mix(0.04))
+        .bold_line_style(BLACK.mix(0.15))
+        .y_label_formatter(axes.y_format)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .draw()?;
+    Ok(chart)
 }
 
 /// A white picture with a title and a grey subtitle above it; the area below them.

@@ -7,10 +7,50 @@ use anyhow::{Result, bail};
 use bounce_graph::Graph;
 use std::path::Path;
 
-/// The names of the swept pipeline the single-frame points use.
-pub struct PointNames {
+/// What the CPU references read of both pipelines the sweep renders.
+pub struct ReferenceNames {
     /// The light map's side in texels (the RSM resolution).
     pub map_size: &'static str,
+    /// The gather's strength and clamp, which the CPU reference repeats (optional: 1).
+    pub strength: &'static str,
+    pub clamp: &'static str,
+    /// The G-buffer's albedo, normal and position.
+    pub gbuffer: [&'static str; 3],
+    /// The first light's flux, normal and position maps (`{light}`: its name).
+    pub light_maps: [&'static str; 3],
+}
+
+/// The RSM pipelines' names (pipelines/rsm.ron, which the others extend).
+pub const REFERENCE: ReferenceNames = ReferenceNames {
+    map_size: "rsm.size",
+    strength: "rsm.strength",
+    clamp: "rsm.clamp_k",
+    gbuffer: ["gbuffer.albedo", "gbuffer.normal", "gbuffer.position"],
+    light_maps: [
+        "rsm.{light}.flux",
+        "rsm.{light}.normal",
+        "rsm.{light}.position",
+    ],
+};
+
+impl ReferenceNames {
+    /// The textures the references read in `graph` (its first light's maps).
+    fn textures(&self, graph: &Graph) -> Vec<String> {
+        let light = graph.lights.first().map(|l| l.name.as_str());
+        let maps = light
+            .into_iter()
+            .flat_map(|l| self.light_maps.map(|m| light_map(m, l)));
+        self.gbuffer
+            .iter()
+            .map(|n| n.to_string())
+            .chain(maps)
+            .collect()
+    }
+}
+
+/// The names of the swept pipeline the single-frame points use.
+pub struct PointNames {
+    pub reference: ReferenceNames,
     /// The number of map texels each pixel gathers (VPLs).
     pub sample_count: &'static str,
     /// The gather radius in texels.
@@ -19,9 +59,6 @@ pub struct PointNames {
     pub sampler: &'static str,
     /// Optional: the indirect light's switch; each point is timed against the frame with it off.
     pub switch: &'static str,
-    /// Optional: the gather's strength and clamp, which the CPU reference repeats.
-    pub strength: &'static str,
-    pub clamp: &'static str,
     /// Optional: screen-space interpolation's switch, needed by interpolated points.
     pub interpolation: &'static str,
     /// Optional: interpolation's grid factor, reported per row.
@@ -34,24 +71,18 @@ pub struct PointNames {
     /// version `NAME@PASS` of one) are the timed ("indirect") passes; a texture the pipeline
     /// lacks is skipped, but one pass at least must write one.
     pub timed_writes: &'static [&'static str],
-    /// The G-buffer's albedo, normal and position, which the references read.
-    pub gbuffer: [&'static str; 3],
     /// The direct light, which the final image's error adds.
     pub direct: &'static str,
-    /// The first light's flux, normal and position maps (`{light}`: its name).
-    pub light_maps: [&'static str; 3],
 }
 
 /// The single-frame points of pipelines/rsm_interpolated.ron (and of rsm.ron, without
 /// interpolation).
 pub const POINTS: PointNames = PointNames {
-    map_size: "rsm.size",
+    reference: REFERENCE,
     sample_count: "rsm.vpl_count",
     radius: "rsm.radius",
     sampler: "rsm.sampler",
     switch: "rsm.enabled",
-    strength: "rsm.strength",
-    clamp: "rsm.clamp_k",
     interpolation: "interp.enabled",
     factor: "interp.factor",
     indirect_view: "indirect",
@@ -63,18 +94,12 @@ pub const POINTS: PointNames = PointNames {
         "indirect.interpolated",
         "indirect.final",
     ],
-    gbuffer: ["gbuffer.albedo", "gbuffer.normal", "gbuffer.position"],
     direct: "direct",
-    light_maps: [
-        "rsm.{light}.flux",
-        "rsm.{light}.normal",
-        "rsm.{light}.position",
-    ],
 };
 
 /// The names of the converging pipeline the frames axis uses (pipelines/converge.ron).
 pub struct FramesNames {
-    pub map_size: &'static str,
+    pub reference: ReferenceNames,
     /// The edge-aware filter's switch.
     pub filter: &'static str,
     /// The temporal accumulation's cap on history, set to the longest accumulation.
@@ -83,25 +108,17 @@ pub struct FramesNames {
     pub occlusion: &'static str,
     /// Needed by the bounces series: the number of light bounces.
     pub bounces: &'static str,
-    pub strength: &'static str,
-    pub clamp: &'static str,
     /// The view the axis renders.
     pub indirect_view: &'static str,
-    pub gbuffer: [&'static str; 3],
-    pub light_maps: [&'static str; 3],
 }
 
 pub const FRAMES: FramesNames = FramesNames {
-    map_size: "rsm.size",
+    reference: REFERENCE,
     filter: "denoise.enabled",
     max_history: "temporal.max_history",
     occlusion: "rsm.occlusion",
     bounces: "rsm.bounces",
-    strength: "rsm.strength",
-    clamp: "rsm.clamp_k",
     indirect_view: "indirect",
-    gbuffer: POINTS.gbuffer,
-    light_maps: POINTS.light_maps,
 };
 
 /// A light map's texture name for the light `light`.
@@ -130,7 +147,8 @@ impl PointNames {
     /// interpolation.
     pub fn resolve(&self, path: &Path, graph: &Graph, interpolated: bool) -> Result<Swept> {
         let pipeline = &graph.loaded.pipeline;
-        for name in [self.map_size, self.sample_count, self.radius, self.sampler] {
+        let map_size = self.reference.map_size;
+        for name in [map_size, self.sample_count, self.radius, self.sampler] {
             if !pipeline.parameters.contains_key(name) {
                 bail!("{}: the pipeline has no parameter `{name}`", path.display());
             }
@@ -146,18 +164,8 @@ impl PointNames {
         let view_resource = |view: &str| pipeline.views.get(view).map(|v| v.resource.clone());
         let indirect_view =
             view_resource(self.indirect_view).unwrap_or_else(|| self.indirect_view.to_owned());
-        let light = graph.lights.first().map(|l| l.name.as_str());
-        let maps = light
-            .into_iter()
-            .flat_map(|l| self.light_maps.map(|m| light_map(m, l)));
-        let read: Vec<String> = self
-            .gbuffer
-            .iter()
-            .chain([&self.direct])
-            .map(|n| n.to_string())
-            .chain([indirect_view.clone()])
-            .chain(maps)
-            .collect();
+        let mut read = self.reference.textures(graph);
+        read.extend([self.direct.to_owned(), indirect_view.clone()]);
         require_textures(path, graph, &read)?;
         Ok(Swept {
             has_switch: pipeline.parameters.contains_key(self.switch),
@@ -173,7 +181,7 @@ impl FramesNames {
     /// Checks that the converging pipeline at `path` has what the axis sets and reads.
     pub fn check(&self, path: &Path, graph: &Graph, visibility: bool, bounces: bool) -> Result<()> {
         let pipeline = &graph.loaded.pipeline;
-        let mut needed = vec![self.map_size, self.filter, self.max_history];
+        let mut needed = vec![self.reference.map_size, self.filter, self.max_history];
         if visibility {
             needed.push(self.occlusion);
         }
@@ -195,17 +203,7 @@ impl FramesNames {
                 self.indirect_view
             );
         }
-        let light = graph.lights.first().map(|l| l.name.as_str());
-        let maps = light
-            .into_iter()
-            .flat_map(|l| self.light_maps.map(|m| light_map(m, l)));
-        let read: Vec<String> = self
-            .gbuffer
-            .iter()
-            .map(|n| n.to_string())
-            .chain(maps)
-            .collect();
-        require_textures(path, graph, &read)
+        require_textures(path, graph, &self.reference.textures(graph))
     }
 }
 

@@ -70,8 +70,8 @@ impl FramesSweep<'_> {
             sampler: Sampler::Whole,
             vpl_count: 0,
             radius_texels: 0.0,
-            strength: self.base.float(FRAMES.strength).unwrap_or(1.0) as f32,
-            clamp_k: self.base.float(FRAMES.clamp).unwrap_or(1.0) as f32,
+            strength: self.base.float(FRAMES.reference.strength).unwrap_or(1.0) as f32,
+            clamp_k: self.base.float(FRAMES.reference.clamp).unwrap_or(1.0) as f32,
         }
     }
 
@@ -80,7 +80,7 @@ impl FramesSweep<'_> {
         let mut params = self.base.clone();
         let last = self.frames.iter().copied().max().unwrap_or(1);
         let mut sets = vec![
-            format!("{}={}", FRAMES.map_size, self.rsm),
+            format!("{}={}", FRAMES.reference.map_size, self.rsm),
             format!("{}={filter}", FRAMES.filter),
             // The cap is at least the longest accumulation: every frame counts 1/n.
             format!("{}={}", FRAMES.max_history, last.max(1)),
@@ -197,7 +197,8 @@ impl FramesSweep<'_> {
                     bail!("the scene has no light: nothing to gather");
                 };
                 let res = (self.rsm, self.rsm);
-                let [flux, normal, position] = FRAMES.light_maps.map(|m| light_map(m, &light));
+                let [flux, normal, position] =
+                    FRAMES.reference.light_maps.map(|m| light_map(m, &light));
                 maps = Some((
                     Rsm {
                         flux: read(&flux)?,
@@ -212,7 +213,7 @@ impl FramesSweep<'_> {
                 ));
             }
             let Some((rsm, space)) = &maps else { continue };
-            let [albedo, normal, position] = FRAMES.gbuffer;
+            let [albedo, normal, position] = FRAMES.reference.gbuffer;
             let gbuffer = GBuffer {
                 albedo: read(albedo)?,
                 normal: read(normal)?,

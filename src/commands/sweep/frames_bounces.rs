@@ -101,7 +101,10 @@ impl FramesSweep<'_> {
         if light.intensity() != glam::Vec3::ZERO {
             bail!("--frames-bounces: the reference covers a directional first light");
         }
-        let [flux, normal, position] = FRAMES.light_maps.map(|m| light_map(m, scene_light.name()));
+        let [flux, normal, position] = FRAMES
+            .reference
+            .light_maps
+            .map(|m| light_map(m, scene_light.name()));
         let rsm = Rsm {
             flux: read(&flux)?,
             normal: read(&normal)?,
@@ -117,7 +120,7 @@ impl FramesSweep<'_> {
             irradiance: light.irradiance(),
             to_light: light.direction_to_light,
         };
-        let [albedo, normal, position] = FRAMES.gbuffer;
+        let [albedo, normal, position] = FRAMES.reference.gbuffer;
         let gbuffer = GBuffer {
             albedo: read(albedo)?,
             normal: read(normal)?,

@@ -64,7 +64,7 @@ impl Sweep<'_> {
         let mut params = self.base.clone();
         let n = self.names;
         let mut sets = vec![
-            format!("{}={}", n.map_size, point.rsm),
+            format!("{}={}", n.reference.map_size, point.rsm),
             format!("{}={}", n.sample_count, point.vpl.max(1)),
             format!("{}={}", n.radius, Self::radius(point)),
             format!("{}={}", n.sampler, point.sampler.name()),
@@ -104,7 +104,7 @@ impl Sweep<'_> {
         let Some(name) = renderer.graph().lights.first().map(|l| l.name.clone()) else {
             bail!("the scene has no light: nothing to gather");
         };
-        let [flux, normal, position] = self.names.light_maps.map(|m| light_map(m, &name));
+        let [flux, normal, position] = self.names.reference.light_maps.map(|m| light_map(m, &name));
         let rsm = Rsm {
             flux: self.read(renderer, &flux)?,
             normal: self.read(renderer, &normal)?,
@@ -141,7 +141,7 @@ impl Sweep<'_> {
         };
         let request = self.request(&point)?;
         let (renderer, _) = self.session.render(&request)?;
-        let [albedo, normal, position] = self.names.gbuffer;
+        let [albedo, normal, position] = self.names.reference.gbuffer;
         let gbuffer = GBuffer {
             albedo: self.read(&renderer, albedo)?,
             normal: self.read(&renderer, normal)?,

@@ -85,7 +85,7 @@ pub struct LightSpace {
     /// It sets the clamp distance, `c2 = clamp_k^2 * texel_area`.
     pub texel_area: f32,
     /// The power (W, rgb) the light sends through one texel: `E_L * A_t` per channel for a
-    /// directional light (the `texel_flux` field of the Light block, computed in f32). Each
+    /// directional light (the Light block's `texel_scale`, computed in f32). Each
     /// texel's flux is its stored reflectance times this.
     pub texel_flux: Vec3,
 }

@@ -7,6 +7,7 @@
 //! also compared with the whole map with exact visibility (bounce-reference, the scene's
 //! triangles in a BVH).
 
+use super::config::{FRAMES, light_map};
 use super::reference;
 use anyhow::{Context as _, Result, bail};
 use bounce::session::{FrameRequest, Session};
@@ -69,8 +70,8 @@ impl FramesSweep<'_> {
             sampler: Sampler::Whole,
             vpl_count: 0,
             radius_texels: 0.0,
-            strength: self.base.float("rsm.strength").unwrap_or(1.0) as f32,
-            clamp_k: self.base.float("rsm.clamp_k").unwrap_or(1.0) as f32,
+            strength: self.base.float(FRAMES.reference.strength).unwrap_or(1.0) as f32,
+            clamp_k: self.base.float(FRAMES.reference.clamp).unwrap_or(1.0) as f32,
         }
     }
 
@@ -79,13 +80,13 @@ impl FramesSweep<'_> {
         let mut params = self.base.clone();
         let last = self.frames.iter().copied().max().unwrap_or(1);
         let mut sets = vec![
-            format!("rsm.size={}", self.rsm),
-            format!("denoise.enabled={filter}"),
+            format!("{}={}", FRAMES.reference.map_size, self.rsm),
+            format!("{}={filter}", FRAMES.filter),
             // The cap is at least the longest accumulation: every frame counts 1/n.
-            format!("temporal.max_history={}", last.max(1)),
+            format!("{}={}", FRAMES.max_history, last.max(1)),
         ];
         if self.visibility {
-            sets.push(format!("rsm.occlusion={occlusion}"));
+            sets.push(format!("{}={occlusion}", FRAMES.occlusion));
         }
         for s in sets {
             params
@@ -93,7 +94,7 @@ impl FramesSweep<'_> {
                 .with_context(|| format!("the frames axis: {s}"))?;
         }
         Ok(FrameRequest {
-            view: Some("indirect".to_owned()),
+            view: Some(FRAMES.indirect_view.to_owned()),
             size: self.size,
             params,
             keep_all: true,
@@ -137,6 +138,29 @@ impl FramesSweep<'_> {
         Ok(Bvh::build(&indexed_triangles(&positions, &mesh.indices)?))
     }
 
+    /// The reference pixels and the whole map's radiance at them (with exact visibility too,
+    /// for a still series of a sweep with `visibility`; each orbit frame would need its own).
+    fn reference(
+        &self,
+        gbuffer: &GBuffer,
+        rsm: &Rsm,
+        space: &LightSpace,
+        orbit: bool,
+    ) -> Result<StillReference> {
+        let pixels = reference::choose_pixels(&gbuffer.position, self.ref_pixels);
+        let params = self.whole_params();
+        let radiance = |occluders: Option<&Bvh>| {
+            reference::radiance_at(gbuffer, rsm, space, &params, &pixels, occluders)
+        };
+        let whole = radiance(None)?;
+        let visible = match (self.visibility, orbit) {
+            (true, false) => Some(radiance(Some(&self.occluders()?))?),
+            _ => None,
+        };
+        Ok((pixels, whole, visible))
+    }
+
+    // Whole: one series' frames in order, each rendered, then compared at the counts asked for.
     fn series(
         &self,
         orbit: bool,
@@ -173,43 +197,36 @@ impl FramesSweep<'_> {
                     bail!("the scene has no light: nothing to gather");
                 };
                 let res = (self.rsm, self.rsm);
+                let [flux, normal, position] =
+                    FRAMES.reference.light_maps.map(|m| light_map(m, &light));
                 maps = Some((
                     Rsm {
-                        flux: read(&format!("rsm.{light}.flux"))?,
-                        normal: read(&format!("rsm.{light}.normal"))?,
-                        position: read(&format!("rsm.{light}.position"))?,
+                        flux: read(&flux)?,
+                        normal: read(&normal)?,
+                        position: read(&position)?,
                     },
                     LightSpace {
                         view_projection: l.view_proj,
                         texel_area: l.texel_area(res),
-                        texel_flux: l.texel_flux(res),
+                        texel_flux: l.texel_scale(res),
                     },
                 ));
             }
             let Some((rsm, space)) = &maps else { continue };
+            let [albedo, normal, position] = FRAMES.reference.gbuffer;
             let gbuffer = GBuffer {
-                albedo: read("gbuffer.albedo")?,
-                normal: read("gbuffer.normal")?,
-                position: read("gbuffer.position")?,
+                albedo: read(albedo)?,
+                normal: read(normal)?,
+                position: read(position)?,
             };
             let (pixels, whole, visible) = match (&*still_reference, orbit) {
                 (Some(r), false) => r.clone(),
                 _ => {
-                    let pixels = reference::choose_pixels(&gbuffer.position, self.ref_pixels);
-                    let params = self.whole_params();
-                    let radiance = |occluders: Option<&Bvh>| {
-                        reference::radiance_at(&gbuffer, rsm, space, &params, &pixels, occluders)
-                    };
-                    let whole = radiance(None)?;
-                    // Exact visibility for the still series (each orbit frame would need its own).
-                    let visible = match (self.visibility, orbit) {
-                        (true, false) => Some(radiance(Some(&self.occluders()?))?),
-                        _ => None,
-                    };
+                    let r = self.reference(&gbuffer, rsm, space, orbit)?;
                     if !orbit {
-                        *still_reference = Some((pixels.clone(), whole.clone(), visible.clone()));
+                        *still_reference = Some(r.clone());
                     }
-                    (pixels, whole, visible)
+                    r
                 }
             };
             let view = renderer.plan().view_resource;
@@ -225,17 +242,12 @@ impl FramesSweep<'_> {
             let err_visible = visible.as_ref().map(|v| {
                 reference::relative_rmse(pixels.len(), at, |k, c| v[k][c], |k, c| v[k][c])
             });
-            let mut warm: Vec<f64> = walls.iter().skip(1).copied().collect();
-            if warm.is_empty() {
-                warm = walls.clone();
-            }
-            warm.sort_by(f64::total_cmp);
             rows.push(FramesRow {
                 orbit,
                 filter,
                 occlusion,
                 frames: i + 1,
-                frame_wall_ms: warm[warm.len() / 2],
+                frame_wall_ms: warm_median(&walls),
                 total_wall_ms: walls.iter().sum(),
                 err_indirect_whole: err,
                 err_indirect_visible: err_visible,
@@ -243,6 +255,16 @@ impl FramesSweep<'_> {
         }
         Ok(rows)
     }
+}
+
+/// The median wall clock of the frames after the first (of all of them when there is one).
+fn warm_median(walls: &[f64]) -> f64 {
+    let mut warm: Vec<f64> = walls.iter().skip(1).copied().collect();
+    if warm.is_empty() {
+        warm = walls.to_vec();
+    }
+    warm.sort_by(f64::total_cmp);
+    warm[warm.len() / 2]
 }
 
 /// The frames axis as CSV.

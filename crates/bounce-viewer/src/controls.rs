@@ -22,6 +22,9 @@ pub struct Controls {
     pub render_scale: f32,
     /// The scene's objects and the time their animations stand at.
     pub objects: ObjectControls,
+    /// Submit each pass alone and time it by the wall clock (the frame then waits for the
+    /// GPU): what the Frame section shows where this device's timestamps do not measure passes.
+    pub time_each_pass: bool,
 }
 
 impl Controls {
@@ -44,6 +47,7 @@ impl Controls {
             selected_light: 0,
             render_scale: 0.5,
             objects: ObjectControls::new(scene),
+            time_each_pass: false,
         }
     }
 

@@ -5,7 +5,7 @@
 
 use crate::controls::Controls;
 use crate::light_controls::{Aim, LightEdit, Strength};
-use bounce_gpu::FrameReport;
+use bounce_gpu::{FrameReport, TimeSource};
 use bounce_graph::conditions::{Features, evaluate};
 use bounce_graph::plan::format_bytes;
 use bounce_graph::{Graph, ParamValue, Parameter, Plan};
@@ -68,7 +68,15 @@ pub fn show(
                 frame.render_size.0, frame.render_size.1
             ));
         });
-        section(ui, "Frame", |ui| frame_widgets(ui, graph, frame));
+        section(ui, "Frame", |ui| {
+            // Waits for each pass: slower, but a measurement on any device
+            // (docs/backends.md#timings).
+            ui.checkbox(
+                &mut controls.time_each_pass,
+                "Time each pass alone (wall clock)",
+            );
+            frame_widgets(ui, graph, frame)
+        });
     });
 }
 
@@ -306,12 +314,23 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
         ui.label("no scene frame yet");
         return;
     };
-    ui.label(format!(
-        // The viewer does not wait for the GPU (Renderer::render_async): this is the CPU's share,
-        // and the GPU's times per pass below arrive a frame or two late.
-        "scene frame {:.1} ms to encode and submit (GPU times below)",
-        report.wall_ms
-    ));
+    let wall_clock = report
+        .times
+        .as_ref()
+        .is_some_and(|t| t.source == TimeSource::WallClock);
+    if wall_clock {
+        ui.label(format!(
+            "scene frame {:.1} ms, submission to completion",
+            report.wall_ms
+        ));
+    } else {
+        ui.label(format!(
+            // The viewer does not wait for the GPU (Renderer::render_async): this is the CPU's
+            // share, and the GPU's times per pass below arrive a frame or two late.
+            "scene frame {:.1} ms to encode and submit (GPU times below)",
+            report.wall_ms
+        ));
+    }
     ui.label(pass_counts(report));
     if !report.skipped.is_empty() {
         // Change-driven execution: nothing these depend on changed, their outputs are reused.
@@ -336,12 +355,15 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
                         ui.end_row();
                     }
                 });
-            ui.small("GPU time per pass from timestamp queries");
+            ui.small(match times.source {
+                TimeSource::Timestamps => "GPU time per pass from timestamp queries",
+                TimeSource::WallClock => "each pass submitted alone, wall clock",
+            });
             if !times.complete() {
                 // Never a number that is not a measurement (docs/backends.md#timings).
                 ui.small(
                     "unreliable: this device's timestamps do not measure that kind of pass; \
-                     `bounce render --timing wall-clock` times each pass alone",
+                     time each pass alone (above) to measure them",
                 );
             }
         }

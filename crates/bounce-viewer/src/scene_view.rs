@@ -39,6 +39,8 @@ pub struct SceneView {
     pub renders: u64,
     /// The renderer's number of the frame `report` describes.
     shown_frame: u64,
+    /// Each pass submitted alone and timed by the wall clock (`Renderer::render_timed`).
+    pub time_each_pass: bool,
 }
 
 impl SceneView {
@@ -175,7 +177,11 @@ impl SceneView {
         }
         let renderer = self.renderer.as_ref().context("internal: no renderer")?;
         renderer.set_transforms(&key.objects)?;
-        let report = renderer.render_async(&session.gpu, &key.inputs)?;
+        let report = if self.time_each_pass {
+            renderer.render_timed(&session.gpu, &key.inputs)?
+        } else {
+            renderer.render_async(&session.gpu, &key.inputs)?
+        };
         self.shown_frame = renderer.frames();
         let output = renderer
             .output_texture()

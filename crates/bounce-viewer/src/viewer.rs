@@ -224,6 +224,7 @@ impl Viewer {
             self.window.request_redraw();
         }
         let request = self.request();
+        self.scene_view.time_each_pass = self.controls.time_each_pass;
         let rendered = self
             .scene_view
             .update(&self.session, &request, &mut self.egui_renderer);

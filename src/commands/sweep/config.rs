@@ -261,7 +261,11 @@ mod tests {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("pipelines")
             .join(name);
-        let lights = [SceneLight::new("sun", LightKind::Directional, &["indirect"])];
+        let lights = [SceneLight::new(
+            "sun",
+            LightKind::Directional,
+            &["indirect"],
+        )];
         let graph = bounce_graph::load_graph(&path, &lights).expect("the pipeline loads");
         (path, graph)
     }

@@ -3,7 +3,8 @@
 //! a new surface size and for a 0x0 window run under a test; `4:move=bunny:300,-33,131` moves an
 //! object as the panel's position fields would, `6:drag=120,300:120,220` drags whatever is under
 //! window pixel (120, 300) to (120, 220) as a Ctrl-drag of the mouse does (the same code), and
-//! `play` / `pause` start and stop the animations.
+//! `play` / `pause` start and stop the animations, and `time-passes` ticks the Frame section's
+//! "time each pass alone" box.
 
 use anyhow::{Context, Result, bail};
 use std::fmt;
@@ -30,6 +31,8 @@ pub enum Action {
     },
     Play,
     Pause,
+    /// The Frame section's "time each pass alone" box, ticked.
+    TimePasses,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -51,12 +54,13 @@ impl fmt::Display for Action {
             }
             Action::Play => f.write_str("play"),
             Action::Pause => f.write_str("pause"),
+            Action::TimePasses => f.write_str("time-passes"),
         }
     }
 }
 
 /// `FRAME:ACTION` items separated by commas; ACTION is `resize=WxH`, `minimize`, `restore`,
-/// `move=OBJECT:x,y,z`, `drag=X0,Y0:X1,Y1`, `play` or `pause`. A piece that is not `FRAME:`
+/// `move=OBJECT:x,y,z`, `drag=X0,Y0:X1,Y1`, `play`, `pause` or `time-passes`. A piece that is not `FRAME:`
 /// followed by a letter continues the item before it: the commas of `move`'s coordinates and
 /// `drag`'s pixels (whose `Y0:X1` looks like a frame and an action but for the digit). The
 /// steps come back in frame order (steps of one frame in the order given).
@@ -97,6 +101,7 @@ pub fn parse(text: &str) -> Result<Vec<Step>> {
             "restore" => Action::Restore,
             "play" => Action::Play,
             "pause" => Action::Pause,
+            "time-passes" => Action::TimePasses,
             other if other.starts_with("move=") => {
                 let spec = &other["move=".len()..];
                 let parsed = spec.split_once(':').and_then(|(object, xyz)| {
@@ -255,6 +260,14 @@ mod tests {
                 "{bad}: {error:#}"
             );
         }
+    }
+
+    #[test]
+    fn parses_the_time_passes_step() {
+        let steps = parse("2:time-passes").unwrap();
+        assert_eq!(steps[0].action, Action::TimePasses);
+        assert_eq!(steps[0].action.to_string(), "time-passes");
+        assert!(parse("2:time-passes=1").is_err());
     }
 
     #[test]

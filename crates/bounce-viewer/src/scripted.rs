@@ -20,6 +20,7 @@ impl Viewer {
             Action::Drag { from, to } => self.scripted_drag(from, to),
             Action::Play => self.controls.objects.set_playing(true),
             Action::Pause => self.controls.objects.set_playing(false),
+            Action::TimePasses => self.controls.time_each_pass = true,
             Action::Resize(w, h) => {
                 // `None`: the size changes when the `Resized` event comes.
                 if let Some(size) = self.window.request_inner_size(PhysicalSize::new(w, h)) {

@@ -1,34 +1,15 @@
 //! Pipelines that extend others: every kind of change by name, the order and provenance of what
-//! they compose, errors located in whichever file spells the name, cycles, missing bases, and
-//! templates for several light kinds.
+//! they compose, errors located in whichever file spells the name, cycles and missing bases.
+//! (Templates for several light kinds: light_templates.rs; the shipped pipelines: shipped.rs.)
 
 mod common;
 
-use bounce_graph::{
-    DeclaredKind, GraphError, GraphErrors, LightKind, LoadedPipeline, Pass, RasterView, SceneLight,
-    SourceFile, parse_with, resolve,
-};
-use common::{at, pass_at, plan, text};
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use bounce_graph::{DeclaredKind, GraphError, GraphErrors, LoadedPipeline, Pass, resolve};
+use common::{at, compose, pass_at, plan, text, three_lights};
+use std::path::Path;
 
 const BASE: &str = "crates/bounce-graph/tests/fixtures/compose/base.ron";
 const CHILD: &str = "crates/bounce-graph/tests/fixtures/compose/child.ron";
-
-/// Composes `top` from in-memory files (name -> text); a name not in `files` cannot be read.
-fn compose(files: &[(&str, &str)], top: &str) -> Result<LoadedPipeline, GraphErrors> {
-    let map: BTreeMap<PathBuf, String> = files
-        .iter()
-        .map(|(n, t)| (PathBuf::from(n), (*t).to_owned()))
-        .collect();
-    let read = |p: &Path| {
-        map.get(p).cloned().ok_or_else(|| {
-            std::io::Error::new(std::io::ErrorKind::NotFound, "No such file or directory")
-        })
-    };
-    let source = SourceFile::new(top, map.get(Path::new(top)).cloned().unwrap_or_default());
-    parse_with(source, &read)
-}
 
 fn child() -> LoadedPipeline {
     common::loaded(CHILD)
@@ -36,14 +17,6 @@ fn child() -> LoadedPipeline {
 
 fn pass_names(passes: &[Pass]) -> Vec<&str> {
     passes.iter().map(|p| p.name.as_str()).collect()
-}
-
-fn lights() -> Vec<SceneLight> {
-    vec![
-        SceneLight::new("sun", LightKind::Directional, &["indirect"]),
-        SceneLight::new("lamp", LightKind::Spot, &["indirect"]),
-        SceneLight::new("bulb", LightKind::Point, &["indirect"]),
-    ]
 }
 
 /// The one error of a composition that must fail.
@@ -135,7 +108,7 @@ fn a_child_adds_removes_and_edits_templates_and_their_passes() {
         other => panic!("the copy should be a raster pass: {other:?}"),
     }
     // Instantiated for the three kinds, the composed pipeline resolves and compiles.
-    let g = resolve(&child(), &lights()).unwrap_or_else(|e| panic!("{e}"));
+    let g = resolve(&child(), &three_lights()).unwrap_or_else(|e| panic!("{e}"));
     for pass in [
         "shadow.sun",
         "shadow2.lamp",
@@ -152,7 +125,7 @@ fn a_child_adds_removes_and_edits_templates_and_their_passes() {
 
 #[test]
 fn the_plan_says_which_file_each_pass_came_from() {
-    let g = resolve(&child(), &lights()).unwrap_or_else(|e| panic!("{e}"));
+    let g = resolve(&child(), &three_lights()).unwrap_or_else(|e| panic!("{e}"));
     let (base, child) = (text(BASE), text(CHILD));
     let line = |rel: &str, text: &str, pass: &str| {
         let at = pass_at(rel, text, pass);
@@ -202,7 +175,7 @@ fn an_error_in_the_base_points_at_the_base() {
         "p/child.ron",
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    let errors = resolve(&loaded, &lights())
+    let errors = resolve(&loaded, &three_lights())
         .expect_err("nosuch is not declared")
         .0;
     assert_eq!(errors.len(), 1, "{errors:#?}");
@@ -230,7 +203,7 @@ fn an_error_in_a_patch_or_a_copy_points_at_the_child() {
         "p/child.ron",
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    let errors = resolve(&loaded, &lights())
+    let errors = resolve(&loaded, &three_lights())
         .expect_err("two unknown names")
         .0;
     let locations: Vec<String> = errors.iter().map(|e| e.location().to_string()).collect();
@@ -452,159 +425,4 @@ fn a_chain_of_three_files_composes_in_order() {
         at("p/top.ron", &top_bad, &["replace:", "\"gone\""]),
         "{errors:#?}"
     );
-}
-
-#[test]
-fn a_template_for_several_kinds_renders_each_light_from_its_kind() {
-    let g = resolve(&common::loaded(BASE), &lights()).unwrap_or_else(|e| panic!("{e}"));
-    let view =
-        |pass: &str| match &g.passes[g.pass_id(pass).unwrap_or_else(|| panic!("{pass}"))].kind {
-            bounce_graph::graph::PassKind::Raster { view, .. } => *view,
-            other => panic!("{pass} is {other:?}"),
-        };
-    assert_eq!(
-        view("shadow.sun"),
-        RasterView::Light(LightKind::Directional)
-    );
-    assert_eq!(view("shadow.lamp"), RasterView::Light(LightKind::Spot));
-    assert!(g.pass_id("shadow.bulb").is_none());
-    // A kind of the template with no light in the scene is named in the dump.
-    let only_sun = vec![SceneLight::new(
-        "sun",
-        LightKind::Directional,
-        &["indirect"],
-    )];
-    let g = resolve(&common::loaded(BASE), &only_sun).unwrap_or_else(|e| panic!("{e}"));
-    let dump = plan(&g, None, &[]).dump(&g);
-    assert!(
-        dump.contains("template `lights` has no spot instance: the scene has no spot light"),
-        "{dump}"
-    );
-    assert!(
-        dump.contains("template `bulbs` has no instance: the scene has no point light"),
-        "{dump}"
-    );
-}
-
-#[test]
-fn an_explicit_light_kind_outside_for_each_is_an_error_at_its_line() {
-    let base = text(BASE);
-    for (kind, for_each, expected) in [
-        (
-            "Point",
-            "[Directional, Spot]",
-            "is instantiated for Directional and Spot",
-        ),
-        ("Spot", "Directional", "is instantiated for Directional"),
-        ("Spot", "[Directional, Spot]", "serves Directional and Spot"),
-    ] {
-        let text = base
-            .replace(
-                "for_each: [Directional, Spot]",
-                &format!("for_each: {for_each}"),
-            )
-            .replace(
-                "\"shadow.{light}\", view: Light,",
-                &format!("\"shadow.{{light}}\", view: Light({kind}),"),
-            );
-        let loaded =
-            compose(&[("p/base.ron", &text)], "p/base.ron").unwrap_or_else(|e| panic!("{e}"));
-        let errors = resolve(&loaded, &SceneLight::probe())
-            .expect_err("a mismatch")
-            .0;
-        assert_eq!(errors.len(), 1, "{errors:#?}");
-        assert_eq!(
-            errors[0].location().to_string(),
-            at(
-                "p/base.ron",
-                &text,
-                &["name: \"shadow.{light}\"", &format!("Light({kind})")]
-            ),
-        );
-        let message = errors[0].to_string();
-        assert!(
-            message.contains(&format!("renders from `Light({kind})`")),
-            "{message}"
-        );
-        assert!(message.contains(expected), "{message}");
-    }
-    // `view: Light` outside a template has no kind to take.
-    let text = base.replace(
-        "Raster(name: \"scene\", view: Camera,",
-        "Raster(name: \"scene\", view: Light,",
-    );
-    let loaded = compose(&[("p/base.ron", &text)], "p/base.ron").unwrap_or_else(|e| panic!("{e}"));
-    let errors = resolve(&loaded, &SceneLight::probe())
-        .expect_err("no kind")
-        .0;
-    assert!(
-        errors
-            .iter()
-            .any(|e| e.to_string().contains("is not in a template")
-                && e.location().to_string() == pass_at("p/base.ron", &text, "scene")),
-        "{errors:#?}"
-    );
-}
-
-#[test]
-fn the_shipped_pipelines_share_parts_and_the_small_variants_extend_rsm() {
-    let parts = [
-        "pipelines/parts/gbuffer.ron",
-        "pipelines/parts/lights.ron",
-        "pipelines/parts/display.ron",
-    ];
-    // Neither the default nor the seed pipeline is a diff of the other: both include the parts.
-    for rel in ["pipelines/rsm.ron", "pipelines/converge.ron"] {
-        let loaded = common::loaded(rel);
-        let mut files: Vec<&Path> = parts.iter().map(Path::new).collect();
-        files.push(Path::new(rel));
-        assert_eq!(loaded.files(), files, "{rel}");
-    }
-    for rel in [
-        "pipelines/rsm_interpolated.ron",
-        "pipelines/direct_only.ron",
-    ] {
-        let loaded = common::loaded(rel);
-        let mut files: Vec<&Path> = parts.iter().map(Path::new).collect();
-        files.extend([Path::new("pipelines/rsm.ron"), Path::new(rel)]);
-        assert_eq!(loaded.files(), files, "{rel}");
-    }
-    let g = common::graph("pipelines/rsm_interpolated.ron");
-    let from = g.pass_provenance(
-        g.pass_id("indirect_lowres.sun")
-            .expect("the low-res gather"),
-    );
-    assert!(
-        from.starts_with("pipelines/rsm_interpolated.ron:")
-            && from.contains("(a copy of pipelines/rsm.ron:"),
-        "{from}"
-    );
-}
-
-/// The README's example of a user pipeline (`rsm.ron` and one more pass), read from README.md
-/// so that the two cannot drift apart: the lines of its `ron` block from its first comment on.
-fn readme_example() -> String {
-    let readme = common::text("README.md");
-    let start = readme
-        .find("// pipelines/tinted.ron")
-        .expect("README.md shows pipelines/tinted.ron");
-    let end = readme[start..].find("```").expect("the block ends");
-    readme[start..start + end].to_owned()
-}
-
-#[test]
-fn the_readme_example_adds_one_pass_to_rsm() {
-    let source = SourceFile::new("pipelines/tinted.ron", readme_example());
-    let loaded = common::parse(source).unwrap_or_else(|e| panic!("{e}"));
-    let g = resolve(&loaded, &common::sun()).unwrap_or_else(|e| panic!("{e}"));
-    let p = plan(&g, None, &[]);
-    let order = p.pass_names(&g);
-    let index = |name: &str| order.iter().position(|p| *p == name);
-    assert!(
-        index("composite") < index("tint") && index("tint") < index("display"),
-        "{order:?}"
-    );
-    let dump = p.dump(&g);
-    // Line 6 of the block: its comment, `Pipeline(`, `extends`, `resources`, `insert`, the pass.
-    assert!(dump.contains("from: pipelines/tinted.ron:6"), "{dump}");
 }

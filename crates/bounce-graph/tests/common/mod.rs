@@ -9,6 +9,7 @@ use bounce_graph::{
     CompileOptions, Graph, GraphError, GraphErrors, LightKind, LoadedPipeline, PassId, Plan,
     ResourceId, SceneLight, SourceFile, compile, parse_with, resolve,
 };
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The repository root.
@@ -152,4 +153,28 @@ pub fn culled_reason<'p>(graph: &Graph, plan: &'p Plan, name: &str) -> Option<&'
         .iter()
         .find(|(p, _)| *p == id)
         .map(|(_, r)| r.as_str())
+}
+
+/// Composes `top` from in-memory files (name -> text); a name not in `files` cannot be read.
+pub fn compose(files: &[(&str, &str)], top: &str) -> Result<LoadedPipeline, GraphErrors> {
+    let map: BTreeMap<PathBuf, String> = files
+        .iter()
+        .map(|(n, t)| (PathBuf::from(n), (*t).to_owned()))
+        .collect();
+    let read = |p: &Path| {
+        map.get(p).cloned().ok_or_else(|| {
+            std::io::Error::new(std::io::ErrorKind::NotFound, "No such file or directory")
+        })
+    };
+    let source = SourceFile::new(top, map.get(Path::new(top)).cloned().unwrap_or_default());
+    parse_with(source, &read)
+}
+
+/// A directional, a spot and a point light, each with its indirect part.
+pub fn three_lights() -> Vec<SceneLight> {
+    vec![
+        SceneLight::new("sun", LightKind::Directional, &["indirect"]),
+        SceneLight::new("lamp", LightKind::Spot, &["indirect"]),
+        SceneLight::new("bulb", LightKind::Point, &["indirect"]),
+    ]
 }

@@ -4,8 +4,8 @@
 
 mod common;
 
-use bounce_graph::{DeclaredKind, GraphError, GraphErrors, LoadedPipeline, Pass, resolve};
-use common::{at, compose, pass_at, plan, text, three_lights};
+use bounce_graph::{DeclaredKind, GraphError, LoadedPipeline, Pass, resolve};
+use common::{at, compose, pass_at, plan, text, the_compose_error, three_lights};
 use std::path::Path;
 
 const BASE: &str = "crates/bounce-graph/tests/fixtures/compose/base.ron";
@@ -17,13 +17,6 @@ fn child() -> LoadedPipeline {
 
 fn pass_names(passes: &[Pass]) -> Vec<&str> {
     passes.iter().map(|p| p.name.as_str()).collect()
-}
-
-/// The one error of a composition that must fail.
-fn the_error(result: Result<LoadedPipeline, GraphErrors>) -> GraphError {
-    let mut errors = result.expect_err("should not compose").0;
-    assert_eq!(errors.len(), 1, "{errors:#?}");
-    errors.remove(0)
 }
 
 #[test]
@@ -221,7 +214,7 @@ fn an_error_in_a_patch_or_a_copy_points_at_the_child() {
 fn a_cycle_of_extends_is_an_error_naming_the_files() {
     let a = "Pipeline(\n    extends: \"b.ron\",\n)";
     let b = "Pipeline(\n    extends: \"a.ron\",\n)";
-    let e = the_error(compose(&[("p/a.ron", a), ("p/b.ron", b)], "p/a.ron"));
+    let e = the_compose_error(compose(&[("p/a.ron", a), ("p/b.ron", b)], "p/a.ron"));
     assert!(matches!(e, GraphError::ExtendsCycle { .. }), "{e:?}");
     assert_eq!(e.location().to_string(), at("p/b.ron", b, &["\"a.ron\""]));
     assert!(
@@ -230,14 +223,14 @@ fn a_cycle_of_extends_is_an_error_naming_the_files() {
     );
     // A file that extends itself.
     let own = "Pipeline(extends: \"own.ron\")";
-    let e = the_error(compose(&[("p/own.ron", own)], "p/own.ron"));
+    let e = the_compose_error(compose(&[("p/own.ron", own)], "p/own.ron"));
     assert!(e.to_string().contains("p/own.ron -> p/own.ron"), "{e}");
 }
 
 #[test]
 fn a_missing_base_names_the_including_file_and_line() {
     let child = "// a user's pipeline\nPipeline(\n    extends: \"../nope/rsm.ron\",\n)";
-    let e = the_error(compose(&[("p/user/child.ron", child)], "p/user/child.ron"));
+    let e = the_compose_error(compose(&[("p/user/child.ron", child)], "p/user/child.ron"));
     assert_eq!(
         e.location().to_string(),
         at("p/user/child.ron", child, &["\"../nope/rsm.ron\""])
@@ -257,7 +250,7 @@ fn a_missing_base_names_the_including_file_and_line() {
 fn compose_error(child_body: &str, needles: &[&str], expected: &[&str]) {
     let base = text(BASE);
     let child = format!("Pipeline(extends: \"base.ron\",\n{child_body}\n)");
-    let e = the_error(compose(
+    let e = the_compose_error(compose(
         &[("p/base.ron", &base), ("p/child.ron", &child)],
         "p/child.ron",
     ));
@@ -339,7 +332,7 @@ fn replacing_removing_or_patching_a_name_the_base_lacks_is_an_error() {
 fn a_patch_must_fit_the_pass() {
     let base = text(BASE);
     let child = "Pipeline(extends: \"base.ron\",\n    patch: {\n        \"blur\": (bind: { \"source\": \"color\" }),\n    },\n)";
-    let e = the_error(compose(
+    let e = the_compose_error(compose(
         &[("p/base.ron", &base), ("p/child.ron", child)],
         "p/child.ron",
     ));
@@ -349,7 +342,7 @@ fn a_patch_must_fit_the_pass() {
     );
     assert!(e.to_string().contains("binds no `source`"), "{e}");
     let child = "Pipeline(extends: \"base.ron\", patch: { \"blur\": (view: Camera) })";
-    let e = the_error(compose(
+    let e = the_compose_error(compose(
         &[("p/base.ron", &base), ("p/child.ron", child)],
         "p/child.ron",
     ));

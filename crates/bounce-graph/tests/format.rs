@@ -4,32 +4,8 @@
 
 mod common;
 
-use bounce_graph::{DeclaredKind, GraphError, GraphErrors, LoadedPipeline, SourceFile, parse_with};
-use common::at;
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-
-/// Composes `top` from in-memory files (name -> text); a name not in `files` cannot be read.
-fn compose(files: &[(&str, &str)], top: &str) -> Result<LoadedPipeline, GraphErrors> {
-    let map: BTreeMap<PathBuf, String> = files
-        .iter()
-        .map(|(n, t)| (PathBuf::from(n), (*t).to_owned()))
-        .collect();
-    let read = |p: &Path| {
-        map.get(p).cloned().ok_or_else(|| {
-            std::io::Error::new(std::io::ErrorKind::NotFound, "No such file or directory")
-        })
-    };
-    let source = SourceFile::new(top, map.get(Path::new(top)).cloned().unwrap_or_default());
-    parse_with(source, &read)
-}
-
-/// The one error of a composition that must fail.
-fn the_error(result: Result<LoadedPipeline, GraphErrors>) -> GraphError {
-    let mut errors = result.expect_err("should not compose").0;
-    assert_eq!(errors.len(), 1, "{errors:#?}");
-    errors.remove(0)
-}
+use bounce_graph::{DeclaredKind, GraphError, GraphErrors, LoadedPipeline};
+use common::{at, compose, the_compose_error};
 
 const PASSES: &str = r#"Pipeline(
     resources: {
@@ -65,7 +41,7 @@ fn every_kind_of_pass_shares_one_type() {
 #[test]
 fn a_misspelt_pass_field_is_an_error_at_its_line() {
     let text = PASSES.replace("writes: [\"output\"], bind", "writs: [\"output\"], bind");
-    let e = the_error(compose(&[("p.ron", &text)], "p.ron"));
+    let e = the_compose_error(compose(&[("p.ron", &text)], "p.ron"));
     let message = e.to_string();
     assert!(matches!(e, GraphError::Parse { .. }), "{message}");
     assert!(message.contains("writs"), "{message}");
@@ -138,7 +114,7 @@ fn a_default_of_the_wrong_type_or_out_of_range_is_an_error_at_its_key() {
         (r#"{"x": -1.0}"#, "outside its range"),
     ] {
         let child = format!("Pipeline(extends: \"base.ron\",\n    defaults: {defaults})");
-        let e = the_error(with_child(&child));
+        let e = the_compose_error(with_child(&child));
         let key = defaults.split('"').nth(1).unwrap_or_default();
         assert!(
             matches!(&e, GraphError::BadParameter { name, .. } if name == key),
@@ -150,7 +126,7 @@ fn a_default_of_the_wrong_type_or_out_of_range_is_an_error_at_its_key() {
         assert!(message.contains(says), "{says} not in: {message}");
     }
     let child = "Pipeline(extends: \"base.ron\", defaults: {\"m\": 1})";
-    let e = the_error(with_child(child));
+    let e = the_compose_error(with_child(child));
     assert!(
         matches!(&e, GraphError::UnknownParameter { name, .. } if name == "m"),
         "{e}"
@@ -213,7 +189,7 @@ fn a_binding_set_misused_is_an_error_at_its_name() {
             "Pipeline(extends: \"base.ron\", passes: [\n    Compute(name: \"p\", shader: \
              \"s.wgsl\", dispatch: PerTexel(\"lo.albedo\"),\n        writes: [], {uses})])"
         );
-        let e = the_error(with_child(&child));
+        let e = the_compose_error(with_child(&child));
         assert!(
             matches!(&e, GraphError::BadPass { pass, .. } if pass == "p"),
             "{e}"
@@ -231,7 +207,7 @@ fn a_binding_set_misused_is_an_error_at_its_name() {
         assert!(message.contains(says), "{says} not in: {message}");
     }
     let child = r#"Pipeline(extends: "base.ron", bind_sets: { "g": {} })"#;
-    let e = the_error(with_child(child));
+    let e = the_compose_error(with_child(child));
     assert!(
         e.to_string()
             .contains("binding set `g` is already declared"),
@@ -292,7 +268,7 @@ fn an_included_file_declares_what_the_including_file_uses() {
 fn an_error_in_an_included_file_is_reported_at_its_line() {
     // A syntax error.
     let broken = PIECE.replace("writes: [\"g.albedo\"]", "writes: [\"g.albedo\"");
-    let e = the_error(compose(
+    let e = the_compose_error(compose(
         &[("top.ron", TOP), ("parts/piece.ron", &broken)],
         "top.ron",
     ));
@@ -303,7 +279,7 @@ fn an_error_in_an_included_file_is_reported_at_its_line() {
         "defaults:",
         "parameters: { \"n\": Int(default: 1, range: (1, 2), label: \"N\") },\n    defaults:",
     );
-    let e = the_error(compose(
+    let e = the_compose_error(compose(
         &[("top.ron", &twice), ("parts/piece.ron", PIECE)],
         "top.ron",
     ));
@@ -342,7 +318,7 @@ fn an_error_in_an_included_file_is_reported_at_its_line() {
 
 #[test]
 fn a_missing_included_file_and_an_include_cycle_are_errors() {
-    let e = the_error(compose(&[("top.ron", TOP)], "top.ron"));
+    let e = the_compose_error(compose(&[("top.ron", TOP)], "top.ron"));
     assert!(matches!(&e, GraphError::BadInclude { .. }), "{e}");
     let location = at("top.ron", TOP, &["\"parts/piece.ron\""]);
     assert!(
@@ -352,7 +328,7 @@ fn a_missing_included_file_and_an_include_cycle_are_errors() {
     );
 
     let looped = PIECE.replace("Pipeline(\n", "Pipeline(\n    include: [\"../top.ron\"],\n");
-    let e = the_error(compose(
+    let e = the_compose_error(compose(
         &[("top.ron", TOP), ("parts/piece.ron", &looped)],
         "top.ron",
     ));

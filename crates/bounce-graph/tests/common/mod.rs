@@ -178,3 +178,10 @@ pub fn three_lights() -> Vec<SceneLight> {
         SceneLight::new("bulb", LightKind::Point, &["indirect"]),
     ]
 }
+
+/// The one error of a composition that must fail.
+pub fn the_compose_error(result: Result<LoadedPipeline, GraphErrors>) -> GraphError {
+    let mut errors = result.expect_err("should not compose").0;
+    assert_eq!(errors.len(), 1, "{errors:#?}");
+    errors.remove(0)
+}

@@ -110,7 +110,7 @@ impl TimeBase {
 
     pub fn label(self) -> &'static str {
         match self {
-            TimeBase::Gpu => "indirect passes, GPU ms (timestamps)",
+            TimeBase::Gpu => "indirect passes, ms (timestamps, or each pass alone)",
             TimeBase::Wall => "indirect light, wall-clock ms (frame minus frame without it)",
         }
     }
@@ -213,7 +213,9 @@ pub fn markdown(ctx: &Context, rows: &[Row]) -> String {
     );
     let _ = writeln!(
         out,
-        "- indirect GPU ms: the GPU time (timestamp queries) of the indirect passes: `indirect` \
+        "- indirect GPU ms: the time of the indirect passes, from timestamp queries where this \
+         device's timestamps measure passes, else each pass submitted alone and timed by the \
+         wall clock (docs/backends.md#timings): `indirect` \
          (the full-resolution gather) without interpolation; `interp_gbuffer` + \
          `indirect_lowres` + `interpolate` + `indirect` (now gathering only the rejected pixels) \
          + `interp_merge` with it. Indirect wall ms: the median over the repetitions of the \
@@ -225,7 +227,7 @@ pub fn markdown(ctx: &Context, rows: &[Row]) -> String {
          per output size.\n",
         ctx.time.name(),
         if ctx.time == TimeBase::Wall {
-            " (a software rasteriser's timestamps miss most of the short full-resolution passes)"
+            " (the frame as a whole, overlap and all)"
         } else {
             ""
         }

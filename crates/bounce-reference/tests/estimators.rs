@@ -8,24 +8,7 @@ use std::f64::consts::PI;
 use bounce_reference::pattern::disk_sample;
 use bounce_reference::{Footprint, Gatherer, LightSpace, Rsm, Sampler, WeightedSample};
 use glam::Vec3;
-use support::{lit_square, params, rel};
-
-/// A lit plane over [-4, 4]^2 at 256 texels (a texel is 1/32), and a disk of 24 texels (0.75).
-fn plane() -> (Rsm, LightSpace) {
-    lit_square(4.0, 256, 0.7, 2.0)
-}
-const RADIUS: f32 = 24.0;
-
-/// Receivers facing down, spread over the plane and over heights of 3 to 17 texels, their disks
-/// inside the plane: each sees a differently shaped integrand.
-fn receivers() -> Vec<Vec3> {
-    (0..8)
-        .map(|k| {
-            let t = k as f32;
-            Vec3::new(-1.5 + 0.37 * t, 1.2 - 0.29 * t, 0.1 + 0.06 * t)
-        })
-        .collect()
-}
+use support::{RADIUS, lit_square, params, plane, receivers, rel};
 
 /// The unbiased pattern built from samples `seed * n .. seed * n + n` of the production sequence:
 /// disjoint stretches of it, i.e. independent patterns, without touching the sequence itself.

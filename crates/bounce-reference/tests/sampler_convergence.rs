@@ -6,23 +6,7 @@ mod support;
 
 use bounce_reference::{Gatherer, LightSpace, Rsm, Sampler};
 use glam::Vec3;
-use support::{lit_square, params};
-
-/// A lit plane over [-4, 4]^2 at 256 texels and a disk of 24 texels, as in `estimators.rs`.
-fn plane() -> (Rsm, LightSpace) {
-    lit_square(4.0, 256, 0.7, 2.0)
-}
-const RADIUS: f32 = 24.0;
-
-/// Receivers facing down at heights of 3 to 17 texels, their disks inside the plane.
-fn receivers() -> Vec<Vec3> {
-    (0..8)
-        .map(|k| {
-            let t = k as f32;
-            Vec3::new(-1.5 + 0.37 * t, 1.2 - 0.29 * t, 0.1 + 0.06 * t)
-        })
-        .collect()
-}
+use support::{RADIUS, params, plane, receivers};
 
 /// Pixels whose rotations serve as independent patterns.
 fn pixels(count: u32) -> impl Iterator<Item = [u32; 2]> {

@@ -2,10 +2,13 @@
 //! import cycle, a missing module, naga's errors inside a module, a binding declared in a module)
 //! names the file, line and column where it is, with that file's source line.
 
+mod common;
+
 use bounce_graph::load_graph;
 use bounce_shader::{
     Composed, ImportErrorKind, Shader, ShaderError, baseline_capabilities, load_pipeline_shaders,
 };
+use common::{assert_located, position};
 use std::path::{Path, PathBuf};
 
 fn fixture(name: &str) -> PathBuf {
@@ -16,33 +19,6 @@ fn fixture(name: &str) -> PathBuf {
 
 fn load(name: &str) -> Result<Shader, ShaderError> {
     Shader::load(&fixture(name), "test", baseline_capabilities())
-}
-
-/// 1-based line of the first line of `file` containing `marker`, the 1-based column of
-/// `needle` in it, and the line.
-fn position(file: &Path, marker: &str, needle: &str) -> (usize, usize, String) {
-    let text = std::fs::read_to_string(file).expect("fixture");
-    let (index, line) = text
-        .lines()
-        .enumerate()
-        .find(|(_, l)| l.contains(marker))
-        .unwrap_or_else(|| panic!("no line with `{marker}` in {}", file.display()));
-    let col = line.find(needle).unwrap_or_else(|| panic!("no `{needle}`")) + 1;
-    (index + 1, col, line.to_owned())
-}
-
-/// The message starts with `path:line:col: ` and shows that source line with its number.
-fn assert_located(message: &str, path: &Path, (line, col, source): (usize, usize, String)) {
-    let first = message.lines().next().expect("a message");
-    let prefix = format!("{}:{line}:{col}: ", path.display());
-    assert!(
-        first.starts_with(&prefix),
-        "expected `{prefix}`, got:\n{message}"
-    );
-    let shown = message.lines().skip(1).any(|l| {
-        l.trim_end().ends_with(source.trim_end()) && l.trim_start().starts_with(&line.to_string())
-    });
-    assert!(shown, "expected line {line} `{source}` in:\n{message}");
 }
 
 #[test]

@@ -1,10 +1,13 @@
 //! Every shipped shader validates with naga, every shipped pipeline's shaders agree with it, and
 //! each broken shader fixture is reported with file:line:col and the source line.
 
+mod common;
+
 use bounce_graph::{Graph, SourceFile, load_graph, parse, resolve};
 use bounce_shader::{
     PipelineShaders, Shader, ShaderError, baseline_capabilities, load_pipeline_shaders,
 };
+use common::{assert_located, position_in};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
@@ -53,36 +56,10 @@ fn the_error(fixture: &str) -> (ShaderError, String) {
     (e, message)
 }
 
-/// 1-based line and column of `needle` in the line that contains `line_marker`, and that line.
-fn position(text: &str, line_marker: &str, needle: &str) -> (usize, usize, String) {
-    let (index, line) = text
-        .lines()
-        .enumerate()
-        .find(|(_, l)| l.contains(line_marker))
-        .unwrap_or_else(|| panic!("no line with `{line_marker}`"));
-    let col = line.find(needle).unwrap_or_else(|| panic!("no `{needle}`")) + 1;
-    (index + 1, col, line.to_owned())
-}
-
 fn shader_text(name: &str) -> (PathBuf, String) {
     let path = root().join("tests/fixtures/shaders").join(name);
     let text = std::fs::read_to_string(&path).expect("fixture shader");
     (path, text)
-}
-
-/// The message starts with `path:line:col: ` and shows the source line under it.
-fn assert_located(message: &str, path: &Path, (line, col, source): (usize, usize, String)) {
-    let first = message.lines().next().expect("a message");
-    let prefix = format!("{}:{line}:{col}: ", path.display());
-    assert!(
-        first.starts_with(&prefix),
-        "expected `{prefix}`, got:\n{message}"
-    );
-    let shown = message
-        .lines()
-        .skip(1)
-        .any(|l| l.trim_end().ends_with(source.trim_end()) && l.contains(&line.to_string()));
-    assert!(shown, "expected line {line} `{source}` in:\n{message}");
 }
 
 #[test]
@@ -140,7 +117,7 @@ fn a_wgsl_parse_error() {
     assert_located(
         &message,
         &path,
-        position(&text, "textureStore", "textureStore"),
+        position_in(&text, "textureStore", "textureStore"),
     );
     assert!(
         message
@@ -156,7 +133,11 @@ fn wgsl_that_parses_but_fails_validation() {
     let (e, message) = the_error("wgsl_invalid.ron");
     assert!(matches!(e, ShaderError::Naga { .. }), "{message}");
     let (path, text) = shader_text("invalid.wgsl");
-    assert_located(&message, &path, position(&text, "var<uniform> flag", "var"));
+    assert_located(
+        &message,
+        &path,
+        position_in(&text, "var<uniform> flag", "var"),
+    );
     let first = message.lines().next().expect("a line");
     assert!(first.contains("'flag' is invalid"), "{message}");
     assert!(
@@ -169,7 +150,11 @@ fn wgsl_that_parses_but_fails_validation() {
 fn a_raster_stage_that_ignores_the_model_matrix() {
     let (_, message) = the_error("raster_without_model.ron");
     let (path, text) = shader_text("unplaced.wgsl");
-    assert_located(&message, &path, position(&text, "fn vs_main", "fn vs_main"));
+    assert_located(
+        &message,
+        &path,
+        position_in(&text, "fn vs_main", "fn vs_main"),
+    );
     assert!(
         message.contains("reads the vertex position but not the object's model matrix"),
         "{message}"
@@ -181,7 +166,7 @@ fn a_shader_variable_the_pipeline_does_not_bind() {
     let (e, message) = the_error("unbound_shader_variable.ron");
     assert!(matches!(e, ShaderError::Binding(_)), "{message}");
     let (path, text) = shader_text("unbound.wgsl");
-    assert_located(&message, &path, position(&text, "var extra", "var"));
+    assert_located(&message, &path, position_in(&text, "var extra", "var"));
     assert!(
         message.contains("pass `fill`: `extra` (group 0, binding 1) is not bound"),
         "{message}"
@@ -195,7 +180,7 @@ fn a_binding_the_shader_lacks() {
     // Located in the pipeline file, at the binding.
     let ron = root().join("tests/fixtures/binding_not_in_shader.ron");
     let text = std::fs::read_to_string(&ron).expect("fixture");
-    assert_located(&message, &ron, position(&text, "\"smp\"", "\"smp\""));
+    assert_located(&message, &ron, position_in(&text, "\"smp\"", "\"smp\""));
     assert!(message.contains("binds `smp`"), "{message}");
     assert!(
         message.contains("fill.wgsl has no group-0 variable of that name"),
@@ -208,7 +193,7 @@ fn a_storage_texture_of_another_format() {
     let (e, message) = the_error("storage_format_mismatch.ron");
     assert!(matches!(e, ShaderError::Binding(_)), "{message}");
     let (path, text) = shader_text("fill_rgba8.wgsl");
-    assert_located(&message, &path, position(&text, "var dst", "var"));
+    assert_located(&message, &path, position_in(&text, "var dst", "var"));
     assert!(
         message
             .contains("storage texture `dst` is declared rgba8unorm, but `color` is Rgba16Float"),
@@ -221,7 +206,7 @@ fn a_storage_texture_written_by_a_pass_that_reads_it() {
     let (e, message) = the_error("storage_write_of_read.ron");
     assert!(matches!(e, ShaderError::Binding(_)), "{message}");
     let (path, text) = shader_text("tint.wgsl");
-    assert_located(&message, &path, position(&text, "var src", "var"));
+    assert_located(&message, &path, position_in(&text, "var src", "var"));
     assert!(
         message.contains(
             "pass `tint`: storage texture `src` is written, but the pass declares `color` as read"
@@ -290,7 +275,7 @@ fn a_binding_error_of_a_pass_named_like_a_resource_points_into_that_pass() {
     // The gather that draws the reservoir (`indirect_reservoir.sun`, rsm.occlusion) is a pass of
     // its own, without the binding.
     assert_eq!(errors.len(), 1, "{errors:#?}");
-    let (line, col, source) = position(
+    let (line, col, source) = position_in(
         &text,
         "\"out_indirect\": \"indirect\", \"shadow_map\"",
         "\"shadow_map\"",

@@ -120,3 +120,22 @@ pub fn params(sampler: Sampler, vpl_count: u32, radius_texels: f32) -> GatherPar
 pub fn rel(a: f64, b: f64) -> f64 {
     (a / b - 1.0).abs()
 }
+
+/// The lit plane the sampler tests share: [-4, 4]^2 at 256 texels (a texel is 1/32).
+pub fn plane() -> (Rsm, LightSpace) {
+    lit_square(4.0, 256, 0.7, 2.0)
+}
+
+/// The gather disk on [`plane`]: 24 texels (0.75).
+pub const RADIUS: f32 = 24.0;
+
+/// Receivers facing down, spread over [`plane`] and over heights of 3 to 17 texels, their disks
+/// inside the plane: each sees a differently shaped integrand.
+pub fn receivers() -> Vec<Vec3> {
+    (0..8)
+        .map(|k| {
+            let t = k as f32;
+            Vec3::new(-1.5 + 0.37 * t, 1.2 - 0.29 * t, 0.1 + 0.06 * t)
+        })
+        .collect()
+}

@@ -3,19 +3,18 @@
 //! format the way the plan needs. These spawn the binary, so each run sees exactly the environment
 //! it sets (the driver reads it at start).
 
+use crate::common::run::command;
 use crate::common::{scratch, stderr};
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 /// `bounce render --size 320x180 --out DIR/out.png ARGS` with `env` set and `XDG_RUNTIME_DIR` and
 /// `WGPU_BACKEND` removed, as in a root shell of a fresh machine.
 fn render(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_bounce"));
+    let mut command = command(&["render", "--size", "320x180", "--out"]);
     command
-        .args(["render", "--size", "320x180", "--out"])
         .arg(dir.join("out.png"))
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env_remove("XDG_RUNTIME_DIR")
         .env_remove("WGPU_BACKEND");
     for (k, v) in env {

@@ -6,7 +6,6 @@
 
 use crate::common::maps::{cube_texel_solid_angle, light_space, read_maps, scene_bvh, whole};
 use crate::common::{image4, read, request, session};
-use bounce::session::Session;
 use bounce_gpu::LightInput;
 use bounce_graph::LightKind;
 use bounce_reference::{DirectLight, Image4, next_bounce, relative_rmse};
@@ -174,12 +173,7 @@ fn each_bounce_reflects_at_most_the_albedo_of_the_last() {
     std::fs::write(dir.join("room.ron"), ron).expect("write the scene");
     let scene = bounce_scene::Scene::load(&dir.join("room.ron")).expect("the room loads");
     let _ = std::fs::remove_dir_all(&dir);
-    let s = Session::new(
-        &crate::common::repo("pipelines/rsm.ron"),
-        scene,
-        &Default::default(),
-    )
-    .expect("a GPU session");
+    let s = crate::common::session_of("pipelines/rsm.ron", scene);
     let req = request(
         &s,
         (32, 24),

@@ -2,7 +2,7 @@
 //! pipelines/rsm.ron and the Cornell box runs exactly the passes whose dependencies changed, and
 //! every frame's image equals a from-scratch render of the same state by a new renderer.
 
-use crate::common::{read, request, session};
+use crate::common::{SEED_PASSES, SEED_STEPS, read, request, session};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameReport, Renderer};
 use bounce_scene::Light;
@@ -11,30 +11,9 @@ const PIPELINE: &str = "pipelines/rsm.ron";
 const SCENE: &str = "assets/scenes/cornell_box.ron";
 const SIZE: (u32, u32) = (96, 72);
 
-/// Every pass of the frame (the Cornell box's one light is `sun`).
-const PASSES: &[&str] = &[
-    "gbuffer",
-    "shadow.sun",
-    "rsm.sun",
-    "direct.sun",
-    "indirect.sun",
-    "composite",
-    "display",
-];
-
-/// A first (or forced full) frame: every pass, and the clears of the zero the sums over the
-/// lights start from.
-const ALL: &[&str] = &[
-    "gbuffer",
-    "shadow.sun",
-    "rsm.sun",
-    "clear direct@start",
-    "direct.sun",
-    "clear indirect@start",
-    "indirect.sun",
-    "composite",
-    "display",
-];
+/// Every pass of the frame, and every step of a full one.
+const PASSES: &[&str] = SEED_PASSES;
+const ALL: &[&str] = SEED_STEPS;
 
 /// A request as the viewer makes it: pooled (persistent textures kept apart), small maps.
 fn pooled(s: &Session, sets: &[&str]) -> FrameRequest {
@@ -153,14 +132,8 @@ fn a_frame_sequence_runs_only_what_changed() {
         &s,
         &renderer,
         &req,
-        &[
-            "shadow.sun",
-            "rsm.sun",
-            "direct.sun",
-            "indirect.sun",
-            "composite",
-            "display",
-        ],
+        // Every pass but the G-buffer.
+        &PASSES[1..],
         "light moved",
     );
     changed(image, "light moved");

@@ -2,36 +2,14 @@
 //! `graph` on good and bad arguments. A failure is a non-zero exit with the reason on the first
 //! line of stderr, never a panic.
 
-use crate::common::stderr;
+use crate::common::run::{assert_refused, bounce, first_line};
+use crate::common::{stderr, stdout};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn bounce(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("bounce runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+use std::process::Output;
 
 /// Exit status 1 (not clap's 2 for usage, not 101 for a panic) and no panic message.
 fn assert_fails(o: &Output, what: &str) {
-    let err = stderr(o);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{what}: status {:?}\n{err}",
-        o.status
-    );
-    assert!(!err.contains("panicked"), "{what} panicked:\n{err}");
-}
-
-fn first_line(o: &Output) -> String {
-    stderr(o).lines().next().unwrap_or_default().to_owned()
+    assert_refused(o, what, &[]);
 }
 
 /// `dir/*.ron` from the repository root, sorted.
@@ -404,15 +382,7 @@ fn graph_dot_prints_a_digraph() {
     let out = stdout(&o);
     assert!(out.starts_with("digraph pipeline {\n"), "{out}");
     assert!(out.trim_end().ends_with('}'), "{out}");
-    for pass in [
-        "gbuffer",
-        "shadow.sun",
-        "rsm.sun",
-        "direct.sun",
-        "indirect.sun",
-        "composite",
-        "display",
-    ] {
+    for pass in crate::common::SEED_PASSES {
         assert!(
             out.contains(&format!("\"pass:{pass}\" [")),
             "{pass}:\n{out}"

@@ -8,7 +8,7 @@ use bounce_reference::{Image4, mean_rgb, relative_rmse};
 const SIZE: (u32, u32) = (160, 120);
 
 fn load_golden(name: &str) -> Option<Image4> {
-    let path = repo(&format!("tests/golden/{name}.exr"));
+    let path = repo(format!("tests/golden/{name}.exr"));
     let image = image::open(&path).ok()?.into_rgba32f();
     let (width, height) = image.dimensions();
     let data = image.pixels().map(|p| p.0).collect();
@@ -23,7 +23,7 @@ fn save_golden(name: &str, image: &Image4) {
     let floats: Vec<f32> = image.data.iter().flatten().copied().collect();
     let buffer = image::Rgba32FImage::from_raw(image.width, image.height, floats)
         .expect("image size matches its data");
-    let path = repo(&format!("tests/golden/{name}.exr"));
+    let path = repo(format!("tests/golden/{name}.exr"));
     std::fs::create_dir_all(path.parent().expect("golden folder")).expect("create tests/golden");
     image::DynamicImage::ImageRgba32F(buffer)
         .save(&path)

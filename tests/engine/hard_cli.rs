@@ -4,62 +4,22 @@
 //! positions, and textures beyond what the device can hold. Each must exit with status 1 (not
 //! clap's 2, not a panic's 101), name the culprit on stderr, never print "panicked", and write
 //! nothing. The `--set` and file errors come before the device is opened, so they hold on a
-//! machine without a GPU; the few checks that need one skip like the GPU tests do.
+//! machine without a GPU; the few checks that need one are GPU tests, which the harness ignores,
+//! with its reason, where there is no adapter.
 
-use crate::common::{scratch, stderr};
+use crate::common::run::{self, assert_ran, assert_refused_writing_nothing};
+use crate::common::scratch;
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 /// `bounce render` with `args`, at 32x24 into `dir/out.png` unless `args` say otherwise.
 fn render(dir: &Path, args: &[&str]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_bounce"));
-    command.arg("render");
-    if !args.contains(&"--size") {
-        command.args(["--size", "32x24"]);
-    }
-    if !args.contains(&"--out") {
-        command.arg("--out").arg(dir.join("out.png"));
-    }
-    command
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("bounce runs")
+    run::render(&dir.join("out.png"), args)
 }
 
 /// Status 1, every `culprit` on stderr, no panic, no output file.
 fn assert_refused(dir: &Path, o: &Output, what: &str, culprits: &[&str]) {
-    let err = stderr(o);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{what}: status {:?}\n{err}",
-        o.status
-    );
-    assert!(!err.contains("panicked"), "{what} panicked:\n{err}");
-    for c in culprits {
-        assert!(
-            err.contains(c),
-            "{what}: stderr does not name `{c}`:\n{err}"
-        );
-    }
-    assert!(
-        !dir.join("out.png").exists(),
-        "{what}: an output was written"
-    );
-}
-
-/// The run's output, failing the test where it failed for want of an adapter: the harness runs
-/// this module's GPU tests only where one exists (or `BOUNCE_REQUIRE_GPU=1` demands one).
-fn needs_gpu(o: Output) -> Output {
-    assert!(
-        !stderr(&o).contains("no GPU adapter"),
-        "no adapter:
-{}",
-        stderr(&o)
-    );
-    o
+    assert_refused_writing_nothing(o, &dir.join("out.png"), what, culprits);
 }
 
 fn path(p: &Path) -> &str {
@@ -221,8 +181,7 @@ fn render_empty_mesh_renders_background() {
     let dir = scratch("empty");
     let obj = dir.join("empty.obj");
     std::fs::write(&obj, "# no faces\nv 0 0 0\nv 1 0 0\n").expect("write");
-    let o = needs_gpu(render(&dir, &["--scene", path(&obj)]));
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_ran(&render(&dir, &["--scene", path(&obj)]), "an empty mesh");
     let image = image::open(dir.join("out.png")).expect("a PNG").into_rgb8();
     assert_eq!(image.dimensions(), (32, 24));
     assert!(
@@ -238,13 +197,17 @@ fn render_empty_mesh_renders_background() {
 /// hold it renders it.)
 fn render_rsm_size_16384() {
     let dir = scratch("rsm_16384");
-    let o = needs_gpu(render(&dir, &["--set", "rsm.size=16384"]));
+    let o = render(&dir, &["--set", "rsm.size=16384"]);
     if o.status.code() == Some(0) {
+        assert!(
+            dir.join("out.png").is_file(),
+            "a success writes its picture"
+        );
         eprintln!("this device holds a 16384^2 RSM");
         return;
     }
     assert_refused(&dir, &o, "rsm.size=16384", &["rsm.", "16384x16384"]);
-    let err = stderr(&o);
+    let err = run::stderr(&o);
     assert!(
         err.contains("out of GPU memory") || err.contains("beyond this device's limit"),
         "{err}"
@@ -254,7 +217,7 @@ fn render_rsm_size_16384() {
 
 fn render_size_beyond_the_device_limit() {
     let dir = scratch("size_limit");
-    let o = needs_gpu(render(&dir, &["--size", "1000000x2"]));
+    let o = render(&dir, &["--size", "1000000x2"]);
     assert_refused(&dir, &o, "--size 1000000x2", &["1000000x2", "limit"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

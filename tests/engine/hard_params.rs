@@ -143,7 +143,7 @@ fn rsm_size_beyond_the_device_limit() {
     let dir = scratch("rsm_size_beyond_the_device_limit");
     let pipeline = dir.join("wide_rsm.ron");
     std::fs::write(&pipeline, widened).expect("write the pipeline");
-    let s = session_on(&pipeline, cornell());
+    let s = session_of(&pipeline, cornell());
     let limit = s.gpu.max_texture_side();
     let beyond = format!("rsm.size={}", limit + 1);
     let req = request(&s, SIZE, &[&beyond]);

@@ -1,4 +1,7 @@
-//! Runs the tests the modules declare, deciding at run time whether a GPU test can run.
+//! Runs the tests the modules declare, deciding at run time whether a test's needs are met.
+//!
+//! A test that cannot run here (no adapter; no display for a viewer test) is reported as ignored
+//! with the reason, never as passed; with `BOUNCE_REQUIRE_GPU=1` (CI) it fails with that reason.
 
 use libtest_mimic::{Arguments, Completion, Failed, Trial};
 use std::sync::OnceLock;
@@ -12,6 +15,9 @@ pub enum Kind {
     /// A GPU test of correctness that CI runs on every backend (Vulkan and OpenGL): listed as
     /// `[core] module::name`, so `cargo test --test engine -- '[core]'` runs just these.
     Core,
+    /// Opens the viewer's window: needs an adapter and an X display (`DISPLAY`, or an `Xvfb` on
+    /// `PATH` that the test starts). Listed as `[viewer] module::name`.
+    Viewer,
 }
 
 pub struct Test {
@@ -21,21 +27,41 @@ pub struct Test {
     pub run: fn(),
 }
 
-/// `None` when a GPU test may run; otherwise why it is ignored. Probed once, by the first GPU test
-/// that runs, with the same adapter choice as the tests' sessions (`WGPU_BACKEND` included).
-fn gpu_missing() -> &'static Option<String> {
+/// `None` when a GPU test may run; otherwise why not. Probed once, by the first GPU test that
+/// runs, with the same adapter choice as the tests' sessions (`WGPU_BACKEND` included).
+fn gpu_missing() -> Option<&'static str> {
     static MISSING: OnceLock<Option<String>> = OnceLock::new();
-    MISSING.get_or_init(
-        || match bounce_gpu::Gpu::new(&bounce_gpu::GpuOptions::default()) {
-            Ok(_) => None,
-            Err(e) => Some(format!(
-                "no GPU adapter ({e}); BOUNCE_REQUIRE_GPU=1 fails instead"
-            )),
-        },
-    )
+    MISSING
+        .get_or_init(
+            || match bounce_gpu::Gpu::new(&bounce_gpu::GpuOptions::default()) {
+                Ok(_) => None,
+                Err(e) => Some(e.to_string()),
+            },
+        )
+        .as_deref()
 }
 
-fn gpu_required() -> bool {
+/// `None` when a viewer test has an X display: `DISPLAY` is set, or `Xvfb` is on `PATH`.
+fn display_missing() -> Option<&'static str> {
+    let display = std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty());
+    let xvfb = || {
+        std::env::var_os("PATH").is_some_and(|path| {
+            std::env::split_paths(&path).any(|dir| dir.join(crate::viewer::XVFB).is_file())
+        })
+    };
+    (!display && !xvfb()).then_some("no Xvfb and no DISPLAY")
+}
+
+/// Why a test of `kind` cannot run here, if it cannot.
+fn missing(kind: Kind) -> Option<&'static str> {
+    match kind {
+        Kind::Cpu => None,
+        Kind::Gpu | Kind::Core => gpu_missing(),
+        Kind::Viewer => gpu_missing().or_else(display_missing),
+    }
+}
+
+pub fn gpu_required() -> bool {
     std::env::var("BOUNCE_REQUIRE_GPU").is_ok_and(|v| v == "1")
 }
 
@@ -44,20 +70,25 @@ fn trial(test: Test) -> Trial {
     let module = test.module.split_once("::").map_or(test.module, |(_, m)| m);
     let name = format!("{module}::{}", test.name);
     let trial = Trial::ignorable_test(name, move || {
-        if test.kind != Kind::Cpu
-            && !gpu_required()
-            && let Some(reason) = gpu_missing()
-        {
-            return Ok(Completion::ignored_with(reason));
+        if let Some(reason) = missing(test.kind) {
+            if gpu_required() {
+                return Err(Failed::from(format!(
+                    "{reason}, and BOUNCE_REQUIRE_GPU=1 demands one"
+                )));
+            }
+            return Ok(Completion::ignored_with(format!(
+                "{reason}; BOUNCE_REQUIRE_GPU=1 fails instead"
+            )));
         }
         // A panic is a failure; libtest-mimic catches it and reports its message.
         (test.run)();
-        Ok::<_, Failed>(Completion::Completed)
+        Ok(Completion::Completed)
     });
     match test.kind {
         Kind::Cpu => trial,
         Kind::Gpu => trial.with_kind("gpu"),
         Kind::Core => trial.with_kind("core"),
+        Kind::Viewer => trial.with_kind("viewer"),
     }
 }
 

@@ -57,20 +57,7 @@ fn each_setting_runs_only_its_passes() {
     ] {
         assert!(!ran(&off, step), "{step} ran: {:?}", off.steps);
     }
-    assert_eq!(
-        off.steps,
-        [
-            "gbuffer",
-            "shadow.sun",
-            "rsm.sun",
-            "clear direct@start",
-            "direct.sun",
-            "clear indirect@start",
-            "indirect.sun",
-            "composite",
-            "display"
-        ]
-    );
+    assert_eq!(off.steps, crate::common::SEED_STEPS);
     let (_, dark) = s
         .render(&request(
             &s,

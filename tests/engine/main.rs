@@ -1,15 +1,17 @@
 //! The integration tests of the `bounce` binary and the shipped pipelines, in one test binary.
 //!
 //! One binary links wgpu once instead of once per file, which is most of a clean test build. It has
-//! its own harness (libtest-mimic) so that a GPU test on a machine without an adapter is reported as
-//! *ignored*, with the reason, instead of passing; with `BOUNCE_REQUIRE_GPU=1` (CI) it runs and
-//! fails. Each module lists its tests at its end with `tests!`; a test function left out of that
-//! list is dead code, which clippy's `-D warnings` refuses, so none is forgotten.
+//! its own harness (libtest-mimic) so that a GPU test on a machine without an adapter (or a viewer
+//! test without a display) is reported as *ignored*, with the reason, instead of passing; with
+//! `BOUNCE_REQUIRE_GPU=1` (CI) it fails with that reason. Each module lists its tests at its end
+//! with `tests!`; a test function left out of that list is dead code, which clippy's `-D warnings`
+//! refuses, so none is forgotten. docs/tests.md is the catalogue.
 //!
 //! Filter as with the standard harness: `cargo test --test engine -- golden::` runs one module.
 
 /// Declares a module's tests: `tests!(Gpu: [a, b], Cpu: [c]);`. `Gpu` and `Core` tests need an
-/// adapter; `Core` ones also run on the OpenGL backend in CI (see `harness::Kind`).
+/// adapter, `Viewer` ones an adapter and an X display; `Core` ones also run on the OpenGL backend
+/// in CI (see `harness::Kind`).
 macro_rules! tests {
     ($($kind:ident: [$($name:ident),* $(,)?]),* $(,)?) => {
         pub fn trials() -> Vec<crate::harness::Test> {
@@ -33,6 +35,7 @@ mod bounces;
 mod change_driven;
 mod cli;
 mod golden;
+mod gpu_cache;
 mod gpu_closed_form;
 mod gpu_rsm;
 mod gpu_samplers;
@@ -59,6 +62,7 @@ mod viewer;
 fn main() -> std::process::ExitCode {
     let modules = [
         backends::trials(),
+        gpu_cache::trials(),
         bounces::trials(),
         change_driven::trials(),
         cli::trials(),
@@ -84,7 +88,9 @@ fn main() -> std::process::ExitCode {
         sweep::trials(),
         temporal::trials(),
         timing::trials(),
-        viewer::trials(),
+        viewer::frames::trials(),
+        viewer::objects::trials(),
+        viewer::reload::trials(),
     ];
     harness::run(modules.into_iter().flatten().collect())
 }

@@ -1,9 +1,9 @@
 //! Objects on the GPU: instancing, per-pass culling and change tracking, and light maps (and
 //! any raster pass) re-rendered only where a moved object covers them, equal to a full render.
 
-use crate::common::{read, repo, request};
+use crate::common::{read, repo, request, session_of};
 use bounce::session::Session;
-use bounce_gpu::{FrameReport, GpuOptions, ImageF32, Renderer};
+use bounce_gpu::{FrameReport, ImageF32, Renderer};
 use bounce_scene::Scene;
 use bounce_scene::glam::Vec3;
 
@@ -41,11 +41,6 @@ fn scene_with(scene: &str, case: &str, extra: &[Extra<'_>]) -> Scene {
     let path = dir.join(format!("{case}.ron"));
     std::fs::write(&path, text.replace(line, &objects)).expect("write the scene");
     Scene::load(&path).unwrap_or_else(|e| panic!("{case}: {e}"))
-}
-
-fn session_of(scene: Scene) -> Session {
-    Session::new(&repo(PIPELINE), scene, &GpuOptions::default())
-        .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
 }
 
 fn frame(s: &Session, r: &Renderer) -> FrameReport {
@@ -104,7 +99,7 @@ fn light_maps_updated_in_part_equal_a_full_render() {
             30.0,
         );
         let case = scene.rsplit('/').next().expect("a name");
-        let mut s = session_of(scene_with(scene, case, &[block]));
+        let mut s = session_of(PIPELINE, scene_with(scene, case, &[block]));
         let light = if light.is_empty() {
             s.scene.lights[0].name().to_owned()
         } else {
@@ -221,7 +216,7 @@ fn an_instance_draws_what_the_cpu_bake_places() {
     )
     .expect("a scene of the baked world");
     let gbuffer = |scene: Scene| {
-        let s = session_of(scene);
+        let s = session_of(PIPELINE, scene);
         let req = request(&s, SIZE, &[]);
         let r = s.renderer(&req).expect("builds");
         frame(&s, &r);
@@ -279,7 +274,10 @@ fn the_visibility_bvh_follows_a_moved_object() {
         Vec3::new(300.0, 60.0, 200.0),
         60.0,
     );
-    let mut s = session_of(scene_with("assets/scenes/cornell_box.ron", "bvh", &[block]));
+    let mut s = session_of(
+        PIPELINE,
+        scene_with("assets/scenes/cornell_box.ron", "bvh", &[block]),
+    );
     let req = request(&s, SIZE, &["rsm.occlusion=true"]);
     let render = |s: &Session, r: &Renderer| {
         let inputs = s.frame_inputs(&req).expect("inputs");
@@ -331,7 +329,7 @@ fn moving_an_object_nothing_sees_runs_no_pass() {
             ("hidden", cube, Vec3::new(400.0, 273.0, -2000.0), 20.0),
         ],
     );
-    let mut s = session_of(scene);
+    let mut s = session_of(PIPELINE, scene);
     let req = request(&s, SIZE, &[]);
     let r = s.renderer(&req).expect("builds");
     frame(&s, &r);
@@ -372,7 +370,7 @@ fn moving_an_object_nothing_sees_runs_no_pass() {
 /// RSM fall in every cube's bounds).
 fn instancing_draws_each_instance_once_per_pass() {
     let scene = Scene::load(&repo("assets/scenes/cornell_box_cubes.ron")).expect("loads");
-    let s = session_of(scene);
+    let s = session_of(PIPELINE, scene);
     let req = request(&s, (320, 240), &[]);
     let r = s.renderer(&req).expect("builds");
     let inputs = s.frame_inputs(&req).expect("inputs");

@@ -2,9 +2,10 @@
 //! a missing texture, an unknown view, a zero size. One clear error naming the culprit, exit
 //! status 1, no panic — and nothing written.
 
+use crate::common::run::{assert_refused_writing_nothing, render};
 use crate::common::scratch;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
@@ -12,33 +13,9 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     path
 }
 
-fn render(args: &[&str], out: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .arg("render")
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .arg("--size")
-        .arg("32x24")
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("bounce runs")
-}
-
 /// Fails with status 1, stderr names every `culprit`, and no output file appears.
 fn assert_refused(o: &Output, out: &Path, culprits: &[&str]) {
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "status {:?}\n{err}", o.status);
-    assert!(!err.contains("panicked"), "panicked:\n{err}");
-    for c in culprits {
-        assert!(err.contains(c), "stderr does not name `{c}`:\n{err}");
-    }
-    assert!(
-        !out.exists(),
-        "{} was written despite the error",
-        out.display()
-    );
+    assert_refused_writing_nothing(o, out, &out.display().to_string(), culprits);
 }
 
 const TRIANGLE: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
@@ -51,7 +28,7 @@ fn an_obj_that_does_not_parse() {
         "v 0 0 zero\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
     );
     let out = dir.join("out.png");
-    let o = render(&["--scene", obj.to_str().expect("utf-8 path")], &out);
+    let o = render(&out, &["--scene", obj.to_str().expect("utf-8 path")]);
     assert_refused(&o, &out, &["broken.obj"]);
 }
 
@@ -59,7 +36,7 @@ fn an_obj_with_an_out_of_range_index() {
     let dir = scratch("index");
     let obj = write(&dir, "index.obj", &format!("{TRIANGLE}f 1 2 7\n"));
     let out = dir.join("out.png");
-    let o = render(&["--scene", obj.to_str().expect("utf-8 path")], &out);
+    let o = render(&out, &["--scene", obj.to_str().expect("utf-8 path")]);
     assert_refused(&o, &out, &["index.obj", "7"]);
 }
 
@@ -67,7 +44,7 @@ fn an_obj_with_a_nan_position() {
     let dir = scratch("nan");
     let obj = write(&dir, "nan.obj", "v 0 0 0\nv NaN 0 0\nv 0 1 0\nf 1 2 3\n");
     let out = dir.join("out.png");
-    let o = render(&["--scene", obj.to_str().expect("utf-8 path")], &out);
+    let o = render(&out, &["--scene", obj.to_str().expect("utf-8 path")]);
     assert_refused(&o, &out, &["nan.obj", "vertex 2"]);
 }
 
@@ -84,33 +61,28 @@ fn an_obj_whose_texture_is_missing() {
         &format!("mtllib m.mtl\n{TRIANGLE}vt 0 0\nvt 1 0\nvt 0 1\nusemtl painted\nf 1/1 2/2 3/3\n"),
     );
     let out = dir.join("out.png");
-    let o = render(&["--scene", obj.to_str().expect("utf-8 path")], &out);
+    let o = render(&out, &["--scene", obj.to_str().expect("utf-8 path")]);
     assert_refused(&o, &out, &["missing.png"]);
 }
 
 fn an_unknown_view() {
     let dir = scratch("view");
     let out = dir.join("out.png");
-    let o = render(&["--view", "bogus"], &out);
+    let o = render(&out, &["--view", "bogus"]);
     assert_refused(&o, &out, &["bogus", "final"]);
 }
 
 fn a_size_of_zero() {
     let dir = scratch("size");
     let out = dir.join("out.png");
-    let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args(["render", "--size", "0x24", "--out"])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("bounce runs");
+    let o = render(&out, &["--size", "0x24"]);
     assert_refused(&o, &out, &["--size 0x24"]);
 }
 
 fn an_output_that_is_neither_png_nor_exr() {
     let dir = scratch("extension");
     let out = dir.join("out.jpg");
-    let o = render(&[], &out);
+    let o = render(&out, &[]);
     assert_refused(&o, &out, &["out.jpg", ".png", ".exr"]);
 }
 

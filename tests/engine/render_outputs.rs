@@ -4,42 +4,15 @@
 //! `--orbit-step` moves the camera between them and `--time-step` the animated objects; `bounce
 //! compare` measures two EXRs.
 
-use crate::common::scratch;
-use std::process::{Command, Output};
-
-fn render(args: &[&str], out: &std::path::Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .arg("render")
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .arg("--size")
-        .arg("32x24")
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("bounce runs")
-}
-
-/// Without a GPU (and without BOUNCE_REQUIRE_GPU=1) say so loudly instead of failing.
-fn skipped(o: &Output) -> bool {
-    let no_gpu = !o.status.success() && std::env::var("BOUNCE_REQUIRE_GPU").as_deref() != Ok("1");
-    if no_gpu {
-        eprintln!("SKIPPED: no GPU ({})", String::from_utf8_lossy(&o.stderr));
-    }
-    no_gpu
-}
+use crate::common::run::{assert_ran, assert_refused, bounce, render};
+use crate::common::{scratch, stdout};
+use std::ffi::OsStr;
 
 /// The happy path the README promises: no scene or pipeline arguments, a PNG that is not blank.
 fn the_default_render_writes_a_picture() {
     let dir = scratch("default");
     let out = dir.join("bounce.png");
-    let o = render(&[], &out);
-    if skipped(&o) {
-        return;
-    }
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
+    assert_ran(&render(&out, &[]), "the default render");
     let image = image::open(&out).expect("a readable PNG").into_rgb8();
     assert_eq!(image.dimensions(), (32, 24));
     let lit = image
@@ -52,11 +25,8 @@ fn the_default_render_writes_a_picture() {
 fn the_indirect_view_as_exr_is_linear_finite_and_red_dominated() {
     let dir = scratch("exr");
     let out = dir.join("indirect.exr");
-    let o = render(&["--view", "indirect", "--set", "rsm.sampler=full"], &out);
-    if skipped(&o) {
-        return;
-    }
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = render(&out, &["--view", "indirect", "--set", "rsm.sampler=full"]);
+    assert_ran(&o, "the indirect view");
     let image = image::open(&out).expect("a readable EXR").into_rgba32f();
     assert_eq!(image.dimensions(), (32, 24));
     assert!(image.pixels().all(|p| p.0.iter().all(|c| c.is_finite())));
@@ -89,19 +59,15 @@ fn the_default_render_accumulates_its_still_frames_and_reports_them() {
     let dir = scratch("frames");
     let json = dir.join("r.json");
     let o = render(
+        &dir.join("x.png"),
         &[
             "--set",
             "rsm.size=32",
             "--report",
             json.to_str().expect("utf-8"),
         ],
-        &dir.join("x.png"),
     );
-    if skipped(&o) {
-        return;
-    }
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "{err}");
+    let err = assert_ran(&o, "the default render");
     assert!(err.contains("accumulating 32 frames"), "{err}");
     let r = report(&json);
     assert!(r["device"].as_str().is_some_and(|d| !d.is_empty()));
@@ -139,11 +105,7 @@ fn an_orbit_step_moves_the_camera_between_frames() {
     ];
     let mut args: Vec<&str> = args.to_vec();
     args.push(json.to_str().expect("utf-8"));
-    let o = render(&args, &dir.join("x.png"));
-    if skipped(&o) {
-        return;
-    }
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_ran(&render(&dir.join("x.png"), &args), "--orbit-step");
     let frames = report(&json)["frames"].as_array().expect("frames").clone();
     assert_eq!(frames.len(), 3);
     for (i, f) in frames.iter().enumerate().skip(1) {
@@ -173,7 +135,7 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
     let with = |extra: &[&str], name: &str| {
         let out = dir.join(name);
         let args: Vec<&str> = scene.iter().chain(extra).copied().collect();
-        (render(&args, &out), out)
+        (render(&out, &args), out)
     };
     let report_arg = json.to_str().expect("utf-8");
     let (o, stepped) = with(
@@ -187,10 +149,7 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
         ],
         "stepped.exr",
     );
-    if skipped(&o) {
-        return;
-    }
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_ran(&o, "--time-step");
     let frames = report(&json)["frames"].as_array().expect("frames").clone();
     for (i, f) in frames.iter().enumerate().skip(1) {
         let ran = f["ran"].as_array().expect("ran");
@@ -214,9 +173,9 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
         );
     }
     let (o, at_one) = with(&["--frames", "1", "--time", "1"], "at_one.exr");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_ran(&o, "--time 1");
     let (o, at_rest) = with(&["--frames", "1"], "at_rest.exr");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_ran(&o, "at rest");
     let bytes = |p: &std::path::Path| std::fs::read(p).expect("the EXR was written");
     assert_eq!(
         bytes(&stepped),
@@ -230,22 +189,16 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
     );
 
     let o = render(
-        &["--frames", "2", "--time-step", "0.5"],
         &dir.join("still.png"),
+        &["--frames", "2", "--time-step", "0.5"],
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = assert_ran(&o, "--time-step without animation");
     assert!(
         err.contains("the scene has no animation"),
         "the default scene does not move: {err}"
     );
-    let o = render(&["--time-step", "NaN"], &dir.join("nan.png"));
-    assert!(!o.status.success(), "a NaN step is refused");
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("--time and --time-step must be finite"),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let o = render(&dir.join("nan.png"), &["--time-step", "NaN"]);
+    assert_refused(&o, "a NaN step", &["--time and --time-step must be finite"]);
 }
 
 fn exr(path: &std::path::Path, scale: f32, size: (u32, u32)) {
@@ -266,23 +219,15 @@ fn compare_measures_the_relative_error_and_refuses_other_sizes() {
     exr(&b, 1.1, (8, 4));
     exr(&c, 1.0, (4, 4));
     let run = |x: &std::path::Path, y: &std::path::Path| {
-        Command::new(env!("CARGO_BIN_EXE_bounce"))
-            .arg("compare")
-            .arg(x)
-            .arg(y)
-            .output()
-            .expect("bounce runs")
+        bounce(&[OsStr::new("compare"), x.as_os_str(), y.as_os_str()])
     };
     let o = run(&b, &a);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let out = String::from_utf8_lossy(&o.stdout);
+    assert_ran(&o, "compare");
+    let out = stdout(&o);
     assert!(out.contains("relative RMSE 0.1000"), "{out}");
     assert!(out.contains("mean ratio 1.1000"), "{out}");
     assert!(out.contains("over 28 pixels"), "{out}");
-    let o = run(&a, &c);
-    assert_eq!(o.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("differ in size"), "{err}");
+    assert_refused(&run(&a, &c), "compare of two sizes", &["differ in size"]);
 }
 
 tests!(Core: [

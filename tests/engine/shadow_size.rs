@@ -6,7 +6,6 @@
 //!   not the shadow map's: the indirect image does not change with the shadow map.
 
 use bounce::session::Session;
-use bounce_gpu::GpuOptions;
 use bounce_scene::glam::{Vec2, Vec3};
 use bounce_scene::{Camera, DirectionalLight, Light, Scene};
 
@@ -48,12 +47,7 @@ fn scene() -> Scene {
 }
 
 fn session() -> Session {
-    Session::new(
-        &crate::common::repo("pipelines/rsm.ron"),
-        scene(),
-        &GpuOptions::default(),
-    )
-    .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
+    crate::common::session_of("pipelines/rsm.ron", scene())
 }
 
 /// The convex hull (counter-clockwise) of `points`: Andrew's monotone chain.

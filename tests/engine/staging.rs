@@ -4,12 +4,10 @@
 //! The CPU half of staging (where the floor, camera and light go) is unit-tested in
 //! `crates/bounce-scene/src/stage_tests.rs`.
 
-use crate::common::{scratch, stderr};
+use crate::common::run::{assert_ran, assert_refused, bounce, render};
+use crate::common::{scratch, session_of};
 use bounce::session::Session;
-use bounce_gpu::GpuOptions;
 use bounce_scene::{Scene, Stage, Staging, UpAxis};
-use std::path::Path;
-use std::process::{Command, Output};
 
 const BLOCK: &str = "tests/fixtures/staging/red_block.obj";
 const SIZE: (u32, u32) = (160, 90);
@@ -22,12 +20,7 @@ const SHARE_BOUND: f32 = 0.45;
 
 fn staged_session(obj: &str, staging: Staging) -> Session {
     let scene = Scene::load_staged(&crate::common::repo(obj), staging).expect("the fixture loads");
-    Session::new(
-        &crate::common::repo("pipelines/rsm.ron"),
-        scene,
-        &GpuOptions::default(),
-    )
-    .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
+    session_of("pipelines/rsm.ron", scene)
 }
 
 /// What the floor's pixels receive: their count, those near the model (within half the model's
@@ -155,24 +148,15 @@ fn no_stage_no_floor() {
     assert_eq!(f.pixels, 0);
 }
 
-fn bounce(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("XDG_RUNTIME_DIR", dir)
-        .output()
-        .expect("bounce runs")
-}
-
 /// The command of issue 11: `bounce render --scene x.obj --view indirect --out x.exr` renders the
 /// staged scene (the same indirect light, to f32 rounding, as the Session test above measures on
 /// the floor) and the floor in it is lit.
 fn render_indirect_of_a_bare_obj_to_exr() {
     let dir = scratch("exr");
     let out = dir.join("x.exr");
-    let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args([
-            "render",
+    let o = render(
+        &out,
+        &[
             "--scene",
             BLOCK,
             "--view",
@@ -182,15 +166,10 @@ fn render_indirect_of_a_bare_obj_to_exr() {
             // The session it is compared with renders the seed's pipeline.
             "--pipeline",
             "pipelines/rsm.ron",
-        ])
-        .arg("--out")
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("XDG_RUNTIME_DIR", &dir)
-        .output()
-        .expect("bounce runs");
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+        ],
+    );
+    let err = assert_ran(&o, "the indirect view of a bare OBJ");
+    assert!(!err.contains("warning"), "{err}");
     let image = image::open(&out).expect("an EXR").into_rgba32f();
     assert_eq!(image.dimensions(), SIZE);
     let s = staged_session(BLOCK, Staging::default());
@@ -215,77 +194,48 @@ fn render_indirect_of_a_bare_obj_to_exr() {
 /// Unknown values are usage errors: exit 1 (like every error of bounce), naming the flag and
 /// the values it takes. No device is needed: the arguments are refused first.
 fn unknown_stage_or_up_is_refused() {
-    let dir = scratch("bad_flags");
     for (args, culprit) in [(["--stage", "table"], "table"), (["--up", "x"], "'x'")] {
-        let o = bounce(
-            &[
-                "render",
-                "--scene",
-                BLOCK,
-                args[0],
-                args[1],
-                "--out",
-                "/nonexistent/x.png",
-            ],
-            &dir,
-        );
-        let err = stderr(&o);
-        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
-        assert!(
-            err.contains(culprit) && err.contains(args[0]),
-            "{args:?}: {err}"
-        );
-        assert!(err.contains("possible values"), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{err}");
-    }
-    // A scene file says what it wants: staging flags are refused with one.
-    let o = bounce(
-        &[
+        let o = bounce(&[
             "render",
             "--scene",
-            "assets/scenes/cornell_box.ron",
-            "--stage",
-            "box",
+            BLOCK,
+            args[0],
+            args[1],
             "--out",
             "/nonexistent/x.png",
-        ],
-        &dir,
+        ]);
+        let what = args.join(" ");
+        assert_refused(&o, &what, &[culprit, args[0], "possible values"]);
+    }
+    // A scene file says what it wants: staging flags are refused with one.
+    let o = bounce(&[
+        "render",
+        "--scene",
+        "assets/scenes/cornell_box.ron",
+        "--stage",
+        "box",
+        "--out",
+        "/nonexistent/x.png",
+    ]);
+    assert_refused(
+        &o,
+        "--stage with a scene file",
+        &["cornell_box.ron", "bare .obj"],
     );
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("cornell_box.ron") && err.contains("bare .obj"),
-        "{err}"
-    );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// An empty OBJ renders the background, as before, but says so on stderr, naming the file.
 fn an_empty_obj_warns_and_renders_the_background() {
     let dir = scratch("empty");
     let out = dir.join("out.png");
-    let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args([
-            "render",
-            "--scene",
-            "tests/fixtures/staging/empty.obj",
-            "--size",
-            "32x24",
-        ])
-        .arg("--out")
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("XDG_RUNTIME_DIR", &dir)
-        .output()
-        .expect("bounce runs");
-    let err = stderr(&o);
+    let o = render(&out, &["--scene", "tests/fixtures/staging/empty.obj"]);
+    let err = assert_ran(&o, "an empty OBJ");
     assert!(
         err.lines().any(|l| l.starts_with("warning:")
             && l.contains("empty.obj")
             && l.contains("no triangles")),
         "{err}"
     );
-    assert_eq!(o.status.code(), Some(0), "{err}");
     let image = image::open(&out).expect("a PNG").into_rgb8();
     assert!(
         image.pixels().all(|p| p.0 == [0, 0, 0]),

@@ -1,28 +1,8 @@
 //! `bounce sweep` on a tiny grid: the CSV has the promised columns and one row per point with
 //! sane values, and the Markdown report and the PNG plot are written.
 
-use crate::common::scratch;
-use std::process::{Command, Output};
-
-fn bounce(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("bounce runs")
-}
-
-/// Without a GPU (and without BOUNCE_REQUIRE_GPU=1) say so loudly instead of failing.
-fn skipped(o: &Output) -> bool {
-    let required = std::env::var("BOUNCE_REQUIRE_GPU").as_deref() == Ok("1");
-    let no_gpu = !o.status.success()
-        && !required
-        && String::from_utf8_lossy(&o.stderr).contains("opening the GPU");
-    if no_gpu {
-        eprintln!("SKIPPED GPU TEST: no adapter; set BOUNCE_REQUIRE_GPU=1 to fail instead");
-    }
-    no_gpu
-}
+use crate::common::run::{assert_ran, assert_refused, bounce};
+use crate::common::{scratch, stdout};
 
 const COLUMNS: &str = "device,width,height,rsm,radius,radius_texels,sampler,vpl,interp,factor,\
 warmup,reps,indirect_ms,indirect_ms_min,indirect_ms_max,frame_gpu_ms,indirect_wall_ms,\
@@ -80,11 +60,7 @@ fn a_tiny_sweep_writes_the_promised_csv_report_and_plot() {
         "wall",
         "--no-progress",
     ]);
-    if skipped(&o) {
-        return;
-    }
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "sweep failed:\n{err}");
+    let err = assert_ran(&o, "the sweep");
     assert!(err.starts_with("device: "), "{err}");
 
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).expect("the CSV");
@@ -181,11 +157,8 @@ fn a_tiny_sweep_writes_the_promised_csv_report_and_plot() {
 
 fn device_info_prints_the_adapter_line() {
     let o = bounce(&["sweep", "--device-info"]);
-    if skipped(&o) {
-        return;
-    }
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let line = String::from_utf8_lossy(&o.stdout).trim().to_owned();
+    assert_ran(&o, "--device-info");
+    let line = stdout(&o).trim().to_owned();
     assert!(line.contains("driver"), "{line}");
 }
 
@@ -198,14 +171,7 @@ fn bad_grids_fail_with_the_reason() {
         (vec!["sweep", "--time", "cpu"], "expected gpu or wall"),
         (vec!["sweep", "--radius=-1"], "positive fraction"),
     ] {
-        let o = bounce(&args);
-        if skipped(&o) {
-            return;
-        }
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
-        assert!(err.contains(reason), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_refused(&bounce(&args), &args.join(" "), &[reason]);
     }
 }
 

@@ -1,14 +1,47 @@
-//! Shared set-up of the GPU tests: a session on the default scene, failing loudly without a GPU.
+//! The helpers every module of the engine tests shares, each defined once: scratch folders,
+//! sessions and frame requests (failing loudly without a GPU), read-backs, and (in [`run`]) the
+//! `bounce` binary's runs and what they must show.
 
 #![allow(dead_code)]
 
 pub mod maps;
 pub mod receiver;
+pub mod run;
+
+pub use run::{stderr, stdout};
 
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{GpuOptions, ImageF32, Renderer};
+use bounce_graph::ParamValues;
 use bounce_reference::Image4;
+use bounce_scene::Scene;
 use std::path::{Path, PathBuf};
+
+/// The passes of pipelines/rsm.ron on the Cornell box (its one light is `sun`), in the order they
+/// run.
+pub const SEED_PASSES: &[&str] = &[
+    "gbuffer",
+    "shadow.sun",
+    "rsm.sun",
+    "direct.sun",
+    "indirect.sun",
+    "composite",
+    "display",
+];
+
+/// The steps of that pipeline's first (or a forced full) frame there: every pass, and the clears
+/// of the zero the sums over the lights start from.
+pub const SEED_STEPS: &[&str] = &[
+    "gbuffer",
+    "shadow.sun",
+    "rsm.sun",
+    "clear direct@start",
+    "direct.sun",
+    "clear indirect@start",
+    "indirect.sun",
+    "composite",
+    "display",
+];
 
 /// An empty folder of its own for one test: unique in this run (the tests of every module share
 /// one process and run in parallel), named after `test` for whoever looks at it.
@@ -21,35 +54,47 @@ pub fn scratch(test: &str) -> PathBuf {
     dir
 }
 
-/// What a run of the binary wrote to stderr.
-pub fn stderr(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-pub fn repo(path: &str) -> PathBuf {
+pub fn repo(path: impl AsRef<Path>) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
-/// A session on `pipeline` and `scene`. The harness runs a GPU test only where an adapter exists
-/// (or `BOUNCE_REQUIRE_GPU=1` demands one), so a failure here is a failure of the test.
-pub fn session(pipeline: &str, scene: &str) -> Session {
-    let scene = bounce_scene::Scene::load(&repo(scene)).expect("the shipped scene loads");
+/// A shipped scene (a path in the repository).
+pub fn scene(path: &str) -> Scene {
+    Scene::load(&repo(path)).unwrap_or_else(|e| panic!("the shipped scene {path} loads: {e}"))
+}
+
+/// A session on `pipeline` (in the repository, or an absolute path) and `scene`. The harness runs
+/// a GPU test only where an adapter exists (or `BOUNCE_REQUIRE_GPU=1` demands one), so a failure
+/// here is a failure of the test.
+pub fn session_of(pipeline: impl AsRef<Path>, scene: Scene) -> Session {
     Session::new(&repo(pipeline), scene, &GpuOptions::default())
         .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
 }
 
-pub fn request(session: &Session, size: (u32, u32), sets: &[&str]) -> FrameRequest {
+/// [`session_of`] a shipped pipeline and a shipped scene.
+pub fn session(pipeline: &str, scene_path: &str) -> Session {
+    session_of(pipeline, scene(scene_path))
+}
+
+/// The pipeline's defaults with each `name=value` of `sets` applied.
+pub fn params(session: &Session, sets: &[&str]) -> ParamValues {
     let decls = &session.graph.loaded.pipeline.parameters;
     let mut params = session.default_params();
     for s in sets {
         params
             .set_assignment(decls, s)
-            .expect("test parameter is valid");
+            .unwrap_or_else(|e| panic!("test parameter {s}: {e}"));
     }
+    params
+}
+
+/// A frame of the pipeline's default view at `size` with `sets` applied, every texture kept for
+/// reading back.
+pub fn request(session: &Session, size: (u32, u32), sets: &[&str]) -> FrameRequest {
     FrameRequest {
         view: None,
         size,
-        params,
+        params: params(session, sets),
         keep_all: true,
     }
 }

@@ -1,9 +1,7 @@
 //! The calibration scene of the GPU-against-closed-form tests: a lit square floor and, above its
 //! centre, a small receiver facing down at it, seen from below and to the side.
 
-use super::{read, repo};
-use bounce::session::{FrameRequest, Session};
-use bounce_gpu::GpuOptions;
+use super::{read, repo, request, session_of};
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Bounds, Camera, Draw, Light, Material, Mesh, Scene};
 
@@ -91,20 +89,10 @@ fn quad(positions: &mut Vec<[f32; 3]>, normals: &mut Vec<[f32; 3]>, y: f32, half
 /// The mean indirect irradiance on the receiver's face, on `pipelines/rsm.ron` with `sets`
 /// applied at 48x48: its indirect radiance times pi (rho = 1, strength 1).
 pub fn receiver_irradiance(scene: Scene, sets: &[&str]) -> f64 {
-    let session = Session::new(&repo("pipelines/rsm.ron"), scene, &GpuOptions::default())
-        .unwrap_or_else(|e| panic!("no GPU session: {e:#}"));
-    let decls = &session.graph.loaded.pipeline.parameters;
-    let mut params = session.default_params();
-    for set in sets {
-        params.set_assignment(decls, set).expect("valid parameter");
-    }
-    let request = FrameRequest {
-        view: None,
-        size: (48, 48),
-        params,
-        keep_all: true,
-    };
-    let (renderer, _) = session.render(&request).expect("frame renders");
+    let session = session_of("pipelines/rsm.ron", scene);
+    let (renderer, _) = session
+        .render(&request(&session, (48, 48), sets))
+        .expect("frame renders");
     let normal = read(&session, &renderer, "gbuffer.normal");
     let position = read(&session, &renderer, "gbuffer.position");
     let indirect = read(&session, &renderer, "indirect");

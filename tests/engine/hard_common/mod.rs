@@ -15,9 +15,9 @@
 
 #![allow(dead_code)]
 
-pub use crate::common::{repo, scratch};
+pub use crate::common::{repo, request, scratch, session_of};
 use bounce::session::{FrameRequest, Session};
-use bounce_gpu::{FrameInputs, GpuOptions, ImageF32, LightInput};
+use bounce_gpu::{FrameInputs, ImageF32, LightInput};
 use bounce_reference::{GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler};
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Camera, Light, Scene};
@@ -28,7 +28,7 @@ pub const PIPELINE: &str = "pipelines/rsm.ron";
 pub const CORNELL: &str = "assets/scenes/cornell_box.ron";
 
 pub fn cornell() -> Scene {
-    Scene::load(&repo(CORNELL)).expect("the shipped scene loads")
+    crate::common::scene(CORNELL)
 }
 
 /// A bare OBJ written to a scratch folder and loaded as a scene (framing camera, default light).
@@ -41,31 +41,9 @@ pub fn obj_scene(test: &str, text: &str) -> Scene {
     scene
 }
 
-/// A session on the seed pipeline. The harness runs a GPU test only where an adapter exists (or
-/// `BOUNCE_REQUIRE_GPU=1` demands one), so a failure here is a failure of the test.
+/// A session on the seed pipeline.
 pub fn session(scene: Scene) -> Session {
-    session_on(&repo(PIPELINE), scene)
-}
-
-pub fn session_on(pipeline: &Path, scene: Scene) -> Session {
-    Session::new(pipeline, scene, &GpuOptions::default())
-        .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
-}
-
-pub fn request(session: &Session, size: (u32, u32), sets: &[&str]) -> FrameRequest {
-    let decls = &session.graph.loaded.pipeline.parameters;
-    let mut params = session.default_params();
-    for s in sets {
-        params
-            .set_assignment(decls, s)
-            .unwrap_or_else(|e| panic!("test parameter {s}: {e}"));
-    }
-    FrameRequest {
-        view: None,
-        size,
-        params,
-        keep_all: true,
-    }
+    session_of(PIPELINE, scene)
 }
 
 /// One rendered frame with every texture of its plan read back.

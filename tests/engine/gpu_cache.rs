@@ -1,45 +1,24 @@
 //! GPU objects across plans: a plan change takes pipelines, the scene's buffers and textures
 //! from the session's cache, and with contents carried it reruns only the steps whose inputs
-//! changed, with the image a fresh renderer makes.
+//! changed, with the image a fresh renderer makes. (Moved here from bounce-session's own tests so
+//! that without an adapter the harness reports them ignored, with the reason, instead of passed.)
 
-use bounce_gpu::{GpuOptions, ImageF32, Renderer};
-use bounce_session::session::{FrameRequest, Session};
-use std::path::Path;
+use crate::common::{request, session};
+use bounce::session::{FrameRequest, Session};
+use bounce_gpu::{ImageF32, Renderer};
 
-fn session() -> Option<Session> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let scene = bounce_scene::Scene::load(&root.join("assets/scenes/cornell_box.ron"))
-        .expect("the shipped scene loads");
-    match Session::new(
-        &root.join("pipelines/rsm.ron"),
-        scene,
-        &GpuOptions::default(),
-    ) {
-        Ok(s) => Some(s),
-        Err(e) => {
-            assert!(
-                std::env::var_os("BOUNCE_REQUIRE_GPU").is_none(),
-                "no GPU: {e:#}"
-            );
-            eprintln!("SKIPPED: no GPU ({e:#})");
-            None
-        }
+/// A frame of `view` at 96x64 with `sets` applied, as the viewer asks it (textures pooled).
+fn view_request(s: &Session, view: &str, sets: &[&str]) -> FrameRequest {
+    FrameRequest {
+        view: Some(view.to_owned()),
+        keep_all: false,
+        ..request(s, (96, 64), sets)
     }
 }
 
-fn request(s: &Session, view: &str, sets: &[&str]) -> FrameRequest {
-    let mut params = s.default_params();
-    for set in sets {
-        params
-            .set_assignment(&s.graph.loaded.pipeline.parameters, set)
-            .expect("a valid assignment");
-    }
-    FrameRequest {
-        view: Some(view.to_owned()),
-        size: (96, 64),
-        params,
-        keep_all: false,
-    }
+/// The session of every test here: the seed's pipeline on the Cornell box.
+fn cornell() -> Session {
+    session("pipelines/rsm.ron", "assets/scenes/cornell_box.ron")
 }
 
 /// The output of `request` from a renderer with objects of its own.
@@ -69,18 +48,17 @@ fn cached(s: &Session, request: &FrameRequest) -> (Vec<String>, ImageF32) {
     (report.steps, read_output(s, &r))
 }
 
-#[test]
 fn a_plan_change_reruns_only_what_it_changed_with_a_fresh_renderers_image() {
-    let Some(s) = session() else { return };
+    let s = cornell();
     s.cache.set_carry_contents(true);
-    let final_view = request(&s, "final", &[]);
+    let final_view = view_request(&s, "final", &[]);
     let (first, _) = cached(&s, &final_view);
     assert!(first.iter().any(|n| n == "gbuffer"), "{first:?}");
     let after_first = s.cache.stats();
     assert_eq!(after_first.scenes_uploaded, 1);
 
     // A view switch: the G-buffer the old plan wrote is still there.
-    let albedo = request(&s, "albedo", &[]);
+    let albedo = view_request(&s, "albedo", &[]);
     let (steps, image) = cached(&s, &albedo);
     assert_eq!(steps, ["display"], "the albedo view after the final one");
     assert_eq!(image, fresh_output(&s, &albedo));
@@ -94,7 +72,7 @@ fn a_plan_change_reruns_only_what_it_changed_with_a_fresh_renderers_image() {
     // block's map fields (texel_scale, texel_area, resolution) are the RSM's while an RSM is
     // planned and the shadow map's once none is (`realise::light_resolutions`), and every shader
     // declares the whole block (shaders/lib/light.wgsl), so their uniform bytes change.
-    let off = request(&s, "final", &["rsm.enabled=false"]);
+    let off = view_request(&s, "final", &["rsm.enabled=false"]);
     let (steps, image) = cached(&s, &off);
     assert!(
         !steps.iter().any(|n| n == "gbuffer"),
@@ -108,7 +86,7 @@ fn a_plan_change_reruns_only_what_it_changed_with_a_fresh_renderers_image() {
     assert_eq!(image, fresh_output(&s, &off));
 
     // A new RSM size: the light's maps and what reads them rerun, not the G-buffer.
-    let bigger = request(&s, "final", &["rsm.size=128"]);
+    let bigger = view_request(&s, "final", &["rsm.size=128"]);
     let (steps, image) = cached(&s, &bigger);
     assert!(!steps.iter().any(|n| n == "gbuffer"), "{steps:?}");
     assert!(steps.iter().any(|n| n == "rsm.sun"), "{steps:?}");
@@ -122,10 +100,9 @@ fn a_plan_change_reruns_only_what_it_changed_with_a_fresh_renderers_image() {
     );
 }
 
-#[test]
 fn without_carried_contents_a_new_renderer_runs_every_step() {
-    let Some(s) = session() else { return };
-    let final_view = request(&s, "final", &[]);
+    let s = cornell();
+    let final_view = view_request(&s, "final", &[]);
     let (first, _) = cached(&s, &final_view);
     let (again, image) = cached(&s, &final_view);
     assert_eq!(again, first, "objects are reused, contents are not trusted");
@@ -133,15 +110,20 @@ fn without_carried_contents_a_new_renderer_runs_every_step() {
     assert!(s.cache.stats().textures_reused > 0);
 }
 
-#[test]
 fn two_live_renderers_never_share_a_texture() {
-    let Some(s) = session() else { return };
+    let s = cornell();
     s.cache.set_carry_contents(true);
-    let a = request(&s, "final", &[]);
-    let b = request(&s, "final", &["display.exposure=3"]);
+    let a = view_request(&s, "final", &[]);
+    let b = view_request(&s, "final", &["display.exposure=3"]);
     let (ra, _) = s.render(&a).expect("renders");
     let (rb, _) = s.render(&b).expect("renders");
     // Both alive: `b` got textures of its own, so `a`'s output is still `a`'s.
     assert_eq!(read_output(&s, &ra), fresh_output(&s, &a));
     assert_ne!(read_output(&s, &ra), read_output(&s, &rb));
 }
+
+tests!(Gpu: [
+    a_plan_change_reruns_only_what_it_changed_with_a_fresh_renderers_image,
+    without_carried_contents_a_new_renderer_runs_every_step,
+    two_live_renderers_never_share_a_texture,
+]);

@@ -5,16 +5,10 @@
 //! raster, the flux split (the RSM stores `rho`, the gather multiplies by `E_L * A_t` per channel),
 //! the 1/pi of the Lambertian emitter and the receiver's rho/pi.
 
-use crate::common::receiver::{floor_and_receiver, receiver_irradiance};
+use crate::common::receiver::{FLOOR_ALBEDO, HALF_SIDE, floor_and_receiver, receiver_irradiance};
 use bounce_reference::square_irradiance;
 use bounce_scene::glam::Vec3;
 use bounce_scene::{DirectionalLight, Light, Scene};
-
-const HALF_SIDE: f32 = 1.0;
-const FLOOR_ALBEDO: f32 = 0.5;
-/// Half the side of the receiver: small, so the patch it hides from the light is negligible
-/// (about 0.02% of the irradiance at the heights below).
-const RECEIVER: f32 = 0.01;
 
 fn square_scene(height: f32) -> Scene {
     let light = Light::Directional(DirectionalLight {
@@ -23,15 +17,7 @@ fn square_scene(height: f32) -> Scene {
         irradiance: Vec3::ONE,
         indirect: true,
     });
-    floor_and_receiver(
-        HALF_SIDE,
-        FLOOR_ALBEDO,
-        RECEIVER,
-        height,
-        1.5,
-        light,
-        "tests/gpu_closed_form.rs",
-    )
+    floor_and_receiver(height, 1.5, light, "tests/gpu_closed_form.rs")
 }
 
 fn receiver_above_a_lit_square_matches_the_closed_form() {

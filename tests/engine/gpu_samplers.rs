@@ -2,7 +2,7 @@
 //! reference on the very textures the GPU read, also on the interpolation's low-res grid, and
 //! converging towards `full` as the count grows (paper does not: its bias).
 
-use crate::common::{image4, read, request, session};
+use crate::common::{gbuffer, image4, read, request, session};
 use bounce::session::Session;
 use bounce_gpu::Renderer;
 use bounce_reference::{
@@ -38,14 +38,6 @@ fn maps(
             texel_flux: light.texel_scale((res, res)),
         },
     )
-}
-
-fn gbuffer(s: &Session, renderer: &Renderer, prefix: &str) -> GBuffer {
-    GBuffer {
-        albedo: image4(read(s, renderer, &format!("{prefix}.albedo"))),
-        normal: image4(read(s, renderer, &format!("{prefix}.normal"))),
-        position: image4(read(s, renderer, &format!("{prefix}.position"))),
-    }
 }
 
 fn params(sampler: Sampler, vpl_count: u32, radius: f32) -> GatherParams {

@@ -3,7 +3,7 @@
 //! and give exactly the full-resolution gather, the recompute fraction is monotonic in the
 //! thresholds, and the interpolated image stays close to the full one.
 
-use crate::common::{image4, read, request, session};
+use crate::common::{gbuffer, image4, read, request, session};
 use bounce_gpu::FrameReport;
 use bounce_reference::{Image4, geometry_mask, mean_rgb, relative_rmse};
 
@@ -145,11 +145,7 @@ fn the_recompute_fraction_is_monotonic_in_the_thresholds() {
     let req = request(&s, (128, 96), &["rsm.size=32", "rsm.vpl_count=4"]);
     // The thresholds are uniforms: one renderer, new parameter values per frame.
     let (renderer, _) = s.render(&req).expect("frame renders");
-    let geometry = geometry_mask(&bounce_reference::GBuffer {
-        albedo: image4(read(&s, &renderer, "gbuffer.albedo")),
-        normal: image4(read(&s, &renderer, "gbuffer.normal")),
-        position: image4(read(&s, &renderer, "gbuffer.position")),
-    });
+    let geometry = geometry_mask(&gbuffer(&s, &renderer, "gbuffer"));
     let decls = &s.graph.loaded.pipeline.parameters;
     let fraction = |sets: &[String]| {
         let mut inputs = s.frame_inputs(&req).expect("inputs");
@@ -225,12 +221,7 @@ fn the_interpolated_image_is_close_to_the_full_gather() {
     let (full, _) = s
         .render(&request(&s, (256, 192), &off))
         .expect("frame renders");
-    let gbuffer = bounce_reference::GBuffer {
-        albedo: image4(read(&s, &full, "gbuffer.albedo")),
-        normal: image4(read(&s, &full, "gbuffer.normal")),
-        position: image4(read(&s, &full, "gbuffer.position")),
-    };
-    let mask = geometry_mask(&gbuffer);
+    let mask = geometry_mask(&gbuffer(&s, &full, "gbuffer"));
     let a = image4(read(&s, &interp, "indirect.final"));
     let b = image4(read(&s, &full, "indirect"));
     let rmse = relative_rmse(&a, &b, &mask).expect("same sizes");
@@ -330,12 +321,10 @@ fn the_interpolation_follows_its_rule_pixel_by_pixel() {
     ];
     let req = request(&s, (110, 70), &sets);
     let (renderer, _) = s.render(&req).expect("frame renders");
-    let gbuffer = |prefix: &str| bounce_reference::GBuffer {
-        albedo: image4(read(&s, &renderer, &format!("{prefix}.albedo"))),
-        normal: image4(read(&s, &renderer, &format!("{prefix}.normal"))),
-        position: image4(read(&s, &renderer, &format!("{prefix}.position"))),
-    };
-    let (full, lo) = (gbuffer("gbuffer"), gbuffer("interp"));
+    let (full, lo) = (
+        gbuffer(&s, &renderer, "gbuffer"),
+        gbuffer(&s, &renderer, "interp"),
+    );
     let lo_indirect = image4(read(&s, &renderer, "indirect.lowres"));
     let interpolated = image4(read(&s, &renderer, "indirect.interpolated"));
     let mask = image4(read(&s, &renderer, "interp.recompute"));
@@ -406,12 +395,7 @@ fn point_lights_are_interpolated_too() {
         .render(&request(&s, (128, 96), &off_sets))
         .expect("frame renders");
     assert!(!ran(&off, "interpolate"), "{:?}", off.steps);
-    let gbuffer = bounce_reference::GBuffer {
-        albedo: image4(read(&s, &full, "gbuffer.albedo")),
-        normal: image4(read(&s, &full, "gbuffer.normal")),
-        position: image4(read(&s, &full, "gbuffer.position")),
-    };
-    let mask = geometry_mask(&gbuffer);
+    let mask = geometry_mask(&gbuffer(&s, &full, "gbuffer"));
     let a = image4(read(&s, &interp, "indirect.final"));
     let b = image4(read(&s, &full, "indirect"));
     assert!(

@@ -7,27 +7,17 @@
 //! without visibility does not.
 
 use crate::common::maps::{light_space, read_maps, scene_bvh, whole};
-use crate::common::{image4, read, request, session};
+use crate::common::{gbuffer, image4, read, request, session};
 use crate::hard_common::{self, Frame, cornell, scaled, with_camera, with_light};
 use bounce::session::Session;
 use bounce_gpu::Renderer;
-use bounce_reference::{
-    GBuffer, Gatherer, Image4, LightSpace, Rsm, geometry_mask, mean_rgb, relative_rmse,
-};
+use bounce_reference::{Gatherer, Image4, LightSpace, Rsm, geometry_mask, mean_rgb, relative_rmse};
 use bounce_scene::Camera;
 use glam::Vec3;
 
 const SUN: &str = "assets/scenes/cornell_box.ron";
 const POINT_CLOSED: &str = "assets/scenes/cornell_box_point_closed.ron";
 const MIXED: &str = "assets/scenes/cornell_box_mixed.ron";
-
-fn gbuffer(s: &Session, renderer: &Renderer, prefix: &str) -> GBuffer {
-    GBuffer {
-        albedo: image4(read(s, renderer, &format!("{prefix}.albedo"))),
-        normal: image4(read(s, renderer, &format!("{prefix}.normal"))),
-        position: image4(read(s, renderer, &format!("{prefix}.position"))),
-    }
-}
 
 /// The maps of every light with indirect light, as the CPU reference takes them
 /// (common::maps::light_space).

@@ -13,7 +13,7 @@ pub use run::{stderr, stdout};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{GpuOptions, ImageF32, Renderer};
 use bounce_graph::ParamValues;
-use bounce_reference::Image4;
+use bounce_reference::{GBuffer, Image4};
 use bounce_scene::Scene;
 use std::path::{Path, PathBuf};
 
@@ -103,6 +103,16 @@ pub fn read(session: &Session, renderer: &Renderer, name: &str) -> ImageF32 {
     renderer
         .read(&session.gpu, name)
         .unwrap_or_else(|e| panic!("read back {name}: {e}"))
+}
+
+/// The G-buffer `prefix` (`gbuffer`, or a grid's `lo`, `interp`) of the frame, read back as the
+/// CPU reference takes it.
+pub fn gbuffer(session: &Session, renderer: &Renderer, prefix: &str) -> GBuffer {
+    GBuffer {
+        albedo: image4(read(session, renderer, &format!("{prefix}.albedo"))),
+        normal: image4(read(session, renderer, &format!("{prefix}.normal"))),
+        position: image4(read(session, renderer, &format!("{prefix}.position"))),
+    }
 }
 
 /// Every value of every resource in `names` is finite (the message names the frame).

@@ -8,18 +8,20 @@ use bounce_scene::{Bounds, Camera, Draw, Light, Material, Mesh, Scene};
 /// The receiver's albedo: 1, so its indirect radiance times pi is the irradiance it gets.
 pub const RECEIVER_ALBEDO: f32 = 1.0;
 
-/// Two horizontal squares: the floor (half side `half_side`, albedo `floor_albedo`, facing up) and
-/// the receiver (half side `receiver`, at `height`, facing down), lit by `light`, with a camera at
+/// The floor's half side: a square of side 2.
+pub const HALF_SIDE: f32 = 1.0;
+pub const FLOOR_ALBEDO: f32 = 0.5;
+/// Half the side of the receiver: small, so the patch of the floor it hides from the light is
+/// negligible against the tests' bounds (under the sun it is straight below it; under a spot lamp
+/// the ray from the lamp through the receiver meets the floor 0.3 to 0.5 away, the patch's
+/// half-side about 0.015); large enough for the camera's 100+ pixels.
+pub const RECEIVER: f32 = 0.01;
+
+/// Two horizontal squares: the floor ([`HALF_SIDE`], [`FLOOR_ALBEDO`], facing up) and the
+/// receiver (half side [`RECEIVER`], at `height`, facing down), lit by `light`, with a camera at
 /// `camera_x` on the x axis looking up at the receiver's face.
-pub fn floor_and_receiver(
-    half_side: f32,
-    floor_albedo: f32,
-    receiver: f32,
-    height: f32,
-    camera_x: f32,
-    light: Light,
-    source: &str,
-) -> Scene {
+pub fn floor_and_receiver(height: f32, camera_x: f32, light: Light, source: &str) -> Scene {
+    let (half_side, floor_albedo, receiver) = (HALF_SIDE, FLOOR_ALBEDO, RECEIVER);
     let (mut positions, mut normals) = (Vec::new(), Vec::new());
     quad(&mut positions, &mut normals, 0.0, half_side, 1.0);
     quad(&mut positions, &mut normals, height, receiver, -1.0);

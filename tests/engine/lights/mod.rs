@@ -7,7 +7,7 @@ pub mod maps;
 pub mod seams;
 pub mod spot_plane;
 
-use crate::common::receiver::{floor_and_receiver, receiver_irradiance};
+use crate::common::receiver::{FLOOR_ALBEDO, HALF_SIDE, floor_and_receiver, receiver_irradiance};
 use crate::common::{read, request, session};
 use bounce::session::Session;
 use bounce_gpu::ImageF32;

@@ -3,13 +3,6 @@
 
 use super::*;
 
-const HALF_SIDE: f32 = 1.0;
-const FLOOR_ALBEDO: f32 = 0.5;
-/// Half the side of the receiver. It hides a patch of the floor from the lamp (the ray from the
-/// lamp through the receiver meets the floor 0.3 to 0.5 away from below it, the patch's half-side
-/// about 0.015): about 0.1% of the receiver's indirect irradiance is lost, which the 2% bound
-/// absorbs. Small enough for that, large enough for the camera's 100+ pixels.
-const RECEIVER: f32 = 0.01;
 const LAMP: Vec3 = Vec3::new(0.6, 1.5, 0.3);
 /// Towards (-0.2, 0, -0.1) on the floor: 31 degrees from straight down, so the square is seen
 /// off the map's axis (Omega_t / Omega_0 well below 1) and the soft edge between the 25 degree
@@ -26,15 +19,7 @@ fn spot_plane_scene(height: f32) -> Scene {
         inner_angle_degrees: 25.0,
         indirect: true,
     });
-    floor_and_receiver(
-        HALF_SIDE,
-        FLOOR_ALBEDO,
-        RECEIVER,
-        height,
-        -1.5,
-        light,
-        "tests/lights.rs",
-    )
+    floor_and_receiver(height, -1.5, light, "tests/lights.rs")
 }
 
 /// E_ind at a receiver facing down at heights 0.5 and 1 above the spot-lit square: the GPU's

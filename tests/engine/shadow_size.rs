@@ -46,10 +46,6 @@ fn scene() -> Scene {
     scene
 }
 
-fn session() -> Session {
-    crate::common::session_of("pipelines/rsm.ron", scene())
-}
-
 /// The convex hull (counter-clockwise) of `points`: Andrew's monotone chain.
 fn convex_hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
     points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
@@ -159,7 +155,7 @@ fn outline(s: &Session, shadow_size: u32) -> Outline {
 }
 
 fn the_shadow_outline_converges_to_the_analytic_one() {
-    let s = session();
+    let s = crate::common::session_of("pipelines/rsm.ron", scene());
     let mut errors = Vec::new();
     for size in [128u32, 512, 2048] {
         let o = outline(&s, size);
@@ -189,7 +185,7 @@ fn the_shadow_outline_converges_to_the_analytic_one() {
 /// indirect image (which multiplies the RSM by `texel_scale = E_L A_t`) is the same for a
 /// shadow map 4 times smaller and 16 times larger than the RSM.
 fn the_rsm_does_not_depend_on_the_shadow_map_size() {
-    let s = session();
+    let s = crate::common::session_of("pipelines/rsm.ron", scene());
     let indirect = |shadow: u32| {
         let sets = [
             "rsm.size=64".to_owned(),

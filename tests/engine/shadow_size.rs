@@ -23,9 +23,10 @@ f 9 10 11\nf 9 11 12\n";
 const LIGHT: Vec3 = Vec3::new(0.6, -1.0, 0.35);
 const SIZE: (u32, u32) = (256, 192);
 
+/// The two tests build it at once: each in a folder of its own, or one removes the file while the
+/// other reads it (an OBJ cut short loads without its ground).
 fn scene() -> Scene {
-    let dir = std::env::temp_dir().join(format!("bounce-shadow-size-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("scratch folder");
+    let dir = crate::common::scratch("shadow_size");
     let path = dir.join("ground_and_cube.obj");
     std::fs::write(&path, GROUND_AND_CUBE).expect("write the OBJ");
     let mut scene = Scene::load(&path).expect("the OBJ loads");

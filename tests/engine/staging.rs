@@ -248,6 +248,7 @@ tests!(Gpu: [
     a_staged_obj_bounces_its_colour_onto_the_floor,
     no_stage_no_floor,
     render_indirect_of_a_bare_obj_to_exr,
-    unknown_stage_or_up_is_refused,
     an_empty_obj_warns_and_renders_the_background,
+], Cpu: [
+    unknown_stage_or_up_is_refused,
 ]);

@@ -175,8 +175,10 @@ fn bad_grids_fail_with_the_reason() {
     }
 }
 
+// The bad grids are refused before the device opens: they run without an adapter too.
 tests!(Gpu: [
     a_tiny_sweep_writes_the_promised_csv_report_and_plot,
     device_info_prints_the_adapter_line,
+], Cpu: [
     bad_grids_fail_with_the_reason,
 ]);

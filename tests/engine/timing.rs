@@ -3,24 +3,21 @@
 //! whose timestamps are not trusted gives no number for them; each pass submitted alone reads a
 //! time that follows a pass's known cost (docs/backends.md#timings).
 
-use crate::common::{request, scratch, session, stderr};
+use crate::common::run::{assert_ran, render};
+use crate::common::{request, scratch, session};
 use bounce_gpu::TimeSource;
-use std::process::Command;
 
 /// Of the default frame after the first: every pass timed (the times summing to within a quarter
 /// of the frame's wall clock), or every untimed pass marked `unreliable`.
 fn the_cli_times_account_for_the_frame_or_are_marked() {
     let dir = scratch("timing");
     let report = dir.join("report.json");
-    let o = Command::new(env!("CARGO_BIN_EXE_bounce"))
-        .args(["render", "--size", "160x90", "--frames", "4", "--report"])
-        .arg(&report)
-        .arg("--out")
-        .arg(dir.join("out.png"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("bounce runs");
-    assert!(o.status.success(), "render failed: {}", stderr(&o));
+    let report_arg = report.to_str().expect("a UTF-8 path");
+    let o = render(
+        &dir.join("out.png"),
+        &["--size", "160x90", "--frames", "4", "--report", report_arg],
+    );
+    assert_ran(&o, "the timed render");
     let text = std::fs::read_to_string(&report).expect("the report is written");
     let json: serde_json::Value = serde_json::from_str(&text).expect("the report is JSON");
     let frames = json["frames"].as_array().expect("frames");

@@ -19,7 +19,7 @@ use bounce_graph::{CompileOptions, SourceFile};
 use bounce_scene::{Scene, SceneFile, load_obj};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn cases() -> u32 {
     std::env::var("BOUNCE_FUZZ_CASES")
@@ -155,5 +155,22 @@ fn check_mesh(
             }
         }
     }
+    Ok(())
+}
+
+/// A rejection's message starts with one of `files`, those it can be about (a pipeline's errors
+/// may be in a file it includes); `what` says which rejection.
+fn names_a_file(
+    e: &impl std::fmt::Display,
+    files: &[&Path],
+    what: &str,
+) -> Result<(), TestCaseError> {
+    let message = e.to_string();
+    prop_assert!(
+        files
+            .iter()
+            .any(|f| message.starts_with(&f.display().to_string())),
+        "{what} without the file: {message}"
+    );
     Ok(())
 }

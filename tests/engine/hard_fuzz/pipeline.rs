@@ -101,18 +101,12 @@ fn pipeline_path() -> PathBuf {
 /// for every view) and print the plan: errors must name the file, plans must be consistent.
 fn check_pipeline(bytes: &[u8]) -> Result<(), TestCaseError> {
     let path = pipeline_path();
-    let name = path.display().to_string();
     let source = SourceFile::new(&path, text(bytes));
     let loaded = match bounce_graph::parse(source) {
         Ok(l) => l,
         Err(e) => {
             outcome("pipeline", "parse error");
-            let message = e.to_string();
-            prop_assert!(
-                message.starts_with(&name),
-                "parse error without the file: {}",
-                message
-            );
+            names_a_file(&e, &[&path], "parse error")?;
             return Ok(());
         }
     };
@@ -122,16 +116,7 @@ fn check_pipeline(bytes: &[u8]) -> Result<(), TestCaseError> {
             outcome("pipeline", "resolve error");
             prop_assert!(!errors.0.is_empty(), "an empty error list");
             for e in &errors.0 {
-                let message = e.to_string();
-                // In the fuzzed file or one it includes (parts/*.ron).
-                let files = loaded.files();
-                prop_assert!(
-                    files
-                        .iter()
-                        .any(|f| message.starts_with(&f.display().to_string())),
-                    "resolve error without the file: {}",
-                    message
-                );
+                names_a_file(e, &loaded.files(), "resolve error")?;
             }
             return Ok(());
         }
@@ -162,12 +147,7 @@ fn check_pipeline(bytes: &[u8]) -> Result<(), TestCaseError> {
                     }
                     Err(e) => {
                         outcome("pipeline", "compile error");
-                        let message = e.to_string();
-                        prop_assert!(
-                            message.starts_with(&name),
-                            "compile error without the file: {}",
-                            message
-                        );
+                        names_a_file(&e, &loaded.files(), "compile error")?;
                     }
                 }
             }

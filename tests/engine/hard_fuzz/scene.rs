@@ -83,12 +83,7 @@ fn check_scene(bytes: &[u8], file: &str) -> Result<(), TestCaseError> {
                 .map(|mesh| path.parent().unwrap().join(mesh).display().to_string()),
         ),
         Err(e) => {
-            let message = e.to_string();
-            prop_assert!(
-                message.starts_with(&name),
-                "scene error without the file: {}",
-                message
-            );
+            names_a_file(&e, &[&path], "scene error")?;
         }
     }
     // The whole load: validation of the camera and lights, and the mesh it names.

@@ -6,6 +6,7 @@
 //! factor, a radius covering the map is the whole-RSM sum, irradiance scales every image) that
 //! consequence is asserted to f32 precision.
 
+use crate::common::copy_dir;
 use crate::hard_common::*;
 use bounce_reference::{GatherParams, Sampler, max_relative_error};
 use bounce_scene::glam::Vec3;
@@ -134,16 +135,30 @@ fn rsm_size_1() {
 /// One texel more than the device's largest texture side: a clear error naming the light's maps
 /// and the limit, from a pipeline whose range allows it (the shipped one stops at 16384).
 fn rsm_size_beyond_the_device_limit() {
-    let text = std::fs::read_to_string(repo(PIPELINE)).expect("the pipeline");
-    let shaders = repo("shaders").display().to_string();
-    let widened = text
-        .replace("range: (1, 16384)", "range: (1, 1048576)")
-        .replace("\"../shaders/", &format!("\"{shaders}/"));
-    assert_ne!(widened, text);
+    // A copy of the pipelines (the seed's includes its parts) and the shaders they name, with
+    // the maps' sizes allowed up to 2^20.
     let dir = scratch("rsm_size_beyond_the_device_limit");
-    let pipeline = dir.join("wide_rsm.ron");
-    std::fs::write(&pipeline, widened).expect("write the pipeline");
-    let s = session_of(&pipeline, cornell());
+    copy_dir(&repo("pipelines"), &dir.join("pipelines"));
+    copy_dir(&repo("shaders"), &dir.join("shaders"));
+    let mut widened = 0;
+    for folder in ["pipelines", "pipelines/parts"] {
+        for entry in std::fs::read_dir(dir.join(folder)).expect("the copied pipelines") {
+            let path = entry.expect("a folder entry").path();
+            if path.extension().is_some_and(|e| e == "ron") {
+                let text = std::fs::read_to_string(&path).expect("a pipeline file");
+                let wide = text.replace("range: (1, 16384)", "range: (1, 1048576)");
+                if wide != text {
+                    widened += 1;
+                    std::fs::write(&path, wide).expect("write the widened file");
+                }
+            }
+        }
+    }
+    assert!(
+        widened > 0,
+        "no `range: (1, 16384)` in the shipped pipelines"
+    );
+    let s = session_of(dir.join(PIPELINE), cornell());
     let limit = s.gpu.max_texture_side();
     let beyond = format!("rsm.size={}", limit + 1);
     let req = request(&s, SIZE, &[&beyond]);

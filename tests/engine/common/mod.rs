@@ -54,6 +54,20 @@ pub fn scratch(test: &str) -> PathBuf {
     dir
 }
 
+/// Copies `from` into `to` with its subfolders (`shaders/lib/` holds the imported modules).
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("mkdir");
+    for entry in std::fs::read_dir(from).expect("read dir") {
+        let path = entry.expect("entry").path();
+        let target = to.join(path.file_name().expect("name"));
+        if path.is_file() {
+            std::fs::copy(&path, target).expect("copy");
+        } else if path.is_dir() {
+            copy_dir(&path, &target);
+        }
+    }
+}
+
 pub fn repo(path: impl AsRef<Path>) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }

@@ -3,26 +3,11 @@
 //! within seconds.
 
 use super::{Killed, display, viewer};
-use crate::common::{repo, scratch};
+use crate::common::{copy_dir, repo, scratch};
 use std::io::{BufRead, BufReader};
-use std::path::Path;
 use std::process::Stdio;
 use std::sync::mpsc::{Receiver, channel};
 use std::time::{Duration, Instant};
-
-/// Copies `from` into `to` with its subfolders (`shaders/lib/` holds the imported modules).
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).expect("mkdir");
-    for entry in std::fs::read_dir(from).expect("read dir") {
-        let path = entry.expect("entry").path();
-        let target = to.join(path.file_name().expect("name"));
-        if path.is_file() {
-            std::fs::copy(&path, target).expect("copy");
-        } else if path.is_dir() {
-            copy_dir(&path, &target);
-        }
-    }
-}
 
 /// Waits for a stderr line matching `pred`; returns it and everything read on the way.
 fn wait_for(

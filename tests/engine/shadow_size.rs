@@ -6,7 +6,6 @@
 //!   not the shadow map's: the indirect image does not change with the shadow map.
 
 use bounce::session::Session;
-use bounce_gpu::GpuOptions;
 use bounce_scene::glam::{Vec2, Vec3};
 use bounce_scene::{Camera, DirectionalLight, Light, Scene};
 
@@ -24,9 +23,10 @@ f 9 10 11\nf 9 11 12\n";
 const LIGHT: Vec3 = Vec3::new(0.6, -1.0, 0.35);
 const SIZE: (u32, u32) = (256, 192);
 
+/// The two tests build it at once: each in a folder of its own, or one removes the file while the
+/// other reads it (an OBJ cut short loads without its ground).
 fn scene() -> Scene {
-    let dir = std::env::temp_dir().join(format!("bounce-shadow-size-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("scratch folder");
+    let dir = crate::common::scratch("shadow_size");
     let path = dir.join("ground_and_cube.obj");
     std::fs::write(&path, GROUND_AND_CUBE).expect("write the OBJ");
     let mut scene = Scene::load(&path).expect("the OBJ loads");
@@ -45,15 +45,6 @@ fn scene() -> Scene {
         fov_y_degrees: 40.0,
     };
     scene
-}
-
-fn session() -> Session {
-    Session::new(
-        &crate::common::repo("pipelines/rsm.ron"),
-        scene(),
-        &GpuOptions::default(),
-    )
-    .unwrap_or_else(|e| panic!("no GPU session: {e:#}"))
 }
 
 /// The convex hull (counter-clockwise) of `points`: Andrew's monotone chain.
@@ -165,7 +156,7 @@ fn outline(s: &Session, shadow_size: u32) -> Outline {
 }
 
 fn the_shadow_outline_converges_to_the_analytic_one() {
-    let s = session();
+    let s = crate::common::session_of("pipelines/rsm.ron", scene());
     let mut errors = Vec::new();
     for size in [128u32, 512, 2048] {
         let o = outline(&s, size);
@@ -195,7 +186,7 @@ fn the_shadow_outline_converges_to_the_analytic_one() {
 /// indirect image (which multiplies the RSM by `texel_scale = E_L A_t`) is the same for a
 /// shadow map 4 times smaller and 16 times larger than the RSM.
 fn the_rsm_does_not_depend_on_the_shadow_map_size() {
-    let s = session();
+    let s = crate::common::session_of("pipelines/rsm.ron", scene());
     let indirect = |shadow: u32| {
         let sets = [
             "rsm.size=64".to_owned(),

@@ -1,27 +1,27 @@
 //! The calibration scene of the GPU-against-closed-form tests: a lit square floor and, above its
 //! centre, a small receiver facing down at it, seen from below and to the side.
 
-use super::{read, repo};
-use bounce::session::{FrameRequest, Session};
-use bounce_gpu::GpuOptions;
+use super::{read, repo, request, session_of};
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Bounds, Camera, Draw, Light, Material, Mesh, Scene};
 
 /// The receiver's albedo: 1, so its indirect radiance times pi is the irradiance it gets.
 pub const RECEIVER_ALBEDO: f32 = 1.0;
 
-/// Two horizontal squares: the floor (half side `half_side`, albedo `floor_albedo`, facing up) and
-/// the receiver (half side `receiver`, at `height`, facing down), lit by `light`, with a camera at
+/// The floor's half side: a square of side 2.
+pub const HALF_SIDE: f32 = 1.0;
+pub const FLOOR_ALBEDO: f32 = 0.5;
+/// Half the side of the receiver: small, so the patch of the floor it hides from the light is
+/// negligible against the tests' bounds (under the sun it is straight below it; under a spot lamp
+/// the ray from the lamp through the receiver meets the floor 0.3 to 0.5 away, the patch's
+/// half-side about 0.015); large enough for the camera's 100+ pixels.
+pub const RECEIVER: f32 = 0.01;
+
+/// Two horizontal squares: the floor ([`HALF_SIDE`], [`FLOOR_ALBEDO`], facing up) and the
+/// receiver (half side [`RECEIVER`], at `height`, facing down), lit by `light`, with a camera at
 /// `camera_x` on the x axis looking up at the receiver's face.
-pub fn floor_and_receiver(
-    half_side: f32,
-    floor_albedo: f32,
-    receiver: f32,
-    height: f32,
-    camera_x: f32,
-    light: Light,
-    source: &str,
-) -> Scene {
+pub fn floor_and_receiver(height: f32, camera_x: f32, light: Light, source: &str) -> Scene {
+    let (half_side, floor_albedo, receiver) = (HALF_SIDE, FLOOR_ALBEDO, RECEIVER);
     let (mut positions, mut normals) = (Vec::new(), Vec::new());
     quad(&mut positions, &mut normals, 0.0, half_side, 1.0);
     quad(&mut positions, &mut normals, height, receiver, -1.0);
@@ -91,20 +91,10 @@ fn quad(positions: &mut Vec<[f32; 3]>, normals: &mut Vec<[f32; 3]>, y: f32, half
 /// The mean indirect irradiance on the receiver's face, on `pipelines/rsm.ron` with `sets`
 /// applied at 48x48: its indirect radiance times pi (rho = 1, strength 1).
 pub fn receiver_irradiance(scene: Scene, sets: &[&str]) -> f64 {
-    let session = Session::new(&repo("pipelines/rsm.ron"), scene, &GpuOptions::default())
-        .unwrap_or_else(|e| panic!("no GPU session: {e:#}"));
-    let decls = &session.graph.loaded.pipeline.parameters;
-    let mut params = session.default_params();
-    for set in sets {
-        params.set_assignment(decls, set).expect("valid parameter");
-    }
-    let request = FrameRequest {
-        view: None,
-        size: (48, 48),
-        params,
-        keep_all: true,
-    };
-    let (renderer, _) = session.render(&request).expect("frame renders");
+    let session = session_of("pipelines/rsm.ron", scene);
+    let (renderer, _) = session
+        .render(&request(&session, (48, 48), sets))
+        .expect("frame renders");
     let normal = read(&session, &renderer, "gbuffer.normal");
     let position = read(&session, &renderer, "gbuffer.position");
     let indirect = read(&session, &renderer, "indirect");

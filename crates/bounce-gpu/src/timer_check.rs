@@ -279,33 +279,13 @@ impl Work {
             cache: None,
         });
         let render = render_pipeline(device, &module);
-        let group = |layout: &wgpu::BindGroupLayout, read: usize, store: bool| {
-            let mut entries = vec![
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&textures[read]),
-                },
-            ];
-            if store {
-                entries.push(wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::TextureView(&textures[1 - read]),
-                });
-            }
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("timer check"),
-                layout,
-                entries: &entries,
-            })
-        };
         let (cl, rl) = (
             compute.get_bind_group_layout(0),
             render.get_bind_group_layout(0),
         );
+        let group = |layout: &wgpu::BindGroupLayout, read: usize, store: bool| {
+            bind_group(device, layout, (&uniform, &textures), read, store)
+        };
         let compute_groups = [0, 1].map(|read| group(&cl, read, true));
         let render_groups = [0, 1].map(|read| group(&rl, read, false));
         let queries = device.create_query_set(&wgpu::QuerySetDescriptor {
@@ -423,6 +403,38 @@ impl Work {
             }
         }
     }
+}
+
+/// The work's bindings: the uniform, texture `read`, and (for the compute pass, `store`) the
+/// other texture to write.
+fn bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    (uniform, textures): (&wgpu::Buffer, &[wgpu::TextureView; 2]),
+    read: usize,
+    store: bool,
+) -> wgpu::BindGroup {
+    let mut entries = vec![
+        wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniform.as_entire_binding(),
+        },
+        wgpu::BindGroupEntry {
+            binding: 1,
+            resource: wgpu::BindingResource::TextureView(&textures[read]),
+        },
+    ];
+    if store {
+        entries.push(wgpu::BindGroupEntry {
+            binding: 2,
+            resource: wgpu::BindingResource::TextureView(&textures[1 - read]),
+        });
+    }
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("timer check"),
+        layout,
+        entries: &entries,
+    })
 }
 
 fn texture(device: &wgpu::Device) -> wgpu::TextureView {

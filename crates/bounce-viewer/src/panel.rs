@@ -336,6 +336,30 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
         // Change-driven execution: nothing these depend on changed, their outputs are reused.
         ui.label(format!("skipped: {}", report.skipped.join(", ")));
     }
+    pass_times(ui, report, frame.timestamps);
+    if let Some(plan) = frame.plan {
+        if plan.culled.is_empty() {
+            ui.label("culled: none");
+        } else {
+            ui.label("culled:");
+            for (pass, reason) in &plan.culled {
+                let name = graph.passes.get(*pass).map_or("?", |p| p.name.as_str());
+                ui.label(format!("  {name}: {reason}"));
+            }
+        }
+        let pooled = plan.bytes_pooled();
+        let unpooled = plan.bytes_unpooled();
+        ui.label(format!(
+            "textures: {} with pooling, {} without",
+            format_bytes(pooled),
+            format_bytes(unpooled)
+        ));
+    }
+}
+
+/// The time of each pass the frame ran (or `unreliable` where this device's timestamps do not
+/// measure it), with the part a partial render redid.
+fn pass_times(ui: &mut egui::Ui, report: &FrameReport, timestamps: bool) {
     match &report.times {
         Some(times) => {
             egui::Grid::new("pass times")
@@ -368,31 +392,13 @@ fn frame_widgets(ui: &mut egui::Ui, graph: &Graph, frame: &FrameInfo) {
             }
         }
         None => {
-            let why = if frame.timestamps {
+            let why = if timestamps {
                 "timestamps were not read back"
             } else {
                 "this device has no timestamp queries"
             };
             ui.label(format!("passes run: {} ({why})", report.steps.join(", ")));
         }
-    }
-    if let Some(plan) = frame.plan {
-        if plan.culled.is_empty() {
-            ui.label("culled: none");
-        } else {
-            ui.label("culled:");
-            for (pass, reason) in &plan.culled {
-                let name = graph.passes.get(*pass).map_or("?", |p| p.name.as_str());
-                ui.label(format!("  {name}: {reason}"));
-            }
-        }
-        let pooled = plan.bytes_pooled();
-        let unpooled = plan.bytes_unpooled();
-        ui.label(format!(
-            "textures: {} with pooling, {} without",
-            format_bytes(pooled),
-            format_bytes(unpooled)
-        ));
     }
 }
 

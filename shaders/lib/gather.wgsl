@@ -58,8 +58,17 @@ fn nothing_gathered() -> Gathered {
     return Gathered(vec4<f32>(0.0), reservoir_start(false, 0u));
 }
 
+// llvmpipe (lavapipe, and OpenGL on llvmpipe) ends the loops of a shader invocation after 65535
+// iterations in all, silently (Mesa's LP_MAX_TGSI_LOOP_ITERATIONS is shared by every loop of a
+// shader): a loop over every texel of a map stops part way, and the `whole` gather lost more of
+// its light the larger the map. The whole gathers take this many texels an iteration (as many calls in the loop), so a map
+// of up to 720² texels (a cube of up to 288² per face) stays within the limit
+// (docs/rendering.md#the-whole-gather-and-llvmpipes-loop-limit).
+const WHOLE_SPAN: i32 = 8;
+
 // Adds term `t` with weight `w` to the gather's sum (irradiance) and to its reservoir, whose
 // samples are radiance: `k` (rgb) times the term.
+
 fn add_term(sum: ptr<function, vec3<f32>>, res: ptr<function, Reservoir>, k: vec3<f32>, w: f32, t: VplTerm) {
     let e = w * t.irradiance;
     *sum += e;

@@ -93,6 +93,35 @@ fn texel_term(x: vec3<f32>, n: vec3<f32>, t: vec3<i32>, c2: f32) -> VplTerm {
     return VplTerm(rho_p * ((num / m) / (PI * m)), xp.xyz);
 }
 
+// Where a span of the whole gather starts (`first`: texel, row, face) and what its terms need.
+struct CubeRow {
+    s: Surface,
+    c2: f32,
+    to_radiance: vec3<f32>,
+    first: vec3<i32>,
+    res: i32,
+}
+
+// The term of texel `first.x + k` of the span, weighted by its solid angle, if it is on the face.
+fn for_whole_span_texel(
+    e: ptr<function, vec3<f32>>,
+    reservoir: ptr<function, Reservoir>,
+    row: CubeRow,
+    k: i32,
+) {
+    let tx = row.first.x + k;
+    if tx >= row.res {
+        return;
+    }
+    let delta = 2.0 / f32(row.res);
+    let u = (f32(tx) + 0.5) * delta - 1.0;
+    let v = 1.0 - (f32(row.first.y) + 0.5) * delta;
+    let r2 = 1.0 + u * u + v * v;
+    let omega = delta * delta / (r2 * sqrt(r2));
+    let t = vec3<i32>(tx, row.first.y, row.first.z);
+    add_term(e, reservoir, row.to_radiance, omega, texel_term(row.s.x, row.s.n, t, row.c2));
+}
+
 // An orthonormal pair perpendicular to the unit vector `a` (Duff et al. 2017, branchless).
 fn basis(a: vec3<f32>) -> mat2x3<f32> {
     let s = select(-1.0, 1.0, a.z >= 0.0);
@@ -125,15 +154,19 @@ fn gather_cube_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Ga
     let to_radiance = params.rsm_strength * s.rho / PI * light.intensity.rgb;
     var reservoir = gather_reservoir(id, shift, draw);
     if sampler == SAMPLER_WHOLE {
-        let delta = 2.0 / f32(res);
+        // Eight texels an iteration (lib/gather.wgsl's WHOLE_SPAN: llvmpipe's loop limit).
         for (var face = 0; face < 6; face++) {
             for (var ty = 0; ty < res; ty++) {
-                let v = 1.0 - (f32(ty) + 0.5) * delta;
-                for (var tx = 0; tx < res; tx++) {
-                    let u = (f32(tx) + 0.5) * delta - 1.0;
-                    let r2 = 1.0 + u * u + v * v;
-                    let omega = delta * delta / (r2 * sqrt(r2));
-                    add_term(&e, &reservoir, to_radiance, omega, texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2));
+                for (var tx = 0; tx < res; tx += WHOLE_SPAN) {
+                    let row = CubeRow(s, c2, to_radiance, vec3<i32>(tx, ty, face), res);
+                    for_whole_span_texel(&e, &reservoir, row, 0);
+                    for_whole_span_texel(&e, &reservoir, row, 1);
+                    for_whole_span_texel(&e, &reservoir, row, 2);
+                    for_whole_span_texel(&e, &reservoir, row, 3);
+                    for_whole_span_texel(&e, &reservoir, row, 4);
+                    for_whole_span_texel(&e, &reservoir, row, 5);
+                    for_whole_span_texel(&e, &reservoir, row, 6);
+                    for_whole_span_texel(&e, &reservoir, row, 7);
                 }
             }
         }

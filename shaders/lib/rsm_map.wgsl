@@ -59,6 +59,27 @@ fn block_size(l: u32, count: u32, strategies: u32) -> u32 {
     return ceil_div / strategies - (count * l + strategies - 1u) / strategies;
 }
 
+// Where a span of the whole gather starts and what its terms need.
+struct MapRow {
+    x: vec3<f32>,
+    n: vec3<f32>,
+    c2: f32,
+    to_radiance: vec3<f32>,
+    first: vec2<i32>,
+    size: vec2<i32>,
+}
+
+// The term of texel `first.x + k` of the span (none past the map's edge).
+fn for_whole_span_texel(
+    sum: ptr<function, vec3<f32>>,
+    reservoir: ptr<function, Reservoir>,
+    row: MapRow,
+    k: i32,
+) {
+    let p = row.first + vec2<i32>(k, 0);
+    add_term(sum, reservoir, row.to_radiance, 1.0, texel_irradiance(row.x, row.n, p, row.size, row.c2));
+}
+
 // The gather at G-buffer pixel `id` (inside the image): (L_ind, 1), or 0 on the background, and
 // its reservoir (lib/gather.wgsl).
 // `shift` moves every sample pattern by a Cranley-Patterson rotation (24 bits per dimension):
@@ -95,9 +116,18 @@ fn gather_map_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gat
     let sampler = params.rsm_sampler;
     if sampler == SAMPLER_WHOLE {
         // Every texel of the map, row by row: the converged reference (slow: reference only).
+        // Eight texels an iteration (lib/gather.wgsl's WHOLE_SPAN: llvmpipe's loop limit).
         for (var ty = 0; ty < rsm_size.y; ty++) {
-            for (var tx = 0; tx < rsm_size.x; tx++) {
-                add_term(&sum, &reservoir, to_radiance, 1.0, texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2));
+            for (var tx = 0; tx < rsm_size.x; tx += WHOLE_SPAN) {
+                let row = MapRow(x, n, c2, to_radiance, vec2<i32>(tx, ty), rsm_size);
+                for_whole_span_texel(&sum, &reservoir, row, 0);
+                for_whole_span_texel(&sum, &reservoir, row, 1);
+                for_whole_span_texel(&sum, &reservoir, row, 2);
+                for_whole_span_texel(&sum, &reservoir, row, 3);
+                for_whole_span_texel(&sum, &reservoir, row, 4);
+                for_whole_span_texel(&sum, &reservoir, row, 5);
+                for_whole_span_texel(&sum, &reservoir, row, 6);
+                for_whole_span_texel(&sum, &reservoir, row, 7);
             }
         }
     } else if sampler == SAMPLER_MAP {

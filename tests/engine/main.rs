@@ -58,6 +58,7 @@ mod sweep;
 mod temporal;
 mod timing;
 mod viewer;
+mod whole_gather;
 
 fn main() -> std::process::ExitCode {
     let modules = [
@@ -98,6 +99,7 @@ fn main() -> std::process::ExitCode {
         viewer::frames::trials(),
         viewer::objects::trials(),
         viewer::reload::trials(),
+        whole_gather::trials(),
     ];
     harness::run(modules.into_iter().flatten().collect())
 }

@@ -43,9 +43,5 @@ pub fn timed_frame(
     if full {
         renderer.invalidate();
     }
-    if renderer.pass_timers().is_some_and(|t| !t.all_trusted()) {
-        renderer.render_timed(gpu, inputs)
-    } else {
-        renderer.render(gpu, inputs)
-    }
+    renderer.render_measured(gpu, inputs)
 }

@@ -245,8 +245,8 @@ fn times_each_pass_alone(timing: Timing, renderer: &bounce_gpu::Renderer) -> boo
         (Timing::WallClock, _) => true,
         (Timing::Timestamps, _) => false,
         (Timing::Auto, timers) => {
-            let untrusted = timers.filter(|t| !t.all_trusted());
-            if let Some(t) = untrusted {
+            let untrusted = renderer.needs_wall_clock();
+            if let Some(t) = timers.filter(|_| untrusted) {
                 let found = if t.compute == t.render {
                     t.compute.finding.clone()
                 } else {
@@ -257,7 +257,7 @@ fn times_each_pass_alone(timing: Timing, renderer: &bounce_gpu::Renderer) -> boo
                 };
                 eprintln!("timing each pass alone by the wall clock: {found}");
             }
-            untrusted.is_some()
+            untrusted
         }
     }
 }

@@ -281,6 +281,22 @@ impl Renderer {
         self.run(gpu, frame, Submission::PerStep)
     }
 
+    /// Whether this device's timestamps leave some kind of pass unmeasured, so that measuring
+    /// every step takes [`Renderer::render_timed`].
+    pub fn needs_wall_clock(&self) -> bool {
+        self.timers.as_ref().is_some_and(|t| !t.all_trusted())
+    }
+
+    /// A waited frame whose every step is measured: by timestamps where this device's measure
+    /// its passes, else each step alone by the wall clock ([`Renderer::render_timed`]).
+    pub fn render_measured(&self, gpu: &Gpu, frame: &FrameInputs) -> Result<FrameReport, GpuError> {
+        if self.needs_wall_clock() {
+            self.render_timed(gpu, frame)
+        } else {
+            self.render(gpu, frame)
+        }
+    }
+
     /// What the check of this device's timestamps found (`None`: it has no timestamp queries).
     pub fn pass_timers(&self) -> Option<&PassTimers> {
         self.timers.as_ref()

@@ -296,18 +296,11 @@ impl Sweep<'_> {
         let session = self.session;
         let inputs = session.frame_inputs(request)?;
         let mut timed = TimedFrames::default();
-        // Where this device's timestamps do not measure every kind of pass, each pass is
-        // submitted alone and timed by the wall clock (bounce_gpu::timer_check).
-        let per_pass = renderer.pass_timers().is_some_and(|t| !t.all_trusted());
-        // Full frames: the sweep times whole frames, which change-driven execution would skip
-        // for an unchanged scene.
+        // Full frames (the sweep times whole frames, which change-driven execution would skip
+        // for an unchanged scene), every step measured (bounce_gpu::timer_check).
         let full_frame = |r: &Renderer, i: &bounce_gpu::FrameInputs| {
             r.invalidate();
-            if per_pass {
-                r.render_timed(&session.gpu, i)
-            } else {
-                r.render(&session.gpu, i)
-            }
+            r.render_measured(&session.gpu, i)
         };
         for rep in 0..(self.args.warmup + self.args.reps) {
             let report = full_frame(renderer, &inputs)?;

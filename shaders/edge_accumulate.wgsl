@@ -4,8 +4,10 @@
 // camera and the objects last moved (`edge_history`: rgb the mean lighting, a the frames; no
 // reprojection for these few pixels), restarted by a reset, a camera move, a frame in which an
 // object moved (its surfaces and its light moved with it: the grid's value shows there while
-// anything moves, as while the camera moves), or a list whose entry is another pixel than the
-// previous frame's (`previous_list`). upsample.wgsl shows it, times the albedo, once it
+// anything moves, as while the camera moves), or a pixel the previous frame's list did not hold.
+// The pixel's entry of the previous list is found by its previous index (`previous_index`,
+// edge_index.wgsl's output then): a pixel that joins or leaves the list moves every entry after
+// it, and the others keep their histories. upsample.wgsl shows it, times the albedo, once it
 // holds four frames.
 
 #import "lib/gbuffer.wgsl"
@@ -23,14 +25,15 @@ struct EdgeParams {
 @group(0) @binding(6) var edge_history: texture_2d<f32>;
 @group(0) @binding(9) var previous_list: texture_2d<f32>;
 @group(0) @binding(10) var out_edge: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(11) var previous_index: texture_2d<f32>;
 
 fn accumulate(e: ListEntry) {
     let s = surface(e.pixel);
     let now = demodulate(textureLoad(edge_indirect, e.texel, 0).rgb, s.rho);
-    let prev = textureLoad(edge_history, e.texel, 0);
-    let same_pixel = list_holds(previous_list, e.texel)
-        && all(vec2<i32>(textureLoad(previous_list, e.texel, 0).xy) == e.pixel);
-    let keep = frame.index > 0u && frame.moved == 0u && frame.objects_moved == 0u && same_pixel
+    let was = list_find(previous_list, textureLoad(previous_index, e.pixel, 0).x, e.pixel);
+    let listed = was.x >= 0;
+    let prev = textureLoad(edge_history, max(was, vec2<i32>(0)), 0);
+    let keep = frame.index > 0u && frame.moved == 0u && frame.objects_moved == 0u && listed
         && all(abs(prev) < vec4<f32>(3.0e38));
     let length = select(0.0, prev.a, keep);
     let n = min(length + 1.0, f32(max(params.temporal_max_history, 1)));

@@ -13,7 +13,7 @@
 @group(0) @binding(0) var g_position: texture_2d<f32>;
 @group(0) @binding(1) var indirect: texture_2d<f32>;
 @group(0) @binding(2) var reservoir: texture_2d<f32>;
-@group(0) @binding(3) var ratio: texture_2d<f32>;
+@group(0) @binding(3) var emitted: texture_2d<f32>;
 // binding 17: the scene's BVH (lib/bvh.wgsl, through lib/shadow_ray.wgsl)
 @group(0) @binding(5) var out_indirect: texture_storage_2d<rgba32float, write>;
 
@@ -25,7 +25,7 @@ fn visible_share(pixel: vec2<i32>, texel: vec2<i32>) -> vec4<f32> {
     if !(x.w > 0.5) {
         return unoccluded;
     }
-    let r = reservoir_load(textureLoad(reservoir, texel, 0), textureLoad(ratio, texel, 0).rgb);
+    let r = reservoir_load(textureLoad(reservoir, texel, 0), textureLoad(emitted, texel, 0).rgb);
     return vec4<f32>(visible_gather(unoccluded.rgb, r, x.xyz), unoccluded.a);
 }
 

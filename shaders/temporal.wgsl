@@ -69,23 +69,13 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
     if frame.moved == 0u && frame.objects_moved == 0u {
         return Previous(textureLoad(history, pixel, 0), textureLoad(prev_moments, pixel, 0).xy, 1.0);
     }
-    let full_size = vec2<i32>(textureDimensions(g_previous));
-    let was = textureLoad(g_previous, grid_source(pixel, params.interp_factor, full_size), 0);
-    // A G-buffer that has no previous position here (never: both targets are written by the
-    // same fragments) reprojects where the point is now.
-    let x_prev = select(s.x, was.xyz, was.w > 0.5);
-    let clip = frame.prev_view_proj * vec4<f32>(x_prev, 1.0);
-    if !(clip.w > 0.0) {
+    let r = reprojected(pixel, s.x, g_previous, frame.prev_view_proj, camera.viewport.xy,
+        params.interp_factor);
+    if !r.valid {
         return none;
     }
-    let ndc = clip.xy / clip.w;
-    // Texel centres at half-integers: the previous full-resolution pixel, less one half; then
-    // the grid's coordinate of it.
-    let full = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * camera.viewport.xy - 0.5;
-    let p = grid_coordinate(full, params.interp_factor);
-    if !all(abs(p) < vec2<f32>(1.0e9)) {
-        return none;
-    }
+    let x_prev = r.x_prev;
+    let p = r.p;
     let base = vec2<i32>(floor(p));
     let f = p - floor(p);
     let max_distance = params.temporal_max_distance * camera.scene_diagonal;

@@ -28,15 +28,28 @@ struct RsmParams {
 // The reservoir of the lights before this one (W = 0 for the first): xyz the VPL, w = W; rgb the
 // ratio. This pass merges its own into it.
 @group(0) @binding(12) var previous_reservoir: texture_2d<f32>;
-@group(0) @binding(13) var previous_ratio: texture_2d<f32>;
+@group(0) @binding(13) var previous_emitted: texture_2d<f32>;
 @group(0) @binding(14) var out_reservoir: texture_storage_2d<rgba32float, write>;
-@group(0) @binding(15) var out_ratio: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(15) var out_emitted: texture_storage_2d<rgba32float, write>;
+// The chosen VPLs' normal and clamp, before this pass and after (`store_candidates` alone).
+@group(0) @binding(18) var previous_vpl: texture_2d<f32>;
+@group(0) @binding(19) var out_vpl: texture_storage_2d<rgba32float, write>;
 
 // One RSM texel's term at a receiver (irradiance; for a cube, per unit of the lamp's intensity)
-// and the texel's position (its VPL; unused when the term is 0).
+// and the texel as a VPL (unused when the term is 0), whose `emitted` is the term's irradiance
+// per unit of vpl_geometry: `add_term` scales it to radiance.
 struct VplTerm {
     irradiance: vec3<f32>,
-    position: vec3<f32>,
+    vpl: Vpl,
+}
+
+// The term of `vpl` (its `emitted` the texel's flux, or reflectance for a cube) at (x, n).
+fn vpl_term(vpl: Vpl, x: vec3<f32>, n: vec3<f32>) -> VplTerm {
+    return VplTerm(vpl.emitted * vpl_geometry(vpl, x, n), vpl);
+}
+
+fn no_term() -> VplTerm {
+    return VplTerm(vec3<f32>(0.0), no_vpl());
 }
 
 // One light's gather at one pixel: its radiance (alpha 1 on geometry) and its reservoir.
@@ -66,13 +79,23 @@ fn nothing_gathered() -> Gathered {
 // (docs/rendering.md#the-whole-gather-and-llvmpipes-loop-limit).
 const WHOLE_SPAN: i32 = 8;
 
-// Adds term `t` with weight `w` to the gather's sum (irradiance) and to its reservoir, whose
-// samples are radiance: `k` (rgb) times the term.
-
-fn add_term(sum: ptr<function, vec3<f32>>, res: ptr<function, Reservoir>, k: vec3<f32>, w: f32, t: VplTerm) {
-    let e = w * t.irradiance;
+// Adds term `t` to the gather's sum (irradiance) and to its reservoir, whose samples are
+// radiance: `k` (rgb) times the term. `measure` is the texel's own share of the integral (a cube
+// texel's solid angle: part of its VPL's light at any receiver), `inv_pdf` the sampler's weight
+// (the reservoir's weights carry it, its VPLs do not).
+fn add_term(
+    sum: ptr<function, vec3<f32>>,
+    res: ptr<function, Reservoir>,
+    k: vec3<f32>,
+    measure: f32,
+    inv_pdf: f32,
+    t: VplTerm,
+) {
+    let e = (inv_pdf * measure) * t.irradiance;
     *sum += e;
-    reservoir_add(res, k * e, t.position);
+    var vpl = t.vpl;
+    vpl.emitted = (k * measure) * vpl.emitted;
+    reservoir_add(res, k * e, vpl);
 }
 
 // Stores this light's `own` share plus the lights before it at invocation `id`, inside the image.
@@ -80,19 +103,42 @@ fn store_sum(id: vec3<u32>, own: Gathered) {
     textureStore(out_indirect, vec2<i32>(id.xy), accumulated(previous, id, own.radiance));
 }
 
-// `store_sum`, and the reservoirs likewise.
+// This light's reservoir merged into `before`, the lights' before it (own's when it draws none).
+fn merged_reservoir(own: Reservoir, before: Reservoir) -> Reservoir {
+    if !own.enabled {
+        return own;
+    }
+    var r = own;
+    return reservoir_merge(before, own, next_unit(&r));
+}
+
+fn store_reservoir(pixel: vec2<i32>, r: Reservoir) {
+    textureStore(out_reservoir, pixel, vec4<f32>(r.vpl.position, r.weight_sum));
+    textureStore(out_emitted, pixel, vec4<f32>(r.vpl.emitted, 0.0));
+}
+
+// `store_sum`, and the reservoirs likewise (`out_emitted` holds the chosen VPL's `emitted`).
 fn store_gather(id: vec3<u32>, own: Gathered) {
     store_sum(id, own);
     let pixel = vec2<i32>(id.xy);
-    var merged = own.reservoir;
-    if own.reservoir.enabled {
-        let before = reservoir_load(
-            textureLoad(previous_reservoir, pixel, 0),
-            textureLoad(previous_ratio, pixel, 0).rgb,
-        );
-        var r = own.reservoir;
-        merged = reservoir_merge(before, own.reservoir, next_unit(&r));
-    }
-    textureStore(out_reservoir, pixel, vec4<f32>(merged.position, merged.weight_sum));
-    textureStore(out_ratio, pixel, vec4<f32>(merged.ratio, 0.0));
+    let before = reservoir_load(
+        textureLoad(previous_reservoir, pixel, 0),
+        textureLoad(previous_emitted, pixel, 0).rgb,
+    );
+    store_reservoir(pixel, merged_reservoir(own.reservoir, before));
+}
+
+// `store_gather` with the chosen VPLs' normal and clamp too, which reuse.wgsl needs to weigh
+// them at other receivers (the `main_candidates` entry point).
+fn store_candidates(id: vec3<u32>, own: Gathered) {
+    store_sum(id, own);
+    let pixel = vec2<i32>(id.xy);
+    let before = reservoir_load_vpl(
+        textureLoad(previous_reservoir, pixel, 0),
+        textureLoad(previous_emitted, pixel, 0).rgb,
+        textureLoad(previous_vpl, pixel, 0),
+    );
+    let merged = merged_reservoir(own.reservoir, before);
+    store_reservoir(pixel, merged);
+    textureStore(out_vpl, pixel, vec4<f32>(merged.vpl.normal, merged.vpl.clamp2));
 }

@@ -30,6 +30,37 @@ fn grid_coordinate(p: vec2<f32>, factor: i32) -> vec2<f32> {
     return (p - f32(f / 2)) / f32(f);
 }
 
+// Where grid sample `texel`'s surface point x stood in the previous frame (`g_previous`: the
+// G-buffer's fourth target at full resolution, read at the pixel the sample copies) and the
+// grid coordinate it projected to then (continuous, texel centres at integers). `valid` is false
+// behind the previous camera or beyond any sane coordinate.
+struct Reprojected {
+    x_prev: vec3<f32>,
+    p: vec2<f32>,
+    valid: bool,
+}
+
+fn reprojected(
+    texel: vec2<i32>, x: vec3<f32>, g_previous: texture_2d<f32>, prev_view_proj: mat4x4<f32>,
+    viewport: vec2<f32>, factor: i32,
+) -> Reprojected {
+    let full_size = vec2<i32>(textureDimensions(g_previous));
+    let was = textureLoad(g_previous, grid_source(texel, factor, full_size), 0);
+    // A G-buffer that has no previous position here (never: both targets are written by the
+    // same fragments) reprojects where the point is now.
+    let x_prev = select(x, was.xyz, was.w > 0.5);
+    let clip = prev_view_proj * vec4<f32>(x_prev, 1.0);
+    if !(clip.w > 0.0) {
+        return Reprojected(x_prev, vec2<f32>(0.0), false);
+    }
+    let ndc = clip.xy / clip.w;
+    // Texel centres at half-integers: the previous full-resolution pixel, less one half; then
+    // the grid's coordinate of it.
+    let full = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * viewport - 0.5;
+    let p = grid_coordinate(full, factor);
+    return Reprojected(x_prev, p, all(abs(p) < vec2<f32>(1.0e9)));
+}
+
 // The bilinear weight of tap o (0 or 1 per axis) at fraction t.
 fn bilinear_weight(o: vec2<i32>, t: vec2<f32>) -> f32 {
     return select(1.0 - t.x, t.x, o.x == 1) * select(1.0 - t.y, t.y, o.y == 1);

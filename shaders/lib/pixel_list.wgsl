@@ -55,9 +55,3 @@ fn list_find(list: texture_2d<f32>, index: f32, pixel: vec2<i32>) -> vec2<i32> {
     }
     return texel;
 }
-
-// Whether list-space `texel` holds one of `list`'s entries.
-fn list_holds(list: texture_2d<f32>, texel: vec2<i32>) -> bool {
-    let k = u32(texel.y) * textureDimensions(list).x + u32(texel.x);
-    return k >= 1u && k <= list_count(list);
-}

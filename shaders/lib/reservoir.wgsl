@@ -7,14 +7,46 @@
 // luminance is exactly 0 when the ray is blocked and exactly U when it is not (W = lum(U)); a
 // channel of a sample coloured unlike the sum may go below 0 for that frame (an unbiased frame:
 // accumulation averages it out). Reservoirs of successive lights merge by the same rule.
+// The sample is kept as a whole VPL (`Vpl`), so reuse.wgsl can weigh it at other receivers.
 
 #import "sampling.wgsl"
+#import "math.wgsl"
+
+// A virtual point light: an RSM texel as a sample, with what it takes to evaluate its light at
+// any receiver (reuse.wgsl moves samples between pixels and frames): the light a receiver (x, n)
+// of white albedo gets from it is `emitted` times `vpl_geometry`.
+struct Vpl {
+    // world space
+    position: vec3<f32>,
+    // unit length, as the map stores it
+    normal: vec3<f32>,
+    // radiance per unit of vpl_geometry: the texel's flux (times its solid angle for a cube, and
+    // the gather's factor to radiance), per unit of the sampled measure
+    emitted: vec3<f32>,
+    // the 1/d^2 clamp: d^2 is taken as at least this (lib/rsm_map.wgsl, lib/rsm_cube.wgsl)
+    clamp2: f32,
+}
+
+// The geometry term G of a VPL at receiver (x, n): cos at the VPL times cos at the receiver over
+// pi m^2, m the clamped squared distance; (num / m) / (pi m), never m^2, so no intermediate
+// leaves f32's range for any distance whose square is finite (num <= d^2 <= m).
+fn vpl_geometry(v: Vpl, x: vec3<f32>, n: vec3<f32>) -> f32 {
+    let d = x - v.position;
+    let num = max(0.0, dot(v.normal, d)) * max(0.0, dot(n, -d));
+    let m = max(dot(d, d), v.clamp2);
+    if !(m > 0.0 && m < 3.0e38) {
+        return 0.0;
+    }
+    return (num / m) / (PI * m);
+}
+
+fn no_vpl() -> Vpl {
+    return Vpl(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
+}
 
 struct Reservoir {
-    // the chosen sample's VPL, world space
-    position: vec3<f32>,
-    // c_s / w_s: the chosen sample's radiance per unit of its weight (its colour)
-    ratio: vec3<f32>,
+    // the chosen sample
+    vpl: Vpl,
     // W: the sum of the weights seen
     weight_sum: f32,
     // the stream's random state
@@ -26,7 +58,7 @@ struct Reservoir {
 // A reservoir for the samples of one gather, whose radiance is `scale` times its terms (the
 // weights are the luminance of the radiance, so reservoirs of different lights compare).
 fn reservoir_start(enabled: bool, seed: u32) -> Reservoir {
-    return Reservoir(vec3<f32>(0.0), vec3<f32>(0.0), 0.0, seed, enabled);
+    return Reservoir(no_vpl(), 0.0, seed, enabled);
 }
 
 fn luminance_of(c: vec3<f32>) -> f32 {
@@ -38,23 +70,36 @@ fn next_unit(r: ptr<function, Reservoir>) -> f32 {
     return unit((*r).state >> 8u);
 }
 
-// Sample of radiance `c` from the VPL at `position`. A zero, negative or NaN weight is never
-// drawn.
-fn reservoir_add(r: ptr<function, Reservoir>, c: vec3<f32>, position: vec3<f32>) {
+// Sample of radiance `c` from `vpl`. A zero, negative or NaN weight is never drawn.
+fn reservoir_add(r: ptr<function, Reservoir>, c: vec3<f32>, vpl: Vpl) {
     let w = luminance_of(c);
     if !(*r).enabled || !(w > 0.0 && w < 3.0e38) {
         return;
     }
     (*r).weight_sum += w;
     if next_unit(r) * (*r).weight_sum < w {
-        (*r).position = position;
-        (*r).ratio = c / w;
+        (*r).vpl = vpl;
     }
 }
 
-// A reservoir as the gathers store it: `stored` = (VPL position, W), `ratio` its rgb.
-fn reservoir_load(stored: vec4<f32>, ratio: vec3<f32>) -> Reservoir {
-    return Reservoir(stored.xyz, ratio, stored.w, 0u, true);
+// c_s / w_s: the chosen sample's radiance per unit of its weight (its colour; the sample's
+// radiance is its VPL's `emitted` times a scalar).
+fn reservoir_ratio(r: Reservoir) -> vec3<f32> {
+    let l = luminance_of(r.vpl.emitted);
+    return select(vec3<f32>(0.0), r.vpl.emitted / l, l > 0.0);
+}
+
+// A reservoir as the gathers store it: `stored` = (VPL position, W), `emitted` the VPL's
+// (rgb); what a shadow ray needs of it (the VPL's normal and clamp are not read).
+fn reservoir_load(stored: vec4<f32>, emitted: vec3<f32>) -> Reservoir {
+    let vpl = Vpl(stored.xyz, vec3<f32>(0.0), emitted, 0.0);
+    return Reservoir(vpl, stored.w, 0u, true);
+}
+
+// The whole reservoir, with its VPL's normal and clamp (`shape`: normal xyz, clamp2 w).
+fn reservoir_load_vpl(stored: vec4<f32>, emitted: vec3<f32>, shape: vec4<f32>) -> Reservoir {
+    let vpl = Vpl(stored.xyz, shape.xyz, emitted, shape.w);
+    return Reservoir(vpl, stored.w, 0u, true);
 }
 
 // The loop's samples were summed with a final factor `k` (>= 0): so is W.
@@ -67,8 +112,7 @@ fn reservoir_merge(a: Reservoir, b: Reservoir, u: f32) -> Reservoir {
     var out = a;
     out.weight_sum = a.weight_sum + b.weight_sum;
     if b.weight_sum > 0.0 && u * out.weight_sum < b.weight_sum {
-        out.position = b.position;
-        out.ratio = b.ratio;
+        out.vpl = b.vpl;
     }
     return out;
 }

@@ -9,27 +9,13 @@
 #import "samplers.wgsl"
 #import "sampling.wgsl"
 #import "math.wgsl"
+#import "map_sampler.wgsl"
+#import "cube.wgsl"
 
 @group(0) @binding(3) var rsm_flux: texture_cube<f32>;
 @group(0) @binding(4) var rsm_normal: texture_cube<f32>;
 @group(0) @binding(5) var rsm_position: texture_cube<f32>;
 @group(0) @binding(10) var rsm_nearest: sampler;
-
-// The direction of the centre of texel t (xy texel, z face) of a res x res cube face: the inverse
-// of `cube_texel`'s table, (sc, tc) = (s, t) in [-1, 1] across the face.
-fn texel_direction(t: vec3<i32>, res: i32) -> vec3<f32> {
-    let st = (vec2<f32>(t.xy) + 0.5) / f32(res) * 2.0 - 1.0;
-    let s = st.x;
-    let u = st.y;
-    switch t.z {
-        case 1: { return vec3<f32>(-1.0, -u, s); }
-        case 2: { return vec3<f32>(s, 1.0, u); }
-        case 3: { return vec3<f32>(s, -1.0, -u); }
-        case 4: { return vec3<f32>(s, -u, 1.0); }
-        case 5: { return vec3<f32>(-s, -u, -1.0); }
-        default: { return vec3<f32>(1.0, -u, -s); }
-    }
-}
 
 // Texel t of a cube map of the RSM (see `texel_direction`).
 fn rsm_texel(map: texture_cube<f32>, t: vec3<i32>) -> vec4<f32> {
@@ -37,60 +23,17 @@ fn rsm_texel(map: texture_cube<f32>, t: vec3<i32>) -> vec4<f32> {
     return textureSampleLevel(map, rsm_nearest, texel_direction(t, res), 0.0);
 }
 
-// The layer and the texel a texture_cube lookup in direction `d` reads: the face of d's major
-// axis and (s, t) = ((sc / |ma| + 1) / 2, (tc / |ma| + 1) / 2), exactly
-// bounce_scene::light::cube::cube_face_uv (ties to x, then y, then z). (face, texel) in xyz;
-// a zero or non-finite direction gives w = 0.
-fn cube_texel(d: vec3<f32>, res: i32) -> vec4<i32> {
-    let a = abs(d);
-    // The major axis k, its sign and its magnitude.
-    var k = 2;
-    if a.x >= a.y && a.x >= a.z {
-        k = 0;
-    } else if a.y >= a.z {
-        k = 1;
-    }
-    let positive = d[k] > 0.0;
-    let s = select(-1.0, 1.0, positive);
-    let ma = a[k];
-    let face = 2 * k + select(1, 0, positive);
-    // (sc, tc) of the table: +-x (-+z, -y), +-y (x, +-z), +-z (+-x, -y).
-    var sc = s * d.x;
-    var tc = -d.y;
-    if k == 0 {
-        sc = -s * d.z;
-    } else if k == 1 {
-        sc = d.x;
-        tc = s * d.z;
-    }
-    if !(ma > 0.0 && ma < 3.0e38) {
-        return vec4<i32>(0);
-    }
-    let st = vec2<f32>(0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)) * f32(res);
-    let texel = clamp(vec2<i32>(floor(st)), vec2<i32>(0), vec2<i32>(res - 1));
-    return vec4<i32>(texel, face, 1);
-}
-
 // rho_p G(x, x_p) of the cube texel `t` (xy texel, z face): the irradiance at (x, n) per unit of
 // the lamp's intensity and solid angle, with the 1/d^2 singularity clamped at c^2 = c2 d_L^2.
 fn texel_term(x: vec3<f32>, n: vec3<f32>, t: vec3<i32>, c2: f32) -> VplTerm {
-    let none = VplTerm(vec3<f32>(0.0), vec3<f32>(0.0));
     let xp = rsm_texel(rsm_position, t);
     if xp.w < 0.5 {
-        return none;
+        return no_term();
     }
     let np = rsm_texel(rsm_normal, t).xyz;
-    let d = x - xp.xyz;
-    let d2 = dot(d, d);
-    let num = max(0.0, dot(np, d)) * max(0.0, dot(n, -d));
     let to_lamp = xp.xyz - light.position.xyz;
-    let m = max(d2, c2 * dot(to_lamp, to_lamp));
-    if !(m > 0.0) {
-        return none;
-    }
     let rho_p = rsm_texel(rsm_flux, t).rgb;
-    // (num / m) / (pi m), never m^2 (see indirect.wgsl).
-    return VplTerm(rho_p * ((num / m) / (PI * m)), xp.xyz);
+    return vpl_term(Vpl(xp.xyz, np, rho_p, c2 * dot(to_lamp, to_lamp)), x, n);
 }
 
 // Where a span of the whole gather starts (`first`: texel, row, face) and what its terms need.
@@ -113,13 +56,9 @@ fn for_whole_span_texel(
     if tx >= row.res {
         return;
     }
-    let delta = 2.0 / f32(row.res);
-    let u = (f32(tx) + 0.5) * delta - 1.0;
-    let v = 1.0 - (f32(row.first.y) + 0.5) * delta;
-    let r2 = 1.0 + u * u + v * v;
-    let omega = delta * delta / (r2 * sqrt(r2));
     let t = vec3<i32>(tx, row.first.y, row.first.z);
-    add_term(e, reservoir, row.to_radiance, omega, texel_term(row.s.x, row.s.n, t, row.c2));
+    let omega = texel_solid_angle(t.xy, row.res);
+    add_term(e, reservoir, row.to_radiance, omega, 1.0, texel_term(row.s.x, row.s.n, t, row.c2));
 }
 
 // An orthonormal pair perpendicular to the unit vector `a` (Duff et al. 2017, branchless).
@@ -171,26 +110,23 @@ fn gather_cube_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Ga
             }
         }
     } else if sampler == SAMPLER_MAP {
-        // The Hammersley set over all 6 res^2 texels (rotated per pixel and per frame), each
-        // with probability 1 / (6 res^2) and weighted by its solid angle: the whole sphere.
+        // The whole sphere: lib/map_sampler.wgsl's strategies over the six faces as one map of
+        // 6 res x res texels (face after face), around the receiver's own texel (the one in its
+        // direction from the lamp), each texel weighted by its solid angle.
         let count = u32(max(params.rsm_vpl_count, 1));
         let samples = pattern(id, count, true, true, shift);
-        let delta = 2.0 / f32(res);
+        let size = vec2<i32>(6 * res, res);
+        let own = cube_texel(s.x - light.position.xyz, res);
+        let centre = vec2<i32>(own.z * res + own.x, own.y);
+        let strategies = map_strategies(own.w == 1);
         for (var i = 0u; i < count; i++) {
-            let bits = pattern_bits(samples, i);
-            let k = min(u32(floor(unit(bits.x) * 6.0 * f32(res))), 6u * u32(res) - 1u);
-            let face = i32(k / u32(res));
-            let tx = i32(k % u32(res));
-            let ty = min(i32(floor(unit(bits.y) * f32(res))), res - 1);
-            let u = (f32(tx) + 0.5) * delta - 1.0;
-            let v = 1.0 - (f32(ty) + 0.5) * delta;
-            let r2 = 1.0 + u * u + v * v;
-            let omega = delta * delta / (r2 * sqrt(r2));
-            add_term(&e, &reservoir, to_radiance, omega, texel_term(s.x, s.n, vec3<i32>(tx, ty, face), c2));
+            let m = map_sample(i, count, pattern_bits(samples, i), centre, size, strategies);
+            if m.weight > 0.0 {
+                let t = vec3<i32>(m.p.x % res, m.p.y, m.p.x / res);
+                let omega = texel_solid_angle(t.xy, res);
+                add_term(&e, &reservoir, to_radiance, omega, m.weight, texel_term(s.x, s.n, t, c2));
+            }
         }
-        let scale = 6.0 * f32(res) * f32(res) / f32(count);
-        e *= scale;
-        reservoir_scale(&reservoir, scale);
     } else {
         let axis = s.x - light.position.xyz;
         let dist2 = dot(axis, axis);
@@ -218,7 +154,7 @@ fn gather_cube_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Ga
                 let w = cos_theta * a + sin_theta * (cos(phi) * uv[0] + sin(phi) * uv[1]);
                 let t = cube_texel(w, res);
                 if t.w == 1 {
-                    add_term(&sum, &reservoir, to_radiance, 1.0, texel_term(s.x, s.n, t.xyz, c2));
+                    add_term(&sum, &reservoir, to_radiance, 1.0, 1.0, texel_term(s.x, s.n, t.xyz, c2));
                 }
             }
             let scale = omega_cone / f32(count);

@@ -8,6 +8,7 @@
 #import "samplers.wgsl"
 #import "sampling.wgsl"
 #import "math.wgsl"
+#import "map_sampler.wgsl"
 
 @group(0) @binding(3) var rsm_flux: texture_2d<f32>;
 @group(0) @binding(4) var rsm_normal: texture_2d<f32>;
@@ -15,48 +16,24 @@
 
 // Irradiance at (x, n) from the RSM texel p, with the 1/d^2 singularity clamped.
 fn texel_irradiance(x: vec3<f32>, n: vec3<f32>, p: vec2<i32>, size: vec2<i32>, c2: f32) -> VplTerm {
-    let none = VplTerm(vec3<f32>(0.0), vec3<f32>(0.0));
     if any(p < vec2<i32>(0)) || any(p >= size) {
-        return none;
+        return no_term();
     }
     let xp = textureLoad(rsm_position, p, 0);
     if xp.w < 0.5 {
-        return none;
+        return no_term();
     }
     let np = textureLoad(rsm_normal, p, 0).xyz;
-    let d = x - xp.xyz;
-    let d2 = dot(d, d);
-    let num = max(0.0, dot(np, d)) * max(0.0, dot(n, -d));
     // Directional: c2 = k^2 A_t. Spot: c2 = k^2 Omega_0, scaled by the VPL's d_L^2 (top comment).
     var clamp2 = c2;
     if light.kind == KIND_SPOT {
         let to_lamp = xp.xyz - light.position.xyz;
         clamp2 = c2 * dot(to_lamp, to_lamp);
     }
-    let m = max(d2, clamp2);
-    if !(m > 0.0) {
-        return none;
-    }
     // Phi_p = stored reflectance * texel_scale per channel: E_L A_t, or a spot's I Omega_0 (the
     // stored value holds f Omega_t / Omega_0; see rsm.wgsl).
     let phi = textureLoad(rsm_flux, p, 0).rgb * light.texel_scale.rgb;
-    // (num / m) / (pi m), never m^2: num <= d2 <= m, so no intermediate leaves f32's range for
-    // any distance whose square is finite (m^2 overflows beyond 1.8e9 units, underflows below 3e-10).
-    return VplTerm(phi * ((num / m) / (PI * m)), xp.xyz);
-}
-
-// The `map` sampler's strategies: the whole map and three squares around the receiver.
-const MAP_STRATEGIES: u32 = 4u;
-
-// Half the side of square strategy l (1 to 3) of the `map` sampler: 2, 8, 32 texels.
-fn window_half(l: u32) -> i32 {
-    return i32(2u << (2u * (l - 1u)));
-}
-
-// How many of the N sample indices fall in block l of S: those i with floor(i S / N) = l.
-fn block_size(l: u32, count: u32, strategies: u32) -> u32 {
-    let ceil_div = count * (l + 1u) + strategies - 1u;
-    return ceil_div / strategies - (count * l + strategies - 1u) / strategies;
+    return vpl_term(Vpl(xp.xyz, np, phi, clamp2), x, n);
 }
 
 // Where a span of the whole gather starts and what its terms need.
@@ -77,7 +54,7 @@ fn for_whole_span_texel(
     k: i32,
 ) {
     let p = row.first + vec2<i32>(k, 0);
-    add_term(sum, reservoir, row.to_radiance, 1.0, texel_irradiance(row.x, row.n, p, row.size, row.c2));
+    add_term(sum, reservoir, row.to_radiance, 1.0, 1.0, texel_irradiance(row.x, row.n, p, row.size, row.c2));
 }
 
 // The gather at G-buffer pixel `id` (inside the image): (L_ind, 1), or 0 on the background, and
@@ -131,35 +108,15 @@ fn gather_map_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gat
             }
         }
     } else if sampler == SAMPLER_MAP {
-        // The whole map's sum, estimated without bias by four strategies (multiple importance
-        // sampling, the balance heuristic): the N Hammersley points (rotated per pixel and per
-        // frame) in four blocks of consecutive indices, one per strategy: the whole map, and
-        // squares of half-side 2, 8 and 32 texels around the receiver's texel floor(st), where
-        // 1/d^2 makes the integrand peak. A texel p drawn by any of them counts
-        // f(p) / sum_l n_l pdf_l(p), n_l the block sizes. Without a coordinate: the map alone.
+        // The whole map's sum, estimated without bias by lib/map_sampler.wgsl's strategies
+        // (the receiver's texel floor(st)): the N Hammersley points (rotated per pixel and per
+        // frame) in blocks of consecutive indices, one per strategy.
         let samples = pattern(id, count, true, true, shift);
-        let size_f = vec2<f32>(rsm_size);
         let centre = vec2<i32>(floor(st));
-        let strategies = select(1u, MAP_STRATEGIES, has_coordinate);
+        let strategies = map_strategies(has_coordinate);
         for (var i = 0u; i < count; i++) {
-            let bits = pattern_bits(samples, i);
-            let k = (i * strategies) / count;
-            // Block k's first coordinates span [k / S, (k + 1) / S): spread them over [0, 1).
-            let xi = vec2<f32>(fract(f32(strategies) * unit(bits.x)), unit(bits.y));
-            var p = min(vec2<i32>(floor(xi * size_f)), rsm_size - 1);
-            if k > 0u {
-                let h = window_half(k);
-                p = centre - vec2<i32>(h) + min(vec2<i32>(floor(xi * f32(2 * h + 1))), vec2<i32>(2 * h));
-            }
-            var density = f32(block_size(0u, count, strategies)) / (size_f.x * size_f.y);
-            for (var l = 1u; l < strategies; l++) {
-                let h = window_half(l);
-                if all(abs(p - centre) <= vec2<i32>(h)) {
-                    let side = f32(2 * h + 1);
-                    density += f32(block_size(l, count, strategies)) / (side * side);
-                }
-            }
-            add_term(&sum, &reservoir, to_radiance, 1.0 / density, texel_irradiance(x, n, p, rsm_size, c2));
+            let m = map_sample(i, count, pattern_bits(samples, i), centre, rsm_size, strategies);
+            add_term(&sum, &reservoir, to_radiance, 1.0, m.weight, texel_irradiance(x, n, m.p, rsm_size, c2));
         }
     } else if has_coordinate && sampler == SAMPLER_FULL {
         let lo = max(vec2<i32>(floor(st - vec2<f32>(r))), vec2<i32>(0));
@@ -169,7 +126,7 @@ fn gather_map_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gat
                 let dx = f32(tx) + 0.5 - st.x;
                 let dy = f32(ty) + 0.5 - st.y;
                 if dx * dx + dy * dy <= r * r {
-                    add_term(&sum, &reservoir, to_radiance, 1.0, texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2));
+                    add_term(&sum, &reservoir, to_radiance, 1.0, 1.0, texel_irradiance(x, n, vec2<i32>(tx, ty), rsm_size, c2));
                 }
             }
         }
@@ -187,7 +144,7 @@ fn gather_map_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gat
             let offset = (r * xi1) * vec2<f32>(sin(angle), cos(angle));
             let p = vec2<i32>(floor(st + offset));
             let weight = select(xi1 * xi1, 2.0 * PI * r * r * xi1, unbiased);
-            add_term(&sum, &reservoir, to_radiance, weight, texel_irradiance(x, n, p, rsm_size, c2));
+            add_term(&sum, &reservoir, to_radiance, 1.0, weight, texel_irradiance(x, n, p, rsm_size, c2));
         }
         // The paper's xi1^2 weights are normalised to be exact for a constant integrand.
         let scale = select(3.0 * PI * r * r, 1.0, unbiased) / f32(count);

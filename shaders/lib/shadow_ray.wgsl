@@ -8,8 +8,8 @@
 
 // The gather `unoccluded` (rgb) at receiver `x` with the visibility of `r`'s sample.
 fn visible_gather(unoccluded: vec3<f32>, r: Reservoir, x: vec3<f32>) -> vec3<f32> {
-    if r.enabled && r.weight_sum > 0.0 && occluded(r.position, x) {
-        return unoccluded - r.ratio * r.weight_sum;
+    if r.enabled && r.weight_sum > 0.0 && occluded(r.vpl.position, x) {
+        return unoccluded - reservoir_ratio(r) * r.weight_sum;
     }
     return unoccluded;
 }

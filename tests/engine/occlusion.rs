@@ -60,7 +60,7 @@ fn each_shadow_ray_is_decided_as_the_cpu_decides_it() {
     let indirect = read(&s, &renderer, "indirect");
     let visible = read(&s, &renderer, "indirect.visible");
     let reservoir = read(&s, &renderer, "reservoir");
-    let ratio = read(&s, &renderer, "reservoir.ratio");
+    let emitted = read(&s, &renderer, "reservoir.emitted");
     let (mut rays, mut blocked, mut disagree) = (0, 0, 0);
     for i in 0..position.data.len() {
         let (x, r) = (position.data[i], reservoir.data[i]);
@@ -73,9 +73,12 @@ fn each_shadow_ray_is_decided_as_the_cpu_decides_it() {
         }
         rays += 1;
         let occluded = bvh.occluded(Vec3::new(r[0], r[1], r[2]), Vec3::new(x[0], x[1], x[2]));
+        // The sample's colour: its VPL's light per unit of luminance (lib/reservoir.wgsl).
+        let e = emitted.data[i];
+        let luminance = 0.2126 * e[0] + 0.7152 * e[1] + 0.0722 * e[2];
         let expected: [f32; 3] = std::array::from_fn(|c| {
             if occluded {
-                indirect.data[i][c] - ratio.data[i][c] * r[3]
+                indirect.data[i][c] - e[c] / luminance * r[3]
             } else {
                 indirect.data[i][c]
             }
@@ -120,7 +123,7 @@ fn off_the_gather_passes_through_and_no_sample_is_drawn() {
         "{:?}",
         report.steps
     );
-    for name in ["reservoir", "reservoir.ratio"] {
+    for name in ["reservoir", "reservoir.emitted"] {
         assert!(
             renderer.read(&s.gpu, name).is_err(),
             "`{name}` is allocated with occlusion off"

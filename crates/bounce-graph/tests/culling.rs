@@ -36,8 +36,8 @@ fn rsm_enabled_runs_every_pass_but_the_optional_occlusion() {
         Some(
             "disabled for light `sun`: (`rsm.enabled` and the light's `indirect` and \
              `rsm.occlusion`) is false; readers of `indirect` read `indirect@indirect.sun`; \
-             readers of `reservoir` read `reservoir@start`; readers of `reservoir.ratio` read \
-             `reservoir.ratio@start`"
+             readers of `reservoir` read `reservoir@start`; readers of `reservoir.emitted` read \
+             `reservoir.emitted@start`"
         )
     );
     // And the second and third bounces (rsm.bounces is 1).

@@ -50,6 +50,7 @@ mod lights;
 mod motion;
 mod objects;
 mod occlusion;
+mod receiver_sampling;
 mod render_errors;
 mod render_outputs;
 mod shadow_size;
@@ -87,6 +88,7 @@ fn main() -> std::process::ExitCode {
         motion::trials(),
         objects::trials(),
         occlusion::trials(),
+        receiver_sampling::trials(),
         render_errors::trials(),
         render_outputs::trials(),
         shadow_size::trials(),

@@ -278,13 +278,27 @@ fn a_still_view_accumulates_to_its_cap_then_runs_nothing() {
 }
 
 fn no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts() {
+    finite_over_200_frames(&[], &[]);
+}
+
+/// The same with the reservoirs reused across pixels and frames and their shadow rays traced:
+/// the reused reservoirs (the next frame's history) stay finite too.
+fn no_reservoir_turns_nan_or_inf_over_200_frames_with_reuse() {
+    let reservoirs = [
+        "reused.indirect",
+        "reused.reservoir",
+        "reused.emitted",
+        "reused.vpl",
+    ];
+    finite_over_200_frames(&["reuse.enabled=true", "rsm.occlusion=true"], &reservoirs);
+}
+
+fn finite_over_200_frames(sets: &[&str], more: &[&str]) {
     let s = session(PIPELINE, SCENE);
     // The grid's edges gathered at full resolution too: their history is checked as well.
-    let req = request(
-        &s,
-        (32, 24),
-        &["rsm.size=32", "rsm.vpl_count=8", "edge.enabled=true"],
-    );
+    let mut all = vec!["rsm.size=32", "rsm.vpl_count=8", "edge.enabled=true"];
+    all.extend_from_slice(sets);
+    let req = request(&s, (32, 24), &all);
     let renderer = s.renderer(&req).expect("renderer");
     let base = s.scene.camera;
     let inside = Camera {
@@ -293,6 +307,13 @@ fn no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts() {
         target: Vec3::new(350.0, 150.0, 600.0),
         ..base
     };
+    let mut histories = vec![
+        "temporal.lighting",
+        "temporal.moments",
+        "edge.lighting",
+        "indirect.denoised",
+    ];
+    histories.extend_from_slice(more);
     for i in 0..200u32 {
         let camera = match i / 25 % 4 {
             0 => base.orbited(i as f32 * 0.7),
@@ -302,12 +323,6 @@ fn no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts() {
         };
         frame(&s, &renderer, &req, &camera);
         if i % 10 == 9 {
-            let histories = [
-                "temporal.lighting",
-                "temporal.moments",
-                "edge.lighting",
-                "indirect.denoised",
-            ];
             assert_finite_resources(&s, &renderer, &histories, i);
         }
     }
@@ -320,4 +335,5 @@ tests!(Core: [
     reprojection_keeps_what_both_frames_see_and_restarts_what_appears,
     history_resets_on_a_new_renderer_a_light_move_and_a_parameter_but_not_the_camera,
     no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts,
+    no_reservoir_turns_nan_or_inf_over_200_frames_with_reuse,
 ]);

@@ -1,0 +1,132 @@
+//! The default pipeline's samplers that follow the receiver (docs/converging.md#sampling-that-follows-the-receiver):
+//! the `map` sampler with squares around the receiver's own texel for a cube as for a map, and
+//! with the light's importance (shaders/rsm_importance*.wgsl) as one more strategy; and the
+//! optional spatiotemporal reuse of the grid's reservoirs (shaders/reuse.wgsl). Each must leave
+//! the accumulated gather unbiased: its mean over many frames is the whole map's (the `whole`
+//! sampler on the same grid), for every light kind; and the importance must put nothing where
+//! the map faces away from every receiver.
+
+use crate::common::{assert_finite_resources, read, request, session};
+use bounce::session::Session;
+use bounce_gpu::{ImageF32, Renderer};
+
+const PIPELINE: &str = "pipelines/converge.ron";
+const SIZE: (u32, u32) = (64, 48);
+const FRAMES: u32 = 96;
+/// The grid's accumulation alone: no filter, no full-resolution edges, a history of FRAMES.
+const PLAIN: [&str; 4] = [
+    "denoise.enabled=false",
+    "edge.enabled=false",
+    "rsm.size=64",
+    "temporal.max_history=96",
+];
+
+/// `temporal.lighting` (the grid's accumulated lighting) after `frames` frames with `sets`.
+fn accumulated(s: &Session, sets: &[&str], frames: u32) -> (Renderer, ImageF32) {
+    let mut all = PLAIN.to_vec();
+    all.extend_from_slice(sets);
+    let req = request(s, SIZE, &all);
+    let renderer = s.renderer(&req).expect("renderer");
+    let inputs = s.frame_inputs(&req).expect("frame inputs");
+    for _ in 0..frames {
+        renderer.render(&s.gpu, &inputs).expect("the frame renders");
+    }
+    let lighting = read(s, &renderer, "temporal.lighting");
+    (renderer, lighting)
+}
+
+/// (mean(test) / mean(reference), relative RMSE) over the reference's lit grid samples.
+fn against(test: &ImageF32, reference: &ImageF32) -> (f64, f64) {
+    let (mut t, mut r, mut e2, mut r2) = (0.0, 0.0, 0.0, 0.0);
+    for (a, b) in test.data.iter().zip(&reference.data) {
+        if b[3] <= 0.0 {
+            continue;
+        }
+        for c in 0..3 {
+            let (a, b) = (f64::from(a[c]), f64::from(b[c]));
+            t += a;
+            r += b;
+            e2 += (a - b) * (a - b);
+            r2 += b * b;
+        }
+    }
+    assert!(r > 0.0, "the reference has indirect light");
+    (t / r, (e2 / r2).sqrt())
+}
+
+/// The sampler's mean over FRAMES frames against the whole map's, per scene.
+fn unbiased_on(scenes: &[&str], sets: &[&str]) {
+    for scene in scenes {
+        let s = session(PIPELINE, scene);
+        let mut whole = sets.to_vec();
+        whole.push("rsm.sampler=whole");
+        let (_, reference) = accumulated(&s, &whole, 1);
+        let (renderer, test) = accumulated(&s, sets, FRAMES);
+        let (ratio, rmse) = against(&test, &reference);
+        eprintln!("{scene} {sets:?}: mean {ratio:.4} of the whole map's, relative RMSE {rmse:.4}");
+        assert!(
+            (ratio - 1.0).abs() < 0.02,
+            "{scene} {sets:?}: the mean of {FRAMES} frames is {ratio} of the whole map's"
+        );
+        assert!(
+            rmse < 0.15,
+            "{scene} {sets:?}: {rmse} from the whole map after {FRAMES} frames"
+        );
+        assert_finite_resources(
+            &s,
+            &renderer,
+            &["temporal.lighting", "indirect.lowres"],
+            FRAMES,
+        );
+    }
+}
+
+const EVERY_KIND: [&str; 4] = [
+    "assets/scenes/cornell_box.ron",
+    "assets/scenes/cornell_box_spot.ron",
+    "assets/scenes/cornell_box_point.ron",
+    "assets/scenes/cornell_box_mixed.ron",
+];
+
+fn the_default_sampler_converges_to_the_whole_map_for_every_light_kind() {
+    unbiased_on(&EVERY_KIND, &[]);
+}
+
+fn reuse_converges_to_the_whole_map_for_every_light_kind() {
+    unbiased_on(&EVERY_KIND, &["reuse.enabled=true"]);
+}
+
+/// The importance of every light (`rsm.L.importance`: inclusive sums of the clusters'
+/// probabilities) is a distribution: non-decreasing, ending at exactly 1.
+fn the_importance_is_a_distribution_for_every_light_kind() {
+    let s = session(PIPELINE, "assets/scenes/cornell_box_mixed.ron");
+    let (renderer, _) = accumulated(&s, &[], 2);
+    let names: Vec<String> = s
+        .scene
+        .lights
+        .iter()
+        .map(|l| format!("rsm.{}.importance", l.name()))
+        .collect();
+    assert!(names.len() >= 3, "the mixed box has three lights");
+    for name in &names {
+        let cdf: Vec<f32> = read(&s, &renderer, name)
+            .data
+            .iter()
+            .map(|p| p[0])
+            .collect();
+        assert_eq!(cdf.len(), 256, "{name}: 16 x 16 clusters");
+        assert!(
+            cdf.windows(2).all(|w| w[1] >= w[0] - 1e-6),
+            "{name}: the sums never decrease"
+        );
+        assert_eq!(cdf[255], 1.0, "{name}: the last sum is 1");
+        assert!(cdf[0] >= 0.0, "{name}: no negative probability");
+    }
+}
+
+tests!(Core: [
+    the_default_sampler_converges_to_the_whole_map_for_every_light_kind,
+    the_importance_is_a_distribution_for_every_light_kind,
+], Gpu: [
+    reuse_converges_to_the_whole_map_for_every_light_kind,
+]);

@@ -1,21 +1,38 @@
 // One iteration of an edge-aware à-trous wavelet filter (Dammertz et al. 2010, as SVGF uses it)
-// on the accumulated, demodulated indirect lighting of temporal.wgsl.
+// on the accumulated, demodulated indirect lighting of temporal.wgsl, written so that it moves
+// light between neighbours but neither adds nor removes any.
 //
-// Iteration i convolves with the 3x3 B-spline kernel h = (1/4, 1/2, 1/4)^2 dilated by 2^i
-// pixels (the pipeline's passes run steps 1, 2, 4: together a 15x15 footprint of the grid), each tap
-// weighted by three edge stops:
+// Iteration i uses the 3x3 B-spline kernel k(o) = h(o.x) h(o.y), h = (1/4, 1/2, 1/4), dilated
+// by 2^i pixels (the pipeline's passes run steps 1, 2, 4: together a 15x15 footprint of the
+// grid); its weights sum to 1. Each tap q = p + o * step has an edge-stop weight w(p, q) in
+// [0, 1], the product of three stops, each SYMMETRIC in p and q:
 // - normal: max(0, n_p . n_q)^phi_normal, zero across a 90-degree edge;
-// - plane: exp(-|n_p . (x_q - x_p)| / (phi_plane * scene diagonal)), small for a surface in
-//   front of or behind p's tangent plane;
-// - luminance: exp(-|l_p - l_q| / (phi_luminance * sigma + eps)), sigma the standard deviation
-//   of p's mean: sqrt(variance / history length) from the moments. The filter thus fades as
-//   the history grows: it removes the noise of a short history and leaves the converged mean
-//   nearly untouched. Below four frames the moments say little, so sigma is taken as p's own
-//   luminance (a relative noise of one).
-// The weights are normalised: a constant image is left unchanged. Entry points step1, step2
-// and step4 write the filtered lighting with its history length (alpha) kept; it runs on
-// the grid the lighting was gathered on (bindings 0 to 2: that grid's G-buffer), and
-// upsample.wgsl multiplies the albedo back at full resolution.
+// - plane: exp(-max(|n_p . (x_q - x_p)|, |n_q . (x_q - x_p)|) / (phi_plane * scene diagonal)),
+//   small where either point lies off the other's tangent plane;
+// - luminance: exp(-|l_p - l_q| / (phi_luminance * sigma_pq + eps)), sigma_pq the standard
+//   deviation of l_p - l_q: sigma_pq² the sum of the two pixels' variances of their *means*
+//   (variance / history length, from the moments). The filter fades as the history grows, so it
+//   removes the noise of a short history and leaves the converged mean nearly untouched. Below
+//   four frames the moments say little, so a pixel's variance is at least its own luminance
+//   squared (a relative noise of one).
+// A tap off the image or on the background has w = 0.
+//
+// The output is out_p = c_p + sum_o k(o) w(p, q) (c_q - c_p): what a stop rejects stays with the
+// pixel, instead of the weights being normalised over the accepted taps (which gives the
+// rejected share to the others, and since a dark pixel's narrow luminance stop rejects a bright
+// neighbour more than the bright pixel's wide one rejects it, took light away from short
+// histories). Why it keeps the light: sum_p out_p = sum_p c_p + sum over ordered pairs (p, q),
+// q = p + o * step, of k(o) w(p, q) (c_q - c_p). The pair (q, p) is in that sum too (its offset is
+// -o, a tap of q's kernel), with k(-o) = k(o), w(q, p) = w(p, q) and c_p - c_q = -(c_q - c_p): the
+// two cancel, and a pair with a tap off the image or on the background has w = 0 on both sides.
+// So each channel's sum over the grid's geometry pixels is unchanged, at every history length
+// (tested: tests/engine/temporal/energy.rs). And out_p = (1 - sum_o k w) c_p + sum_o k w c_q has
+// non-negative weights (the centre's at least k(0) = 1/4): no negative light, and a constant image
+// is unchanged.
+//
+// Entry points step1, step2 and step4 write the filtered lighting with its history length
+// (alpha) kept; it runs on the grid the lighting was gathered on (bindings 0 to 2: that grid's
+// G-buffer), and upsample.wgsl multiplies the albedo back at full resolution.
 
 #import "lib/gbuffer.wgsl"
 #import "lib/denoise.wgsl"
@@ -35,50 +52,66 @@ struct DenoiseParams {
 @group(0) @binding(6) var<uniform> params: DenoiseParams;
 @group(0) @binding(7) var out_filtered: texture_storage_2d<rgba32float, write>;
 
-fn kernel_weight(o: i32) -> f32 {
-    return select(0.25, 0.5, o == 0);
+// What the edge stops read of one grid pixel: its surface, its lighting c and luminance l, and
+// the variance of its mean lighting's luminance.
+struct Tap {
+    s: Surface,
+    c: vec3<f32>,
+    l: f32,
+    variance_of_mean: f32,
 }
 
-fn filtered(pixel: vec2<i32>, step: i32) -> vec4<f32> {
-    let centre = textureLoad(src, pixel, 0);
+fn tap(pixel: vec2<i32>) -> Tap {
     let s = surface(pixel);
-    if !s.geometry {
-        return vec4<f32>(0.0);
-    }
-    let size = vec2<i32>(textureDimensions(src));
-    let l = luminance(centre.rgb);
+    let lighting = textureLoad(src, pixel, 0);
+    let l = luminance(lighting.rgb);
     let m = textureLoad(moments, pixel, 0).xy;
-    let length = max(centre.a, 1.0);
+    let length = max(lighting.a, 1.0);
     var variance = max(m.y - m.x * m.x, 0.0);
     if length < 4.0 {
         variance = max(variance, l * l);
     }
-    let sigma = params.denoise_phi_luminance * sqrt(variance / length) + 1e-10;
+    return Tap(s, lighting.rgb, l, variance / length);
+}
+
+fn kernel_weight(o: i32) -> f32 {
+    return select(0.25, 0.5, o == 0);
+}
+
+// The edge-stop weight of the pair: the same number from either side (every term is symmetric
+// in p and q, evaluated the same way in both invocations).
+fn edge_stop(p: Tap, q: Tap) -> f32 {
+    let d = q.s.x - p.s.x;
+    let w_normal = pow(max(dot(p.s.n, q.s.n), 0.0), params.denoise_phi_normal);
     let plane = params.denoise_phi_plane * camera.scene_diagonal + 1e-30;
-    var sum = vec3<f32>(0.0);
-    var total = 0.0;
+    let w_plane = exp(-max(abs(dot(p.s.n, d)), abs(dot(q.s.n, d))) / plane);
+    let sigma = params.denoise_phi_luminance * sqrt(p.variance_of_mean + q.variance_of_mean) + 1e-10;
+    let w_lum = exp(-abs(p.l - q.l) / sigma);
+    return w_normal * w_plane * w_lum;
+}
+
+fn filtered(pixel: vec2<i32>, step: i32) -> vec4<f32> {
+    let p = tap(pixel);
+    if !p.s.geometry {
+        return vec4<f32>(0.0);
+    }
+    let size = vec2<i32>(textureDimensions(src));
+    var moved = vec3<f32>(0.0);
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
             let q = pixel + vec2<i32>(dx, dy) * step;
-            if any(q < vec2<i32>(0)) || any(q >= size) {
+            if (dx == 0 && dy == 0) || any(q < vec2<i32>(0)) || any(q >= size) {
                 continue;
             }
-            let xq = textureLoad(g_position, q, 0);
-            if xq.w < 0.5 {
+            let t = tap(q);
+            if !t.s.geometry {
                 continue;
             }
-            let nq = textureLoad(g_normal, q, 0).xyz;
-            let c = textureLoad(src, q, 0).rgb;
-            let w_normal = pow(max(dot(s.n, nq), 0.0), params.denoise_phi_normal);
-            let w_plane = exp(-abs(dot(s.n, xq.xyz - s.x)) / plane);
-            let w_lum = exp(-abs(luminance(c) - l) / sigma);
-            let w = kernel_weight(dx) * kernel_weight(dy) * w_normal * w_plane * w_lum;
-            sum += w * c;
-            total += w;
+            let w = kernel_weight(dx) * kernel_weight(dy) * edge_stop(p, t);
+            moved += w * (t.c - p.c);
         }
     }
-    // The centre's own weight is 1/4 (normal, plane and luminance stops are 1 there).
-    return vec4<f32>(sum / max(total, 1e-30), centre.a);
+    return vec4<f32>(p.c + moved, textureLoad(src, pixel, 0).a);
 }
 
 // One invocation of iteration `step` (the entry points below, one per pass).
@@ -96,4 +129,3 @@ fn step2(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 2); }
 
 @compute @workgroup_size(8, 8, 1)
 fn step4(@builtin(global_invocation_id) id: vec3<u32>) { run(id, 4); }
-

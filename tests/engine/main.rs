@@ -94,6 +94,7 @@ fn main() -> std::process::ExitCode {
         sweep::trials(),
         temporal::history::trials(),
         temporal::filter::trials(),
+        temporal::energy::trials(),
         temporal::edges::trials(),
         timing::trials(),
         viewer::frames::trials(),

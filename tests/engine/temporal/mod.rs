@@ -9,6 +9,7 @@
 //! turns NaN or Inf over 200 frames.
 
 pub mod edges;
+pub mod energy;
 pub mod filter;
 pub mod history;
 

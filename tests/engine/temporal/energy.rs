@@ -1,0 +1,187 @@
+//! The edge-aware filter moves light between neighbours but neither adds nor removes any
+//! (shaders/atrous.wgsl's top comment proves it): on a speckled probe image each iteration keeps
+//! the grid's sum, and on every shipped scene with indirect light, after 1, 2, 4 and 32 frames,
+//! the filtered indirect light has the unfiltered one's mean.
+
+use super::*;
+use bounce_scene::Scene;
+
+/// Each channel's sum over the grid samples that see geometry.
+fn grid_sum(image: &ImageF32, seen: &[bool]) -> [f64; 3] {
+    let mut sum = [0.0f64; 3];
+    for (p, g) in image.data.iter().zip(seen) {
+        if *g {
+            for c in 0..3 {
+                sum[c] += f64::from(p[c]);
+            }
+        }
+    }
+    sum
+}
+
+fn the_filter_keeps_the_light_of_a_speckled_image() {
+    let s = session("tests/fixtures/valid/filter_probe.ron", SCENE);
+    // probe.mode 2: one grid sample in 16 ten times brighter, history 1 (the filter's strongest).
+    let req = request(&s, (128, 96), &["probe.mode=2", "rsm.size=32"]);
+    let (renderer, _) = s.render(&req).expect("the probe renders");
+    let seen = geometry(&s, &renderer);
+    let input = read(&s, &renderer, "temporal.lighting");
+    let before = grid_sum(&input, &seen);
+    for name in ["denoise.1", "denoise.2", "denoise.3"] {
+        let after = grid_sum(&read(&s, &renderer, name), &seen);
+        for c in 0..3 {
+            let ratio = after[c] / before[c];
+            eprintln!("{name} channel {c}: {ratio:.7} of the light");
+            assert!(
+                (ratio - 1.0).abs() <= 1e-5,
+                "{name} channel {c} has {ratio} of the probe's light"
+            );
+        }
+    }
+    // It did filter: the speckles gave most of their excess to their neighbours.
+    let out = read(&s, &renderer, "denoise.3");
+    let (mut bright, mut kept) = (0, 0.0f64);
+    for ((a, b), g) in input.data.iter().zip(&out.data).zip(&seen) {
+        if *g && a[1] > 1.0 {
+            bright += 1;
+            kept += f64::from(b[1] / a[1]);
+        }
+    }
+    assert!(
+        bright > 50,
+        "the probe has speckles on the surfaces: {bright}"
+    );
+    let kept = kept / f64::from(bright);
+    eprintln!("a speckle keeps {kept:.3} of its light after three iterations");
+    assert!(
+        kept < 0.5,
+        "the filter left the speckles as they were: {kept}"
+    );
+}
+
+const FRAMES: [u32; 4] = [1, 2, 4, 32];
+
+/// The mean indirect light (`indirect.denoised`, r + g + b over the pixels that see geometry)
+/// after each of [`FRAMES`] frames of a still view, and the grid's lighting after the first.
+/// A session of its own: a second renderer of a session starts with the first one's edge
+/// flags, and its edge pixels then reach their four frames one frame early.
+fn indirect_means(scene: &Scene, denoise: bool) -> (Vec<f64>, ImageF32) {
+    let s = &crate::common::session_of(PIPELINE, scene.clone());
+    let set = format!("denoise.enabled={denoise}");
+    let req = request(s, (160, 90), &[&set]);
+    let renderer = s.renderer(&req).expect("renderer");
+    let inputs = s.frame_inputs(&req).expect("inputs");
+    let (mut means, mut first) = (Vec::new(), None);
+    for frame in 1..=FRAMES[FRAMES.len() - 1] {
+        renderer.render(&s.gpu, &inputs).expect("the frame renders");
+        if !FRAMES.contains(&frame) {
+            continue;
+        }
+        let seen = geometry(s, &renderer);
+        let history = lengths(s, &renderer);
+        assert!(
+            seen.iter()
+                .zip(&history)
+                .all(|(g, n)| !g || *n == frame as f32),
+            "after {frame} still frames every history is {frame} long"
+        );
+        let lighting = read(s, &renderer, "temporal.lighting");
+        first.get_or_insert(lighting);
+        let indirect = read(s, &renderer, "indirect.denoised");
+        let position = read(s, &renderer, "gbuffer.position");
+        let (mut sum, mut pixels) = (0.0f64, 0usize);
+        for (p, x) in indirect.data.iter().zip(&position.data) {
+            if x[3] > 0.5 {
+                sum += f64::from(p[0] + p[1] + p[2]);
+                pixels += 1;
+            }
+        }
+        assert!(pixels > 1000, "the view sees the scene: {pixels} pixels");
+        means.push(sum / pixels as f64);
+    }
+    (means, first.expect("a first frame"))
+}
+
+/// The shipped scenes (`assets/scenes/*.ron`, so a scene added later is covered), by name.
+fn shipped_scenes() -> Vec<(String, Scene)> {
+    let dir = crate::common::repo("assets/scenes");
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .expect("assets/scenes")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    paths.sort();
+    paths
+        .into_iter()
+        .map(|p| {
+            let name = p.file_name().expect("name").to_string_lossy().into_owned();
+            let scene = Scene::load(&p).unwrap_or_else(|e| panic!("{name} loads: {e}"));
+            (name, scene)
+        })
+        .collect()
+}
+
+/// The largest irradiance the scene's lights with indirect light give (a spot's or a point
+/// light's intensity at the scene's diagonal): the scale of the light a bounce can carry.
+fn bounce_scale(scene: &Scene) -> Option<f32> {
+    let diagonal = scene.mesh.bounds().map_or(1.0, |b| b.diagonal().max(1e-30));
+    scene
+        .lights
+        .iter()
+        .filter(|l| l.indirect())
+        .map(|l| match l {
+            Light::Directional(d) => d.irradiance.max_element(),
+            Light::Spot(s) => s.intensity.max_element() / (diagonal * diagonal),
+            Light::Point(p) => p.intensity.max_element() / (diagonal * diagonal),
+        })
+        .reduce(f32::max)
+}
+
+fn filtering_keeps_the_mean_of_every_scene_at_every_history_length() {
+    let (mut tested, mut failures) = (0, Vec::new());
+    for (name, scene) in shipped_scenes() {
+        let Some(scale) = bounce_scale(&scene) else {
+            eprintln!("{name}: no light with indirect light, nothing to filter");
+            continue;
+        };
+        let (off, lighting_off) = indirect_means(&scene, false);
+        // A bounce the camera does not see has no mean to keep: the closed box's light reaches
+        // only its roof, which faces away from everything in view (what is left is f32
+        // rounding, 1e-9 of the light's scale).
+        if off[0] < 1e-6 * f64::from(scale) / std::f64::consts::PI {
+            eprintln!(
+                "{name}: its indirect light reaches nothing in view ({:e})",
+                off[0]
+            );
+            continue;
+        }
+        let (on, lighting_on) = indirect_means(&scene, true);
+        // The same samples were accumulated: what differs is the filter alone.
+        assert!(
+            lighting_on.data == lighting_off.data,
+            "{name}: the filter changed the accumulated samples"
+        );
+        for ((frames, on), off) in FRAMES.iter().zip(&on).zip(&off) {
+            let ratio = on / off;
+            eprintln!("{name}, {frames} frames: filtered mean {ratio:.4} of the unfiltered");
+            if !(0.98..=1.02).contains(&ratio) {
+                failures.push(format!("{name} after {frames} frames: {ratio:.4}"));
+            }
+        }
+        tested += 1;
+    }
+    assert!(
+        tested >= 8,
+        "the shipped scenes with indirect light in view: {tested}"
+    );
+    assert!(
+        failures.is_empty(),
+        "the filter changed the mean indirect light by more than 2%: {}",
+        failures.join(", ")
+    );
+}
+
+tests!(Core: [
+    the_filter_keeps_the_light_of_a_speckled_image,
+    filtering_keeps_the_mean_of_every_scene_at_every_history_length,
+]);

@@ -6,15 +6,18 @@
 // of `reuse.neighbours` random grid pixels within `reuse.radius` texels on q's surface, and q's
 // reservoir of the previous frame (reprojected, its M capped at `reuse.history` frames of
 // candidates), by the target p_q(y) = luminance(emitted_y G_q(y)): the unshadowed light of
-// VPL y at q. Each source r holds a sample y_r with its unbiased contribution weight
-// W_r = wsum_r / p_r(y_r) (p_r: the target at r's own receiver) and counts M_r candidates;
-// one y is drawn with probability proportional to M_r p_q(y_r) W_r, and
-//   W = sum_r M_r p_q(y_r) W_r / (Z p_q(y)),  Z = sum of M_r over the sources with p_r(y) > 0
-// (the paper's unbiased normalisation, its Algorithm 6): f_q(y) W estimates q's unshadowed
-// light without bias, because every source draws from the whole map and so could have drawn
-// y wherever its own target is positive. occlusion.wgsl then traces the one shadow ray to y,
-// and f_q(y) W V(y) is unbiased for the visible light (visibility is not in the target, so no
-// reuse across an occluder biases it).
+// VPL y at q. Each source r holds a sample y_r with wsum_r = p_r(y_r) W_r (W_r its unbiased
+// contribution weight, p_r the target at r's own receiver) and counts M_r candidates. Each is
+// weighed by the balance heuristic over the sources (generalised RIS, as ReSTIR's later papers
+// do, rather than the first paper's 1/Z):
+//   w_r = M_r wsum_r p_q(y_r) / sum_j M_j p_j(y_r),
+// one y drawn in proportion to w_r, and W = sum_r w_r / p_q(y): f_q(y) W estimates q's
+// unshadowed light without bias, because every source draws from the whole map and so could
+// have drawn any y where its own target is positive; and unlike 1/Z, a sample that a neighbour
+// drew far from a contact line and that q sees close up is weighed by how likely every source
+// was to draw it, not by q's target alone, which kept 1/Z's estimate spiky. occlusion.wgsl then
+// traces the one shadow ray to y, and f_q(y) W V(y) is unbiased for the visible light
+// (visibility is not in the target, so no reuse across an occluder biases it).
 //
 // Where the estimate is not unbiased: a previous frame's VPL is kept as it was, so in a frame
 // where objects moved (the maps changed) the history is stale; its M is capped at
@@ -70,7 +73,7 @@ fn target_at(v: Vpl, x: vec3<f32>, n: vec3<f32>) -> f32 {
     return luminance_of(v.emitted) * vpl_geometry(v, x, n);
 }
 
-// One source of samples: its receiver and candidate count (for Z), and its reservoir.
+// One source of samples: its receiver, its candidate count and its reservoir (weight_sum: wsum).
 struct Source {
     x: vec3<f32>,
     n: vec3<f32>,
@@ -78,16 +81,8 @@ struct Source {
     r: Reservoir,
 }
 
-// What the resampling has seen: the sources (for Z), the running sum and the chosen sample.
-struct Resampled {
-    count: i32,
-    weight_sum: f32,
-    m_sum: f32,
-    chosen: Vpl,
-    state: u32,
-}
-
 var<private> sources: array<Source, MAX_SOURCES>;
+var<private> source_count: i32;
 
 fn load_candidate(p: vec2<i32>) -> Reservoir {
     return reservoir_load_vpl(
@@ -97,52 +92,71 @@ fn load_candidate(p: vec2<i32>) -> Reservoir {
     );
 }
 
-// Source `s` joins at receiver (x, n): drawn with weight M p_q(y) W, W = wsum / p_r(y) at its
-// own receiver. A source whose reservoir is empty still counts its candidates in Z.
-fn add_source(acc: ptr<function, Resampled>, s: Source, x: vec3<f32>, n: vec3<f32>) {
-    if (*acc).count >= MAX_SOURCES || !(s.m > 0.0) {
-        return;
-    }
-    sources[(*acc).count] = s;
-    (*acc).count += 1;
-    (*acc).m_sum += s.m;
-    let own = target_at(s.r.vpl, s.x, s.n);
-    if !(s.r.weight_sum > 0.0 && own > 0.0) {
-        return;
-    }
-    let w = s.m * target_at(s.r.vpl, x, n) * (s.r.weight_sum / own);
-    if !(w > 0.0 && w < 3.0e38) {
-        return;
-    }
-    (*acc).weight_sum += w;
-    (*acc).state = pcg_hash((*acc).state);
-    if unit((*acc).state >> 8u) * (*acc).weight_sum < w {
-        (*acc).chosen = s.r.vpl;
+// A source joins (none without candidates, or beyond the room).
+fn add_source(s: Source) {
+    if source_count < MAX_SOURCES && s.m > 0.0 {
+        sources[source_count] = s;
+        source_count += 1;
     }
 }
 
-// Z: the candidates of the sources that could have drawn `y` (their target positive there).
-fn z_of(acc: Resampled, y: Vpl) -> f32 {
-    var z = 0.0;
-    for (var i = 0; i < acc.count; i++) {
-        if target_at(y, sources[i].x, sources[i].n) > 0.0 {
-            z += sources[i].m;
+// The resampled reservoir at receiver (x, n): the chosen VPL, W, and the candidates it counts.
+struct Resampled {
+    chosen: Vpl,
+    w: f32,
+    m: f32,
+}
+
+// sum_j M_j p_j(y): how likely the sources together were to draw y (the balance heuristic's
+// denominator).
+fn drawn_by_all(y: Vpl) -> f32 {
+    var sum = 0.0;
+    for (var j = 0; j < source_count; j++) {
+        sum += sources[j].m * target_at(y, sources[j].x, sources[j].n);
+    }
+    return sum;
+}
+
+fn resample(x: vec3<f32>, n: vec3<f32>, seed: u32) -> Resampled {
+    var state = seed;
+    var out = Resampled(no_vpl(), 0.0, 0.0);
+    var weight_sum = 0.0;
+    for (var i = 0; i < source_count; i++) {
+        let s = sources[i];
+        out.m += s.m;
+        let denominator = drawn_by_all(s.r.vpl);
+        if !(s.r.weight_sum > 0.0 && denominator > 0.0) {
+            continue;
+        }
+        let w = s.m * s.r.weight_sum * target_at(s.r.vpl, x, n) / denominator;
+        if !(w > 0.0 && w < 3.0e38) {
+            continue;
+        }
+        weight_sum += w;
+        state = pcg_hash(state);
+        if unit(state >> 8u) * weight_sum < w {
+            out.chosen = s.r.vpl;
         }
     }
-    return z;
+    let p = target_at(out.chosen, x, n);
+    if weight_sum > 0.0 && p > 0.0 {
+        out.w = weight_sum / p;
+    }
+    return out;
 }
 
 // Up to `reuse.neighbours` grid pixels within `reuse.radius` of `pixel` on its surface.
-fn add_neighbours(acc: ptr<function, Resampled>, s: Surface, pixel: vec2<i32>, size: vec2<i32>) {
+fn add_neighbours(s: Surface, pixel: vec2<i32>, size: vec2<i32>, seed: u32) {
+    var state = seed;
     let m = f32(max(params.rsm_vpl_count, 1));
     let max_distance = grid.temporal_max_distance * camera.scene_diagonal;
     let min_cos = cos(radians(grid.temporal_max_angle));
     let count = min(params.reuse_neighbours, MAX_NEIGHBOURS);
     for (var i = 0; i < count; i++) {
-        (*acc).state = pcg_hash((*acc).state);
-        let radius = params.reuse_radius * sqrt(unit((*acc).state >> 8u));
-        (*acc).state = pcg_hash((*acc).state);
-        let angle = 6.2831855 * unit((*acc).state >> 8u);
+        state = pcg_hash(state);
+        let radius = params.reuse_radius * sqrt(unit(state >> 8u));
+        state = pcg_hash(state);
+        let angle = 6.2831855 * unit(state >> 8u);
         let offset = vec2<i32>(round(radius * vec2<f32>(cos(angle), sin(angle))));
         let q = pixel + offset;
         if all(offset == vec2<i32>(0)) || any(q < vec2<i32>(0)) || any(q >= size) {
@@ -153,7 +167,7 @@ fn add_neighbours(acc: ptr<function, Resampled>, s: Surface, pixel: vec2<i32>, s
         if xq.w < 0.5 || !same_surface(s.x, s.n, xq.xyz, nq, max_distance, min_cos) {
             continue;
         }
-        add_source(acc, Source(xq.xyz, nq, m, load_candidate(q)), s.x, s.n);
+        add_source(Source(xq.xyz, nq, m, load_candidate(q)));
     }
 }
 
@@ -221,18 +235,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let seed = pcg_hash(id.x ^ pcg_hash(id.y ^ pcg_hash(frame.seed ^ 0x5bd1e995u)));
-    var acc = Resampled(0, 0.0, 0.0, no_vpl(), seed);
     let m = f32(max(params.rsm_vpl_count, 1));
-    add_source(&acc, Source(s.x, s.n, m, load_candidate(pixel)), s.x, s.n);
-    add_neighbours(&acc, s, pixel, size);
-    add_source(&acc, previous_source(s, pixel, size), s.x, s.n);
-    let y = acc.chosen;
+    add_source(Source(s.x, s.n, m, load_candidate(pixel)));
+    add_neighbours(s, pixel, size, pcg_hash(seed));
+    add_source(previous_source(s, pixel, size));
+    let r = resample(s.x, s.n, seed);
+    let y = r.chosen;
     let p = target_at(y, s.x, s.n);
-    let z = z_of(acc, y);
-    if !(acc.weight_sum > 0.0 && p > 0.0 && z > 0.0) {
-        store(pixel, vec3<f32>(0.0), no_vpl(), 0.0, acc.m_sum);
-        return;
-    }
-    let w = acc.weight_sum / (z * p);
-    store(pixel, y.emitted * (vpl_geometry(y, s.x, s.n) * w), y, p * w, acc.m_sum);
+    store(pixel, y.emitted * (vpl_geometry(y, s.x, s.n) * r.w), y, p * r.w, r.m);
 }

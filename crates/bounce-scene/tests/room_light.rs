@@ -1,7 +1,7 @@
 //! Checks what the shipped rooms' suns light against their boxes with a small CPU ray caster:
 //! through the skylight's opening only a patch of floor, the red wall's foot and a column; through
-//! the occluder room's window the floor and the table, striped by the pillars; and from the sun
-//! the skylight's map is nearly all outside (the claims of the scene files' comments).
+//! the occluder room's window the floor and the table, striped by the pillars; and what either sun
+//! sees is nearly all outside (the claims of the scene files' comments).
 
 mod common;
 
@@ -120,33 +120,38 @@ fn the_skylight_lights_a_patch_of_floor_the_red_wall_and_a_column() {
     assert!(wall_top > 100.0 && wall_top < 160.0, "{wall_top}");
 }
 
-/// Rays from the sun over its map (the scene's bounds as it sees them, 5 mm apart): what each
-/// meets first. The opening lets through a few percent; the rest is the roof's top and the
-/// walls' outsides.
-#[test]
-fn most_of_the_skylights_map_is_outside() {
-    let room = rooms::skylight::room();
+/// Rays from the sun over its map (the scene as it sees it, 5 mm apart): the share of those
+/// that meet the scene whose first hit is inside the room.
+fn share_of_the_suns_view_inside(room: &Room, corners: ([f64; 3], [f64; 3])) -> f64 {
     let dir = sun_direction(room.stem);
-    let (lo, hi) = inside(rooms::skylight::INSIDE);
-    let (side, up) = (
-        dir.cross(DVec3::Y).normalize(),
-        dir.cross(DVec3::Y).normalize().cross(dir),
-    );
+    let (lo, hi) = inside(corners);
+    let side = dir.cross(DVec3::Y).normalize();
+    let up = side.cross(dir);
     let centre = (lo + hi) / 2.0;
     let (mut inner, mut all) = (0usize, 0usize);
     for i in -300..300 {
         for j in -300..300 {
-            let origin =
-                centre - dir * 5000.0 + side * f64::from(i) * 5.0 + up * f64::from(j) * 5.0;
-            if let Some((t, _)) = first_hit(&room, origin, dir) {
+            let offset = side * f64::from(i) * 5.0 + up * f64::from(j) * 5.0;
+            let origin = centre - dir * 5000.0 + offset;
+            if let Some((t, _)) = first_hit(room, origin, dir) {
                 all += 1;
                 let p = origin + dir * t;
                 inner += usize::from(p.cmpge(lo).all() && p.cmple(hi).all());
             }
         }
     }
-    let share = inner as f64 / all as f64;
-    assert!(share > 0.005 && share < 0.05, "{share} of {all}");
+    assert!(all > 10_000, "{}: the sun sees the scene", room.stem);
+    inner as f64 / all as f64
+}
+
+/// The opening lets through a few percent of what the sun sees, the window a little more; the
+/// rest is the roofs' tops and the walls' outsides, which face away from everything inside.
+#[test]
+fn most_of_each_suns_map_is_outside() {
+    let skylight = share_of_the_suns_view_inside(&rooms::skylight::room(), rooms::skylight::INSIDE);
+    assert!(skylight > 0.005 && skylight < 0.05, "{skylight}");
+    let window = share_of_the_suns_view_inside(&rooms::occluders::room(), rooms::occluders::INSIDE);
+    assert!(window > skylight && window < 0.1, "{window}");
 }
 
 #[test]
@@ -164,6 +169,24 @@ fn the_window_lights_the_floor_and_the_table_striped_by_the_pillars() {
     for dark in ["blue_wall", "back_wall", "ceiling", "front_wall"] {
         assert!(!lit.iter().any(|g| g == dark), "{dark}: {lit:?}");
     }
+    // The table's top is lit from x = 900 on, the floor from x = 410 to 900 round the table's
+    // shadow.
+    let xs = |group: &str, y: f64| {
+        let lit = points
+            .iter()
+            .filter(|p| p.0 == group && p.2 && (p.1.y - y).abs() < 0.1);
+        lit.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.1.x), hi.max(p.1.x))
+        })
+    };
+    let (table_lo, table_hi) = xs("table", 300.01);
+    assert!(
+        table_lo > 890.0 && table_lo < 920.0 && table_hi > 1090.0,
+        "{table_lo}..{table_hi}"
+    );
+    let (floor_lo, floor_hi) = xs("floor", 0.01);
+    assert!(floor_lo > 400.0 && floor_lo < 430.0, "{floor_lo}");
+    assert!(floor_hi > 880.0 && floor_hi < 920.0, "{floor_hi}");
     // Along z across the table's top, the pillars' shadows cut the light into stripes.
     let mut row: Vec<_> = points
         .iter()

@@ -53,6 +53,7 @@ mod occlusion;
 mod render_errors;
 mod render_outputs;
 mod shadow_size;
+mod shipped_scenes;
 mod staging;
 mod sweep;
 mod temporal;
@@ -90,6 +91,7 @@ fn main() -> std::process::ExitCode {
         render_errors::trials(),
         render_outputs::trials(),
         shadow_size::trials(),
+        shipped_scenes::trials(),
         staging::trials(),
         sweep::trials(),
         temporal::history::trials(),

@@ -17,7 +17,7 @@
 
 pub use crate::common::{repo, request, scratch, session_of};
 use bounce::session::{FrameRequest, Session};
-use bounce_gpu::{FrameInputs, ImageF32, LightInput};
+use bounce_gpu::{FrameInputs, ImageF32, LightInput, Renderer};
 use bounce_reference::{GBuffer, GatherParams, Image4, LightSpace, Rsm, Sampler};
 use bounce_scene::glam::Vec3;
 use bounce_scene::{Camera, Light, Scene};
@@ -62,6 +62,20 @@ pub fn render(s: &Session, case: &str, size: (u32, u32), sets: &[&str]) -> Frame
         .render(&req)
         .unwrap_or_else(|e| panic!("{case}: the frame renders: {e:#}"));
     let inputs = s.frame_inputs(&req).expect("frame inputs");
+    let images = read_all(s, &renderer, case);
+    if let Ok(dir) = std::env::var("BOUNCE_HARD_IMAGES") {
+        save_for_inspection(Path::new(&dir), case, &images);
+    }
+    Frame {
+        case: case.to_owned(),
+        images,
+        inputs,
+        request: req,
+    }
+}
+
+/// Every texture of the renderer's plan, read back after its last frame, by name.
+pub fn read_all(s: &Session, renderer: &Renderer, case: &str) -> BTreeMap<String, ImageF32> {
     let mut images = BTreeMap::new();
     for t in &renderer.plan().textures {
         let name = s.graph.resources[t.resource].name.clone();
@@ -82,15 +96,7 @@ pub fn render(s: &Session, case: &str, size: (u32, u32), sets: &[&str]) -> Frame
             images.insert(resource.name.clone(), image);
         }
     }
-    if let Ok(dir) = std::env::var("BOUNCE_HARD_IMAGES") {
-        save_for_inspection(Path::new(&dir), case, &images);
-    }
-    Frame {
-        case: case.to_owned(),
-        images,
-        inputs,
-        request: req,
-    }
+    images
 }
 
 /// The display output, and direct and indirect each scaled to its own maximum, side by side and

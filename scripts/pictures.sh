@@ -57,6 +57,14 @@ for kind in spot point; do
         -geometry +2+2 -background black "$out/lights_$kind.png"
 done
 
+# docs/scenes.md: the rooms beyond the box, the default render and its indirect light.
+for room in skylight_interior occluder_room long_room_spot; do
+    "$bounce" render --scene "assets/scenes/$room.ron" --size 640x360 --frames 32 \
+        --out "$out/$room.png"
+    "$bounce" render --scene "assets/scenes/$room.ron" --size 640x360 --frames 32 \
+        --view indirect --out "$out/${room}_indirect.png"
+done
+
 # docs/staging.md: the Stanford bunny on the default floor (where the shared models are).
 bunny=../shared/data/models/stanford-bunny.obj
 if [ -f "$bunny" ]; then

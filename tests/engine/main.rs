@@ -54,6 +54,7 @@ mod receiver_sampling;
 mod render_errors;
 mod render_outputs;
 mod shadow_size;
+mod shipped_scenes;
 mod staging;
 mod sweep;
 mod temporal;
@@ -92,6 +93,7 @@ fn main() -> std::process::ExitCode {
         render_errors::trials(),
         render_outputs::trials(),
         shadow_size::trials(),
+        shipped_scenes::trials(),
         staging::trials(),
         sweep::trials(),
         temporal::history::trials(),

@@ -15,7 +15,7 @@ fn texel_vpl(p: vec2<i32>) -> Vpl {
     return Vpl(xp.xyz, textureLoad(rsm_normal, p, 0).xyz, vec3<f32>(phi), 0.0);
 }
 
-@compute @workgroup_size(16, 16, 1)
+@compute @workgroup_size(8, 8, 1)
 fn main(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(local_invocation_index) i: u32) {
     store_importance(lid, i, vec2<i32>(textureDimensions(rsm_position)));
 }

@@ -25,7 +25,7 @@ fn texel_vpl(p: vec2<i32>) -> Vpl {
     return Vpl(xp.xyz, cube_at(rsm_normal, t, res).xyz, vec3<f32>(phi), 0.0);
 }
 
-@compute @workgroup_size(16, 16, 1)
+@compute @workgroup_size(8, 8, 1)
 fn main(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(local_invocation_index) i: u32) {
     let res = i32(textureDimensions(rsm_position).x);
     store_importance(lid, i, vec2<i32>(6 * res, res));

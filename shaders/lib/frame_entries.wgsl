@@ -49,13 +49,13 @@ fn main_candidates(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 
 @compute @workgroup_size(8, 8, 1)
-fn main_guided(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_index) i: u32) {
-    load_importance(i, 64u);
+fn main_guided(@builtin(global_invocation_id) id: vec3<u32>) {
+    load_importance();
     if inside(id, textureDimensions(out_indirect)) { store_sum(id, frame_gather(id.xy, frame_shift(frame.seed), false)); }
 }
 
 @compute @workgroup_size(8, 8, 1)
-fn main_guided_candidates(@builtin(global_invocation_id) id: vec3<u32>, @builtin(local_invocation_index) i: u32) {
-    load_importance(i, 64u);
+fn main_guided_candidates(@builtin(global_invocation_id) id: vec3<u32>) {
+    load_importance();
     if inside(id, textureDimensions(out_indirect)) { store_candidates(id, frame_gather(id.xy, frame_shift(frame.seed), true)); }
 }

@@ -93,6 +93,9 @@ fn add_term(
 ) {
     let e = (inv_pdf * measure) * t.irradiance;
     *sum += e;
+    if !(*res).enabled {
+        return;
+    }
     var vpl = t.vpl;
     vpl.emitted = (k * measure) * vpl.emitted;
     reservoir_add(res, k * e, vpl);

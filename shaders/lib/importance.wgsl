@@ -1,6 +1,6 @@
 // Where a light's map sends its light this frame (rsm_importance.wgsl for a 2D map,
 // rsm_importance_cube.wgsl for a point light's cube, as lib/map_sampler.wgsl sees it: one map
-// of 6 res x res texels): the map in 16 x 16 clusters, each weighed by the light its texels send
+// of 6 res x res texels): the map in 8 x 8 clusters, each weighed by the light its texels send
 // to a set of the frame's receivers (the grid's G-buffer), stored as the inclusive sums of the
 // clusters' probabilities, which lib/map_sampler.wgsl's importance strategy draws from. Most of
 // a map may face away from everything the camera sees (an interior lit through an opening: the
@@ -9,13 +9,13 @@
 //
 // The weights are only a density: any weights leave the gather unbiased, because the whole map
 // stays one of its strategies (multiple importance sampling). So they are cheap: 32 receivers at
-// jittered places of an 8 x 4 lattice of the grid, and 4 x 4 jittered texels of each cluster,
+// jittered places of an 8 x 4 lattice of the grid, and 8 x 8 jittered texels of each cluster,
 // new each frame; the distance in the geometry term is clamped at IMPORTANCE_CLAMP of the scene's
 // diagonal, so that no one receiver near a cluster decides for all (the squares around each
 // receiver's own texel take the near field). All zero (no receiver sees any of the map's light):
 // every sum is 0 and the gathers go without the strategy.
 //
-// One workgroup of 256 invocations, one per cluster. The importer defines
+// One workgroup of 64 invocations, one per cluster. The importer defines
 // `texel_vpl(p: vec2<i32>) -> Vpl`: texel p of its map as a VPL whose `emitted` is the luminance
 // of its flux (its solid angle's share for a cube), zero where the map holds nothing.
 
@@ -32,15 +32,15 @@
 @group(0) @binding(7) var<uniform> frame: Frame;
 @group(0) @binding(8) var out_importance: texture_storage_2d<rgba32float, write>;
 
-const SIDE: u32 = 16u;
+const SIDE: u32 = 8u;
 const RECEIVERS: u32 = 32u;
-const TEXELS: u32 = 4u;
+const TEXELS: u32 = 8u;
 const IMPORTANCE_CLAMP: f32 = 0.05;
 
 // xyz the receiver, w 1 where there is one.
 var<workgroup> receiver_x: array<vec4<f32>, 32>;
 var<workgroup> receiver_n: array<vec3<f32>, 32>;
-var<workgroup> weights: array<f32, 256>;
+var<workgroup> weights: array<f32, 64>;
 
 fn load_receiver(i: u32) {
     let grid = vec2<f32>(textureDimensions(g_position));

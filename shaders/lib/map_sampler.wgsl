@@ -18,11 +18,13 @@ fn window_half(l: u32) -> i32 {
 
 // The importance strategy's clusters (rsm_importance.wgsl): the map in IMPORTANCE_SIDE^2
 // rectangles, and the inclusive sums of their probabilities. The entry points that read a
-// light's importance (lib/frame_entries.wgsl's main_guided*) fill them once per workgroup with
-// `load_importance` and set `importance_ready`; elsewhere the strategy is absent.
-const IMPORTANCE_SIDE: i32 = 16;
-const IMPORTANCE_CLUSTERS: u32 = 256u;
-var<workgroup> importance_cdf: array<f32, 256>;
+// light's importance (lib/frame_entries.wgsl's main_guided*) copy them into each invocation with
+// `load_importance` and set `importance_ready`; elsewhere the strategy is absent. A copy per
+// invocation rather than one per workgroup: a workgroup barrier makes llvmpipe run the whole
+// gather as coroutines, far slower than 64 loads of a texture that stays in cache.
+const IMPORTANCE_SIDE: i32 = 8;
+const IMPORTANCE_CLUSTERS: u32 = 64u;
+var<private> importance_cdf: array<f32, 64>;
 var<private> importance_ready: bool;
 
 fn cluster_probability(c: u32) -> f32 {
@@ -137,15 +139,14 @@ fn map_sample(i: u32, count: u32, bits: vec2<u32>, centre: vec2<i32>, size: vec2
     return MapSample(p, 1.0 / map_density(p, count, centre, size, st));
 }
 
-// A light's importance (rsm_importance.wgsl's output, 16 x 16 texels) into the workgroup's
-// memory, by each of the workgroup's `invocations` (index i). Call it in uniform control flow.
-@group(0) @binding(22) var rsm_importance: texture_2d<f32>;
+// A light's importance (rsm_importance.wgsl's output, IMPORTANCE_SIDE^2 texels) into this
+// invocation's copy.
+@group(0) @binding(26) var rsm_importance: texture_2d<f32>;
 
-fn load_importance(i: u32, invocations: u32) {
-    for (var c = i; c < IMPORTANCE_CLUSTERS; c += invocations) {
+fn load_importance() {
+    for (var c = 0u; c < IMPORTANCE_CLUSTERS; c++) {
         let at = vec2<i32>(i32(c) % IMPORTANCE_SIDE, i32(c) / IMPORTANCE_SIDE);
         importance_cdf[c] = textureLoad(rsm_importance, at, 0).x;
     }
-    workgroupBarrier();
     importance_ready = true;
 }

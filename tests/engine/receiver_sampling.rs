@@ -122,12 +122,12 @@ fn the_importance_is_a_distribution_for_every_light_kind() {
                 .iter()
                 .map(|p| p[0])
                 .collect();
-            assert_eq!(cdf.len(), 256, "{name}: 16 x 16 clusters");
+            assert_eq!(cdf.len(), 64, "{name}: 8 x 8 clusters");
             assert!(
                 cdf.windows(2).all(|w| w[1] >= w[0] - 1e-6),
                 "{name}: the sums never decrease"
             );
-            assert_eq!(cdf[255], 1.0, "{name}: the last sum is 1");
+            assert_eq!(cdf[63], 1.0, "{name}: the last sum is 1");
             assert!(cdf[0] >= 0.0, "{name}: no negative probability");
             checked += 1;
         }

@@ -15,9 +15,11 @@
 // value. (A list over several workgroups would need a storage buffer.)
 
 #import "lib/pixel_list.wgsl"
+#import "lib/frame.wgsl"
 
 @group(0) @binding(0) var edge_flags: texture_2d<f32>;
 @group(0) @binding(1) var out_list: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(2) var<uniform> frame: Frame;
 
 const LANES: u32 = 256u;
 
@@ -38,7 +40,10 @@ fn main(@builtin(local_invocation_index) lane: u32) {
     let start = min(lane * run, pixels);
     let end = min(start + run, pixels);
     var count = 0u;
-    for (var p = start; p < end; p++) {
+    // A history's first frame trusts no flags: they are another history's (a new renderer may
+    // hold an earlier one's textures), and every renderer must list the same pixels from the
+    // same frames.
+    for (var p = start; p < end && frame.index > 0u; p++) {
         count += u32(flagged(p, size.x));
     }
     first_entry[lane] = count;
@@ -55,7 +60,7 @@ fn main(@builtin(local_invocation_index) lane: u32) {
     }
     workgroupBarrier();
     var k = first_entry[lane];
-    for (var p = start; p < end && k < room; p++) {
+    for (var p = start; p < end && k < room && frame.index > 0u; p++) {
         if flagged(p, size.x) {
             textureStore(out_list, list_texel(k + 1u, list.x), vec4<f32>(f32(p % size.x), f32(p / size.x), 0.0, 1.0));
             k++;

@@ -145,8 +145,32 @@ fn edge_pixels_beyond_the_lists_room_keep_the_grids_value() {
     );
 }
 
+/// A second renderer of the same session may be handed the first one's textures (the GPU
+/// cache), its edge flags among them; its frames must still be a fresh renderer's, bit for bit.
+fn a_second_renderer_lists_the_same_edges_as_the_first() {
+    let (s, mut req) = converge(&["edge.enabled=true"]);
+    req.size = (128, 96);
+    let render = || {
+        let renderer = s.renderer(&req).expect("renderer");
+        let inputs = s.frame_inputs(&req).expect("frame inputs");
+        for _ in 0..4 {
+            renderer.render(&s.gpu, &inputs).expect("the frame renders");
+        }
+        (
+            edge_list(&s, &renderer),
+            read(&s, &renderer, "indirect.denoised").data,
+        )
+    };
+    let (first_list, first) = render();
+    let (second_list, second) = render();
+    assert!(!first_list.0.is_empty(), "the view has edge pixels");
+    assert_eq!(first_list, second_list, "the same edge list");
+    assert!(first == second, "the same indirect light, bit for bit");
+}
+
 tests!(Core: [
     the_grids_edges_are_gathered_at_full_resolution_with_a_history_of_their_own,
+    a_second_renderer_lists_the_same_edges_as_the_first,
     the_default_room_holds_the_default_views_edges,
     edge_pixels_beyond_the_lists_room_keep_the_grids_value,
 ]);

@@ -3,30 +3,12 @@
 //! line of stderr, never a panic.
 
 use crate::common::run::{assert_refused, bounce, first_line};
-use crate::common::{stderr, stdout};
-use std::path::Path;
+use crate::common::{ron_files, stderr, stdout};
 use std::process::Output;
 
 /// Exit status 1 (not clap's 2 for usage, not 101 for a panic) and no panic message.
 fn assert_fails(o: &Output, what: &str) {
     assert_refused(o, what, &[]);
-}
-
-/// `dir/*.ron` from the repository root, sorted.
-fn ron_files(dir: &str) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join(dir))
-        .expect("a fixture folder")
-        .map(|e| {
-            e.expect("an entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .filter(|n| n.ends_with(".ron"))
-        .map(|n| format!("{dir}/{n}"))
-        .collect();
-    names.sort();
-    names
 }
 
 fn check_accepts_the_shipped_pipelines() {

@@ -5,7 +5,7 @@
 //! files say the bounce lights them (skylight_interior, occluder_room) the sun reaches under a
 //! fifth of what the camera sees.
 
-use crate::common::{repo, request, session};
+use crate::common::{request, ron_files, session};
 use crate::hard_common::read_all;
 use bounce_gpu::ImageF32;
 
@@ -14,21 +14,6 @@ const SIZE: (u32, u32) = (64, 36);
 const FRAMES: u32 = 4;
 /// The scenes whose comments say the bounce alone lights most of what the camera sees.
 const LIT_BY_THE_BOUNCE: [&str; 2] = ["skylight_interior.ron", "occluder_room.ron"];
-
-fn shipped_scenes() -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(repo("assets/scenes"))
-        .expect("assets/scenes")
-        .map(|e| {
-            e.expect("an entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .filter(|n| n.ends_with(".ron"))
-        .collect();
-    names.sort();
-    names
-}
 
 /// Pixels that see geometry, with some direct light, with some indirect light.
 #[derive(Debug)]
@@ -64,10 +49,11 @@ fn lit(position: &ImageF32, direct: &ImageF32, indirect: &ImageF32) -> Lit {
 }
 
 fn every_shipped_scene_renders_finite_and_lit_as_its_light_reaches() {
-    let scenes = shipped_scenes();
+    let scenes = ron_files("assets/scenes");
     assert!(scenes.len() >= 13, "the shipped scenes: {scenes:?}");
-    for name in scenes {
-        let s = session(PIPELINE, &format!("assets/scenes/{name}"));
+    for path in scenes {
+        let name = path.trim_start_matches("assets/scenes/").to_owned();
+        let s = session(PIPELINE, &path);
         let req = request(&s, SIZE, &[]);
         let renderer = s.renderer(&req).unwrap_or_else(|e| panic!("{name}: {e:#}"));
         for _ in 0..FRAMES {

@@ -72,6 +72,24 @@ pub fn repo(path: impl AsRef<Path>) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
+/// `dir/*.ron` from the repository root (`dir/name.ron`), sorted: the shipped pipelines, scenes
+/// or fixtures, so a file added later is covered.
+pub fn ron_files(dir: &str) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(repo(dir))
+        .unwrap_or_else(|e| panic!("{dir}: {e}"))
+        .map(|e| {
+            e.expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .filter(|n| n.ends_with(".ron"))
+        .map(|n| format!("{dir}/{n}"))
+        .collect();
+    names.sort();
+    names
+}
+
 /// A shipped scene (a path in the repository).
 pub fn scene(path: &str) -> Scene {
     Scene::load(&repo(path)).unwrap_or_else(|e| panic!("the shipped scene {path} loads: {e}"))

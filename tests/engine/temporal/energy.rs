@@ -104,15 +104,9 @@ fn indirect_means(scene: &Scene, denoise: bool) -> (Vec<f64>, ImageF32) {
 
 /// The shipped scenes (`assets/scenes/*.ron`, so a scene added later is covered), by name.
 fn shipped_scenes() -> Vec<(String, Scene)> {
-    let dir = crate::common::repo("assets/scenes");
-    let mut paths: Vec<_> = std::fs::read_dir(&dir)
-        .expect("assets/scenes")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    paths.sort();
-    paths
+    crate::common::ron_files("assets/scenes")
         .into_iter()
+        .map(crate::common::repo)
         .map(|p| {
             let name = p.file_name().expect("name").to_string_lossy().into_owned();
             let scene = Scene::load(&p).unwrap_or_else(|e| panic!("{name} loads: {e}"));

@@ -2,7 +2,7 @@
 //! spot's map covers distances from a few centimetres to the far wall, and the bounce must
 //! reach along the whole length.
 
-use super::shapes::{Cuboid, GREEN, Group, RED, Room, WHITE, cuboid, shell};
+use super::shapes::{Cuboid, GREEN, RED, Room, WHITE, cuboid, group, shell};
 
 /// The inside (mm): 600 wide (x), 500 high, 3600 long (z).
 pub const INSIDE: ([f64; 3], [f64; 3]) = ([0.0, 0.0, 0.0], [600.0, 500.0, 3600.0]);
@@ -32,11 +32,6 @@ fn beams() -> Vec<Cuboid> {
 pub fn room() -> Room {
     let (lo, hi) = INSIDE;
     let s = shell(cuboid(lo, hi), WALL);
-    let g = |name, material: (&'static str, _), boxes| Group {
-        name,
-        material: material.0,
-        boxes,
-    };
     Room {
         stem: "long_room_spot",
         module: "long_room",
@@ -45,14 +40,14 @@ pub fn room() -> Room {
 # x = 600 (the camera's left, looking along +z), the green one at x = 0. Pilasters 60 mm out\n\
 # from both walls and beams 60 mm under the ceiling at z = 600, 1200, 1800, 2400, 3000.\n",
         groups: vec![
-            g("floor", WHITE, vec![s.floor]),
-            g("ceiling", WHITE, vec![s.roof]),
-            g("green_wall", GREEN, vec![s.wall_neg_x]),
-            g("red_wall", RED, vec![s.wall_pos_x]),
-            g("near_wall", WHITE, vec![s.wall_neg_z]),
-            g("far_wall", WHITE, vec![s.wall_pos_z]),
-            g("pilasters", WHITE, pilasters()),
-            g("beams", WHITE, beams()),
+            group("floor", WHITE, vec![s.floor]),
+            group("ceiling", WHITE, vec![s.roof]),
+            group("green_wall", GREEN, vec![s.wall_neg_x]),
+            group("red_wall", RED, vec![s.wall_pos_x]),
+            group("near_wall", WHITE, vec![s.wall_neg_z]),
+            group("far_wall", WHITE, vec![s.wall_pos_z]),
+            group("pilasters", WHITE, pilasters()),
+            group("beams", WHITE, beams()),
         ],
         materials: &[WHITE, RED, GREEN],
     }

@@ -2,7 +2,7 @@
 //! occlude the light and its bounce: window bars, a row of thin pillars, a slatted shelf, a table
 //! on thin legs. Most of what the camera sees is lit only by the bounce.
 
-use super::shapes::{BLUE, Cuboid, GREEN, Group, RED, Room, WHITE, cuboid, shell};
+use super::shapes::{BLUE, Cuboid, GREEN, RED, Room, WHITE, cuboid, group, shell};
 
 /// The inside (mm): 1400 wide (x), 700 high, 1000 deep (z).
 pub const INSIDE: ([f64; 3], [f64; 3]) = ([0.0, 0.0, 0.0], [1400.0, 700.0, 1000.0]);
@@ -55,11 +55,6 @@ pub fn room() -> Room {
             cuboid([1200.0, 0.0, z], [1220.0, 700.0, z + 20.0])
         })
         .collect();
-    let g = |name, material: (&'static str, _), boxes| Group {
-        name,
-        material: material.0,
-        boxes,
-    };
     Room {
         stem: "occluder_room",
         module: "occluders",
@@ -69,16 +64,16 @@ pub fn room() -> Room {
 # pillars 20 mm square (x 1200..1220) stand in the sunbeam; a table (top x 700..1000, z\n\
 # 450..750, y 280..300, red) on 15 mm legs; a shelf of five 10 mm boards against the back wall.\n",
         groups: vec![
-            g("floor", WHITE, vec![s.floor]),
-            g("ceiling", WHITE, vec![s.roof]),
-            g("blue_wall", BLUE, vec![s.wall_neg_x]),
-            g("window_wall", WHITE, s.wall_pos_x.around(&window, 0)),
-            g("window_bars", WHITE, bars),
-            g("front_wall", WHITE, vec![s.wall_neg_z]),
-            g("back_wall", GREEN, vec![s.wall_pos_z]),
-            g("pillars", WHITE, pillars),
-            g("table", RED, table()),
-            g("shelf", WHITE, shelf()),
+            group("floor", WHITE, vec![s.floor]),
+            group("ceiling", WHITE, vec![s.roof]),
+            group("blue_wall", BLUE, vec![s.wall_neg_x]),
+            group("window_wall", WHITE, s.wall_pos_x.around(&window, 0)),
+            group("window_bars", WHITE, bars),
+            group("front_wall", WHITE, vec![s.wall_neg_z]),
+            group("back_wall", GREEN, vec![s.wall_pos_z]),
+            group("pillars", WHITE, pillars),
+            group("table", RED, table()),
+            group("shelf", WHITE, shelf()),
         ],
         materials: &[WHITE, RED, GREEN, BLUE],
     }

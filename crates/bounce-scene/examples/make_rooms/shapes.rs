@@ -110,6 +110,15 @@ pub struct Group {
     pub boxes: Vec<Cuboid>,
 }
 
+/// The group `name` of `boxes` in `material` (one of the colours below).
+pub fn group(name: &'static str, material: (&'static str, [f64; 3]), boxes: Vec<Cuboid>) -> Group {
+    Group {
+        name,
+        material: material.0,
+        boxes,
+    }
+}
+
 /// A generated room: its file name (without extension), what the header says, its groups and
 /// the materials they use.
 pub struct Room {

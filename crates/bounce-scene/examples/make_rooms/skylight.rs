@@ -2,7 +2,7 @@
 //! sun most of its map is the roof's top and the walls' outsides, which face away from every
 //! point inside: the case where sampling the map by flux wastes most samples.
 
-use super::shapes::{GREEN, Group, OCHRE, RED, Room, WHITE, cuboid, shell};
+use super::shapes::{GREEN, OCHRE, RED, Room, WHITE, cuboid, group, shell};
 
 /// The inside of the hall (mm): 1600 wide (x), 800 high, 1200 deep (z).
 pub const INSIDE: ([f64; 3], [f64; 3]) = ([0.0, 0.0, 0.0], [1600.0, 800.0, 1200.0]);
@@ -42,11 +42,6 @@ pub fn room() -> Room {
             cuboid([x0, 0.0, 950.0], [x0 + 100.0, k as f64 * rise, 1200.0])
         })
         .collect();
-    let g = |name, material: (&'static str, _), boxes| Group {
-        name,
-        material: material.0,
-        boxes,
-    };
     Room {
         stem: "skylight_interior",
         module: "skylight",
@@ -56,15 +51,15 @@ pub fn room() -> Room {
 # with a parapet, stairs of six steps against the back wall up to it, and a row of three\n\
 # columns (x 1180..1260) from floor to roof. The red wall is at x = 1600 (the camera's left).\n",
         groups: vec![
-            g("floor", WHITE, vec![s.floor]),
-            g("roof", WHITE, s.roof.around(&hole, 1)),
-            g("green_wall", GREEN, vec![s.wall_neg_x]),
-            g("red_wall", RED, vec![s.wall_pos_x]),
-            g("front_wall", WHITE, vec![s.wall_neg_z]),
-            g("back_wall", WHITE, vec![s.wall_pos_z]),
-            g("gallery", WHITE, vec![gallery, parapet]),
-            g("columns", WHITE, columns),
-            g("stairs", OCHRE, stairs),
+            group("floor", WHITE, vec![s.floor]),
+            group("roof", WHITE, s.roof.around(&hole, 1)),
+            group("green_wall", GREEN, vec![s.wall_neg_x]),
+            group("red_wall", RED, vec![s.wall_pos_x]),
+            group("front_wall", WHITE, vec![s.wall_neg_z]),
+            group("back_wall", WHITE, vec![s.wall_pos_z]),
+            group("gallery", WHITE, vec![gallery, parapet]),
+            group("columns", WHITE, columns),
+            group("stairs", OCHRE, stairs),
         ],
         materials: &[WHITE, RED, GREEN, OCHRE],
     }

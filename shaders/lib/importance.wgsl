@@ -15,7 +15,8 @@
 // receiver's own texel take the near field). All zero (no receiver sees any of the map's light):
 // every sum is 0 and the gathers go without the strategy.
 //
-// One workgroup of 64 invocations, one per cluster. The importer defines
+// One workgroup of 64 invocations, one per cluster. Its bindings (30 to 35) are its own; the
+// importer declares its map at 0 to 2 (and a cube's sampler at 9). The importer defines
 // `texel_vpl(p: vec2<i32>) -> Vpl`: texel p of its map as a VPL whose `emitted` is the luminance
 // of its flux (its solid angle's share for a cube), zero where the map holds nothing.
 
@@ -25,12 +26,12 @@
 #import "sampling.wgsl"
 #import "reservoir.wgsl"
 
-@group(0) @binding(3) var g_normal: texture_2d<f32>;
-@group(0) @binding(4) var g_position: texture_2d<f32>;
-@group(0) @binding(5) var<uniform> light: Light;
-@group(0) @binding(6) var<uniform> camera: Camera;
-@group(0) @binding(7) var<uniform> frame: Frame;
-@group(0) @binding(8) var out_importance: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(30) var g_normal: texture_2d<f32>;
+@group(0) @binding(31) var g_position: texture_2d<f32>;
+@group(0) @binding(32) var<uniform> light: Light;
+@group(0) @binding(33) var<uniform> camera: Camera;
+@group(0) @binding(34) var<uniform> frame: Frame;
+@group(0) @binding(35) var out_importance: texture_storage_2d<rgba32float, write>;
 
 const SIDE: u32 = 8u;
 const RECEIVERS: u32 = 32u;

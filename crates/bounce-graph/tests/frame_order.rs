@@ -69,6 +69,8 @@ fn the_default_pipeline_runs_its_passes_in_the_order_it_declares_them() {
         &["rsm.bounces=3", "rsm.occlusion=true"],
         &["edge.enabled=false"],
         &["denoise.enabled=false"],
+        &["reuse.enabled=true"],
+        &["reuse.enabled=true", "rsm.occlusion=true"],
     ] {
         let planned: Vec<String> = plan(&g, None, sets)
             .pass_names(&g)

@@ -4,27 +4,34 @@
 // independent samples and their mean converges to the gather's expectation. The importer
 // defines `frame_gather(pixel, shift, draw) -> Gathered`, its light kind's gather.
 //
-// - main: the gather at each pixel of the output;
-// - main_reservoir: the same, and the sample its shadow ray tests (rsm.occlusion, occlusion.wgsl);
-// - main_candidates: the same with the sample's whole VPL, the candidates reuse.wgsl resamples;
-// - main_guided, main_guided_candidates: main and main_candidates with the light's importance
+// - main: the gather at each pixel of the output, with the light's importance
 //   (rsm_importance.wgsl) as one more strategy of the `map` sampler (lib/map_sampler.wgsl);
-// - main_list, main_list_reservoir: the same at the pixels of a list (lib/pixel_list.wgsl:
-//   converge.ron's grid edges at full resolution), one invocation per entry, stored in list space.
+// - main_candidates: the same, and the sample the shadow ray tests (rsm.occlusion,
+//   occlusion.wgsl) with its whole VPL, the candidates reuse.wgsl resamples;
+// - main_list, main_list_reservoir: the gather without importance, and with its sample, at the
+//   pixels of a list (lib/pixel_list.wgsl: converge.ron's grid edges at full resolution), one
+//   invocation per entry, stored in list space.
 
 #import "frame.wgsl"
 #import "image.wgsl"
 #import "pixel_list.wgsl"
 
 @group(0) @binding(11) var<uniform> frame: Frame;
+// The grid's gathers read the light's importance (lib/map_sampler.wgsl's importance strategy).
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_indirect)) { store_sum(id, frame_gather(id.xy, frame_shift(frame.seed), false)); }
+    if inside(id, textureDimensions(out_indirect)) {
+        load_importance();
+        store_sum(id, frame_gather(id.xy, frame_shift(frame.seed), false));
+    }
 }
 
 @compute @workgroup_size(8, 8, 1)
-fn main_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_indirect)) { store_gather(id, frame_gather(id.xy, frame_shift(frame.seed), true)); }
+fn main_candidates(@builtin(global_invocation_id) id: vec3<u32>) {
+    if inside(id, textureDimensions(out_indirect)) {
+        load_importance();
+        store_candidates(id, frame_gather(id.xy, frame_shift(frame.seed), true));
+    }
 }
 
 @compute @workgroup_size(64, 1, 1)
@@ -41,21 +48,4 @@ fn main_list_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
     if e.valid {
         store_gather(vec3<u32>(vec2<u32>(e.texel), 0u), frame_gather(vec2<u32>(e.pixel), frame_shift(frame.seed), true));
     }
-}
-
-@compute @workgroup_size(8, 8, 1)
-fn main_candidates(@builtin(global_invocation_id) id: vec3<u32>) {
-    if inside(id, textureDimensions(out_indirect)) { store_candidates(id, frame_gather(id.xy, frame_shift(frame.seed), true)); }
-}
-
-@compute @workgroup_size(8, 8, 1)
-fn main_guided(@builtin(global_invocation_id) id: vec3<u32>) {
-    load_importance();
-    if inside(id, textureDimensions(out_indirect)) { store_sum(id, frame_gather(id.xy, frame_shift(frame.seed), false)); }
-}
-
-@compute @workgroup_size(8, 8, 1)
-fn main_guided_candidates(@builtin(global_invocation_id) id: vec3<u32>) {
-    load_importance();
-    if inside(id, textureDimensions(out_indirect)) { store_candidates(id, frame_gather(id.xy, frame_shift(frame.seed), true)); }
 }

@@ -120,28 +120,30 @@ fn store_reservoir(pixel: vec2<i32>, r: Reservoir) {
     textureStore(out_emitted, pixel, vec4<f32>(r.vpl.emitted, 0.0));
 }
 
-// `store_sum`, and the reservoirs likewise (`out_emitted` holds the chosen VPL's `emitted`).
-fn store_gather(id: vec3<u32>, own: Gathered) {
-    store_sum(id, own);
-    let pixel = vec2<i32>(id.xy);
-    let before = reservoir_load(
-        textureLoad(previous_reservoir, pixel, 0),
-        textureLoad(previous_emitted, pixel, 0).rgb,
-    );
-    store_reservoir(pixel, merged_reservoir(own.reservoir, before));
-}
-
-// `store_gather` with the chosen VPLs' normal and clamp too, which reuse.wgsl needs to weigh
-// them at other receivers (the `main_candidates` entry point).
-fn store_candidates(id: vec3<u32>, own: Gathered) {
-    store_sum(id, own);
-    let pixel = vec2<i32>(id.xy);
+// This light's reservoir merged into the lights' before it at `pixel`, stored; `shape` is the
+// earlier VPL's normal and clamp where the pass keeps them (zero where it does not).
+fn store_merged(pixel: vec2<i32>, own: Reservoir, shape: vec4<f32>) -> Reservoir {
     let before = reservoir_load_vpl(
         textureLoad(previous_reservoir, pixel, 0),
         textureLoad(previous_emitted, pixel, 0).rgb,
-        textureLoad(previous_vpl, pixel, 0),
+        shape,
     );
-    let merged = merged_reservoir(own.reservoir, before);
+    let merged = merged_reservoir(own, before);
     store_reservoir(pixel, merged);
+    return merged;
+}
+
+// `store_sum`, and the reservoirs likewise (`out_emitted` holds the chosen VPL's `emitted`).
+fn store_gather(id: vec3<u32>, own: Gathered) {
+    store_sum(id, own);
+    store_merged(vec2<i32>(id.xy), own.reservoir, vec4<f32>(0.0));
+}
+
+// `store_gather` with the chosen VPLs' normal and clamp too, which reuse.wgsl needs to weigh
+// them at other receivers (lib/frame_entries.wgsl's `main_candidates`).
+fn store_candidates(id: vec3<u32>, own: Gathered) {
+    store_sum(id, own);
+    let pixel = vec2<i32>(id.xy);
+    let merged = store_merged(pixel, own.reservoir, textureLoad(previous_vpl, pixel, 0));
     textureStore(out_vpl, pixel, vec4<f32>(merged.vpl.normal, merged.vpl.clamp2));
 }

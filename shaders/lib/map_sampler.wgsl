@@ -18,7 +18,7 @@ fn window_half(l: u32) -> i32 {
 
 // The importance strategy's clusters (rsm_importance.wgsl): the map in IMPORTANCE_SIDE^2
 // rectangles, and the inclusive sums of their probabilities. The entry points that read a
-// light's importance (lib/frame_entries.wgsl's main_guided*) copy them into each invocation with
+// light's importance (lib/frame_entries.wgsl's `main` and `main_candidates`) copy them into each invocation with
 // `load_importance` and set `importance_ready`; elsewhere the strategy is absent. A copy per
 // invocation rather than one per workgroup: a workgroup barrier makes llvmpipe run the whole
 // gather as coroutines, far slower than 64 loads of a texture that stays in cache.
@@ -80,8 +80,8 @@ struct MapStrategies {
 fn map_strategies(has_coordinate: bool) -> MapStrategies {
     let windows = select(0u, MAP_WINDOWS, has_coordinate);
     // The last sum is 1 when the importance pass found light (0 when not).
-    let last = importance_cdf[IMPORTANCE_CLUSTERS - 1u];
-    let importance = importance_ready && last > 0.5 && last < 1.5;
+    let importance = importance_ready && importance_cdf[IMPORTANCE_CLUSTERS - 1u] > 0.5
+        && importance_cdf[IMPORTANCE_CLUSTERS - 1u] < 1.5;
     return MapStrategies(1u + windows + select(0u, 1u, importance), windows, importance);
 }
 

@@ -92,8 +92,7 @@ fn reservoir_ratio(r: Reservoir) -> vec3<f32> {
 // A reservoir as the gathers store it: `stored` = (VPL position, W), `emitted` the VPL's
 // (rgb); what a shadow ray needs of it (the VPL's normal and clamp are not read).
 fn reservoir_load(stored: vec4<f32>, emitted: vec3<f32>) -> Reservoir {
-    let vpl = Vpl(stored.xyz, vec3<f32>(0.0), emitted, 0.0);
-    return Reservoir(vpl, stored.w, 0u, true);
+    return reservoir_load_vpl(stored, emitted, vec4<f32>(0.0));
 }
 
 // The whole reservoir, with its VPL's normal and clamp (`shape`: normal xyz, clamp2 w).

@@ -61,7 +61,7 @@ fn for_whole_span_texel(
 // its reservoir (lib/gather.wgsl).
 // `shift` moves every sample pattern by a Cranley-Patterson rotation (24 bits per dimension):
 // zero for one frame on its own, a new one per frame when frames are accumulated
-// (indirect_frame.wgsl). `draw`: also draw the reservoir's sample (the `main_reservoir` entries).
+// (indirect_frame.wgsl). `draw`: also draw the reservoir's sample (the entry points that store it).
 fn gather_map(id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gathered {
     return gather_map_at(surface(vec2<i32>(id)), id, shift, draw);
 }

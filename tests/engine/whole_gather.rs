@@ -28,15 +28,9 @@ fn whole_mean(scene: &str, size: u32) -> f64 {
         .expect("the whole gather renders");
     let indirect = read(&s, &renderer, "indirect");
     let position = read(&s, &renderer, "gbuffer.position");
-    let (mut sum, mut pixels) = (0.0, 0usize);
-    for (p, x) in indirect.data.iter().zip(&position.data) {
-        if x[3] > 0.5 {
-            sum += f64::from(p[0] + p[1] + p[2]);
-            pixels += 1;
-        }
-    }
+    let (mean, pixels) = crate::common::mean_over_geometry(&indirect, &position);
     assert!(pixels > 500, "{scene}: the view sees the scene");
-    sum / pixels as f64
+    mean
 }
 
 fn the_whole_gather_does_not_depend_on_the_map_size() {

@@ -72,6 +72,19 @@ pub fn repo(path: impl AsRef<Path>) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
 }
 
+/// The mean of `image`'s rgb channels summed, over the pixels where `position` sees geometry, and
+/// how many those are.
+pub fn mean_over_geometry(image: &ImageF32, position: &ImageF32) -> (f64, usize) {
+    let (mut sum, mut pixels) = (0.0f64, 0usize);
+    for (p, x) in image.data.iter().zip(&position.data) {
+        if x[3] > 0.5 {
+            sum += f64::from(p[0] + p[1] + p[2]);
+            pixels += 1;
+        }
+    }
+    (sum / pixels.max(1) as f64, pixels)
+}
+
 /// `dir/*.ron` from the repository root (`dir/name.ron`), sorted: the shipped pipelines, scenes
 /// or fixtures, so a file added later is covered.
 pub fn ron_files(dir: &str) -> Vec<String> {

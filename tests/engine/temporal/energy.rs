@@ -63,8 +63,6 @@ const FRAMES: [u32; 4] = [1, 2, 4, 32];
 
 /// The mean indirect light (`indirect.denoised`, r + g + b over the pixels that see geometry)
 /// after each of [`FRAMES`] frames of a still view, and the grid's lighting after the first.
-/// A session of its own: a second renderer of a session starts with the first one's edge
-/// flags, and its edge pixels then reach their four frames one frame early.
 fn indirect_means(scene: &Scene, denoise: bool) -> (Vec<f64>, ImageF32) {
     let s = &crate::common::session_of(PIPELINE, scene.clone());
     let set = format!("denoise.enabled={denoise}");
@@ -89,15 +87,9 @@ fn indirect_means(scene: &Scene, denoise: bool) -> (Vec<f64>, ImageF32) {
         first.get_or_insert(lighting);
         let indirect = read(s, &renderer, "indirect.denoised");
         let position = read(s, &renderer, "gbuffer.position");
-        let (mut sum, mut pixels) = (0.0f64, 0usize);
-        for (p, x) in indirect.data.iter().zip(&position.data) {
-            if x[3] > 0.5 {
-                sum += f64::from(p[0] + p[1] + p[2]);
-                pixels += 1;
-            }
-        }
+        let (mean, pixels) = crate::common::mean_over_geometry(&indirect, &position);
         assert!(pixels > 1000, "the view sees the scene: {pixels} pixels");
-        means.push(sum / pixels as f64);
+        means.push(mean);
     }
     (means, first.expect("a first frame"))
 }

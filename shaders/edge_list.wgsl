@@ -25,8 +25,14 @@ const LANES: u32 = 256u;
 
 var<workgroup> first_entry: array<u32, LANES>;
 
+// Pixel p of the frame in raster order.
+fn raster_pixel(p: u32, width: u32) -> vec2<u32> {
+    let yx = div_rem(p, width);
+    return vec2<u32>(yx.y, yx.x);
+}
+
 fn flagged(p: u32, width: u32) -> bool {
-    return textureLoad(edge_flags, vec2<u32>(p % width, p / width), 0).x > 0.5;
+    return textureLoad(edge_flags, raster_pixel(p, width), 0).x > 0.5;
 }
 
 @compute @workgroup_size(256, 1, 1)
@@ -62,7 +68,7 @@ fn main(@builtin(local_invocation_index) lane: u32) {
     var k = first_entry[lane];
     for (var p = start; p < end && k < room && frame.index > 0u; p++) {
         if flagged(p, size.x) {
-            textureStore(out_list, list_texel(k + 1u, list.x), vec4<f32>(f32(p % size.x), f32(p / size.x), 0.0, 1.0));
+            textureStore(out_list, list_texel(k + 1u, list.x), vec4<f32>(vec2<f32>(raster_pixel(p, size.x)), 0.0, 1.0));
             k++;
         }
     }

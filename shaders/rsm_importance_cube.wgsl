@@ -15,7 +15,7 @@ fn cube_at(map: texture_cube<f32>, t: vec3<i32>, res: i32) -> vec4<f32> {
 
 fn texel_vpl(p: vec2<i32>) -> Vpl {
     let res = i32(textureDimensions(rsm_position).x);
-    let t = vec3<i32>(p.x % res, p.y, p.x / res);
+    let t = strip_texel(p, res);
     let xp = cube_at(rsm_position, t, res);
     if xp.w < 0.5 {
         return no_vpl();

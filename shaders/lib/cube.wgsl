@@ -2,6 +2,8 @@
 // angle. Shared by the cube's gathers (lib/rsm_cube.wgsl) and its importance
 // (rsm_importance_cube.wgsl).
 
+#import "math.wgsl"
+
 // The direction of the centre of texel t (xy texel, z face) of a res x res cube face: the inverse
 // of `cube_texel`'s table, (sc, tc) = (s, t) in [-1, 1] across the face.
 fn texel_direction(t: vec3<i32>, res: i32) -> vec3<f32> {
@@ -59,4 +61,11 @@ fn texel_solid_angle(t: vec2<i32>, res: i32) -> f32 {
     let v = 1.0 - (f32(t.y) + 0.5) * delta;
     let r2 = 1.0 + u * u + v * v;
     return delta * delta / (r2 * sqrt(r2));
+}
+
+// Texel p of the six faces seen as one strip of 6 res x res texels, face after face, as a cube
+// texel (xy texel, z face).
+fn strip_texel(p: vec2<i32>, res: i32) -> vec3<i32> {
+    let face_x = div_rem(u32(p.x), u32(res));
+    return vec3<i32>(i32(face_x.y), p.y, i32(face_x.x));
 }

@@ -2,7 +2,7 @@
 // rsm_importance_cube.wgsl for a point light's cube, as lib/map_sampler.wgsl sees it: one map
 // of 6 res x res texels): the map in 8 x 8 clusters, each weighed by the light its texels send
 // to a set of the frame's receivers (the grid's G-buffer), stored as the inclusive sums of the
-// clusters' probabilities, which lib/map_sampler.wgsl's importance strategy draws from. Most of
+// clusters' probabilities (four to a texel), which lib/map_sampler.wgsl's importance strategy draws from. Most of
 // a map may face away from everything the camera sees (an interior lit through an opening: the
 // roof); the whole-map strategy spends its samples there, this one where the receivers' cosines
 // and distances say the light comes from.
@@ -96,8 +96,12 @@ fn store_importance(lid: vec3<u32>, i: u32, size: vec2<i32>) {
         let scale = select(0.0, 1.0 / total, total > 0.0 && total < 3.0e38);
         for (var c = 0u; c < SIDE * SIDE; c++) {
             // The last sum is exactly 1 (or 0), whatever the rounding.
-            let cdf = select(weights[c] * scale, select(0.0, 1.0, scale > 0.0), c == SIDE * SIDE - 1u);
-            textureStore(out_importance, vec2<i32>(i32(c % SIDE), i32(c / SIDE)), vec4<f32>(cdf));
+            weights[c] = select(weights[c] * scale, select(0.0, 1.0, scale > 0.0), c == SIDE * SIDE - 1u);
+        }
+        // Four consecutive sums a texel, so that a gather loads them in a quarter of the loads.
+        for (var t = 0u; t < SIDE * SIDE / 4u; t++) {
+            let sums = vec4<f32>(weights[4u * t], weights[4u * t + 1u], weights[4u * t + 2u], weights[4u * t + 3u]);
+            textureStore(out_importance, vec2<i32>(i32(t), 0), sums);
         }
     }
 }

@@ -10,6 +10,8 @@
 // A texture rather than a storage buffer with an indirect dispatch: the graph's passes write
 // textures, whose lifetimes, change tracking and histories the graph keeps.
 
+#import "math.wgsl"
+
 @group(0) @binding(24) var pixel_list: texture_2d<f32>;
 
 struct ListEntry {
@@ -23,7 +25,8 @@ struct ListEntry {
 }
 
 fn list_texel(k: u32, width: u32) -> vec2<i32> {
-    return vec2<i32>(i32(k % width), i32(k / width));
+    let yx = div_rem(k, width);
+    return vec2<i32>(i32(yx.y), i32(yx.x));
 }
 
 fn list_count(list: texture_2d<f32>) -> u32 {

@@ -118,11 +118,11 @@ fn gather_cube_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Ga
         let size = vec2<i32>(6 * res, res);
         let own = cube_texel(s.x - light.position.xyz, res);
         let centre = vec2<i32>(own.z * res + own.x, own.y);
-        let strategies = map_strategies(own.w == 1);
+        let strategies = map_sampler(count, centre, size, own.w == 1);
         for (var i = 0u; i < count; i++) {
-            let m = map_sample(i, count, pattern_bits(samples, i), centre, size, strategies);
+            let m = map_sample(i, pattern_bits(samples, i), strategies);
             if m.weight > 0.0 {
-                let t = vec3<i32>(m.p.x % res, m.p.y, m.p.x / res);
+                let t = strip_texel(m.p, res);
                 let omega = texel_solid_angle(t.xy, res);
                 add_term(&e, &reservoir, to_radiance, omega, m.weight, texel_term(s.x, s.n, t, c2));
             }

@@ -112,10 +112,9 @@ fn gather_map_at(s: Surface, id: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gat
         // (the receiver's texel floor(st)): the N Hammersley points (rotated per pixel and per
         // frame) in blocks of consecutive indices, one per strategy.
         let samples = pattern(id, count, true, true, shift);
-        let centre = vec2<i32>(floor(st));
-        let strategies = map_strategies(has_coordinate);
+        let strategies = map_sampler(count, vec2<i32>(floor(st)), rsm_size, has_coordinate);
         for (var i = 0u; i < count; i++) {
-            let m = map_sample(i, count, pattern_bits(samples, i), centre, rsm_size, strategies);
+            let m = map_sample(i, pattern_bits(samples, i), strategies);
             add_term(&sum, &reservoir, to_radiance, 1.0, m.weight, texel_irradiance(x, n, m.p, rsm_size, c2));
         }
     } else if has_coordinate && sampler == SAMPLER_FULL {

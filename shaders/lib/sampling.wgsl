@@ -2,6 +2,8 @@
 // fixed point per dimension: the CPU reference (crates/bounce-reference) computes the same
 // values, bit for bit.
 
+#import "math.wgsl"
+
 const MASK_24: u32 = 0xFFFFFFu;
 
 // PCG hash (Jarzynski & Olano 2020); the CPU reference uses the same, bit for bit.
@@ -31,7 +33,7 @@ fn pixel_rotation(pixel: vec2<u32>) -> vec2<u32> {
 // and m = 2^23 % N, and the base-2 radical inverse of i.
 fn hammersley_bits(i: u32, count: u32, q: u32, m: u32) -> vec2<u32> {
     let odd = 2u * i + 1u;
-    return vec2<u32>(odd * q + (odd * m) / count, reverseBits(i) >> 8u);
+    return vec2<u32>(odd * q + div_rem(odd * m, count).x, reverseBits(i) >> 8u);
 }
 
 // The N points one pixel's gather takes: the pcg sequence or the Hammersley set, rotated by a

@@ -106,7 +106,7 @@ fn reuse_is_unbiased_for_every_light_kind() {
 }
 
 /// The importance of every light with indirect light (`rsm.L.importance`: inclusive sums of the
-/// clusters' probabilities) is a distribution: non-decreasing, ending at exactly 1.
+/// clusters' probabilities, four to a texel) is a distribution: non-decreasing, ending at exactly 1.
 fn the_importance_is_a_distribution_for_every_light_kind() {
     let mut checked = 0;
     for scene in [
@@ -120,9 +120,9 @@ fn the_importance_is_a_distribution_for_every_light_kind() {
             let cdf: Vec<f32> = read(&s, &renderer, &name)
                 .data
                 .iter()
-                .map(|p| p[0])
+                .flat_map(|p| p.iter().copied())
                 .collect();
-            assert_eq!(cdf.len(), 64, "{name}: 8 x 8 clusters");
+            assert_eq!(cdf.len(), 64, "{name}: 8 x 8 clusters, four to a texel");
             assert!(
                 cdf.windows(2).all(|w| w[1] >= w[0] - 1e-6),
                 "{name}: the sums never decrease"

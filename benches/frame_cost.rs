@@ -12,7 +12,9 @@
 //!   the grid's edges gathered at full resolution on a list);
 //! - converge, no edges: the same with `edge.enabled=false` (what the edges cost).
 //!
-//! `cargo bench --bench frame_cost` (release). Prints a Markdown table.
+//! `cargo bench --bench frame_cost` (release). Prints a Markdown table. `FRAME_COST_SIZE=1920x1080`
+//! times another size; `FRAME_COST_HEADLINE=1` only the seed and the default (the ratio the
+//! README quotes), which a large size needs to finish in minutes.
 
 mod common;
 use common::median;
@@ -21,8 +23,24 @@ use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameInputs, Renderer};
 use std::path::Path;
 
-const SIZE: (u32, u32) = (640, 360);
+const DEFAULT_SIZE: (u32, u32) = (640, 360);
 const ROUNDS: usize = 21;
+/// The seed's and the default's places in CONFIGS.
+const HEADLINE: [usize; 2] = [0, 4];
+
+/// `FRAME_COST_SIZE` (WIDTHxHEIGHT), else 640x360.
+fn size() -> (u32, u32) {
+    let Ok(text) = std::env::var("FRAME_COST_SIZE") else {
+        return DEFAULT_SIZE;
+    };
+    let parsed = text
+        .split_once('x')
+        .and_then(|(w, h)| Some((w.parse().ok()?, h.parse().ok()?)));
+    match parsed {
+        Some((w, h)) if w > 0 && h > 0 => (w, h),
+        _ => panic!("FRAME_COST_SIZE={text}: expected WIDTHxHEIGHT, for example 1920x1080"),
+    }
+}
 
 struct Config {
     name: &'static str,
@@ -90,14 +108,22 @@ fn main() {
     let Some(gpu) = common::gpu() else { return };
     let scene = bounce_scene::Scene::load(&root.join("assets/scenes/cornell_box.ron"))
         .expect("the shipped scene loads");
+    let size = size();
+    let headline = std::env::var_os("FRAME_COST_HEADLINE").is_some();
+    let configs: Vec<&Config> = CONFIGS
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !headline || HEADLINE.contains(i))
+        .map(|(_, c)| c)
+        .collect();
     let mut sessions = Vec::new();
-    for c in &CONFIGS {
+    for c in &configs {
         let s = Session::with_gpu(gpu.clone(), &root.join(c.pipeline), scene.clone())
             .expect("the shipped pipeline loads");
         sessions.push(s);
     }
     let mut runs: Vec<(Renderer, FrameInputs)> = Vec::new();
-    for (c, s) in CONFIGS.iter().zip(&sessions) {
+    for (c, s) in configs.iter().zip(&sessions) {
         let decls = &s.graph.loaded.pipeline.parameters;
         let mut params = s.default_params();
         for set in c.sets {
@@ -105,7 +131,7 @@ fn main() {
         }
         let request = FrameRequest {
             view: None,
-            size: SIZE,
+            size,
             params,
             keep_all: false,
         };
@@ -115,7 +141,7 @@ fn main() {
         renderer.render_full(&s.gpu, &inputs).expect("renders");
         runs.push((renderer, inputs));
     }
-    let mut times = vec![Vec::new(); CONFIGS.len()];
+    let mut times = vec![Vec::new(); configs.len()];
     for _ in 0..ROUNDS {
         for (i, ((renderer, inputs), s)) in runs.iter().zip(&sessions).enumerate() {
             let report = renderer.render_full(&s.gpu, inputs).expect("renders");
@@ -124,12 +150,16 @@ fn main() {
     }
     let medians: Vec<f64> = times.into_iter().map(median).collect();
     println!("device: {}", gpu.description());
+    let (w, h) = size;
     println!(
-        "\n| configuration (640x360, full frames) | frame, median of {ROUNDS} (ms) | / seed |"
+        "\n| configuration ({w}x{h}, full frames) | frame, median of {ROUNDS} (ms) | / seed |"
     );
     println!("|---|---:|---:|");
-    for (c, m) in CONFIGS.iter().zip(&medians) {
+    for (c, m) in configs.iter().zip(&medians) {
         println!("| {} | {m:.1} | {:.2} |", c.name, m / medians[0]);
+    }
+    if headline {
+        return;
     }
     println!("\n| difference of medians | ms |");
     println!("|---|---:|");

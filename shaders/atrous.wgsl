@@ -84,10 +84,10 @@ fn edge_stop(p: Tap, q: Tap) -> f32 {
     let d = q.s.x - p.s.x;
     let w_normal = pow(max(dot(p.s.n, q.s.n), 0.0), params.denoise_phi_normal);
     let plane = params.denoise_phi_plane * camera.scene_diagonal + 1e-30;
-    let w_plane = exp(-max(abs(dot(p.s.n, d)), abs(dot(q.s.n, d))) / plane);
+    let off_plane = max(abs(dot(p.s.n, d)), abs(dot(q.s.n, d))) / plane;
     let sigma = params.denoise_phi_luminance * sqrt(p.variance_of_mean + q.variance_of_mean) + 1e-10;
-    let w_lum = exp(-abs(p.l - q.l) / sigma);
-    return w_normal * w_plane * w_lum;
+    // The plane's and the luminance's stops in one exponential (one fewer a tap).
+    return w_normal * exp(-(off_plane + abs(p.l - q.l) / sigma));
 }
 
 fn filtered(pixel: vec2<i32>, step: i32) -> vec4<f32> {

@@ -269,8 +269,53 @@ fn moving_one_of_several_lights_rerenders_only_its_maps() {
     assert_same_image(&s, &renderer, &fresh, "hdr", "lamp moved");
 }
 
+/// A light's animation moves only that light: with the mixed scene's lamp on a path and the
+/// scene played forward, the lamp's maps rerun and the sun's do not, and the frame equals a
+/// from-scratch render of the scene at that time.
+fn an_animated_light_reruns_only_its_own_maps() {
+    let mut s = session(PIPELINE, "assets/scenes/cornell_box_mixed.ron");
+    let path = bounce_scene::Animation::Path {
+        points: vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, 0.0, 100.0)],
+        seconds_per_loop: 4.0,
+    };
+    let animations = s
+        .scene
+        .lights
+        .iter()
+        .map(|l| (l.name() == "lamp").then(|| path.clone()))
+        .collect();
+    s.scene
+        .animate_lights(animations)
+        .expect("the lamp takes a path");
+    assert!(s.scene.is_animated());
+    let req = pooled(&s, &[]);
+    let (renderer, _) = s.render(&req).expect("the first frame renders");
+    let before = s.scene.lights.clone();
+    s.scene.place_at(1.0).expect("the scene plays");
+    let moved: Vec<&str> = s
+        .scene
+        .lights
+        .iter()
+        .zip(&before)
+        .filter(|(now, then)| now != then)
+        .map(|(now, _)| now.name())
+        .collect();
+    assert_eq!(moved, ["lamp"], "only the lamp has an animation");
+    let inputs = s.frame_inputs(&req).expect("inputs");
+    let report = renderer.render(&s.gpu, &inputs).expect("renders");
+    let maps: Vec<&String> = report
+        .steps
+        .iter()
+        .filter(|n| n.starts_with("shadow.") || n.starts_with("rsm."))
+        .collect();
+    assert_eq!(maps, ["shadow.lamp", "rsm.lamp"], "{:?}", report.steps);
+    let (fresh, _) = s.render(&req).expect("a from-scratch frame renders");
+    assert_same_image(&s, &renderer, &fresh, "hdr", "lamp on its path");
+}
+
 tests!(Core: [
     a_frame_sequence_runs_only_what_changed,
     with_rsm_off_the_cleared_indirect_is_cleared_once,
     moving_one_of_several_lights_rerenders_only_its_maps,
+    an_animated_light_reruns_only_its_own_maps,
 ]);

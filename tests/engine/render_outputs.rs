@@ -1,7 +1,8 @@
 //! `bounce render` writing files: the README's main job produces a picture, and `--out x.exr`
 //! holds the view's linear values (the indirect radiance), finite and not black; the default
 //! accumulates its pipeline's `still_frames` and says so; `--report` records each frame, and
-//! `--orbit-step` moves the camera between them and `--time-step` the animated objects; `bounce
+//! `--orbit-step` moves the camera between them and `--time-step` the animated objects and
+//! lights; `bounce
 //! compare` measures two EXRs.
 
 use crate::common::run::{assert_ran, assert_refused, bounce, render};
@@ -201,6 +202,61 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
     assert_refused(&o, "a NaN step", &["--time and --time-step must be finite"]);
 }
 
+/// A light's animation plays as the objects' do: frame 2 of steps of 0.5 s is the turning sun at
+/// 1 s, exactly as `--time 1` renders it, and not the sun at rest; the frames after the first
+/// rerun the sun's maps (it turned) and not the G-buffer (nothing the camera sees moved).
+fn a_time_step_turns_the_animated_sun_between_frames() {
+    let dir = scratch("light_time");
+    let json = dir.join("stepped.json");
+    let scene = [
+        "--scene",
+        "assets/scenes/cornell_box_turning_sun.ron",
+        "--pipeline",
+        "pipelines/rsm.ron",
+        "--set",
+        "rsm.size=32",
+    ];
+    let with = |extra: &[&str], name: &str| {
+        let out = dir.join(name);
+        let args: Vec<&str> = scene.iter().chain(extra).copied().collect();
+        (render(&out, &args), out)
+    };
+    let report_arg = json.to_str().expect("utf-8");
+    let stepped_args = [
+        "--frames",
+        "3",
+        "--time-step",
+        "0.5",
+        "--report",
+        report_arg,
+    ];
+    let (o, stepped) = with(&stepped_args, "stepped.exr");
+    assert_ran(&o, "--time-step with a turning sun");
+    let frames = report(&json)["frames"].as_array().expect("frames").clone();
+    assert_eq!(frames.len(), 3);
+    for (i, f) in frames.iter().enumerate().skip(1) {
+        let ran = steps(f, "ran");
+        for map in ["shadow.sun", "rsm.sun"] {
+            assert!(
+                ran.iter().any(|s| s == map),
+                "frame {i}: {map} reruns: {ran:?}"
+            );
+        }
+        assert!(!ran.iter().any(|s| s == "gbuffer"), "frame {i}: {ran:?}");
+    }
+    let (o, at_one) = with(&["--frames", "1", "--time", "1"], "at_one.exr");
+    assert_ran(&o, "--time 1");
+    let (o, at_rest) = with(&["--frames", "1"], "at_rest.exr");
+    assert_ran(&o, "at rest");
+    let bytes = |p: &std::path::Path| std::fs::read(p).expect("the EXR was written");
+    assert_eq!(bytes(&stepped), bytes(&at_one), "frame 2 is the sun at 1 s");
+    assert_ne!(
+        bytes(&stepped),
+        bytes(&at_rest),
+        "the sun turned 30 degrees in a second"
+    );
+}
+
 fn exr(path: &std::path::Path, scale: f32, size: (u32, u32)) {
     let image = image::Rgba32FImage::from_fn(size.0, size.1, |x, y| {
         let v = scale * (1.0 + x as f32 + 2.0 * y as f32);
@@ -237,6 +293,7 @@ tests!(Core: [
     the_default_render_accumulates_its_still_frames_and_reports_them,
     an_orbit_step_moves_the_camera_between_frames,
     a_time_step_moves_the_animated_objects_between_frames,
+    a_time_step_turns_the_animated_sun_between_frames,
 ], Cpu: [
     compare_measures_the_relative_error_and_refuses_other_sizes,
 ]);

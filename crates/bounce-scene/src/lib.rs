@@ -30,9 +30,9 @@ pub use bounds::Bounds;
 pub use camera::Camera;
 pub use error::SceneError;
 pub use light::{
-    CubeLightView, DirectionalLight, Light, LightKind, LightView, PerspectiveLightView, PointLight,
-    SpotLight, assign_light_names, cube_face_uv, default_light_names, is_valid_light_name,
-    perspective_texel_solid_angle, spot_falloff,
+    AnimatedLight, CubeLightView, DirectionalLight, Light, LightFile, LightKind, LightView,
+    PerspectiveLightView, PointLight, SpotLight, assign_light_names, cube_face_uv,
+    default_light_names, is_valid_light_name, perspective_texel_solid_angle, spot_falloff,
 };
 pub use material::Material;
 pub use mesh::{Draw, LoadStats, Mesh};

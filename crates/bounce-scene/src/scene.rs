@@ -7,11 +7,16 @@ use std::path::{Path, PathBuf};
 use crate::bounds::Bounds;
 use crate::camera::Camera;
 use crate::error::SceneError;
-use crate::light::{DirectionalLight, Light, LightKind, assign_light_names, default_light_names};
+use crate::light::{
+    AnimatedLight, DirectionalLight, Light, LightFile, LightKind, assign_light_names,
+    default_light_names,
+};
 use crate::material::Material;
 use crate::mesh::{LoadStats, Mesh};
 use crate::obj::{LoadedObj, load_obj};
-use crate::object::{Object, Objects, SceneMesh, Transform, WorldGeometry, bake, load_objects};
+use crate::object::{
+    Animation, Object, Objects, SceneMesh, Transform, WorldGeometry, bake, load_objects,
+};
 use crate::scene_file::SceneFile;
 use crate::stage::{Staging, stage};
 
@@ -46,8 +51,11 @@ pub struct Scene {
     pub time: f32,
     pub camera: Camera,
     /// Directions are unit length; every light has a unique name (given or assigned on load).
-    /// Empty is fine: a scene with no light renders black (plus nothing indirect).
+    /// Empty is fine: a scene with no light renders black (plus nothing indirect). An animated
+    /// light stands where [`Scene::place_at`] placed it.
     pub lights: Vec<Light>,
+    /// The lights with an animation, in light order: where each rests and how it moves.
+    pub animated_lights: Vec<AnimatedLight>,
     /// The file the scene was loaded from (the .ron, or the .obj for a bare mesh).
     pub source: PathBuf,
 }
@@ -152,6 +160,7 @@ impl Scene {
             time: 0.0,
             camera: camera.unwrap_or_else(|| Camera::framing(None, BARE_OBJ_FOV_DEGREES)),
             lights,
+            animated_lights: Vec::new(),
             source: source.to_path_buf(),
         };
         scene.place_at(0.0)?;
@@ -188,20 +197,71 @@ impl Scene {
         })
     }
 
-    /// Whether any object has an animation: only then does the scene change with time.
+    /// Whether any object or light has an animation: only then does the scene change with time.
     pub fn is_animated(&self) -> bool {
+        self.objects_are_animated() || !self.animated_lights.is_empty()
+    }
+
+    /// Whether any object has an animation.
+    pub fn objects_are_animated(&self) -> bool {
         self.objects.iter().any(|o| o.animation.is_some())
     }
 
-    /// Places the objects as at `t` seconds: [`Scene::mesh`], its bounds and statistics become
-    /// [`Scene::world_geometry_at`]`(t)` (the camera stays where it is).
+    /// Places the objects and the lights as at `t` seconds: [`Scene::mesh`], its bounds and
+    /// statistics become [`Scene::world_geometry_at`]`(t)` (baked again only where an object
+    /// moves), each animated light stands where its animation has it (the camera stays where it
+    /// is).
     pub fn place_at(&mut self, t: f32) -> Result<(), SceneError> {
-        let world = self.world_geometry_at(t)?;
-        self.mesh = world.mesh;
-        self.stats = world.stats;
-        self.bounds = world.bounds;
+        if self.objects_are_animated() || self.mesh.triangle_count() == 0 {
+            let world = self.world_geometry_at(t)?;
+            self.mesh = world.mesh;
+            self.stats = world.stats;
+            self.bounds = world.bounds;
+        }
+        for animated in &self.animated_lights {
+            if let Some(light) = self.lights.get_mut(animated.index) {
+                *light = animated.at(t);
+            }
+        }
         self.time = t;
         Ok(())
+    }
+
+    /// Light `index` stands where it stands now at the scene's time, and its animation (if it
+    /// has one) moves it from there: its rest becomes the pose the animation takes to it. For a
+    /// change made to a light by hand (a command-line override, a slider), which the next
+    /// [`Scene::place_at`] would otherwise undo.
+    pub fn rest_light_where_it_stands(&mut self, index: usize) {
+        let Some(light) = self.lights.get(index) else {
+            return;
+        };
+        for animated in self.animated_lights.iter_mut().filter(|a| a.index == index) {
+            let motion = animated.animation.motion_at(self.time);
+            let back = Transform {
+                translation: -motion.translation,
+                rotation: motion.rotation.inverse(),
+                scale: glam::Vec3::ONE,
+            };
+            animated.rest = light.moved_by(&back);
+        }
+    }
+
+    /// Gives the lights their animations (`animations[i]` the `i`th light's, of the same length)
+    /// and places them at the scene's time. Where they stand now is where they rest.
+    pub fn animate_lights(&mut self, animations: Vec<Option<Animation>>) -> Result<(), SceneError> {
+        self.animated_lights = animations
+            .into_iter()
+            .enumerate()
+            .filter_map(|(index, animation)| {
+                let rest = self.lights.get(index)?.clone();
+                Some(AnimatedLight {
+                    index,
+                    rest,
+                    animation: animation?,
+                })
+            })
+            .collect();
+        self.place_at(self.time)
     }
 
     /// Every object's world transform where [`Scene::place_at`] placed them.
@@ -228,23 +288,25 @@ impl Scene {
         if let Some(camera) = &file.camera {
             camera.validate().map_err(invalid)?;
         }
-        let mut lights = file
-            .lights
-            .into_iter()
-            .enumerate()
-            .map(|(i, light)| {
-                light.validate().map_err(|e| SceneError::InvalidScene {
-                    path: path.to_path_buf(),
-                    reason: format!("lights[{i}] ({} light): {e}", light.kind().as_str()),
-                })?;
-                Ok(light.normalised())
-            })
-            .collect::<Result<Vec<_>, SceneError>>()?;
+        let mut lights = Vec::with_capacity(file.lights.len());
+        let mut animations = Vec::with_capacity(file.lights.len());
+        for (i, LightFile { light, animation }) in file.lights.into_iter().enumerate() {
+            let at = |e: String| SceneError::InvalidScene {
+                path: path.to_path_buf(),
+                reason: format!("lights[{i}] ({} light): {e}", light.kind().as_str()),
+            };
+            light.validate().map_err(|e| at(e.to_string()))?;
+            let animation = animation.map(|a| a.validate()).transpose();
+            animations.push(animation.map_err(|e| at(format!("animation: {e}")))?);
+            lights.push(light.normalised());
+        }
         // Names are checked against each other, so after every light is known to be valid.
         assign_light_names(&mut lights).map_err(invalid)?;
 
         let objects = load_objects(path, &text, file.mesh.as_deref(), &file.objects)?;
-        Self::assemble(path, objects, file.camera, lights)
+        let mut scene = Self::assemble(path, objects, file.camera, lights)?;
+        scene.animate_lights(animations)?;
+        Ok(scene)
     }
 
     /// The names (from [`FEATURE_VOCABULARY`], in its order) of what this scene has, so the

@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::camera::Camera;
 use crate::error::SceneError;
-use crate::light::Light;
+use crate::light::LightFile;
 use crate::object::file::ObjectFile;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -45,8 +45,10 @@ pub struct SceneFile {
     pub objects: Vec<ObjectFile>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub camera: Option<Camera>,
+    /// Each light as a [`Light`] is written, optionally with an `animation:` (the animations
+    /// objects take; `light/motion.rs` says how each moves a light).
     #[serde(default)]
-    pub lights: Vec<Light>,
+    pub lights: Vec<LightFile>,
 }
 
 /// `camera: (..)` as well as `camera: Some((..))`: the form a person would write.
@@ -89,7 +91,15 @@ mod tests {
     use glam::Vec3;
 
     use super::*;
-    use crate::light::{DirectionalLight, PointLight, SpotLight};
+    use crate::light::{DirectionalLight, Light, PointLight, SpotLight};
+    use crate::object::file::AnimationFile;
+
+    fn still(light: Light) -> LightFile {
+        LightFile {
+            light,
+            animation: None,
+        }
+    }
 
     const TEXT: &str = r#"
         Scene(
@@ -110,7 +120,7 @@ mod tests {
             Vec3::new(0.0, 1.0, -5.0),
             "integers are fine"
         );
-        let Light::Directional(light) = &file.lights[0] else {
+        let Light::Directional(light) = &file.lights[0].light else {
             panic!("{:?}", file.lights[0]);
         };
         assert!(light.indirect, "indirect defaults to true");
@@ -127,7 +137,7 @@ mod tests {
             mesh: Some("m.obj".into()),
             objects: Vec::new(),
             camera: None,
-            lights: vec![Light::Directional(DirectionalLight::default_light())],
+            lights: vec![still(Light::Directional(DirectionalLight::default_light()))],
         };
         let text = file.to_ron().unwrap();
         assert!(text.contains("Directional("), "{text}");
@@ -135,7 +145,7 @@ mod tests {
     }
 
     #[test]
-    fn every_kind_round_trips_with_and_without_a_name() {
+    fn every_kind_round_trips_with_and_without_a_name_and_an_animation() {
         let spot = SpotLight {
             name: Some("lamp".into()),
             position: Vec3::new(1.0, 2.0, 3.0),
@@ -156,17 +166,30 @@ mod tests {
             objects: Vec::new(),
             camera: None,
             lights: vec![
-                Light::Spot(spot),
-                Light::Point(point),
-                Light::Directional(DirectionalLight {
-                    name: Some("sun".into()),
-                    ..DirectionalLight::default_light()
-                }),
+                still(Light::Spot(spot)),
+                LightFile {
+                    light: Light::Point(point),
+                    animation: Some(AnimationFile::Path {
+                        points: vec![Vec3::ZERO, Vec3::X],
+                        seconds_per_loop: 2.0,
+                    }),
+                },
+                LightFile {
+                    light: Light::Directional(DirectionalLight {
+                        name: Some("sun".into()),
+                        ..DirectionalLight::default_light()
+                    }),
+                    animation: Some(AnimationFile::Spin {
+                        axis: Vec3::Y,
+                        degrees_per_second: 10.0,
+                    }),
+                },
             ],
         };
         let text = file.to_ron().unwrap();
         assert!(text.contains("Spot(") && text.contains("Point("), "{text}");
         assert!(text.contains("name: \"lamp\""), "{text}");
+        assert!(text.contains("Spin(") && text.contains("Path("), "{text}");
         assert_eq!(SceneFile::parse(&text, Path::new("s.ron")).unwrap(), file);
     }
 
@@ -178,13 +201,13 @@ mod tests {
             Point(position: (0, 1, 0), intensity: (2, 2, 2), indirect: false),
         ])"#;
         let file = SceneFile::parse(text, Path::new("s.ron")).unwrap();
-        let Light::Spot(spot) = &file.lights[0] else {
+        let Light::Spot(spot) = &file.lights[0].light else {
             panic!("{:?}", file.lights[0]);
         };
         assert_eq!(spot.name.as_deref(), Some("lamp"));
         assert_eq!(spot.outer_angle_degrees, 30.0);
         assert!(spot.indirect);
-        assert!(!file.lights[1].indirect());
+        assert!(!file.lights[1].light.indirect());
         // A spot without its inner angle is an error, not a silent hard edge.
         let missing = text.replace(", inner_angle_degrees: 10", "");
         let err = SceneFile::parse(&missing, Path::new("s.ron")).unwrap_err();

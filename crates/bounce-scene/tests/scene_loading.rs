@@ -140,3 +140,59 @@ fn textured_materials_are_a_feature() {
     );
     assert!(scene.has_feature("textured_materials") && !scene.has_feature("spot_light"));
 }
+
+/// A light in a scene file may take an object's animation: the shipped turning sun is at rest
+/// at time 0, turned about +y at its rate later, and back at rest a full turn on; a spot on a
+/// path moves without turning; a bad animation is refused naming the light.
+#[test]
+fn lights_take_the_animations_objects_take() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut scene = Scene::load(&root.join("assets/scenes/cornell_box_turning_sun.ron")).unwrap();
+    assert!(scene.is_animated() && !scene.objects_are_animated());
+    let sun = |scene: &Scene| match &scene.lights[0] {
+        Light::Directional(d) => d.direction,
+        other => panic!("{other:?}"),
+    };
+    let rest = sun(&scene);
+    scene.place_at(1.0).unwrap();
+    let turned = glam::Quat::from_rotation_y(30f32.to_radians()) * rest;
+    assert!(
+        sun(&scene).abs_diff_eq(turned, 1e-5),
+        "{} != {turned}",
+        sun(&scene)
+    );
+    scene.place_at(12.0).unwrap();
+    assert!(sun(&scene).abs_diff_eq(rest, 1e-5), "a full turn in 12 s");
+
+    let mut hall = Scene::load(&root.join("assets/scenes/long_room_moving_spot.ron")).unwrap();
+    let spot = |scene: &Scene| match &scene.lights[0] {
+        Light::Spot(s) => (s.position, s.direction),
+        other => panic!("{other:?}"),
+    };
+    let (at_rest, aim) = spot(&hall);
+    hall.place_at(2.0).unwrap();
+    let (quarter, quarter_aim) = spot(&hall);
+    assert!(
+        quarter.abs_diff_eq(at_rest + Vec3::new(0.0, 0.0, 750.0), 1e-3),
+        "{quarter}"
+    );
+    assert_eq!(
+        quarter_aim, aim,
+        "a path carries the spot without turning it"
+    );
+
+    let dir = write_files(
+        "bad_light_animation",
+        &[
+            ("t.obj", TRIANGLE),
+            (
+                "s.ron",
+                "Scene(mesh: \"t.obj\", lights: [Directional(direction: (0, -1, 0), \
+                 irradiance: (1, 1, 1), animation: Spin(axis: (0, 0, 0), degrees_per_second: 5))])",
+            ),
+        ],
+    );
+    let err = Scene::load(&dir.join("s.ron")).unwrap_err().to_string();
+    assert!(err.contains("s.ron") && err.contains("lights[0]"), "{err}");
+    assert!(err.contains("animation"), "{err}");
+}

@@ -70,6 +70,7 @@ impl SceneOverrides {
                     .validate()
                     .with_context(|| format!("--light-irradiance {e}"))?;
             }
+            scene.rest_light_where_it_stands(0);
         }
         Ok(())
     }

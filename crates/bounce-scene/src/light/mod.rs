@@ -4,10 +4,12 @@
 //! - [`spot`]: [`SpotLight`], its falloff and its [`PerspectiveLightView`];
 //! - [`point`]: [`PointLight`] and its six-face [`CubeLightView`] ([`cube`]);
 //! - [`perspective`]: what the perspective views share (depth fitting, texel solid angle);
-//! - [`names`]: the names lights get in a scene, which become parts of pass and texture names.
+//! - [`names`]: the names lights get in a scene, which become parts of pass and texture names;
+//! - [`motion`]: how an animation moves a light ([`AnimatedLight`]).
 
 mod cube;
 mod directional;
+mod motion;
 mod names;
 mod perspective;
 mod point;
@@ -18,9 +20,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::bounds::Bounds;
 use crate::error::SceneError;
+use crate::object::file::AnimationFile;
 
 pub use cube::{CubeLightView, cube_face_uv};
 pub use directional::{DirectionalLight, LightView};
+pub use motion::AnimatedLight;
 pub use names::{assign_light_names, default_light_names, is_valid_light_name};
 pub use perspective::{PerspectiveLightView, perspective_texel_solid_angle};
 pub use point::PointLight;
@@ -35,7 +39,7 @@ pub use spot::{SpotLight, spot_falloff};
 ///
 /// Not `Copy`: every light carries its name.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(from = "LightRepr", into = "LightRepr")]
+#[serde(try_from = "LightRepr", into = "LightRepr")]
 pub enum Light {
     Directional(DirectionalLight),
     Spot(SpotLight),
@@ -57,6 +61,8 @@ enum LightRepr {
         irradiance: Vec3,
         #[serde(default = "yes")]
         indirect: bool,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        animation: Option<AnimationFile>,
     },
     Spot {
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -68,6 +74,8 @@ enum LightRepr {
         inner_angle_degrees: f32,
         #[serde(default = "yes")]
         indirect: bool,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        animation: Option<AnimationFile>,
     },
     Point {
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -76,80 +84,134 @@ enum LightRepr {
         intensity: Vec3,
         #[serde(default = "yes")]
         indirect: bool,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        animation: Option<AnimationFile>,
     },
 }
 
-impl From<LightRepr> for Light {
+/// A light of a scene file with its animation, if it has one: the same RON struct variant as a
+/// [`Light`], with an `animation:` field (the animations objects take; [`motion`] says how each
+/// moves a light).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "LightRepr", into = "LightRepr")]
+pub struct LightFile {
+    pub light: Light,
+    pub animation: Option<AnimationFile>,
+}
+
+impl From<LightRepr> for LightFile {
     fn from(repr: LightRepr) -> Self {
-        match repr {
-            LightRepr::Directional {
-                name,
-                direction,
-                irradiance,
-                indirect,
-            } => Light::Directional(DirectionalLight {
-                name,
-                direction,
-                irradiance,
-                indirect,
-            }),
-            LightRepr::Spot {
-                name,
-                position,
-                direction,
-                intensity,
-                outer_angle_degrees,
-                inner_angle_degrees,
-                indirect,
-            } => Light::Spot(SpotLight {
-                name,
-                position,
-                direction,
-                intensity,
-                outer_angle_degrees,
-                inner_angle_degrees,
-                indirect,
-            }),
-            LightRepr::Point {
-                name,
-                position,
-                intensity,
-                indirect,
-            } => Light::Point(PointLight {
-                name,
-                position,
-                intensity,
-                indirect,
-            }),
+        let (light, animation) = split(repr);
+        LightFile { light, animation }
+    }
+}
+
+impl From<LightFile> for LightRepr {
+    fn from(file: LightFile) -> Self {
+        join(file.light, file.animation)
+    }
+}
+
+/// A bare light has no animation: one belongs to a light of a scene file ([`LightFile`]).
+impl TryFrom<LightRepr> for Light {
+    type Error = &'static str;
+
+    fn try_from(repr: LightRepr) -> Result<Self, Self::Error> {
+        match split(repr) {
+            (light, None) => Ok(light),
+            (_, Some(_)) => Err("an animation belongs to a light of a scene file's `lights`"),
         }
     }
 }
 
 impl From<Light> for LightRepr {
     fn from(light: Light) -> Self {
-        match light {
-            Light::Directional(d) => LightRepr::Directional {
-                name: d.name,
-                direction: d.direction,
-                irradiance: d.irradiance,
-                indirect: d.indirect,
-            },
-            Light::Spot(s) => LightRepr::Spot {
-                name: s.name,
-                position: s.position,
-                direction: s.direction,
-                intensity: s.intensity,
-                outer_angle_degrees: s.outer_angle_degrees,
-                inner_angle_degrees: s.inner_angle_degrees,
-                indirect: s.indirect,
-            },
-            Light::Point(p) => LightRepr::Point {
-                name: p.name,
-                position: p.position,
-                intensity: p.intensity,
-                indirect: p.indirect,
-            },
-        }
+        join(light, None)
+    }
+}
+
+fn split(repr: LightRepr) -> (Light, Option<AnimationFile>) {
+    match repr {
+        LightRepr::Directional {
+            name,
+            direction,
+            irradiance,
+            indirect,
+            animation,
+        } => (
+            Light::Directional(DirectionalLight {
+                name,
+                direction,
+                irradiance,
+                indirect,
+            }),
+            animation,
+        ),
+        LightRepr::Spot {
+            name,
+            position,
+            direction,
+            intensity,
+            outer_angle_degrees,
+            inner_angle_degrees,
+            indirect,
+            animation,
+        } => (
+            Light::Spot(SpotLight {
+                name,
+                position,
+                direction,
+                intensity,
+                outer_angle_degrees,
+                inner_angle_degrees,
+                indirect,
+            }),
+            animation,
+        ),
+        LightRepr::Point {
+            name,
+            position,
+            intensity,
+            indirect,
+            animation,
+        } => (
+            Light::Point(PointLight {
+                name,
+                position,
+                intensity,
+                indirect,
+            }),
+            animation,
+        ),
+    }
+}
+
+fn join(light: Light, animation: Option<AnimationFile>) -> LightRepr {
+    match light {
+        Light::Directional(d) => LightRepr::Directional {
+            name: d.name,
+            direction: d.direction,
+            irradiance: d.irradiance,
+            indirect: d.indirect,
+            animation,
+        },
+        Light::Spot(s) => LightRepr::Spot {
+            name: s.name,
+            position: s.position,
+            direction: s.direction,
+            intensity: s.intensity,
+            outer_angle_degrees: s.outer_angle_degrees,
+            inner_angle_degrees: s.inner_angle_degrees,
+            indirect: s.indirect,
+            animation,
+        },
+        Light::Point(p) => LightRepr::Point {
+            name: p.name,
+            position: p.position,
+            intensity: p.intensity,
+            indirect: p.indirect,
+            animation,
+        },
     }
 }
 

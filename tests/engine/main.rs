@@ -103,6 +103,7 @@ fn main() -> std::process::ExitCode {
         timing::trials(),
         viewer::frames::trials(),
         viewer::objects::trials(),
+        viewer::lights::trials(),
         viewer::reload::trials(),
         whole_gather::trials(),
     ];

@@ -55,15 +55,7 @@ pub fn run(options: ViewerOptions, scene: Scene) -> Result<()> {
         None => Vec::new(),
     };
     for step in &script {
-        if let script::Action::Move { object, .. } = &step.action
-            && scene.object(object).is_none()
-        {
-            let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
-            bail!(
-                "--script: the scene has no object `{object}` (it has: {})",
-                names.join(", ")
-            );
-        }
+        check_names(&step.action, &scene)?;
     }
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
@@ -178,4 +170,45 @@ impl ApplicationHandler<UserEvent> for App {
 pub(crate) enum Flow {
     Continue,
     Exit,
+}
+
+/// A script's object and light names are the scene's, and a light step gives what the light's
+/// kind has (a sun no position, a point light no aim).
+fn check_names(action: &script::Action, scene: &Scene) -> Result<()> {
+    match action {
+        script::Action::Move { object, .. } if scene.object(object).is_none() => {
+            let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
+            bail!(
+                "--script: the scene has no object `{object}` (it has: {})",
+                names.join(", ")
+            );
+        }
+        script::Action::Light { light, to } => {
+            let Some(found) = scene.lights.iter().find(|l| l.name() == light.as_str()) else {
+                let names: Vec<&str> = scene.lights.iter().map(|l| l.name()).collect();
+                bail!(
+                    "--script: the scene has no light `{light}` (it has: {})",
+                    names.join(", ")
+                );
+            };
+            let fits = match to {
+                script::LightTarget::Aim(_) => found.kind() != bounce_scene::LightKind::Point,
+                script::LightTarget::Position(_) => {
+                    found.kind() != bounce_scene::LightKind::Directional
+                }
+            };
+            if !fits {
+                bail!(
+                    "--script `{action}`: a {} light takes {}",
+                    found.kind().as_str(),
+                    match found.kind() {
+                        bounce_scene::LightKind::Directional => "yaw,pitch (it has no position)",
+                        _ => "x,y,z (it has no aim)",
+                    }
+                );
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
 }

@@ -16,6 +16,8 @@ pub struct Controls {
     pub up: Vec3,
     /// One per scene light, in the scene's order.
     pub lights: Vec<LightEdit>,
+    /// What [`Controls::apply_to_scene`] last wrote of each light (`None`: nothing yet).
+    written_lights: Vec<Option<LightEdit>>,
     /// The light the panel shows (an index into `lights`).
     pub selected_light: usize,
     /// The scene renders at this fraction of the area it is shown in.
@@ -44,6 +46,7 @@ impl Controls {
             fov_y_degrees: scene.camera.fov_y_degrees,
             up: scene.camera.up,
             lights,
+            written_lights: Vec::new(),
             selected_light: 0,
             render_scale: 0.5,
             objects: ObjectControls::new(scene),
@@ -55,14 +58,44 @@ impl Controls {
         self.orbit.clamped().to_camera(self.fov_y_degrees, self.up)
     }
 
-    /// Writes the light and camera into the scene (they are its state).
-    pub fn apply_to_scene(&self, scene: &mut Scene) {
+    /// Writes the camera and the lights whose controls changed since they were last written
+    /// into the scene (they are its state); returns the lights it wrote. An animated light
+    /// written so rests where the animation takes it to the controls' values (the animation
+    /// goes on from there).
+    pub fn apply_to_scene(&mut self, scene: &mut Scene) -> Vec<usize> {
         let camera = self.camera();
         if camera.validate().is_ok() {
             scene.camera = camera;
         }
-        for (edit, light) in self.lights.iter().zip(scene.lights.iter_mut()) {
-            edit.apply(light);
+        self.written_lights.resize(self.lights.len(), None);
+        let mut wrote = Vec::new();
+        for (i, (edit, light)) in self.lights.iter().zip(scene.lights.iter_mut()).enumerate() {
+            if self.written_lights[i].as_ref() != Some(edit) {
+                edit.apply(light);
+                self.written_lights[i] = Some(edit.clone());
+                wrote.push(i);
+            }
+        }
+        for &i in &wrote {
+            scene.rest_light_where_it_stands(i);
+        }
+        wrote
+    }
+
+    /// The animated lights' controls follow where the scene's animations put them (after
+    /// [`crate::object_controls::ObjectControls::apply`] placed the scene), so the panel shows
+    /// them and writes nothing back.
+    pub fn follow_animated_lights(&mut self, scene: &Scene) {
+        self.written_lights.resize(self.lights.len(), None);
+        for animated in &scene.animated_lights {
+            let (Some(edit), Some(light)) = (
+                self.lights.get_mut(animated.index),
+                scene.lights.get(animated.index),
+            ) else {
+                continue;
+            };
+            *edit = LightEdit::from_light(light);
+            self.written_lights[animated.index] = Some(edit.clone());
         }
     }
 

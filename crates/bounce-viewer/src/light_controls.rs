@@ -110,6 +110,28 @@ impl LightEdit {
         }
     }
 
+    /// Sets the aim a scripted step gives (`light=NAME:yaw,pitch`): where a sun comes from, where
+    /// a spot points; false for a point light, which has none.
+    pub fn set_aim(&mut self, yaw_deg: f32, pitch_deg: f32) -> bool {
+        let aim = Aim { yaw_deg, pitch_deg };
+        match self {
+            LightEdit::Directional { towards, .. } => *towards = aim,
+            LightEdit::Spot { aim: a, .. } => *a = aim,
+            LightEdit::Point { .. } => return false,
+        }
+        true
+    }
+
+    /// Sets the position a scripted step gives (`light=NAME:x,y,z`); false for a sun, which has
+    /// none.
+    pub fn set_position(&mut self, to: Vec3) -> bool {
+        match self {
+            LightEdit::Spot { position, .. } | LightEdit::Point { position, .. } => *position = to,
+            LightEdit::Directional { .. } => return false,
+        }
+        true
+    }
+
     /// Writes the controls into `light` if the kinds agree; values the scene would reject
     /// (non-finite positions, cones out of range) leave the light's as they are.
     pub fn apply(&self, light: &mut Light) {

@@ -39,6 +39,8 @@ pub struct ObjectControls {
     pub time: f32,
     /// Something changed since the scene was last placed.
     changed: bool,
+    /// Whether any of the scene's lights has an animation (played with the objects').
+    lights_animated: bool,
 }
 
 /// The smallest and largest scale the panel allows on an axis (the scene file refuses zero).
@@ -64,8 +66,9 @@ impl ObjectControls {
             edits,
             selected: 0,
             playing: false,
-            time: 0.0,
+            time: scene.time,
             changed: false,
+            lights_animated: !scene.animated_lights.is_empty(),
         }
     }
 
@@ -75,8 +78,9 @@ impl ObjectControls {
         self.edits.len() > 1 || self.any_animated()
     }
 
+    /// Whether anything plays: an animated object or an animated light.
     pub fn any_animated(&self) -> bool {
-        self.edits.iter().any(|e| e.animated)
+        self.lights_animated || self.edits.iter().any(|e| e.animated)
     }
 
     /// Moves the object named `name` to `translation` (the scripted form of a drag); false when

@@ -3,8 +3,10 @@
 //! a new surface size and for a 0x0 window run under a test; `4:move=bunny:300,-33,131` moves an
 //! object as the panel's position fields would, `6:drag=120,300:120,220` drags whatever is under
 //! window pixel (120, 300) to (120, 220) as a Ctrl-drag of the mouse does (the same code), and
-//! `play` / `pause` start and stop the animations, and `time-passes` ticks the Frame section's
-//! "time each pass alone" box.
+//! `play` / `pause` start and stop the animations, `5:light=sun:30,60` turns a light as the
+//! panel's sliders would (where a sun comes from, or where a spot points: yaw and pitch in
+//! degrees) and `5:light=lamp:300,450,200` moves a spot or a point light, and `time-passes`
+//! ticks the Frame section's "time each pass alone" box.
 
 use anyhow::{Context, Result, bail};
 use std::fmt;
@@ -29,10 +31,25 @@ pub enum Action {
         from: [f32; 2],
         to: [f32; 2],
     },
+    /// A light's sliders set to these values (the panel's: yaw and pitch in degrees, or a
+    /// position in world units).
+    Light {
+        light: String,
+        to: LightTarget,
+    },
     Play,
     Pause,
     /// The Frame section's "time each pass alone" box, ticked.
     TimePasses,
+}
+
+/// What a `light=` step sets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LightTarget {
+    /// Yaw and pitch in degrees: where a sun comes from, where a spot points.
+    Aim([f32; 2]),
+    /// A spot's or a point light's position.
+    Position([f32; 3]),
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -52,6 +69,10 @@ impl fmt::Display for Action {
             Action::Drag { from, to } => {
                 write!(f, "drag={},{}:{},{}", from[0], from[1], to[0], to[1])
             }
+            Action::Light { light, to } => match to {
+                LightTarget::Aim([yaw, pitch]) => write!(f, "light={light}:{yaw},{pitch}"),
+                LightTarget::Position([x, y, z]) => write!(f, "light={light}:{x},{y},{z}"),
+            },
             Action::Play => f.write_str("play"),
             Action::Pause => f.write_str("pause"),
             Action::TimePasses => f.write_str("time-passes"),
@@ -60,7 +81,8 @@ impl fmt::Display for Action {
 }
 
 /// `FRAME:ACTION` items separated by commas; ACTION is `resize=WxH`, `minimize`, `restore`,
-/// `move=OBJECT:x,y,z`, `drag=X0,Y0:X1,Y1`, `play`, `pause` or `time-passes`. A piece that is not `FRAME:`
+/// `move=OBJECT:x,y,z`, `drag=X0,Y0:X1,Y1`, `light=LIGHT:yaw,pitch`, `light=LIGHT:x,y,z`, `play`,
+/// `pause` or `time-passes`. A piece that is not `FRAME:`
 /// followed by a letter continues the item before it: the commas of `move`'s coordinates and
 /// `drag`'s pixels (whose `Y0:X1` looks like a frame and an action but for the digit). The
 /// steps come back in frame order (steps of one frame in the order given).
@@ -119,6 +141,13 @@ pub fn parse(text: &str) -> Result<Vec<Step>> {
                     format!("{}: expected move=OBJECT:x,y,z (finite numbers)", context())
                 })?
             }
+            other if other.starts_with("light=") => parse_light(&other["light=".len()..])
+                .with_context(|| {
+                    format!(
+                        "{}: expected light=LIGHT:yaw,pitch or light=LIGHT:x,y,z (finite numbers)",
+                        context()
+                    )
+                })?,
             other if other == "drag" || other.starts_with("drag=") => {
                 let spec = other.strip_prefix("drag=").unwrap_or_default();
                 let (from, to) = parse_drag(spec).with_context(|| {
@@ -133,7 +162,7 @@ pub fn parse(text: &str) -> Result<Vec<Step>> {
                 let Some(size) = other.strip_prefix("resize=") else {
                     bail!(
                         "{}: unknown action `{other}` (resize=WxH, minimize, restore, \
-                         move=OBJECT:x,y,z, drag=X0,Y0:X1,Y1, play, pause)",
+                         move=OBJECT:x,y,z, drag=X0,Y0:X1,Y1, light=LIGHT:.., play, pause)",
                         context()
                     );
                 };
@@ -154,6 +183,24 @@ pub fn parse(text: &str) -> Result<Vec<Step>> {
     }
     steps.sort_by_key(|s| s.frame);
     Ok(steps)
+}
+
+/// `LIGHT:yaw,pitch` or `LIGHT:x,y,z`.
+fn parse_light(spec: &str) -> Option<Action> {
+    let (light, numbers) = spec.split_once(':')?;
+    let v: Vec<f32> = numbers
+        .split(',')
+        .map(|c| c.trim().parse::<f32>().ok().filter(|c| c.is_finite()))
+        .collect::<Option<_>>()?;
+    let to = match v[..] {
+        [yaw, pitch] => LightTarget::Aim([yaw, pitch]),
+        [x, y, z] => LightTarget::Position([x, y, z]),
+        _ => return None,
+    };
+    (!light.is_empty()).then(|| Action::Light {
+        light: light.to_owned(),
+        to,
+    })
 }
 
 /// `X0,Y0:X1,Y1`: two window pixels.
@@ -221,6 +268,39 @@ mod tests {
             "4:move=bunny",
         ] {
             assert!(parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn parses_light_steps() {
+        let steps = parse("3:light=sun:30,62.5, 5:light=lamp:300,450,-20").unwrap();
+        assert_eq!(
+            steps.iter().map(|s| s.action.clone()).collect::<Vec<_>>(),
+            [
+                Action::Light {
+                    light: "sun".into(),
+                    to: LightTarget::Aim([30.0, 62.5])
+                },
+                Action::Light {
+                    light: "lamp".into(),
+                    to: LightTarget::Position([300.0, 450.0, -20.0])
+                },
+            ]
+        );
+        assert_eq!(steps[0].action.to_string(), "light=sun:30,62.5");
+        assert_eq!(steps[1].action.to_string(), "light=lamp:300,450,-20");
+        for bad in [
+            "3:light=sun:30",
+            "3:light=:30,60",
+            "3:light=sun:1,2,3,4",
+            "3:light=sun:NaN,2",
+            "3:light=sun",
+        ] {
+            let error = parse(bad).expect_err(bad);
+            assert!(
+                format!("{error:#}").contains("expected light=LIGHT"),
+                "{bad}: {error:#}"
+            );
         }
     }
 

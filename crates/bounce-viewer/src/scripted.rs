@@ -1,7 +1,7 @@
 //! The scripted mode (`--frames N`): window steps at given frames, one log line per frame and
 //! the centre colour of the scene, which the viewer tests read.
 
-use crate::script::{Action, Step};
+use crate::script::{Action, LightTarget, Step};
 use crate::viewer::Viewer;
 use bounce_session::session::FrameRequest;
 use winit::dpi::PhysicalSize;
@@ -17,6 +17,7 @@ impl Viewer {
                 // The names were checked against the scene when the script was read.
                 self.controls.objects.move_to(&object, to.into());
             }
+            Action::Light { light, to } => self.scripted_light(&light, to),
             Action::Drag { from, to } => self.scripted_drag(from, to),
             Action::Play => self.controls.objects.set_playing(true),
             Action::Pause => self.controls.objects.set_playing(false),
@@ -36,6 +37,23 @@ impl Viewer {
                 self.resize(self.window.inner_size());
             }
         }
+    }
+
+    /// `light=`: the light's sliders set as a user would set them (the names and kinds were
+    /// checked against the scene when the script was read).
+    fn scripted_light(&mut self, name: &str, to: LightTarget) {
+        let scene = &self.session.scene;
+        let Some(i) = scene.lights.iter().position(|l| l.name() == name) else {
+            return;
+        };
+        let Some(edit) = self.controls.lights.get_mut(i) else {
+            return;
+        };
+        match to {
+            LightTarget::Aim([yaw, pitch]) => edit.set_aim(yaw, pitch),
+            LightTarget::Position(p) => edit.set_position(p.into()),
+        };
+        self.controls.selected_light = i;
     }
 
     /// `drag=`: the mouse's Ctrl-drag, pressed at one pixel's centre and released at another's

@@ -216,9 +216,12 @@ impl Viewer {
         self.controls.apply_to_scene(&mut self.session.scene);
         self.controls.objects.advance(dt);
         // A move reaches the renderer as the objects' new transforms (the scene view's key
-        // holds them): the passes that see the object rerun, nothing is rebuilt.
-        if let Err(e) = self.controls.objects.apply(&mut self.session.scene) {
-            self.scene_view.error = Some(format!("{e:#}"));
+        // holds them): the passes that see the object rerun, nothing is rebuilt. Animated
+        // lights move with the objects; the panel's sliders follow them.
+        match self.controls.objects.apply(&mut self.session.scene) {
+            Ok(true) => self.controls.follow_animated_lights(&self.session.scene),
+            Ok(false) => {}
+            Err(e) => self.scene_view.error = Some(format!("{e:#}")),
         }
         if self.controls.objects.playing && self.controls.objects.any_animated() {
             self.window.request_redraw();

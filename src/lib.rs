@@ -4,4 +4,5 @@
 //! here under their old paths.
 
 pub mod output;
+pub mod supersample;
 pub use bounce_session::{overrides, session};

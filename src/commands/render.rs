@@ -6,6 +6,7 @@ use anyhow::{Result, bail};
 use bounce::output::{OutputKind, output_kind, write_exr, write_png};
 use bounce::overrides::SceneOverrides;
 use bounce::session::{FrameRequest, Session};
+use bounce::supersample::{box_filter, box_filter_display};
 use bounce_gpu::GpuOptions;
 use clap::Args;
 use std::path::PathBuf;
@@ -71,6 +72,11 @@ pub struct RenderArgs {
     /// that ran with their GPU times, and the steps skipped.
     #[arg(long, value_name = "FILE.json")]
     report: Option<PathBuf>,
+    /// Render at N times the size in each direction and box-filter down (1 to 8): each pixel the
+    /// mean over its footprint, an anti-aliased reference. `--report` and the timings are of
+    /// the large frames.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
+    supersample: u32,
     /// How each pass is timed: `auto` uses the timestamp queries where this device's
     /// timestamps measure that kind of pass and otherwise submits each pass alone and times
     /// its wall clock; `timestamps` marks the passes they do not measure; `wall-clock` always
@@ -113,7 +119,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let params = bounce_session::sets::parse_sets(&session.graph, &args.sets)?;
     let request = FrameRequest {
         view: args.view.clone(),
-        size,
+        size: supersampled(size, args.supersample, session.gpu.max_texture_side())?,
         params,
         keep_all: false,
     };
@@ -142,17 +148,35 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         }
     };
     match kind {
-        OutputKind::Png => write_png(&args.out, &image)?,
-        OutputKind::Exr => write_exr(&args.out, &image)?,
+        OutputKind::Png => write_png(&args.out, &box_filter_display(&image, args.supersample))?,
+        OutputKind::Exr => write_exr(&args.out, &box_filter(&image, args.supersample))?,
     }
     eprintln!(
-        "wrote {} ({}x{}, view `{}`)",
+        "wrote {} ({}x{}, view `{}`{})",
         args.out.display(),
-        image.width,
-        image.height,
-        plan.view
+        size.0,
+        size.1,
+        plan.view,
+        match args.supersample {
+            1 => String::new(),
+            n => format!(", {n}x{n} supersampled"),
+        }
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The size frames render at for `--supersample n`, within the device's largest texture.
+fn supersampled(size: (u32, u32), n: u32, max_side: u32) -> Result<(u32, u32)> {
+    let (w, h) = (size.0.saturating_mul(n), size.1.saturating_mul(n));
+    if w > max_side || h > max_side {
+        bail!(
+            "--supersample {n} at {}x{} renders {w}x{h}, larger than this device's textures \
+             ({max_side} pixels a side): ask for a smaller size or factor",
+            size.0,
+            size.1
+        );
+    }
+    Ok((w, h))
 }
 
 /// The counts, angles and times of the flags are usable.

@@ -257,6 +257,56 @@ fn a_time_step_turns_the_animated_sun_between_frames() {
     );
 }
 
+/// `--supersample 3`: the image has the asked size and is the 3x3 box filter of the same frame
+/// rendered at three times the size (the seed's pipeline: one deterministic frame); its
+/// silhouettes have pixels partly covered (alpha strictly between 0 and 1), which a frame sampled
+/// at pixel centres has not; a factor past the device's textures is refused naming the size.
+fn a_supersampled_render_is_the_box_filter_of_a_larger_one() {
+    let dir = scratch("supersample");
+    let read = |p: &std::path::Path| image::open(p).expect("a readable EXR").into_rgba32f();
+    let base = ["--pipeline", "pipelines/rsm.ron", "--set", "rsm.size=32"];
+    let with = |extra: &[&str], name: &str| {
+        let out = dir.join(name);
+        let args: Vec<&str> = base.iter().chain(extra).copied().collect();
+        assert_ran(&render(&out, &args), name);
+        read(&out)
+    };
+    let small = with(&["--size", "32x24", "--supersample", "3"], "ss3.exr");
+    let large = with(&["--size", "96x72"], "large.exr");
+    let plain = with(&["--size", "32x24"], "plain.exr");
+    assert_eq!(small.dimensions(), (32, 24));
+    let large = bounce_gpu::ImageF32 {
+        width: 96,
+        height: 72,
+        data: large.pixels().map(|p| p.0).collect(),
+    };
+    let filtered = bounce::supersample::box_filter(&large, 3);
+    let got: Vec<[f32; 4]> = small.pixels().map(|p| p.0).collect();
+    assert_eq!(got, filtered.data, "the 3x3 means of the large frame");
+    let partly = |pixels: &[[f32; 4]]| pixels.iter().filter(|p| p[3] > 0.0 && p[3] < 1.0).count();
+    let plain: Vec<[f32; 4]> = plain.pixels().map(|p| p.0).collect();
+    assert!(
+        partly(&got) > 10,
+        "silhouettes partly covered: {}",
+        partly(&got)
+    );
+    assert_eq!(
+        partly(&plain),
+        0,
+        "a centre-sampled frame covers a pixel or not"
+    );
+
+    let o = render(
+        &dir.join("huge.png"),
+        &["--size", "4096x4096", "--supersample", "8"],
+    );
+    assert_refused(
+        &o,
+        "a supersampled size past the device",
+        &["renders 32768x32768"],
+    );
+}
+
 fn exr(path: &std::path::Path, scale: f32, size: (u32, u32)) {
     let image = image::Rgba32FImage::from_fn(size.0, size.1, |x, y| {
         let v = scale * (1.0 + x as f32 + 2.0 * y as f32);
@@ -294,6 +344,7 @@ tests!(Core: [
     an_orbit_step_moves_the_camera_between_frames,
     a_time_step_moves_the_animated_objects_between_frames,
     a_time_step_turns_the_animated_sun_between_frames,
+    a_supersampled_render_is_the_box_filter_of_a_larger_one,
 ], Cpu: [
     compare_measures_the_relative_error_and_refuses_other_sizes,
 ]);

@@ -118,28 +118,26 @@ fn an_orbit_step_moves_the_camera_between_frames() {
     }
 }
 
-/// `--time-step S`: frame i shows the scene at `--time + i S`, so the last of three frames half a
-/// second apart is the scene at one second, exactly as `--time 1` renders it (a pipeline without
-/// history: its frames do not accumulate), and not the scene at rest; the frames after the first
-/// re-render the sun's maps only where the spinning cubes are, which the report says with a
-/// rectangle per cube; a scene without animation says the flags change nothing; a non-finite step is
-/// refused.
-fn a_time_step_moves_the_animated_objects_between_frames() {
-    let dir = scratch("time");
+/// What three renders of an animated scene give (rsm.ron: frames that do not accumulate): the
+/// report's frames of three frames 0.5 s apart, and the last of them, the scene at 1 s (`--time
+/// 1`) and at rest, as the EXRs' bytes.
+struct Stepped {
+    frames: Vec<serde_json::Value>,
+    stepped: Vec<u8>,
+    at_one: Vec<u8>,
+    at_rest: Vec<u8>,
+}
+
+fn stepped_renders(dir: &std::path::Path, scene: &[&str]) -> Stepped {
     let json = dir.join("stepped.json");
-    let scene = [
-        "--scene",
-        "assets/scenes/cornell_box_cubes.ron",
-        "--pipeline",
-        "pipelines/rsm.ron",
-    ];
     let with = |extra: &[&str], name: &str| {
         let out = dir.join(name);
         let args: Vec<&str> = scene.iter().chain(extra).copied().collect();
-        (render(&out, &args), out)
+        assert_ran(&render(&out, &args), &format!("{name}: {args:?}"));
+        std::fs::read(&out).expect("the EXR was written")
     };
     let report_arg = json.to_str().expect("utf-8");
-    let (o, stepped) = with(
+    let stepped = with(
         &[
             "--frames",
             "3",
@@ -150,9 +148,32 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
         ],
         "stepped.exr",
     );
-    assert_ran(&o, "--time-step");
     let frames = report(&json)["frames"].as_array().expect("frames").clone();
-    for (i, f) in frames.iter().enumerate().skip(1) {
+    assert_eq!(frames.len(), 3);
+    Stepped {
+        frames,
+        stepped,
+        at_one: with(&["--frames", "1", "--time", "1"], "at_one.exr"),
+        at_rest: with(&["--frames", "1"], "at_rest.exr"),
+    }
+}
+
+/// `--time-step S`: frame i shows the scene at `--time + i S`, so the last of three frames half a
+/// second apart is the scene at one second, exactly as `--time 1` renders it (a pipeline without
+/// history: its frames do not accumulate), and not the scene at rest; the frames after the first
+/// re-render the sun's maps only where the spinning cubes are, which the report says with a
+/// rectangle per cube; a scene without animation says the flags change nothing; a non-finite step is
+/// refused.
+fn a_time_step_moves_the_animated_objects_between_frames() {
+    let dir = scratch("time");
+    let scene = [
+        "--scene",
+        "assets/scenes/cornell_box_cubes.ron",
+        "--pipeline",
+        "pipelines/rsm.ron",
+    ];
+    let run = stepped_renders(&dir, &scene);
+    for (i, f) in run.frames.iter().enumerate().skip(1) {
         let ran = f["ran"].as_array().expect("ran");
         let shadow = ran
             .iter()
@@ -173,19 +194,12 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
             "frame {i}: {shadow}"
         );
     }
-    let (o, at_one) = with(&["--frames", "1", "--time", "1"], "at_one.exr");
-    assert_ran(&o, "--time 1");
-    let (o, at_rest) = with(&["--frames", "1"], "at_rest.exr");
-    assert_ran(&o, "at rest");
-    let bytes = |p: &std::path::Path| std::fs::read(p).expect("the EXR was written");
     assert_eq!(
-        bytes(&stepped),
-        bytes(&at_one),
+        run.stepped, run.at_one,
         "frame 2 of steps of 0.5 s is the scene at 1 s"
     );
     assert_ne!(
-        bytes(&stepped),
-        bytes(&at_rest),
+        run.stepped, run.at_rest,
         "the spinning cubes moved in a second"
     );
 
@@ -207,7 +221,6 @@ fn a_time_step_moves_the_animated_objects_between_frames() {
 /// rerun the sun's maps (it turned) and not the G-buffer (nothing the camera sees moved).
 fn a_time_step_turns_the_animated_sun_between_frames() {
     let dir = scratch("light_time");
-    let json = dir.join("stepped.json");
     let scene = [
         "--scene",
         "assets/scenes/cornell_box_turning_sun.ron",
@@ -216,25 +229,8 @@ fn a_time_step_turns_the_animated_sun_between_frames() {
         "--set",
         "rsm.size=32",
     ];
-    let with = |extra: &[&str], name: &str| {
-        let out = dir.join(name);
-        let args: Vec<&str> = scene.iter().chain(extra).copied().collect();
-        (render(&out, &args), out)
-    };
-    let report_arg = json.to_str().expect("utf-8");
-    let stepped_args = [
-        "--frames",
-        "3",
-        "--time-step",
-        "0.5",
-        "--report",
-        report_arg,
-    ];
-    let (o, stepped) = with(&stepped_args, "stepped.exr");
-    assert_ran(&o, "--time-step with a turning sun");
-    let frames = report(&json)["frames"].as_array().expect("frames").clone();
-    assert_eq!(frames.len(), 3);
-    for (i, f) in frames.iter().enumerate().skip(1) {
+    let run = stepped_renders(&dir, &scene);
+    for (i, f) in run.frames.iter().enumerate().skip(1) {
         let ran = steps(f, "ran");
         for map in ["shadow.sun", "rsm.sun"] {
             assert!(
@@ -244,15 +240,9 @@ fn a_time_step_turns_the_animated_sun_between_frames() {
         }
         assert!(!ran.iter().any(|s| s == "gbuffer"), "frame {i}: {ran:?}");
     }
-    let (o, at_one) = with(&["--frames", "1", "--time", "1"], "at_one.exr");
-    assert_ran(&o, "--time 1");
-    let (o, at_rest) = with(&["--frames", "1"], "at_rest.exr");
-    assert_ran(&o, "at rest");
-    let bytes = |p: &std::path::Path| std::fs::read(p).expect("the EXR was written");
-    assert_eq!(bytes(&stepped), bytes(&at_one), "frame 2 is the sun at 1 s");
+    assert_eq!(run.stepped, run.at_one, "frame 2 is the sun at 1 s");
     assert_ne!(
-        bytes(&stepped),
-        bytes(&at_rest),
+        run.stepped, run.at_rest,
         "the sun turned 30 degrees in a second"
     );
 }

@@ -208,16 +208,14 @@ impl Scene {
     }
 
     /// Places the objects and the lights as at `t` seconds: [`Scene::mesh`], its bounds and
-    /// statistics become [`Scene::world_geometry_at`]`(t)` (baked again only where an object
-    /// moves), each animated light stands where its animation has it (the camera stays where it
-    /// is).
+    /// statistics become [`Scene::world_geometry_at`]`(t)` (baked again: a caller may have
+    /// changed an object's own transform), and each animated light stands where its animation
+    /// has it (the camera stays where it is).
     pub fn place_at(&mut self, t: f32) -> Result<(), SceneError> {
-        if self.objects_are_animated() || self.mesh.triangle_count() == 0 {
-            let world = self.world_geometry_at(t)?;
-            self.mesh = world.mesh;
-            self.stats = world.stats;
-            self.bounds = world.bounds;
-        }
+        let world = self.world_geometry_at(t)?;
+        self.mesh = world.mesh;
+        self.stats = world.stats;
+        self.bounds = world.bounds;
         for animated in &self.animated_lights {
             if let Some(light) = self.lights.get_mut(animated.index) {
                 *light = animated.at(t);

@@ -124,8 +124,8 @@ fn store_reservoir(pixel: vec2<i32>, r: Reservoir) {
 // earlier VPL's normal and clamp where the pass keeps them (zero where it does not).
 fn store_merged(pixel: vec2<i32>, own: Reservoir, shape: vec4<f32>) -> Reservoir {
     let before = reservoir_load_vpl(
-        textureLoad(previous_reservoir, pixel, 0),
-        textureLoad(previous_emitted, pixel, 0).rgb,
+        load_sum(previous_reservoir, pixel),
+        load_sum(previous_emitted, pixel).rgb,
         shape,
     );
     let merged = merged_reservoir(own, before);
@@ -144,6 +144,6 @@ fn store_gather(id: vec3<u32>, own: Gathered) {
 fn store_candidates(id: vec3<u32>, own: Gathered) {
     store_sum(id, own);
     let pixel = vec2<i32>(id.xy);
-    let merged = store_merged(pixel, own.reservoir, textureLoad(previous_vpl, pixel, 0));
+    let merged = store_merged(pixel, own.reservoir, load_sum(previous_vpl, pixel));
     textureStore(out_vpl, pixel, vec4<f32>(merged.vpl.normal, merged.vpl.clamp2));
 }

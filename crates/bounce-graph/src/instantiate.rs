@@ -209,7 +209,17 @@ impl Expansion<'_> {
                 continue;
             };
             let start = format!("{acc}@start");
-            self.resources.insert(start.clone(), decl.clone());
+            // A disabled instance that forwards its sum so far hands the start on to the
+            // sum's readers, which read it at full size: then it keeps the sum's size.
+            let forwarded = chain
+                .iter()
+                .any(|&i| forwards_previous(&self.instances[i].pass, acc));
+            let start_decl = if forwarded {
+                decl.clone()
+            } else {
+                start_of(decl)
+            };
+            self.resources.insert(start.clone(), start_decl);
             self.cleared.insert(
                 start.clone(),
                 format!("`{acc}` before its first light: the accumulation starts from zero"),
@@ -417,4 +427,38 @@ fn with_kind(decl: &Resource, kind: LightKind) -> Resource {
         *p = p.replace(KIND_PLACEHOLDER, kind.as_str());
     }
     decl
+}
+
+/// The zero an accumulated texture's chain starts from (`NAME@start`) where no instance forwards
+/// it: one texel of its format, cleared. A full-size cleared texture would hold the same zeros
+/// in the plan's largest textures; readers of `NAME@previous` load it clamped to its size
+/// (shaders/lib/image.wgsl's `load_sum`), so every pixel reads the one zero.
+fn start_of(decl: &Resource) -> Resource {
+    match decl {
+        Resource::Texture {
+            format,
+            clear,
+            cube,
+            ..
+        } => Resource::Texture {
+            format: *format,
+            size: Size::Absolute(1, 1),
+            clear: *clear,
+            cube: *cube,
+        },
+        other => other.clone(),
+    }
+}
+
+/// Whether `pass`, disabled, may forward the sum `acc` so far (`acc@previous`) to its readers:
+/// its fallback says so, or it has none and a condition (then [`Instantiation::passes`] makes it
+/// forward every sum it adds to).
+fn forwards_previous(pass: &Pass, acc: &str) -> bool {
+    let previous = format!("{acc}{PREVIOUS_SUFFIX}");
+    match &pass.fallback {
+        Some(Fallback::Forward { from, .. }) => *from == previous,
+        Some(Fallback::Forwards(pairs)) => pairs.iter().any(|p| p.from == previous),
+        Some(Fallback::Clear(_)) => false,
+        None => pass.enabled_if.is_some(),
+    }
 }

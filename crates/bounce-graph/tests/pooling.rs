@@ -201,13 +201,15 @@ fn the_rsm_pipeline_pools_the_gbuffer_position_into_hdr() {
         ("rsm.sun.normal", 6),
         ("rsm.sun.position", 7),
         ("rsm.sun.depth", 8),
-        // The zero the two sums start from: the second clear reuses the first's texture.
+        // The zeros the two sums start from: the direct light's one texel (no direct pass is
+        // ever disabled to forward it), the indirect light's a whole image (a disabled gather
+        // forwards it to the composite).
         ("direct@start", 9),
-        ("indirect@start", 9),
         ("direct", 10),
-        ("indirect", 11),
+        ("indirect@start", 11),
+        ("indirect", 12),
         ("hdr", 2),
-        ("output", 12),
+        ("output", 13),
     ];
     for (name, index) in expected {
         assert_eq!(
@@ -216,9 +218,9 @@ fn the_rsm_pipeline_pools_the_gbuffer_position_into_hdr() {
             "physical texture of {name}"
         );
     }
-    assert_eq!(p.physical.len(), 13);
+    assert_eq!(p.physical.len(), 14);
     let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
-    assert_eq!(p.bytes_unpooled() - p.bytes_pooled(), 2 * 1280 * 720 * 16);
+    assert_eq!(p.bytes_unpooled() - p.bytes_pooled(), 1280 * 720 * 16);
     // 79.84 MiB with a 256² shadow map; the directional one is 2048² (`shadow.size_directional`).
     assert!(
         (mib(p.bytes_pooled()) - 95.59).abs() < 0.01,

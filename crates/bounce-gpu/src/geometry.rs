@@ -179,6 +179,7 @@ impl SceneBuffers {
                     wgpu::BufferUsages::UNIFORM,
                 );
                 let image = m.albedo_texture.as_ref().unwrap_or(&white);
+                let rows = bottom_row_first(image);
                 let texture = gpu.device.create_texture_with_data(
                     &gpu.queue,
                     &wgpu::TextureDescriptor {
@@ -197,7 +198,7 @@ impl SceneBuffers {
                         view_formats: &[],
                     },
                     wgpu::util::TextureDataOrder::LayerMajor,
-                    &image.rgba8_srgb,
+                    &rows,
                 );
                 let view = texture.create_view(&Default::default());
                 gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -226,4 +227,21 @@ impl SceneBuffers {
             materials: bind_groups,
         }
     }
+}
+
+/// The image's rows bottom first: bounce's texture coordinates put v = 0 at the image's bottom
+/// row (OBJ's convention, which the glTF loader converts to, and what the CPU's
+/// `TextureImage::sample_linear_nearest` reads), and a texture's first row is at v = 0.
+fn bottom_row_first(image: &bounce_scene::TextureImage) -> Vec<u8> {
+    let row = image.width as usize * 4;
+    if row == 0 {
+        return image.rgba8_srgb.clone();
+    }
+    image
+        .rgba8_srgb
+        .chunks(row)
+        .rev()
+        .flatten()
+        .copied()
+        .collect()
 }

@@ -2,11 +2,12 @@
 # The whole test suite. Installs what the tests need where it is missing (Debian, as root):
 # Mesa's lavapipe, a Vulkan device on the CPU, and llvmpipe for OpenGL (EGL), so the GPU tests
 # run on any machine on both backends, and Xvfb,
-# the X server the viewer tests start when DISPLAY is unset.
+# the X server the viewer tests start when DISPLAY is unset, and assimp-testmodels, whose glTF 2.0
+# samples the glTF tests load.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 missing=()
-for pkg in mesa-vulkan-drivers libegl-mesa0 libgl1-mesa-dri xvfb; do
+for pkg in mesa-vulkan-drivers libegl-mesa0 libgl1-mesa-dri xvfb assimp-testmodels; do
     dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -34,6 +34,7 @@ mod backends;
 mod bounces;
 mod change_driven;
 mod cli;
+mod gltf;
 mod golden;
 mod gpu_cache;
 mod gpu_closed_form;
@@ -69,6 +70,7 @@ fn main() -> std::process::ExitCode {
         bounces::trials(),
         change_driven::trials(),
         cli::trials(),
+        gltf::trials(),
         golden::trials(),
         gpu_closed_form::trials(),
         gpu_rsm::trials(),

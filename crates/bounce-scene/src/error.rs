@@ -18,10 +18,21 @@ pub enum SceneError {
     },
 
     #[error(
-        "{}: unsupported scene file: expected a .ron scene file or a bare .obj mesh",
+        "{}: unsupported scene file: expected a .ron scene file, a bare .obj mesh or a \
+         .gltf/.glb",
         path.display()
     )]
     UnsupportedExtension { path: PathBuf },
+
+    /// A glTF file that cannot be used. `at` is the JSON pointer of the offending part
+    /// (`/accessors/3`, `/meshes/0/primitives/1`), empty for the file as a whole; it is written
+    /// as a URI fragment after the file (`model.glb#/accessors/3`).
+    #[error("{}{}{at}: {reason}", path.display(), if at.is_empty() { "" } else { "#" })]
+    Gltf {
+        path: PathBuf,
+        at: String,
+        reason: String,
+    },
 
     #[error("{}: cannot parse OBJ: {reason}", path.display())]
     ObjParse { path: PathBuf, reason: String },

@@ -14,6 +14,7 @@ mod basis;
 mod bounds;
 mod camera;
 mod error;
+mod gltf;
 mod light;
 mod material;
 mod mesh;
@@ -29,6 +30,7 @@ mod texture;
 pub use bounds::Bounds;
 pub use camera::Camera;
 pub use error::SceneError;
+pub use gltf::{LUMENS_PER_WATT, SAMPLES_PER_SECOND, STEP_SECONDS};
 pub use light::{
     CubeLightView, DirectionalLight, Light, LightKind, LightView, PerspectiveLightView, PointLight,
     SpotLight, assign_light_names, cube_face_uv, default_light_names, is_valid_light_name,

@@ -81,4 +81,10 @@ pub struct LoadStats {
     pub missing_materials: bool,
     /// Material channels outside [0, 1] clamped (an albedo above 1 would create energy).
     pub albedo_clamped: usize,
+    /// What a tool should say once (a glTF's skipped primitives, a blended material drawn
+    /// opaque, ...), each a whole sentence naming the file.
+    pub warnings: Vec<String>,
+    /// What a tool should say only when asked to be verbose (parts of a file that bounce reads
+    /// past by design: metallic-roughness, normal and emissive maps, ...).
+    pub notes: Vec<String>,
 }

@@ -4,16 +4,28 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use glam::Mat4;
+
 use crate::bounds::Bounds;
 use crate::camera::Camera;
 use crate::error::SceneError;
+use crate::gltf::{Names, is_gltf, load_gltf};
 use crate::light::{DirectionalLight, Light, LightKind, assign_light_names, default_light_names};
 use crate::material::Material;
 use crate::mesh::{LoadStats, Mesh};
 use crate::obj::{LoadedObj, load_obj};
 use crate::object::{Object, Objects, SceneMesh, Transform, WorldGeometry, bake, load_objects};
 use crate::scene_file::SceneFile;
-use crate::stage::{Staging, stage};
+use crate::stage::{Stage, Staging, stage, stage_around};
+
+/// Every object's transform at time 0, before a scene exists to ask.
+fn transforms(objects: &Objects) -> Vec<Transform> {
+    objects
+        .objects
+        .iter()
+        .map(|o| o.transform_at(0.0))
+        .collect()
+}
 
 /// Every name [`Scene::features`] can return; pipelines condition passes on these.
 pub const FEATURE_VOCABULARY: [&str; 4] = [
@@ -55,7 +67,9 @@ pub struct Scene {
 impl Scene {
     /// `.ron`: a scene file; `.obj`: a bare mesh as it is, framed by [`Camera::framing`] and lit
     /// by [`DirectionalLight::default_light`] (what tests of meshes want; the CLI and the viewer
-    /// stage a bare mesh with [`Scene::load_staged`]). Anything else is an error.
+    /// stage a bare mesh with [`Scene::load_staged`]); `.gltf`, `.glb`: a glTF's default scene
+    /// with its lights and camera (without lights, lit as a bare OBJ). Anything else is an
+    /// error.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let extension = path
             .extension()
@@ -64,6 +78,7 @@ impl Scene {
         match extension.as_deref() {
             Some("ron") => Self::load_scene_file(path),
             Some("obj") => Self::load_bare_obj(path),
+            Some("gltf" | "glb") => Self::load_gltf(path, None),
             _ => Err(SceneError::UnsupportedExtension {
                 path: path.to_path_buf(),
             }),
@@ -75,6 +90,9 @@ impl Scene {
     /// from the front and a light from the camera's side, so that its bounce light has something
     /// to land on. A scene file is loaded as it is: it says what it wants.
     pub fn load_staged(path: &Path, staging: Staging) -> Result<Scene, SceneError> {
+        if is_gltf(path) {
+            return Self::load_gltf(path, Some(staging.stage));
+        }
         if !Self::is_bare_obj(path) {
             return Self::load(path);
         }
@@ -91,6 +109,58 @@ impl Scene {
         path.extension()
             .and_then(|e| e.to_str())
             .is_some_and(|e| e.eq_ignore_ascii_case("obj"))
+    }
+
+    /// Whether [`Scene::load`] reads `path` as a glTF (`.gltf` or `.glb`, in any case).
+    pub fn is_gltf(path: &Path) -> bool {
+        is_gltf(path)
+    }
+
+    /// A glTF as a scene: its nodes as objects, its lights and its first perspective camera
+    /// (else framed as a bare OBJ is). Without lights it is lit like a bare OBJ: by the default
+    /// light (`stage: None`, what [`Scene::load`] does), or staged with the stage's floor
+    /// (walls) as an object named `stage`, the stage's light and, unless the file has one,
+    /// its camera.
+    fn load_gltf(path: &Path, stage: Option<Stage>) -> Result<Scene, SceneError> {
+        let mut names = Names::default();
+        let gltf = load_gltf(path, Mat4::IDENTITY, &mut names, None)?;
+        let mut camera = gltf.camera;
+        let mut lights = gltf.lights.clone();
+        let mut objects = Objects::empty();
+        objects.add_gltf(gltf);
+        if lights.is_empty() {
+            match stage {
+                None => {
+                    lights.push(Light::Directional(DirectionalLight {
+                        name: Some("sun".to_owned()),
+                        ..DirectionalLight::default_light()
+                    }));
+                }
+                Some(stage) => {
+                    let placed = bake(&objects.meshes, &objects.objects, &transforms(&objects))
+                        .map_err(|e| SceneError::WorldMesh {
+                            path: path.to_path_buf(),
+                            index: e.object,
+                            name: String::new(),
+                            reason: e.reason,
+                        })?;
+                    let (geometry, staged) = stage_around(placed.bounds, stage);
+                    if let Some(geometry) = geometry {
+                        let mesh = objects.add_mesh(PathBuf::from("stage"), geometry);
+                        objects.objects.push(Object {
+                            name: names.unique(Some("stage"), "stage"),
+                            mesh,
+                            transform: Transform::IDENTITY,
+                            animation: None,
+                        });
+                    }
+                    lights.push(Light::Directional(staged.light));
+                    camera = camera.or(Some(staged.camera));
+                }
+            }
+        }
+        assign_light_names(&mut lights)?;
+        Self::assemble(path, objects, camera, lights)
     }
 
     fn load_bare_obj(path: &Path) -> Result<Scene, SceneError> {

@@ -116,6 +116,30 @@ pub fn stage(obj: &mut LoadedObj, staging: Staging) -> Staged {
     Staged { camera, light }
 }
 
+/// The stage alone, around a model already placed (a glTF's objects, whose bounds are
+/// `model`): its geometry as a mesh of its own (`None` for [`Stage::None`] or no model), and
+/// the camera and light [`stage`] gives.
+pub fn stage_around(model: Option<Bounds>, stage_kind: Stage) -> (Option<LoadedObj>, Staged) {
+    let mut obj = LoadedObj {
+        mesh: Mesh::default(),
+        materials: Vec::new(),
+        stats: crate::mesh::LoadStats::default(),
+        bounds: model,
+    };
+    let staged = stage(
+        &mut obj,
+        Staging {
+            stage: stage_kind,
+            up: UpAxis::Y,
+        },
+    );
+    let geometry = (obj.mesh.triangle_count() > 0).then(|| {
+        obj.bounds = obj.mesh.bounds();
+        obj
+    });
+    (geometry, staged)
+}
+
 /// (x, y, z) -> (x, z, -y): a rotation (determinant +1, so windings and normals stay right)
 /// taking +Z to +Y and -Y (a z-up model's front) to +Z.
 fn turn_z_up_to_y_up(mesh: &mut Mesh) {

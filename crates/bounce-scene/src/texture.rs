@@ -20,6 +20,17 @@ impl TextureImage {
             .with_guessed_format()
             .map_err(|e| e.to_string())?;
         let decoded = reader.decode().map_err(|e| e.to_string())?;
+        Self::from_decoded(decoded)
+    }
+
+    /// Decodes an encoded image in memory (a glTF's PNG or JPEG), its format guessed from its
+    /// bytes. The error is the reason only.
+    pub(crate) fn decode(bytes: &[u8]) -> Result<Self, String> {
+        let decoded = image::load_from_memory(bytes).map_err(|e| e.to_string())?;
+        Self::from_decoded(decoded)
+    }
+
+    fn from_decoded(decoded: image::DynamicImage) -> Result<Self, String> {
         // Note: an EXR is linear; converting it to 8 bits and calling it sRGB would be wrong,
         // but `to_rgba8` applies no transfer function, so refuse it rather than mis-shade.
         if matches!(

@@ -7,6 +7,10 @@ mod common;
 #[allow(dead_code)] // the generator's helpers that these tests do not call
 mod geometry;
 
+#[path = "../examples/make_cornell_box/gltf.rs"]
+#[allow(dead_code)]
+mod gltf_text;
+
 use bounce_scene::{DirectionalLight, Light, Scene, load_obj};
 use common::assets;
 use geometry::Facing;
@@ -20,6 +24,7 @@ fn shipped_files_are_what_the_generator_writes() {
         ("cornell_box.obj", geometry::obj_text(true)),
         ("cornell_box_open.obj", geometry::obj_text(false)),
         ("cornell_box.mtl", geometry::mtl_text()),
+        ("cornell_box_open.gltf", gltf_text::gltf_text()),
     ] {
         let shipped = std::fs::read_to_string(assets().join(name)).unwrap();
         assert!(
@@ -221,4 +226,46 @@ fn the_bare_obj_loads_like_the_scene() {
     // Framing looks along +z like the published camera, through the open front.
     assert!(scene.camera.forward().z > 0.999);
     assert!(scene.camera.position.z < 0.0);
+}
+
+/// The glTF Cornell box is the default scene: the same triangles (each with the same normal),
+/// the same albedos, camera and sun (683 lux: irradiance 1).
+#[test]
+fn the_gltf_box_is_the_default_scene() {
+    let obj = Scene::load(&assets().join("scenes/cornell_box.ron")).unwrap();
+    let gltf = Scene::load(&assets().join("cornell_box_open.gltf")).unwrap();
+    let triangles = |s: &Scene| {
+        let mut t: Vec<String> = s
+            .mesh
+            .triangles()
+            .map(|(t, material)| {
+                let v = t.map(|i| (s.mesh.positions[i as usize], s.mesh.normals[i as usize]));
+                format!("{v:?} {:?}", s.materials[material].albedo)
+            })
+            .collect();
+        t.sort();
+        t
+    };
+    assert_eq!(triangles(&obj), triangles(&gltf));
+    assert_eq!(obj.camera.position, gltf.camera.position);
+    assert!(
+        obj.camera
+            .forward()
+            .abs_diff_eq(gltf.camera.forward(), 1e-6)
+    );
+    assert!((obj.camera.fov_y_degrees - gltf.camera.fov_y_degrees).abs() < 1e-4);
+    let [Light::Directional(a)] = obj.lights.as_slice() else {
+        panic!("{:?}", obj.lights)
+    };
+    let [Light::Directional(b)] = gltf.lights.as_slice() else {
+        panic!("{:?}", gltf.lights)
+    };
+    assert!(
+        a.direction.abs_diff_eq(b.direction, 1e-6),
+        "{} {}",
+        a.direction,
+        b.direction
+    );
+    assert_eq!(a.irradiance, b.irradiance);
+    assert_eq!(b.name.as_deref(), Some("sun"));
 }

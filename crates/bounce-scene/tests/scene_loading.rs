@@ -70,10 +70,10 @@ fn scene_file_without_camera_or_lights() {
 
 #[test]
 fn wrong_extension_is_an_error_naming_the_file() {
-    let err = Scene::load(Path::new("some/where/scene.gltf")).unwrap_err();
+    let err = Scene::load(Path::new("some/where/scene.fbx")).unwrap_err();
     assert!(matches!(err, SceneError::UnsupportedExtension { .. }));
     assert!(
-        err.to_string().starts_with("some/where/scene.gltf: "),
+        err.to_string().starts_with("some/where/scene.fbx: "),
         "{err}"
     );
     assert!(Scene::load(Path::new("no_extension")).is_err());

@@ -1,10 +1,12 @@
 //! Writes the Cornell box assets: `cornell_box.obj` (closed), `cornell_box_open.obj` (no
-//! ceiling) and `cornell_box.mtl`.
+//! ceiling), `cornell_box.mtl` and `cornell_box_open.gltf` (the open box with the default
+//! scene's camera and sun, as glTF).
 //!
 //! Usage: `cargo run -p bounce-scene --example make_cornell_box [OUTPUT_DIR]`
 //! (default: the workspace's `assets/`).
 
 mod geometry;
+mod gltf;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         ("cornell_box.obj", geometry::obj_text(true)),
         ("cornell_box_open.obj", geometry::obj_text(false)),
         ("cornell_box.mtl", geometry::mtl_text()),
+        ("cornell_box_open.gltf", gltf::gltf_text()),
     ];
     for (name, text) in files {
         let path = dir.join(name);

@@ -193,7 +193,7 @@ fn obj_error(path: &Path, model: &tobj::Model, reason: &str) -> SceneError {
 /// Zero area, or so thin that f32 cannot resolve its orientation: twice the area below
 /// f32::EPSILON times the longest edge squared. Relative, so it means the same at any scale.
 /// Anything not clearly above the threshold (NaN included) is degenerate.
-fn is_degenerate(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> bool {
+pub(crate) fn is_degenerate(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> bool {
     let (a, b, c) = (to_f64(a), to_f64(b), to_f64(c));
     let (ab, ac, bc) = (b - a, c - a, c - b);
     let twice_area = ab.cross(ac).length();

@@ -4,9 +4,9 @@
 //! per-object meshes into one vertex buffer, one index buffer and one draw per material.
 
 mod diagnose;
-mod geometry;
+pub(crate) mod geometry;
 mod materials;
-mod normals;
+pub(crate) mod normals;
 
 use std::cell::RefCell;
 use std::fs;

@@ -52,7 +52,7 @@ pub(super) fn area_weighted(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> V
 
 /// The normals to use for one object: the file's where usable, geometric ones otherwise.
 /// `file` is `None` when the file gives no normal (or not one per vertex) for this object.
-pub(super) fn resolve(
+pub(crate) fn resolve(
     positions: &[[f32; 3]],
     triangles: &[[u32; 3]],
     file: Option<Vec<[f32; 3]>>,

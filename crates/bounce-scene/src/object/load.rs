@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use super::file::ObjectFile;
 use super::{Object, SceneMesh, Transform};
 use crate::error::SceneError;
+use crate::gltf::{LoadedGltf, Names, is_gltf, load_gltf};
 use crate::light::is_valid_light_name;
 use crate::material::Material;
 use crate::obj::{LoadedObj, load_obj};
@@ -25,6 +26,48 @@ pub struct Objects {
 }
 
 impl Objects {
+    pub fn empty() -> Objects {
+        Objects {
+            meshes: Vec::new(),
+            materials: Vec::new(),
+            objects: Vec::new(),
+        }
+    }
+
+    /// A loaded glTF's meshes (all indexing one block of the file's materials) and its
+    /// objects. The file's own warnings and notes go with its first mesh, so the scene's
+    /// statistics say them once.
+    pub fn add_gltf(&mut self, gltf: LoadedGltf) {
+        let first_material = self.materials.len();
+        let material_count = gltf.materials.len();
+        let base = self.meshes.len();
+        let mut file_stats = Some(gltf.stats);
+        for (label, obj) in gltf.meshes {
+            let mut stats = obj.stats;
+            if let Some(file) = file_stats.take() {
+                stats.warnings.extend(file.warnings);
+                stats.notes.extend(file.notes);
+                stats.albedo_clamped += file.albedo_clamped;
+            }
+            self.meshes.push(SceneMesh {
+                path: label,
+                mesh: obj.mesh,
+                first_material,
+                material_count,
+                stats,
+                bounds: obj.bounds,
+            });
+        }
+        self.materials.extend(gltf.materials);
+        self.objects
+            .extend(gltf.objects.into_iter().map(|o| Object {
+                name: o.name,
+                mesh: base + o.mesh,
+                transform: o.transform,
+                animation: o.animation,
+            }));
+    }
+
     /// One mesh, placed as it is: a bare OBJ, or a scene file's `mesh:`.
     pub fn single(path: PathBuf, obj: LoadedObj) -> Objects {
         let mut objects = Objects {
@@ -42,7 +85,7 @@ impl Objects {
         objects
     }
 
-    fn add_mesh(&mut self, path: PathBuf, obj: LoadedObj) -> usize {
+    pub fn add_mesh(&mut self, path: PathBuf, obj: LoadedObj) -> usize {
         let first_material = self.materials.len();
         self.meshes.push(SceneMesh::new(
             path,
@@ -75,6 +118,25 @@ pub fn load_objects(
     let mut names: HashMap<String, String> = HashMap::new();
 
     let mut objects = match mesh {
+        Some(mesh) if is_gltf(&dir.join(mesh)) => {
+            let mesh_path = dir.join(mesh);
+            let mut taken = Names::default();
+            let gltf = load_gltf(
+                &mesh_path,
+                glam::Mat4::IDENTITY,
+                &mut taken,
+                Some(MESH_OBJECT_NAME),
+            )?;
+            let mut objects = Objects::empty();
+            for object in &gltf.objects {
+                names.insert(
+                    object.name.clone(),
+                    "a node of the scene's `mesh:`".to_owned(),
+                );
+            }
+            objects.add_gltf(gltf);
+            objects
+        }
         Some(mesh) => {
             let mesh_path = dir.join(mesh);
             let obj = load_obj(&mesh_path)?;
@@ -137,6 +199,18 @@ pub fn load_objects(
             .map_err(fail)?;
 
         let mesh_path = dir.join(&entry.mesh);
+        if is_gltf(&mesh_path) {
+            let placed =
+                place_gltf(&mesh_path, entry, transform, animation, &names).map_err(fail)?;
+            for object in &placed.objects {
+                names.insert(
+                    object.name.clone(),
+                    format!("a node of objects[{index}] at {}:{}", at.line, at.col),
+                );
+            }
+            objects.add_gltf(placed);
+            continue;
+        }
         let mesh = match loaded.get(&key(&mesh_path)) {
             Some(&mesh) => mesh,
             None => {
@@ -155,4 +229,44 @@ pub fn load_objects(
         });
     }
     Ok(objects)
+}
+
+/// A scene file's object whose mesh is a glTF: the file's nodes under the object's transform,
+/// named `<object>` (one node) or `<object>_<node>`. An animation of the object applies to a
+/// file of one unanimated node; the file's own lights and camera are not the scene's (a scene
+/// file says its own).
+fn place_gltf(
+    path: &Path,
+    entry: &ObjectFile,
+    transform: Transform,
+    animation: Option<crate::object::Animation>,
+    taken: &HashMap<String, String>,
+) -> Result<LoadedGltf, String> {
+    let mut names = Names::with_taken(taken.keys().cloned());
+    let mut gltf = load_gltf(path, transform.matrix(), &mut names, Some(&entry.name))
+        .map_err(|e| format!("cannot load its mesh: {e}"))?;
+    if let Some(animation) = animation {
+        match gltf.objects.as_mut_slice() {
+            [only] if only.animation.is_none() => only.animation = Some(animation),
+            _ => {
+                return Err(format!(
+                    "{}: an animation in the scene file applies to a glTF of one node without                      animations of its own; this one has {} mesh nodes{}",
+                    path.display(),
+                    gltf.objects.len(),
+                    if gltf.objects.iter().any(|o| o.animation.is_some()) {
+                        " and animates them"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+        }
+    }
+    if !gltf.lights.is_empty() || gltf.camera.is_some() {
+        gltf.stats.notes.push(format!(
+            "{}: its lights and camera are not used: the scene file gives the scene's",
+            path.display()
+        ));
+    }
+    Ok(gltf)
 }

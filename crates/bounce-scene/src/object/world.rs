@@ -162,6 +162,8 @@ fn add_stats(total: &mut LoadStats, one: &LoadStats) {
     total.uvs_repaired += one.uvs_repaired;
     total.missing_materials |= one.missing_materials;
     total.albedo_clamped += one.albedo_clamped;
+    total.warnings.extend(one.warnings.iter().cloned());
+    total.notes.extend(one.notes.iter().cloned());
 }
 
 #[cfg(test)]

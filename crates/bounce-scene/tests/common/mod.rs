@@ -2,6 +2,8 @@
 // Each test binary compiles its own copy and uses only some of the helpers.
 #![allow(dead_code)]
 
+pub mod gltf;
+
 use std::ops::Deref;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -1,0 +1,136 @@
+//! glTF materials as bounce's Lambertian ones: the `pbrMetallicRoughness` base colour (factor
+//! times texture) is the albedo; what a diffuse one-bounce renderer cannot use is listed once.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use super::Fail;
+use super::document::read_uri;
+use crate::material::Material;
+use crate::mesh::LoadStats;
+use crate::texture::TextureImage;
+
+/// The file's materials in order (`/materials/i` is `materials[i]`), then the default material
+/// for primitives without one. Images are decoded once however many materials use them.
+pub fn convert(
+    document: &::gltf::Document,
+    buffers: &[Vec<u8>],
+    dir: &Path,
+    stats: &mut LoadStats,
+    file: &str,
+) -> Result<Vec<Material>, Fail> {
+    let mut images: HashMap<usize, TextureImage> = HashMap::new();
+    let mut ignored: Vec<&str> = Vec::new();
+    let mut materials = Vec::new();
+    for material in document.materials() {
+        let index = material.index().unwrap_or(materials.len());
+        let name = material
+            .name()
+            .map_or_else(|| format!("material{index}"), str::to_owned);
+        let pbr = material.pbr_metallic_roughness();
+        let [r, g, b, _] = pbr.base_color_factor();
+        let mut albedo = [r, g, b];
+        for c in &mut albedo {
+            let clamped = if c.is_finite() {
+                c.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            if clamped != *c {
+                stats.albedo_clamped += 1;
+            }
+            *c = clamped;
+        }
+        let albedo_texture = match pbr.base_color_texture() {
+            Some(info) if info.tex_coord() != 0 => {
+                stats.warnings.push(format!(
+                    "{file}#/materials/{index}: material {name:?}'s base colour texture uses \
+                     TEXCOORD_{}; bounce reads only TEXCOORD_0, so it is drawn untextured",
+                    info.tex_coord()
+                ));
+                None
+            }
+            Some(info) => {
+                let image = info.texture().source();
+                let decoded = match images.get(&image.index()) {
+                    Some(decoded) => decoded.clone(),
+                    None => {
+                        let decoded = decode_image(&image, buffers, dir)?;
+                        images.insert(image.index(), decoded.clone());
+                        decoded
+                    }
+                };
+                Some(decoded)
+            }
+            None => None,
+        };
+        match material.alpha_mode() {
+            ::gltf::material::AlphaMode::Blend => stats.warnings.push(format!(
+                "{file}#/materials/{index}: material {name:?} is alphaMode BLEND; bounce draws \
+                 it opaque"
+            )),
+            ::gltf::material::AlphaMode::Mask => stats.warnings.push(format!(
+                "{file}#/materials/{index}: material {name:?} is alphaMode MASK; bounce does \
+                 not cut it out yet and draws it opaque"
+            )),
+            ::gltf::material::AlphaMode::Opaque => {}
+        }
+        if pbr.metallic_roughness_texture().is_some() {
+            ignored.push("metallic-roughness textures");
+        }
+        if material.normal_texture().is_some() {
+            ignored.push("normal maps");
+        }
+        if material.occlusion_texture().is_some() {
+            ignored.push("occlusion maps");
+        }
+        if material.emissive_texture().is_some() || material.emissive_factor() != [0.0; 3] {
+            ignored.push("emission");
+        }
+        materials.push(Material {
+            name,
+            albedo,
+            albedo_texture,
+        });
+    }
+    ignored.sort_unstable();
+    ignored.dedup();
+    if !ignored.is_empty() {
+        stats.notes.push(format!(
+            "{file}: ignored (bounce's surfaces are diffuse, lit by the base colour alone): {}; \
+             metallic and roughness factors too",
+            ignored.join(", ")
+        ));
+    }
+    materials.push(Material::default_material());
+    Ok(materials)
+}
+
+/// The image's bytes (a buffer view, a `data:` URI or a file) decoded to 8-bit sRGB RGBA.
+fn decode_image(
+    image: &::gltf::Image<'_>,
+    buffers: &[Vec<u8>],
+    dir: &Path,
+) -> Result<TextureImage, Fail> {
+    let at = format!("/images/{}", image.index());
+    let bytes = match image.source() {
+        ::gltf::image::Source::View { view, .. } => {
+            let end = view.offset().checked_add(view.length());
+            buffers
+                .get(view.buffer().index())
+                .and_then(|b| end.and_then(|end| b.get(view.offset()..end)))
+                .ok_or_else(|| {
+                    Fail::at(
+                        format!("/bufferViews/{}", view.index()),
+                        format!("is past the end of its buffer (image {})", image.index()),
+                    )
+                })?
+                .to_vec()
+        }
+        ::gltf::image::Source::Uri { uri, .. } => {
+            read_uri(uri, dir).map_err(|reason| Fail::at(at.clone(), reason))?
+        }
+    };
+    TextureImage::decode(&bytes)
+        .map_err(|reason| Fail::at(at, format!("the image does not decode: {reason}")))
+}

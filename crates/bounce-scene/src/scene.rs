@@ -118,9 +118,9 @@ impl Scene {
 
     /// A glTF as a scene: its nodes as objects, its lights and its first perspective camera
     /// (else framed as a bare OBJ is). Without lights it is lit like a bare OBJ: by the default
-    /// light (`stage: None`, what [`Scene::load`] does), or staged with the stage's floor
-    /// (walls) as an object named `stage`, the stage's light and, unless the file has one,
-    /// its camera.
+    /// light (`stage: None`, what [`Scene::load`] does), or staged: the stage's floor (walls)
+    /// as an object named `stage`, the stage's light and camera (the file's camera only with
+    /// [`Stage::None`], since it may stand outside the walls).
     fn load_gltf(path: &Path, stage: Option<Stage>) -> Result<Scene, SceneError> {
         let mut names = Names::default();
         let gltf = load_gltf(path, Mat4::IDENTITY, &mut names, None)?;
@@ -155,7 +155,11 @@ impl Scene {
                         });
                     }
                     lights.push(Light::Directional(staged.light));
-                    camera = camera.or(Some(staged.camera));
+                    // The stage is built round the stage's camera (the walls behind the model
+                    // as it sees it); the file's camera may stand outside them.
+                    if stage != Stage::None || camera.is_none() {
+                        camera = Some(staged.camera);
+                    }
                 }
             }
         }

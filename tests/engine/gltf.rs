@@ -155,7 +155,95 @@ fn render_draws_a_glb_and_refuses_a_broken_one() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The Cornell box glTF with a second, small instance of its mesh (a "crate" 0.15 of its size)
+/// whose node the file's animation moves LINEARly across the floor, 200 mm in 2 s, with a STEP
+/// quarter turn at 1 s.
+fn animated_cornell(dir: &std::path::Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(crate::common::repo("assets/cornell_box_open.gltf"))
+        .expect("the shipped glTF");
+    let mut json: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    let floats = |v: &[f32]| -> Vec<u8> { v.iter().flat_map(|x| x.to_le_bytes()).collect() };
+    // A second buffer, a file beside it: times, translations, rotations.
+    let quarter = glam::Quat::from_rotation_y(std::f32::consts::FRAC_PI_2).to_array();
+    let mut bin = floats(&[0.0, 1.0, 2.0]);
+    bin.extend(floats(&[
+        150.0, 5.0, 150.0, 250.0, 5.0, 150.0, 350.0, 5.0, 150.0,
+    ]));
+    bin.extend(floats(&[[0.0, 0.0, 0.0, 1.0], quarter, quarter].concat()));
+    let views = json["bufferViews"].as_array().expect("views").len();
+    let accessors = json["accessors"].as_array().expect("accessors").len();
+    for (offset, length) in [(0, 12), (12, 36), (48, 48)] {
+        json["bufferViews"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!(
+            {"buffer": 1, "byteOffset": offset, "byteLength": length}));
+    }
+    for (k, ty, count) in [(0, "SCALAR", 3), (1, "VEC3", 3), (2, "VEC4", 3)] {
+        let mut accessor = serde_json::json!({"bufferView": views + k, "componentType": 5126,
+            "count": count, "type": ty});
+        if k == 0 {
+            accessor["min"] = serde_json::json!([0.0]);
+            accessor["max"] = serde_json::json!([2.0]);
+        }
+        json["accessors"].as_array_mut().unwrap().push(accessor);
+    }
+    std::fs::write(dir.join("animation.bin"), &bin).expect("write the keys");
+    json["buffers"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!(
+        {"byteLength": bin.len(), "uri": "animation.bin"}));
+    let node = json["nodes"].as_array().expect("nodes").len();
+    json["nodes"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({"name": "crate", "mesh": 0, "scale": [0.15, 0.15, 0.15]}));
+    json["scenes"][0]["nodes"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!(node));
+    json["animations"] = serde_json::json!([{
+        "channels": [
+            {"sampler": 0, "target": {"node": node, "path": "translation"}},
+            {"sampler": 1, "target": {"node": node, "path": "rotation"}},
+        ],
+        "samplers": [
+            {"input": accessors, "output": accessors + 1, "interpolation": "LINEAR"},
+            {"input": accessors, "output": accessors + 2, "interpolation": "STEP"},
+        ],
+    }]);
+    let path = dir.join("animated.gltf");
+    std::fs::write(&path, json.to_string()).expect("write the fixture");
+    path
+}
+
+/// `--frames 3 --time-step 0.6` ends on the file's animation at 1.2 s, byte for byte what
+/// `--time 1.2` renders (pipelines/rsm.ron: no history), and not the scene at rest.
+fn an_animated_gltf_renders_its_keyframes_frame_by_frame() {
+    let dir = scratch("gltf-animated");
+    let scene = animated_cornell(&dir);
+    let scene = scene.to_str().expect("utf-8");
+    let run = |extra: &[&str], name: &str| {
+        let out = dir.join(name);
+        let mut args = vec!["--scene", scene, "--pipeline", "pipelines/rsm.ron"];
+        args.extend_from_slice(extra);
+        assert_ran(&render(&out, &args), name);
+        std::fs::read(&out).expect("written")
+    };
+    let stepped = run(&["--frames", "3", "--time-step", "0.6"], "stepped.exr");
+    let at = run(&["--time", "1.2"], "at.exr");
+    let rest = run(&[], "rest.exr");
+    assert_eq!(
+        stepped, at,
+        "frame 2 of steps of 0.6 s is the file's animation at 1.2 s"
+    );
+    assert_ne!(stepped, rest, "the crate moved");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 tests!(Gpu: [
+    an_animated_gltf_renders_its_keyframes_frame_by_frame,
     the_gltf_cornell_box_renders_the_default_scene,
     box_textured_gbuffer_albedo_is_its_texture,
     render_draws_a_glb_and_refuses_a_broken_one,

@@ -22,7 +22,8 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> Targets {
 // The three targets of a fragment. Called from the fragment entry points alone: the derivatives
 // below need the fragment stage's uniform control flow.
 fn shade(in: VertexOut, front: bool) -> Targets {
-    let albedo = material_albedo(in.uv);
+    let texel = material_texel(in.uv);
+    let albedo = texel_albedo(texel);
     // The interpolated normal, or the triangle's own where it has none (lib/raster.wgsl). The
     // geometric normal is taken in uniform control flow (derivatives need it), oriented like the
     // interpolated one would be: towards the front side.
@@ -35,6 +36,7 @@ fn shade(in: VertexOut, front: bool) -> Targets {
     if normal.interpolated && !front {
         n = -n;
     }
+    cut_out(texel);
     return targets(albedo, n, in.world);
 }
 

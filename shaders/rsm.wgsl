@@ -56,7 +56,8 @@ fn geometric_weight(frag: vec2<f32>) -> f32 {
 
 @fragment
 fn fs_main(in: VertexOut) -> Targets {
-    let albedo = material_albedo(in.uv);
+    let texel = material_texel(in.uv);
+    let albedo = texel_albedo(texel);
     // The interpolated normal, or the triangle's own where it has no direction (zero or NaN
     // vertex normals, opposite ones interpolating through zero; lib/raster.wgsl).
     let geometric = cross(dpdx(in.world), dpdy(in.world));
@@ -70,5 +71,6 @@ fn fs_main(in: VertexOut) -> Targets {
     if dot(n, towards_light) < 0.0 {
         n = -n;
     }
+    cut_out(texel);
     return targets(albedo * geometric_weight(in.clip.xy), n, in.world);
 }

@@ -5,6 +5,8 @@
 #import "vertex.wgsl"
 
 struct Material {
+    // rgb: the linear albedo; w: the cut-out threshold on the map's alpha (glTF's alphaMode
+    // MASK), 0 for an opaque material, which then cuts nothing out.
     albedo: vec4<f32>,
 }
 @group(1) @binding(0) var<uniform> material: Material;
@@ -28,10 +30,23 @@ fn scene_vertex(v: VertexIn, i: Instance, view_proj: mat4x4<f32>) -> VertexOut {
     return out;
 }
 
-// The surface's linear albedo: the material's times its map's. The albedo map is an sRGB
-// texture, so sampling returns linear reflectance.
-fn material_albedo(uv: vec2<f32>) -> vec3<f32> {
-    return material.albedo.rgb * textureSample(albedo_map, albedo_sampler, uv).rgb;
+// The albedo map at `uv`: an sRGB texture, so sampling returns linear reflectance (and alpha).
+fn material_texel(uv: vec2<f32>) -> vec4<f32> {
+    return textureSample(albedo_map, albedo_sampler, uv);
+}
+
+// The surface's linear albedo: the material's times its map's texel.
+fn texel_albedo(texel: vec4<f32>) -> vec3<f32> {
+    return material.albedo.rgb * texel.rgb;
+}
+
+// Where a masked material's map is transparent the surface is absent (in the G-buffer, the
+// shadow maps and the RSMs alike). Called last, after the derivatives and samples a fragment
+// takes: they need uniform control flow.
+fn cut_out(texel: vec4<f32>) {
+    if texel.a < material.albedo.w {
+        discard;
+    }
 }
 
 // The interpolated normal made unit length, or `fallback` where it has no direction: vertex

@@ -242,7 +242,160 @@ fn an_animated_gltf_renders_its_keyframes_frame_by_frame() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A masked leaf over a floor, lit straight down: a 1 m² quad at y = 1 whose 4x1 albedo map is
+/// transparent on its left half (alpha 0, 0, 1, 1 along x, MASK with cutoff 0.5), over a floor
+/// at y = 0. Written as a .gltf with its buffer and its PNG beside it.
+fn masked_leaf(dir: &std::path::Path) -> std::path::PathBuf {
+    let quad = |y: f32, half: f32| -> Vec<f32> {
+        [
+            [-half, y, half],
+            [half, y, half],
+            [half, y, -half],
+            [-half, y, -half],
+        ]
+        .concat()
+    };
+    let floats = |v: &[f32]| -> Vec<u8> { v.iter().flat_map(|x| x.to_le_bytes()).collect() };
+    let mut bin = floats(&quad(0.0, 2.0));
+    bin.extend(floats(&quad(1.0, 1.0)));
+    bin.extend(floats(&[[0.0, 1.0, 0.0]; 4].concat()));
+    bin.extend(floats(&[0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]));
+    bin.extend([0u16, 1, 2, 0, 2, 3].iter().flat_map(|i| i.to_le_bytes()));
+    std::fs::write(dir.join("leaf.bin"), &bin).expect("write the buffer");
+    let alpha = [0u8, 0, 255, 255];
+    let texels: Vec<u8> = alpha.iter().flat_map(|&a| [40, 200, 40, a]).collect();
+    image::RgbaImage::from_raw(4, 1, texels)
+        .expect("4x1")
+        .save(dir.join("leaf.png"))
+        .expect("write the PNG");
+    let json = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0, 1, 2]}],
+        "nodes": [
+            {"name": "floor", "mesh": 0},
+            {"name": "leaf", "mesh": 1},
+            {"name": "sun", "rotation": glam::Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2).to_array(),
+             "extensions": {"KHR_lights_punctual": {"light": 0}}},
+        ],
+        "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": {"KHR_lights_punctual": {"lights": [
+            {"name": "sun", "type": "directional", "intensity": 683.0}]}},
+        "cameras": [],
+        "meshes": [
+            {"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 2, "TEXCOORD_0": 3}, "indices": 4, "material": 0}]},
+            {"primitives": [{"attributes": {"POSITION": 1, "NORMAL": 2, "TEXCOORD_0": 3}, "indices": 4, "material": 1}]},
+        ],
+        "materials": [
+            {"name": "floor", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1.0]}},
+            {"name": "leaf", "alphaMode": "MASK", "alphaCutoff": 0.5,
+             "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}},
+        ],
+        "textures": [{"source": 0}],
+        "images": [{"uri": "leaf.png"}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2.0, 0.0, -2.0], "max": [2.0, 0.0, 2.0]},
+            {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1.0, 1.0, -1.0], "max": [1.0, 1.0, 1.0]},
+            {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC3"},
+            {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2"},
+            {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"},
+        ],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 48},
+            {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+            {"buffer": 0, "byteOffset": 96, "byteLength": 48},
+            {"buffer": 0, "byteOffset": 144, "byteLength": 32},
+            {"buffer": 0, "byteOffset": 176, "byteLength": 12},
+        ],
+        "buffers": [{"byteLength": bin.len(), "uri": "leaf.bin"}],
+    });
+    let path = dir.join("leaf.gltf");
+    std::fs::write(&path, json.to_string()).expect("write the glTF");
+    path
+}
+
+/// Where a point is, against the leaf's halves (away from the map's blurred texel edges and
+/// its wrap at u = 0 and 1): `Some(true)` under its transparent half, `Some(false)` under its
+/// opaque one.
+fn under_the_hole(x: f32, z: f32) -> Option<bool> {
+    if z.abs() > 0.7 {
+        return None;
+    }
+    if (-0.7..-0.1).contains(&x) {
+        Some(true)
+    } else if (0.1..0.7).contains(&x) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// The masked leaf's transparent half is absent everywhere: the camera sees the floor through
+/// it, its shadow on the floor has the hole, and the sun's RSM sees the floor through it; its
+/// opaque half is there in all three.
+fn a_masked_materials_holes_show_in_its_shadow_and_its_rsm() {
+    let dir = scratch("gltf-mask");
+    let mut scene = Scene::load(&masked_leaf(&dir)).expect("the leaf loads");
+    assert!(scene.materials[1].alpha_cutoff.is_some());
+    scene.camera = bounce_scene::Camera {
+        position: Vec3::new(0.0, 4.0, 3.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_degrees: 50.0,
+    };
+    let s = session_of("pipelines/rsm.ron", scene);
+    let (renderer, _) = s.render(&request(&s, SIZE, &[])).expect("the leaf renders");
+    let position = read(&s, &renderer, "gbuffer.position");
+    let direct = read(&s, &renderer, "direct");
+    // (seen, lit) counts per half: the leaf's pixels, and the floor's lit and dark pixels.
+    let mut leaf = [0usize; 2];
+    let mut floor_lit = [0usize; 2];
+    let mut floor_dark = [0usize; 2];
+    for (p, d) in position.data.iter().zip(&direct.data) {
+        let Some(hole) = (p[3] > 0.5).then(|| under_the_hole(p[0], p[2])).flatten() else {
+            continue;
+        };
+        let k = usize::from(hole);
+        if (p[1] - 1.0).abs() < 1e-3 {
+            leaf[k] += 1;
+        } else if p[1].abs() < 1e-3 {
+            if d[0] > 0.05 {
+                floor_lit[k] += 1;
+            } else {
+                floor_dark[k] += 1;
+            }
+        }
+    }
+    // Index 1: under the hole; 0: under the opaque half.
+    assert_eq!(leaf[1], 0, "the camera sees no leaf in the hole");
+    assert!(leaf[0] > 200, "the opaque half is seen: {leaf:?}");
+    assert!(
+        floor_lit[1] > 100 && floor_dark[1] == 0,
+        "the hole's shadow is lit: {floor_lit:?} {floor_dark:?}"
+    );
+    let rsm = read(&s, &renderer, "rsm.sun.position");
+    let mut rsm_heights = [[0usize; 2]; 2];
+    for p in &rsm.data {
+        let Some(hole) = (p[3] > 0.5).then(|| under_the_hole(p[0], p[2])).flatten() else {
+            continue;
+        };
+        let on_leaf = (p[1] - 1.0).abs() < 1e-3;
+        rsm_heights[usize::from(hole)][usize::from(on_leaf)] += 1;
+    }
+    // Under the hole the sun's map sees only the floor; under the opaque half only the leaf.
+    assert!(
+        rsm_heights[1][0] > 100 && rsm_heights[1][1] == 0,
+        "{rsm_heights:?}"
+    );
+    assert!(
+        rsm_heights[0][1] > 100 && rsm_heights[0][0] == 0,
+        "{rsm_heights:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 tests!(Gpu: [
+    a_masked_materials_holes_show_in_its_shadow_and_its_rsm,
     an_animated_gltf_renders_its_keyframes_frame_by_frame,
     the_gltf_cornell_box_renders_the_default_scene,
     box_textured_gbuffer_albedo_is_its_texture,

@@ -171,7 +171,13 @@ impl SceneBuffers {
         let bind_groups = materials
             .iter()
             .map(|m| {
-                let albedo = [m.albedo[0], m.albedo[1], m.albedo[2], 1.0];
+                // w: the cut-out threshold on the map's alpha; 0 cuts nothing out.
+                let albedo = [
+                    m.albedo[0],
+                    m.albedo[1],
+                    m.albedo[2],
+                    m.alpha_cutoff.unwrap_or(0.0),
+                ];
                 let uniform = buffer(
                     gpu,
                     "material",

@@ -77,7 +77,8 @@ pub(crate) struct PreparedPass {
 
 /// `scene_key` names the scene's contents: the outputs of a pass that rasterises the scene or
 /// binds its BVH depend on them. `bvh` is created (for `triangles` triangles) by the first pass
-/// that binds it.
+/// that binds it. `masked`: the scene has a masked material, so a depth-only raster pass runs
+/// its fragment stage (else it is left out: the stage only cuts out masks).
 // Whole: the pass's group, layouts and module, each made from the last, then its pipeline.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn prepare_pass(
@@ -88,7 +89,7 @@ pub(crate) fn prepare_pass(
     step: &PlannedStep,
     shader: &Shader,
     views: &IdVec<PhysicalId, TextureViews>,
-    (scene_key, bvh, triangles): (u64, &OnceLock<SceneBvh>, usize),
+    (scene_key, bvh, triangles, masked): (u64, &OnceLock<SceneBvh>, usize, bool),
 ) -> Result<PreparedPass, GpuError> {
     let PlannedStep::Pass {
         pass,
@@ -134,6 +135,7 @@ pub(crate) fn prepare_pass(
         layout,
         material,
         scene_key,
+        masked,
     };
     let mut fixed = fixed_hash(&cx, &group, faces, targets, depth.as_ref());
     // Whether the vertex stage reads last frame's model matrices (raster passes only).
@@ -192,6 +194,8 @@ struct PassContext<'a> {
     /// It binds the material group (group 1).
     material: bool,
     scene_key: u64,
+    /// The scene has a masked material (see [`prepare_pass`]).
+    masked: bool,
 }
 
 /// How many times the pass runs per frame: a point light's raster passes, and a compute pass
@@ -332,7 +336,7 @@ fn prepare_raster(
     let fragment = cx
         .shader
         .entry_point(fragment)
-        .is_some()
+        .is_some_and(|_| !targets.is_empty() || depth.is_none() || cx.masked)
         .then_some(fragment);
     let key = RenderKey {
         module: cx.module_id,

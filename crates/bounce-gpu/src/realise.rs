@@ -59,6 +59,9 @@ pub(crate) fn realise(
         let (scene_key, scene) = inner.scene(gpu, geometry)?;
         let bvh = OnceLock::new();
         let triangles = objects.triangle_count(&scene);
+        // A masked material makes the depth-only passes run a fragment stage (which cuts it
+        // out); without one they stay vertex-only, which on lavapipe is a third of the cost.
+        let masked = geometry.materials.iter().any(|m| m.alpha_cutoff.is_some());
         let context = StepsContext {
             gpu,
             graph,
@@ -66,7 +69,7 @@ pub(crate) fn realise(
             plan,
             views: &views,
         };
-        let steps = prepare_steps(&context, &mut inner, (scene_key, &bvh, triangles))?;
+        let steps = prepare_steps(&context, &mut inner, (scene_key, &bvh, triangles, masked))?;
         Ok::<_, GpuError>((scene, bvh.into_inner(), steps))
     })();
     let (scene, bvh, (steps, uniforms, keys)) = match prepared {
@@ -178,7 +181,7 @@ type PreparedSteps = (
 fn prepare_steps(
     cx: &StepsContext,
     inner: &mut Inner,
-    (scene_key, bvh, triangles): (u64, &OnceLock<SceneBvh>, usize),
+    (scene_key, bvh, triangles, masked): (u64, &OnceLock<SceneBvh>, usize, bool),
 ) -> Result<PreparedSteps, GpuError> {
     let (gpu, graph, plan) = (cx.gpu, cx.graph, cx.plan);
     let mut steps = IdVec::new();
@@ -224,7 +227,7 @@ fn prepare_steps(
                         step,
                         shader,
                         cx.views,
-                        (scene_key, bvh, triangles),
+                        (scene_key, bvh, triangles, masked),
                     )
                 })??;
                 keys.push(StepKey {

@@ -13,6 +13,11 @@ pub struct Material {
     /// Linear diffuse reflectance (MTL `Kd`), each channel in [0, 1].
     pub albedo: [f32; 3],
     pub albedo_texture: Option<TextureImage>,
+    /// Cut-out (glTF's `alphaMode: MASK`): the surface is absent where its albedo map's alpha
+    /// is below this (the file's `alphaCutoff` over its base colour factor's alpha, so that the
+    /// test is on the map alone), in the G-buffer, the shadow maps and the RSMs alike. `None`:
+    /// opaque.
+    pub alpha_cutoff: Option<f32>,
 }
 
 impl Material {
@@ -22,6 +27,7 @@ impl Material {
             name: "default".into(),
             albedo: DEFAULT_ALBEDO,
             albedo_texture: None,
+            alpha_cutoff: None,
         }
     }
 

@@ -239,6 +239,7 @@ fn stage_materials(stage: Stage) -> Vec<Material> {
         name: name.to_owned(),
         albedo,
         albedo_texture: None,
+        alpha_cutoff: None,
     };
     let mut materials = vec![material("stage_floor", FLOOR_ALBEDO)];
     if stage == Stage::Box {

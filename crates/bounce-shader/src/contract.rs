@@ -114,8 +114,9 @@ pub fn parameter_types(p: &Parameter) -> &'static str {
 
 /// Group 1 of a raster pass is the material, bound per draw by the engine.
 pub const MATERIAL_GROUP: u32 = 1;
-/// binding 0: uniform with `albedo: vec4<f32>` (linear Kd); 1: the albedo map (an sRGB texture
-/// read as linear); 2: its sampler.
+/// binding 0: uniform with `albedo: vec4<f32>` (rgb: linear Kd; w: the cut-out threshold on the
+/// map's alpha, 0 for an opaque material); 1: the albedo map (an sRGB texture read as linear,
+/// its alpha linear); 2: its sampler.
 pub const MATERIAL_UNIFORM: u32 = 0;
 pub const MATERIAL_TEXTURE: u32 = 1;
 pub const MATERIAL_SAMPLER: u32 = 2;

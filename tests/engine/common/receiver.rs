@@ -48,6 +48,7 @@ pub fn floor_and_receiver(height: f32, camera_x: f32, light: Light, source: &str
         name: name.to_owned(),
         albedo: [rho; 3],
         albedo_texture: None,
+        alpha_cutoff: None,
     };
     let mut scene = Scene::from_mesh(
         repo(source),

@@ -28,7 +28,7 @@ pub fn convert(
             .name()
             .map_or_else(|| format!("material{index}"), str::to_owned);
         let pbr = material.pbr_metallic_roughness();
-        let [r, g, b, _] = pbr.base_color_factor();
+        let [r, g, b, alpha] = pbr.base_color_factor();
         let mut albedo = [r, g, b];
         for c in &mut albedo {
             let clamped = if c.is_finite() {
@@ -64,17 +64,19 @@ pub fn convert(
             }
             None => None,
         };
-        match material.alpha_mode() {
-            ::gltf::material::AlphaMode::Blend => stats.warnings.push(format!(
-                "{file}#/materials/{index}: material {name:?} is alphaMode BLEND; bounce draws \
-                 it opaque"
-            )),
-            ::gltf::material::AlphaMode::Mask => stats.warnings.push(format!(
-                "{file}#/materials/{index}: material {name:?} is alphaMode MASK; bounce does \
-                 not cut it out yet and draws it opaque"
-            )),
-            ::gltf::material::AlphaMode::Opaque => {}
-        }
+        let alpha_cutoff = match material.alpha_mode() {
+            ::gltf::material::AlphaMode::Blend => {
+                stats.warnings.push(format!(
+                    "{file}#/materials/{index}: material {name:?} is alphaMode BLEND; bounce \
+                     draws it opaque"
+                ));
+                None
+            }
+            ::gltf::material::AlphaMode::Mask => {
+                Some(map_cutoff(material.alpha_cutoff().unwrap_or(0.5), alpha))
+            }
+            ::gltf::material::AlphaMode::Opaque => None,
+        };
         if pbr.metallic_roughness_texture().is_some() {
             ignored.push("metallic-roughness textures");
         }
@@ -91,6 +93,7 @@ pub fn convert(
             name,
             albedo,
             albedo_texture,
+            alpha_cutoff,
         });
     }
     ignored.sort_unstable();
@@ -104,6 +107,22 @@ pub fn convert(
     }
     materials.push(Material::default_material());
     Ok(materials)
+}
+
+/// glTF's test `factor alpha × map alpha < cutoff` as a test on the map's alpha alone: `map
+/// alpha < cutoff / factor alpha`. A factor alpha of 0 (or NaN) cuts everything out: a
+/// threshold above any map alpha.
+fn map_cutoff(cutoff: f32, factor_alpha: f32) -> f32 {
+    let cutoff = if cutoff.is_finite() {
+        cutoff.max(0.0)
+    } else {
+        0.5
+    };
+    if factor_alpha > 0.0 {
+        (cutoff / factor_alpha).min(2.0)
+    } else {
+        2.0
+    }
 }
 
 /// The image's bytes (a buffer view, a `data:` URI or a file) decoded to 8-bit sRGB RGBA.

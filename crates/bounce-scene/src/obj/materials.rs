@@ -114,6 +114,7 @@ fn convert_one(
         name: material.name.clone(),
         albedo,
         albedo_texture,
+        alpha_cutoff: None,
     })
 }
 

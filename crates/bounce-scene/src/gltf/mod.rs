@@ -126,6 +126,16 @@ fn load(
     let loaded = document::read(path)?;
     let (document, buffers) = (&loaded.document, &loaded.buffers);
     let mut stats = LoadStats::default();
+    let unused: Vec<&str> = document
+        .extensions_used()
+        .filter(|e| !document::SUPPORTED_EXTENSIONS.contains(e))
+        .collect();
+    if !unused.is_empty() {
+        stats.notes.push(format!(
+            "{file}: extensions used but not required, read past: {}",
+            unused.join(", ")
+        ));
+    }
     let materials = material::convert(document, buffers, dir, &mut stats, &file)?;
     let default_material = materials.len() - 1;
     let mut placed = nodes::flatten(document)?;

@@ -53,24 +53,31 @@ fn box_textured() -> Scene {
 
 /// The texture's linear albedo at `uv`, filtered bilinearly with repeat addressing as the GPU's
 /// sampler does (in linear space: an sRGB texture decodes before it filters), with bounce's
-/// convention of v = 0 at the image's bottom row.
-fn bilinear(texture: &bounce_scene::TextureImage, uv: Vec2) -> Vec3 {
+/// convention of v = 0 at the image's bottom row; or the nearest texel's.
+fn filtered(texture: &bounce_scene::TextureImage, uv: Vec2, nearest: bool) -> Vec3 {
     let (w, h) = (texture.width as i64, texture.height as i64);
     let x = uv.x * w as f32 - 0.5;
     let y = (1.0 - uv.y) * h as f32 - 0.5;
+    if nearest {
+        return texel_at(texture, (x + 0.5).floor() as i64, (y + 0.5).floor() as i64);
+    }
     let (x0, y0) = (x.floor(), y.floor());
     let (fx, fy) = (x - x0, y - y0);
-    let texel = |i: i64, j: i64| {
-        let (i, j) = (i.rem_euclid(w) as usize, j.rem_euclid(h) as usize);
-        let k = (j * w as usize + i) * 4;
-        Vec3::from_array(std::array::from_fn(|c| {
-            srgb_to_linear(texture.rgba8_srgb[k + c])
-        }))
-    };
+    let texel = |i: i64, j: i64| texel_at(texture, i, j);
     let (x0, y0) = (x0 as i64, y0 as i64);
     let top = texel(x0, y0).lerp(texel(x0 + 1, y0), fx);
     let bottom = texel(x0, y0 + 1).lerp(texel(x0 + 1, y0 + 1), fx);
     top.lerp(bottom, fy)
+}
+
+/// Texel (i, j) (wrapped, rows from the top), linear.
+fn texel_at(texture: &bounce_scene::TextureImage, i: i64, j: i64) -> Vec3 {
+    let (w, h) = (i64::from(texture.width), i64::from(texture.height));
+    let (i, j) = (i.rem_euclid(w) as usize, j.rem_euclid(h) as usize);
+    let k = (j * w as usize + i) * 4;
+    Vec3::from_array(std::array::from_fn(|c| {
+        srgb_to_linear(texture.rgba8_srgb[k + c])
+    }))
 }
 
 /// The texture coordinates of the world point `p` on the scene's triangles (the one it lies on).
@@ -112,7 +119,10 @@ fn box_textured_gbuffer_albedo_is_its_texture() {
         };
         let m = &s.scene.materials[material];
         let texture = m.albedo_texture.as_ref().expect("the box is textured");
-        let expected = Vec3::from(m.albedo) * bilinear(texture, uv);
+        // The box is minified at this size (256 texels a face over fewer pixels), so the
+        // sampler's minification filter applies: the file's NEAREST_MIPMAP_LINEAR is nearest
+        // (maps have no mipmaps).
+        let expected = Vec3::from(m.albedo) * filtered(texture, uv, m.sampling.min_nearest);
         let got = Vec3::new(albedo.data[i][0], albedo.data[i][1], albedo.data[i][2]);
         errors.push((got - expected).abs().max_element());
         colours.push(expected);
@@ -394,7 +404,113 @@ fn a_masked_materials_holes_show_in_its_shadow_and_its_rsm() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Two quads side by side, each with texture coordinates u = 0..2 across it on a 2x1 map (red,
+/// green) sampled nearest: the left one's sampler repeats, the right one's clamps to the edge.
+fn sampled_quads(dir: &std::path::Path) -> std::path::PathBuf {
+    let quad = |x0: f32| -> Vec<f32> {
+        [
+            [x0, -1.0, 0.0],
+            [x0 + 2.0, -1.0, 0.0],
+            [x0 + 2.0, 1.0, 0.0],
+            [x0, 1.0, 0.0],
+        ]
+        .concat()
+    };
+    let floats = |v: &[f32]| -> Vec<u8> { v.iter().flat_map(|x| x.to_le_bytes()).collect() };
+    let mut bin = floats(&quad(-2.2));
+    bin.extend(floats(&quad(0.2)));
+    bin.extend(floats(&[[0.0, 0.0, 1.0]; 4].concat()));
+    bin.extend(floats(&[0.0, 0.5, 2.0, 0.5, 2.0, 0.5, 0.0, 0.5]));
+    bin.extend([0u16, 1, 2, 0, 2, 3].iter().flat_map(|i| i.to_le_bytes()));
+    std::fs::write(dir.join("quads.bin"), &bin).expect("write the buffer");
+    image::RgbaImage::from_raw(2, 1, vec![255, 0, 0, 255, 0, 255, 0, 255])
+        .expect("2x1")
+        .save(dir.join("red_green.png"))
+        .expect("write the PNG");
+    let primitive = |position: usize, material: usize| {
+        serde_json::json!({"primitives": [{"attributes": {"POSITION": position, "NORMAL": 2,
+            "TEXCOORD_0": 3}, "indices": 4, "material": material}]})
+    };
+    let material = |texture: usize| serde_json::json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": texture}}});
+    let json = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0, 1]}],
+        "nodes": [{"name": "repeat", "mesh": 0}, {"name": "clamp", "mesh": 1}],
+        "meshes": [primitive(0, 0), primitive(1, 1)],
+        "materials": [material(0), material(1)],
+        "samplers": [
+            {"magFilter": 9728, "minFilter": 9728, "wrapS": 10497, "wrapT": 10497},
+            {"magFilter": 9728, "minFilter": 9728, "wrapS": 33071, "wrapT": 33071},
+        ],
+        "textures": [{"source": 0, "sampler": 0}, {"source": 0, "sampler": 1}],
+        "images": [{"uri": "red_green.png"}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2.2, -1.0, 0.0], "max": [-0.2, 1.0, 0.0]},
+            {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0.2, -1.0, 0.0], "max": [2.2, 1.0, 0.0]},
+            {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC3"},
+            {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2"},
+            {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"},
+        ],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 48},
+            {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+            {"buffer": 0, "byteOffset": 96, "byteLength": 48},
+            {"buffer": 0, "byteOffset": 144, "byteLength": 32},
+            {"buffer": 0, "byteOffset": 176, "byteLength": 12},
+        ],
+        "buffers": [{"byteLength": bin.len(), "uri": "quads.bin"}],
+    });
+    let path = dir.join("quads.gltf");
+    std::fs::write(&path, json.to_string()).expect("write the glTF");
+    path
+}
+
+/// The texture's sampler is the file's: where u is 1.1..1.4 the repeating quad shows the map's
+/// red texel and the clamping one its edge's green; nearest filtering gives the texels' pure
+/// colours (linear would blend in the wrapped neighbour near the quads' edges).
+fn a_textures_sampler_wraps_and_filters_as_the_file_says() {
+    let dir = scratch("gltf-sampler");
+    let mut scene = Scene::load(&sampled_quads(&dir)).expect("the quads load");
+    scene.camera = bounce_scene::Camera {
+        position: Vec3::new(0.0, 0.0, 6.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_degrees: 50.0,
+    };
+    let s = session_of("pipelines/rsm.ron", scene);
+    let (renderer, _) = s.render(&request(&s, SIZE, &[])).expect("the quads render");
+    let albedo = read(&s, &renderer, "gbuffer.albedo");
+    let position = read(&s, &renderer, "gbuffer.position");
+    // Per quad (0 repeat, 1 clamp): pixels at u in 1.1..1.4, red-dominated ones among them, and
+    // pixels at u in 0.1..0.4 whose green is above 0.01 (not pure red).
+    let (mut far, mut red, mut blended) = ([0usize; 2], [0usize; 2], [0usize; 2]);
+    for (p, a) in position.data.iter().zip(&albedo.data) {
+        if p[3] < 0.5 || p[1].abs() > 0.9 {
+            continue;
+        }
+        let (k, left) = if p[0] < 0.0 { (0, -2.2) } else { (1, 0.2) };
+        let u = p[0] - left;
+        if (1.1..1.4).contains(&u) {
+            far[k] += 1;
+            red[k] += usize::from(a[0] > a[1]);
+        }
+        if (0.1..0.4).contains(&u) && a[1] > 0.01 {
+            blended[k] += 1;
+        }
+    }
+    assert!(far.iter().all(|&n| n > 50), "{far:?}");
+    assert_eq!(
+        red,
+        [far[0], 0],
+        "repeat shows red there, clamp green: {red:?} of {far:?}"
+    );
+    assert_eq!(blended, [0, 0], "nearest filtering blends nothing");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 tests!(Gpu: [
+    a_textures_sampler_wraps_and_filters_as_the_file_says,
     a_masked_materials_holes_show_in_its_shadow_and_its_rsm,
     an_animated_gltf_renders_its_keyframes_frame_by_frame,
     the_gltf_cornell_box_renders_the_default_scene,

@@ -414,6 +414,7 @@ pub fn scene_key(geometry: &SceneGeometry<'_>) -> u64 {
         m.name.hash(&mut h);
         bytes(&mut h, bytemuck::cast_slice(&m.albedo));
         m.alpha_cutoff.map(f32::to_bits).hash(&mut h);
+        m.sampling.hash(&mut h);
         match &m.albedo_texture {
             Some(t) => {
                 (t.width, t.height).hash(&mut h);

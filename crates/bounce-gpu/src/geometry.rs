@@ -4,6 +4,8 @@
 //! (group 1 of raster passes). Where the objects stand is the renderer's
 //! ([`crate::objects`]).
 
+use std::collections::HashMap;
+
 use crate::Gpu;
 use crate::objects::SceneGeometry;
 use bounce_scene::Mesh;
@@ -155,14 +157,7 @@ impl SceneBuffers {
             .map(|m| MeshBuffers::new(gpu, m.mesh, m.first_material))
             .collect();
         let materials = geometry.materials;
-        let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("albedo map"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let mut samplers: HashMap<bounce_scene::Sampling, wgpu::Sampler> = HashMap::new();
         let white = bounce_scene::TextureImage {
             width: 1,
             height: 1,
@@ -221,7 +216,11 @@ impl SceneBuffers {
                         },
                         wgpu::BindGroupEntry {
                             binding: bounce_shader::contract::MATERIAL_SAMPLER,
-                            resource: wgpu::BindingResource::Sampler(&sampler),
+                            resource: wgpu::BindingResource::Sampler(
+                                samplers
+                                    .entry(m.sampling)
+                                    .or_insert_with(|| sampler(gpu, m.sampling)),
+                            ),
                         },
                     ],
                 })
@@ -250,4 +249,28 @@ fn bottom_row_first(image: &bounce_scene::TextureImage) -> Vec<u8> {
         .flatten()
         .copied()
         .collect()
+}
+
+/// The albedo maps' sampler for `sampling` (one per distinct sampling in the scene).
+fn sampler(gpu: &Gpu, sampling: bounce_scene::Sampling) -> wgpu::Sampler {
+    let address = |wrap| match wrap {
+        bounce_scene::Wrap::Repeat => wgpu::AddressMode::Repeat,
+        bounce_scene::Wrap::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+        bounce_scene::Wrap::MirroredRepeat => wgpu::AddressMode::MirrorRepeat,
+    };
+    let filter = |nearest| {
+        if nearest {
+            wgpu::FilterMode::Nearest
+        } else {
+            wgpu::FilterMode::Linear
+        }
+    };
+    gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("albedo map"),
+        address_mode_u: address(sampling.wrap_u),
+        address_mode_v: address(sampling.wrap_v),
+        mag_filter: filter(sampling.mag_nearest),
+        min_filter: filter(sampling.min_nearest),
+        ..Default::default()
+    })
 }

@@ -36,7 +36,7 @@ pub use light::{
     SpotLight, assign_light_names, cube_face_uv, default_light_names, is_valid_light_name,
     perspective_texel_solid_angle, spot_falloff,
 };
-pub use material::Material;
+pub use material::{Material, Sampling, Wrap};
 pub use mesh::{Draw, LoadStats, Mesh};
 pub use obj::{LoadedObj, load_obj};
 pub use object::file::{AnimationFile, KeyframeFile, ObjectFile, ScaleFile, TransformFile};

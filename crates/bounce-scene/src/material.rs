@@ -7,6 +7,26 @@ use crate::texture::TextureImage;
 /// tools assume.
 pub const DEFAULT_ALBEDO: [f32; 3] = [0.8; 3];
 
+/// How an albedo map's coordinates outside [0, 1] wrap (glTF's `wrapS`/`wrapT`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Wrap {
+    #[default]
+    Repeat,
+    ClampToEdge,
+    MirroredRepeat,
+}
+
+/// How the GPU samples a material's albedo map: per axis wrapping, and nearest or linear
+/// filtering when magnified and minified (maps have no mipmaps). The default, repeat and
+/// linear, is what OBJ textures get.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Sampling {
+    pub wrap_u: Wrap,
+    pub wrap_v: Wrap,
+    pub mag_nearest: bool,
+    pub min_nearest: bool,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     pub name: String,
@@ -18,6 +38,8 @@ pub struct Material {
     /// test is on the map alone), in the G-buffer, the shadow maps and the RSMs alike. `None`:
     /// opaque.
     pub alpha_cutoff: Option<f32>,
+    /// How the GPU samples `albedo_texture`.
+    pub sampling: Sampling,
 }
 
 impl Material {
@@ -28,6 +50,7 @@ impl Material {
             albedo: DEFAULT_ALBEDO,
             albedo_texture: None,
             alpha_cutoff: None,
+            sampling: Sampling::default(),
         }
     }
 

@@ -240,6 +240,7 @@ fn stage_materials(stage: Stage) -> Vec<Material> {
         albedo,
         albedo_texture: None,
         alpha_cutoff: None,
+        sampling: Default::default(),
     };
     let mut materials = vec![material("stage_floor", FLOOR_ALBEDO)];
     if stage == Stage::Box {

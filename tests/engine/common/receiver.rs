@@ -49,6 +49,7 @@ pub fn floor_and_receiver(height: f32, camera_x: f32, light: Light, source: &str
         albedo: [rho; 3],
         albedo_texture: None,
         alpha_cutoff: None,
+        sampling: Default::default(),
     };
     let mut scene = Scene::from_mesh(
         repo(source),

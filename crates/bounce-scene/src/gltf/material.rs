@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::Fail;
 use super::document::read_uri;
-use crate::material::Material;
+use crate::material::{Material, Sampling, Wrap};
 use crate::mesh::LoadStats;
 use crate::texture::TextureImage;
 
@@ -89,11 +89,17 @@ pub fn convert(
         if material.emissive_texture().is_some() || material.emissive_factor() != [0.0; 3] {
             ignored.push("emission");
         }
+        let sampling = pbr
+            .base_color_texture()
+            .map_or_else(Sampling::default, |info| {
+                sampling(&info.texture().sampler())
+            });
         materials.push(Material {
             name,
             albedo,
             albedo_texture,
             alpha_cutoff,
+            sampling,
         });
     }
     ignored.sort_unstable();
@@ -107,6 +113,30 @@ pub fn convert(
     }
     materials.push(Material::default_material());
     Ok(materials)
+}
+
+/// The texture's sampler as bounce's: its wrap modes, and nearest filtering where the file asks
+/// for it (a minification filter's mipmap part is moot: maps have no mipmaps).
+fn sampling(sampler: &::gltf::texture::Sampler<'_>) -> Sampling {
+    use ::gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |mode| match mode {
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        WrappingMode::Repeat => Wrap::Repeat,
+    };
+    Sampling {
+        wrap_u: wrap(sampler.wrap_s()),
+        wrap_v: wrap(sampler.wrap_t()),
+        mag_nearest: sampler.mag_filter() == Some(MagFilter::Nearest),
+        min_nearest: matches!(
+            sampler.min_filter(),
+            Some(
+                MinFilter::Nearest
+                    | MinFilter::NearestMipmapNearest
+                    | MinFilter::NearestMipmapLinear
+            )
+        ),
+    }
 }
 
 /// glTF's test `factor alpha × map alpha < cutoff` as a test on the map's alpha alone: `map

@@ -115,6 +115,7 @@ fn convert_one(
         albedo,
         albedo_texture,
         alpha_cutoff: None,
+        sampling: Default::default(),
     })
 }
 

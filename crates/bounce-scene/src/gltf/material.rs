@@ -29,18 +29,7 @@ pub fn convert(
             .map_or_else(|| format!("material{index}"), str::to_owned);
         let pbr = material.pbr_metallic_roughness();
         let [r, g, b, alpha] = pbr.base_color_factor();
-        let mut albedo = [r, g, b];
-        for c in &mut albedo {
-            let clamped = if c.is_finite() {
-                c.clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            if clamped != *c {
-                stats.albedo_clamped += 1;
-            }
-            *c = clamped;
-        }
+        let albedo = clamp_albedo([r, g, b], stats);
         let albedo_texture = match pbr.base_color_texture() {
             Some(info) if info.tex_coord() != 0 => {
                 stats.warnings.push(format!(
@@ -77,18 +66,7 @@ pub fn convert(
             }
             ::gltf::material::AlphaMode::Opaque => None,
         };
-        if pbr.metallic_roughness_texture().is_some() {
-            ignored.push("metallic-roughness textures");
-        }
-        if material.normal_texture().is_some() {
-            ignored.push("normal maps");
-        }
-        if material.occlusion_texture().is_some() {
-            ignored.push("occlusion maps");
-        }
-        if material.emissive_texture().is_some() || material.emissive_factor() != [0.0; 3] {
-            ignored.push("emission");
-        }
+        ignored.extend(ignored_parts(&material));
         let sampling = pbr
             .base_color_texture()
             .map_or_else(Sampling::default, |info| {
@@ -113,6 +91,45 @@ pub fn convert(
     }
     materials.push(Material::default_material());
     Ok(materials)
+}
+
+/// The base colour factor's rgb in [0, 1] (an albedo above 1 would create energy; NaN is 0),
+/// each channel changed counted.
+fn clamp_albedo(mut albedo: [f32; 3], stats: &mut LoadStats) -> [f32; 3] {
+    for c in &mut albedo {
+        let clamped = if c.is_finite() {
+            c.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        if clamped != *c {
+            stats.albedo_clamped += 1;
+        }
+        *c = clamped;
+    }
+    albedo
+}
+
+/// What of the material a diffuse renderer reads past.
+fn ignored_parts(material: &::gltf::Material<'_>) -> Vec<&'static str> {
+    let mut ignored = Vec::new();
+    if material
+        .pbr_metallic_roughness()
+        .metallic_roughness_texture()
+        .is_some()
+    {
+        ignored.push("metallic-roughness textures");
+    }
+    if material.normal_texture().is_some() {
+        ignored.push("normal maps");
+    }
+    if material.occlusion_texture().is_some() {
+        ignored.push("occlusion maps");
+    }
+    if material.emissive_texture().is_some() || material.emissive_factor() != [0.0; 3] {
+        ignored.push("emission");
+    }
+    ignored
 }
 
 /// The texture's sampler as bounce's: its wrap modes, and nearest filtering where the file asks

@@ -135,17 +135,19 @@ fn too_many(at: &str) -> Fail {
     )
 }
 
-/// Reads the primitive's attributes and appends its kept triangles as one draw. Without
-/// normals every triangle gets its own three vertices with its face's normal (flat shading,
-/// as the specification asks).
-fn append(
-    out: &mut Converted,
+/// A primitive's vertex attributes, each one per vertex.
+struct Attributes {
+    positions: Vec<[f32; 3]>,
+    uvs: Option<Vec<[f32; 2]>>,
+    normals: Option<Vec<[f32; 3]>>,
+}
+
+/// Reads POSITION (all finite), TEXCOORD_0 and NORMAL, checking they have as many elements.
+fn read_attributes(
     primitive: &::gltf::Primitive<'_>,
     at: &str,
-    triangles: &[[u32; 3]],
     buffers: &[Vec<u8>],
-    material: usize,
-) -> Result<(), Fail> {
+) -> Result<Attributes, Fail> {
     let positions_accessor = primitive
         .get(&::gltf::Semantic::Positions)
         .ok_or_else(|| Fail::at(at.to_owned(), "has no POSITION".into()))?;
@@ -186,6 +188,29 @@ fn append(
             ));
         }
     }
+    Ok(Attributes {
+        positions,
+        uvs,
+        normals: file_normals,
+    })
+}
+
+/// Appends the primitive's kept triangles as one draw. Without
+/// normals every triangle gets its own three vertices with its face's normal (flat shading,
+/// as the specification asks).
+fn append(
+    out: &mut Converted,
+    primitive: &::gltf::Primitive<'_>,
+    at: &str,
+    triangles: &[[u32; 3]],
+    buffers: &[Vec<u8>],
+    material: usize,
+) -> Result<(), Fail> {
+    let Attributes {
+        positions,
+        uvs,
+        normals: file_normals,
+    } = read_attributes(primitive, at, buffers)?;
     let kept: Vec<[u32; 3]> = triangles
         .iter()
         .copied()

@@ -8,6 +8,7 @@
 //! - [`mesh`]: a glTF mesh's triangle primitives as one bounce mesh;
 //! - [`material`]: base colour factor and texture as the albedo;
 //! - [`nodes`]: the node hierarchy flattened into world matrices;
+//! - [`objects`]: the mesh nodes as objects (meshes converted once, shears baked);
 //! - [`lights`]: `KHR_lights_punctual` and the first perspective camera;
 //! - [`animation`]: the first animation as keyframes per moved node.
 //!
@@ -21,11 +22,11 @@ mod material;
 mod mesh;
 mod names;
 mod nodes;
+mod objects;
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use glam::{Mat3, Mat4, Vec3};
+use glam::Mat4;
 
 pub use animation::{SAMPLES_PER_SECOND, STEP_SECONDS};
 pub use lights::LUMENS_PER_WATT;
@@ -35,9 +36,10 @@ use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::light::Light;
 use crate::material::Material;
-use crate::mesh::{LoadStats, Mesh};
+use crate::mesh::LoadStats;
 use crate::obj::LoadedObj;
 use crate::object::{Animation, Transform};
+use objects::{Builder, world_centre};
 
 /// Whether `path` names a glTF file (`.gltf` or `.glb`, in any case).
 pub fn is_gltf(path: &Path) -> bool {
@@ -114,7 +116,6 @@ pub fn load_gltf(
     load(path, parent, names, prefix).map_err(|f| f.into_error(path))
 }
 
-// Whole: one pass over the placed nodes, with the mesh cache and the lists it fills.
 fn load(
     path: &Path,
     parent: Mat4,
@@ -144,102 +145,25 @@ fn load(
     }
     let animations = animation::read(document, buffers)?;
 
-    let mut meshes: Vec<(PathBuf, LoadedObj)> = Vec::new();
-    let mut by_index: HashMap<usize, usize> = HashMap::new();
-    let mut objects = Vec::new();
-    let (mut skipped, mut morphed, mut skinned, mut hidden) = (vec![], vec![], vec![], vec![]);
+    let mut built = Builder::new(&file, default_material);
     let mesh_nodes: Vec<_> = placed.iter().filter(|n| n.mesh.is_some()).collect();
     let single = mesh_nodes.len() == 1;
     for node in mesh_nodes {
         let Some(gltf_mesh) = node.mesh.and_then(|m| document.meshes().nth(m)) else {
             continue;
         };
-        let mesh = match by_index.get(&gltf_mesh.index()) {
-            Some(&m) => m,
-            None => {
-                let converted = mesh::convert(&gltf_mesh, buffers, default_material)?;
-                skipped.extend(converted.skipped);
-                if converted.morphed {
-                    morphed.push(format!("/meshes/{}", gltf_mesh.index()));
-                }
-                let bounds = converted.mesh.bounds();
-                let obj = LoadedObj {
-                    mesh: converted.mesh,
-                    materials: Vec::new(),
-                    stats: converted.stats,
-                    bounds,
-                };
-                meshes.push((
-                    PathBuf::from(format!("{file}#/meshes/{}", gltf_mesh.index())),
-                    obj,
-                ));
-                by_index.insert(gltf_mesh.index(), meshes.len() - 1);
-                meshes.len() - 1
-            }
-        };
-        if node.skinned {
-            skinned.push(format!("/nodes/{}", node.node));
-        }
+        let mesh = built.mesh(&gltf_mesh, buffers)?;
         let name = match (prefix, single) {
             (Some(prefix), true) => names.unique(Some(prefix), prefix),
             (Some(prefix), false) => names.unique(Some(&format!("{prefix}_{}", node.name)), prefix),
             (None, _) => names.unique(Some(&node.name), &format!("node{}", node.node)),
         };
-        if let Some((transform, animation)) = animations.of(node, parent) {
-            objects.push(GltfObject {
-                name,
-                mesh,
-                transform,
-                animation: Some(animation),
-            });
-            continue;
-        }
-        match place(&node.world) {
-            Placement::Transform(transform) => objects.push(GltfObject {
-                name,
-                mesh,
-                transform,
-                animation: None,
-            }),
-            Placement::Sheared => {
-                let (label, source) = &meshes[mesh];
-                let baked = bake(source, &node.world);
-                let label = PathBuf::from(format!("{}@/nodes/{}", label.display(), node.node));
-                meshes.push((label, baked));
-                objects.push(GltfObject {
-                    name,
-                    mesh: meshes.len() - 1,
-                    transform: Transform::IDENTITY,
-                    animation: None,
-                });
-            }
-            Placement::Flat => hidden.push(format!("/nodes/{}", node.node)),
-        }
+        built.add(node, mesh, name, animations.of(node, parent));
     }
-    warn(
-        &mut stats,
-        &file,
-        &skipped,
-        "primitives are not triangles (points or lines) or have no POSITION; skipped",
-    );
-    warn(
-        &mut stats,
-        &file,
-        &morphed,
-        "meshes have morph targets, which bounce does not support; drawn in their base shape",
-    );
-    warn(
-        &mut stats,
-        &file,
-        &skinned,
-        "nodes are skinned, which bounce does not support; drawn unskinned at their node's transform",
-    );
-    warn(
-        &mut stats,
-        &file,
-        &hidden,
-        "nodes have a world matrix that flattens them (a zero scale); not drawn",
-    );
+    built.warn(&mut stats);
+    let Builder {
+        meshes, objects, ..
+    } = built;
     let animation_count = document.animations().len();
     if animation_count > 1 {
         stats.warnings.push(format!(
@@ -262,110 +186,4 @@ fn load(
         camera,
         stats,
     })
-}
-
-fn warn(stats: &mut LoadStats, file: &str, pointers: &[String], what: &str) {
-    if !pointers.is_empty() {
-        let count = pointers.len();
-        stats
-            .warnings
-            .push(format!("{file}: {count} {what}: {}", pointers.join(", ")));
-    }
-}
-
-enum Placement {
-    Transform(Transform),
-    /// The matrix shears: the mesh is baked with it.
-    Sheared,
-    /// The matrix is singular: nothing to draw.
-    Flat,
-}
-
-/// A world matrix as bounce's translation, rotation and scale (a mirroring matrix as a
-/// negative x scale), when it is one.
-fn place(world: &Mat4) -> Placement {
-    let linear = Mat3::from_mat4(*world);
-    let det = linear.determinant();
-    let size = linear
-        .to_cols_array()
-        .iter()
-        .fold(0.0f32, |m, c| m.max(c.abs()));
-    // NaN counts as flat.
-    if det.is_nan() || det.abs() <= 1e-12 * size * size * size {
-        return Placement::Flat;
-    }
-    let (scale, rotation, translation) = world.to_scale_rotation_translation();
-    let transform = Transform {
-        translation,
-        rotation: rotation.normalize(),
-        scale,
-    };
-    if !transform.is_finite() || scale.abs().min_element() <= 0.0 {
-        return Placement::Flat;
-    }
-    if transform
-        .matrix()
-        .abs_diff_eq(*world, 1e-5 * size.max(translation.abs().max_element()))
-    {
-        Placement::Transform(transform)
-    } else {
-        Placement::Sheared
-    }
-}
-
-/// The mesh with `world` applied to its vertices (normals by the inverse transpose, winding
-/// reversed when it mirrors).
-fn bake(source: &LoadedObj, world: &Mat4) -> LoadedObj {
-    let normal = Mat3::from_mat4(*world).inverse().transpose();
-    let mut mesh = Mesh {
-        positions: source
-            .mesh
-            .positions
-            .iter()
-            .map(|&p| world.transform_point3(Vec3::from(p)).to_array())
-            .collect(),
-        normals: source
-            .mesh
-            .normals
-            .iter()
-            .map(|&n| {
-                (normal * Vec3::from(n))
-                    .normalize_or(Vec3::from(n))
-                    .to_array()
-            })
-            .collect(),
-        ..source.mesh.clone()
-    };
-    if world.determinant() < 0.0 {
-        for t in mesh.indices.chunks_exact_mut(3) {
-            t.swap(1, 2);
-        }
-    }
-    let bounds = mesh.bounds();
-    LoadedObj {
-        mesh,
-        materials: Vec::new(),
-        stats: source.stats.clone(),
-        bounds,
-    }
-}
-
-/// The centre of the placed objects' bounds (at their transforms, animations aside): where a
-/// file's camera's target is put.
-fn world_centre(meshes: &[(PathBuf, LoadedObj)], objects: &[GltfObject]) -> Option<Vec3> {
-    let mut bounds: Option<crate::bounds::Bounds> = None;
-    for object in objects {
-        let Some(b) = meshes.get(object.mesh).and_then(|(_, m)| m.bounds) else {
-            continue;
-        };
-        let matrix = object.transform.matrix();
-        for corner in b.corners() {
-            let p = matrix.transform_point3(corner);
-            match &mut bounds {
-                Some(bounds) => bounds.include(p),
-                None => bounds = crate::bounds::Bounds::from_points([p]),
-            }
-        }
-    }
-    bounds.map(|b| b.center())
 }

@@ -217,8 +217,8 @@ fn png_2x2() -> Vec<u8> {
     bytes.into_inner()
 }
 
-/// 3000 mutations of a GLB with two meshes, a hierarchy, a textured material (its PNG in the
-/// binary chunk), a light, a camera and an animation: bytes overwritten, digits changed in the JSON, the file cut short.
+/// 3000 mutations of a GLB with two meshes, a hierarchy, a textured, masked material (its PNG
+/// in the binary chunk, a sampler), a light, a camera and an animation: bytes overwritten, digits changed in the JSON, the file cut short.
 /// Every load returns (an error names the file), none panics.
 #[test]
 fn mutated_glb_files_never_panic() {
@@ -249,7 +249,7 @@ fn mutated_glb_files_never_panic() {
     g.json["samplers"] = json!([{"wrapS": 33071}]);
     g.json["textures"] = json!([{"source": 0, "sampler": 0}]);
     g.json["materials"] = json!([{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1.0],
-        "baseColorTexture": {"index": 0}}}]);
+        "baseColorTexture": {"index": 0}}, "alphaMode": "MASK", "alphaCutoff": 0.25}]);
     g.json["meshes"][0]["primitives"][0]["material"] = json!(0);
     g.json["animations"] = json!([{"channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
         "samplers": [{"input": times, "output": moves, "interpolation": "LINEAR"}]}]);

@@ -55,6 +55,38 @@ fn an_external_buffer_beside_the_file_loads() {
 }
 
 #[test]
+fn a_sparse_accessor_substitutes_its_values() {
+    let dir = temp_dir("gltf-sparse");
+    let mut g = GltfFixture::new();
+    g.mesh(&TRIANGLE, None, None);
+    g.node(json!({"mesh": 0}), true);
+    let indices = g.view(&2u16.to_le_bytes());
+    let values: Vec<u8> = [0.0f32, 2.0, 0.0]
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    let values = g.view(&values);
+    g.json["accessors"][0]["sparse"] = json!({"count": 1,
+        "indices": {"bufferView": indices, "componentType": 5123},
+        "values": {"bufferView": values}});
+    let scene = Scene::load(&g.write(&dir, "sparse.glb")).unwrap();
+    let positions: Vec<[f32; 3]> = scene.mesh.positions.clone();
+    assert_eq!(positions, [TRIANGLE[0], TRIANGLE[1], [0.0, 2.0, 0.0]]);
+    // A sparse index past the accessor's elements is an error at its pointer.
+    let at = g.json["bufferViews"][indices]["byteOffset"]
+        .as_u64()
+        .unwrap() as usize;
+    g.bin[at..at + 2].copy_from_slice(&9u16.to_le_bytes());
+    let error = Scene::load(&g.write(&dir, "bad.glb"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("#/accessors/0/sparse: sparse index 9"),
+        "{error}"
+    );
+}
+
+#[test]
 fn without_normals_or_indices_triangles_are_flat_shaded() {
     let dir = temp_dir("gltf-flat");
     let mut g = GltfFixture::new();

@@ -4,6 +4,8 @@
 //! (group 1 of raster passes). Where the objects stand is the renderer's
 //! ([`crate::objects`]).
 
+use std::collections::HashMap;
+
 use crate::Gpu;
 use crate::objects::SceneGeometry;
 use bounce_scene::Mesh;
@@ -155,14 +157,7 @@ impl SceneBuffers {
             .map(|m| MeshBuffers::new(gpu, m.mesh, m.first_material))
             .collect();
         let materials = geometry.materials;
-        let sampler = gpu.device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("albedo map"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let mut samplers: HashMap<bounce_scene::Sampling, wgpu::Sampler> = HashMap::new();
         let white = bounce_scene::TextureImage {
             width: 1,
             height: 1,
@@ -171,7 +166,13 @@ impl SceneBuffers {
         let bind_groups = materials
             .iter()
             .map(|m| {
-                let albedo = [m.albedo[0], m.albedo[1], m.albedo[2], 1.0];
+                // w: the cut-out threshold on the map's alpha; 0 cuts nothing out.
+                let albedo = [
+                    m.albedo[0],
+                    m.albedo[1],
+                    m.albedo[2],
+                    m.alpha_cutoff.unwrap_or(0.0),
+                ];
                 let uniform = buffer(
                     gpu,
                     "material",
@@ -179,6 +180,7 @@ impl SceneBuffers {
                     wgpu::BufferUsages::UNIFORM,
                 );
                 let image = m.albedo_texture.as_ref().unwrap_or(&white);
+                let rows = bottom_row_first(image);
                 let texture = gpu.device.create_texture_with_data(
                     &gpu.queue,
                     &wgpu::TextureDescriptor {
@@ -197,7 +199,7 @@ impl SceneBuffers {
                         view_formats: &[],
                     },
                     wgpu::util::TextureDataOrder::LayerMajor,
-                    &image.rgba8_srgb,
+                    &rows,
                 );
                 let view = texture.create_view(&Default::default());
                 gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -214,7 +216,11 @@ impl SceneBuffers {
                         },
                         wgpu::BindGroupEntry {
                             binding: bounce_shader::contract::MATERIAL_SAMPLER,
-                            resource: wgpu::BindingResource::Sampler(&sampler),
+                            resource: wgpu::BindingResource::Sampler(
+                                samplers
+                                    .entry(m.sampling)
+                                    .or_insert_with(|| sampler(gpu, m.sampling)),
+                            ),
                         },
                     ],
                 })
@@ -226,4 +232,45 @@ impl SceneBuffers {
             materials: bind_groups,
         }
     }
+}
+
+/// The image's rows bottom first: bounce's texture coordinates put v = 0 at the image's bottom
+/// row (OBJ's convention, which the glTF loader converts to, and what the CPU's
+/// `TextureImage::sample_linear_nearest` reads), and a texture's first row is at v = 0.
+fn bottom_row_first(image: &bounce_scene::TextureImage) -> Vec<u8> {
+    let row = image.width as usize * 4;
+    if row == 0 {
+        return image.rgba8_srgb.clone();
+    }
+    image
+        .rgba8_srgb
+        .chunks(row)
+        .rev()
+        .flatten()
+        .copied()
+        .collect()
+}
+
+/// The albedo maps' sampler for `sampling` (one per distinct sampling in the scene).
+fn sampler(gpu: &Gpu, sampling: bounce_scene::Sampling) -> wgpu::Sampler {
+    let address = |wrap| match wrap {
+        bounce_scene::Wrap::Repeat => wgpu::AddressMode::Repeat,
+        bounce_scene::Wrap::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+        bounce_scene::Wrap::MirroredRepeat => wgpu::AddressMode::MirrorRepeat,
+    };
+    let filter = |nearest| {
+        if nearest {
+            wgpu::FilterMode::Nearest
+        } else {
+            wgpu::FilterMode::Linear
+        }
+    };
+    gpu.device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("albedo map"),
+        address_mode_u: address(sampling.wrap_u),
+        address_mode_v: address(sampling.wrap_v),
+        mag_filter: filter(sampling.mag_nearest),
+        min_filter: filter(sampling.min_nearest),
+        ..Default::default()
+    })
 }

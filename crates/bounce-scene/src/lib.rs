@@ -14,6 +14,7 @@ mod basis;
 mod bounds;
 mod camera;
 mod error;
+mod gltf;
 mod light;
 mod material;
 mod mesh;
@@ -29,12 +30,13 @@ mod texture;
 pub use bounds::Bounds;
 pub use camera::Camera;
 pub use error::SceneError;
+pub use gltf::{LUMENS_PER_WATT, SAMPLES_PER_SECOND, STEP_SECONDS};
 pub use light::{
     AnimatedLight, CubeLightView, DirectionalLight, Light, LightFile, LightKind, LightView,
     PerspectiveLightView, PointLight, SpotLight, assign_light_names, cube_face_uv,
     default_light_names, is_valid_light_name, perspective_texel_solid_angle, spot_falloff,
 };
-pub use material::Material;
+pub use material::{Material, Sampling, Wrap};
 pub use mesh::{Draw, LoadStats, Mesh};
 pub use obj::{LoadedObj, load_obj};
 pub use object::file::{AnimationFile, KeyframeFile, ObjectFile, ScaleFile, TransformFile};

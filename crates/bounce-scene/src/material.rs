@@ -7,12 +7,39 @@ use crate::texture::TextureImage;
 /// tools assume.
 pub const DEFAULT_ALBEDO: [f32; 3] = [0.8; 3];
 
+/// How an albedo map's coordinates outside [0, 1] wrap (glTF's `wrapS`/`wrapT`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Wrap {
+    #[default]
+    Repeat,
+    ClampToEdge,
+    MirroredRepeat,
+}
+
+/// How the GPU samples a material's albedo map: per axis wrapping, and nearest or linear
+/// filtering when magnified and minified (maps have no mipmaps). The default, repeat and
+/// linear, is what OBJ textures get.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Sampling {
+    pub wrap_u: Wrap,
+    pub wrap_v: Wrap,
+    pub mag_nearest: bool,
+    pub min_nearest: bool,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     pub name: String,
     /// Linear diffuse reflectance (MTL `Kd`), each channel in [0, 1].
     pub albedo: [f32; 3],
     pub albedo_texture: Option<TextureImage>,
+    /// Cut-out (glTF's `alphaMode: MASK`): the surface is absent where its albedo map's alpha
+    /// is below this (the file's `alphaCutoff` over its base colour factor's alpha, so that the
+    /// test is on the map alone), in the G-buffer, the shadow maps and the RSMs alike. `None`:
+    /// opaque.
+    pub alpha_cutoff: Option<f32>,
+    /// How the GPU samples `albedo_texture`.
+    pub sampling: Sampling,
 }
 
 impl Material {
@@ -22,6 +49,8 @@ impl Material {
             name: "default".into(),
             albedo: DEFAULT_ALBEDO,
             albedo_texture: None,
+            alpha_cutoff: None,
+            sampling: Sampling::default(),
         }
     }
 

@@ -14,6 +14,10 @@ mod measure;
 mod plot;
 mod reference;
 mod report;
+mod scenes;
+mod scenes_plot;
+mod scenes_reference;
+mod scenes_report;
 mod stats;
 
 use anyhow::{Context as _, Result, bail};
@@ -126,6 +130,16 @@ pub struct SweepArgs {
     /// --frames-visibility, with `rsm.occlusion` and references with exact visibility.
     #[arg(long)]
     frames_bounces: bool,
+    /// The frames axis per scene instead of --scene's series: `shipped` (every
+    /// assets/scenes/*.ron) or scene files, comma-separated. Each renders its still series
+    /// (filter on) at every --size and the reference RSM resolution, against the whole-map
+    /// gather of --reference-pipeline on the GPU; a scene without indirect light is skipped.
+    /// NAME_scenes.csv, NAME_scenes.png and a section of NAME.md hold the results.
+    #[arg(long, value_name = "LIST")]
+    scenes: Option<String>,
+    /// The scenes axis's reference: this pipeline with `rsm.sampler=whole`, view `indirect`.
+    #[arg(long, default_value = "pipelines/rsm.ron")]
+    reference_pipeline: PathBuf,
 }
 
 pub(crate) fn describe(p: &Point) -> String {
@@ -160,6 +174,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         grid::points(&axes, &args.grids)?
     };
     let frame_counts = parse_frame_counts(&args)?;
+    let scene_list = parse_scene_list(&args, &frame_counts)?;
     let scene_path = crate::load::existing(&args.scene);
     let scene = bounce_scene::Scene::load(&scene_path)?;
     let pipeline = crate::load::existing(&args.pipeline);
@@ -183,7 +198,18 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let mut sweep = new_sweep(&session, &args, &pipeline, &points)?;
     let mut rows = run_points(&mut sweep, &points, ref_rsm)?;
     report::mark_fronts(&mut rows, time);
-    let (frames_rows, bounce_rows) = if frame_counts.is_empty() {
+    let mut scene_results = None;
+    let (frames_rows, bounce_rows) = if let Some(scenes) = scene_list {
+        scene_results = Some(scenes::run_axis(
+            &session,
+            &args,
+            scenes,
+            &axes,
+            ref_rsm,
+            frame_counts,
+        )?);
+        (Vec::new(), Vec::new())
+    } else if frame_counts.is_empty() {
         (Vec::new(), Vec::new())
     } else {
         let size = axes.size.first().copied().unwrap_or((1280, 720));
@@ -192,6 +218,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let frames = FramesResults {
         rows: &frames_rows,
         bounces: &bounce_rows,
+        scenes: scene_results.as_ref(),
     };
     write_outputs(&args, &device, ref_rsm, time, &rows, &frames, started)?;
     Ok(ExitCode::SUCCESS)
@@ -222,6 +249,22 @@ fn parse_frame_counts(args: &SweepArgs) -> Result<Vec<u32>> {
         bail!("--frames: a frame count is at least 1");
     }
     Ok(frame_counts)
+}
+
+/// The scenes of `--scenes`, checked against the other flags before the device opens.
+fn parse_scene_list(args: &SweepArgs, frame_counts: &[u32]) -> Result<Option<Vec<PathBuf>>> {
+    let Some(list) = &args.scenes else {
+        return Ok(None);
+    };
+    if frame_counts.is_empty() {
+        bail!("--scenes needs --frames LIST");
+    }
+    if args.frames_visibility || args.frames_bounces {
+        bail!(
+            "--scenes runs the still series alone: not with --frames-visibility or --frames-bounces"
+        );
+    }
+    scenes::parse_scenes(list).map(Some)
 }
 
 /// The sweep of the single-frame points, once the pipeline has the names it varies and reads.
@@ -377,10 +420,11 @@ fn run_frames_axis(
     Ok((rows, bounces))
 }
 
-/// What the frames axis measured: its series, and the bounces series.
+/// What the frames axis measured: its series, the bounces series, and the scenes axis.
 struct FramesResults<'a> {
     rows: &'a [frames::FramesRow],
     bounces: &'a [frames_bounces::BouncesRow],
+    scenes: Option<&'a scenes::ScenesResults>,
 }
 
 /// The CSV, the plot and the Markdown report.
@@ -446,12 +490,16 @@ fn write_outputs(
         std::fs::write(&bounces_csv, frames_bounces::csv(device, frames.bounces))
             .with_context(|| format!("{}: cannot write", bounces_csv.display()))?;
     }
+    if let Some(results) = frames.scenes {
+        text.push_str(&scenes_report::write(args, device, results)?);
+    }
     std::fs::write(&md, text).with_context(|| format!("{}: cannot write", md.display()))?;
     eprintln!(
-        "wrote {} ({} points, {} frame counts, {:.0} s)",
+        "wrote {} ({} points, {} frame counts, {} scene rows, {:.0} s)",
         args.out.join(format!("{}.*", args.name)).display(),
         rows.len(),
         frames_rows.len(),
+        frames.scenes.map_or(0, |s| s.rows.len()),
         started.elapsed().as_secs_f64()
     );
     Ok(())

@@ -121,6 +121,57 @@ pub const FRAMES: FramesNames = FramesNames {
     indirect_view: "indirect",
 };
 
+/// The names the scenes axis reads in its reference pipeline (pipelines/rsm.ron): the seed's
+/// gather with its whole-map sampler, rendered on the GPU at the axis's RSM size.
+pub struct GpuReferenceNames {
+    pub map_size: &'static str,
+    pub sampler: &'static str,
+    /// The sampler's option that sums every texel of every light's map.
+    pub whole: &'static str,
+    /// The view the reference renders, the converging pipeline's indirect light's twin.
+    pub view: &'static str,
+    /// The `--set` parameters the reference does not take from the sweep: how the pipeline under
+    /// test samples the map, which the whole-map sum replaces (the occlusion ray follows a
+    /// sample, so the whole map has none).
+    pub sampling: &'static [&'static str],
+}
+
+pub const GPU_REFERENCE: GpuReferenceNames = GpuReferenceNames {
+    map_size: "rsm.size",
+    sampler: "rsm.sampler",
+    whole: "whole",
+    view: "indirect",
+    sampling: &[
+        "rsm.sampler",
+        "rsm.vpl_count",
+        "rsm.radius",
+        "rsm.occlusion",
+    ],
+};
+
+impl GpuReferenceNames {
+    /// Checks that the reference pipeline at `path` has what the scenes axis sets and renders.
+    pub fn check(&self, path: &Path, graph: &Graph) -> Result<()> {
+        let pipeline = &graph.loaded.pipeline;
+        for name in [self.map_size, self.sampler] {
+            if !pipeline.parameters.contains_key(name) {
+                bail!(
+                    "{}: the scenes axis's reference needs the parameter `{name}`",
+                    path.display()
+                );
+            }
+        }
+        if graph.view(self.view).is_none() {
+            bail!(
+                "{}: the scenes axis's reference renders the view `{}`, which the pipeline lacks",
+                path.display(),
+                self.view
+            );
+        }
+        Ok(())
+    }
+}
+
 /// A light map's texture name for the light `light`.
 pub fn light_map(pattern: &str, light: &str) -> String {
     pattern.replace("{light}", light)
@@ -338,6 +389,19 @@ mod tests {
         let err = FRAMES
             .check(&path, &graph, false, false)
             .expect_err("it has none");
+        assert!(err.to_string().contains("direct_only.ron"), "{err}");
+    }
+
+    #[test]
+    fn the_scenes_reference_finds_its_names_in_the_seed_pipeline() {
+        let (path, graph) = load("rsm.ron");
+        GPU_REFERENCE
+            .check(&path, &graph)
+            .expect("rsm.ron has them");
+        let (path, graph) = load("direct_only.ron");
+        let err = GPU_REFERENCE
+            .check(&path, &graph)
+            .expect_err("it has no gather");
         assert!(err.to_string().contains("direct_only.ron"), "{err}");
     }
 

@@ -258,7 +258,7 @@ impl FramesSweep<'_> {
 }
 
 /// The median wall clock of the frames after the first (of all of them when there is one).
-fn warm_median(walls: &[f64]) -> f64 {
+pub(super) fn warm_median(walls: &[f64]) -> f64 {
     let mut warm: Vec<f64> = walls.iter().skip(1).copied().collect();
     if warm.is_empty() {
         warm = walls.to_vec();

@@ -40,6 +40,7 @@ pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
         x_desc: "wall clock of the frames so far, ms",
         y_desc: "indirect vs whole map, relative RMSE",
         y_format: &|v| format!("{:.0}%", v * 100.0),
+        x_ticks: None,
     };
     let mut chart = log_chart(&body, &axes).map_err(|e| fail(&e))?;
     for (orbit, filter, name, colour) in SERIES {

@@ -121,6 +121,7 @@ fn draw_panel(
                 format!("{:.2}%", v * 100.0)
             }
         },
+        x_ticks: None,
     };
     let mut chart = log_chart(area, &axes).map_err(|e| fail(&e))?;
     let mut samplers: Vec<Sampler> = Vec::new();
@@ -178,6 +179,8 @@ pub(super) struct LogAxes<'a> {
     pub x_desc: &'a str,
     pub y_desc: &'a str,
     pub y_format: &'a dyn Fn(&f64) -> String,
+    /// The x axis's labelled ticks where not 1, 2 and 5 of every decade (frame counts).
+    pub x_ticks: Option<&'a [f64]>,
 }
 
 /// The chart coordinates of [`log_chart`].
@@ -200,7 +203,7 @@ pub(super) fn log_chart<'a, 'b>(
         .margin(14)
         .x_label_area_size(48)
         .y_label_area_size(64)
-        .build_cartesian_2d(log_axis(t0, t1), log_axis(e0, e1))?;
+        .build_cartesian_2d(log_axis(t0, t1, axes.x_ticks), log_axis(e0, e1, None))?;
     chart
         .configure_mesh()
         .x_desc(axes.x_desc)
@@ -266,10 +269,15 @@ const LIGHT_MANTISSAS: [f64; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
 /// A log axis over `lo..hi` with ticks at 1, 2 and 5 of every decade (plotters' log axis starts
 /// its ticks at the first power of ten inside the range, too few when a panel spans under two
 /// decades) and finer unlabelled lines at 1..9.
-pub(super) fn log_axis(lo: f64, hi: f64) -> WithKeyPoints<LogCoord<f64>> {
+/// `ticks`, where given, replaces the 1, 2 and 5 of each decade.
+pub(super) fn log_axis(lo: f64, hi: f64, ticks: Option<&[f64]>) -> WithKeyPoints<LogCoord<f64>> {
+    let key = ticks.map_or_else(
+        || log_ticks(lo, hi, &[1.0, 2.0, 5.0]),
+        |t| t.iter().copied().filter(|v| *v >= lo && *v <= hi).collect(),
+    );
     (lo..hi)
         .log_scale()
-        .with_key_points(log_ticks(lo, hi, &[1.0, 2.0, 5.0]))
+        .with_key_points(key)
         .with_light_points(log_ticks(lo, hi, &LIGHT_MANTISSAS))
 }
 

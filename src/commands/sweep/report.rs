@@ -182,6 +182,11 @@ pub fn markdown(ctx: &Context, rows: &[Row]) -> String {
     let _ = writeln!(out, "# bounce sweep\n");
     let _ = writeln!(out, "- device: `{}`", ctx.device);
     let _ = writeln!(out, "- command: `{}`", ctx.command);
+    if rows.is_empty() {
+        // A sweep of the frames axis alone: the grid's notes and its empty table say nothing.
+        let _ = writeln!(out, "- no single-frame points; {:.0} s in all", ctx.seconds);
+        return out;
+    }
     let _ = writeln!(
         out,
         "- scene `{}`, pipeline `{}`; {} warm-up frame(s), then the median (and min–max) of {} \

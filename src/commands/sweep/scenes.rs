@@ -1,0 +1,265 @@
+//! The frames axis per scene (`--scenes`): how fast the converging pipeline converges on each
+//! scene, not only the one it was tuned on. For every scene and output size, the still series
+//! with the filter on (the default frame, as `bounce render --frames N` shows it) renders
+//! successive frames, every step of each measured; after each listed count its indirect image is
+//! compared, over every geometry pixel as `bounce compare` does, with the seed pipeline's
+//! whole-map gather of the same scene at the same size and RSM size (scenes_reference.rs).
+
+use super::config::FRAMES;
+use super::frames::{FramesSweep, warm_median};
+use super::scenes_reference::{Reference, References, rgba};
+use crate::commands::compare::compare;
+use anyhow::{Context as _, Result, bail};
+use bounce::session::Session;
+use bounce_gpu::Gpu;
+use bounce_scene::Light;
+use std::path::{Path, PathBuf};
+
+/// One measurement: a scene at a size after `frames` frames.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneRow {
+    /// The scene file's stem.
+    pub scene: String,
+    pub size: (u32, u32),
+    pub rsm: u32,
+    pub frames: u32,
+    /// Median over the frames so far after the first of the sum of the frame's step times
+    /// (timestamps where this device's measure its passes, else each step alone by the wall
+    /// clock); NaN where a step went unmeasured.
+    pub frame_gpu_ms: f64,
+    /// Median wall clock of those frames, submit to completion.
+    pub frame_wall_ms: f64,
+    /// Wall clock of all the frames so far.
+    pub total_wall_ms: f64,
+    /// Relative RMSE of the indirect light against the whole-map gather.
+    pub err_indirect: f64,
+    /// Mean of the indirect light over the reference's mean.
+    pub mean_ratio: f64,
+    /// The reference's mean over its geometry pixels (never zero: such a scene is skipped).
+    pub ref_mean: f64,
+}
+
+/// What the axis measured, and the scenes it left out with the reason.
+#[derive(Debug, Default)]
+pub struct ScenesResults {
+    pub rows: Vec<SceneRow>,
+    pub skipped: Vec<(String, String)>,
+    /// Wall clock of every reference render, ms.
+    pub reference_ms: f64,
+}
+
+/// What the axis is run with.
+pub struct ScenesSweep<'a> {
+    pub gpu: &'a Gpu,
+    /// The pipeline under test (`--frames-pipeline`) and the reference's (`--reference-pipeline`).
+    pub pipeline: PathBuf,
+    pub reference_pipeline: PathBuf,
+    pub sets: &'a [String],
+    pub scenes: Vec<PathBuf>,
+    pub sizes: Vec<(u32, u32)>,
+    pub rsm: u32,
+    pub frames: Vec<u32>,
+}
+
+/// The shipped scenes (`shipped`: every assets/scenes/*.ron, sorted) or the comma-separated
+/// files of `list`.
+pub fn parse_scenes(list: &str) -> Result<Vec<PathBuf>> {
+    if list.trim() == "shipped" {
+        let dir = crate::load::existing(Path::new("assets/scenes"));
+        let mut scenes: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .with_context(|| format!("{}: cannot list the shipped scenes", dir.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+            .collect();
+        scenes.sort();
+        return Ok(scenes);
+    }
+    let scenes: Vec<PathBuf> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| crate::load::existing(Path::new(s)))
+        .collect();
+    if scenes.is_empty() {
+        bail!("--scenes: expected `shipped` or scene files, comma-separated");
+    }
+    if let Some(missing) = scenes.iter().find(|p| !p.is_file()) {
+        bail!("--scenes: {}: no such scene file", missing.display());
+    }
+    Ok(scenes)
+}
+
+/// Under this fraction of [`light_scale`], a whole-map gather is float noise rather than light:
+/// the closed box's, whose sun cannot enter, is 2e-14 of it; the open box's 1e-2.
+const BLACK: f64 = 1e-9;
+
+/// The irradiance the scene's lights with indirect light deliver, in its radiance's units: a
+/// directional light's irradiance, a spot's or a point light's intensity over the square of the
+/// scene's diagonal (the brightest channel of the brightest light). Relative to it the threshold
+/// of black does not depend on the scene's units or scale.
+fn light_scale(scene: &bounce_scene::Scene) -> f64 {
+    let diagonal = scene
+        .bounds
+        .map_or(1.0, |b| f64::from(b.diagonal()).max(1e-30));
+    scene
+        .lights
+        .iter()
+        .filter(|l| l.indirect())
+        .map(|l| match l {
+            Light::Directional(d) => f64::from(d.irradiance.max_element()),
+            Light::Spot(s) => f64::from(s.intensity.max_element()) / (diagonal * diagonal),
+            Light::Point(p) => f64::from(p.intensity.max_element()) / (diagonal * diagonal),
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A scene's name in the tables: its file's stem.
+fn scene_name(path: &Path) -> String {
+    path.file_stem().map_or_else(
+        || path.display().to_string(),
+        |s| s.to_string_lossy().into(),
+    )
+}
+
+impl ScenesSweep<'_> {
+    /// Every scene at every size; a scene without indirect light (no light with it, or a black
+    /// whole-map gather: its light reaches nothing the camera sees by a bounce) is skipped.
+    pub fn run(&self, progress: impl Fn(&str)) -> Result<ScenesResults> {
+        let mut references = References::new(self.gpu, self.reference_pipeline.clone(), self.sets);
+        let mut results = ScenesResults::default();
+        for path in &self.scenes {
+            let name = scene_name(path);
+            let scene = bounce_scene::Scene::load(path)?;
+            if !scene.light_instances().iter().any(|l| l.indirect) {
+                results
+                    .skipped
+                    .push((name, "no light with indirect light".to_owned()));
+                continue;
+            }
+            let scale = light_scale(&scene);
+            let session = Session::with_gpu(self.gpu.clone(), &self.pipeline, scene)?;
+            FRAMES.check(&self.pipeline, &session.graph, false, false)?;
+            for &size in &self.sizes {
+                progress(&format!(
+                    "scenes: {name} at {}x{}, the whole-map reference",
+                    size.0, size.1
+                ));
+                let reference = references.get(path, size, self.rsm)?;
+                results.reference_ms += reference.wall_ms;
+                // NaN compares false too: a reference without a number is no reference.
+                if !(reference.mean > BLACK * scale) {
+                    results.skipped.push((
+                        format!("{name} at {}x{}", size.0, size.1),
+                        format!(
+                            "the whole-map gather is black ({:.1e} of the light's irradiance): \
+                             no indirect light to compare",
+                            reference.mean / scale
+                        ),
+                    ));
+                    continue;
+                }
+                progress(&format!("scenes: {name} at {}x{}, frames", size.0, size.1));
+                let rows = self
+                    .series(&session, &name, size, reference)
+                    .with_context(|| format!("{}", path.display()))?;
+                results.rows.extend(rows);
+            }
+        }
+        Ok(results)
+    }
+
+    /// One scene's still series at `size`, filter on, measured at the listed frame counts.
+    fn series(
+        &self,
+        session: &Session,
+        name: &str,
+        size: (u32, u32),
+        reference: &Reference,
+    ) -> Result<Vec<SceneRow>> {
+        let axis = FramesSweep {
+            session,
+            base: bounce_session::sets::parse_sets(&session.graph, self.sets)?,
+            size,
+            rsm: self.rsm,
+            frames: self.frames.clone(),
+            orbit_step: 0.0,
+            ref_pixels: 0,
+            visibility: false,
+        };
+        let mut request = axis.request(true, false)?;
+        // Only the view is read: the frame pools its textures as `bounce render`'s does.
+        request.keep_all = false;
+        let renderer = session.renderer(&request)?;
+        let inputs = session.frame_inputs(&request)?;
+        let view = session.graph.resources[renderer.plan().view_resource]
+            .name
+            .clone();
+        let last = self.frames.iter().copied().max().unwrap_or(0);
+        let (mut walls, mut gpus, mut rows) = (Vec::new(), Vec::new(), Vec::new());
+        for i in 0..last {
+            // Every step runs and is measured: the frame's whole cost, whatever the history
+            // decided.
+            renderer.invalidate();
+            let report = renderer.render_measured(&session.gpu, &inputs)?;
+            walls.push(report.wall_ms);
+            gpus.push(report.times.and_then(|t| t.total()).unwrap_or(f64::NAN));
+            if !self.frames.contains(&(i + 1)) {
+                continue;
+            }
+            let image = rgba(renderer.read(&session.gpu, &view)?)?;
+            let c = compare(&image, &reference.image)?;
+            rows.push(SceneRow {
+                scene: name.to_owned(),
+                size,
+                rsm: self.rsm,
+                frames: i + 1,
+                frame_gpu_ms: warm_median(&gpus),
+                frame_wall_ms: warm_median(&walls),
+                total_wall_ms: walls.iter().sum(),
+                err_indirect: c.relative_rmse,
+                mean_ratio: c.mean_ratio,
+                ref_mean: reference.mean,
+            });
+        }
+        Ok(rows)
+    }
+}
+
+/// The frames axis per scene (`--scenes`), at every output size.
+pub(super) fn run_axis(
+    session: &Session,
+    args: &super::SweepArgs,
+    scenes: Vec<PathBuf>,
+    axes: &super::grid::Axes,
+    ref_rsm: u32,
+    frame_counts: Vec<u32>,
+) -> Result<ScenesResults> {
+    let axis = ScenesSweep {
+        gpu: &session.gpu,
+        pipeline: crate::load::existing(&args.frames_pipeline),
+        reference_pipeline: crate::load::existing(&args.reference_pipeline),
+        sets: &args.sets,
+        scenes,
+        sizes: axes.size.clone(),
+        rsm: ref_rsm,
+        frames: frame_counts,
+    };
+    let results = axis.run(|what| eprintln!("{what}"))?;
+    for r in &results.rows {
+        eprintln!(
+            "{:<28} {}x{} {:>3} frames  GPU {:>8.2} ms/frame  total {:>9.1} ms  error vs whole {:>6.2}%  mean ratio {:.3}",
+            r.scene,
+            r.size.0,
+            r.size.1,
+            r.frames,
+            r.frame_gpu_ms,
+            r.total_wall_ms,
+            100.0 * r.err_indirect,
+            r.mean_ratio
+        );
+    }
+    for (scene, why) in &results.skipped {
+        eprintln!("{scene}: skipped, {why}");
+    }
+    Ok(results)
+}

@@ -1,0 +1,103 @@
+//! The scenes axis's plot: the indirect error against the frames accumulated, log-log, one line
+//! per scene (and size, where the sweep has several).
+
+use super::frames::frame_counts;
+use super::plot::{LogAxes, legend, log_chart, padded_ranges, register, titled};
+use super::scenes::SceneRow;
+use anyhow::{Result, anyhow};
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Matplotlib's tab20, dark shades first: distinct lines for the shipped scenes.
+const PALETTE: [RGBColor; 14] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+    RGBColor(0, 0, 0),
+    RGBColor(174, 199, 232),
+    RGBColor(255, 187, 120),
+    RGBColor(152, 223, 138),
+];
+
+pub fn plot(path: &Path, device: &str, rows: &[SceneRow]) -> Result<()> {
+    register()?;
+    let fail = |e: &dyn std::fmt::Display| anyhow!("{}: {e}", path.display());
+    let usable = |r: &&SceneRow| r.err_indirect.is_finite() && r.err_indirect > 0.0;
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(usable)
+        .map(|r| (f64::from(r.frames), r.err_indirect))
+        .collect();
+    if points.is_empty() {
+        return Err(anyhow!("{}: nothing to plot", path.display()));
+    }
+    let ticks: Vec<f64> = frame_counts(rows.iter().map(|r| r.frames))
+        .into_iter()
+        .map(f64::from)
+        .collect();
+    let mut series: Vec<(&str, (u32, u32))> = Vec::new();
+    for r in rows {
+        if !series.contains(&(r.scene.as_str(), r.size)) {
+            series.push((r.scene.as_str(), r.size));
+        }
+    }
+    let several_sizes = series.iter().any(|s| s.1 != series[0].1);
+    let root = BitMapBackend::new(path, (1100, 720)).into_drawing_area();
+    let (w, h) = series[0].1;
+    let body = titled(
+        &root,
+        &format!(
+            "pipelines/converge.ron per scene{}: indirect error against frames",
+            if several_sizes {
+                String::new()
+            } else {
+                format!(" at {w}x{h}")
+            }
+        ),
+        &format!("device: {device}    still camera, filter on, against the whole-map gather"),
+    )
+    .map_err(|e| fail(&e))?;
+    let axes = LogAxes {
+        caption: None,
+        ranges: padded_ranges(points.iter().copied()),
+        x_desc: "frames accumulated",
+        y_desc: "indirect vs whole map, relative RMSE",
+        y_format: &|v| format!("{:.0}%", v * 100.0),
+        x_ticks: Some(&ticks),
+    };
+    let mut chart = log_chart(&body, &axes).map_err(|e| fail(&e))?;
+    for (i, &(scene, size)) in series.iter().enumerate() {
+        let colour = PALETTE[i % PALETTE.len()];
+        let line: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.scene == scene && r.size == size)
+            .filter(usable)
+            .map(|r| (f64::from(r.frames), r.err_indirect))
+            .collect();
+        let label = if several_sizes {
+            format!("{scene} {}x{}", size.0, size.1)
+        } else {
+            scene.to_owned()
+        };
+        chart
+            .draw_series(LineSeries::new(line.clone(), colour.stroke_width(2)))
+            .map_err(|e| fail(&e))?
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new([(x - 10, y), (x + 10, y)], colour.stroke_width(2))
+            });
+        chart
+            .draw_series(line.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+            .map_err(|e| fail(&e))?;
+    }
+    legend(&mut chart).map_err(|e| fail(&e))?;
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}

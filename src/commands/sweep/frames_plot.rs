@@ -41,6 +41,7 @@ pub fn plot(path: &Path, device: &str, rows: &[FramesRow]) -> Result<()> {
         y_desc: "indirect vs whole map, relative RMSE",
         y_format: &|v| format!("{:.0}%", v * 100.0),
         x_ticks: None,
+        y_ticks: None,
     };
     let mut chart = log_chart(&body, &axes).map_err(|e| fail(&e))?;
     for (orbit, filter, name, colour) in SERIES {

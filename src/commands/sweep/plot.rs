@@ -122,6 +122,7 @@ fn draw_panel(
             }
         },
         x_ticks: None,
+        y_ticks: None,
     };
     let mut chart = log_chart(area, &axes).map_err(|e| fail(&e))?;
     let mut samplers: Vec<Sampler> = Vec::new();
@@ -179,8 +180,10 @@ pub(super) struct LogAxes<'a> {
     pub x_desc: &'a str,
     pub y_desc: &'a str,
     pub y_format: &'a dyn Fn(&f64) -> String,
-    /// The x axis's labelled ticks where not 1, 2 and 5 of every decade (frame counts).
+    /// The axes' labelled ticks where not 1, 2 and 5 of every decade (frame counts; a finer
+    /// error axis).
     pub x_ticks: Option<&'a [f64]>,
+    pub y_ticks: Option<&'a [f64]>,
 }
 
 /// The chart coordinates of [`log_chart`].
@@ -203,7 +206,10 @@ pub(super) fn log_chart<'a, 'b>(
         .margin(14)
         .x_label_area_size(48)
         .y_label_area_size(64)
-        .build_cartesian_2d(log_axis(t0, t1, axes.x_ticks), log_axis(e0, e1, None))?;
+        .build_cartesian_2d(
+            log_axis(t0, t1, axes.x_ticks),
+            log_axis(e0, e1, axes.y_ticks),
+        )?;
     chart
         .configure_mesh()
         .x_desc(axes.x_desc)
@@ -282,7 +288,7 @@ pub(super) fn log_axis(lo: f64, hi: f64, ticks: Option<&[f64]>) -> WithKeyPoints
 }
 
 /// `m * 10^k` for every mantissa `m` and decade `k` with the value in `lo..=hi`, ascending.
-fn log_ticks(lo: f64, hi: f64, mantissas: &[f64]) -> Vec<f64> {
+pub(super) fn log_ticks(lo: f64, hi: f64, mantissas: &[f64]) -> Vec<f64> {
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi >= lo) {
         return Vec::new();
     }

@@ -90,8 +90,10 @@ pub fn parse_scenes(list: &str) -> Result<Vec<PathBuf>> {
 }
 
 /// Under this fraction of [`light_scale`], a whole-map gather is float noise rather than light:
-/// the closed box's, whose sun cannot enter, is 2e-14 of it; the open box's 1e-2.
-const BLACK: f64 = 1e-9;
+/// three orders of magnitude above the closed box's (whose sun cannot enter: 7e-10 at 320x180
+/// with a 256² map, 2e-14 at 64x36 with 32²) and below the dimmest shipped scene's
+/// (skylight_interior, 8e-4; the open box 1.4e-2).
+const BLACK: f64 = 1e-6;
 
 /// The irradiance the scene's lights with indirect light deliver, in its radiance's units: a
 /// directional light's irradiance, a spot's or a point light's intensity over the square of the

@@ -2,7 +2,7 @@
 //! per scene (and size, where the sweep has several).
 
 use super::frames::frame_counts;
-use super::plot::{LogAxes, legend, log_chart, padded_ranges, register, titled};
+use super::plot::{LogAxes, legend, log_chart, log_ticks, padded_ranges, register, titled};
 use super::scenes::SceneRow;
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
@@ -64,13 +64,26 @@ pub fn plot(path: &Path, device: &str, rows: &[SceneRow]) -> Result<()> {
         &format!("device: {device}    still camera, filter on, against the whole-map gather"),
     )
     .map_err(|e| fail(&e))?;
+    let (x0, x1, y0, y1) = padded_ranges(points.iter().copied());
+    // The last frame count at three quarters of the width: the legend's place, clear of lines.
+    let x1 = x0 * (x1 / x0).powf(1.0 / 0.75);
+    // An error axis of a decade or so needs more labels than 1, 2 and 5.
+    let error_ticks = log_ticks(y0, y1, &[1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0]);
     let axes = LogAxes {
         caption: None,
-        ranges: padded_ranges(points.iter().copied()),
+        ranges: (x0, x1, y0, y1),
         x_desc: "frames accumulated",
         y_desc: "indirect vs whole map, relative RMSE",
-        y_format: &|v| format!("{:.0}%", v * 100.0),
+        y_format: &|v| {
+            let percent = v * 100.0;
+            if (percent - percent.round()).abs() < 1e-9 {
+                format!("{percent:.0}%")
+            } else {
+                format!("{percent:.1}%")
+            }
+        },
         x_ticks: Some(&ticks),
+        y_ticks: Some(&error_ticks),
     };
     let mut chart = log_chart(&body, &axes).map_err(|e| fail(&e))?;
     for (i, &(scene, size)) in series.iter().enumerate() {

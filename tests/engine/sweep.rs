@@ -1,5 +1,7 @@
 //! `bounce sweep` on a tiny grid: the CSV has the promised columns and one row per point with
-//! sane values, and the Markdown report and the PNG plot are written.
+//! sane values, and the Markdown report and the PNG plot are written. The scenes axis on two
+//! small scenes: a row per scene and frame count, errors that fall with the frames against a
+//! reference that is not black, and a scene without indirect light left out with the reason.
 
 use crate::common::run::{assert_ran, assert_refused, bounce};
 use crate::common::{scratch, stdout};
@@ -9,6 +11,9 @@ warmup,reps,indirect_ms,indirect_ms_min,indirect_ms_max,frame_gpu_ms,indirect_wa
 baseline_wall_ms,time_base,frame_wall_ms,frame_wall_ms_min,frame_wall_ms_max,recomputed,\
 err_indirect_full,err_final_full,err_indirect_whole,err_final_whole,ref_pixels,ref_rsm,\
 pareto_indirect,pareto_final,steps";
+
+const SCENE_COLUMNS: &str = "device,scene,width,height,rsm,frames,frame_gpu_ms,frame_wall_ms,\
+total_wall_ms,err_indirect,mean_ratio,ref_mean";
 
 /// Splits one CSV line, honouring double quotes.
 fn fields(line: &str) -> Vec<String> {
@@ -145,13 +150,124 @@ fn a_tiny_sweep_writes_the_promised_csv_report_and_plot() {
     );
     assert!(md.contains("## Samplers at equal time"), "{md}");
     assert!(md.contains("![error against time](sweep.png)"));
-    let png = image::open(dir.join("sweep.png"))
-        .expect("a PNG plot")
-        .into_rgb8();
-    assert_eq!(png.dimensions(), (1600, 720));
-    // Not blank: the plot has dark text and coloured markers.
+    assert_plotted(&dir.join("sweep.png"), (1600, 720));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The plot is not blank: dark text and axes, and coloured lines.
+fn assert_plotted(path: &std::path::Path, size: (u32, u32)) {
+    let png = image::open(path).expect("a PNG plot").into_rgb8();
+    assert_eq!(png.dimensions(), size);
     let dark = png.pixels().filter(|p| p.0.iter().all(|c| *c < 60)).count();
     assert!(dark > 1000, "only {dark} dark pixels");
+    let coloured = png
+        .pixels()
+        .filter(|p| {
+            let (lo, hi) = (p.0.iter().min(), p.0.iter().max());
+            lo.zip(hi).is_some_and(|(lo, hi)| hi - lo > 80)
+        })
+        .count();
+    assert!(coloured > 200, "only {coloured} coloured pixels");
+}
+
+fn the_scenes_axis_converges_per_scene_against_the_gpu_whole_map_gather() {
+    let dir = scratch("scenes");
+    let out = dir.to_str().expect("utf-8 path");
+    let scenes = "assets/scenes/cornell_box.ron,assets/scenes/cornell_box_point.ron,\
+                  assets/scenes/cornell_box_closed.ron";
+    let o = bounce(&[
+        "sweep",
+        "--frames",
+        "1,4",
+        "--frames-only",
+        "--scenes",
+        scenes,
+        "--size",
+        "64x36",
+        "--ref-rsm",
+        "32",
+        "--out",
+        out,
+        "--name",
+        "tiny",
+        "--no-progress",
+    ]);
+    let err = assert_ran(&o, "the scenes axis");
+    // The closed box's sun cannot enter: its reference is float noise, and it says so.
+    assert!(
+        err.contains("cornell_box_closed at 64x36: skipped, the whole-map gather is black"),
+        "{err}"
+    );
+
+    let csv = std::fs::read_to_string(dir.join("tiny_scenes.csv")).expect("the CSV");
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some(SCENE_COLUMNS));
+    let header: Vec<&str> = SCENE_COLUMNS.split(',').collect();
+    let rows: Vec<Vec<String>> = lines.map(fields).collect();
+    let col = |row: &[String], name: &str| -> String {
+        row[header.iter().position(|h| *h == name).expect("a column")].clone()
+    };
+    let number = |row: &[String], name: &str| -> f64 {
+        let text = col(row, name);
+        let v: f64 = text
+            .parse()
+            .unwrap_or_else(|_| panic!("{name} = {text:?} is not a number"));
+        assert!(v.is_finite(), "{name} = {v}: {row:?}");
+        v
+    };
+    // Two scenes with indirect light times two frame counts; the closed box has no row.
+    assert_eq!(rows.len(), 4, "{csv}");
+    for scene in ["cornell_box", "cornell_box_point"] {
+        let mine: Vec<&Vec<String>> = rows.iter().filter(|r| col(r, "scene") == scene).collect();
+        assert_eq!(mine.len(), 2, "{scene}: {csv}");
+        for row in &mine {
+            assert_eq!(row.len(), header.len(), "{row:?}");
+            assert_eq!((number(row, "width"), number(row, "height")), (64.0, 36.0));
+            assert_eq!(number(row, "rsm"), 32.0);
+            assert!(
+                number(row, "ref_mean") > 1e-4,
+                "{scene}: a black reference: {row:?}"
+            );
+            let e = number(row, "err_indirect");
+            assert!(e > 0.0 && e < 1.0, "{scene}: error {e}");
+            let ratio = number(row, "mean_ratio");
+            assert!((0.7..1.3).contains(&ratio), "{scene}: mean ratio {ratio}");
+            assert!(number(row, "frame_gpu_ms") > 0.0 && number(row, "frame_wall_ms") > 0.0);
+        }
+        let at = |n: f64| {
+            mine.iter()
+                .find(|r| number(r, "frames") == n)
+                .unwrap_or_else(|| panic!("{scene}: no row at {n} frames"))
+        };
+        let (one, four) = (at(1.0), at(4.0));
+        assert!(
+            number(four, "err_indirect") < number(one, "err_indirect"),
+            "{scene}: no closer to the whole map after 4 frames than after 1: {csv}"
+        );
+        assert!(number(four, "total_wall_ms") > number(one, "total_wall_ms"));
+        // One reference per scene, size and RSM: both counts compare with the same image.
+        assert_eq!(col(one, "ref_mean"), col(four, "ref_mean"));
+    }
+    // The point light's cube and the sun's map are different references.
+    assert_ne!(col(&rows[0], "ref_mean"), col(&rows[2], "ref_mean"));
+
+    let md = std::fs::read_to_string(dir.join("tiny.md")).expect("the report");
+    assert!(
+        md.contains("| scene | size | 1 | 4 | mean ratio | GPU ms / frame |"),
+        "{md}"
+    );
+    assert!(md.contains("| cornell_box | 64x36 | "), "{md}");
+    assert!(md.contains("| cornell_box_point | 64x36 | "), "{md}");
+    assert!(
+        md.contains("- cornell_box_closed at 64x36: the whole-map gather is black"),
+        "{md}"
+    );
+    assert!(md.contains("](tiny_scenes.png)"), "{md}");
+    assert!(
+        !md.contains("## Interpolation against"),
+        "no grid ran: {md}"
+    );
+    assert_plotted(&dir.join("tiny_scenes.png"), (1100, 720));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -170,6 +286,25 @@ fn bad_grids_fail_with_the_reason() {
         (vec!["sweep", "--reps", "0"], "--reps must be at least 1"),
         (vec!["sweep", "--time", "cpu"], "expected gpu or wall"),
         (vec!["sweep", "--radius=-1"], "positive fraction"),
+        (
+            vec!["sweep", "--scenes", "shipped"],
+            "--scenes needs --frames",
+        ),
+        (
+            vec![
+                "sweep",
+                "--scenes",
+                "shipped",
+                "--frames",
+                "1",
+                "--frames-bounces",
+            ],
+            "not with --frames-visibility or --frames-bounces",
+        ),
+        (
+            vec!["sweep", "--scenes", "nowhere.ron", "--frames", "1"],
+            "no such scene file",
+        ),
     ] {
         assert_refused(&bounce(&args), &args.join(" "), &[reason]);
     }
@@ -178,6 +313,7 @@ fn bad_grids_fail_with_the_reason() {
 // The bad grids are refused before the device opens: they run without an adapter too.
 tests!(Gpu: [
     a_tiny_sweep_writes_the_promised_csv_report_and_plot,
+    the_scenes_axis_converges_per_scene_against_the_gpu_whole_map_gather,
     device_info_prints_the_adapter_line,
 ], Cpu: [
     bad_grids_fail_with_the_reason,

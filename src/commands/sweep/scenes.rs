@@ -148,8 +148,9 @@ impl ScenesSweep<'_> {
                 ));
                 let reference = references.get(path, size, self.rsm)?;
                 results.reference_ms += reference.wall_ms;
-                // NaN compares false too: a reference without a number is no reference.
-                if !(reference.mean > BLACK * scale) {
+                // A NaN mean is no reference either.
+                let lit = reference.mean.partial_cmp(&(BLACK * scale));
+                if lit != Some(std::cmp::Ordering::Greater) {
                     results.skipped.push((
                         format!("{name} at {}x{}", size.0, size.1),
                         format!(

@@ -278,6 +278,9 @@ fn worst_corner_ratio(frame: &Frame, s: &[f64], corners: &[usize]) -> f64 {
 /// of a half-plane from its edge is 1/2), so a corner three times brighter than pixels a few
 /// texels away is the singularity, not the light.
 fn singularity_where_walls_meet_the_floor() {
+    // The converging pipeline's samples near the corners (its squares around the receiver's
+    // texel) stay finite, with the reservoirs reused or not.
+    converging(&cornell(), "singularity", (64, 48), &[]);
     let s = session(cornell());
     let sets = ["rsm.sampler=full", "rsm.size=48", "rsm.radius=48"];
     let frame = render(&s, "singularity_k1", (64, 48), &sets);
@@ -345,6 +348,47 @@ fn coplanar_and_back_facing_vpls_give_zero_not_nan() {
             fov_y_degrees: 60.0,
         },
     );
+    for k in ["1", "0"] {
+        let case = format!("coplanar_back_facing_k{k}");
+        for frame in converging(&scene, &case, (64, 48), &[&format!("rsm.clamp_k={k}")]) {
+            // The floor sees only coplanar and back-facing VPLs, and the filter's normal stop
+            // is zero between it and the lit underside above it: exactly 0 there too.
+            let position = frame.image("gbuffer.position");
+            let indirect = frame.image("indirect.denoised");
+            let floor: Vec<usize> = (0..frame.pixels())
+                .filter(|&i| frame.is_geometry(i) && position.data[i][1] == 0.0)
+                .collect();
+            assert!(
+                floor.len() > 200,
+                "{}: {} floor pixels",
+                frame.case,
+                floor.len()
+            );
+            for i in floor {
+                assert_eq!(
+                    indirect.data[i][..3],
+                    [0.0; 3],
+                    "{}: floor pixel {i}",
+                    frame.case
+                );
+            }
+            // ... while the table's underside, facing the lit floor, is lit.
+            let normal = frame.image("gbuffer.normal");
+            let underside: Vec<usize> = (0..frame.pixels())
+                .filter(|&i| frame.is_geometry(i) && normal.data[i][1] < -0.99)
+                .collect();
+            let lit = underside
+                .iter()
+                .filter(|&&i| indirect.data[i][0] > 0.0)
+                .count();
+            assert!(
+                underside.len() > 200 && lit == underside.len(),
+                "{}: {lit} of {} underside pixels lit",
+                frame.case,
+                underside.len()
+            );
+        }
+    }
     let s = session(scene);
     for k in ["1", "0"] {
         let case = format!("coplanar_back_facing_k{k}");

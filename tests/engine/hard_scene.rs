@@ -2,7 +2,9 @@
 //! scale. Every frame is checked over every resource for NaN and Inf and against the bounds of
 //! `hard_common` (direct <= rho/pi E_L cos, indirect within what the clamp allows); where a
 //! reference exists (the CPU gather on the same textures, the analytic direct light, the same scene
-//! at another scale) the frame must match it.
+//! at another scale) the frame must match it. The light directions, the camera inside geometry
+//! and the scales also run through the converging pipeline, with and without the reuse of its
+//! reservoirs (`hard_common::converging`): no history or reservoir turns NaN or Inf.
 
 use crate::hard_common::*;
 use bounce_scene::glam::Vec3;
@@ -108,6 +110,30 @@ fn light_from_below_the_floor() {
     // ~8 eps |d|, eps = 2^-24), so at most 64 eps^2 = 2e-13 of what a facing pair would give.
     // 1e-9 of rho/pi E_L leaves four orders of magnitude for summing a thousand texels.
     let inside = checked(&s, "light_from_below_inside", SIZE, FULL);
+    // The converging pipeline's samples meet the same coplanar pairs: no leak either.
+    for frame in converging(&scene, "light_from_below_inside", SIZE, &[]) {
+        assert!(
+            frame
+                .image("direct")
+                .data
+                .iter()
+                .all(|p| p[..3] == [0.0; 3]),
+            "{}: light from below leaks into the box through `direct`",
+            frame.case
+        );
+        let leak = frame
+            .image("indirect.denoised")
+            .data
+            .iter()
+            .flat_map(|p| p[..3].iter().copied())
+            .fold(0.0f32, f32::max);
+        eprintln!("{}: largest indirect inside the box {leak:e}", frame.case);
+        assert!(
+            leak <= 1e-9 / std::f32::consts::PI,
+            "{}: light from below leaks into the box: {leak:e}",
+            frame.case
+        );
+    }
     assert!(inside.geometry_count() > 0);
     let direct = inside.image("direct");
     assert!(
@@ -144,7 +170,15 @@ fn light_from_below_the_floor() {
 }
 
 fn grazing(case: &str, elevation_deg: f32, min_open: f64, min_corridor: f64) {
-    let s = session(ground_and_cube(case, elevation_deg));
+    let scene = ground_and_cube(case, elevation_deg);
+    for frame in converging(&scene, case, SIZE, &[]) {
+        assert!(
+            frame.mean("indirect.denoised") > 0.0,
+            "{}: no bounce",
+            frame.case
+        );
+    }
+    let s = session(scene);
     let frame = checked(&s, case, SIZE, &["rsm.sampler=full", "rsm.radius=16"]);
     let (open, corridor, n_open, n_corridor) = ground_shadow_quality(&frame);
     eprintln!(
@@ -207,7 +241,11 @@ fn camera_inside_geometry() {
         up: Vec3::Y,
         fov_y_degrees: 90.0,
     };
-    let s = session(with_camera(cornell(), camera));
+    let scene = with_camera(cornell(), camera);
+    for frame in converging(&scene, "camera_inside_geometry", SIZE, &[]) {
+        assert_eq!(frame.geometry_count(), frame.pixels(), "{}", frame.case);
+    }
+    let s = session(scene);
     let frame = checked(
         &s,
         "camera_inside_geometry",
@@ -362,6 +400,36 @@ fn relative_rmse(a: &Frame, b: &Frame, name: &str) -> f64 {
     bounce_reference::relative_rmse(&a.image4(name), &b.image4(name), &mask).expect("same sizes")
 }
 
+/// The converging pipeline's indirect light at another scale against scale 1's. Without reuse
+/// the image is the same to a relative RMSE of 1e-4, as the seed's. With reuse each pixel shows
+/// the one sample it kept, a discrete choice that f32 rounding at another scale can flip, and
+/// the flip travels to its neighbours and its next frames: the image is another, equally
+/// unbiased noisy estimate (measured at 80x60 after 4 frames: 12% from scale 1's at 1e5, 3% at
+/// 1e6, 0.01% at 1e4), so what must agree is its mean, within the 2% to which
+/// `receiver_sampling` holds reuse's mean to the whole map's.
+fn assert_same_converged_light(frame: &Frame, at_1: &Frame) {
+    let reuse = frame.request.params.bool("reuse.enabled") == Some(true);
+    let error = relative_rmse(frame, at_1, "indirect.denoised");
+    let ratio = frame.mean("indirect.denoised") / at_1.mean("indirect.denoised");
+    eprintln!(
+        "{}: the indirect light's relative RMSE {error:e}, mean ratio {ratio:.5}",
+        frame.case
+    );
+    if reuse {
+        assert!(
+            (ratio - 1.0).abs() < 0.02,
+            "{}: the indirect light's mean is {ratio} times scale 1's",
+            frame.case
+        );
+    } else {
+        assert!(
+            error < 1e-4,
+            "{}: the indirect light differs from scale 1 by a relative RMSE of {error:e}",
+            frame.case
+        );
+    }
+}
+
 /// The Cornell box at `factor` times its size (mesh, bounds, camera) renders the image it renders
 /// at 1: the same pixels are geometry (99.9%: rounding may move an edge pixel) and direct,
 /// indirect and final agree to a relative RMSE of 1e-4. In exact arithmetic they are identical
@@ -370,8 +438,13 @@ fn relative_rmse(a: &Frame, b: &Frame, name: &str) -> f64 {
 fn renders_the_same_at(factors: &[f32]) {
     let s = session(cornell());
     let reference = checked(&s, "scale_1", SIZE, &[]);
+    let converged = converging(&cornell(), "scale_1", SIZE, &[]);
     for &factor in factors {
         let case = format!("scale_{factor:e}");
+        let scaled_frames = converging(&scaled(cornell(), factor), &case, SIZE, &[]);
+        for (frame, at_1) in scaled_frames.iter().zip(&converged) {
+            assert_same_converged_light(frame, at_1);
+        }
         let s = session(scaled(cornell(), factor));
         let frame = checked(&s, &case, SIZE, &[]);
         let same_coverage = (0..frame.pixels())

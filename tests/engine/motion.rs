@@ -430,14 +430,29 @@ fn a_block_moving_towards_the_camera_keeps_its_own_history() {
 }
 
 fn no_history_turns_nan_or_inf_over_200_frames_of_motion() {
-    let m = Motion::new(
-        (32, 24),
-        &[
-            "rsm.vpl_count=8",
-            "edge.enabled=true",
-            "temporal.motion_frames=2",
-        ],
-    );
+    finite_over_200_frames_of_motion(&[], &[]);
+}
+
+/// The same with the grid's reservoirs reused across pixels and frames: a moving block's
+/// reservoirs (last frame's VPLs, reprojected) stay finite too.
+fn no_reservoir_turns_nan_or_inf_over_200_frames_of_motion_with_reuse() {
+    let reservoirs = [
+        "reused.indirect",
+        "reused.reservoir",
+        "reused.emitted",
+        "reused.vpl",
+    ];
+    finite_over_200_frames_of_motion(&["reuse.enabled=true"], &reservoirs);
+}
+
+fn finite_over_200_frames_of_motion(sets: &[&str], more: &[&str]) {
+    let mut all = vec![
+        "rsm.vpl_count=8",
+        "edge.enabled=true",
+        "temporal.motion_frames=2",
+    ];
+    all.extend_from_slice(sets);
+    let m = Motion::new((32, 24), &all);
     let renderer = m.s.renderer(&m.req).expect("renderer");
     let base = m.s.scene.camera;
     for i in 0..200u32 {
@@ -460,13 +475,14 @@ fn no_history_turns_nan_or_inf_over_200_frames_of_motion() {
         };
         m.frame(&renderer, &camera);
         if i % 10 == 9 {
-            let histories = [
+            let mut histories = vec![
                 "temporal.lighting",
                 "temporal.moments",
                 "edge.lighting",
                 "indirect.denoised",
                 "gbuffer.previous",
             ];
+            histories.extend_from_slice(more);
             assert_finite_resources(&m.s, &renderer, &histories, i);
         }
     }
@@ -477,4 +493,5 @@ tests!(Gpu: [
     a_block_moving_towards_the_camera_keeps_its_own_history,
     after_the_block_stops_the_image_converges_to_a_fresh_renderers_within_the_cap,
     no_history_turns_nan_or_inf_over_200_frames_of_motion,
+    no_reservoir_turns_nan_or_inf_over_200_frames_of_motion_with_reuse,
 ]);

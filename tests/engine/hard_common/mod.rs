@@ -456,3 +456,84 @@ pub fn scaled(mut scene: Scene, factor: f32) -> Scene {
 pub fn xy(i: usize, width: u32) -> (u32, u32) {
     (i as u32 % width, i as u32 / width)
 }
+
+/// The converging pipeline, which the hard cases run as well as the seed's: its histories and
+/// the grid's reservoirs must stay finite wherever the seed's single frame does.
+pub const CONVERGE: &str = "pipelines/converge.ron";
+
+/// How the hard cases run the converging pipeline: its default sampler, and with ReSTIR's reuse
+/// of the grid's reservoirs (`reuse.enabled`, off by default), whose pass must then run.
+pub const CONVERGING: [(&str, &[&str]); 2] = [("map", &[]), ("reuse", &["reuse.enabled=true"])];
+
+/// Frames each configuration accumulates: the reused reservoirs are read back as the next
+/// frame's history three times.
+pub const CONVERGING_FRAMES: u32 = 4;
+
+/// `scene` through pipelines/converge.ron in each configuration of [`CONVERGING`] (with `sets`),
+/// [`CONVERGING_FRAMES`] frames at `size` from its own camera: after every frame no texture of
+/// the plan (histories, reservoirs, the reused ones) holds a NaN or an Inf, and the indirect light
+/// shown is nowhere negative. Returns each configuration's last frame.
+pub fn converging(scene: &Scene, case: &str, size: (u32, u32), sets: &[&str]) -> Vec<Frame> {
+    let s = session_of(CONVERGE, scene.clone());
+    let mut frames = Vec::new();
+    for (name, config) in CONVERGING {
+        let case = format!("{case}_converge_{name}");
+        let mut all = sets.to_vec();
+        all.extend_from_slice(config);
+        let req = request(&s, size, &all);
+        let renderer = s
+            .renderer(&req)
+            .unwrap_or_else(|e| panic!("{case}: the renderer: {e:#}"));
+        let inputs = s.frame_inputs(&req).expect("frame inputs");
+        let reuse = all.contains(&"reuse.enabled=true");
+        let mut images = BTreeMap::new();
+        for i in 0..CONVERGING_FRAMES {
+            let report = renderer
+                .render(&s.gpu, &inputs)
+                .unwrap_or_else(|e| panic!("{case}: frame {i} renders: {e:#}"));
+            assert_eq!(
+                report.steps.iter().any(|n| n == "reuse"),
+                reuse,
+                "{case}: frame {i} runs the reuse pass exactly when it is enabled: {:?}",
+                report.steps
+            );
+            images = read_all(&s, &renderer, &case);
+            for (texture, image) in &images {
+                assert_eq!(
+                    image.first_non_finite(),
+                    None,
+                    "{case}: frame {i}: `{texture}` holds a NaN or Inf at that pixel"
+                );
+            }
+        }
+        let reservoirs: &[&str] = if reuse {
+            &["reused.reservoir", "reused.vpl"]
+        } else {
+            &[]
+        };
+        for texture in ["temporal.lighting", "indirect.denoised"]
+            .iter()
+            .chain(reservoirs)
+        {
+            assert!(
+                images.contains_key(*texture),
+                "{case}: `{texture}` was checked"
+            );
+        }
+        let negative = images["indirect.denoised"]
+            .data
+            .iter()
+            .position(|p| p[..3].iter().any(|&c| c < 0.0));
+        assert_eq!(
+            negative, None,
+            "{case}: negative indirect light at that pixel"
+        );
+        frames.push(Frame {
+            case,
+            images,
+            inputs,
+            request: req,
+        });
+    }
+    frames
+}

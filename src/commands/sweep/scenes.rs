@@ -266,3 +266,46 @@ pub(super) fn run_axis(
     }
     Ok(results)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_lists_every_scene_file_and_a_list_names_existing_ones() {
+        let shipped = parse_scenes("shipped").expect("the shipped scenes");
+        assert!(shipped.len() >= 13, "{shipped:?}");
+        assert!(
+            shipped.windows(2).all(|w| w[0] < w[1]),
+            "sorted: {shipped:?}"
+        );
+        assert!(
+            shipped
+                .iter()
+                .all(|p| p.extension().is_some_and(|e| e == "ron"))
+        );
+        let two = parse_scenes("assets/scenes/cornell_box.ron, assets/scenes/long_room_spot.ron")
+            .expect("two files");
+        assert_eq!(two.len(), 2);
+        assert_eq!(scene_name(&two[1]), "long_room_spot");
+        let err = parse_scenes("assets/scenes/nowhere.ron").expect_err("no such file");
+        assert!(err.to_string().contains("nowhere.ron"), "{err}");
+        assert!(parse_scenes(" , ").is_err());
+    }
+
+    #[test]
+    fn the_light_scale_is_the_irradiance_a_light_delivers_across_the_scene() {
+        let load = |name: &str| {
+            let path = crate::load::existing(&Path::new("assets/scenes").join(name));
+            bounce_scene::Scene::load(&path).expect("a shipped scene")
+        };
+        // The sun's irradiance (1 W/m²).
+        assert_eq!(light_scale(&load("cornell_box.ron")), 1.0);
+        // 2e5 W/sr over the box's diagonal squared (in the scene's millimetres).
+        let point = load("cornell_box_point.ron");
+        let diagonal = f64::from(point.bounds.expect("bounds").diagonal());
+        let expected = 2e5 / (diagonal * diagonal);
+        assert!((light_scale(&point) / expected - 1.0).abs() < 1e-6);
+        assert_eq!(light_scale(&load("no_light.ron")), 0.0);
+    }
+}

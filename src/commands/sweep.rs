@@ -2,7 +2,8 @@
 //! resolution, sampler, interpolation, output size) on the current device with warm-up and
 //! repetitions, measures the indirect passes' GPU time and the frame time, computes each point's
 //! error against CPU references, and writes a CSV, a Markdown report and a PNG plot with the
-//! Pareto front.
+//! Pareto front. `--frames` adds the converging pipeline's frames axis (sweep/frames.rs), and
+//! `--scenes` runs that axis per scene against the GPU's whole-map gather (sweep/scenes.rs).
 
 mod config;
 mod csv;

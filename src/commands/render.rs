@@ -165,13 +165,14 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The size frames render at for `--supersample n`, within the device's largest texture.
+/// The size frames render at for `--supersample n`, within the device's largest texture (a
+/// size asked for as it is is the renderer's to check, and to refuse naming the limit).
 fn supersampled(size: (u32, u32), n: u32, max_side: u32) -> Result<(u32, u32)> {
     let (w, h) = (size.0.saturating_mul(n), size.1.saturating_mul(n));
-    if w > max_side || h > max_side {
+    if n > 1 && (w > max_side || h > max_side) {
         bail!(
             "--supersample {n} at {}x{} renders {w}x{h}, larger than this device's textures \
-             ({max_side} pixels a side): ask for a smaller size or factor",
+             (their limit is {max_side} pixels a side): ask for a smaller size or factor",
             size.0,
             size.1
         );

@@ -252,6 +252,32 @@ fn an_animated_gltf_renders_its_keyframes_frame_by_frame() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The buffer both test files below lay out the same way, two quads of four vertices: each
+/// quad's positions (with their `min` and `max`), the shared normals and texture coordinates and
+/// six u16 indices, in that order in `uri` (188 bytes); `json` gets its accessors, views and buffer.
+fn two_quads_buffer(json: &mut serde_json::Value, bounds: [([f32; 3], [f32; 3]); 2], uri: &str) {
+    let view = |offset: usize, length: usize| serde_json::json!({"buffer": 0, "byteOffset": offset, "byteLength": length});
+    let positions = |k: usize| {
+        serde_json::json!({"bufferView": k, "componentType": 5126, "count": 4, "type": "VEC3",
+            "min": bounds[k].0, "max": bounds[k].1})
+    };
+    json["accessors"] = serde_json::json!([
+        positions(0),
+        positions(1),
+        {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC3"},
+        {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2"},
+        {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"},
+    ]);
+    json["bufferViews"] = serde_json::json!([
+        view(0, 48),
+        view(48, 48),
+        view(96, 48),
+        view(144, 32),
+        view(176, 12)
+    ]);
+    json["buffers"] = serde_json::json!([{"byteLength": 188, "uri": uri}]);
+}
+
 /// A masked leaf over a floor, lit straight down: a 1 m² quad at y = 1 whose 4x1 albedo map is
 /// transparent on its left half (alpha 0, 0, 1, 1 along x, MASK with cutoff 0.5), over a floor
 /// at y = 0. Written as a .gltf with its buffer and its PNG beside it.
@@ -303,22 +329,16 @@ fn masked_leaf(dir: &std::path::Path) -> std::path::PathBuf {
         ],
         "textures": [{"source": 0}],
         "images": [{"uri": "leaf.png"}],
-        "accessors": [
-            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2.0, 0.0, -2.0], "max": [2.0, 0.0, 2.0]},
-            {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1.0, 1.0, -1.0], "max": [1.0, 1.0, 1.0]},
-            {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC3"},
-            {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2"},
-            {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"},
-        ],
-        "bufferViews": [
-            {"buffer": 0, "byteOffset": 0, "byteLength": 48},
-            {"buffer": 0, "byteOffset": 48, "byteLength": 48},
-            {"buffer": 0, "byteOffset": 96, "byteLength": 48},
-            {"buffer": 0, "byteOffset": 144, "byteLength": 32},
-            {"buffer": 0, "byteOffset": 176, "byteLength": 12},
-        ],
-        "buffers": [{"byteLength": bin.len(), "uri": "leaf.bin"}],
     });
+    let mut json = json;
+    two_quads_buffer(
+        &mut json,
+        [
+            ([-2.0, 0.0, -2.0], [2.0, 0.0, 2.0]),
+            ([-1.0, 1.0, -1.0], [1.0, 1.0, 1.0]),
+        ],
+        "leaf.bin",
+    );
     let path = dir.join("leaf.gltf");
     std::fs::write(&path, json.to_string()).expect("write the glTF");
     path
@@ -445,22 +465,16 @@ fn sampled_quads(dir: &std::path::Path) -> std::path::PathBuf {
         ],
         "textures": [{"source": 0, "sampler": 0}, {"source": 0, "sampler": 1}],
         "images": [{"uri": "red_green.png"}],
-        "accessors": [
-            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-2.2, -1.0, 0.0], "max": [-0.2, 1.0, 0.0]},
-            {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0.2, -1.0, 0.0], "max": [2.2, 1.0, 0.0]},
-            {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC3"},
-            {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2"},
-            {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"},
-        ],
-        "bufferViews": [
-            {"buffer": 0, "byteOffset": 0, "byteLength": 48},
-            {"buffer": 0, "byteOffset": 48, "byteLength": 48},
-            {"buffer": 0, "byteOffset": 96, "byteLength": 48},
-            {"buffer": 0, "byteOffset": 144, "byteLength": 32},
-            {"buffer": 0, "byteOffset": 176, "byteLength": 12},
-        ],
-        "buffers": [{"byteLength": bin.len(), "uri": "quads.bin"}],
     });
+    let mut json = json;
+    two_quads_buffer(
+        &mut json,
+        [
+            ([-2.2, -1.0, 0.0], [-0.2, 1.0, 0.0]),
+            ([0.2, -1.0, 0.0], [2.2, 1.0, 0.0]),
+        ],
+        "quads.bin",
+    );
     let path = dir.join("quads.gltf");
     std::fs::write(&path, json.to_string()).expect("write the glTF");
     path

@@ -67,28 +67,6 @@ fn primitives() -> Vec<Primitive> {
     out
 }
 
-/// Standard base64 with padding (a `data:` URI's payload).
-pub fn base64(bytes: &[u8]) -> String {
-    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let b = [
-            chunk[0],
-            *chunk.get(1).unwrap_or(&0),
-            *chunk.get(2).unwrap_or(&0),
-        ];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for i in 0..4 {
-            if i <= chunk.len() {
-                out.push(char::from(ALPHABET[((n >> (18 - 6 * i)) & 63) as usize]));
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
-}
-
 fn floats(v: &[f32]) -> String {
     v.iter()
         .map(|x| format!("{x:?}"))
@@ -204,7 +182,7 @@ pub fn gltf_text() -> String {
         accessors.join(",\n    "),
         views.join(",\n    "),
         bin.len(),
-        base64(&bin)
+        base64::encode(&bin)
     );
     out
 }

@@ -9,27 +9,6 @@ pub struct GltfFixture {
     pub bin: Vec<u8>,
 }
 
-pub fn base64(bytes: &[u8]) -> String {
-    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::new();
-    for chunk in bytes.chunks(3) {
-        let b = [
-            chunk[0],
-            *chunk.get(1).unwrap_or(&0),
-            *chunk.get(2).unwrap_or(&0),
-        ];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        for i in 0..4 {
-            if i <= chunk.len() {
-                out.push(char::from(ALPHABET[((n >> (18 - 6 * i)) & 63) as usize]));
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
-}
-
 fn push(list: &mut Value, item: Value) -> usize {
     let list = list.as_array_mut().expect("a JSON array");
     list.push(item);
@@ -137,7 +116,7 @@ impl GltfFixture {
         if uri {
             buffer["uri"] = json!(format!(
                 "data:application/octet-stream;base64,{}",
-                base64(&self.bin)
+                base64::encode(&self.bin)
             ));
         }
         json["buffers"] = json!([buffer]);

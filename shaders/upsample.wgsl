@@ -4,11 +4,8 @@
 // A pixel whose weighted grid samples (lib/grid.wgsl) all lie on its surface interpolates them
 // bilinearly. An edge pixel (flagged in `out_flags`) shows its own history of full-resolution
 // gathers once it holds four frames (edge_accumulate.wgsl, with edge.enabled), else its
-// on-surface samples, or, with none, the one of its weighted samples nearest its tangent plane
-// among those facing its way, or, with none of those either, the nearest of the 4x4 around it
-// that faces its way. The 4x4 search only there: on llvmpipe, run at every edge pixel, it cost
-// more than the rest of the pass, for the frames before their own history takes over. At f = 1
-// every pixel is its own sample.
+// on-surface samples, or, with none, the sample of the 4x4 around nearest its tangent plane
+// among those facing its way. At f = 1 every pixel is its own sample.
 
 #import "lib/gbuffer.wgsl"
 #import "lib/grid.wgsl"
@@ -31,7 +28,7 @@
 @group(0) @binding(11) var edge_index: texture_2d<f32>;
 @group(0) @binding(12) var edge_lighting: texture_2d<f32>;
 
-// The grid's lighting at an edge pixel: its on-surface taps, or the tap nearest its plane.
+// The grid's lighting at an edge pixel: its on-surface taps, or the nearest plane's sample.
 fn from_grid(s: Surface, taps: Taps) -> vec3<f32> {
     let size = vec2<i32>(textureDimensions(lighting));
     var sum = vec3<f32>(0.0);
@@ -48,21 +45,11 @@ fn from_grid(s: Surface, taps: Taps) -> vec3<f32> {
     if total > 0.0 {
         return sum / total;
     }
-    if taps.nearest >= 0 {
-        let o = vec2<i32>(taps.nearest & 1, taps.nearest >> 1);
-        return textureLoad(lighting, clamp(taps.base + o, vec2<i32>(0), size - 1), 0).rgb;
-    }
-    return nearest_facing_of_4x4(s, taps.base, size);
-}
-
-// The lighting of the sample of the 4x4 around `base` nearest the tangent plane of `s` among
-// those facing its way (none: 0): for an edge pixel none of whose own taps faces it.
-fn nearest_facing_of_4x4(s: Surface, base: vec2<i32>, size: vec2<i32>) -> vec3<f32> {
     var best = vec3<f32>(0.0);
     var nearest = 3.0e38;
     for (var dy = -1; dy <= 2; dy++) {
         for (var dx = -1; dx <= 2; dx++) {
-            let q = clamp(base + vec2<i32>(dx, dy), vec2<i32>(0), size - 1);
+            let q = clamp(taps.base + vec2<i32>(dx, dy), vec2<i32>(0), size - 1);
             let xq = textureLoad(lo_position, q, 0);
             let nq = textureLoad(lo_normal, q, 0).xyz;
             let d = abs(dot(s.n, xq.xyz - s.x));

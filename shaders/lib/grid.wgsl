@@ -68,15 +68,12 @@ fn bilinear_weight(o: vec2<i32>, t: vec2<f32>) -> f32 {
 
 // The 2x2 grid samples around full-resolution pixel `pixel` that carry weight and lie on the
 // surface (x, n): a bit per tap (bit k: tap (k & 1, k >> 1)), and the bits of the taps that carry
-// weight. A pixel is on an edge of the grid when the two differ. `nearest`: the weighted tap
-// nearest the surface's tangent plane among those facing its way (-1: none), what an edge pixel
-// with no tap on its surface shows.
+// weight. A pixel is on an edge of the grid when the two differ.
 struct Taps {
     base: vec2<i32>,
     t: vec2<f32>,
     on_surface: u32,
     weighted: u32,
-    nearest: i32,
 }
 
 fn grid_taps(
@@ -89,8 +86,7 @@ fn grid_taps(
     let t = u - floor(u);
     let max_distance = params.temporal_max_distance * scene_diagonal;
     let min_cos = cos(radians(params.temporal_max_angle));
-    var taps = Taps(base, t, 0u, 0u, -1);
-    var nearest = 3.0e38;
+    var taps = Taps(base, t, 0u, 0u);
     for (var k = 0; k < 4; k++) {
         let o = vec2<i32>(k & 1, k >> 1);
         if bilinear_weight(o, t) <= 0.0 {
@@ -102,11 +98,6 @@ fn grid_taps(
         let nq = textureLoad(lo_normal, q, 0).xyz;
         if xq.w > 0.5 && same_surface(x, n, xq.xyz, nq, max_distance, min_cos) {
             taps.on_surface |= 1u << u32(k);
-        }
-        let d = abs(dot(n, xq.xyz - x));
-        if xq.w > 0.5 && dot(n, nq) > 0.0 && d < nearest {
-            nearest = d;
-            taps.nearest = k;
         }
     }
     return taps;

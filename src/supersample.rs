@@ -8,6 +8,7 @@
 //! pixel, as N² display pixels seen from afar would, not a darker grey.
 
 use bounce_gpu::ImageF32;
+use bounce_scene::{srgb_decode, srgb_encode};
 
 /// The N x N blocks of `image` averaged (its size a multiple of N; alpha averaged too: an edge
 /// pixel covered in part by geometry has the covered share).
@@ -51,24 +52,6 @@ fn filter_with(
         width,
         height,
         data,
-    }
-}
-
-fn srgb_decode(c: f32) -> f32 {
-    let c = c.clamp(0.0, 1.0);
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
-fn srgb_encode(c: f32) -> f32 {
-    let c = c.clamp(0.0, 1.0);
-    if c <= 0.0031308 {
-        c * 12.92
-    } else {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
     }
 }
 

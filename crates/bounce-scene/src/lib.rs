@@ -45,7 +45,7 @@ pub use orbit::Orbit;
 pub use scene::{FEATURE_VOCABULARY, LightInstance, Scene};
 pub use scene_file::SceneFile;
 pub use stage::{Stage, Staging, UpAxis};
-pub use texture::{TextureImage, srgb_to_linear};
+pub use texture::{TextureImage, srgb_decode, srgb_encode, srgb_to_linear};
 
 /// glam is part of this crate's API (`Vec3`, `Mat4` in public fields); re-exported so that
 /// users get the same version.

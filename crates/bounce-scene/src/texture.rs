@@ -81,11 +81,27 @@ impl TextureImage {
 /// The sRGB electro-optical transfer function (IEC 61966-2-1), the same one an `*Srgb` texture
 /// format applies on sampling.
 pub fn srgb_to_linear(encoded: u8) -> f32 {
-    let c = f32::from(encoded) / 255.0;
+    srgb_decode(f32::from(encoded) / 255.0)
+}
+
+/// [`srgb_to_linear`] of an encoded value in 0..1 (clamped there).
+pub fn srgb_decode(encoded: f32) -> f32 {
+    let c = encoded.clamp(0.0, 1.0);
     if c <= 0.04045 {
         c / 12.92
     } else {
         ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The inverse of [`srgb_decode`] (clamped to 0..1): what shaders/display.wgsl's `srgb_encode`
+/// writes for a display.
+pub fn srgb_encode(linear: f32) -> f32 {
+    let c = linear.clamp(0.0, 1.0);
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
     }
 }
 

@@ -277,10 +277,7 @@ impl Expansion<'_> {
                 }
             }
             // Off for this light: the sums pass through unchanged.
-            if !inst.accumulates.is_empty()
-                && inst.pass.enabled_if.is_some()
-                && inst.pass.fallback.is_none()
-            {
+            if !inst.accumulates.is_empty() && passes_sums_through(&inst.pass) {
                 let forwards = inst
                     .accumulates
                     .iter()
@@ -459,6 +456,12 @@ fn forwards_previous(pass: &Pass, acc: &str) -> bool {
         Some(Fallback::Forward { from, .. }) => *from == previous,
         Some(Fallback::Forwards(pairs)) => pairs.iter().any(|p| p.from == previous),
         Some(Fallback::Clear(_)) => false,
-        None => pass.enabled_if.is_some(),
+        None => passes_sums_through(pass),
     }
+}
+
+/// Whether an accumulating template pass, disabled, passes its sums through unchanged without
+/// a fallback of its own: it has a condition and no fallback, and the compiler gives it one.
+fn passes_sums_through(pass: &Pass) -> bool {
+    pass.enabled_if.is_some() && pass.fallback.is_none()
 }

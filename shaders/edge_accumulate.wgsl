@@ -2,7 +2,9 @@
 // invocation per entry of the edge list, in list space (lib/pixel_list.wgsl): the pixel's own
 // gathers at full resolution this frame (`edge_indirect`) averaged over the frames since the
 // camera and the objects last moved (`edge_history`: rgb the mean lighting, a the frames; no
-// reprojection for these few pixels), restarted by a reset, a camera move, a frame in which an
+// reprojection for these few pixels), shortened in a frame where a light changed as the grid's
+// history is (gradient.wgsl's lambda at the pixel's grid texel), restarted by a reset, a camera
+// move, a frame in which an
 // object moved (its surfaces and its light moved with it: the grid's value shows there while
 // anything moves, as while the camera moves), or a pixel the previous frame's list did not hold.
 // The pixel's entry of the previous list is found by its previous index (`previous_index`,
@@ -15,17 +17,32 @@
 #import "lib/frame.wgsl"
 #import "lib/pixel_list.wgsl"
 
-struct EdgeParams {
-    temporal_max_history: i32,
-}
+#import "lib/grid.wgsl"
+
 
 @group(0) @binding(7) var<uniform> frame: Frame;
-@group(0) @binding(8) var<uniform> params: EdgeParams;
+@group(0) @binding(8) var<uniform> params: GridParams;
 @group(0) @binding(5) var edge_indirect: texture_2d<f32>;
 @group(0) @binding(6) var edge_history: texture_2d<f32>;
 @group(0) @binding(9) var previous_list: texture_2d<f32>;
 @group(0) @binding(10) var out_edge: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(11) var previous_index: texture_2d<f32>;
+@group(0) @binding(12) var gradient: texture_2d<f32>;
+
+// The share of the history a light change leaves (temporal.wgsl's kept_share at the grid texel
+// nearest the pixel).
+fn kept_share(pixel: vec2<i32>) -> f32 {
+    if frame.lights_changed == 0u {
+        return 1.0;
+    }
+    if params.temporal_gradients == 0u {
+        return 0.0;
+    }
+    let size = vec2<i32>(textureDimensions(gradient));
+    let p = grid_coordinate(vec2<f32>(pixel), params.interp_factor);
+    let texel = clamp(vec2<i32>(round(p)), vec2<i32>(0), size - 1);
+    return 1.0 - clamp(textureLoad(gradient, texel, 0).r, 0.0, 1.0);
+}
 
 fn accumulate(e: ListEntry) {
     let s = surface(e.pixel);
@@ -35,7 +52,7 @@ fn accumulate(e: ListEntry) {
     let prev = textureLoad(edge_history, max(was, vec2<i32>(0)), 0);
     let keep = frame.index > 0u && frame.moved == 0u && frame.objects_moved == 0u && listed
         && all(abs(prev) < vec4<f32>(3.0e38));
-    let length = select(0.0, prev.a, keep);
+    let length = select(0.0, prev.a, keep) * kept_share(e.pixel);
     let n = min(length + 1.0, f32(max(params.temporal_max_history, 1)));
     let mean = select(now, mix(prev.rgb, now, 1.0 / n), keep);
     textureStore(out_edge, e.texel, vec4<f32>(mean, n));

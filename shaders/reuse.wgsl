@@ -21,8 +21,10 @@
 //
 // Where the estimate is not unbiased: a previous frame's VPL is kept as it was, so in a frame
 // where objects moved (the maps changed) the history is stale; its M is capped at
-// temporal.motion_frames frames then, as temporal.wgsl caps its own history. A change of a light
-// or a parameter of the gathers resets the history (the Frame block's index 0).
+// temporal.motion_frames frames then, as temporal.wgsl caps its own history. A change of a
+// parameter of the gathers resets the history (the Frame block's index 0); in a frame where a
+// light changed the previous VPLs' flux is the old light's, so that frame resamples none of them
+// (the accumulation keeps its own history by the temporal gradients, gradient.wgsl).
 //
 // Out: `out_indirect` the estimate f_q(y) W (what occlusion.wgsl and temporal.wgsl read as the
 // gather); the reservoir as the gathers store it, with `out_reservoir.w` = p_q(y) W (so the shadow
@@ -176,7 +178,7 @@ fn add_neighbours(s: Surface, pixel: vec2<i32>, size: vec2<i32>, seed: u32) {
 // reset, off screen or at a disocclusion.
 fn previous_source(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Source {
     let none = Source(vec3<f32>(0.0), vec3<f32>(0.0), 0.0, reservoir_start(false, 0u));
-    if frame.index == 0u {
+    if frame.index == 0u || frame.lights_changed != 0u {
         return none;
     }
     var q = pixel;

@@ -3,8 +3,12 @@
 // it at the same surface point, found by reprojecting the pixel's world position into the
 // previous frame.
 //
-// History: `index == 0` (a new plan, a resize, a reload, a light or parameter change) starts
-// every pixel again. A still camera over still objects reads the same pixel, whose surface is
+// History: `index == 0` (a new plan, a resize, a reload, a parameter change) starts every
+// pixel again. A light change does not: in its frame the history length is shortened by the
+// pixel's temporal gradient, to (1 - lambda) of itself (gradient.wgsl: lambda 0 where the
+// light did not change what the pixel sees, 1 where it changed it by 1 / temporal.gradient_scale
+// or more), so history survives where the lighting stayed and drops where it moved; with
+// temporal.gradients off the light change drops every pixel's history, as a reset did. A still camera over still objects reads the same pixel, whose surface is
 // unchanged. Otherwise (the camera or an object moved) the pixel's surface point as it stood in
 // the previous frame (`g_previous`, the G-buffer's fourth target: its world position under last
 // frame's model matrix; x itself for a still object) is projected through the previous
@@ -52,6 +56,8 @@
 @group(0) @binding(11) var out_lighting: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(12) var out_moments: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(13) var g_previous: texture_2d<f32>;
+// gradient.wgsl's output: r the share of the history a light change takes.
+@group(0) @binding(14) var gradient: texture_2d<f32>;
 
 // What the previous frame knew of a surface point: its mean lighting and history length, and
 // its luminance moments; `weight` 0 when it had none.
@@ -103,6 +109,17 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
     return Previous(acc.lighting / acc.weight, acc.moments / acc.weight, 1.0);
 }
 
+// The share of the history a light change leaves (1 in a frame with none).
+fn kept_share(pixel: vec2<i32>) -> f32 {
+    if frame.lights_changed == 0u {
+        return 1.0;
+    }
+    if params.temporal_gradients == 0u {
+        return 0.0;
+    }
+    return 1.0 - clamp(textureLoad(gradient, pixel, 0).r, 0.0, 1.0);
+}
+
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<i32>(textureDimensions(out_lighting));
@@ -122,7 +139,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     // A history that is not finite (it never is, but a bad frame must not live on) is dropped.
     let usable = previous.weight > 0.0 && all(abs(previous.lighting) < vec4<f32>(3.0e38))
         && all(abs(previous.moments) < vec2<f32>(3.0e38));
-    let length = select(0.0, previous.lighting.a, usable);
+    let length = select(0.0, previous.lighting.a, usable) * kept_share(pixel);
     let cap = select(params.temporal_max_history,
         min(params.temporal_motion_frames, params.temporal_max_history), frame.objects_moved != 0u);
     let n = min(length + 1.0, f32(max(cap, 1)));

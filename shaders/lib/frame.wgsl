@@ -12,4 +12,9 @@ struct Frame {
     moved: u32,
     // 1 if an object moved since the previous frame (the lighting may have changed anywhere)
     objects_moved: u32,
+    // 1 if a light feeding a history changed since the previous frame: the history is kept,
+    // weighed per pixel by the temporal gradients (gradient.wgsl)
+    lights_changed: u32,
+    // the previous frame's seed: the random numbers the gradients re-evaluate
+    prev_seed: u32,
 }

@@ -10,11 +10,17 @@
 //   occlusion.wgsl) with its whole VPL, the candidates reuse.wgsl resamples;
 // - main_list, main_list_reservoir: the gather without importance, and with its sample, at the
 //   pixels of a list (lib/pixel_list.wgsl: converge.ron's grid edges at full resolution), one
-//   invocation per entry, stored in list space.
+//   invocation per entry, stored in list space;
+// - main_gradient: the temporal gradients' re-evaluation (gradient.wgsl), at one texel per
+//   stratum (lib/strata.wgsl) of the grid, in a frame where a light changed: the previous
+//   frame's gather there (its seed, and its importance: the pass binds the light's
+//   importance@last_frame) under this frame's maps and light, so where the light did not change
+//   it is the previous frame's value to the bit. Zero at the other texels and in other frames.
 
 #import "frame.wgsl"
 #import "image.wgsl"
 #import "pixel_list.wgsl"
+#import "strata.wgsl"
 
 @group(0) @binding(11) var<uniform> frame: Frame;
 // The grid's gathers read the light's importance (lib/map_sampler.wgsl's importance strategy).
@@ -48,4 +54,18 @@ fn main_list_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
     if e.valid {
         store_gather(vec3<u32>(vec2<u32>(e.texel), 0u), frame_gather(vec2<u32>(e.pixel), frame_shift(frame.seed), true));
     }
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main_gradient(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !inside(id, textureDimensions(out_indirect)) {
+        return;
+    }
+    let texel = vec2<i32>(id.xy);
+    if frame.lights_changed == 0u || frame.index == 0u || !is_stratum_texel(texel, frame.seed) {
+        textureStore(out_indirect, texel, vec4<f32>(0.0));
+        return;
+    }
+    load_importance();
+    store_sum(id, frame_gather(id.xy, frame_shift(frame.prev_seed), false));
 }

@@ -15,6 +15,10 @@ struct GridParams {
     interp_factor: i32,
     // the history cap while objects move (temporal.wgsl)
     temporal_motion_frames: i32,
+    // how fast a temporal gradient shortens a history (gradient.wgsl)
+    temporal_gradient_scale: f32,
+    // 0: a light change drops every history (the reset before the gradients)
+    temporal_gradients: u32,
 }
 
 // The full-resolution pixel grid sample `texel` copies (interp_gbuffer.wgsl copies it; the

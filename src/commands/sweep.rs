@@ -11,6 +11,7 @@ mod frames;
 mod frames_bounces;
 mod frames_plot;
 mod grid;
+mod light_sweep;
 mod measure;
 mod plot;
 mod reference;
@@ -141,6 +142,18 @@ pub struct SweepArgs {
     /// The scenes axis's reference: this pipeline with `rsm.sampler=whole`, view `indirect`.
     #[arg(long, default_value = "pipelines/rsm.ron")]
     reference_pipeline: PathBuf,
+    /// The light sweep instead of the other axes: scene files with animated lights,
+    /// comma-separated, played at --light-time-step for --light-frames frames at every --size,
+    /// each frame against the whole-map gather at its time, with the temporal gradients and with
+    /// `temporal.gradients=false` (sweep/light_sweep.rs). NAME_lights.csv, NAME_lights.png and
+    /// NAME.md hold the results.
+    #[arg(long, value_name = "LIST")]
+    light_sweep: Option<String>,
+    #[arg(long, default_value_t = 32)]
+    light_frames: u32,
+    /// Seconds a frame: 1/30 turns the shipped turning sun one degree a frame.
+    #[arg(long, default_value_t = 1.0 / 30.0)]
+    light_time_step: f32,
 }
 
 pub(crate) fn describe(p: &Point) -> String {
@@ -196,6 +209,9 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let ref_rsm = args
         .ref_rsm
         .unwrap_or_else(|| points.iter().map(|p| p.rsm).max().unwrap_or(256));
+    if let Some(list) = &args.light_sweep {
+        return run_light_sweep(&session, &args, list, &axes, ref_rsm, &device, started);
+    }
     let mut sweep = new_sweep(&session, &args, &pipeline, &points)?;
     let mut rows = run_points(&mut sweep, &points, ref_rsm)?;
     report::mark_fronts(&mut rows, time);
@@ -504,4 +520,72 @@ fn write_outputs(
         started.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// `--light-sweep`: the light sweep alone, its CSV, plot and Markdown.
+fn run_light_sweep(
+    session: &Session,
+    args: &SweepArgs,
+    list: &str,
+    axes: &Axes,
+    ref_rsm: u32,
+    device: &str,
+    started: Instant,
+) -> Result<ExitCode> {
+    if args.light_frames == 0 || !args.light_time_step.is_finite() {
+        bail!("--light-frames must be at least 1 and --light-time-step finite");
+    }
+    let sweep = light_sweep::LightSweep {
+        gpu: &session.gpu,
+        pipeline: crate::load::existing(&args.frames_pipeline),
+        reference_pipeline: crate::load::existing(&args.reference_pipeline),
+        sets: &args.sets,
+        scenes: scenes::parse_scenes(list)?,
+        sizes: axes.size.clone(),
+        rsm: ref_rsm,
+        frames: args.light_frames,
+        step: args.light_time_step,
+    };
+    let rows = sweep.run(|what| eprintln!("{what}"))?;
+    for r in &rows {
+        eprintln!(
+            "{:<28} {:<9} {}x{} frame {:>3}  error vs whole {:>6.2}%  mean ratio {:.3}",
+            r.scene,
+            r.mode,
+            r.size.0,
+            r.size.1,
+            r.frame,
+            100.0 * r.err_indirect,
+            r.mean_ratio
+        );
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("{}: cannot create the folder", args.out.display()))?;
+    let csv = args.out.join(format!("{}_lights.csv", args.name));
+    std::fs::write(&csv, light_sweep::csv(device, &rows))
+        .with_context(|| format!("{}: cannot write", csv.display()))?;
+    let png = format!("{}_lights.png", args.name);
+    scenes_plot::plot_titled(
+        &args.out.join(&png),
+        device,
+        &light_sweep::plot_rows(&rows),
+        (
+            "pipelines/converge.ron, lights moving",
+            "still camera, each frame against the whole-map gather at its light",
+        ),
+        "frame",
+    )?;
+    let command: Vec<String> = std::iter::once("bounce".to_owned())
+        .chain(std::env::args().skip(1))
+        .collect();
+    let mut text = format!(
+        "# Light sweep\n\n`{}`\n\ndevice: {device}; {:.0} s\n",
+        command.join(" "),
+        started.elapsed().as_secs_f64()
+    );
+    text.push_str(&light_sweep::markdown(&rows, args.light_time_step, &png));
+    let md = args.out.join(format!("{}.md", args.name));
+    std::fs::write(&md, text).with_context(|| format!("{}: cannot write", md.display()))?;
+    eprintln!("wrote {} ({} rows)", md.display(), rows.len());
+    Ok(ExitCode::SUCCESS)
 }

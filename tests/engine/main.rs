@@ -47,6 +47,7 @@ mod hard_mesh;
 mod hard_params;
 mod hard_scene;
 mod interpolation;
+mod light_gradients;
 mod lights;
 mod motion;
 mod objects;
@@ -89,6 +90,7 @@ fn main() -> std::process::ExitCode {
         lights::spot_plane::trials(),
         lights::maps::trials(),
         motion::trials(),
+        light_gradients::trials(),
         objects::trials(),
         occlusion::trials(),
         receiver_sampling::trials(),

@@ -146,6 +146,10 @@ const FRAME: &[(&str, Fill)] = &[
     ("objects_moved", |c| {
         Some(U::U32(u32::from(c.clock.objects_moved)))
     }),
+    ("lights_changed", |c| {
+        Some(U::U32(u32::from(c.clock.lights_changed)))
+    }),
+    ("prev_seed", |c| Some(U::U32(c.clock.prev_seed()))),
 ];
 
 /// The fields the engine fills for `builtin`, by name.

@@ -139,9 +139,12 @@ impl Renderer {
         let key = self
             .histories
             .reset_key(&self.uniforms, &blocks, state.geometry_version);
+        let lights = self.histories.light_key(&self.uniforms, &blocks);
         let camera = frame.camera.projection * frame.camera.view;
         let still = self.histories.still_frames(&frame.params);
-        let clock = state.history.next(key, camera, objects.moved(), still);
+        let clock = state
+            .history
+            .next(key, lights, camera, objects.moved(), still);
         if clock != last {
             for (i, slots) in self.uniforms.enumerate() {
                 for (k, slot) in slots.iter().enumerate() {

@@ -41,6 +41,9 @@ pub struct Clock {
     pub moved: bool,
     /// Whether an object moved since the previous frame.
     pub objects_moved: bool,
+    /// Whether a light feeding a history changed since the previous frame (its history is kept;
+    /// the shaders weigh it by their temporal gradients).
+    pub lights_changed: bool,
     /// How many times the history was reset: two histories never share a tag.
     pub epoch: u64,
 }
@@ -49,14 +52,23 @@ impl Clock {
     /// A different number each frame of a history, the same for the same index: a render of N
     /// frames is reproducible. (PCG, as shaders/lib/sampling.wgsl.)
     pub fn seed(&self) -> u32 {
-        let state = self
-            .index
-            .wrapping_add(1)
-            .wrapping_mul(747796405)
-            .wrapping_add(2891336453);
-        let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277803737);
-        (word >> 22) ^ word
+        seed_of(self.index)
     }
+
+    /// The previous frame's seed (this frame's at index 0): the random numbers the temporal
+    /// gradients re-evaluate under this frame's light.
+    pub fn prev_seed(&self) -> u32 {
+        seed_of(self.index.saturating_sub(1))
+    }
+}
+
+fn seed_of(index: u32) -> u32 {
+    let state = index
+        .wrapping_add(1)
+        .wrapping_mul(747796405)
+        .wrapping_add(2891336453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277803737);
+    (word >> 22) ^ word
 }
 
 /// The clock's state between frames.
@@ -64,54 +76,60 @@ impl Clock {
 pub(crate) struct FrameHistory {
     clock: Clock,
     key: Option<u64>,
+    lights: Option<u64>,
     camera: Option<Mat4>,
     /// Frames rendered since the last reset or camera move.
     still: u32,
 }
 
 impl FrameHistory {
-    /// This frame's clock, from the reset `key` (see [`Histories::reset_key`]), the camera's
-    /// view-projection, whether objects moved since the last frame, and how many frames a still
-    /// view renders.
+    /// This frame's clock, from the reset `key` (see [`Histories::reset_key`]), the lights' key
+    /// ([`Histories::light_key`]), the camera's view-projection, whether objects moved since the
+    /// last frame, and how many frames a still view renders.
     pub fn next(
         &mut self,
         key: u64,
+        lights: u64,
         camera: Mat4,
         objects_moved: bool,
         still_frames: u32,
     ) -> Clock {
         let epoch = self.clock.epoch;
         let index = self.clock.index.saturating_add(1);
+        let lights_changed = self.lights.is_some_and(|l| l != lights);
         match self.camera {
             _ if self.key != Some(key) => {
                 self.clock = Clock {
                     index: 0,
                     prev_view_proj: camera,
-                    moved: false,
-                    objects_moved: false,
                     epoch: epoch + 1,
+                    ..Clock::default()
                 };
                 self.still = 1;
             }
-            Some(last) if last != camera || objects_moved => {
+            Some(last) if last != camera || objects_moved || lights_changed => {
                 self.clock = Clock {
                     index,
                     prev_view_proj: last,
                     moved: last != camera,
                     objects_moved,
+                    lights_changed,
                     epoch,
                 };
                 self.still = 1;
             }
             // The frame after a motion always advances: its passes rerun (the instances' last
-            // transforms changed), and must not see this frame's `objects_moved` again.
-            _ if self.still < still_frames.max(1) || self.clock.objects_moved => {
+            // transforms changed, the gradients' flag clears), and must not see this frame's
+            // `objects_moved` or `lights_changed` again.
+            _ if self.still < still_frames.max(1)
+                || self.clock.objects_moved
+                || self.clock.lights_changed =>
+            {
                 self.clock = Clock {
                     index,
                     prev_view_proj: camera,
-                    moved: false,
-                    objects_moved: false,
                     epoch,
+                    ..Clock::default()
                 };
                 self.still += 1;
             }
@@ -119,6 +137,7 @@ impl FrameHistory {
             _ => {}
         }
         self.key = Some(key);
+        self.lights = Some(lights);
         self.camera = Some(camera);
         self.clock
     }
@@ -126,6 +145,7 @@ impl FrameHistory {
     /// After a failed frame nothing is known of the histories: the next frame resets them.
     pub fn forget(&mut self) {
         self.key = None;
+        self.lights = None;
     }
 
     pub fn clock(&self) -> Clock {
@@ -198,8 +218,10 @@ impl Histories {
             .max(1)
     }
 
-    /// A hash of what the histories depend on besides the camera: the uniform bytes of the
-    /// steps upstream of a history other than Camera, View and Frame blocks, and the geometry.
+    /// A hash of what the histories depend on besides the camera and the lights: the uniform
+    /// bytes of the steps upstream of a history other than Camera, View, Frame and Light
+    /// blocks, and the geometry. A light's change is no reset: the temporal gradients
+    /// (shaders/gradient.wgsl) decide per pixel what of the history it keeps.
     pub fn reset_key(
         &self,
         uniforms: &IdVec<StepId, Vec<UniformSlot>>,
@@ -208,21 +230,50 @@ impl Histories {
     ) -> u64 {
         let mut h = std::collections::hash_map::DefaultHasher::new();
         geometry_version.hash(&mut h);
+        self.hash_blocks(uniforms, blocks, &mut h, |b| {
+            !matches!(
+                b,
+                Some(Builtin::Camera | Builtin::View | Builtin::Frame | Builtin::Light)
+            )
+        });
+        h.finish()
+    }
+
+    /// A hash of the Light blocks upstream of a history: it changes when a light the histories
+    /// see moves or changes colour or brightness.
+    pub fn light_key(
+        &self,
+        uniforms: &IdVec<StepId, Vec<UniformSlot>>,
+        blocks: &IdVec<StepId, Vec<Vec<u8>>>,
+    ) -> u64 {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.hash_blocks(uniforms, blocks, &mut h, |b| {
+            matches!(b, Some(Builtin::Light))
+        });
+        h.finish()
+    }
+
+    fn hash_blocks(
+        &self,
+        uniforms: &IdVec<StepId, Vec<UniformSlot>>,
+        blocks: &IdVec<StepId, Vec<Vec<u8>>>,
+        h: &mut impl Hasher,
+        counted: impl Fn(Option<Builtin>) -> bool,
+    ) {
         for (i, slots) in uniforms.enumerate() {
             if !self.upstream.get(i).copied().unwrap_or(false) {
                 continue;
             }
             for (k, slot) in slots.iter().enumerate() {
-                let followed = matches!(
-                    slot.source,
-                    UniformSource::Builtin(Builtin::Camera | Builtin::View | Builtin::Frame, _)
-                );
-                if !followed {
-                    (i, k, blocks.get(i).and_then(|b| b.get(k))).hash(&mut h);
+                let builtin = match slot.source {
+                    UniformSource::Builtin(b, _) => Some(b),
+                    _ => None,
+                };
+                if counted(builtin) {
+                    (i, k, blocks.get(i).and_then(|b| b.get(k))).hash(h);
                 }
             }
         }
-        h.finish()
     }
 
     /// The tags the history textures hold this frame: what their readers' tags are made of
@@ -274,7 +325,7 @@ mod tests {
     fn a_still_view_advances_for_its_frames_then_stands_still() {
         let mut h = FrameHistory::default();
         let indices: Vec<u32> = (0..6)
-            .map(|_| h.next(7, camera(0.0), false, 4).index)
+            .map(|_| h.next(7, 0, camera(0.0), false, 4).index)
             .collect();
         assert_eq!(indices, [0, 1, 2, 3, 3, 3]);
     }
@@ -282,28 +333,28 @@ mod tests {
     #[test]
     fn a_camera_move_advances_and_remembers_the_last_camera() {
         let mut h = FrameHistory::default();
-        h.next(7, camera(0.0), false, 2);
-        h.next(7, camera(0.0), false, 2);
-        let moved = h.next(7, camera(1.0), false, 2);
+        h.next(7, 0, camera(0.0), false, 2);
+        h.next(7, 0, camera(0.0), false, 2);
+        let moved = h.next(7, 0, camera(1.0), false, 2);
         assert_eq!(moved.index, 2);
         assert!(moved.moved);
         assert_eq!(moved.prev_view_proj, camera(0.0));
         // A still camera after the move accumulates again, up to the cap.
-        let still = h.next(7, camera(1.0), false, 2);
+        let still = h.next(7, 0, camera(1.0), false, 2);
         assert_eq!((still.index, still.moved), (3, false));
         assert_eq!(still.prev_view_proj, camera(1.0));
-        assert_eq!(h.next(7, camera(1.0), false, 2).index, 3);
+        assert_eq!(h.next(7, 0, camera(1.0), false, 2).index, 3);
     }
 
     #[test]
     fn moved_objects_advance_the_clock_and_start_the_still_count_again() {
         let mut h = FrameHistory::default();
         for _ in 0..3 {
-            h.next(7, camera(0.0), false, 2);
+            h.next(7, 0, camera(0.0), false, 2);
         }
         // Standing still (two frames of a still view), until an object moves.
         assert_eq!(h.clock().index, 1);
-        let moved = h.next(7, camera(0.0), true, 2);
+        let moved = h.next(7, 0, camera(0.0), true, 2);
         assert_eq!(
             (moved.index, moved.moved, moved.objects_moved),
             (2, false, true)
@@ -312,7 +363,7 @@ mod tests {
         // Stopped: a still view's frames again, then the clock stands still.
         let indices: Vec<(u32, bool)> = (0..3)
             .map(|_| {
-                let c = h.next(7, camera(0.0), false, 2);
+                let c = h.next(7, 0, camera(0.0), false, 2);
                 (c.index, c.objects_moved)
             })
             .collect();
@@ -322,13 +373,36 @@ mod tests {
     #[test]
     fn another_key_resets_the_history() {
         let mut h = FrameHistory::default();
-        let first = h.next(7, camera(0.0), false, 8);
-        h.next(7, camera(0.0), false, 8);
-        let reset = h.next(8, camera(0.0), false, 8);
+        let first = h.next(7, 0, camera(0.0), false, 8);
+        h.next(7, 0, camera(0.0), false, 8);
+        let reset = h.next(8, 0, camera(0.0), false, 8);
         assert_eq!(reset.index, 0);
         assert!(reset.epoch > first.epoch);
         h.forget();
-        assert_eq!(h.next(8, camera(0.0), false, 8).index, 0);
+        assert_eq!(h.next(8, 0, camera(0.0), false, 8).index, 0);
+    }
+
+    #[test]
+    fn a_light_change_advances_the_history_and_clears_after_a_frame() {
+        let mut h = FrameHistory::default();
+        for _ in 0..4 {
+            h.next(7, 1, camera(0.0), false, 2);
+        }
+        // Standing still, until the light changes: no reset, one frame flagged.
+        assert_eq!(h.clock().index, 1);
+        let changed = h.next(7, 2, camera(0.0), false, 2);
+        assert_eq!((changed.index, changed.lights_changed), (2, true));
+        assert_eq!(changed.epoch, h.clock().epoch);
+        assert_eq!(
+            changed.prev_seed(),
+            Clock {
+                index: 1,
+                ..Clock::default()
+            }
+            .seed()
+        );
+        let after = h.next(7, 2, camera(0.0), false, 2);
+        assert_eq!((after.index, after.lights_changed), (3, false));
     }
 
     #[test]

@@ -78,6 +78,11 @@ pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] 
             // 1 if an object stands elsewhere than in the previous frame, else 0: the lighting
             // may have changed anywhere its light or shadow reaches
             ("objects_moved", U32),
+            // 1 if a light feeding a history changed since the previous frame (no reset: the
+            // temporal gradients weigh each pixel's history), else 0
+            ("lights_changed", U32),
+            // the previous frame's `seed` (this frame's at index 0)
+            ("prev_seed", U32),
         ],
     }
 }

@@ -27,6 +27,19 @@ const PALETTE: [RGBColor; 14] = [
 ];
 
 pub fn plot(path: &Path, device: &str, rows: &[SceneRow]) -> Result<()> {
+    let title = "pipelines/converge.ron per scene";
+    let subtitle = "still camera, filter on, against the whole-map gather";
+    plot_titled(path, device, rows, (title, subtitle), "frames accumulated")
+}
+
+/// The same plot with its own title, subtitle and frames axis (the light sweep's).
+pub fn plot_titled(
+    path: &Path,
+    device: &str,
+    rows: &[SceneRow],
+    (title, subtitle): (&str, &str),
+    x_desc: &str,
+) -> Result<()> {
     register()?;
     let fail = |e: &dyn std::fmt::Display| anyhow!("{}: {e}", path.display());
     let usable = |r: &&SceneRow| r.err_indirect.is_finite() && r.err_indirect > 0.0;
@@ -54,14 +67,14 @@ pub fn plot(path: &Path, device: &str, rows: &[SceneRow]) -> Result<()> {
     let body = titled(
         &root,
         &format!(
-            "pipelines/converge.ron per scene{}: indirect error against frames",
+            "{title}{}: indirect error against frames",
             if several_sizes {
                 String::new()
             } else {
                 format!(" at {w}x{h}")
             }
         ),
-        &format!("device: {device}    still camera, filter on, against the whole-map gather"),
+        &format!("device: {device}    {subtitle}"),
     )
     .map_err(|e| fail(&e))?;
     let (x0, x1, y0, y1) = padded_ranges(points.iter().copied());
@@ -72,7 +85,7 @@ pub fn plot(path: &Path, device: &str, rows: &[SceneRow]) -> Result<()> {
     let axes = LogAxes {
         caption: None,
         ranges: (x0, x1, y0, y1),
-        x_desc: "frames accumulated",
+        x_desc,
         y_desc: "indirect vs whole map, relative RMSE",
         y_format: &|v| {
             let percent = v * 100.0;

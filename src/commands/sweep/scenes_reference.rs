@@ -58,7 +58,17 @@ impl<'a> References<'a> {
     }
 
     fn render(&self, scene: &Path, size: (u32, u32), rsm: u32) -> Result<Reference> {
-        let loaded = bounce_scene::Scene::load(scene)?;
+        self.render_scene(bounce_scene::Scene::load(scene)?, size, rsm)
+    }
+
+    /// The reference of a loaded scene (placed at a time of its animations: the light sweep's
+    /// frames), not cached.
+    pub fn render_scene(
+        &self,
+        loaded: bounce_scene::Scene,
+        size: (u32, u32),
+        rsm: u32,
+    ) -> Result<Reference> {
         let session = Session::with_gpu(self.gpu.clone(), &self.pipeline, loaded)?;
         GPU_REFERENCE.check(&self.pipeline, &session.graph)?;
         let names = &GPU_REFERENCE;

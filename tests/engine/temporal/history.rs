@@ -1,6 +1,6 @@
 //! The temporal history: accumulation is the mean of the frames; reprojection keeps what both
-//! frames see and restarts what appears; the history resets on a new renderer, a light move and a
-//! parameter, not on a camera move; a still view stops at its cap; nothing turns NaN or Inf.
+//! frames see and restarts what appears; the history resets on a new renderer and a parameter,
+//! not on a light move (the temporal gradients weigh it) or a camera move; a still view stops at its cap; nothing turns NaN or Inf.
 
 use super::*;
 
@@ -175,7 +175,7 @@ fn reprojection_keeps_what_both_frames_see_and_restarts_what_appears() {
     );
 }
 
-fn history_resets_on_a_new_renderer_a_light_move_and_a_parameter_but_not_the_camera() {
+fn history_resets_on_a_new_renderer_and_a_parameter_but_not_a_light_move_or_the_camera() {
     let (mut s, req) = converge(&[]);
     let camera = s.scene.camera;
     let renderer = s.renderer(&req).expect("renderer");
@@ -200,17 +200,39 @@ fn history_resets_on_a_new_renderer_a_light_move_and_a_parameter_but_not_the_cam
         .expect("valid");
     assert_eq!(frame(&s, &renderer, &strength, &turned).clock.index, 0);
     frame(&s, &renderer, &strength, &turned);
-    // A light move: reset, and every pixel's history is one frame long.
+    // A light move: no reset (the temporal gradients weigh each pixel's history,
+    // light_gradients.rs); with the gradients off every pixel's history is one frame long.
     let Some(Light::Directional(sun)) = s.scene.lights.first_mut() else {
         panic!("the Cornell box is lit by one directional light");
     };
     sun.direction = (sun.direction + Vec3::new(0.1, 0.0, 0.05)).normalize();
     let report = frame(&s, &renderer, &strength, &turned);
-    assert_eq!(report.clock.index, 0, "a light move resets the history");
+    assert_eq!(
+        report.clock.index, 2,
+        "a light move keeps the history going"
+    );
+    assert!(report.clock.lights_changed);
+    let mut off = strength.clone();
+    off.params
+        .set_assignment(
+            &s.graph.loaded.pipeline.parameters,
+            "temporal.gradients=false",
+        )
+        .expect("valid");
+    frame(&s, &renderer, &off, &turned);
+    let Some(Light::Directional(sun)) = s.scene.lights.first_mut() else {
+        panic!("the Cornell box is lit by one directional light");
+    };
+    sun.direction = (sun.direction + Vec3::new(0.1, 0.0, 0.05)).normalize();
+    let report = frame(&s, &renderer, &off, &turned);
+    assert!(report.clock.lights_changed);
     let seen = geometry(&s, &renderer);
     for (len, g) in lengths(&s, &renderer).iter().zip(&seen) {
         if *g {
-            assert_eq!(*len, 1.0, "after a light move no pixel keeps its history");
+            assert_eq!(
+                *len, 1.0,
+                "with the gradients off no pixel keeps its history"
+            );
         }
     }
     drop(renderer);
@@ -333,7 +355,7 @@ tests!(Core: [
     a_still_view_accumulates_to_its_cap_then_runs_nothing,
 ], Gpu: [
     reprojection_keeps_what_both_frames_see_and_restarts_what_appears,
-    history_resets_on_a_new_renderer_a_light_move_and_a_parameter_but_not_the_camera,
+    history_resets_on_a_new_renderer_and_a_parameter_but_not_a_light_move_or_the_camera,
     no_history_turns_nan_or_inf_over_200_frames_with_camera_cuts,
     no_reservoir_turns_nan_or_inf_over_200_frames_with_reuse,
 ]);

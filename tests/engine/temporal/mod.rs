@@ -2,8 +2,8 @@
 //! edge-aware filter on the Cornell box, on its grid (every `interp.factor`-th pixel, 2 by
 //! default; the grid's albedo is white, so the gather's output is the lighting itself). Accumulation is the mean of the frames; reprojection
 //! keeps the history of surfaces seen in both frames and starts again where a surface appears;
-//! the history resets on a new renderer, a light move and a parameter change, but not on a
-//! camera move or a display setting; a still view stops after its cap; the filter keeps a
+//! the history resets on a new renderer and a parameter change, but not on a light move (the
+//! temporal gradients weigh it, light_gradients.rs), a camera move or a display setting; a still view stops after its cap; the filter keeps a
 //! constant image and does not cross a right angle; the grid's edge pixels are listed and
 //! gathered at full resolution, and those beyond the list's room keep the grid's value; nothing
 //! turns NaN or Inf over 200 frames.

@@ -1,0 +1,92 @@
+// Temporal gradients (A-SVGF: Schied, Peters and Dachsbacher, HPG 2018), on the grid of
+// pipelines/converge.ron: how much of each pixel's history a light change leaves usable.
+//
+// In a frame where a light changed (`frame.lights_changed`), each light's gradient.L pass
+// (lib/frame_entries.wgsl main_gradient) has re-evaluated, at one texel per stratum
+// (lib/strata.wgsl), the previous frame's gather there, with the previous frame's random numbers,
+// under this frame's light, summed over the lights into `shade`; `old` is what the previous
+// frame gathered there (indirect.lowres@last_frame). A light that did not change gives its
+// previous value to the bit, so the relative change
+//     g = |l_new - l_old| / max(l_new, l_old)            (luminance, 0 where both are 0)
+// is the change of the light alone, with none of the sampling's noise. Each grid texel takes
+// the mean of g over the 3x3 strata around its own (a box of about 9x9 grid texels), over the
+// samples on a surface facing its way (the samples of any facing where none does), and the
+// history's share a light change takes:
+//     lambda = clamp(g * temporal.gradient_scale, 0, 1)
+// temporal.wgsl and edge_accumulate.wgsl shorten the pixel's history length by (1 - lambda).
+//
+// A sample counts where the grid texel shows the point it showed in the previous frame (the
+// camera did not move); where no stratum around a texel has one (the camera moved as the light
+// did), lambda is 1: the history starts again there, as all did before the gradients. With
+// rsm.occlusion the gradient is the unoccluded gather's (indirect.lowres, before the shadow
+// rays): a light's change moves its VPLs and their visibility with them, and the unoccluded
+// light's relative change stands for both. With rsm.bounces > 1 the further bounces draw new
+// samples every frame, which the re-evaluation does not repeat: their noise shows as a small
+// gradient in the frames a light changes, and only in those.
+//
+// Outputs: `out_gradient` r lambda, g the blurred relative change, b the samples it had.
+
+#import "lib/gbuffer.wgsl"
+#import "lib/grid.wgsl"
+#import "lib/frame.wgsl"
+#import "lib/image.wgsl"
+#import "lib/camera.wgsl"
+#import "lib/strata.wgsl"
+
+@group(0) @binding(3) var shade: texture_2d<f32>;
+@group(0) @binding(4) var old: texture_2d<f32>;
+@group(0) @binding(5) var prev_position: texture_2d<f32>;
+@group(0) @binding(6) var<uniform> frame: Frame;
+@group(0) @binding(7) var<uniform> params: GridParams;
+@group(0) @binding(8) var<uniform> camera: Camera;
+@group(0) @binding(9) var out_gradient: texture_storage_2d<rgba32float, write>;
+
+// Stratum s's relative change, and whether it has one.
+fn stratum_gradient(s: vec2<i32>, size: vec2<i32>) -> vec2<f32> {
+    let t = stratum_texel(s, frame.seed);
+    if any(t < vec2<i32>(0)) || any(t >= size) {
+        return vec2<f32>(0.0);
+    }
+    let now = textureLoad(g_position, t, 0);
+    let was = textureLoad(prev_position, t, 0);
+    let tolerance = 1e-4 * camera.scene_diagonal;
+    if now.w < 0.5 || was.w < 0.5 || distance(now.xyz, was.xyz) > tolerance {
+        return vec2<f32>(0.0);
+    }
+    let l_new = max(luminance(textureLoad(shade, t, 0).rgb), 0.0);
+    let l_old = max(luminance(textureLoad(old, t, 0).rgb), 0.0);
+    let m = max(l_new, l_old);
+    // Past f32's range (a bad frame) the change is total.
+    let g = select(select(0.0, abs(l_new - l_old) / m, m > 0.0), 1.0, !(m < 3.0e38));
+    return vec2<f32>(g, 1.0);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<i32>(textureDimensions(out_gradient));
+    if !inside(id, vec2<u32>(size)) {
+        return;
+    }
+    let pixel = vec2<i32>(id.xy);
+    let s = surface(pixel);
+    if frame.lights_changed == 0u || frame.index == 0u || !s.geometry {
+        textureStore(out_gradient, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
+        return;
+    }
+    let home = pixel / STRATUM;
+    var facing = vec2<f32>(0.0);
+    var any_way = vec2<f32>(0.0);
+    for (var k = 0; k < 9; k++) {
+        let st = home + vec2<i32>(k % 3 - 1, k / 3 - 1);
+        let g = stratum_gradient(st, size);
+        any_way += g;
+        let nt = textureLoad(g_normal, stratum_texel(st, frame.seed), 0).xyz;
+        if g.y > 0.0 && dot(nt, s.n) > 0.9 {
+            facing += g;
+        }
+    }
+    let used = select(any_way, facing, facing.y > 0.0);
+    let g = select(1.0, used.x / max(used.y, 1.0), used.y > 0.0);
+    let lambda = clamp(g * params.temporal_gradient_scale, 0.0, 1.0);
+    textureStore(out_gradient, pixel, vec4<f32>(lambda, g, used.y, 1.0));
+}

@@ -68,6 +68,11 @@ pub struct RenderArgs {
     /// map is re-rendered only where what moved covers it (the report's `partial`).
     #[arg(long, value_name = "S")]
     time_step: Option<f32>,
+    /// With --time-step: the animations stop after this many steps (frame i shows time
+    /// `--time + min(i, K) * S`): a light or object that moves, then stands still, as the
+    /// light sweep's "a light that stops" measures it.
+    #[arg(long, value_name = "K")]
+    steps: Option<u32>,
     /// Write a JSON record of the frames: the device, and per frame its wall clock, the steps
     /// that ran with their GPU times, and the steps skipped.
     #[arg(long, value_name = "FILE.json")]
@@ -242,8 +247,9 @@ fn render_frames(
     // frames that rerun only the passes that see what moved (light maps in part).
     let moving = args.time_step.filter(|s| animated && *s != 0.0);
     for i in 0..frames {
-        if let (Some(step), true) = (moving, i > 0) {
-            session.scene.place_at(args.time + i as f32 * step)?;
+        let stepped = args.steps.map_or(i, |k| i.min(k));
+        if let (Some(step), true) = (moving, i > 0 && stepped == i) {
+            session.scene.place_at(args.time + stepped as f32 * step)?;
             renderer.set_transforms(&session.scene.object_transforms())?;
         }
         let camera = match args.orbit_step {

@@ -10,11 +10,15 @@
 //! - converge, filter off: its defaults with `denoise.enabled=false` (what the filter costs);
 //! - converge: pipelines/converge.ron with its defaults (grid factor 2, 64 samples per frame,
 //!   the grid's edges gathered at full resolution on a list);
-//! - converge, no edges: the same with `edge.enabled=false` (what the edges cost).
+//! - converge, no edges: the same with `edge.enabled=false` (what the edges cost);
+//! - converge, sun turning: the default with the sun turned 1 degree about +y before every
+//!   frame, with the temporal gradients (the default) and with `temporal.gradients=false`: what
+//!   the gradients' passes cost in a frame where a light changed (in other frames they write
+//!   zeros and do nothing else).
 //!
 //! `cargo bench --bench frame_cost` (release). Prints a Markdown table. `FRAME_COST_SIZE=1920x1080`
-//! times another size; `FRAME_COST_HEADLINE=1` only the seed and the default (the ratio the
-//! README quotes), which a large size needs to finish in minutes.
+//! times another size; `FRAME_COST_HEADLINE=1` only the seed, the default and the two turning
+//! suns (the ratios the README quotes), which a large size needs to finish in minutes.
 
 mod common;
 use common::median;
@@ -25,8 +29,8 @@ use std::path::Path;
 
 const DEFAULT_SIZE: (u32, u32) = (640, 360);
 const ROUNDS: usize = 21;
-/// The seed's and the default's places in CONFIGS.
-const HEADLINE: [usize; 2] = [0, 4];
+/// The seed's, the default's and the turning suns' places in CONFIGS.
+const HEADLINE: [usize; 4] = [0, 4, 10, 11];
 
 /// `FRAME_COST_SIZE` (WIDTHxHEIGHT), else 640x360.
 fn size() -> (u32, u32) {
@@ -46,58 +50,82 @@ struct Config {
     name: &'static str,
     pipeline: &'static str,
     sets: &'static [&'static str],
+    /// The sun turns 1 degree before every frame.
+    turning: bool,
 }
 
-const CONFIGS: [Config; 10] = [
+const CONFIGS: [Config; 12] = [
     Config {
         name: "seed (rsm.ron)",
         pipeline: "pipelines/rsm.ron",
         sets: &[],
+        turning: false,
     },
     Config {
         name: "seed, rsm.sampler=map",
         pipeline: "pipelines/rsm.ron",
         sets: &["rsm.sampler=map"],
+        turning: false,
     },
     Config {
         name: "converge, interp.factor=1 rsm.vpl_count=32",
         pipeline: "pipelines/converge.ron",
         sets: &["interp.factor=1", "rsm.vpl_count=32"],
+        turning: false,
     },
     Config {
         name: "converge, denoise.enabled=false",
         pipeline: "pipelines/converge.ron",
         sets: &["denoise.enabled=false"],
+        turning: false,
     },
     Config {
         name: "converge (the default)",
         pipeline: "pipelines/converge.ron",
         sets: &[],
+        turning: false,
     },
     Config {
         name: "converge, edge.enabled=false",
         pipeline: "pipelines/converge.ron",
         sets: &["edge.enabled=false"],
+        turning: false,
     },
     Config {
         name: "seed, rsm.occlusion=true",
         pipeline: "pipelines/rsm.ron",
         sets: &["rsm.occlusion=true"],
+        turning: false,
     },
     Config {
         name: "converge, rsm.occlusion=true",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.occlusion=true"],
+        turning: false,
     },
     Config {
         name: "converge, rsm.bounces=2",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.bounces=2"],
+        turning: false,
     },
     Config {
         name: "converge, rsm.bounces=3",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.bounces=3"],
+        turning: false,
+    },
+    Config {
+        name: "converge, sun turning 1 degree a frame",
+        pipeline: "pipelines/converge.ron",
+        sets: &[],
+        turning: true,
+    },
+    Config {
+        name: "converge, sun turning, temporal.gradients=false",
+        pipeline: "pipelines/converge.ron",
+        sets: &["temporal.gradients=false"],
+        turning: true,
     },
 ];
 
@@ -122,8 +150,8 @@ fn main() {
             .expect("the shipped pipeline loads");
         sessions.push(s);
     }
-    let mut runs: Vec<(Renderer, FrameInputs)> = Vec::new();
-    for (c, s) in configs.iter().zip(&sessions) {
+    let mut runs: Vec<(Renderer, [FrameInputs; 2])> = Vec::new();
+    for (c, s) in configs.iter().zip(sessions.iter_mut()) {
         let decls = &s.graph.loaded.pipeline.parameters;
         let mut params = s.default_params();
         for set in c.sets {
@@ -137,14 +165,26 @@ fn main() {
         };
         let renderer = s.renderer(&request).expect("the renderer builds");
         let inputs = s.frame_inputs(&request).expect("frame inputs");
+        // A turning sun alternates between two directions 1 degree apart: every frame is a
+        // light change.
+        let turned = if c.turning {
+            if let Some(bounce_scene::Light::Directional(sun)) = s.scene.lights.first_mut() {
+                sun.direction = glam::Quat::from_rotation_y(1f32.to_radians()) * sun.direction;
+            }
+            s.frame_inputs(&request).expect("frame inputs")
+        } else {
+            inputs.clone()
+        };
         // Warm-up: lavapipe compiles shaders lazily on first use.
         renderer.render_full(&s.gpu, &inputs).expect("renders");
-        runs.push((renderer, inputs));
+        runs.push((renderer, [inputs, turned]));
     }
     let mut times = vec![Vec::new(); configs.len()];
-    for _ in 0..ROUNDS {
+    for round in 0..ROUNDS {
         for (i, ((renderer, inputs), s)) in runs.iter().zip(&sessions).enumerate() {
-            let report = renderer.render_full(&s.gpu, inputs).expect("renders");
+            let report = renderer
+                .render_full(&s.gpu, &inputs[(round + 1) % 2])
+                .expect("renders");
             times[i].push(report.wall_ms);
         }
     }

@@ -154,6 +154,9 @@ pub struct SweepArgs {
     /// Seconds a frame: 1/30 turns the shipped turning sun one degree a frame.
     #[arg(long, default_value_t = 1.0 / 30.0)]
     light_time_step: f32,
+    /// Compare the first frame and every K-th (each comparison renders a whole-map reference).
+    #[arg(long, default_value_t = 1)]
+    light_every: u32,
 }
 
 pub(crate) fn describe(p: &Point) -> String {
@@ -545,6 +548,7 @@ fn run_light_sweep(
         rsm: ref_rsm,
         frames: args.light_frames,
         step: args.light_time_step,
+        every: args.light_every,
     };
     let rows = sweep.run(|what| eprintln!("{what}"))?;
     for r in &rows {

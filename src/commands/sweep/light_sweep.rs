@@ -42,6 +42,8 @@ pub struct LightSweep<'a> {
     pub rsm: u32,
     pub frames: u32,
     pub step: f32,
+    /// Compare every this many frames (and the first): a reference costs a whole-map gather.
+    pub every: u32,
 }
 
 /// The series' modes: the name and the sets they add to the sweep's.
@@ -66,8 +68,12 @@ impl LightSweep<'_> {
             for &size in &self.sizes {
                 let mut images = Vec::new();
                 for i in 0..self.frames {
+                    if !self.measured(i + 1) {
+                        images.push(None);
+                        continue;
+                    }
                     progress(&format!(
-                        "light sweep: {name} at {}x{}, reference {}/{}",
+                        "light sweep: {name} at {}x{}, reference for frame {}/{}",
                         size.0,
                         size.1,
                         i + 1,
@@ -75,7 +81,7 @@ impl LightSweep<'_> {
                     ));
                     let mut placed = scene.clone();
                     placed.place_at(i as f32 * self.step)?;
-                    images.push(references.render_scene(placed, size, self.rsm)?.image);
+                    images.push(Some(references.render_scene(placed, size, self.rsm)?.image));
                 }
                 for (mode, sets) in MODES {
                     progress(&format!(
@@ -92,13 +98,17 @@ impl LightSweep<'_> {
         Ok(rows)
     }
 
+    fn measured(&self, frame: u32) -> bool {
+        frame == 1 || frame % self.every.max(1) == 0
+    }
+
     fn series(
         &self,
         path: &Path,
         name: &str,
         size: (u32, u32),
         (mode, extra): (&'static str, &[&str]),
-        references: &[image::Rgba32FImage],
+        references: &[Option<image::Rgba32FImage>],
     ) -> Result<Vec<LightRow>> {
         let scene = bounce_scene::Scene::load(path)?;
         let mut session = Session::with_gpu(self.gpu.clone(), &self.pipeline, scene)?;
@@ -127,6 +137,9 @@ impl LightSweep<'_> {
             renderer.set_transforms(&session.scene.object_transforms())?;
             let inputs = session.frame_inputs(&request)?;
             renderer.render(&session.gpu, &inputs)?;
+            let Some(reference) = reference else {
+                continue;
+            };
             let image = rgba(renderer.read(&session.gpu, &view)?)?;
             let c = compare(&image, reference)?;
             rows.push(LightRow {

@@ -4,12 +4,13 @@
 // In a frame where a light changed (`frame.lights_changed`), each light's gradient.L pass
 // (lib/frame_entries.wgsl main_gradient) has re-evaluated, at one texel per stratum
 // (lib/strata.wgsl), the previous frame's gather there, with the previous frame's random numbers,
-// under this frame's light, summed over the lights into `shade`; `old` is what the previous
+// under this frame's light, summed over the lights into `shade` (one texel per stratum); `old` is what the previous
 // frame gathered there (indirect.lowres@last_frame). A light that did not change gives its
 // previous value to the bit, so the relative change
 //     g = |l_new - l_old| / max(l_new, l_old)            (luminance, 0 where both are 0)
 // is the change of the light alone, with none of the sampling's noise. Each grid texel takes
-// the mean of g over the 3x3 strata around its own (a box of about 9x9 grid texels), over the
+// the mean of g over the 3x3 strata around its own (a box of about 9x9 grid texels at the
+// default 3x3 grid texels a stratum), over the
 // samples on a surface facing its way (the samples of any facing where none does), and the
 // history's share a light change takes:
 //     lambda = clamp(g * temporal.gradient_scale, 0, 1)
@@ -42,9 +43,9 @@
 @group(0) @binding(9) var out_gradient: texture_storage_2d<rgba32float, write>;
 
 // Stratum s's relative change, and whether it has one.
-fn stratum_gradient(s: vec2<i32>, size: vec2<i32>) -> vec2<f32> {
-    let t = stratum_texel(s, frame.seed);
-    if any(t < vec2<i32>(0)) || any(t >= size) {
+fn stratum_gradient(s: vec2<i32>, block: vec2<i32>, size: vec2<i32>) -> vec2<f32> {
+    let t = stratum_texel(s, block, frame.seed);
+    if any(s < vec2<i32>(0)) || any(s >= vec2<i32>(textureDimensions(shade))) || any(t >= size) {
         return vec2<f32>(0.0);
     }
     let now = textureLoad(g_position, t, 0);
@@ -53,7 +54,7 @@ fn stratum_gradient(s: vec2<i32>, size: vec2<i32>) -> vec2<f32> {
     if now.w < 0.5 || was.w < 0.5 || distance(now.xyz, was.xyz) > tolerance {
         return vec2<f32>(0.0);
     }
-    let l_new = max(luminance(textureLoad(shade, t, 0).rgb), 0.0);
+    let l_new = max(luminance(textureLoad(shade, s, 0).rgb), 0.0);
     let l_old = max(luminance(textureLoad(old, t, 0).rgb), 0.0);
     let m = max(l_new, l_old);
     // Past f32's range (a bad frame) the change is total.
@@ -73,14 +74,15 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         textureStore(out_gradient, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
         return;
     }
-    let home = pixel / STRATUM;
+    let block = stratum_block(size, vec2<i32>(textureDimensions(shade)));
+    let home = pixel / block;
     var facing = vec2<f32>(0.0);
     var any_way = vec2<f32>(0.0);
     for (var k = 0; k < 9; k++) {
         let st = home + vec2<i32>(k % 3 - 1, k / 3 - 1);
-        let g = stratum_gradient(st, size);
+        let g = stratum_gradient(st, block, size);
         any_way += g;
-        let nt = textureLoad(g_normal, stratum_texel(st, frame.seed), 0).xyz;
+        let nt = textureLoad(g_normal, stratum_texel(st, block, frame.seed), 0).xyz;
         if g.y > 0.0 && dot(nt, s.n) > 0.9 {
             facing += g;
         }

@@ -11,11 +11,11 @@
 // - main_list, main_list_reservoir: the gather without importance, and with its sample, at the
 //   pixels of a list (lib/pixel_list.wgsl: converge.ron's grid edges at full resolution), one
 //   invocation per entry, stored in list space;
-// - main_gradient: the temporal gradients' re-evaluation (gradient.wgsl), at one texel per
-//   stratum (lib/strata.wgsl) of the grid, in a frame where a light changed: the previous
+// - main_gradient: the temporal gradients' re-evaluation (gradient.wgsl), one invocation per
+//   stratum (lib/strata.wgsl) of the grid, at its texel, in a frame where a light changed: the previous
 //   frame's gather there (its seed, and its importance: the pass binds the light's
 //   importance@last_frame) under this frame's maps and light, so where the light did not change
-//   it is the previous frame's value to the bit. Zero at the other texels and in other frames.
+//   it is the previous frame's value to the bit, stored at the stratum. Zero in other frames.
 
 #import "frame.wgsl"
 #import "image.wgsl"
@@ -58,14 +58,16 @@ fn main_list_reservoir(@builtin(global_invocation_id) id: vec3<u32>) {
 
 @compute @workgroup_size(8, 8, 1)
 fn main_gradient(@builtin(global_invocation_id) id: vec3<u32>) {
-    if !inside(id, textureDimensions(out_indirect)) {
+    let strata = vec2<i32>(textureDimensions(out_indirect));
+    if !inside(id, vec2<u32>(strata)) {
         return;
     }
-    let texel = vec2<i32>(id.xy);
-    if frame.lights_changed == 0u || frame.index == 0u || !is_stratum_texel(texel, frame.seed) {
-        textureStore(out_indirect, texel, vec4<f32>(0.0));
+    let grid = vec2<i32>(textureDimensions(g_position));
+    let texel = stratum_texel(vec2<i32>(id.xy), stratum_block(grid, strata), frame.seed);
+    if frame.lights_changed == 0u || frame.index == 0u || any(texel >= grid) {
+        textureStore(out_indirect, vec2<i32>(id.xy), vec4<f32>(0.0));
         return;
     }
     load_importance();
-    store_sum(id, frame_gather(id.xy, frame_shift(frame.prev_seed), false));
+    store_sum(id, frame_gather(vec2<u32>(texel), frame_shift(frame.prev_seed), false));
 }

@@ -12,4 +12,11 @@ struct Frame {
     moved: u32,
     // 1 if an object moved since the previous frame (the lighting may have changed anywhere)
     objects_moved: u32,
+    // frames since the camera or an object last moved, or since the reset (0 in the frame that
+    // moved): how much of a still view a history has seen
+    steady: u32,
+    // this frame's sub-pixel offset of the projection, in pixels (+x right, +y down): zero unless
+    // the pipeline jitters its frames. Camera.view_proj and prev_view_proj include it, so a point
+    // that did not move reprojects to its own pixel.
+    jitter: vec2<f32>,
 }

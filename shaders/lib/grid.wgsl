@@ -49,16 +49,23 @@ fn reprojected(
     // A G-buffer that has no previous position here (never: both targets are written by the
     // same fragments) reprojects where the point is now.
     let x_prev = select(x, was.xyz, was.w > 0.5);
+    let full = previous_pixel(x_prev, prev_view_proj, viewport);
+    let p = grid_coordinate(full.xy, factor);
+    return Reprojected(x_prev, p, full.z > 0.5 && all(abs(p) < vec2<f32>(1.0e9)));
+}
+
+// Where the point x_prev was drawn in the previous frame: its full-resolution coordinate there
+// (continuous, texel centres at integers) in xy; z is 0 behind the previous camera or beyond
+// any sane coordinate, else 1.
+fn previous_pixel(x_prev: vec3<f32>, prev_view_proj: mat4x4<f32>, viewport: vec2<f32>) -> vec3<f32> {
     let clip = prev_view_proj * vec4<f32>(x_prev, 1.0);
     if !(clip.w > 0.0) {
-        return Reprojected(x_prev, vec2<f32>(0.0), false);
+        return vec3<f32>(0.0);
     }
     let ndc = clip.xy / clip.w;
-    // Texel centres at half-integers: the previous full-resolution pixel, less one half; then
-    // the grid's coordinate of it.
+    // Texel centres at half-integers: the previous full-resolution pixel, less one half.
     let full = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * viewport - 0.5;
-    let p = grid_coordinate(full, factor);
-    return Reprojected(x_prev, p, all(abs(p) < vec2<f32>(1.0e9)));
+    return vec3<f32>(full, select(0.0, 1.0, all(abs(full) < vec2<f32>(1.0e9))));
 }
 
 // The bilinear weight of tap o (0 or 1 per axis) at fraction t.

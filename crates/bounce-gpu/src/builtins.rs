@@ -9,6 +9,7 @@ use crate::uniforms::UniformValue;
 use bounce_graph::{Builtin, LightKind};
 use glam::{Mat4, Vec4};
 
+
 /// What a field is computed from.
 pub struct Context<'a> {
     pub frame: &'a FrameInputs,
@@ -18,9 +19,18 @@ pub struct Context<'a> {
 }
 
 impl Context<'_> {
+    /// The camera's view-projection, offset by this frame's jitter.
     fn view_proj(&self) -> Mat4 {
         let c = &self.frame.camera;
-        c.projection * c.view
+        self.jitter_shift() * c.projection * c.view
+    }
+
+    /// The clip-space shift of this frame's jitter ([`crate::jitter::shift`]). The previous
+    /// frame's view-projection takes this frame's shift, not its own: a point that has not moved
+    /// then projects to the pixel that shows it now, as without jitter, so the passes that
+    /// reproject find a pixel's own history where nothing moved.
+    fn jitter_shift(&self) -> Mat4 {
+        crate::jitter::shift(self.clock.jitter, self.sizes.output)
     }
 
     fn light(&self) -> Option<&LightInput> {
@@ -141,7 +151,11 @@ const VIEW: &[(&str, Fill)] = &[
 const FRAME: &[(&str, Fill)] = &[
     ("index", |c| Some(U::U32(c.clock.index))),
     ("seed", |c| Some(U::U32(c.clock.seed()))),
-    ("prev_view_proj", |c| Some(U::Mat4(c.clock.prev_view_proj))),
+    ("prev_view_proj", |c| {
+        Some(U::Mat4(c.jitter_shift() * c.clock.prev_view_proj))
+    }),
+    ("steady", |c| Some(U::U32(c.clock.steady))),
+    ("jitter", |c| Some(U::Vec4(c.clock.jitter.extend(0.0).extend(0.0)))),
     ("moved", |c| Some(U::U32(u32::from(c.clock.moved)))),
     ("objects_moved", |c| {
         Some(U::U32(u32::from(c.clock.objects_moved)))

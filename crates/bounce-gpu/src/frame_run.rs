@@ -141,11 +141,16 @@ impl Renderer {
             .reset_key(&self.uniforms, &blocks, state.geometry_version);
         let camera = frame.camera.projection * frame.camera.view;
         let still = self.histories.still_frames(&frame.params);
-        let clock = state.history.next(key, camera, objects.moved(), still);
+        let jitter = self.histories.jitter(&frame.params);
+        let clock = state.history.next(key, camera, objects.moved(), still, jitter);
         if clock != last {
+            // The Camera blocks too: the clock's jitter offsets the projection.
             for (i, slots) in self.uniforms.enumerate() {
                 for (k, slot) in slots.iter().enumerate() {
-                    if matches!(slot.source, UniformSource::Builtin(Builtin::Frame, _)) {
+                    if matches!(
+                        slot.source,
+                        UniformSource::Builtin(Builtin::Frame | Builtin::Camera, _)
+                    ) {
                         blocks[i][k] = self.block(slot, frame, &clock);
                     }
                 }

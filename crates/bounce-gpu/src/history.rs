@@ -28,7 +28,7 @@ use crate::bindings::{UniformSlot, UniformSource};
 use crate::change::hash_of;
 use bounce_graph::plan::{BoundResource, HistoryCopy, PlannedStep};
 use bounce_graph::{Builtin, Graph, IdVec, ParamValues, PhysicalId, Plan, ResourceId, StepId};
-use glam::Mat4;
+use glam::{Mat4, Vec2};
 use std::hash::{Hash, Hasher};
 
 /// What the Frame block shows this frame.
@@ -43,6 +43,12 @@ pub struct Clock {
     pub objects_moved: bool,
     /// How many times the history was reset: two histories never share a tag.
     pub epoch: u64,
+    /// This frame's sub-pixel offset of the camera's projection, in pixels ([`crate::jitter`];
+    /// zero unless the pipeline's `jitter` parameter is on).
+    pub jitter: Vec2,
+    /// Frames since the camera or an object last moved, or since the reset (0 in the frame that
+    /// moved or reset): how many frames of a still view a history has seen.
+    pub steady: u32,
 }
 
 impl Clock {
@@ -71,15 +77,20 @@ pub(crate) struct FrameHistory {
 
 impl FrameHistory {
     /// This frame's clock, from the reset `key` (see [`Histories::reset_key`]), the camera's
-    /// view-projection, whether objects moved since the last frame, and how many frames a still
-    /// view renders.
+    /// view-projection, whether objects moved since the last frame, how many frames a still
+    /// view renders and whether the frames are jittered.
     pub fn next(
         &mut self,
         key: u64,
         camera: Mat4,
         objects_moved: bool,
         still_frames: u32,
+        jitter: bool,
     ) -> Clock {
+        let jitter_at = |index| match jitter {
+            true => crate::jitter::offset(index),
+            false => Vec2::ZERO,
+        };
         let epoch = self.clock.epoch;
         let index = self.clock.index.saturating_add(1);
         match self.camera {
@@ -90,6 +101,8 @@ impl FrameHistory {
                     moved: false,
                     objects_moved: false,
                     epoch: epoch + 1,
+                    jitter: jitter_at(0),
+                    steady: 0,
                 };
                 self.still = 1;
             }
@@ -100,6 +113,8 @@ impl FrameHistory {
                     moved: last != camera,
                     objects_moved,
                     epoch,
+                    jitter: jitter_at(index),
+                    steady: 0,
                 };
                 self.still = 1;
             }
@@ -112,6 +127,8 @@ impl FrameHistory {
                     moved: false,
                     objects_moved: false,
                     epoch,
+                    jitter: jitter_at(index),
+                    steady: self.clock.steady.saturating_add(1),
                 };
                 self.still += 1;
             }
@@ -143,6 +160,8 @@ pub(crate) struct Histories {
     copies: Vec<HistoryCopy>,
     /// The pipeline's `still_frames` parameter.
     still_frames: Option<String>,
+    /// The pipeline's `jitter` parameter.
+    jitter: Option<String>,
 }
 
 impl Histories {
@@ -181,6 +200,7 @@ impl Histories {
             writers,
             copies: plan.history.clone(),
             still_frames: graph.loaded.pipeline.still_frames.clone(),
+            jitter: graph.loaded.pipeline.jitter.clone(),
         }
     }
 
@@ -196,6 +216,17 @@ impl Histories {
             .and_then(|n| u32::try_from(n).ok())
             .unwrap_or(1)
             .max(1)
+    }
+
+    /// Whether this frame's projection is jittered: the pipeline has a history and its `jitter`
+    /// parameter is on.
+    pub fn jitter(&self, params: &ParamValues) -> bool {
+        !self.copies.is_empty()
+            && self
+                .jitter
+                .as_deref()
+                .and_then(|p| params.bool(p))
+                .unwrap_or(false)
     }
 
     /// A hash of what the histories depend on besides the camera: the uniform bytes of the
@@ -274,7 +305,7 @@ mod tests {
     fn a_still_view_advances_for_its_frames_then_stands_still() {
         let mut h = FrameHistory::default();
         let indices: Vec<u32> = (0..6)
-            .map(|_| h.next(7, camera(0.0), false, 4).index)
+            .map(|_| h.next(7, camera(0.0), false, 4, false).index)
             .collect();
         assert_eq!(indices, [0, 1, 2, 3, 3, 3]);
     }
@@ -282,28 +313,28 @@ mod tests {
     #[test]
     fn a_camera_move_advances_and_remembers_the_last_camera() {
         let mut h = FrameHistory::default();
-        h.next(7, camera(0.0), false, 2);
-        h.next(7, camera(0.0), false, 2);
-        let moved = h.next(7, camera(1.0), false, 2);
+        h.next(7, camera(0.0), false, 2, false);
+        h.next(7, camera(0.0), false, 2, false);
+        let moved = h.next(7, camera(1.0), false, 2, false);
         assert_eq!(moved.index, 2);
         assert!(moved.moved);
         assert_eq!(moved.prev_view_proj, camera(0.0));
         // A still camera after the move accumulates again, up to the cap.
-        let still = h.next(7, camera(1.0), false, 2);
+        let still = h.next(7, camera(1.0), false, 2, false);
         assert_eq!((still.index, still.moved), (3, false));
         assert_eq!(still.prev_view_proj, camera(1.0));
-        assert_eq!(h.next(7, camera(1.0), false, 2).index, 3);
+        assert_eq!(h.next(7, camera(1.0), false, 2, false).index, 3);
     }
 
     #[test]
     fn moved_objects_advance_the_clock_and_start_the_still_count_again() {
         let mut h = FrameHistory::default();
         for _ in 0..3 {
-            h.next(7, camera(0.0), false, 2);
+            h.next(7, camera(0.0), false, 2, false);
         }
         // Standing still (two frames of a still view), until an object moves.
         assert_eq!(h.clock().index, 1);
-        let moved = h.next(7, camera(0.0), true, 2);
+        let moved = h.next(7, camera(0.0), true, 2, false);
         assert_eq!(
             (moved.index, moved.moved, moved.objects_moved),
             (2, false, true)
@@ -312,7 +343,7 @@ mod tests {
         // Stopped: a still view's frames again, then the clock stands still.
         let indices: Vec<(u32, bool)> = (0..3)
             .map(|_| {
-                let c = h.next(7, camera(0.0), false, 2);
+                let c = h.next(7, camera(0.0), false, 2, false);
                 (c.index, c.objects_moved)
             })
             .collect();
@@ -322,13 +353,31 @@ mod tests {
     #[test]
     fn another_key_resets_the_history() {
         let mut h = FrameHistory::default();
-        let first = h.next(7, camera(0.0), false, 8);
-        h.next(7, camera(0.0), false, 8);
-        let reset = h.next(8, camera(0.0), false, 8);
+        let first = h.next(7, camera(0.0), false, 8, false);
+        h.next(7, camera(0.0), false, 8, false);
+        let reset = h.next(8, camera(0.0), false, 8, false);
         assert_eq!(reset.index, 0);
         assert!(reset.epoch > first.epoch);
         h.forget();
-        assert_eq!(h.next(8, camera(0.0), false, 8).index, 0);
+        assert_eq!(h.next(8, camera(0.0), false, 8, false).index, 0);
+    }
+
+    #[test]
+    fn a_jittered_history_moves_each_frame_and_keeps_its_offset_once_still() {
+        let mut h = FrameHistory::default();
+        let offsets: Vec<Vec2> = (0..3)
+            .map(|_| h.next(7, camera(0.0), false, 3, true).jitter)
+            .collect();
+        assert_eq!(offsets[0], crate::jitter::offset(0));
+        assert_ne!(offsets[1], offsets[0]);
+        assert_ne!(offsets[2], offsets[1]);
+        // Full: the clock stands still, and so does the projection.
+        let full = h.next(7, camera(0.0), false, 3, true);
+        assert_eq!((full.jitter, full.steady), (offsets[2], 2));
+        let moved = h.next(7, camera(1.0), false, 3, true);
+        assert_eq!((moved.steady, h.next(7, camera(1.0), false, 3, true).steady), (0, 1));
+        let mut plain = FrameHistory::default();
+        assert_eq!(plain.next(7, camera(0.0), false, 3, false).jitter, Vec2::ZERO);
     }
 
     #[test]

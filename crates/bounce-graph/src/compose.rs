@@ -30,6 +30,7 @@ impl Composed {
                 output: "output".to_owned(),
                 templates: Vec::new(),
                 still_frames: None,
+                jitter: None,
                 bind_sets: OrderedMap::new(),
             },
             provenance: Provenance::default(),
@@ -56,6 +57,9 @@ pub fn apply(base: &mut Composed, source: SourceFile, mut file: PipelineFile) ->
     }
     if let Some(s) = file.still_frames.take() {
         c.p.still_frames = Some(s);
+    }
+    if let Some(j) = file.jitter.take() {
+        c.p.jitter = Some(j);
     }
     c.add_bind_sets(&file.bind_sets);
     c.expand_sets(&mut file);

@@ -43,6 +43,9 @@ pub struct PipelineFile {
     /// See [`crate::Pipeline::still_frames`].
     #[serde(default)]
     pub still_frames: Option<String>,
+    /// See [`crate::Pipeline::jitter`].
+    #[serde(default)]
+    pub jitter: Option<String>,
     /// New defaults for parameters declared here or in the files before this one, by name:
     /// `{"rsm.vpl_count": 64}`, checked against the declaration's type and range.
     #[serde(default)]

@@ -87,31 +87,44 @@ impl Resolver<'_> {
                 }
             }
         }
-        self.check_still_frames();
+        let pipeline = &self.loaded.pipeline;
+        let named = [
+            ("still_frames", pipeline.still_frames.clone(), "an Int"),
+            ("jitter", pipeline.jitter.clone(), "a Bool"),
+        ];
+        for (key, name, kind) in named {
+            if let Some(name) = name {
+                self.check_named_parameter(key, name, kind);
+            }
+        }
     }
 
-    /// `still_frames` names an `Int` parameter.
-    fn check_still_frames(&mut self) {
-        let Some(name) = self.loaded.pipeline.still_frames.clone() else {
-            return;
-        };
+    /// The pipeline key `key` (`still_frames`, `jitter`) names a parameter of the kind `kind`.
+    fn check_named_parameter(&mut self, key: &str, name: String, kind: &str) {
         // The file that composes the pipeline is the last of its chain.
         let location = match self.loaded.provenance.files.last() {
             Some(file) => file.locate(&name, None),
             None => self.loaded.source.location(None),
         };
-        match self.param(&name) {
-            Some(Parameter::Int { .. }) => {}
-            Some(_) => self.errors.push(GraphError::BadParameter {
+        let fits = match self.param(&name) {
+            None => {
+                self.errors.push(GraphError::UnknownParameter {
+                    location,
+                    name,
+                    context: format!(" (`{key}`)"),
+                });
+                return;
+            }
+            Some(Parameter::Int { .. }) => kind == "an Int",
+            Some(Parameter::Bool { .. }) => kind == "a Bool",
+            Some(_) => false,
+        };
+        if !fits {
+            self.errors.push(GraphError::BadParameter {
                 location,
                 name,
-                problem: "is `still_frames`, so it must be an Int".to_owned(),
-            }),
-            None => self.errors.push(GraphError::UnknownParameter {
-                location,
-                name,
-                context: " (`still_frames`)".to_owned(),
-            }),
+                problem: format!("is `{key}`, so it must be {kind}"),
+            });
         }
     }
 }

@@ -33,6 +33,11 @@ pub struct Pipeline {
     /// many; without it a still view renders once, as any change-driven frame does.
     #[serde(default)]
     pub still_frames: Option<String>,
+    /// A `Bool` parameter: while it is on, each frame of a history offsets the camera's
+    /// projection by a sub-pixel jitter (the Frame block's `jitter`), so the frames a history
+    /// accumulates sample the whole of each pixel's footprint, not only its centre.
+    #[serde(default)]
+    pub jitter: Option<String>,
     /// Named sets of bindings (shader variable -> resource) a pass takes whole with `use`.
     #[serde(default)]
     pub bind_sets: OrderedMap<OrderedMap<String>>,

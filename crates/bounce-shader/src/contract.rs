@@ -78,6 +78,13 @@ pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] 
             // 1 if an object stands elsewhere than in the previous frame, else 0: the lighting
             // may have changed anywhere its light or shadow reaches
             ("objects_moved", U32),
+            // frames since the camera or an object last moved, or since the reset: 0 in the
+            // frame that moved
+            ("steady", U32),
+            // this frame's sub-pixel offset of the camera's projection, in pixels (+x right,
+            // +y down; zero unless the pipeline's `jitter` parameter is on). Camera.view_proj
+            // and prev_view_proj include it.
+            ("jitter", Vec2),
         ],
     }
 }

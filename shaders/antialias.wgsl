@@ -1,0 +1,156 @@
+// The colour history that turns jittered frames into an anti-aliased image (temporal
+// anti-aliasing in the manner of Karis, "High Quality Temporal Supersampling", SIGGRAPH 2014).
+// The camera's projection moves by a sub-pixel offset each frame (the pipeline's `jitter`
+// parameter, crates/bounce-gpu/src/jitter.rs), so the G-buffer and everything drawn from it
+// sample a different point of each pixel's footprint; this pass averages those samples.
+//
+// Weights. Frame k of a still view counts k times (the blend is 2 / (n + 1) for the n-th
+// frame): the indirect light it averages is itself a running mean that improves frame by frame,
+// and equal weights would give the noisy first frames as much say as the last (variance 2/n of
+// one frame's where the indirect history alone has 1/n; linear weights give 4/(3n), at the cost
+// of 3/4 of the jitter's samples). n = min(index + 1, taa.motion_frames + steady,
+// temporal.max_history): the whole still view, a short history while anything moves, and from
+// there growing again once it stops (`steady`: frames since the last move).
+//
+// Motion. A still view keeps each pixel's own history. When the camera or an object moves, the
+// pixel's surface point as it stood last frame (gbuffer.previous) is projected through the
+// previous view-projection and the history read there (bilinear), if the previous frame's grid
+// G-buffer saw the same surface there (lib/denoise.wgsl same_surface on the 2x2 grid samples
+// around it; none: a disocclusion, which starts again). The history is then clipped towards the
+// mean of the current 3x3 neighbourhood, into the box of one standard deviation around it
+// (variance clipping, Salvi 2016), rather than clamped to the neighbourhood's min-max: the
+// indirect light's remaining noise makes min-max boxes wide enough to keep a moving block's
+// ghost, and clipping along the line to the mean keeps the colour's hue where a clamp per
+// channel would shift it. The background (no surface) keeps its history while nothing moves
+// and starts again otherwise.
+//
+// Outputs: `out_colour` (rgb the accumulated radiance, a the accumulated coverage: the share of
+// the pixel's samples that hit geometry, as a supersampled image's alpha).
+
+#import "lib/gbuffer.wgsl"
+#import "lib/grid.wgsl"
+#import "lib/frame.wgsl"
+#import "lib/image.wgsl"
+#import "lib/camera.wgsl"
+
+struct AntialiasParams {
+    temporal_max_history: i32,
+    taa_motion_frames: i32,
+    interp_factor: i32,
+    temporal_max_distance: f32,
+    temporal_max_angle: f32,
+}
+
+@group(0) @binding(3) var current: texture_2d<f32>;
+@group(0) @binding(4) var history: texture_2d<f32>;
+@group(0) @binding(5) var g_previous: texture_2d<f32>;
+@group(0) @binding(6) var prev_grid_position: texture_2d<f32>;
+@group(0) @binding(7) var prev_grid_normal: texture_2d<f32>;
+@group(0) @binding(8) var<uniform> camera: Camera;
+@group(0) @binding(9) var<uniform> frame: Frame;
+@group(0) @binding(10) var<uniform> params: AntialiasParams;
+@group(0) @binding(11) var out_colour: texture_storage_2d<rgba32float, write>;
+
+// The history at `pixel`'s surface point, or a negative alpha where there is none to keep.
+fn reprojected_history(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
+    let none = vec4<f32>(0.0, 0.0, 0.0, -1.0);
+    if frame.index == 0u {
+        return none;
+    }
+    if frame.moved == 0u && frame.objects_moved == 0u {
+        return textureLoad(history, pixel, 0);
+    }
+    if !s.geometry {
+        return none;
+    }
+    let was = textureLoad(g_previous, pixel, 0);
+    let x_prev = select(s.x, was.xyz, was.w > 0.5);
+    let full = previous_pixel(x_prev, frame.prev_view_proj, camera.viewport.xy);
+    if full.z < 0.5 || !seen_before(x_prev, s.n, full.xy) {
+        return none;
+    }
+    return bilinear(full.xy, size);
+}
+
+// Whether the previous frame's grid saw the surface (x_prev, n) near full-resolution coordinate p.
+fn seen_before(x_prev: vec3<f32>, n: vec3<f32>, p: vec2<f32>) -> bool {
+    let grid = grid_coordinate(p, params.interp_factor);
+    let base = vec2<i32>(floor(grid));
+    let grid_size = vec2<i32>(textureDimensions(prev_grid_position));
+    let max_distance = params.temporal_max_distance * camera.scene_diagonal;
+    let min_cos = cos(radians(params.temporal_max_angle));
+    for (var k = 0; k < 4; k++) {
+        let q = clamp(base + vec2<i32>(k & 1, k >> 1), vec2<i32>(0), grid_size - 1);
+        let xq = textureLoad(prev_grid_position, q, 0);
+        let nq = textureLoad(prev_grid_normal, q, 0).xyz;
+        if xq.w > 0.5 && same_surface(x_prev, n, xq.xyz, nq, max_distance, min_cos) {
+            return true;
+        }
+    }
+    return false;
+}
+
+// The history at continuous coordinate p (texel centres at integers), the taps off the image
+// left out; a negative alpha where none is on it.
+fn bilinear(p: vec2<f32>, size: vec2<i32>) -> vec4<f32> {
+    let base = vec2<i32>(floor(p));
+    let f = p - floor(p);
+    var sum = vec4<f32>(0.0);
+    var weight = 0.0;
+    for (var k = 0; k < 4; k++) {
+        let o = vec2<i32>(k & 1, k >> 1);
+        let q = base + o;
+        if any(q < vec2<i32>(0)) || any(q >= size) {
+            continue;
+        }
+        let w = bilinear_weight(o, f);
+        sum += w * textureLoad(history, q, 0);
+        weight += w;
+    }
+    if weight < 1e-3 {
+        return vec4<f32>(0.0, 0.0, 0.0, -1.0);
+    }
+    return sum / weight;
+}
+
+// `h` clipped towards the mean of the current 3x3 neighbourhood of `pixel`, into the box of one
+// standard deviation per channel around it.
+fn clipped(h: vec3<f32>, pixel: vec2<i32>, size: vec2<i32>) -> vec3<f32> {
+    var m1 = vec3<f32>(0.0);
+    var m2 = vec3<f32>(0.0);
+    for (var dy = -1; dy <= 1; dy++) {
+        for (var dx = -1; dx <= 1; dx++) {
+            let q = clamp(pixel + vec2<i32>(dx, dy), vec2<i32>(0), size - 1);
+            let c = textureLoad(current, q, 0).rgb;
+            m1 += c;
+            m2 += c * c;
+        }
+    }
+    let mean = m1 / 9.0;
+    let sigma = sqrt(max(m2 / 9.0 - mean * mean, vec3<f32>(0.0)));
+    let d = h - mean;
+    // The largest factor along d that stays within the box; 1 when h is inside it.
+    let reach = abs(d) / max(sigma, vec3<f32>(1e-30));
+    let t = max(reach.x, max(reach.y, reach.z));
+    return select(h, mean + d / t, t > 1.0);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<i32>(textureDimensions(out_colour));
+    if !inside(id, vec2<u32>(size)) {
+        return;
+    }
+    let pixel = vec2<i32>(id.xy);
+    // A sample that is not finite (it never is, but a bad frame must not live on) counts as none.
+    let raw = textureLoad(current, pixel, 0);
+    let now = select(vec4<f32>(0.0), raw, all(abs(raw) < vec4<f32>(3.0e38)));
+    let h = reprojected_history(surface(pixel), pixel, size);
+    let usable = h.a >= 0.0 && all(abs(h) < vec4<f32>(3.0e38));
+    let moving = frame.moved != 0u || frame.objects_moved != 0u;
+    let kept = select(h.rgb, clipped(h.rgb, pixel, size), moving);
+    let cap = min(min(frame.index + 1u, u32(max(params.taa_motion_frames, 1)) + frame.steady),
+        u32(max(params.temporal_max_history, 1)));
+    let blended = mix(vec4<f32>(kept, h.a), now, 2.0 / (f32(cap) + 1.0));
+    textureStore(out_colour, pixel, select(now, blended, usable));
+}

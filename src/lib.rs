@@ -5,4 +5,5 @@
 
 pub mod output;
 pub mod supersample;
+pub mod tiles;
 pub use bounce_session::{overrides, session};

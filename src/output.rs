@@ -4,6 +4,7 @@ use anyhow::{Context, Result, bail};
 use bounce_gpu::ImageF32;
 use std::path::Path;
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OutputKind {
     Png,
     Exr,

@@ -7,7 +7,8 @@ use bounce::output::{OutputKind, output_kind, write_exr, write_png};
 use bounce::overrides::SceneOverrides;
 use bounce::session::{FrameRequest, Session};
 use bounce::supersample::{box_filter, box_filter_display};
-use bounce_gpu::GpuOptions;
+use bounce_gpu::{GpuOptions, ImageF32};
+use glam::Mat4;
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -62,7 +63,7 @@ pub struct RenderArgs {
     full: bool,
     /// The scene's time at the first frame, in seconds: where its animated objects stand.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
-    time: f32,
+    pub(super) time: f32,
     /// Advance the scene's animations by this many seconds per frame (frame i shows time
     /// `--time + i * S`). The objects move on the GPU: the history follows them, and a light
     /// map is re-rendered only where what moved covers it (the report's `partial`).
@@ -74,9 +75,14 @@ pub struct RenderArgs {
     report: Option<PathBuf>,
     /// Render at N times the size in each direction and box-filter down (1 to 8): each pixel the
     /// mean over its footprint, an anti-aliased reference. `--report` and the timings are of
-    /// the large frames.
+    /// the large frames; a large frame wider or taller than `--tile` renders in tiles.
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=8))]
-    supersample: u32,
+    pub(super) supersample: u32,
+    /// With `--supersample`: the largest side of the frames a large frame is rendered in, as
+    /// tiles with a margin each (default 4096, at most the device's largest texture); each tile
+    /// renders every frame of its own, and `--report` lists the tiles' frames in turn.
+    #[arg(long, value_name = "PIXELS", value_parser = clap::value_parser!(u32).range(128..))]
+    pub(super) tile: Option<u32>,
     /// How each pass is timed: `auto` uses the timestamp queries where this device's
     /// timestamps measure that kind of pass and otherwise submits each pass alone and times
     /// its wall clock; `timestamps` marks the passes they do not measure; `wall-clock` always
@@ -97,7 +103,6 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let kind = output_kind(&args.out)?;
     check_numbers(&args)?;
     let scene = load_scene(&args)?;
-    let animated = scene.is_animated();
     let pipeline = crate::load::existing(&args.pipeline);
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
         bail!("{}: a pipeline is a .ron file", pipeline.display());
@@ -119,44 +124,40 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let params = bounce_session::sets::parse_sets(&session.graph, &args.sets)?;
     let request = FrameRequest {
         view: args.view.clone(),
-        size: supersampled(size, args.supersample, session.gpu.max_texture_side())?,
+        size: supersampled(size, args.supersample)?,
         params,
         keep_all: false,
     };
-    let renderer = session.renderer(&request)?;
-    let reports = render_frames(&args, &mut session, &renderer, &request, animated)?;
-    print_timings(&reports, renderer.pass_timers());
+    let side = args
+        .tile
+        .unwrap_or(DEFAULT_TILE)
+        .min(session.gpu.max_texture_side());
+    let tiled = args.supersample > 1 && (request.size.0 > side || request.size.1 > side);
+    let rendered = if tiled {
+        super::render_tiled::render(&args, &mut session, &request, kind, side)?
+    } else {
+        render_whole(&args, &mut session, &request, kind)?
+    };
     if let Some(path) = &args.report {
         let context = ReportContext {
             device: &session.gpu.description(),
             pipeline: &pipeline,
-            view: &renderer.plan().view,
+            view: &rendered.view,
             size,
         };
-        write_report(path, &context, &reports)?;
+        write_report(path, &context, &rendered.reports)?;
         eprintln!("wrote {}", path.display());
     }
-    let plan = renderer.plan();
-    let image = match kind {
-        OutputKind::Png => {
-            let name = &session.graph.resources[plan.output].name;
-            renderer.read(&session.gpu, name)?
-        }
-        OutputKind::Exr => {
-            let name = &session.graph.resources[plan.view_resource].name;
-            renderer.read(&session.gpu, name)?
-        }
-    };
     match kind {
-        OutputKind::Png => write_png(&args.out, &box_filter_display(&image, args.supersample))?,
-        OutputKind::Exr => write_exr(&args.out, &box_filter(&image, args.supersample))?,
+        OutputKind::Png => write_png(&args.out, &rendered.image)?,
+        OutputKind::Exr => write_exr(&args.out, &rendered.image)?,
     }
     eprintln!(
         "wrote {} ({}x{}, view `{}`{})",
         args.out.display(),
         size.0,
         size.1,
-        plan.view,
+        rendered.view,
         match args.supersample {
             1 => String::new(),
             n => format!(", {n}x{n} supersampled"),
@@ -165,14 +166,69 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The size frames render at for `--supersample n`, within the device's largest texture (a
-/// size asked for as it is is the renderer's to check, and to refuse naming the limit).
-fn supersampled(size: (u32, u32), n: u32, max_side: u32) -> Result<(u32, u32)> {
+/// The side of the tiles a supersampled frame larger than it renders in, unless `--tile` says
+/// otherwise (and at most the device's largest texture): a frame of the converging pipeline
+/// holds about 170 bytes per pixel, so a 4096x4096 tile needs under 3 GiB.
+const DEFAULT_TILE: u32 = 4096;
+/// The most pixels a supersampled frame renders, in all its tiles: 16384x16384.
+const MOST_PIXELS: u64 = 1 << 28;
+
+/// What a render writes: the image at the asked size, the frames' reports and the view's name.
+pub(super) struct Rendered {
+    pub image: ImageF32,
+    pub reports: Vec<bounce_gpu::FrameReport>,
+    pub view: String,
+}
+
+/// The frames as one renderer of the whole (supersampled) size.
+fn render_whole(
+    args: &RenderArgs,
+    session: &mut Session,
+    request: &FrameRequest,
+    kind: OutputKind,
+) -> Result<Rendered> {
+    let renderer = session.renderer(request)?;
+    let reports = render_frames(args, session, &renderer, request, None)?;
+    print_timings(&reports, renderer.pass_timers());
+    let image = read_output(session, &renderer, kind)?;
+    Ok(Rendered {
+        image: filtered(kind, &image, args.supersample),
+        reports,
+        view: renderer.plan().view.clone(),
+    })
+}
+
+/// The image a render writes: the display output for a PNG, the view's linear values for an EXR.
+pub(super) fn read_output(
+    session: &Session,
+    renderer: &bounce_gpu::Renderer,
+    kind: OutputKind,
+) -> Result<ImageF32> {
+    let plan = renderer.plan();
+    let resource = match kind {
+        OutputKind::Png => plan.output,
+        OutputKind::Exr => plan.view_resource,
+    };
+    Ok(renderer.read(&session.gpu, &session.graph.resources[resource].name)?)
+}
+
+/// `image` box-filtered by `n`, as light for a display image.
+pub(super) fn filtered(kind: OutputKind, image: &ImageF32, n: u32) -> ImageF32 {
+    match kind {
+        OutputKind::Png => box_filter_display(image, n),
+        OutputKind::Exr => box_filter(image, n),
+    }
+}
+
+/// The size frames render at for `--supersample n` (one that passes the device's textures is
+/// rendered in tiles; one asked for as it is is the renderer's to check, and to refuse naming
+/// the limit).
+fn supersampled(size: (u32, u32), n: u32) -> Result<(u32, u32)> {
     let (w, h) = (size.0.saturating_mul(n), size.1.saturating_mul(n));
-    if n > 1 && (w > max_side || h > max_side) {
+    if n > 1 && u64::from(w) * u64::from(h) > MOST_PIXELS {
         bail!(
-            "--supersample {n} at {}x{} renders {w}x{h}, larger than this device's textures \
-             (their limit is {max_side} pixels a side): ask for a smaller size or factor",
+            "--supersample {n} at {}x{} renders {w}x{h}, more than {MOST_PIXELS} pixels in all \
+             its tiles: ask for a smaller size or factor",
             size.0,
             size.1
         );
@@ -218,13 +274,17 @@ fn load_scene(args: &RenderArgs) -> Result<bounce_scene::Scene> {
 
 /// Renders `--frames` frames (by default the pipeline's `still_frames` where it has history),
 /// orbiting the camera and moving the scene's objects as the flags say.
-fn render_frames(
+///
+/// `tile`: the whole frame's size and the clip-space transform onto this tile's part of it
+/// (crate::tiles), for a renderer of one tile.
+pub(super) fn render_frames(
     args: &RenderArgs,
     session: &mut Session,
     renderer: &bounce_gpu::Renderer,
     request: &FrameRequest,
-    animated: bool,
+    tile: Option<((u32, u32), Mat4)>,
 ) -> Result<Vec<bounce_gpu::FrameReport>> {
+    let animated = session.scene.is_animated();
     let frames = match args.frames {
         Some(n) => n,
         None if renderer.has_history() => {
@@ -250,7 +310,18 @@ fn render_frames(
             Some(step) => session.scene.camera.orbited(i as f32 * step),
             None => session.scene.camera,
         };
-        let inputs = session.frame_inputs_with_camera(request, &camera)?;
+        let inputs = match tile {
+            None => session.frame_inputs_with_camera(request, &camera)?,
+            Some((whole, shift)) => {
+                let whole = FrameRequest {
+                    size: whole,
+                    ..request.clone()
+                };
+                let mut inputs = session.frame_inputs_with_camera(&whole, &camera)?;
+                inputs.camera.projection = shift * inputs.camera.projection;
+                inputs
+            }
+        };
         if args.full {
             renderer.invalidate();
         }

@@ -83,11 +83,13 @@ fn the_default_render_accumulates_its_still_frames_and_reports_them() {
             "frame {i} accumulates: {ran:?}"
         );
         if i > 0 {
-            // A still camera: the G-buffer and the light's maps are not rendered again.
+            // A still camera: the light's maps are not rendered again; the G-buffer is, at this
+            // frame's jitter (docs/antialiasing.md).
             let skipped = steps(f, "skipped");
-            for pass in ["gbuffer", "shadow.sun", "rsm.sun"] {
+            for pass in ["shadow.sun", "rsm.sun"] {
                 assert!(skipped.iter().any(|s| s == pass), "frame {i} skips {pass}");
             }
+            assert!(ran.iter().any(|s| s == "gbuffer"), "frame {i} jitters the G-buffer");
         }
     }
 }
@@ -297,6 +299,43 @@ fn a_supersampled_render_is_the_box_filter_of_a_larger_one() {
     );
 }
 
+/// `--tile`: a supersampled frame larger than the tile side renders in tiles, each with its own
+/// renderer and projection, and the seed's whole-map gather (no screen-space pass, nothing drawn
+/// at random) gives the image the whole frame gives, to the bit.
+fn a_supersampled_render_past_the_tile_side_renders_in_tiles() {
+    let dir = scratch("tiles");
+    let base = [
+        "--pipeline",
+        "pipelines/rsm.ron",
+        "--set",
+        "rsm.size=32",
+        "--set",
+        "rsm.sampler=whole",
+        "--size",
+        "80x45",
+        "--supersample",
+        "4",
+    ];
+    let with = |extra: &[&str], name: &str| {
+        let out = dir.join(name);
+        let args: Vec<&str> = base.iter().chain(extra).copied().collect();
+        let o = render(&out, &args);
+        let err = assert_ran(&o, name);
+        (image::open(&out).expect("a readable EXR").into_rgba32f(), err)
+    };
+    let (whole, err) = with(&[], "whole.exr");
+    assert!(!err.contains("tiles"), "320x180 fits a tile: {err}");
+    let (tiled, err) = with(&["--tile", "128"], "tiled.exr");
+    assert!(err.contains("in 6 tiles of at most 128x128"), "{err}");
+    let lit = whole.pixels().filter(|p| p[3] > 0.5 && p[0] > 0.0).count();
+    assert!(lit > 1000, "the box is lit: {lit} pixels");
+    assert_eq!(
+        tiled.into_raw(),
+        whole.into_raw(),
+        "the tiles give the whole frame's image"
+    );
+}
+
 fn exr(path: &std::path::Path, scale: f32, size: (u32, u32)) {
     let image = image::Rgba32FImage::from_fn(size.0, size.1, |x, y| {
         let v = scale * (1.0 + x as f32 + 2.0 * y as f32);
@@ -335,6 +374,7 @@ tests!(Core: [
     a_time_step_moves_the_animated_objects_between_frames,
     a_time_step_turns_the_animated_sun_between_frames,
     a_supersampled_render_is_the_box_filter_of_a_larger_one,
+    a_supersampled_render_past_the_tile_side_renders_in_tiles,
 ], Cpu: [
     compare_measures_the_relative_error_and_refuses_other_sizes,
 ]);

@@ -10,11 +10,12 @@
 //! - converge, filter off: its defaults with `denoise.enabled=false` (what the filter costs);
 //! - converge: pipelines/converge.ron with its defaults (grid factor 2, 64 samples per frame,
 //!   the grid's edges gathered at full resolution on a list);
-//! - converge, no edges: the same with `edge.enabled=false` (what the edges cost).
+//! - converge, no edges: the same with `edge.enabled=false` (what the edges cost);
+//! - converge, no anti-aliasing: `taa.enabled=false` (what jitter and the colour history cost).
 //!
 //! `cargo bench --bench frame_cost` (release). Prints a Markdown table. `FRAME_COST_SIZE=1920x1080`
-//! times another size; `FRAME_COST_HEADLINE=1` only the seed and the default (the ratio the
-//! README quotes), which a large size needs to finish in minutes.
+//! times another size; `FRAME_COST_HEADLINE=1` only the seed, the default and the default without
+//! anti-aliasing (the ratios the README quotes), which a large size needs to finish in minutes.
 
 mod common;
 use common::median;
@@ -25,8 +26,8 @@ use std::path::Path;
 
 const DEFAULT_SIZE: (u32, u32) = (640, 360);
 const ROUNDS: usize = 21;
-/// The seed's and the default's places in CONFIGS.
-const HEADLINE: [usize; 2] = [0, 4];
+/// The seed's, the default's and the default's without anti-aliasing places in CONFIGS.
+const HEADLINE: [usize; 3] = [0, 4, 10];
 
 /// `FRAME_COST_SIZE` (WIDTHxHEIGHT), else 640x360.
 fn size() -> (u32, u32) {
@@ -48,7 +49,7 @@ struct Config {
     sets: &'static [&'static str],
 }
 
-const CONFIGS: [Config; 10] = [
+const CONFIGS: [Config; 11] = [
     Config {
         name: "seed (rsm.ron)",
         pipeline: "pipelines/rsm.ron",
@@ -98,6 +99,11 @@ const CONFIGS: [Config; 10] = [
         name: "converge, rsm.bounces=3",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.bounces=3"],
+    },
+    Config {
+        name: "converge, taa.enabled=false",
+        pipeline: "pipelines/converge.ron",
+        sets: &["taa.enabled=false"],
     },
 ];
 

@@ -14,8 +14,8 @@
 //
 // Motion. A still view keeps each pixel's own history. When the camera or an object moves, the
 // pixel's surface point as it stood last frame (gbuffer.previous) is projected through the
-// previous view-projection and the history read there (bilinear), if the previous frame's grid
-// G-buffer saw the same surface there (lib/denoise.wgsl same_surface on the 2x2 grid samples
+// previous view-projection and the history read there (Catmull-Rom), if the previous frame's grid
+// G-buffer saw the same surface near there (lib/denoise.wgsl same_surface on the 4x4 grid samples
 // around it; none: a disocclusion, which starts again). The history is then clipped towards the
 // mean of the current 3x3 neighbourhood, into the box of one standard deviation around it
 // (variance clipping, Salvi 2016), rather than clamped to the neighbourhood's min-max: the
@@ -69,18 +69,50 @@ fn reprojected_history(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> vec4<f3
     if full.z < 0.5 || !seen_before(x_prev, s.n, full.xy) {
         return none;
     }
-    return bilinear(full.xy, size);
+    return catmull_rom(vec2<f32>(pixel) + nearest_motion(pixel, size, full.xy - vec2<f32>(pixel)), size);
 }
 
-// Whether the previous frame's grid saw the surface (x_prev, n) near full-resolution coordinate p.
+// The motion (previous coordinate less this one, in pixels) of the 3x3 neighbourhood's surface
+// nearest the camera, `own` where none is nearer than the pixel's own: at a silhouette the
+// anti-aliased edge of the history moved with the surface in front (Karis's velocity dilation),
+// and reading it by the motion of the surface behind drags the edge a pixel behind.
+fn nearest_motion(pixel: vec2<i32>, size: vec2<i32>, own: vec2<f32>) -> vec2<f32> {
+    var nearest = distance(textureLoad(g_position, pixel, 0).xyz, camera.position.xyz);
+    var motion = own;
+    for (var k = 0; k < 9; k++) {
+        let q = pixel + vec2<i32>(k % 3, k / 3) - 1;
+        if k == 4 || any(q < vec2<i32>(0)) || any(q >= size) {
+            continue;
+        }
+        let xq = textureLoad(g_position, q, 0);
+        let d = distance(xq.xyz, camera.position.xyz);
+        if xq.w < 0.5 || d >= nearest {
+            continue;
+        }
+        let was = textureLoad(g_previous, q, 0);
+        let at = previous_pixel(select(xq.xyz, was.xyz, was.w > 0.5), frame.prev_view_proj,
+            camera.viewport.xy);
+        if at.z > 0.5 {
+            nearest = d;
+            motion = at.xy - vec2<f32>(q);
+        }
+    }
+    return motion;
+}
+
+// Whether the previous frame's grid saw the surface (x_prev, n) near full-resolution coordinate p:
+// any of the 4x4 grid samples around it. Not only the 2x2 that weigh in there: at a silhouette
+// those may all lie on the other surface, and a pixel that drops its history there shows the
+// frame's own staircase again; a surface that was not there at all (a disocclusion, a cut) has
+// none of the sixteen.
 fn seen_before(x_prev: vec3<f32>, n: vec3<f32>, p: vec2<f32>) -> bool {
     let grid = grid_coordinate(p, params.interp_factor);
     let base = vec2<i32>(floor(grid));
     let grid_size = vec2<i32>(textureDimensions(prev_grid_position));
     let max_distance = params.temporal_max_distance * camera.scene_diagonal;
     let min_cos = cos(radians(params.temporal_max_angle));
-    for (var k = 0; k < 4; k++) {
-        let q = clamp(base + vec2<i32>(k & 1, k >> 1), vec2<i32>(0), grid_size - 1);
+    for (var k = 0; k < 16; k++) {
+        let q = clamp(base + vec2<i32>(k & 3, k >> 2) - 1, vec2<i32>(0), grid_size - 1);
         let xq = textureLoad(prev_grid_position, q, 0);
         let nq = textureLoad(prev_grid_normal, q, 0).xyz;
         if xq.w > 0.5 && same_surface(x_prev, n, xq.xyz, nq, max_distance, min_cos) {
@@ -90,27 +122,37 @@ fn seen_before(x_prev: vec3<f32>, n: vec3<f32>, p: vec2<f32>) -> bool {
     return false;
 }
 
-// The history at continuous coordinate p (texel centres at integers), the taps off the image
-// left out; a negative alpha where none is on it.
-fn bilinear(p: vec2<f32>, size: vec2<i32>) -> vec4<f32> {
+// The history at continuous coordinate p (texel centres at integers), read through the 4x4
+// Catmull-Rom kernel (as Karis's does: a bilinear read blurs the history a little every frame it
+// moves, and the blur adds up over the frames it keeps); taps off the image are left out, and a
+// negative alpha says none is on it. The kernel's negative lobes can undershoot at an edge: the
+// result is kept non-negative, and the variance clip bounds it anyway.
+fn catmull_rom(p: vec2<f32>, size: vec2<i32>) -> vec4<f32> {
     let base = vec2<i32>(floor(p));
     let f = p - floor(p);
+    var w = array<vec2<f32>, 4>(
+        f * (-0.5 + f * (1.0 - 0.5 * f)),
+        1.0 + f * f * (-2.5 + 1.5 * f),
+        f * (0.5 + f * (2.0 - 1.5 * f)),
+        f * f * (-0.5 + 0.5 * f),
+    );
     var sum = vec4<f32>(0.0);
     var weight = 0.0;
-    for (var k = 0; k < 4; k++) {
-        let o = vec2<i32>(k & 1, k >> 1);
-        let q = base + o;
-        if any(q < vec2<i32>(0)) || any(q >= size) {
-            continue;
+    for (var j = 0; j < 4; j++) {
+        for (var i = 0; i < 4; i++) {
+            let q = base + vec2<i32>(i - 1, j - 1);
+            if any(q < vec2<i32>(0)) || any(q >= size) {
+                continue;
+            }
+            let wq = w[i].x * w[j].y;
+            sum += wq * textureLoad(history, q, 0);
+            weight += wq;
         }
-        let w = bilinear_weight(o, f);
-        sum += w * textureLoad(history, q, 0);
-        weight += w;
     }
     if weight < 1e-3 {
         return vec4<f32>(0.0, 0.0, 0.0, -1.0);
     }
-    return sum / weight;
+    return max(sum / weight, vec4<f32>(0.0));
 }
 
 // `h` clipped towards the mean of the current 3x3 neighbourhood of `pixel`, into the box of one

@@ -1,6 +1,6 @@
 // The grid's edge pixels as a list (pipelines/converge.ron, edge.enabled; lib/pixel_list.wgsl
 // says how it is laid out): the pixels upsample.wgsl found on an edge of the grid in the
-// previous frame (`edge_flags`, its second output), so that the gathers, the shadow rays and the
+// previous frame (or, while the camera stands still, in one of the three before it) (`edge_flags`, its second output), so that the gathers, the shadow rays and the
 // accumulation at full resolution run once per edge pixel (a small share of the frame, which
 // docs/converging.md measures) rather than once per pixel. The previous frame's, because the
 // edges are known once the frame has been upsampled; a camera move restarts the edges'
@@ -32,7 +32,7 @@ fn raster_pixel(p: u32, width: u32) -> vec2<u32> {
 }
 
 fn flagged(p: u32, width: u32) -> bool {
-    return textureLoad(edge_flags, raster_pixel(p, width), 0).x > 0.5;
+    return textureLoad(edge_flags, raster_pixel(p, width), 0).x > 0.0;
 }
 
 @compute @workgroup_size(256, 1, 1)

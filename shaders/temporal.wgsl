@@ -112,8 +112,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let pixel = vec2<i32>(id.xy);
     let s = surface(pixel);
     if !s.geometry {
-        textureStore(out_lighting, pixel, vec4<f32>(0.0));
-        textureStore(out_moments, pixel, vec4<f32>(0.0));
+        // A still view keeps the history of a sample that sees the background this frame: with
+        // jittered frames a grid sample at a silhouette sees the surface in some and the
+        // background in others, and its surface's history must not start again each time.
+        let keep = frame.index > 0u && frame.moved == 0u && frame.objects_moved == 0u;
+        textureStore(out_lighting, pixel, select(vec4<f32>(0.0), textureLoad(history, pixel, 0), keep));
+        textureStore(out_moments, pixel, select(vec4<f32>(0.0), textureLoad(prev_moments, pixel, 0), keep));
         return;
     }
     let now = demodulate(textureLoad(indirect, pixel, 0).rgb, s.rho);

@@ -12,6 +12,7 @@
 #import "lib/image.wgsl"
 #import "lib/camera.wgsl"
 #import "lib/pixel_list.wgsl"
+#import "lib/frame.wgsl"
 
 @group(0) @binding(6) var<uniform> camera: Camera;
 @group(0) @binding(7) var<uniform> params: GridParams;
@@ -27,9 +28,12 @@
 @group(0) @binding(10) var edge_list: texture_2d<f32>;
 @group(0) @binding(11) var edge_index: texture_2d<f32>;
 @group(0) @binding(12) var edge_lighting: texture_2d<f32>;
+@group(0) @binding(13) var previous_flags: texture_2d<f32>;
+@group(0) @binding(14) var<uniform> frame: Frame;
 
-// The grid's lighting at an edge pixel: its on-surface taps, or the nearest plane's sample.
-fn from_grid(s: Surface, taps: Taps) -> vec3<f32> {
+// The grid's lighting at an edge pixel: its on-surface taps, or the nearest plane's sample; a
+// is 0 where no sample of the 4x4 faces the pixel's way.
+fn from_grid(s: Surface, taps: Taps) -> vec4<f32> {
     let size = vec2<i32>(textureDimensions(lighting));
     var sum = vec3<f32>(0.0);
     var total = 0.0;
@@ -43,9 +47,9 @@ fn from_grid(s: Surface, taps: Taps) -> vec3<f32> {
         total += w;
     }
     if total > 0.0 {
-        return sum / total;
+        return vec4<f32>(sum / total, 1.0);
     }
-    var best = vec3<f32>(0.0);
+    var best = vec4<f32>(0.0);
     var nearest = 3.0e38;
     for (var dy = -1; dy <= 2; dy++) {
         for (var dx = -1; dx <= 2; dx++) {
@@ -55,7 +59,7 @@ fn from_grid(s: Surface, taps: Taps) -> vec3<f32> {
             let d = abs(dot(s.n, xq.xyz - s.x));
             if xq.w > 0.5 && dot(s.n, nq) > 0.0 && d < nearest {
                 nearest = d;
-                best = textureLoad(lighting, q, 0).rgb;
+                best = vec4<f32>(textureLoad(lighting, q, 0).rgb, 1.0);
             }
         }
     }
@@ -86,14 +90,24 @@ fn upsample_pixel(pixel: vec2<i32>) {
         if texel.x >= 0 {
             own = textureLoad(edge_lighting, texel, 0);
         }
-        if own.a >= 4.0 {
-            value = own.rgb;
-        } else {
-            value = from_grid(s, taps);
-        }
+        // Its own history once it holds four frames; before, the grid's, unless none of the
+        // grid faces it.
+        let grid = from_grid(s, taps);
+        value = select(grid.rgb, own.rgb, own.a >= 4.0 || (grid.a == 0.0 && own.a > 0.0));
     }
     textureStore(out_indirect, pixel, vec4<f32>(value * s.rho, 1.0));
-    textureStore(out_flags, pixel, vec4<f32>(edge));
+    textureStore(out_flags, pixel, vec4<f32>(flag(pixel, edge)));
+}
+
+// The pixel's flag for next frame's edge list: 1 on an edge; while the camera stands still, a
+// pixel that was on one stays listed for three frames more (the flag falls by a quarter a frame),
+// so that jittered frames, whose edges move by a pixel from one frame to the next, keep an edge
+// pixel's own history growing rather than starting it again each time it comes back.
+fn flag(pixel: vec2<i32>, edge: f32) -> f32 {
+    if edge > 0.0 || frame.index == 0u || frame.moved != 0u {
+        return edge;
+    }
+    return max(textureLoad(previous_flags, pixel, 0).x - 0.25, 0.0);
 }
 
 @compute @workgroup_size(8, 8, 1)

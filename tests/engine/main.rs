@@ -30,6 +30,7 @@ mod harness;
 mod common;
 mod hard_common;
 
+mod antialias;
 mod backends;
 mod bounces;
 mod change_driven;
@@ -65,6 +66,7 @@ mod whole_gather;
 
 fn main() -> std::process::ExitCode {
     let modules = [
+        antialias::trials(),
         backends::trials(),
         gpu_cache::trials(),
         bounces::trials(),

@@ -29,6 +29,8 @@ struct Motion {
 }
 
 impl Motion {
+    /// Without jitter unless `sets` turns it on (common::params): the tests of the indirect
+    /// history compare frames with fresh renderers' sampled at the same points.
     fn new(size: (u32, u32), sets: &[&str]) -> Motion {
         let s = session(PIPELINE, SCENE);
         let mut sets = sets.to_vec();
@@ -332,6 +334,74 @@ fn a_moving_blocks_shadow_and_bounce_follow_it_and_it_leaves_no_trail() {
     );
 }
 
+/// The colour history (shaders/antialias.wgsl) while the block slides: the floor it uncovered at
+/// least four frames before the last holds no trace of the block (under 2% of the difference the
+/// block made there).
+fn the_colour_history_leaves_no_ghost_of_the_block() {
+    let m = Motion::new(SIZE, &["taa.enabled=true"]);
+    let camera = m.s.scene.camera;
+    let renderer = m.s.renderer(&m.req).expect("renderer");
+    for _ in 0..32 {
+        m.frame(&renderer, &camera);
+    }
+    let position_before = m.read(&renderer, "gbuffer.position");
+    let mut x = START_X;
+    let mut uncovered_early = Vec::new();
+    for k in 0..STEPS {
+        x += STEP;
+        renderer
+            .set_transforms(&m.transforms(x, 1.0))
+            .expect("the block moves");
+        m.frame(&renderer, &camera);
+        if k + 4 == STEPS {
+            let position = m.read(&renderer, "gbuffer.position");
+            let normal = m.read(&renderer, "gbuffer.normal");
+            uncovered_early = uncovered(&position_before, &position, &normal);
+        }
+    }
+    assert!(
+        uncovered_early.len() > 50,
+        "the block uncovered {} pixels four frames before the last",
+        uncovered_early.len()
+    );
+    let at_end = m.fresh(x, 32, &["taa.enabled=true"]);
+    let at_start = m.fresh(START_X, 32, &["taa.enabled=true"]);
+    let fresh = m.read(&at_end, "taa.final");
+    let moved = m.read(&renderer, "taa.final");
+    let block = m.read(&at_start, "taa.final");
+    let trace = block_weight(&moved, &fresh, &block, &uncovered_early);
+    let ghost = relative_rmse(&moved, &fresh, &uncovered_early);
+    let block_there = relative_rmse(&block, &fresh, &uncovered_early);
+    eprintln!(
+        "uncovered floor ({} pixels): the colour history {:.2}% from a fresh still view (the block \
+         there {:.1}%), the block's share in it {:.4}",
+        uncovered_early.len(),
+        100.0 * ghost,
+        100.0 * block_there,
+        trace
+    );
+    assert!(
+        trace.abs() < 0.02,
+        "the uncovered floor's colour history holds {trace:.4} of the block's colour"
+    );
+}
+
+/// The share `w` of `block` in `test` where `test = fresh + w (block - fresh) + noise`, over
+/// `pixels`: the least-squares weight of the difference the block made there. The noise of a
+/// young history does not correlate with that difference; a trail of the block does.
+fn block_weight(test: &ImageF32, fresh: &ImageF32, block: &ImageF32, pixels: &[usize]) -> f64 {
+    let (mut along, mut norm) = (0.0f64, 0.0f64);
+    for &i in pixels {
+        for c in 0..3 {
+            let d = f64::from(block.data[i][c]) - f64::from(fresh.data[i][c]);
+            along += (f64::from(test.data[i][c]) - f64::from(fresh.data[i][c])) * d;
+            norm += d * d;
+        }
+    }
+    assert!(norm > 0.0, "the block changes the floor's image");
+    along / norm
+}
+
 fn after_the_block_stops_the_image_converges_to_a_fresh_renderers_within_the_cap() {
     let m = Motion::new(SIZE, &[]);
     let camera = m.s.scene.camera;
@@ -450,6 +520,7 @@ fn finite_over_200_frames_of_motion(sets: &[&str], more: &[&str]) {
         "rsm.vpl_count=8",
         "edge.enabled=true",
         "temporal.motion_frames=2",
+        "taa.enabled=true",
     ];
     all.extend_from_slice(sets);
     let m = Motion::new((32, 24), &all);
@@ -481,6 +552,7 @@ fn finite_over_200_frames_of_motion(sets: &[&str], more: &[&str]) {
                 "edge.lighting",
                 "indirect.denoised",
                 "gbuffer.previous",
+                "taa.final",
             ];
             histories.extend_from_slice(more);
             assert_finite_resources(&m.s, &renderer, &histories, i);
@@ -491,6 +563,7 @@ fn finite_over_200_frames_of_motion(sets: &[&str], more: &[&str]) {
 tests!(Gpu: [
     a_moving_blocks_shadow_and_bounce_follow_it_and_it_leaves_no_trail,
     a_block_moving_towards_the_camera_keeps_its_own_history,
+    the_colour_history_leaves_no_ghost_of_the_block,
     after_the_block_stops_the_image_converges_to_a_fresh_renderers_within_the_cap,
     no_history_turns_nan_or_inf_over_200_frames_of_motion,
     no_reservoir_turns_nan_or_inf_over_200_frames_of_motion_with_reuse,

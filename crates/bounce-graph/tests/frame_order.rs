@@ -62,17 +62,20 @@ fn the_default_pipeline_runs_its_passes_in_the_order_it_declares_them() {
     let declared = declared_order(CONVERGE, "sun");
     let g = graph(CONVERGE);
     let mut seen: Vec<String> = Vec::new();
-    for sets in [
-        &[][..],
-        &["rsm.occlusion=true"],
-        &["rsm.bounces=3"],
-        &["rsm.bounces=3", "rsm.occlusion=true"],
-        &["edge.enabled=false"],
-        &["denoise.enabled=false"],
-        &["reuse.enabled=true"],
-        &["reuse.enabled=true", "rsm.occlusion=true"],
+    for (view, sets) in [
+        (None, &[][..]),
+        (None, &["rsm.occlusion=true"]),
+        (None, &["rsm.bounces=3"]),
+        (None, &["rsm.bounces=3", "rsm.occlusion=true"]),
+        (None, &["edge.enabled=false"]),
+        (None, &["denoise.enabled=false"]),
+        (None, &["reuse.enabled=true"]),
+        (None, &["reuse.enabled=true", "rsm.occlusion=true"]),
+        // The views with anti-aliased images of their own.
+        (Some("direct"), &[]),
+        (Some("indirect"), &[]),
     ] {
-        let planned: Vec<String> = plan(&g, None, sets)
+        let planned: Vec<String> = plan(&g, view, sets)
             .pass_names(&g)
             .into_iter()
             .map(str::to_owned)
@@ -84,7 +87,7 @@ fn the_default_pipeline_runs_its_passes_in_the_order_it_declares_them() {
             .collect();
         assert_eq!(
             planned, expected,
-            "with {sets:?} the plan runs the passes in another order than {CONVERGE} declares"
+            "with {sets:?} ({view:?}) the plan runs the passes in another order than {CONVERGE} declares"
         );
         seen.extend(planned);
     }

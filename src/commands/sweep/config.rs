@@ -110,6 +110,10 @@ pub struct FramesNames {
     pub bounces: &'static str,
     /// The view the axis renders.
     pub indirect_view: &'static str,
+    /// Optional: the jitter's switch, set off where the pipeline has it. The reference is
+    /// sampled at the pixels' centres, and the axis measures how the gather converges to it, not
+    /// how far the centres are from the pixels' footprints (docs/antialiasing.md).
+    pub jitter: &'static str,
 }
 
 pub const FRAMES: FramesNames = FramesNames {
@@ -119,6 +123,7 @@ pub const FRAMES: FramesNames = FramesNames {
     occlusion: "rsm.occlusion",
     bounces: "rsm.bounces",
     indirect_view: "indirect",
+    jitter: "taa.enabled",
 };
 
 /// The names the scenes axis reads in its reference pipeline (pipelines/rsm.ron): the seed's

@@ -88,6 +88,9 @@ impl FramesSweep<'_> {
         if self.visibility {
             sets.push(format!("{}={occlusion}", FRAMES.occlusion));
         }
+        if decls.contains_key(FRAMES.jitter) {
+            sets.push(format!("{}=false", FRAMES.jitter));
+        }
         for s in sets {
             params
                 .set_assignment(decls, &s)

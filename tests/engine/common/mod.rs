@@ -121,11 +121,18 @@ pub fn session(pipeline: &str, scene_path: &str) -> Session {
     session_of(pipeline, scene(scene_path))
 }
 
-/// The pipeline's defaults with each `name=value` of `sets` applied.
+/// The parameter that jitters the converging pipeline's frames (docs/antialiasing.md).
+pub const JITTER: &str = "taa.enabled";
+
+/// The pipeline's defaults with each `name=value` of `sets` applied, and without jitter unless
+/// `sets` turns it on: the tests compare frames with references and fresh renderers sampled at
+/// the pixels' centres (antialias.rs and the motion tests turn it on).
 pub fn params(session: &Session, sets: &[&str]) -> ParamValues {
     let decls = &session.graph.loaded.pipeline.parameters;
     let mut params = session.default_params();
-    for s in sets {
+    let no_jitter = format!("{JITTER}=false");
+    let jitter_off = decls.contains_key(JITTER).then_some(no_jitter.as_str());
+    for s in jitter_off.iter().chain(sets) {
         params
             .set_assignment(decls, s)
             .unwrap_or_else(|e| panic!("test parameter {s}: {e}"));

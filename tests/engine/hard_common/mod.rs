@@ -511,7 +511,7 @@ pub fn converging(scene: &Scene, case: &str, size: (u32, u32), sets: &[&str]) ->
         } else {
             &[]
         };
-        for texture in ["temporal.lighting", "indirect.denoised"]
+        for texture in ["temporal.lighting", "indirect.denoised", "taa.final"]
             .iter()
             .chain(reservoirs)
         {

@@ -19,7 +19,7 @@ fn edge_list(s: &Session, renderer: &Renderer) -> (Vec<(u32, u32)>, u32) {
 fn flagged(s: &Session, renderer: &Renderer) -> Vec<(u32, u32)> {
     let flags = read(s, renderer, "edge.flags");
     (0..flags.data.len())
-        .filter(|&i| flags.data[i][0] > 0.5)
+        .filter(|&i| flags.data[i][0] > 0.0)
         .map(|i| (i as u32 % flags.width, i as u32 / flags.width))
         .collect()
 }

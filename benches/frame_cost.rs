@@ -11,14 +11,16 @@
 //! - converge: pipelines/converge.ron with its defaults (grid factor 2, 64 samples per frame,
 //!   the grid's edges gathered at full resolution on a list);
 //! - converge, no edges: the same with `edge.enabled=false` (what the edges cost);
+//! - converge, no anti-aliasing: `taa.enabled=false` (what jitter and the colour history cost);
 //! - converge, sun turning: the default with the sun turned 1 degree about +y before every
 //!   frame, with the temporal gradients (the default) and with `temporal.gradients=false`: what
 //!   the gradients' passes cost in a frame where a light changed (in other frames they write
 //!   zeros and do nothing else).
 //!
 //! `cargo bench --bench frame_cost` (release). Prints a Markdown table. `FRAME_COST_SIZE=1920x1080`
-//! times another size; `FRAME_COST_HEADLINE=1` only the seed, the default and the two turning
-//! suns (the ratios the README quotes), which a large size needs to finish in minutes.
+//! times another size; `FRAME_COST_HEADLINE=1` only the seed, the default, the default without
+//! anti-aliasing and the two turning suns (the ratios the README quotes), which a large size
+//! needs to finish in minutes.
 
 mod common;
 use common::median;
@@ -29,8 +31,9 @@ use std::path::Path;
 
 const DEFAULT_SIZE: (u32, u32) = (640, 360);
 const ROUNDS: usize = 21;
-/// The seed's, the default's and the turning suns' places in CONFIGS.
-const HEADLINE: [usize; 4] = [0, 4, 10, 11];
+/// The seed's, the default's, the default's without anti-aliasing and the turning suns' places
+/// in CONFIGS.
+const HEADLINE: [usize; 5] = [0, 4, 10, 11, 12];
 
 /// `FRAME_COST_SIZE` (WIDTHxHEIGHT), else 640x360.
 fn size() -> (u32, u32) {
@@ -54,7 +57,7 @@ struct Config {
     turning: bool,
 }
 
-const CONFIGS: [Config; 12] = [
+const CONFIGS: [Config; 13] = [
     Config {
         name: "seed (rsm.ron)",
         pipeline: "pipelines/rsm.ron",
@@ -113,6 +116,12 @@ const CONFIGS: [Config; 12] = [
         name: "converge, rsm.bounces=3",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.bounces=3"],
+        turning: false,
+    },
+    Config {
+        name: "converge, taa.enabled=false",
+        pipeline: "pipelines/converge.ron",
+        sets: &["taa.enabled=false"],
         turning: false,
     },
     Config {

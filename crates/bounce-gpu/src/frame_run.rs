@@ -142,13 +142,18 @@ impl Renderer {
         let lights = self.histories.light_key(&self.uniforms, &blocks);
         let camera = frame.camera.projection * frame.camera.view;
         let still = self.histories.still_frames(&frame.params);
+        let jitter = self.histories.jitter(&frame.params);
         let clock = state
             .history
-            .next(key, lights, camera, objects.moved(), still);
+            .next(key, lights, camera, objects.moved(), still, jitter);
         if clock != last {
+            // The Camera blocks too: the clock's jitter offsets the projection.
             for (i, slots) in self.uniforms.enumerate() {
                 for (k, slot) in slots.iter().enumerate() {
-                    if matches!(slot.source, UniformSource::Builtin(Builtin::Frame, _)) {
+                    if matches!(
+                        slot.source,
+                        UniformSource::Builtin(Builtin::Frame | Builtin::Camera, _)
+                    ) {
                         blocks[i][k] = self.block(slot, frame, &clock);
                     }
                 }

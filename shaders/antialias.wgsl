@@ -10,7 +10,8 @@
 // one frame's where the indirect history alone has 1/n; linear weights give 4/(3n), at the cost
 // of 3/4 of the jitter's samples). n = min(index + 1, taa.motion_frames + steady,
 // temporal.max_history): the whole still view, a short history while anything moves, and from
-// there growing again once it stops (`steady`: frames since the last move).
+// there growing again once it stops (`steady`: frames since the last move; a light's change
+// counts as a move, the direct light's shadows moving with it).
 //
 // Motion. A still view keeps each pixel's own history. When the camera or an object moves, the
 // pixel's surface point as it stood last frame (gbuffer.previous) is projected through the
@@ -189,7 +190,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let now = select(vec4<f32>(0.0), raw, all(abs(raw) < vec4<f32>(3.0e38)));
     let h = reprojected_history(surface(pixel), pixel, size);
     let usable = h.a >= 0.0 && all(abs(h) < vec4<f32>(3.0e38));
-    let moving = frame.moved != 0u || frame.objects_moved != 0u;
+    // A light change moves the direct light's shadows and highlights in place: the history is
+    // clipped then as in motion (`steady` is 0 in its frame, so its length is short too).
+    let moving = frame.moved != 0u || frame.objects_moved != 0u || frame.lights_changed != 0u;
     let kept = select(h.rgb, clipped(h.rgb, pixel, size), moving);
     let cap = min(min(frame.index + 1u, u32(max(params.taa_motion_frames, 1)) + frame.steady),
         u32(max(params.temporal_max_history, 1)));

@@ -4,21 +4,27 @@
 // In a frame where a light changed (`frame.lights_changed`), each light's gradient.L pass
 // (lib/frame_entries.wgsl main_gradient) has re-evaluated, at one texel per stratum
 // (lib/strata.wgsl), the previous frame's gather there, with the previous frame's random numbers,
-// under this frame's light, summed over the lights into `shade` (one texel per stratum); `old` is what the previous
-// frame gathered there (indirect.lowres@last_frame). A light that did not change gives its
+// under this frame's light, summed over the lights into `shade` (one texel per stratum); `old`
+// is what the previous frame gathered there (indirect.lowres@last_frame). A light that did not change gives its
 // previous value to the bit, so the relative change
 //     g = |l_new - l_old| / max(l_new, l_old)            (luminance, 0 where both are 0)
 // is the change of the light alone, with none of the sampling's noise. Each grid texel takes
 // the mean of g over the 3x3 strata around its own (a box of about 9x9 grid texels at the
-// default 3x3 grid texels a stratum), over the
-// samples on a surface facing its way (the samples of any facing where none does), and the
+// default 3x3 grid texels a stratum), over the samples on a surface facing its way (the samples of any facing where none does), and the
 // history's share a light change takes:
 //     lambda = clamp(g * temporal.gradient_scale, 0, 1)
 // temporal.wgsl and edge_accumulate.wgsl shorten the pixel's history length by (1 - lambda).
 //
-// A sample counts where the grid texel shows the point it showed in the previous frame (the
-// camera did not move); where no stratum around a texel has one (the camera moved as the light
-// did), lambda is 1: the history starts again there, as all did before the gradients. With
+// The re-evaluation is at the previous frame's grid sample (the gradient.L passes bind the grid's
+// G-buffer of the previous frame), not this frame's: with jittered frames (taa.enabled) the grid
+// sample moves within its pixel every frame, and the gather at the moved point would differ from
+// the last frame's with the light unchanged. A stratum's change counts for the texels around it
+// where its texel shows the surface it showed in the previous frame: with a still camera and
+// still objects the same point, or another point of its pixel on the same plane (within
+// temporal.max_distance of the scene's diagonal, normals within temporal.max_angle, the test
+// temporal.wgsl keeps a history by); when the camera or an object moved, only the same point.
+// Where no stratum around a texel has one (the camera moved as the light did), lambda is 1: the
+// history starts again there, as all did before the gradients. With
 // rsm.occlusion the gradient is the unoccluded gather's (indirect.lowres, before the shadow
 // rays): a light's change moves its VPLs and their visibility with them, and the unoccluded
 // light's relative change stands for both. With rsm.bounces > 1 the further bounces draw new
@@ -41,6 +47,24 @@
 @group(0) @binding(7) var<uniform> params: GridParams;
 @group(0) @binding(8) var<uniform> camera: Camera;
 @group(0) @binding(9) var out_gradient: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(10) var prev_normal: texture_2d<f32>;
+
+// Whether grid texel t shows the surface it showed in the previous frame (see the top).
+fn same_sample(t: vec2<i32>) -> bool {
+    let now = textureLoad(g_position, t, 0);
+    let was = textureLoad(prev_position, t, 0);
+    if now.w < 0.5 || was.w < 0.5 {
+        return false;
+    }
+    if frame.moved != 0u || frame.objects_moved != 0u {
+        return distance(now.xyz, was.xyz) <= 1e-4 * camera.scene_diagonal;
+    }
+    let n = textureLoad(g_normal, t, 0).xyz;
+    let n_was = textureLoad(prev_normal, t, 0).xyz;
+    let plane = abs(dot(now.xyz - was.xyz, n_was));
+    return plane <= params.temporal_max_distance * camera.scene_diagonal
+        && dot(n, n_was) >= cos(radians(params.temporal_max_angle));
+}
 
 // Stratum s's relative change, and whether it has one.
 fn stratum_gradient(s: vec2<i32>, block: vec2<i32>, size: vec2<i32>) -> vec2<f32> {
@@ -48,10 +72,7 @@ fn stratum_gradient(s: vec2<i32>, block: vec2<i32>, size: vec2<i32>) -> vec2<f32
     if any(s < vec2<i32>(0)) || any(s >= vec2<i32>(textureDimensions(shade))) || any(t >= size) {
         return vec2<f32>(0.0);
     }
-    let now = textureLoad(g_position, t, 0);
-    let was = textureLoad(prev_position, t, 0);
-    let tolerance = 1e-4 * camera.scene_diagonal;
-    if now.w < 0.5 || was.w < 0.5 || distance(now.xyz, was.xyz) > tolerance {
+    if !same_sample(t) {
         return vec2<f32>(0.0);
     }
     let l_new = max(luminance(textureLoad(shade, s, 0).rgb), 0.0);

@@ -132,7 +132,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         // A still view keeps the history of a sample that sees the background this frame: with
         // jittered frames a grid sample at a silhouette sees the surface in some and the
         // background in others, and its surface's history must not start again each time.
-        let keep = frame.index > 0u && frame.moved == 0u && frame.objects_moved == 0u;
+        // Not through a light change: the gradients measure no change at a background sample,
+        // and the surface's history would come back unshortened.
+        let keep = frame.index > 0u && frame.moved == 0u && frame.objects_moved == 0u
+            && frame.lights_changed == 0u;
         textureStore(out_lighting, pixel, select(vec4<f32>(0.0), textureLoad(history, pixel, 0), keep));
         textureStore(out_moments, pixel, select(vec4<f32>(0.0), textureLoad(prev_moments, pixel, 0), keep));
         return;

@@ -12,10 +12,11 @@
 //   pixels of a list (lib/pixel_list.wgsl: converge.ron's grid edges at full resolution), one
 //   invocation per entry, stored in list space;
 // - main_gradient: the temporal gradients' re-evaluation (gradient.wgsl), one invocation per
-//   stratum (lib/strata.wgsl) of the grid, at its texel, in a frame where a light changed: the previous
-//   frame's gather there (its seed, and its importance: the pass binds the light's
-//   importance@last_frame) under this frame's maps and light, so where the light did not change
-//   it is the previous frame's value to the bit, stored at the stratum. Zero in other frames.
+//   stratum (lib/strata.wgsl) of the grid, at its texel, in a frame where a light changed: the
+//   previous frame's gather there (its seed, its surface sample and its importance: the pass
+//   binds the grid's G-buffer and the light's importance of the previous frame) under this
+//   frame's maps and light, so where the light did not change it is the previous frame's value
+//   to the bit, stored at the stratum. Zero in other frames.
 
 #import "frame.wgsl"
 #import "image.wgsl"

@@ -69,9 +69,9 @@ fn box_with_a_spot_turned_away() -> Session {
     session_of(PIPELINE, sc)
 }
 
-fn a_light_change_that_changes_nothing_a_pixel_sees_keeps_its_history() {
+fn unchanged_light_keeps_history(sets: &[&str]) {
     let mut s = box_with_a_spot_turned_away();
-    let req = request(&s, (64, 48), &["rsm.size=64"]);
+    let req = request(&s, (64, 48), sets);
     let renderer = s.renderer(&req).expect("renderer");
     for _ in 0..5 {
         frame(&s, &renderer, &req);
@@ -94,8 +94,11 @@ fn a_light_change_that_changes_nothing_a_pixel_sees_keeps_its_history() {
     let gradient = read(&s, &renderer, "gradient.lambda");
     let after = lengths(&s, &renderer);
     let mut seen = 0;
-    for (((was, geometry), (now, _)), g) in before.iter().zip(&after).zip(&gradient.data) {
-        if !geometry {
+    for (((was, geometry), (now, still_geometry)), g) in
+        before.iter().zip(&after).zip(&gradient.data)
+    {
+        // With jittered frames a grid sample at a silhouette sees the background in some frames.
+        if !geometry || !still_geometry {
             continue;
         }
         seen += 1;
@@ -110,6 +113,17 @@ fn a_light_change_that_changes_nothing_a_pixel_sees_keeps_its_history() {
         assert_eq!(*now, was + 1.0, "the history grows on through the change");
     }
     assert!(seen > 100, "the box fills the grid ({seen} texels)");
+}
+
+fn a_light_change_that_changes_nothing_a_pixel_sees_keeps_its_history() {
+    unchanged_light_keeps_history(&["rsm.size=64"]);
+}
+
+/// The same with the default's jittered frames: the grid's samples move within their pixels
+/// every frame, and the gradients re-evaluate the previous frame's, so the unchanged light still
+/// measures no change to the bit.
+fn the_same_with_jittered_frames() {
+    unchanged_light_keeps_history(&["rsm.size=64", "taa.enabled=true"]);
 }
 
 /// Two open boxes side by side, 1 m apart, each lit by a spot of its own from above onto its
@@ -276,6 +290,7 @@ fn finite_over_200_frames_of_a_moving_light_and_block(sets: &[&str]) {
         "indirect.denoised",
         "gradient.lambda",
         "gradient.shade",
+        "taa.final",
     ];
     let mut changed = 0;
     for i in 0..200u32 {
@@ -319,7 +334,8 @@ fn finite_over_200_frames_of_a_moving_light_and_block(sets: &[&str]) {
 }
 
 fn no_history_turns_nan_or_inf_over_200_frames_of_a_moving_light_and_block() {
-    finite_over_200_frames_of_a_moving_light_and_block(&[]);
+    // The default frame: jittered, with its colour history.
+    finite_over_200_frames_of_a_moving_light_and_block(&["taa.enabled=true"]);
 }
 
 fn the_same_with_vpl_visibility_two_bounces_and_reuse() {
@@ -332,6 +348,7 @@ fn the_same_with_vpl_visibility_two_bounces_and_reuse() {
 
 tests!(Gpu: [
     a_light_change_that_changes_nothing_a_pixel_sees_keeps_its_history,
+    the_same_with_jittered_frames,
     a_change_that_doubles_a_regions_light_drops_that_regions_history_and_not_the_rest,
     with_the_gradients_off_a_light_change_drops_every_history,
     no_history_turns_nan_or_inf_over_200_frames_of_a_moving_light_and_block,

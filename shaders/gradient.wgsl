@@ -9,9 +9,12 @@
 // previous value to the bit, so the relative change
 //     g = |l_new - l_old| / max(l_new, l_old)            (luminance, 0 where both are 0)
 // is the change of the light alone, with none of the sampling's noise. Each grid texel takes
-// the mean of g over the 3x3 strata around its own (a box of about 9x9 grid texels at the
-// default 3x3 grid texels a stratum), over the samples on a surface facing its way (the samples of any facing where none does), and the
-// history's share a light change takes:
+// the change over the 3x3 strata around its own (a box of about 9x9 grid texels at the default
+// 3x3 grid texels a stratum) as a ratio of sums, sum |l_new - l_old| / sum max(l_new, l_old),
+// over the samples on a surface facing its way (the samples of any facing where none does), not
+// as the mean of the strata's g: a moving light's map moves its VPLs under the same random
+// numbers, and a dark sample's small absolute change is a large ratio that would drop the
+// history of a texel whose light barely changed. Then the history's share a light change takes:
 //     lambda = clamp(g * temporal.gradient_scale, 0, 1)
 // temporal.wgsl and edge_accumulate.wgsl shorten the pixel's history length by (1 - lambda).
 //
@@ -66,21 +69,23 @@ fn same_sample(t: vec2<i32>) -> bool {
         && dot(n, n_was) >= cos(radians(params.temporal_max_angle));
 }
 
-// Stratum s's relative change, and whether it has one.
-fn stratum_gradient(s: vec2<i32>, block: vec2<i32>, size: vec2<i32>) -> vec2<f32> {
+// Stratum s's absolute change |l_new - l_old|, max(l_new, l_old), and whether it has them.
+fn stratum_gradient(s: vec2<i32>, block: vec2<i32>, size: vec2<i32>) -> vec3<f32> {
     let t = stratum_texel(s, block, frame.seed);
     if any(s < vec2<i32>(0)) || any(s >= vec2<i32>(textureDimensions(shade))) || any(t >= size) {
-        return vec2<f32>(0.0);
+        return vec3<f32>(0.0);
     }
     if !same_sample(t) {
-        return vec2<f32>(0.0);
+        return vec3<f32>(0.0);
     }
     let l_new = max(luminance(textureLoad(shade, s, 0).rgb), 0.0);
     let l_old = max(luminance(textureLoad(old, t, 0).rgb), 0.0);
     let m = max(l_new, l_old);
     // Past f32's range (a bad frame) the change is total.
-    let g = select(select(0.0, abs(l_new - l_old) / m, m > 0.0), 1.0, !(m < 3.0e38));
-    return vec2<f32>(g, 1.0);
+    if !(m < 3.0e38) {
+        return vec3<f32>(1.0, 1.0, 1.0);
+    }
+    return vec3<f32>(abs(l_new - l_old), m, 1.0);
 }
 
 @compute @workgroup_size(8, 8, 1)
@@ -97,19 +102,21 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let block = stratum_block(size, vec2<i32>(textureDimensions(shade)));
     let home = pixel / block;
-    var facing = vec2<f32>(0.0);
-    var any_way = vec2<f32>(0.0);
+    var facing = vec3<f32>(0.0);
+    var any_way = vec3<f32>(0.0);
     for (var k = 0; k < 9; k++) {
         let st = home + vec2<i32>(k % 3 - 1, k / 3 - 1);
         let g = stratum_gradient(st, block, size);
         any_way += g;
         let nt = textureLoad(g_normal, stratum_texel(st, block, frame.seed), 0).xyz;
-        if g.y > 0.0 && dot(nt, s.n) > 0.9 {
+        if g.z > 0.0 && dot(nt, s.n) > 0.9 {
             facing += g;
         }
     }
-    let used = select(any_way, facing, facing.y > 0.0);
-    let g = select(1.0, used.x / max(used.y, 1.0), used.y > 0.0);
+    let used = select(any_way, facing, facing.z > 0.0);
+    // No light before or after (both 0): no change; no sample at all: a total one.
+    let ratio = select(0.0, used.x / used.y, used.y > 0.0);
+    let g = select(1.0, min(ratio, 1.0), used.z > 0.0);
     let lambda = clamp(g * params.temporal_gradient_scale, 0.0, 1.0);
-    textureStore(out_gradient, pixel, vec4<f32>(lambda, g, used.y, 1.0));
+    textureStore(out_gradient, pixel, vec4<f32>(lambda, g, used.z, 1.0));
 }

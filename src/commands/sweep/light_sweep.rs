@@ -3,8 +3,9 @@
 //! as `bounce render --time-step` does) for `--light-frames` frames on one renderer, still
 //! camera; after each frame its indirect image is compared with the seed pipeline's whole-map
 //! gather of the scene at that frame's time (scenes_reference.rs's reference, rendered per
-//! frame). Two series per scene: the temporal gradients (the default, shaders/gradient.wgsl)
-//! and `temporal.gradients=false`, a light change dropping every history (the global reset).
+//! frame). Three series per scene: the temporal gradients (the default, shaders/gradient.wgsl),
+//! `temporal.gradients=false`, a light change dropping every history (the global reset), and
+//! the gradients with the default's jittered frames and colour history.
 
 use super::frames::FramesSweep;
 use super::scenes::SceneRow;
@@ -20,7 +21,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone)]
 pub struct LightRow {
     pub scene: String,
-    /// `gradients` or `reset`.
+    /// `gradients`, `reset` or `jittered`.
     pub mode: &'static str,
     pub size: (u32, u32),
     /// 1-based.
@@ -46,10 +47,13 @@ pub struct LightSweep<'a> {
     pub every: u32,
 }
 
-/// The series' modes: the name and the sets they add to the sweep's.
-const MODES: [(&str, &[&str]); 2] = [
+/// The series' modes: the name and the sets they add to the sweep's (after the frames axis's,
+/// which turn the jitter off: the reference samples the pixels' centres). `jittered` is the
+/// default frame as it is shown, jitter and colour history on, its indirect view anti-aliased.
+const MODES: [(&str, &[&str]); 3] = [
     ("gradients", &["temporal.gradients=true"]),
     ("reset", &["temporal.gradients=false"]),
+    ("jittered", &["temporal.gradients=true", "taa.enabled=true"]),
 ];
 
 impl LightSweep<'_> {
@@ -112,11 +116,9 @@ impl LightSweep<'_> {
     ) -> Result<Vec<LightRow>> {
         let scene = bounce_scene::Scene::load(path)?;
         let mut session = Session::with_gpu(self.gpu.clone(), &self.pipeline, scene)?;
-        let mut sets = self.sets.to_vec();
-        sets.extend(extra.iter().map(|s| (*s).to_owned()));
         let axis = FramesSweep {
             session: &session,
-            base: bounce_session::sets::parse_sets(&session.graph, &sets)?,
+            base: bounce_session::sets::parse_sets(&session.graph, self.sets)?,
             size,
             rsm: self.rsm,
             frames: vec![self.frames],
@@ -126,6 +128,13 @@ impl LightSweep<'_> {
         };
         let mut request = axis.request(true, false)?;
         request.keep_all = false;
+        let decls = &session.graph.loaded.pipeline.parameters;
+        for set in extra {
+            request
+                .params
+                .set_assignment(decls, set)
+                .with_context(|| format!("the light sweep's {mode}: {set}"))?;
+        }
         let renderer = session.renderer(&request)?;
         let view = session.graph.resources[renderer.plan().view_resource]
             .name
@@ -176,8 +185,10 @@ pub fn markdown(rows: &[LightRow], step: f32, plot: &str) -> String {
     let mut text = format!(
         "\n## Light sweep\n\nThe scenes' lights animated at {step} s a frame, one renderer, still \
          camera; each frame's indirect light against the whole-map gather at that frame's time. \
-         `gradients`: the temporal gradients (default); `reset`: `temporal.gradients=false`, \
-         every history dropped when a light changes.\n\n"
+         `gradients`: the temporal gradients (default), centre-sampled frames as the \
+         reference's; `reset`: `temporal.gradients=false`, every history dropped when a light \
+         changes; `jittered`: the gradients with the default's jitter and colour history \
+         (`taa.enabled=true`, the anti-aliased indirect view).\n\n"
     );
     let mut keys: Vec<(&str, (u32, u32))> = Vec::new();
     for r in rows {
@@ -188,7 +199,7 @@ pub fn markdown(rows: &[LightRow], step: f32, plot: &str) -> String {
     for (scene, size) in keys {
         let _ = writeln!(
             text,
-            "### {scene} at {}x{}\n\n| frame | time (s) | gradients | mean ratio | reset | mean ratio |\n|---:|---:|---:|---:|---:|---:|",
+            "### {scene} at {}x{}\n\n| frame | time (s) | gradients | mean ratio | reset | mean ratio | jittered |\n|---:|---:|---:|---:|---:|---:|---:|",
             size.0, size.1
         );
         let of = |mode: &str| -> Vec<&LightRow> {
@@ -196,11 +207,14 @@ pub fn markdown(rows: &[LightRow], step: f32, plot: &str) -> String {
                 .filter(|r| r.scene == scene && r.size == size && r.mode == mode)
                 .collect()
         };
-        let (g, z) = (of("gradients"), of("reset"));
-        for (a, b) in g.iter().zip(&z) {
+        let (g, z, j) = (of("gradients"), of("reset"), of("jittered"));
+        for (i, (a, b)) in g.iter().zip(&z).enumerate() {
+            let jittered = j.get(i).map_or("-".to_owned(), |r| {
+                format!("{:.1}%", 100.0 * r.err_indirect)
+            });
             let _ = writeln!(
                 text,
-                "| {} | {:.3} | {:.1}% | {:.3} | {:.1}% | {:.3} |",
+                "| {} | {:.3} | {:.1}% | {:.3} | {:.1}% | {:.3} | {jittered} |",
                 a.frame,
                 a.time,
                 100.0 * a.err_indirect,
@@ -217,9 +231,10 @@ pub fn markdown(rows: &[LightRow], step: f32, plot: &str) -> String {
         };
         let _ = writeln!(
             text,
-            "\nWorst from the 4th frame on: gradients {:.1}%, reset {:.1}%.\n",
+            "\nWorst from the 4th frame on: gradients {:.1}%, reset {:.1}%, jittered {:.1}%.\n",
             100.0 * worst(&g),
-            100.0 * worst(&z)
+            100.0 * worst(&z),
+            100.0 * worst(&j)
         );
     }
     let _ = writeln!(

@@ -103,7 +103,7 @@ impl LightSweep<'_> {
     }
 
     fn measured(&self, frame: u32) -> bool {
-        frame == 1 || frame % self.every.max(1) == 0
+        frame == 1 || frame.is_multiple_of(self.every.max(1))
     }
 
     fn series(

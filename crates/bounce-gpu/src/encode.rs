@@ -109,7 +109,8 @@ impl Encoding<'_> {
                 DrawCount::default()
             }
             // prepare_pass never makes a Clear for a pass; keep the frame going regardless.
-            (PlannedStep::Pass { .. }, Prepared::Clear) => DrawCount::default(),
+            // A host step is run by the frame, not encoded.
+            (PlannedStep::Pass { .. }, Prepared::Clear | Prepared::Host(_)) => DrawCount::default(),
         }
     }
 

@@ -48,4 +48,6 @@ pub enum GpuError {
     Readback { resource: String, reason: String },
     #[error("the frame's input is not usable: {0}")]
     Input(String),
+    #[error(transparent)]
+    Host(#[from] crate::host::HostError),
 }

@@ -36,7 +36,7 @@ pub fn texture_usage(usage: Usage) -> wgpu::TextureUsages {
     if usage.storage_write {
         u |= wgpu::TextureUsages::STORAGE_BINDING;
     }
-    if usage.history {
+    if usage.history || usage.host_write {
         u |= wgpu::TextureUsages::COPY_DST;
     }
     u

@@ -86,7 +86,8 @@ impl Renderer {
         // Until the frame is known to have been accepted, what ran is unknown: a failure below
         // leaves the next frame full.
         state.force_full = true;
-        let (executed, number, wall_ms) = match self.submit(gpu, &mut decision, objects, how) {
+        let submitted = self.submit(gpu, &mut decision, (objects, &frame.params), how);
+        let (executed, number, wall_ms) = match submitted {
             Ok(done) => done,
             Err(e) => {
                 forget(&mut state, &self.keys, &decision.run);
@@ -239,7 +240,7 @@ impl Renderer {
         &self,
         gpu: &Gpu,
         decision: &mut Decision,
-        objects: &Objects,
+        (objects, params): (&Objects, &bounce_graph::ParamValues),
         how: Submission,
     ) -> Result<(Executed, u64, f64), GpuError> {
         let started = Instant::now();
@@ -256,6 +257,23 @@ impl Renderer {
         for ((i, step), prepared) in self.plan.steps.enumerate().zip(&self.steps) {
             if !decision.run[i] {
                 executed.skipped.push(step_name(&self.graph, step));
+                continue;
+            }
+            if let Prepared::Host(host) = prepared {
+                // Its inputs are read back: what the frame encoded so far runs first.
+                let before = std::mem::replace(&mut encoder, new_encoder(gpu));
+                let started = Instant::now();
+                gpu.queue.submit([before.finish()]);
+                submitted.get_or_insert(started);
+                crate::host::run_host(gpu, host, &self.textures, params)?;
+                if how == Submission::PerStep {
+                    wait(gpu)?;
+                    executed.wall.push(started.elapsed().as_secs_f64() * 1e3);
+                }
+                executed.drawn.push(DrawCount::default());
+                executed.regions.push(decision.partial[i].take());
+                executed.names.push(step_name(&self.graph, step));
+                executed.stamped.push(false);
                 continue;
             }
             // Queries are numbered by executed step, so the times line up with the names.
@@ -317,6 +335,7 @@ impl Renderer {
         self.timers.as_ref().is_some_and(|t| match prepared {
             Prepared::Compute { .. } => t.compute.trusted,
             Prepared::Render { .. } | Prepared::Clear => t.render.trusted,
+            Prepared::Host(_) => false,
         })
     }
 

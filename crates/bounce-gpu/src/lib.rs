@@ -19,6 +19,7 @@ pub mod frame;
 mod frame_run;
 pub mod geometry;
 pub mod history;
+pub mod host;
 pub mod layout;
 pub mod objects;
 pub mod partial;

@@ -62,6 +62,8 @@ pub(crate) enum Prepared {
         workgroups: [u32; 3],
     },
     Clear,
+    /// Runs on the CPU between GPU passes ([`crate::host`]).
+    Host(Box<crate::host::HostStep>),
 }
 
 /// A prepared pass and what its outputs depend on besides uniforms and inputs.
@@ -160,6 +162,12 @@ pub(crate) fn prepare_pass(
             bind_groups,
             &mut fixed,
         )?,
+        (PassKind::Host { .. }, _) => {
+            return Err(GpuError::Input(format!(
+                "host pass `{}` has no shader to prepare",
+                node.name
+            )));
+        }
         (PassKind::Compute { .. }, None) => {
             return Err(GpuError::Input(format!(
                 "compute pass `{}` has no dispatch size",

@@ -217,7 +217,26 @@ fn prepare_steps(
                 ..
             } => {
                 let name = &graph.passes[*pass].name;
-                let shader = &cx.shaders.by_pass[*pass];
+                if graph.passes[*pass].kind.is_host() {
+                    let host = crate::host::prepare_host(graph, plan, step)?;
+                    let reads = host_reads(step);
+                    keys.push(StepKey {
+                        fixed: host_fixed(&host),
+                        reads,
+                        outputs: targets
+                            .iter()
+                            .map(|t| track(t.resource, t.physical, t.discard))
+                            .collect(),
+                        geometry: GeometryUse::default(),
+                        always,
+                    });
+                    uniforms.push(crate::host::host_slots(gpu, graph, &host));
+                    steps.push(Prepared::Host(Box::new(host)));
+                    continue;
+                }
+                let Some(shader) = &cx.shaders.by_pass[*pass] else {
+                    return Err(GpuError::Input(format!("pass `{name}` has no shader")));
+                };
                 let p = gpu.scoped(&format!("creating pass `{name}`"), || {
                     prepare_pass(
                         gpu,
@@ -247,6 +266,34 @@ fn prepare_steps(
         }
     }
     Ok((steps, uniforms, keys))
+}
+
+/// The textures a host step reads, as its bindings name them (after fallbacks).
+fn host_reads(step: &PlannedStep) -> Vec<bounce_graph::ResourceId> {
+    let PlannedStep::Pass { bindings, .. } = step else {
+        return Vec::new();
+    };
+    bindings
+        .iter()
+        .filter_map(|b| match b.resource {
+            bounce_graph::plan::BoundResource::Texture {
+                resource,
+                written: false,
+                ..
+            } => Some(resource),
+            _ => None,
+        })
+        .collect()
+}
+
+/// What a host step's outputs depend on besides its inputs and settings.
+fn host_fixed(host: &crate::host::HostStep) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    ("host", &host.kernel_name, &host.settings, host.output.0).hash(&mut h);
+    for (binding, physical, ..) in &host.inputs {
+        (binding, physical).hash(&mut h);
+    }
+    h.finish()
 }
 
 /// The resolution of each light's maps: the targets of its light-view raster passes, keyed like

@@ -288,6 +288,9 @@ fn direct_dependencies(graph: &Graph, p: PassId) -> Vec<Dependency> {
             }
         }
     }
+    if let PassKind::Host { params: list, .. } = &node.kind {
+        params.extend(list.iter().map(|(_, p)| p.clone()));
+    }
     for b in &node.bindings {
         let BindTarget::Resource(r) = b.target else {
             continue;

@@ -179,9 +179,19 @@ pub enum PassKind {
         entry: String,
         dispatch: ResolvedDispatch,
     },
+    /// Runs `kernel` on the CPU; `params` are (the kernel's setting, the pipeline parameter).
+    Host {
+        kernel: String,
+        params: Vec<(String, String)>,
+    },
 }
 
 impl PassKind {
+    /// A pass with no shader: the runtime runs it on the CPU.
+    pub fn is_host(&self) -> bool {
+        matches!(self, PassKind::Host { .. })
+    }
+
     /// The shader entry points the pass runs (a fragment entry the shader lacks is a depth-only
     /// pass's and runs nothing).
     pub fn entry_points(&self) -> Vec<&str> {
@@ -191,6 +201,7 @@ impl PassKind {
             }
             | PassKind::Fullscreen { vertex, fragment } => vec![vertex, fragment],
             PassKind::Compute { entry, .. } => vec![entry],
+            PassKind::Host { .. } => Vec::new(),
         }
     }
 
@@ -206,6 +217,7 @@ impl PassKind {
             } => format!("raster(light {kind:?})").to_lowercase(),
             PassKind::Fullscreen { .. } => "fullscreen".to_owned(),
             PassKind::Compute { .. } => "compute".to_owned(),
+            PassKind::Host { kernel, .. } => format!("host {kernel}"),
         }
     }
 }

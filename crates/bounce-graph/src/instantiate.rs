@@ -408,7 +408,9 @@ fn rename(pass: &Pass, f: &dyn Fn(&str) -> String) -> Pass {
             dispatch: Dispatch::PerTexel(r),
             ..
         } => *r = f(r),
-        DeclaredKind::Compute { .. } | DeclaredKind::Fullscreen { .. } => {}
+        DeclaredKind::Compute { .. }
+        | DeclaredKind::Fullscreen { .. }
+        | DeclaredKind::Host { .. } => {}
     }
     out
 }

@@ -77,6 +77,15 @@ fn patch_kind(kind: &mut DeclaredKind, patch: &PassPatch) -> Result<(), String> 
                 ("fragment", patch.fragment.is_some()),
             ]
         }
+        DeclaredKind::Host { .. } => vec![
+            ("view", patch.view.is_some()),
+            ("depth", patch.depth.is_some()),
+            ("vertex", patch.vertex.is_some()),
+            ("fragment", patch.fragment.is_some()),
+            ("entry", patch.entry.is_some()),
+            ("dispatch", patch.dispatch.is_some()),
+            ("shader", patch.shader.is_some()),
+        ],
     };
     match foreign.iter().find(|(_, given)| *given) {
         Some((field, _)) => Err(format!("a {noun} pass has no `{field}` to patch")),

@@ -120,6 +120,8 @@ pub struct PlannedTexture {
 pub struct Usage {
     pub render_target: bool,
     pub storage_write: bool,
+    /// Written from the CPU (a host pass's output is uploaded).
+    pub host_write: bool,
     pub read: bool,
     pub cleared: bool,
     /// Outlives the frame: copied out for display, files, or tests.
@@ -306,6 +308,7 @@ impl PlanParts<'_> {
     ) -> PlannedStep {
         let pass = &self.graph.passes[p];
         let is_compute = matches!(pass.kind, PassKind::Compute { .. });
+        let is_host = pass.kind.is_host();
         let targets: Vec<Target> = pass
             .writes
             .iter()
@@ -313,7 +316,9 @@ impl PlanParts<'_> {
             .collect();
         for t in &targets {
             let u = &mut usage[t.physical];
-            if is_compute {
+            if is_host {
+                u.host_write = true;
+            } else if is_compute {
                 u.storage_write = true;
             } else {
                 u.render_target = true;

@@ -75,15 +75,15 @@ impl Plan {
     /// One pass of the order: its shader, provenance, targets, bindings, dispatch and dependencies.
     fn dump_pass_step(&self, graph: &Graph, i: StepId, step: &PassStep, out: &mut String) {
         let p = &graph.passes[step.pass];
-        let _ = writeln!(
-            out,
-            "  {i}. {} [{}] {}",
-            p.name,
-            p.kind.describe(),
-            p.shader
-        );
+        let shader = if p.kind.is_host() {
+            "(on the CPU: reads its inputs back, uploads its output)"
+        } else {
+            &p.shader
+        };
+        let _ = writeln!(out, "  {i}. {} [{}] {shader}", p.name, p.kind.describe());
         let _ = writeln!(out, "       from: {}", graph.pass_provenance(step.pass));
-        let is_compute = matches!(p.kind, PassKind::Compute { .. });
+        // A host pass's output is uploaded whole, as a storage write is written whole.
+        let is_compute = matches!(p.kind, PassKind::Compute { .. } | PassKind::Host { .. });
         for t in step.targets {
             let _ = writeln!(out, "       writes {}", target_text(graph, t, is_compute));
         }

@@ -354,6 +354,21 @@ impl Resolver<'_> {
                 });
                 (kind, None)
             }
+            DeclaredKind::Host { kernel, params } => {
+                let mut resolved = Vec::new();
+                for (setting, param) in params.iter() {
+                    if self.param(param).is_none() {
+                        let e = self.unknown_param(param, Owner::Pass(name), "in `params`");
+                        self.errors.push(e);
+                    }
+                    resolved.push((setting.to_owned(), param.clone()));
+                }
+                let kind = PassKind::Host {
+                    kernel: kernel.clone(),
+                    params: resolved,
+                };
+                (Some(kind), None)
+            }
         }
     }
 

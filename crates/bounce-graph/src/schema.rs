@@ -137,6 +137,13 @@ pub enum DeclaredKind {
     Fullscreen { vertex: String, fragment: String },
     /// A compute dispatch; its storage-texture bindings are what it writes.
     Compute { entry: String, dispatch: Dispatch },
+    /// A kernel the runtime runs on the CPU: its `bind` names the kernel's images (the inputs
+    /// it reads back, the output it uploads), `params` maps the kernel's settings to pipeline
+    /// parameters. The graph knows kernels only by name; the runtime keeps the registry.
+    Host {
+        kernel: String,
+        params: OrderedMap<String>,
+    },
 }
 
 impl DeclaredKind {
@@ -146,6 +153,7 @@ impl DeclaredKind {
             DeclaredKind::Raster { .. } => "raster",
             DeclaredKind::Fullscreen { .. } => "fullscreen",
             DeclaredKind::Compute { .. } => "compute",
+            DeclaredKind::Host { .. } => "host",
         }
     }
 }
@@ -227,12 +235,35 @@ pub enum PassForm {
         #[serde(default)]
         depends_on: Vec<crate::depends::DeclaredDependency>,
     },
+    /// No shader: `kernel` names what the runtime runs on the CPU.
+    Host {
+        name: String,
+        kernel: String,
+        writes: Vec<String>,
+        #[serde(default)]
+        reads: Vec<String>,
+        #[serde(default, rename = "use")]
+        sets: Vec<String>,
+        #[serde(default)]
+        bind: OrderedMap<String>,
+        #[serde(default)]
+        params: OrderedMap<String>,
+        #[serde(default)]
+        enabled_if: Option<Condition>,
+        #[serde(default)]
+        fallback: Option<Fallback>,
+        #[serde(default)]
+        side_effect: bool,
+        #[serde(default)]
+        depends_on: Vec<crate::depends::DeclaredDependency>,
+    },
 }
 /// Moves the fields every variant of [`PassForm`] shares into [`Pass`], and the others, by name,
 /// into its kind.
 macro_rules! from_form {
-    ($form:expr, $($variant:ident { $($own:ident),* } => $kind:expr),* $(,)?) => {
+    ($form:expr, $($variant:ident { $($own:ident),* } => $kind:expr),* ; $($rest:tt)*) => {
         match $form {
+            $($rest)*
             $(PassForm::$variant {
                 name, shader, writes, reads, sets, bind, enabled_if, fallback, side_effect,
                 depends_on, $($own),*
@@ -250,7 +281,14 @@ impl From<PassForm> for Pass {
             Raster { view, vertex, fragment, depth } =>
                 DeclaredKind::Raster { view, vertex, fragment, depth },
             Fullscreen { vertex, fragment } => DeclaredKind::Fullscreen { vertex, fragment },
-            Compute { entry, dispatch } => DeclaredKind::Compute { entry, dispatch },
+            Compute { entry, dispatch } => DeclaredKind::Compute { entry, dispatch };
+            PassForm::Host {
+                name, kernel, writes, reads, sets, bind, params, enabled_if, fallback,
+                side_effect, depends_on,
+            } => Pass {
+                name, shader: String::new(), writes, reads, sets, bind, enabled_if, fallback,
+                side_effect, depends_on, kind: DeclaredKind::Host { kernel, params },
+            },
         )
     }
 }

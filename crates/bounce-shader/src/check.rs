@@ -134,6 +134,8 @@ impl Checker<'_> {
             PassKind::Compute { entry, .. } => {
                 self.entry(entry, ShaderStage::Compute, true);
             }
+            // No shader: the runtime checks its kernel's images.
+            PassKind::Host { .. } => return,
         }
         self.check_bindings();
     }

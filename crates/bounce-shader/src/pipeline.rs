@@ -7,10 +7,11 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 use std::sync::Arc;
 
-/// The validated shader of every pass, in pass order (passes sharing a file share one module).
+/// The validated shader of every pass, in pass order (passes sharing a file share one module);
+/// `None` for a host pass, which has none.
 #[derive(Debug, Clone)]
 pub struct PipelineShaders {
-    pub by_pass: IdVec<PassId, Arc<Shader>>,
+    pub by_pass: IdVec<PassId, Option<Arc<Shader>>>,
 }
 
 impl PipelineShaders {
@@ -19,6 +20,7 @@ impl PipelineShaders {
     pub fn files(&self) -> BTreeSet<PathBuf> {
         self.by_pass
             .iter()
+            .flatten()
             .flat_map(|s| s.files().map(|p| p.to_owned()))
             .collect()
     }
@@ -37,6 +39,10 @@ pub fn load_pipeline_shaders(
     let mut errors = Vec::new();
     let mut by_pass = IdVec::new();
     for (id, pass) in graph.passes.enumerate() {
+        if pass.kind.is_host() {
+            by_pass.push(None);
+            continue;
+        }
         let path = shader_path(graph, id);
         let loaded = cache
             .entry(path.clone())
@@ -44,7 +50,7 @@ pub fn load_pipeline_shaders(
         match loaded {
             Ok(shader) => {
                 errors.extend(check_pass(graph, id, shader));
-                by_pass.push(shader.clone());
+                by_pass.push(Some(shader.clone()));
             }
             Err(e) => {
                 // A broken file is reported once, however many passes use it.

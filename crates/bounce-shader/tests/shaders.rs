@@ -87,7 +87,10 @@ fn every_shipped_pipeline_passes_its_shader_checks() {
         // Compute passes have the workgroup size the executor dispatches by.
         for (id, pass) in g.passes.enumerate() {
             if let bounce_graph::graph::PassKind::Compute { entry, .. } = &pass.kind {
-                let size = checked.by_pass[id].workgroup_size(entry);
+                let size = checked.by_pass[id]
+                    .as_ref()
+                    .expect("a compute pass has a shader")
+                    .workgroup_size(entry);
                 assert!(
                     size.is_some_and(|s| s.iter().all(|&n| n >= 1)),
                     "{}: {size:?}",

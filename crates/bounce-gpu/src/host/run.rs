@@ -1,0 +1,219 @@
+//! A host step of a frame: read its inputs back, run the kernel, upload the output.
+
+use super::{HostError, HostImage, HostKernel, kernel};
+use crate::bindings::{UniformSlot, UniformSource};
+use crate::readback::{ImageF32, read_texture};
+use crate::texture_pool::Leased;
+use crate::{Gpu, GpuError};
+use bounce_graph::graph::PassKind;
+use bounce_graph::plan::{BoundResource, PlannedStep};
+use bounce_graph::{Format, Graph, IdVec, ParamValues, Parameter, PhysicalId, Plan};
+use bounce_shader::contract::member_name;
+use bounce_shader::{FieldType, Member};
+use std::sync::Arc;
+
+/// A host pass made ready to run.
+pub(crate) struct HostStep {
+    pub name: String,
+    pub kernel_name: String,
+    pub kernel: Arc<dyn HostKernel>,
+    /// (the binding's name, its physical texture, its format, the texture's name).
+    pub inputs: Vec<(String, PhysicalId, Format, String)>,
+    pub output: (PhysicalId, Format),
+    /// (the kernel's setting, the pipeline parameter).
+    pub settings: Vec<(String, String)>,
+}
+
+/// The kernel of a host pass and its images; a missing kernel is the load's error.
+pub(crate) fn prepare_host(
+    graph: &Graph,
+    plan: &Plan,
+    step: &PlannedStep,
+) -> Result<HostStep, GpuError> {
+    let PlannedStep::Pass {
+        pass,
+        targets,
+        bindings,
+        ..
+    } = step
+    else {
+        return Err(GpuError::Input("a clear is not a host pass".to_owned()));
+    };
+    let node = &graph.passes[*pass];
+    let PassKind::Host {
+        kernel: kernel_name,
+        params,
+    } = &node.kind
+    else {
+        return Err(GpuError::Input(format!("`{}` is no host pass", node.name)));
+    };
+    let bad = |reason: String| {
+        GpuError::Host(HostError::Binding {
+            pass: node.name.clone(),
+            reason,
+        })
+    };
+    let kernel = kernel(&node.name, kernel_name)?;
+    let [target] = targets.as_slice() else {
+        return Err(bad(format!(
+            "a host pass writes one texture, this one {}",
+            targets.len()
+        )));
+    };
+    let format_of = |p: PhysicalId| plan.physical[p].desc.format;
+    let output_format = format_of(target.physical);
+    if !matches!(output_format, Format::Rgba32Float | Format::Rgba16Float) {
+        return Err(bad(format!(
+            "its output `{}` is {output_format:?}; a host pass writes rgba32float or rgba16float",
+            graph.resources[target.resource].name
+        )));
+    }
+    let mut inputs = Vec::new();
+    for b in bindings {
+        match b.resource {
+            BoundResource::Texture { written: true, .. } => {}
+            BoundResource::Texture {
+                resource, physical, ..
+            } => inputs.push((
+                b.variable.clone(),
+                physical,
+                format_of(physical),
+                graph.resources[resource].name.clone(),
+            )),
+            _ => {
+                return Err(bad(format!(
+                    "binds `{}` to what is not a texture: a host pass binds images only",
+                    b.variable
+                )));
+            }
+        }
+    }
+    Ok(HostStep {
+        name: node.name.clone(),
+        kernel_name: kernel_name.clone(),
+        kernel,
+        inputs,
+        output: (target.physical, output_format),
+        settings: params.clone(),
+    })
+}
+
+/// A uniform slot holding the host pass's parameters, so change tracking sees their change
+/// as it sees any pass's uniform bytes (the buffer is written, never bound).
+pub(crate) fn host_slots(gpu: &Gpu, graph: &Graph, step: &HostStep) -> Vec<UniformSlot> {
+    if step.settings.is_empty() {
+        return Vec::new();
+    }
+    let decls = &graph.loaded.pipeline.parameters;
+    let members: Vec<Member> = step
+        .settings
+        .iter()
+        .enumerate()
+        .map(|(i, (_, param))| Member {
+            name: member_name(param),
+            ty: match decls.get(param) {
+                Some(Parameter::Int { .. }) => FieldType::I32,
+                Some(Parameter::Float { .. }) => FieldType::F32,
+                Some(Parameter::Color { .. } | Parameter::Vec3 { .. }) => FieldType::Vec3,
+                _ => FieldType::U32,
+            },
+            offset: 16 * i as u32,
+        })
+        .collect();
+    let size = 16 * members.len() as u32;
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(&format!("{} settings", step.name)),
+        size: u64::from(size),
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    vec![UniformSlot {
+        buffer,
+        size,
+        members,
+        source: UniformSource::Params(step.settings.iter().map(|(_, p)| p.clone()).collect()),
+    }]
+}
+
+/// Runs the step: everything submitted before it has finished when its inputs are read.
+pub(crate) fn run_host(
+    gpu: &Gpu,
+    step: &HostStep,
+    textures: &IdVec<PhysicalId, Leased>,
+    params: &ParamValues,
+) -> Result<(), GpuError> {
+    let mut images = Vec::with_capacity(step.inputs.len());
+    for (_, physical, format, name) in &step.inputs {
+        images.push(read_texture(
+            gpu,
+            &textures[*physical].texture,
+            *format,
+            name,
+        )?);
+    }
+    let inputs: Vec<HostImage> = step
+        .inputs
+        .iter()
+        .zip(&images)
+        .map(|((binding, ..), image)| HostImage {
+            name: binding,
+            image,
+        })
+        .collect();
+    let settings: Vec<(String, bounce_graph::ParamValue)> = step
+        .settings
+        .iter()
+        .filter_map(|(setting, param)| Some((setting.clone(), params.get(param)?.clone())))
+        .collect();
+    let target = &textures[step.output.0].texture;
+    let (width, height) = (target.width(), target.height());
+    let mut output = ImageF32 {
+        width,
+        height,
+        data: vec![[0.0; 4]; (width * height) as usize],
+    };
+    step.kernel
+        .run(&inputs, &settings, &mut output)
+        .map_err(|reason| {
+            GpuError::Host(HostError::Failed {
+                kernel: step.kernel_name.clone(),
+                reason: format!("pass `{}`: {reason}", step.name),
+            })
+        })?;
+    upload(gpu, target, step.output.1, &output);
+    Ok(())
+}
+
+fn upload(gpu: &Gpu, target: &wgpu::Texture, format: Format, image: &ImageF32) {
+    let (bytes, texel): (Vec<u8>, u32) = match format {
+        Format::Rgba16Float => (
+            image
+                .data
+                .iter()
+                .flatten()
+                .flat_map(|c| half::f16::from_f32(*c).to_le_bytes())
+                .collect(),
+            8,
+        ),
+        _ => (bytemuck::cast_slice(&image.data).to_vec(), 16),
+    };
+    gpu.queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: target,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        &bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(image.width * texel),
+            rows_per_image: Some(image.height),
+        },
+        wgpu::Extent3d {
+            width: image.width,
+            height: image.height,
+            depth_or_array_layers: 1,
+        },
+    );
+}

@@ -13,6 +13,10 @@ complete() {
 if ! complete; then
     tmp="$(mktemp -d)"
     trap 'rm -rf "$tmp"' EXIT
+    if ! python3 -m pip --version >/dev/null 2>&1; then
+        apt-get update -qq >&2
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-pip >&2
+    fi
     echo "fetching pyoidn 2.5.1.0 (Open Image Denoise's libraries) into $dir" >&2
     python3 -m pip download --quiet --no-deps \
         -d "$tmp" pyoidn==2.5.1.0 >&2

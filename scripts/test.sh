@@ -29,3 +29,10 @@ cargo test --workspace
 # change-driven frames: the `[core]` kind of tests/engine) again on llvmpipe through OpenGL,
 # the adapter a machine without a Vulkan driver renders on.
 WGPU_BACKEND=gl cargo test --test engine -- '[core]'
+# The `oidn` feature (Open Image Denoise, off by default): its libraries from the Python package
+# index's wheel into a cache folder where missing, then the kernel's own tests and the engine's
+# host-pass tests with it, not the whole suite a second time.
+OIDN_DIR="$(bash scripts/fetch_oidn.sh)"
+export OIDN_DIR
+cargo test -p bounce-gpu --features oidn --lib host::
+cargo test --features oidn --test engine -- host_pass::

@@ -23,6 +23,9 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         let start = Instant::now();
         match check_pipeline(path, &bounce_graph::SceneLight::probe()) {
             Ok(checked) => {
+                for note in missing_kernels(&checked.graph) {
+                    eprintln!("{}: note: {note}", path.display());
+                }
                 let compile_start = Instant::now();
                 let options = bounce_graph::CompileOptions::new(&checked.graph, (1280, 720));
                 let compiled = bounce_graph::compile(&checked.graph, &options);
@@ -59,4 +62,20 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         eprintln!("{failed} of {} pipeline(s) failed", args.pipelines.len());
         ExitCode::FAILURE
     })
+}
+
+/// The host passes whose kernel this build or machine lacks: the pipeline is valid, but a
+/// render that runs such a pass is refused (a note, not a failure: the kernels are optional).
+fn missing_kernels(graph: &bounce_graph::Graph) -> Vec<String> {
+    graph
+        .passes
+        .iter()
+        .filter_map(|p| match &p.kind {
+            bounce_graph::graph::PassKind::Host { kernel, .. } => {
+                bounce_gpu::host::kernel(&p.name, kernel).err()
+            }
+            _ => None,
+        })
+        .map(|e| e.to_string())
+        .collect()
 }

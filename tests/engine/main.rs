@@ -46,6 +46,7 @@ mod hard_fuzz;
 mod hard_mesh;
 mod hard_params;
 mod hard_scene;
+mod host_pass;
 mod interpolation;
 mod lights;
 mod motion;
@@ -83,6 +84,7 @@ fn main() -> std::process::ExitCode {
         hard_mesh::trials(),
         hard_params::trials(),
         hard_scene::trials(),
+        host_pass::trials(),
         interpolation::trials(),
         lights::frames::trials(),
         lights::seams::trials(),

@@ -76,8 +76,12 @@ def main():
         if scene == "box":
             seed_full, _, _ = render(tmp, "pipelines/rsm.ron", path, a.size,
                                      ["rsm.sampler=full"], name="seed_full")
-            for label, pipeline, sets in [("seed", "pipelines/rsm.ron", []),
-                                          ("seed + OIDN", "pipelines/rsm_oidn.ron", [])]:
+            # The seed's `paper` pattern is one for all pixels; `rotated` turns it per pixel.
+            for label, pipeline, sets in [
+                    ("seed (paper)", "pipelines/rsm.ron", ["rsm.sampler=paper"]),
+                    ("seed (paper) + OIDN", "pipelines/rsm_oidn.ron", ["rsm.sampler=paper"]),
+                    ("seed (rotated)", "pipelines/rsm.ron", ["rsm.sampler=rotated"]),
+                    ("seed (rotated) + OIDN", "pipelines/rsm_oidn.ron", ["rsm.sampler=rotated"])]:
                 img, wall, oidn = render(tmp, pipeline, path, a.size, sets, name="seed")
                 results["seed"][label] = dict(vs_full=compare(img, seed_full),
                                               vs_whole=compare(img, ref), wall_ms=wall,
@@ -114,7 +118,7 @@ def write_tables(r, path):
     lines += ["", "The seed's one frame (box):", "",
               "| | vs `rsm.sampler=full` | vs the whole map | wall clock (ms) |",
               "|---|---:|---:|---:|"]
-    for label in ["seed", "seed + OIDN"]:
+    for label in [k for k in s if k != "full vs whole"]:
         x = s[label]
         lines.append(f"| {label} | {100 * x['vs_full']:.1f}% | {100 * x['vs_whole']:.1f}% | "
                      f"{x['wall_ms']:.0f} |")

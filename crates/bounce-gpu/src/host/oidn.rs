@@ -492,10 +492,7 @@ mod tests {
             }
         );
         let (unbound, applied) = run(&[color], HIGH);
-        assert_eq!(
-            applied.albedo, false,
-            "an albedo setting without an image binds none"
-        );
+        assert!(!applied.albedo, "an albedo setting without an image binds none");
         assert_eq!(
             unbound.data, alone.data,
             "no albedo bound is no albedo asked for"

@@ -492,7 +492,10 @@ mod tests {
             }
         );
         let (unbound, applied) = run(&[color], HIGH);
-        assert!(!applied.albedo, "an albedo setting without an image binds none");
+        assert!(
+            !applied.albedo,
+            "an albedo setting without an image binds none"
+        );
         assert_eq!(
             unbound.data, alone.data,
             "no albedo bound is no albedo asked for"

@@ -20,6 +20,7 @@ mod frame_run;
 pub mod geometry;
 pub mod history;
 pub mod host;
+pub mod jitter;
 pub mod layout;
 pub mod objects;
 pub mod partial;

@@ -52,8 +52,18 @@ pub fn layout(size: (u32, u32), side: u32, multiple: u32) -> Option<Vec<Tile>> {
             let (kx, kw, rx, rw) = span(x, size.0);
             let (ky, kh, ry, rh) = span(y, size.1);
             tiles.push(Tile {
-                kept: Rect { x: kx, y: ky, width: kw, height: kh },
-                rendered: Rect { x: rx, y: ry, width: rw, height: rh },
+                kept: Rect {
+                    x: kx,
+                    y: ky,
+                    width: kw,
+                    height: kh,
+                },
+                rendered: Rect {
+                    x: rx,
+                    y: ry,
+                    width: rw,
+                    height: rh,
+                },
             });
         }
     }
@@ -119,14 +129,25 @@ mod tests {
                 }
             }
         }
-        assert!(covered.iter().all(|c| *c == 1), "every pixel kept by one tile");
-        assert!(layout(size, 2 * MARGIN + 8, 4).is_none(), "no room inside the margins");
+        assert!(
+            covered.iter().all(|c| *c == 1),
+            "every pixel kept by one tile"
+        );
+        assert!(
+            layout(size, 2 * MARGIN + 8, 4).is_none(),
+            "no room inside the margins"
+        );
     }
 
     #[test]
     fn a_tiles_projection_draws_a_point_where_the_whole_frame_does() {
         let size = (640, 480);
-        let rect = Rect { x: 96, y: 160, width: 256, height: 128 };
+        let rect = Rect {
+            x: 96,
+            y: 160,
+            width: 256,
+            height: 128,
+        };
         // A point the whole frame draws at pixel (200.5, 210.25): clip x, y at w = 3.
         let (px, py) = (200.5f32, 210.25f32);
         let ndc = (2.0 * px / 640.0 - 1.0, 1.0 - 2.0 * py / 480.0);
@@ -141,8 +162,18 @@ mod tests {
     #[test]
     fn kept_and_paste_move_the_inside_of_a_tile() {
         let tile = Tile {
-            kept: Rect { x: 2, y: 1, width: 2, height: 1 },
-            rendered: Rect { x: 1, y: 0, width: 4, height: 3 },
+            kept: Rect {
+                x: 2,
+                y: 1,
+                width: 2,
+                height: 1,
+            },
+            rendered: Rect {
+                x: 1,
+                y: 0,
+                width: 4,
+                height: 3,
+            },
         };
         let image = ImageF32 {
             width: 4,
@@ -151,7 +182,11 @@ mod tests {
         };
         let part = kept(&image, &tile);
         assert_eq!(part.data, vec![[5.0; 4], [6.0; 4]]);
-        let mut whole = ImageF32 { width: 5, height: 2, data: vec![[0.0; 4]; 10] };
+        let mut whole = ImageF32 {
+            width: 5,
+            height: 2,
+            data: vec![[0.0; 4]; 10],
+        };
         paste(&mut whole, &part, 2, 1);
         assert_eq!(whole.data[7], [5.0; 4]);
         assert_eq!(whole.data[8], [6.0; 4]);

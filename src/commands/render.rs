@@ -8,8 +8,8 @@ use bounce::overrides::SceneOverrides;
 use bounce::session::{FrameRequest, Session};
 use bounce::supersample::{box_filter, box_filter_display};
 use bounce_gpu::{GpuOptions, ImageF32};
-use glam::Mat4;
 use clap::Args;
+use glam::Mat4;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -3,7 +3,7 @@
 //! box-filtered and put in its place.
 
 use super::frame_report::print_timings;
-use super::render::{Rendered, RenderArgs, filtered, read_output, render_frames};
+use super::render::{RenderArgs, Rendered, filtered, read_output, render_frames};
 use anyhow::{Context, Result};
 use bounce::output::OutputKind;
 use bounce::session::{FrameRequest, Session};
@@ -20,7 +20,10 @@ pub fn render(
 ) -> Result<Rendered> {
     let n = args.supersample;
     let layout = tiles::layout(request.size, side, n).with_context(|| {
-        format!("--tile {side} leaves no room for a tile inside its margins of {}", tiles::MARGIN)
+        format!(
+            "--tile {side} leaves no room for a tile inside its margins of {}",
+            tiles::MARGIN
+        )
     })?;
     eprintln!(
         "rendering {}x{} in {} tiles of at most {side}x{side}",
@@ -67,7 +70,13 @@ fn render_tile(
     };
     let renderer = session.renderer(&tile_request)?;
     let shift = tiles::projection(request.size, r);
-    let reports = render_frames(args, session, &renderer, &tile_request, Some((request.size, shift)))?;
+    let reports = render_frames(
+        args,
+        session,
+        &renderer,
+        &tile_request,
+        Some((request.size, shift)),
+    )?;
     eprintln!("tile at ({}, {}), {}x{}:", r.x, r.y, r.width, r.height);
     print_timings(&reports, renderer.pass_timers());
     let rendered = read_output(session, &renderer, kind)?;

@@ -52,7 +52,10 @@ fn relative_rmse(test: &ImageF32, reference: &ImageF32) -> f64 {
 fn a_still_view_converges_to_the_supersampled_image() {
     let s = session(PIPELINE, SCENE);
     let camera = s.scene.camera;
-    for (view, name, plain) in [("final", "taa.final", "hdr"), ("direct", "taa.direct", "direct")] {
+    for (view, name, plain) in [
+        ("final", "taa.final", "hdr"),
+        ("direct", "taa.direct", "direct"),
+    ] {
         let shown = |size, sets: &[&str]| FrameRequest {
             view: Some(view.to_owned()),
             ..with(&s, size, sets)
@@ -68,7 +71,11 @@ fn a_still_view_converges_to_the_supersampled_image() {
             100.0 * on,
             100.0 * off
         );
-        assert!(on < 0.02, "{name} is {:.2}% from the supersampled image", 100.0 * on);
+        assert!(
+            on < 0.02,
+            "{name} is {:.2}% from the supersampled image",
+            100.0 * on
+        );
         assert!(
             off > 2.0 * on,
             "the pixels' centres are {:.2}% from it, the jittered frames {:.2}%: the \
@@ -101,7 +108,10 @@ fn an_orbit_leaves_no_trail_behind_the_edges() {
     let end = base.orbited(0.5 * 47.0);
     let still_on = still(&s, &with(&s, SIZE, &[]), &end, STILL);
     let still_off = still(&s, &with(&s, SIZE, &["taa.enabled=false"]), &end, STILL);
-    let (on, off) = (read(&s, &still_on, "taa.final"), read(&s, &still_off, "hdr"));
+    let (on, off) = (
+        read(&s, &still_on, "taa.final"),
+        read(&s, &still_off, "hdr"),
+    );
     let moving = relative_rmse(&orbit(&[], "taa.final"), &on);
     let moving_off = relative_rmse(&orbit(&["taa.enabled=false"], "hdr"), &off);
     let edges = relative_rmse(&off, &on);
@@ -132,7 +142,10 @@ fn a_camera_cut_starts_the_colour_history_again() {
         .frame_inputs_with_camera(&req, &s.scene.camera.orbited(180.0))
         .expect("frame inputs");
     let report = renderer.render(&s.gpu, &cut).expect("renders");
-    assert!(report.clock.moved && report.clock.index > 0, "a camera move, not a reset");
+    assert!(
+        report.clock.moved && report.clock.index > 0,
+        "a camera move, not a reset"
+    );
     let (resolved, frame) = (read(&s, &renderer, "taa.final"), read(&s, &renderer, "hdr"));
     let geometry: Vec<usize> = (0..frame.data.len())
         .filter(|&i| frame.data[i][3] > 0.5)
@@ -142,7 +155,12 @@ fn a_camera_cut_starts_the_colour_history_again() {
         .iter()
         .filter(|&&i| resolved.data[i] != frame.data[i])
         .count();
-    assert_eq!(kept, 0, "{kept} of {} pixels kept a history across the cut", geometry.len());
+    assert_eq!(
+        kept,
+        0,
+        "{kept} of {} pixels kept a history across the cut",
+        geometry.len()
+    );
 }
 
 /// The seed's pipeline keeps its look: its frames are not jittered, and its single frame is the

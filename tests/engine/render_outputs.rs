@@ -89,7 +89,10 @@ fn the_default_render_accumulates_its_still_frames_and_reports_them() {
             for pass in ["shadow.sun", "rsm.sun"] {
                 assert!(skipped.iter().any(|s| s == pass), "frame {i} skips {pass}");
             }
-            assert!(ran.iter().any(|s| s == "gbuffer"), "frame {i} jitters the G-buffer");
+            assert!(
+                ran.iter().any(|s| s == "gbuffer"),
+                "frame {i} jitters the G-buffer"
+            );
         }
     }
 }
@@ -321,7 +324,10 @@ fn a_supersampled_render_past_the_tile_side_renders_in_tiles() {
         let args: Vec<&str> = base.iter().chain(extra).copied().collect();
         let o = render(&out, &args);
         let err = assert_ran(&o, name);
-        (image::open(&out).expect("a readable EXR").into_rgba32f(), err)
+        (
+            image::open(&out).expect("a readable EXR").into_rgba32f(),
+            err,
+        )
     };
     let (whole, err) = with(&[], "whole.exr");
     assert!(!err.contains("tiles"), "320x180 fits a tile: {err}");

@@ -9,7 +9,6 @@ use crate::uniforms::UniformValue;
 use bounce_graph::{Builtin, LightKind};
 use glam::{Mat4, Vec4};
 
-
 /// What a field is computed from.
 pub struct Context<'a> {
     pub frame: &'a FrameInputs,
@@ -155,7 +154,9 @@ const FRAME: &[(&str, Fill)] = &[
         Some(U::Mat4(c.jitter_shift() * c.clock.prev_view_proj))
     }),
     ("steady", |c| Some(U::U32(c.clock.steady))),
-    ("jitter", |c| Some(U::Vec4(c.clock.jitter.extend(0.0).extend(0.0)))),
+    ("jitter", |c| {
+        Some(U::Vec4(c.clock.jitter.extend(0.0).extend(0.0)))
+    }),
     ("moved", |c| Some(U::U32(u32::from(c.clock.moved)))),
     ("objects_moved", |c| {
         Some(U::U32(u32::from(c.clock.objects_moved)))

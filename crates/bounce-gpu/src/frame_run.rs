@@ -143,7 +143,9 @@ impl Renderer {
         let camera = frame.camera.projection * frame.camera.view;
         let still = self.histories.still_frames(&frame.params);
         let jitter = self.histories.jitter(&frame.params);
-        let clock = state.history.next(key, camera, objects.moved(), still, jitter);
+        let clock = state
+            .history
+            .next(key, camera, objects.moved(), still, jitter);
         if clock != last {
             // The Camera blocks too: the clock's jitter offsets the projection.
             for (i, slots) in self.uniforms.enumerate() {

@@ -375,9 +375,15 @@ mod tests {
         let full = h.next(7, camera(0.0), false, 3, true);
         assert_eq!((full.jitter, full.steady), (offsets[2], 2));
         let moved = h.next(7, camera(1.0), false, 3, true);
-        assert_eq!((moved.steady, h.next(7, camera(1.0), false, 3, true).steady), (0, 1));
+        assert_eq!(
+            (moved.steady, h.next(7, camera(1.0), false, 3, true).steady),
+            (0, 1)
+        );
         let mut plain = FrameHistory::default();
-        assert_eq!(plain.next(7, camera(0.0), false, 3, false).jitter, Vec2::ZERO);
+        assert_eq!(
+            plain.next(7, camera(0.0), false, 3, false).jitter,
+            Vec2::ZERO
+        );
     }
 
     #[test]

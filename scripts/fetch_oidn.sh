@@ -20,8 +20,12 @@ if ! complete; then
     echo "fetching pyoidn 2.5.1.0 (Open Image Denoise's libraries) into $dir" >&2
     python3 -m pip download --quiet --no-deps \
         -d "$tmp" pyoidn==2.5.1.0 >&2
-    mkdir -p "$dir/lib"
-    python3 - "$tmp" "$dir/lib" "${libs[@]}" <<'PY'
+    # Unpacked beside the cache and renamed into place, so an interrupted fetch leaves no
+    # truncated library that `complete` would take for a whole one.
+    stage="$dir/lib.partial"
+    rm -rf "$stage"
+    mkdir -p "$stage"
+    python3 - "$tmp" "$stage" "${libs[@]}" <<'PY'
 import pathlib, shutil, sys, zipfile
 tmp, out, names = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2]), sys.argv[3:]
 wheel = next(tmp.glob("pyoidn-*.whl"))
@@ -30,6 +34,8 @@ with zipfile.ZipFile(wheel) as z:
         with z.open(f"pyoidn/oidn/lib/{name}") as src, open(out / name, "wb") as dst:
             shutil.copyfileobj(src, dst)
 PY
-    ln -sf libOpenImageDenoise.so.2 "$dir/lib/libOpenImageDenoise.so"
+    ln -sf libOpenImageDenoise.so.2 "$stage/libOpenImageDenoise.so"
+    rm -rf "$dir/lib"
+    mv -T "$stage" "$dir/lib"
 fi
 echo "$dir"

@@ -11,25 +11,38 @@ use bounce_gpu::ImageF32;
 const SCENE: &str = "assets/scenes/cornell_box.ron";
 const SIZE: (u32, u32) = (64, 48);
 
-/// Renders a still view of `pipeline` (history capped at 4 frames) and checks that `host` runs
-/// in each of the 4 frames, once, and in no later frame, which runs nothing. Returns the host
-/// pass's input and output as the last frame left them.
-fn still_view(pipeline: &str, host: &str, input: &str, output: &str) -> (ImageF32, ImageF32) {
+/// The frames a still view's history holds in these tests.
+const HISTORY: usize = 4;
+
+/// Renders a still view of `pipeline` (history capped at [`HISTORY`] frames, `sets` applied)
+/// and checks that `host` runs in each frame of the history, once, and in no later frame, which
+/// runs nothing. Returns the host pass's input and output after each frame of the history.
+fn still_view(
+    pipeline: &str,
+    sets: &[&str],
+    (host, input, output): (&str, &str, &str),
+) -> Vec<(ImageF32, ImageF32)> {
     let s = session(pipeline, SCENE);
+    let history = format!("temporal.max_history={HISTORY}");
+    let sets: Vec<&str> = [history.as_str(), "rsm.size=64"]
+        .into_iter()
+        .chain(sets.iter().copied())
+        .collect();
     // Every texture kept apart, so the host pass's input can be read back after the frame.
-    let req = request(&s, SIZE, &["temporal.max_history=4", "rsm.size=64"]);
+    let req = request(&s, SIZE, &sets);
     let renderer = s.renderer(&req).expect("renderer");
     let inputs = s.frame_inputs(&req).expect("frame inputs");
-    for i in 0..4 {
+    let mut frames = Vec::new();
+    for i in 0..HISTORY {
         let report = renderer.render(&s.gpu, &inputs).expect("the frame renders");
         let runs = report.steps.iter().filter(|n| *n == host).count();
         assert_eq!(runs, 1, "frame {i} runs `{host}` once: {:?}", report.steps);
         if let Some(times) = &report.times {
             assert_eq!(times.ms.len(), report.steps.len(), "one time per step");
         }
+        frames.push((read(&s, &renderer, input), read(&s, &renderer, output)));
     }
-    let (i, o) = (read(&s, &renderer, input), read(&s, &renderer, output));
-    for later in 4..7 {
+    for later in HISTORY..HISTORY + 3 {
         let report = renderer.render(&s.gpu, &inputs).expect("the frame renders");
         assert!(
             report.steps.is_empty(),
@@ -37,7 +50,25 @@ fn still_view(pipeline: &str, host: &str, input: &str, output: &str) -> (ImageF3
             report.steps
         );
     }
-    (i, o)
+    frames
+}
+
+/// The last frame's (input, output) of [`still_view`].
+fn last(frames: Vec<(ImageF32, ImageF32)>) -> (ImageF32, ImageF32) {
+    frames.into_iter().last().expect("a history of frames")
+}
+
+/// Each frame's input differs from the one before: the accumulation (and with jitter, the
+/// G-buffer) changed it, which is why the host pass runs in every frame of the history.
+fn assert_inputs_change(frames: &[(ImageF32, ImageF32)], what: &str) {
+    for (i, pair) in frames.windows(2).enumerate() {
+        assert_ne!(
+            pair[0].0.data,
+            pair[1].0.data,
+            "{what}: frame {} gives the host pass the same input as frame {i}",
+            i + 1
+        );
+    }
 }
 
 fn peak(image: &ImageF32) -> f32 {
@@ -48,13 +79,14 @@ fn peak(image: &ImageF32) -> f32 {
         .fold(0.0, |m, v| m.max(*v))
 }
 
+const SANITIZE: (&str, &str, &str) = ("sanitize", "indirect.denoised", "host.output");
+
 fn a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing() {
-    let (input, output) = still_view(
+    let (input, output) = last(still_view(
         "tests/fixtures/host/sanitize.ron",
-        "sanitize",
-        "indirect.denoised",
-        "host.output",
-    );
+        &[],
+        SANITIZE,
+    ));
     assert!(peak(&input) > 0.01, "the indirect light is not black");
     assert_eq!(
         input.data, output.data,
@@ -62,21 +94,55 @@ fn a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing() {
     );
 }
 
-#[cfg(feature = "oidn")]
-fn a_still_view_denoises_with_oidn_until_its_history_is_full_then_runs_nothing() {
-    let (input, output) = still_view(
-        "pipelines/converge_oidn.ron",
-        "oidn",
-        "denoise.3",
-        "oidn.output",
+/// The default's jittered frames (`taa.enabled`, its colour history after `composite`): the
+/// host pass still runs once a frame while the history fills and then never, and every
+/// frame's own image goes through it, which the colour history then averages.
+fn a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing() {
+    let frames = still_view(
+        "tests/fixtures/host/sanitize.ron",
+        &["taa.enabled=true"],
+        SANITIZE,
     );
+    assert_inputs_change(&frames, "jittered");
+    for (i, (input, output)) in frames.iter().enumerate() {
+        assert_eq!(input.data, output.data, "frame {i}: the copy is the input");
+    }
+}
+
+#[cfg(feature = "oidn")]
+const OIDN: (&str, &str, &str) = ("oidn", "denoise.3", "oidn.output");
+
+#[cfg(feature = "oidn")]
+fn assert_denoised(input: &ImageF32, output: &ImageF32, what: &str) {
     assert_eq!(
         output.first_non_finite(),
         None,
-        "the denoised light is finite"
+        "{what}: the denoised light is finite"
     );
-    assert!(peak(&output) > 0.01, "the denoised light is not black");
-    assert_ne!(input.data, output.data, "OIDN changed the image");
+    assert!(
+        peak(output) > 0.01,
+        "{what}: the denoised light is not black"
+    );
+    assert_ne!(input.data, output.data, "{what}: OIDN changed the image");
+}
+
+#[cfg(feature = "oidn")]
+fn a_still_view_denoises_with_oidn_until_its_history_is_full_then_runs_nothing() {
+    let (input, output) = last(still_view("pipelines/converge_oidn.ron", &[], OIDN));
+    assert_denoised(&input, &output, "centre-sampled");
+}
+
+/// converge_oidn.ron as it ships: jittered frames and the colour history (`taa.enabled`, on by
+/// default). OIDN denoises the grid's accumulated lighting, which changes every frame of the
+/// history, so it runs in each (the colour history averages the denoised frames) and then,
+/// with everything else, never again.
+#[cfg(feature = "oidn")]
+fn with_jittered_frames_oidn_runs_in_each_frame_of_the_history_then_never() {
+    let frames = still_view("pipelines/converge_oidn.ron", &["taa.enabled=true"], OIDN);
+    assert_inputs_change(&frames, "jittered");
+    for (i, (input, output)) in frames.iter().enumerate() {
+        assert_denoised(input, output, &format!("frame {i}"));
+    }
 }
 
 #[cfg(feature = "oidn")]
@@ -139,13 +205,18 @@ fn a_pipeline_naming_oidn_is_refused_without_the_feature_saying_how_to_enable_it
 tests!(
     Core: [
         a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing,
+        a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing,
         a_still_view_denoises_with_oidn_until_its_history_is_full_then_runs_nothing,
+        with_jittered_frames_oidn_runs_in_each_frame_of_the_history_then_never,
     ],
     Gpu: [a_missing_oidn_library_is_refused_at_load_saying_how_to_get_it],
 );
 
 #[cfg(not(feature = "oidn"))]
 tests!(
-    Core: [a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing],
+    Core: [
+        a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing,
+        a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing,
+    ],
     Gpu: [a_pipeline_naming_oidn_is_refused_without_the_feature_saying_how_to_enable_it],
 );

@@ -267,16 +267,9 @@ impl Renderer {
                 continue;
             }
             if let Prepared::Host(host) = prepared {
-                // Its inputs are read back: what the frame encoded so far runs first.
                 let before = std::mem::replace(&mut encoder, new_encoder(gpu));
-                let started = Instant::now();
-                gpu.queue.submit([before.finish()]);
+                let started = self.host_step(gpu, host, before, params, how, &mut executed)?;
                 submitted.get_or_insert(started);
-                crate::host::run_host(gpu, host, &self.textures, params)?;
-                if how == Submission::PerStep {
-                    wait(gpu)?;
-                    executed.wall.push(started.elapsed().as_secs_f64() * 1e3);
-                }
                 executed.drawn.push(DrawCount::default());
                 executed.regions.push(decision.partial[i].take());
                 executed.names.push(step_name(&self.graph, step));
@@ -335,6 +328,28 @@ impl Renderer {
         }
         gpu.take_uncaptured("rendering the frame")?;
         Ok((executed, number, wall_ms))
+    }
+
+    /// Runs a host step: submits `before` (what the frame encoded so far, which its inputs
+    /// come from), reads the inputs back, runs the kernel and uploads its output; timed alone
+    /// when each step is. Returns when `before` was submitted.
+    fn host_step(
+        &self,
+        gpu: &Gpu,
+        host: &crate::host::HostStep,
+        before: wgpu::CommandEncoder,
+        params: &bounce_graph::ParamValues,
+        how: Submission,
+        executed: &mut Executed,
+    ) -> Result<Instant, GpuError> {
+        let started = Instant::now();
+        gpu.queue.submit([before.finish()]);
+        crate::host::run_host(gpu, host, &self.textures, params)?;
+        if how == Submission::PerStep {
+            wait(gpu)?;
+            executed.wall.push(started.elapsed().as_secs_f64() * 1e3);
+        }
+        Ok(started)
     }
 
     /// Whether this device's timestamps measure a step of this kind.

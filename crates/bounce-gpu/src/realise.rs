@@ -218,19 +218,9 @@ fn prepare_steps(
             } => {
                 let name = &graph.passes[*pass].name;
                 if graph.passes[*pass].kind.is_host() {
-                    let host = crate::host::prepare_host(graph, plan, step)?;
-                    let reads = host_reads(step);
-                    keys.push(StepKey {
-                        fixed: host_fixed(&host),
-                        reads,
-                        outputs: targets
-                            .iter()
-                            .map(|t| track(t.resource, t.physical, t.discard))
-                            .collect(),
-                        geometry: GeometryUse::default(),
-                        always,
-                    });
-                    uniforms.push(crate::host::host_slots(gpu, graph, &host));
+                    let (host, key, slots) = prepare_host_step(gpu, graph, plan, step, always)?;
+                    keys.push(key);
+                    uniforms.push(slots);
                     steps.push(Prepared::Host(Box::new(host)));
                     continue;
                 }
@@ -266,6 +256,37 @@ fn prepare_steps(
         }
     }
     Ok((steps, uniforms, keys))
+}
+
+/// A host step, its change-tracking key and the uniform slot of its settings.
+fn prepare_host_step(
+    gpu: &Gpu,
+    graph: &Graph,
+    plan: &Plan,
+    step: &PlannedStep,
+    always: bool,
+) -> Result<(crate::host::HostStep, StepKey, Vec<UniformSlot>), GpuError> {
+    let host = crate::host::prepare_host(graph, plan, step)?;
+    let outputs = match step {
+        PlannedStep::Pass { targets, .. } => targets
+            .iter()
+            .map(|t| Output {
+                resource: t.resource,
+                physical: t.physical,
+                tracked: !t.discard && plan.physical[t.physical].residents.len() == 1,
+            })
+            .collect(),
+        PlannedStep::Clear { .. } => Vec::new(),
+    };
+    let key = StepKey {
+        fixed: host_fixed(&host),
+        reads: host_reads(step),
+        outputs,
+        geometry: GeometryUse::default(),
+        always,
+    };
+    let slots = crate::host::host_slots(gpu, graph, &host);
+    Ok((host, key, slots))
 }
 
 /// The textures a host step reads, as its bindings name them (after fallbacks).

@@ -134,6 +134,7 @@ fn shared() -> Result<&'static Shared, String> {
             if device.is_null() {
                 return Err("Open Image Denoise made no CPU device".to_owned());
             }
+            // SAFETY: `device` is the non-null device just made, not yet shared.
             unsafe { (api.commit_device)(device) };
             check(&api, device)?;
             Ok(Shared {
@@ -156,6 +157,8 @@ fn check(api: &Api, device: Device) -> Result<(), String> {
     let text = if message.is_null() {
         String::new()
     } else {
+        // SAFETY: OIDN set `message` to a NUL-terminated string it keeps until the next call
+        // on the device, and it is copied out before any.
         unsafe { CStr::from_ptr(message) }
             .to_string_lossy()
             .into_owned()
@@ -244,13 +247,47 @@ impl Oidn {
         };
         let mut colour = color.data.clone();
         sanitize(&mut colour);
+        let applied = self.execute(
+            Images {
+                colour: &mut colour,
+                albedo: albedo.as_deref_mut(),
+                normal: normal.as_deref_mut(),
+            },
+            setup.quality,
+            output,
+        )?;
+        for (out, input) in output.data.iter_mut().zip(&color.data) {
+            out[3] = if input[3].is_finite() { input[3] } else { 1.0 };
+        }
+        sanitize(&mut output.data);
+        Ok(applied)
+    }
+
+    /// Runs the RT filter on `images` into `output` (every image `output`'s size).
+    fn execute(
+        &self,
+        images: Images<'_>,
+        quality: c_int,
+        output: &mut ImageF32,
+    ) -> Result<Applied, String> {
         let (w, h) = (output.width as usize, output.height as usize);
+        let texels = w * h;
+        let sizes = [
+            Some(images.colour.len()),
+            images.albedo.as_ref().map(|a| a.len()),
+            images.normal.as_ref().map(|n| n.len()),
+            Some(output.data.len()),
+        ];
+        if sizes.into_iter().flatten().any(|n| n != texels) {
+            return Err(format!("an image is not {w}x{h}"));
+        }
         let api = &self.shared.api;
         let device = self.shared.device.lock().unwrap_or_else(|p| p.into_inner());
         let cs = |s: &str| CString::new(s).unwrap_or_default();
-        // SAFETY: every image outlives the filter's execution below and has w*h RGBA f32
-        // texels (16-byte stride, 3 channels used); the device is held under its mutex.
-        let applied = unsafe {
+        // SAFETY: every image was checked above to hold w*h RGBA f32 texels (16-byte stride,
+        // 3 channels used) and is borrowed for this whole block, past the filter's execution
+        // and release; the device is held under its mutex, so no other thread uses it.
+        unsafe {
             let filter = (api.new_filter)(device.0, cs("RT").as_ptr());
             check(api, device.0)?;
             let image = |name: &str, data: *mut [f32; 4]| {
@@ -266,35 +303,39 @@ impl Oidn {
                     16 * w,
                 )
             };
-            image("color", colour.as_mut_ptr());
+            image("color", images.colour.as_mut_ptr());
             image("output", output.data.as_mut_ptr());
-            if let Some(a) = albedo.as_mut() {
-                image("albedo", a.as_mut_ptr());
-            }
-            if let Some(n) = normal.as_mut() {
-                image("normal", n.as_mut_ptr());
-            }
+            let albedo = images
+                .albedo
+                .map(|a| image("albedo", a.as_mut_ptr()))
+                .is_some();
+            let normal = images
+                .normal
+                .map(|n| image("normal", n.as_mut_ptr()))
+                .is_some();
             (api.set_bool)(filter, cs("hdr").as_ptr(), true);
-            (api.set_bool)(filter, cs("cleanAux").as_ptr(), albedo.is_some());
-            (api.set_int)(filter, cs("quality").as_ptr(), setup.quality);
+            (api.set_bool)(filter, cs("cleanAux").as_ptr(), albedo);
+            (api.set_int)(filter, cs("quality").as_ptr(), quality);
             (api.commit_filter)(filter);
             (api.execute_filter)(filter);
             let clean_aux = (api.get_bool)(filter, cs("cleanAux").as_ptr());
             let done = check(api, device.0);
             (api.release_filter)(filter);
             done?;
-            Applied {
-                albedo: albedo.is_some(),
-                normal: normal.is_some(),
+            Ok(Applied {
+                albedo,
+                normal,
                 clean_aux,
-            }
-        };
-        for (out, input) in output.data.iter_mut().zip(&color.data) {
-            out[3] = if input[3].is_finite() { input[3] } else { 1.0 };
+            })
         }
-        sanitize(&mut output.data);
-        Ok(applied)
     }
+}
+
+/// The images a filter reads, each w*h RGBA f32 texels.
+struct Images<'a> {
+    colour: &'a mut [[f32; 4]],
+    albedo: Option<&'a mut [[f32; 4]]>,
+    normal: Option<&'a mut [[f32; 4]]>,
 }
 
 impl HostKernel for Oidn {

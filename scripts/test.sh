@@ -34,5 +34,5 @@ WGPU_BACKEND=gl cargo test --test engine -- '[core]'
 # host-pass tests with it, not the whole suite a second time.
 OIDN_DIR="$(bash scripts/fetch_oidn.sh)"
 export OIDN_DIR
-cargo test -p bounce-gpu --features oidn --lib host::
+cargo test --workspace --features bounce/oidn --lib host::
 cargo test --features oidn --test engine -- host_pass::

@@ -217,7 +217,16 @@ fn prepare_steps(
                 ..
             } => {
                 let name = &graph.passes[*pass].name;
-                let shader = &cx.shaders.by_pass[*pass];
+                if graph.passes[*pass].kind.is_host() {
+                    let (host, key, slots) = prepare_host_step(gpu, graph, plan, step, always)?;
+                    keys.push(key);
+                    uniforms.push(slots);
+                    steps.push(Prepared::Host(Box::new(host)));
+                    continue;
+                }
+                let Some(shader) = &cx.shaders.by_pass[*pass] else {
+                    return Err(GpuError::Input(format!("pass `{name}` has no shader")));
+                };
                 let p = gpu.scoped(&format!("creating pass `{name}`"), || {
                     prepare_pass(
                         gpu,
@@ -247,6 +256,65 @@ fn prepare_steps(
         }
     }
     Ok((steps, uniforms, keys))
+}
+
+/// A host step, its change-tracking key and the uniform slot of its settings.
+fn prepare_host_step(
+    gpu: &Gpu,
+    graph: &Graph,
+    plan: &Plan,
+    step: &PlannedStep,
+    always: bool,
+) -> Result<(crate::host::HostStep, StepKey, Vec<UniformSlot>), GpuError> {
+    let host = crate::host::prepare_host(graph, plan, step)?;
+    let outputs = match step {
+        PlannedStep::Pass { targets, .. } => targets
+            .iter()
+            .map(|t| Output {
+                resource: t.resource,
+                physical: t.physical,
+                tracked: !t.discard && plan.physical[t.physical].residents.len() == 1,
+            })
+            .collect(),
+        PlannedStep::Clear { .. } => Vec::new(),
+    };
+    let key = StepKey {
+        fixed: host_fixed(&host),
+        reads: host_reads(step),
+        outputs,
+        geometry: GeometryUse::default(),
+        always,
+    };
+    let slots = crate::host::host_slots(gpu, graph, &host);
+    Ok((host, key, slots))
+}
+
+/// The textures a host step reads, as its bindings name them (after fallbacks).
+fn host_reads(step: &PlannedStep) -> Vec<bounce_graph::ResourceId> {
+    let PlannedStep::Pass { bindings, .. } = step else {
+        return Vec::new();
+    };
+    bindings
+        .iter()
+        .filter_map(|b| match b.resource {
+            bounce_graph::plan::BoundResource::Texture {
+                resource,
+                written: false,
+                ..
+            } => Some(resource),
+            _ => None,
+        })
+        .collect()
+}
+
+/// What a host step's outputs depend on besides its inputs and settings.
+fn host_fixed(host: &crate::host::HostStep) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    ("host", &host.kernel_name, &host.settings, host.output.0).hash(&mut h);
+    for (binding, physical, ..) in &host.inputs {
+        (binding, physical).hash(&mut h);
+    }
+    h.finish()
 }
 
 /// The resolution of each light's maps: the targets of its light-view raster passes, keyed like

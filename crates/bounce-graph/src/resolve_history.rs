@@ -51,7 +51,8 @@ impl Resolver<'_> {
         }
     }
 
-    /// A history is the frame's value of a texture some pass writes; nobody writes a history.
+    /// A history is the frame's value of a texture some pass writes or the frame clears; nobody
+    /// writes a history.
     pub(crate) fn check_history(
         &mut self,
         passes: &IdVec<PassId, PassNode>,
@@ -75,7 +76,9 @@ impl Resolver<'_> {
                 let Some(base) = resources[r].history_of else {
                     continue;
                 };
-                if writer[base].is_none() {
+                // A texture the frame clears (an accumulation no light of the scene reaches)
+                // has a history too: last frame's zeros.
+                if writer[base].is_none() && resources[base].cleared.is_none() {
                     self.errors.push(GraphError::BadPass {
                         location: self.at(&resources[r].name, Owner::Pass(&pass.name)),
                         pass: pass.name.clone(),

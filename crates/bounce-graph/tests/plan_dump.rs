@@ -164,3 +164,26 @@ fn snapshots_per_scene_lights() {
         insta::assert_snapshot!(name, dump);
     }
 }
+
+/// The default pipeline in a scene with no light: the grid's gather is an accumulation no light
+/// reaches, which the frame clears, and its history (the gradients read last frame's gather) is
+/// those zeros rather than a refusal.
+#[test]
+fn the_default_compiles_for_a_scene_with_no_light() {
+    let rel = "pipelines/converge.ron";
+    let g = graph_for_lights(rel, &text(rel), &[]);
+    let gather = g
+        .resources
+        .iter()
+        .find(|r| r.name == "indirect.lowres")
+        .expect("the grid's gather");
+    assert!(gather.cleared.is_some(), "no light writes it: cleared");
+    let history = g
+        .resources
+        .iter()
+        .find(|r| r.name == "indirect.lowres@last_frame")
+        .expect("its history, which the gradients read");
+    assert!(history.history_of.is_some());
+    let dump = plan(&g, None, &[]).dump(&g);
+    assert!(dump.contains("gradient"), "{dump}");
+}

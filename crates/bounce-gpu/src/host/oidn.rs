@@ -444,6 +444,28 @@ mod tests {
         (out, applied)
     }
 
+    /// The colour with both auxiliary images, as a pipeline binds them.
+    fn guided<'a>(
+        color: &'a ImageF32,
+        albedo: &'a ImageF32,
+        normal: &'a ImageF32,
+    ) -> [HostImage<'a>; 3] {
+        [
+            HostImage {
+                name: "color",
+                image: color,
+            },
+            HostImage {
+                name: "albedo",
+                image: albedo,
+            },
+            HostImage {
+                name: "normal",
+                image: normal,
+            },
+        ]
+    }
+
     const HIGH: FilterSetup = FilterSetup {
         quality: QUALITY_HIGH,
         albedo: true,
@@ -454,20 +476,7 @@ mod tests {
     fn denoising_a_noisy_gradient_brings_it_closer_to_the_clean_one() {
         let (clean, albedo, normal) = (clean(), albedo(), normal());
         let noisy = noisy(&clean);
-        let inputs = [
-            HostImage {
-                name: "color",
-                image: &noisy,
-            },
-            HostImage {
-                name: "albedo",
-                image: &albedo,
-            },
-            HostImage {
-                name: "normal",
-                image: &normal,
-            },
-        ];
+        let inputs = guided(&noisy, &albedo, &normal);
         let (out, _) = run(&inputs, HIGH);
         let (before, after) = (mse(&noisy, &clean), mse(&out, &clean));
         assert!(before > 0.01, "the input is noisy: MSE {before}");
@@ -494,20 +503,7 @@ mod tests {
             name: "color",
             image: &noisy,
         };
-        let all = [
-            HostImage {
-                name: "color",
-                image: &noisy,
-            },
-            HostImage {
-                name: "albedo",
-                image: &albedo,
-            },
-            HostImage {
-                name: "normal",
-                image: &normal,
-            },
-        ];
+        let all = guided(&noisy, &albedo, &normal);
         let (guided, applied) = run(&all, HIGH);
         assert_eq!(
             applied,
@@ -556,20 +552,7 @@ mod tests {
         noisy.data[5] = [f32::NAN, 0.5, 0.5, 1.0];
         noisy.data[W as usize * 20 + 30] = [f32::INFINITY, f32::NEG_INFINITY, 1.0, f32::NAN];
         albedo.data[7] = [f32::NAN; 4];
-        let inputs = [
-            HostImage {
-                name: "color",
-                image: &noisy,
-            },
-            HostImage {
-                name: "albedo",
-                image: &albedo,
-            },
-            HostImage {
-                name: "normal",
-                image: &normal,
-            },
-        ];
+        let inputs = guided(&noisy, &albedo, &normal);
         let (out, _) = run(&inputs, HIGH);
         assert_eq!(
             out.first_non_finite(),

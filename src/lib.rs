@@ -7,3 +7,4 @@ pub mod output;
 pub mod supersample;
 pub mod tiles;
 pub use bounce_session::{overrides, session};
+pub mod effects;

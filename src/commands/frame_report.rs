@@ -16,6 +16,9 @@ struct Report<'a> {
     view: &'a str,
     width: u32,
     height: u32,
+    /// With `--effects auto`: the choice, what it was estimated and measured from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    effects: Option<serde_json::Value>,
     frames: Vec<FrameRecord<'a>>,
 }
 
@@ -68,6 +71,7 @@ pub fn write_report(
     path: &Path,
     context: &ReportContext<'_>,
     reports: &[FrameReport],
+    effects: Option<serde_json::Value>,
 ) -> Result<()> {
     let frames = reports
         .iter()
@@ -110,6 +114,7 @@ pub fn write_report(
         view: context.view,
         width: context.size.0,
         height: context.size.1,
+        effects,
         frames,
     };
     let text = serde_json::to_string_pretty(&report).context("encoding the frame report")?;

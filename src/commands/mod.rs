@@ -1,5 +1,6 @@
 pub mod check;
 pub mod compare;
+pub mod effects;
 pub mod frame_report;
 pub mod graph;
 pub mod plan;

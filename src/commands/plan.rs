@@ -1,8 +1,9 @@
 //! `bounce plan`: print the compiled plan.
 
 use crate::load::{CheckedPipeline, compile_options, load_pipeline, parse_lights, parse_size};
-use anyhow::{Context, Result};
-use bounce::session::scene_lights;
+use anyhow::{Context, Result, bail};
+use bounce::session::{Session, scene_lights};
+use bounce_gpu::GpuOptions;
 use bounce_graph::{LightKind, Plan, SceneLight};
 use bounce_scene::Scene;
 use clap::Args;
@@ -41,6 +42,15 @@ pub struct PlanArgs {
     /// Plan for an executor that runs every step every frame: pool persistent textures too.
     #[arg(long)]
     pub no_change_driven: bool,
+    #[command(flatten)]
+    pub effects: super::effects::EffectsArgs,
+    /// With `--effects auto`: print, per effect, its estimated share of the light, its cost on
+    /// this device, on or off and why, instead of the plan.
+    #[arg(long)]
+    pub explain: bool,
+    /// With `--effects auto`: write the choice, its estimates and the measured frames as JSON.
+    #[arg(long, value_name = "FILE.json")]
+    pub report: Option<PathBuf>,
 }
 
 impl PlanArgs {
@@ -86,8 +96,47 @@ impl PlanArgs {
     }
 }
 
-pub fn run(args: PlanArgs) -> Result<ExitCode> {
+pub fn run(mut args: PlanArgs) -> Result<ExitCode> {
+    args.effects.check()?;
+    if (args.explain || args.report.is_some()) && !args.effects.auto() {
+        bail!("--explain and --report need --effects auto");
+    }
+    if args.effects.auto() {
+        let auto = choose_effects(&args)?;
+        if args.explain {
+            return Ok(ExitCode::SUCCESS);
+        }
+        args.sets = auto;
+    }
     let (checked, plan) = args.compile()?;
     print!("{}", plan.dump(&checked.graph));
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--effects auto`: the choice for the scene on this device, explained or reported as asked;
+/// returns the `--set` values the plan is compiled with (the user's last, so they win).
+fn choose_effects(args: &PlanArgs) -> Result<Vec<String>> {
+    let Some(scene_path) = &args.scene else {
+        bail!("--effects auto estimates on a scene: give --scene");
+    };
+    let scene = Scene::load(&crate::load::existing(scene_path))
+        .with_context(|| format!("loading the scene {}", scene_path.display()))?;
+    let pipeline = crate::load::existing(&args.pipeline);
+    let session = Session::new(&pipeline, scene, &GpuOptions::default())?;
+    let device = session.gpu.description();
+    let size = parse_size(&args.size)?;
+    let auto = args.effects.choose(&session, size, &args.sets)?;
+    let lines = super::effects::explain(&auto, &device);
+    if args.explain {
+        println!("{}", lines.join("\n"));
+    } else {
+        eprintln!("{}", lines.join("\n"));
+    }
+    if let Some(path) = &args.report {
+        let text = serde_json::to_string_pretty(&super::effects::record(&auto, &device))?;
+        std::fs::write(path, text + "\n")
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(super::effects::sets_with(&auto, &args.sets))
 }

@@ -94,6 +94,8 @@ pub struct RenderArgs {
     /// submits each pass alone.
     #[arg(long, value_enum, default_value_t = Timing::Auto)]
     timing: Timing,
+    #[command(flatten)]
+    effects: super::effects::EffectsArgs,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -107,6 +109,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let size = crate::load::parse_size(&args.size)?;
     let kind = output_kind(&args.out)?;
     check_numbers(&args)?;
+    args.effects.check()?;
     let scene = load_scene(&args)?;
     let pipeline = crate::load::existing(&args.pipeline);
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
@@ -126,7 +129,19 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         },
     )?;
     eprintln!("device: {}", session.gpu.description());
-    let params = bounce_session::sets::parse_sets(&session.graph, &args.sets)?;
+    let auto = match args.effects.auto() {
+        true => Some(args.effects.choose(&session, size, &args.sets)?),
+        false => None,
+    };
+    let description = session.gpu.description();
+    let sets = match &auto {
+        Some(a) => {
+            eprintln!("{}", super::effects::explain(a, &description).join("\n"));
+            super::effects::sets_with(a, &args.sets)
+        }
+        None => args.sets.clone(),
+    };
+    let params = bounce_session::sets::parse_sets(&session.graph, &sets)?;
     let request = FrameRequest {
         view: args.view.clone(),
         size: supersampled(size, args.supersample)?,
@@ -150,7 +165,10 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             view: &rendered.view,
             size,
         };
-        write_report(path, &context, &rendered.reports)?;
+        let effects = auto
+            .as_ref()
+            .map(|a| super::effects::record(a, &description));
+        write_report(path, &context, &rendered.reports, effects)?;
         eprintln!("wrote {}", path.display());
     }
     match kind {

@@ -35,6 +35,7 @@ mod backends;
 mod bounces;
 mod change_driven;
 mod cli;
+mod effects;
 mod gltf;
 mod golden;
 mod gpu_cache;
@@ -74,6 +75,7 @@ fn main() -> std::process::ExitCode {
         bounces::trials(),
         change_driven::trials(),
         cli::trials(),
+        effects::trials(),
         gltf::trials(),
         golden::trials(),
         gpu_closed_form::trials(),

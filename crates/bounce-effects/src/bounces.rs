@@ -36,8 +36,9 @@ impl BouncePowers {
 /// `P_k / P_1` for `k` in `2..=max_bounce`, as bounce-reference's `next_bounce` iteration of
 /// whole maps computes the bounces (with exact visibility against `occluders` if given), each from
 /// `paths` random paths: the first texel drawn in proportion to its flux's luminance, each
-/// further one uniformly among the texels of the same light that pass a bounce on. The bounce
-/// lengths use independent samples.
+/// further one among the texels of the same light that pass a bounce on, in proportion to what
+/// it receives from the one before and passes on (visibility aside). The bounce lengths use
+/// independent samples.
 pub fn bounce_powers(
     maps: &[LightMaps],
     occluders: Option<&Bvh>,
@@ -92,7 +93,9 @@ struct Walk<'a> {
 }
 
 impl Walk<'_> {
-    /// One path of `k` texels: its contribution to `P_k` over its probability.
+    /// One path of `k` texels: its contribution to `P_k` over its probability. Each texel after
+    /// the first is drawn in proportion to `G(prev, q) L(reflect_q)`, what it would receive and
+    /// pass on without visibility, so the weights vary little; the shadow ray decides the rest.
     fn path(&self, k: u32, random: &mut Random) -> f64 {
         let Some(s) = self.sources.draw(random) else {
             return 0.0;
@@ -102,23 +105,27 @@ impl Walk<'_> {
         let mut weight = self.sources.total() / luminance(carried);
         let texels = &self.receivers[prev.light];
         for _ in 1..k {
-            if texels.is_empty() {
+            let (a, c2) = (prev.texel, prev.c2);
+            let g = |q: &Vpl| {
+                geometric_factor(a.position, a.normal, q.texel.position, q.texel.normal, c2)
+            };
+            let next = Cdf::new(texels.iter().map(|&i| {
+                let q = &self.vpls[i];
+                g(q) * luminance(q.reflect)
+            }));
+            let Some(j) = next.draw(random) else {
                 return 0.0;
-            }
-            let q = &self.vpls[texels[random.below(texels.len())]];
-            let (a, b) = (&prev.texel, &q.texel);
-            let g = geometric_factor(a.position, a.normal, b.position, b.normal, prev.c2);
-            if g.is_nan() || g <= 0.0 {
-                return 0.0;
-            }
+            };
+            let q = &self.vpls[texels[j]];
             if self
                 .occluders
-                .is_some_and(|bvh| bvh.occluded_exact(a.position, b.position))
+                .is_some_and(|bvh| bvh.occluded_exact(a.position, q.texel.position))
             {
                 return 0.0;
             }
-            carried = carried * g * q.reflect;
-            weight *= texels.len() as f64;
+            let gq = g(q);
+            weight *= next.total() / (gq * luminance(q.reflect));
+            carried = carried * gq * q.reflect;
             prev = q;
         }
         weight * luminance(carried)

@@ -122,7 +122,7 @@ pub struct Choice {
     pub fixed: Fixed,
     /// The previous choice was kept although another one scored better (hysteresis).
     pub kept_previous: bool,
-    /// No allowed configuration fits the budget: the cheapest was taken.
+    /// No allowed configuration fits the budget: the one with the fewest effects was taken.
     pub over_budget: bool,
 }
 
@@ -136,7 +136,7 @@ impl Choice {
 }
 
 /// The allowed candidate with the least estimated error among those within the budget (the
-/// cheaper of equal errors); the cheapest allowed one if none fits. With a previous choice, it
+/// cheaper of equal errors); the allowed one with the fewest effects if none fits. With a previous choice, it
 /// is kept unless the best is better by more than the hysteresis' margin.
 pub fn choose(
     worth: &Worth,

@@ -7,8 +7,13 @@ fn share(e: Estimate) -> String {
     format!("{:.2} (+/-{:.2})", e.value, e.std_error)
 }
 
+/// A measured cost; a negative difference of two frames is timing noise, and says so.
 fn plus_ms(ms: f64) -> String {
-    format!("{:+.0} ms", ms)
+    if ms < 0.0 {
+        format!("+0 ms (measured {ms:.0}: within the timing noise)")
+    } else {
+        format!("{ms:+.0} ms")
+    }
 }
 
 impl Choice {

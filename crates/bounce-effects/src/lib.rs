@@ -16,8 +16,9 @@
 //! - [`bounce_powers`]: the power of bounces 2 and 3 against bounce 1's,
 //!   `P_k / P_1` with `P_k` the luminance of the flux every texel of the maps reflects at bounce
 //!   `k`, as bounce-reference's `next_bounce` iteration (whole map, with exact visibility if
-//!   asked) computes it: paths of `k` texels, the first drawn in proportion to its flux, the
-//!   others uniformly among the light's own texels (bounces do not cross lights).
+//!   asked) computes it: paths of `k` texels, the first drawn in proportion to its flux, each
+//!   next among the light's own texels (bounces do not cross lights) in proportion to what it
+//!   receives from the one before and passes on, a shadow ray per step.
 //!
 //! # The choice
 //! [`choose`] takes the estimates, each configuration's measured frame time and a budget and

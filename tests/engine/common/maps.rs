@@ -3,8 +3,8 @@
 
 use super::{image4, read};
 use bounce::session::Session;
-use bounce_gpu::{LightInput, Renderer};
-use bounce_reference::{Bvh, GatherParams, LightSpace, Rsm, Sampler, indexed_triangles};
+use bounce_gpu::Renderer;
+use bounce_reference::{Bvh, GatherParams, Rsm, Sampler, indexed_triangles};
 use glam::Vec3;
 
 /// The scene's triangles in the reference's BVH.
@@ -38,39 +38,6 @@ pub fn read_maps(s: &Session, renderer: &Renderer, name: &str, flux: &str) -> Rs
     }
 }
 
-/// The solid angle of texel `i` of a cube's faces stacked (`res` wide).
-pub fn cube_texel_solid_angle(i: usize, res: u32) -> f32 {
-    let (tx, ty) = (i as u32 % res, (i as u32 / res) % res);
-    let delta = 2.0 / res as f32;
-    let u = (tx as f32 + 0.5) * delta - 1.0;
-    let v = 1.0 - (ty as f32 + 0.5) * delta;
-    let r2 = 1.0 + u * u + v * v;
-    delta * delta / (r2 * r2.sqrt())
-}
-
-/// The light space of `maps`, whose VPLs become what the reference gathers: a point light's cube
-/// (six faces stacked, as read back) is one map whose texels carry their solid angle, so the
-/// cube gather's `I * sum omega_t rho_p G` is the reference's sum of `Phi_p G` (compare
-/// unclamped: the cube's and a spot's clamps grow with the distance from the lamp, the
-/// reference's does not); a 2D map is taken as it is.
-pub fn light_space(light: &LightInput, maps: &mut Rsm) -> LightSpace {
-    let res = maps.flux.width;
-    if maps.flux.height == 6 * res {
-        for (i, texel) in maps.flux.data.iter_mut().enumerate() {
-            let omega = cube_texel_solid_angle(i, res);
-            for c in &mut texel[..3] {
-                *c *= omega;
-            }
-        }
-        return LightSpace {
-            view_projection: light.view_proj,
-            texel_area: 0.0,
-            texel_flux: light.intensity(),
-        };
-    }
-    LightSpace {
-        view_projection: light.view_proj,
-        texel_area: light.texel_area((res, res)),
-        texel_flux: light.texel_scale((res, res)),
-    }
-}
+// The cube's solid angles and the light space the reference gathers in are the library's, which
+// `--effects auto` estimates with (src/effects/maps.rs).
+pub use bounce::effects::maps::{cube_texel_solid_angle, light_space};

@@ -1,0 +1,217 @@
+//! `--effects auto`'s estimates (bounce-effects, on the maps and G-buffer of a small frame of
+//! pipelines/rsm.ron read back) against the exact CPU references on the same read-backs, on the
+//! shipped scenes: the blocked share against bounce-reference's whole-map gather with and
+//! without exact visibility, the bounces' powers against its `next_bounce` iteration with exact
+//! visibility. Each estimate lies within three of its own standard errors of the exact value.
+//! And `bounce plan --effects auto --explain` says what it chose and why.
+
+use crate::common::{repo, session};
+use bounce::effects::{EstimateInputs, EstimateOptions, estimate_inputs, estimate_on};
+use bounce_effects::{LightMaps, luminance};
+use bounce_reference::{Bvh, GatherParams, Gatherer, Rsm, Sampler, next_bounce};
+use glam::DVec3;
+
+fn whole(clamp_k: f32) -> GatherParams {
+    GatherParams {
+        sampler: Sampler::Whole,
+        vpl_count: 1,
+        radius_texels: 0.0,
+        strength: 1.0,
+        clamp_k,
+    }
+}
+
+/// Small enough that the exact references (a ray per pixel-texel pair, and per texel pair of
+/// each bounce) take seconds.
+const OPTIONS: EstimateOptions = EstimateOptions {
+    map_size: 16,
+    width: 48,
+    rays: 1000,
+    paths: 4000,
+    seed: 27,
+};
+
+fn rgb_luminance(p: &[f32; 4]) -> f64 {
+    luminance(DVec3::new(p[0].into(), p[1].into(), p[2].into()))
+}
+
+/// `1 - sum L(visible) / sum L(unoccluded)` of the whole-map gathers of every light.
+fn exact_blocked(i: &EstimateInputs) -> f64 {
+    let sum = |occluders: Option<&Bvh>| -> f64 {
+        i.lights
+            .iter()
+            .map(|m| {
+                let mut g = Gatherer::new(&m.rsm, &m.space, &whole(i.clamp_k)).expect("gatherer");
+                if let Some(b) = occluders {
+                    g = g.with_visibility(b);
+                }
+                let image = g.image(&i.gbuffer).expect("gather");
+                image.data.iter().map(rgb_luminance).sum::<f64>()
+            })
+            .sum()
+    };
+    1.0 - sum(Some(&i.bvh)) / sum(None)
+}
+
+/// The luminance of a map's reflected flux.
+fn power(rsm: &Rsm, m: &LightMaps) -> f64 {
+    let flux = m.space.texel_flux.as_dvec3();
+    rsm.flux
+        .data
+        .iter()
+        .zip(&rsm.position.data)
+        .filter(|(_, p)| p[3] > 0.5)
+        .map(|(f, _)| luminance(DVec3::new(f[0].into(), f[1].into(), f[2].into()) * flux))
+        .sum()
+}
+
+/// `[P_2 / P_1, P_3 / P_1]` of next_bounce's iteration with exact visibility, every light's
+/// bounces from its own map.
+fn exact_powers(i: &EstimateInputs) -> [f64; 2] {
+    let mut p = [0.0f64; 3];
+    for m in &i.lights {
+        let direct = |x, n| m.direct.at(x, n);
+        let mut vpls = m.rsm.clone();
+        p[0] += power(&vpls, m);
+        for total in &mut p[1..] {
+            let next = next_bounce(
+                &m.rsm,
+                &vpls,
+                &m.space,
+                &whole(i.clamp_k),
+                Some(&i.bvh),
+                direct,
+            )
+            .expect("bounce");
+            vpls = Rsm {
+                flux: next,
+                ..m.rsm.clone()
+            };
+            *total += power(&vpls, m);
+        }
+    }
+    [p[1] / p[0], p[2] / p[0]]
+}
+
+fn estimates_match_the_exact_references(scene: &str) {
+    let s = session("pipelines/rsm.ron", scene);
+    let inputs = estimate_inputs(&s, 4.0 / 3.0, &OPTIONS).expect("inputs");
+    let worth = estimate_on(&inputs, &OPTIONS).expect("estimates");
+    let exact = exact_blocked(&inputs);
+    let b = worth.blocked;
+    eprintln!(
+        "{scene}: blocked share exact {exact:.4}, estimate {:.4} +/- {:.4}",
+        b.value, b.std_error
+    );
+    assert!(
+        b.z_score(exact).abs() < 3.0,
+        "{scene}: blocked share {b:?}, exact {exact}"
+    );
+    assert!(
+        b.std_error < 0.02,
+        "{scene}: {b:?} is too uncertain to decide with"
+    );
+    for (k, exact) in [2u32, 3].into_iter().zip(exact_powers(&inputs)) {
+        let e = worth.powers.relative_to_first(k).expect("estimated");
+        eprintln!(
+            "{scene}: bounce {k} / bounce 1 exact {exact:.4}, estimate {:.4} +/- {:.4}",
+            e.value, e.std_error
+        );
+        if exact == 0.0 {
+            // No texel of the map lights another (a sun's patch on a flat floor): no path can
+            // carry light either, and the estimate says 0 with certainty.
+            assert_eq!(e.value, 0.0, "{scene}: bounce {k}");
+            continue;
+        }
+        assert!(
+            e.z_score(exact).abs() < 3.0,
+            "{scene}: bounce {k} {e:?}, exact {exact}"
+        );
+        assert!(
+            e.std_error < 0.1 * exact.max(0.05),
+            "{scene}: bounce {k} {e:?}"
+        );
+    }
+}
+
+fn the_sun_lit_box_estimates_match_the_exact_references() {
+    estimates_match_the_exact_references("assets/scenes/cornell_box.ron");
+}
+
+fn the_point_lit_closed_box_estimates_match_the_exact_references() {
+    estimates_match_the_exact_references("assets/scenes/cornell_box_point_closed.ron");
+}
+
+fn the_spot_lit_box_estimates_match_the_exact_references() {
+    estimates_match_the_exact_references("assets/scenes/cornell_box_spot.ron");
+}
+
+fn the_two_light_box_estimates_match_the_exact_references() {
+    estimates_match_the_exact_references("assets/scenes/cornell_box_mixed.ron");
+}
+
+fn the_occluder_room_estimates_match_the_exact_references() {
+    estimates_match_the_exact_references("assets/scenes/occluder_room.ron");
+}
+
+fn the_skylight_interior_estimates_match_the_exact_references() {
+    estimates_match_the_exact_references("assets/scenes/skylight_interior.ron");
+}
+
+fn the_long_spot_lit_room_estimates_match_the_exact_references() {
+    estimates_match_the_exact_references("assets/scenes/long_room_spot.ron");
+}
+
+/// `bounce plan --effects auto --explain` on the point-lit closed box with a budget that fits
+/// everything (so the choice does not depend on this machine's timings) and the bounces fixed
+/// by `--set`: visibility is on, with its share and cost; bounce 2 carries its ratio; bounce 3
+/// is left off because the user said so.
+fn plan_explains_the_choice() {
+    let out = crate::common::run::bounce(&[
+        "plan",
+        repo("pipelines/rsm.ron").to_str().expect("path"),
+        "--scene",
+        repo("assets/scenes/cornell_box_point_closed.ron")
+            .to_str()
+            .expect("path"),
+        "--size",
+        "160x90",
+        "--effects",
+        "auto",
+        "--budget-ms",
+        "100000",
+        "--set",
+        "rsm.bounces=2",
+        "--calibration-frames",
+        "1",
+        "--explain",
+    ]);
+    let text = crate::common::stdout(&out);
+    assert!(
+        out.status.success(),
+        "{text}\n{}",
+        crate::common::stderr(&out)
+    );
+    assert!(text.contains("budget 100000 ms"), "{text}");
+    assert!(
+        text.contains("rsm.occlusion = true: visibility blocks 0."),
+        "{text}"
+    );
+    assert!(
+        text.contains("rsm.bounces = 2: bounce 2 carries 0."),
+        "{text}"
+    );
+    assert!(text.contains("bounce 3 left off: 0."), "{text}");
+    assert!(text.contains("set by --set"), "{text}");
+}
+
+tests!(Gpu: [
+    the_sun_lit_box_estimates_match_the_exact_references,
+    the_point_lit_closed_box_estimates_match_the_exact_references,
+    the_spot_lit_box_estimates_match_the_exact_references,
+    the_two_light_box_estimates_match_the_exact_references,
+    the_occluder_room_estimates_match_the_exact_references,
+    the_skylight_interior_estimates_match_the_exact_references,
+    the_long_spot_lit_room_estimates_match_the_exact_references,
+    plan_explains_the_choice,
+]);

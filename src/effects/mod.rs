@@ -3,6 +3,7 @@
 //! and `rsm.bounces` timed on this device in full frames; and the choice within the budget.
 
 pub mod maps;
+pub mod oracle;
 
 use anyhow::{Context, Result, bail};
 use bounce_effects::{
@@ -159,8 +160,14 @@ pub fn frame_times(
         renderer.render_full(&session.gpu, &inputs)?;
         runs.push((renderer, inputs, Vec::new()));
     }
-    for _ in 0..rounds.max(1) {
-        for (renderer, inputs, times) in &mut runs {
+    for round in 0..rounds.max(1) {
+        // Every other round in reverse, so that no configuration always follows the same one.
+        let order: Vec<usize> = match round % 2 {
+            0 => (0..runs.len()).collect(),
+            _ => (0..runs.len()).rev().collect(),
+        };
+        for i in order {
+            let (renderer, inputs, times) = &mut runs[i];
             times.push(renderer.render_full(&session.gpu, inputs)?.wall_ms);
         }
     }
@@ -282,7 +289,7 @@ pub fn choose_effects(
 }
 
 /// The seed pipeline's full frame at `size`, the median of `rounds` after a first.
-fn seed_frame_ms(seed: &Session, size: (u32, u32), rounds: u32) -> Result<f64> {
+pub fn seed_frame_ms(seed: &Session, size: (u32, u32), rounds: u32) -> Result<f64> {
     let req = request_with(seed, size, &[], false)?;
     let renderer = seed.renderer(&req)?;
     let inputs = seed.frame_inputs(&req)?;

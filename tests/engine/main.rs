@@ -36,6 +36,7 @@ mod bounces;
 mod change_driven;
 mod cli;
 mod effects;
+mod effects_oracle;
 mod gltf;
 mod golden;
 mod gpu_cache;
@@ -76,6 +77,7 @@ fn main() -> std::process::ExitCode {
         change_driven::trials(),
         cli::trials(),
         effects::trials(),
+        effects_oracle::trials(),
         gltf::trials(),
         golden::trials(),
         gpu_closed_form::trials(),

@@ -160,9 +160,11 @@ pub fn choose(
     let over_budget = within.is_none();
     let best = match within {
         Some(c) => *c,
+        // Nothing fits: the fewest effects, not the cheapest measured (timing noise can make an
+        // effect look free).
         None => *allowed
             .iter()
-            .min_by(|a, b| a.frame_ms.total_cmp(&b.frame_ms))?,
+            .min_by_key(|c| (c.config.occlusion, c.config.bounces))?,
     };
     let kept = hysteresis.previous.and_then(|p| {
         let prev = allowed.iter().find(|c| c.config == p)?;

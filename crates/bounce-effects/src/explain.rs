@@ -4,7 +4,11 @@
 use crate::{Choice, Config, Estimate};
 
 fn share(e: Estimate) -> String {
-    format!("{:.2} (+/-{:.2})", e.value, e.std_error)
+    if e.std_error < 0.005 {
+        format!("{:.2} (+/-<0.01)", e.value)
+    } else {
+        format!("{:.2} (+/-{:.2})", e.value, e.std_error)
+    }
 }
 
 /// A measured cost; a negative difference of two frames is timing noise, and says so.

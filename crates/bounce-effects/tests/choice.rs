@@ -75,10 +75,16 @@ fn the_least_error_within_each_budget() {
     // 250 ms: everything (100 + 100 + 25 + 30 = 255 does not fit; 2 bounces and visibility do).
     assert_eq!(pick(&w, 2.5, Fixed::default()).config, config(true, 2));
     assert_eq!(pick(&w, 2.6, Fixed::default()).config, config(true, 3));
-    // Too small a budget for anything: the cheapest, and it says so.
+    // Too small a budget for anything: the fewest effects, and it says so, even where an effect
+    // measured cheaper (timing noise).
     let tight = pick(&w, 0.5, Fixed::default());
     assert!(tight.over_budget);
     assert_eq!(tight.config, config(false, 1));
+    let mut noisy = candidates(3);
+    noisy[3].frame_ms = 90.0;
+    assert_eq!(noisy[3].config, config(true, 1));
+    let c = choose(&w, &noisy, budget(0.5), Fixed::default(), NO_HYSTERESIS).expect("a choice");
+    assert_eq!(c.config, config(false, 1));
 }
 
 #[test]

@@ -1,0 +1,165 @@
+//! `--effects auto` against the oracle: per shipped scene and budget (1.0x, 1.5x and 2.5x the
+//! seed's frame), the configuration the estimates choose against the best one within the
+//! budget, each ranked by its converged error against the exact reference (exact visibility,
+//! three bounces; bounce::effects::oracle), both with the same frame times measured here. Prints
+//! the table of docs/effects.md.
+
+use crate::common::session;
+use bounce::effects::oracle::converged_errors;
+use bounce::effects::{
+    EstimateOptions, MAX_BOUNCES, estimate_inputs, estimate_on, frame_times, seed_frame_ms,
+};
+use bounce_effects::{Budget, Candidate, Config, Fixed, Hysteresis, choose};
+
+const SIZE: (u32, u32) = (320, 180);
+const OPTIONS: EstimateOptions = EstimateOptions {
+    map_size: 16,
+    width: 48,
+    rays: 1000,
+    paths: 2000,
+    seed: 27,
+};
+const DEFAULT: Config = Config {
+    occlusion: false,
+    bounces: 1,
+};
+
+fn name(c: Config) -> String {
+    format!(
+        "{}, {}",
+        if c.occlusion { "vis" } else { "no vis" },
+        c.bounces
+    )
+}
+
+/// The best configuration within `budget_ms` by the exact error (the fewest effects if none
+/// fits), and its error.
+fn oracle(errors: &[(Config, f64)], times: &[Candidate], budget_ms: f64) -> (Config, f64) {
+    let ms = |c: Config| {
+        times
+            .iter()
+            .find(|t| t.config == c)
+            .expect("timed")
+            .frame_ms
+    };
+    let within = errors
+        .iter()
+        .filter(|(c, _)| ms(*c) <= budget_ms)
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(ms(a.0).total_cmp(&ms(b.0))));
+    *within.unwrap_or(&errors[0])
+}
+
+/// What auto's choice at 2.5x must be against the pipeline's default (visibility off, one
+/// bounce), besides within 10% of the oracle at every budget.
+#[derive(PartialEq)]
+enum AgainstDefault {
+    Closer,
+    NoFarther,
+    /// Docs/effects.md says why not.
+    Either,
+}
+
+fn auto_is_near_the_oracle(scene: &str, against: AgainstDefault) {
+    let s = session("pipelines/converge.ron", scene);
+    let seed = session("pipelines/rsm.ron", scene);
+    let aspect = f64::from(SIZE.0) / f64::from(SIZE.1);
+    let inputs = estimate_inputs(&seed, aspect, &OPTIONS).expect("inputs");
+    let worth = estimate_on(&inputs, &OPTIONS).expect("estimates");
+    let errors = converged_errors(&inputs).expect("exact images");
+    let times = frame_times(&s, SIZE, &[], &Config::all(MAX_BOUNCES), 3).expect("timed");
+    let seed_ms = seed_frame_ms(&seed, SIZE, 3).expect("seed timed");
+    let error = |c: Config| errors.iter().find(|e| e.0 == c).expect("every config").1;
+    for (c, e) in &errors {
+        let ms = times
+            .candidates
+            .iter()
+            .find(|t| t.config == *c)
+            .expect("timed");
+        eprintln!(
+            "| {scene} | {} | {:.2} | {:.2}% |",
+            name(*c),
+            ms.frame_ms / seed_ms,
+            100.0 * e
+        );
+    }
+    for x in [1.0, 1.5, 2.5] {
+        let budget = Budget {
+            ms: x * seed_ms,
+            label: format!("{x:.1}x"),
+        };
+        let (best, best_error) = oracle(&errors, &times.candidates, budget.ms);
+        let no_hysteresis = Hysteresis {
+            previous: None,
+            margin: 0.0,
+            cost_slack: 0.0,
+        };
+        let choice = choose(
+            &worth,
+            &times.candidates,
+            budget,
+            Fixed::default(),
+            no_hysteresis,
+        )
+        .expect("a choice");
+        let auto_error = error(choice.config);
+        eprintln!(
+            "{scene} at {x:.1}x: oracle {} ({:.2}%), auto {} ({:.2}%), default {:.2}%",
+            name(best),
+            100.0 * best_error,
+            name(choice.config),
+            100.0 * auto_error,
+            100.0 * error(DEFAULT)
+        );
+        assert!(
+            auto_error <= 1.1 * best_error + 1e-12,
+            "{scene} at {x}x: auto's {} is {auto_error}, the oracle's {} {best_error}",
+            name(choice.config),
+            name(best)
+        );
+        if x == 2.5 && against == AgainstDefault::Closer {
+            assert!(
+                auto_error < error(DEFAULT),
+                "{scene}: no closer than the default"
+            );
+        }
+        if x == 2.5 && against == AgainstDefault::NoFarther {
+            assert!(
+                auto_error <= error(DEFAULT),
+                "{scene}: farther than the default"
+            );
+        }
+    }
+}
+
+fn auto_is_near_the_oracle_in_the_sun_lit_box() {
+    auto_is_near_the_oracle("assets/scenes/cornell_box.ron", AgainstDefault::NoFarther);
+}
+
+fn auto_is_near_the_oracle_in_the_point_lit_closed_box() {
+    // Not better than the default at 2.5x on lavapipe: a further bounce of the 256² cube costs
+    // over 9 seed frames, and visibility alone moves the converged light away from the exact
+    // one (its darkening adds to what the missing bounces lack): docs/effects.md.
+    auto_is_near_the_oracle(
+        "assets/scenes/cornell_box_point_closed.ron",
+        AgainstDefault::Either,
+    );
+}
+
+fn auto_is_near_the_oracle_in_the_skylight_interior() {
+    auto_is_near_the_oracle(
+        "assets/scenes/skylight_interior.ron",
+        AgainstDefault::Closer,
+    );
+}
+
+fn auto_is_near_the_oracle_in_the_long_spot_lit_room() {
+    // Two bounces with visibility, the one better configuration, cost about 2.7 seed frames.
+    auto_is_near_the_oracle("assets/scenes/long_room_spot.ron", AgainstDefault::Either);
+}
+
+tests!(Gpu: [
+    auto_is_near_the_oracle_in_the_sun_lit_box,
+    auto_is_near_the_oracle_in_the_point_lit_closed_box,
+    auto_is_near_the_oracle_in_the_skylight_interior,
+    auto_is_near_the_oracle_in_the_long_spot_lit_room,
+]);

@@ -4,6 +4,7 @@
 use anyhow::{Result, bail};
 use bounce::effects::{AutoChoice, BudgetSpec, choose_effects};
 use bounce::session::Session;
+use bounce_scene::EffectsSetting;
 use serde_json::{Value, json};
 use std::path::Path;
 
@@ -19,11 +20,12 @@ pub enum EffectsMode {
 pub struct EffectsArgs {
     /// `auto`: turn on VPL visibility and further bounces by their estimated share of the
     /// scene's indirect light per millisecond measured on this device, within the budget
-    /// (docs/effects.md); an explicit `--set` of either always wins.
-    #[arg(long, value_enum, default_value_t = EffectsMode::Manual)]
-    pub effects: EffectsMode,
+    /// (docs/effects.md); an explicit `--set` of either always wins. Default: the scene file's
+    /// `effects:` (`Auto(budget_x: F)` or `Auto(budget_ms: N)`), else `manual`.
+    #[arg(long, value_enum)]
+    pub effects: Option<EffectsMode>,
     /// With `--effects auto`: the budget as a multiple of the seed's frame (pipelines/rsm.ron,
-    /// the same scene and size) measured on this device (default 1.5).
+    /// the same scene and size) measured on this device (default: the scene's, else 1.5).
     #[arg(long, value_name = "F", conflicts_with = "budget_ms")]
     pub budget_x: Option<f64>,
     /// With `--effects auto`: the budget in milliseconds per full frame.
@@ -35,14 +37,32 @@ pub struct EffectsArgs {
 }
 
 impl EffectsArgs {
-    pub fn auto(&self) -> bool {
-        self.effects == EffectsMode::Auto
-    }
-
-    fn budget(&self) -> Result<BudgetSpec> {
-        let spec = match (self.budget_ms, self.budget_x) {
-            (Some(ms), _) => BudgetSpec::Ms(ms),
-            (None, x) => BudgetSpec::SeedFrames(x.unwrap_or(1.5)),
+    /// The budget when the effects are chosen automatically (`--effects auto`, or the scene's
+    /// `effects: Auto(..)` unless `--effects manual`), else `None`. The command line's budget
+    /// wins over the scene's; budget flags without automatic effects are refused.
+    pub fn resolve(&self, scene: EffectsSetting) -> Result<Option<BudgetSpec>> {
+        let (scene_x, scene_ms) = match scene {
+            EffectsSetting::Auto {
+                budget_x,
+                budget_ms,
+            } => (budget_x, budget_ms),
+            EffectsSetting::Manual => (None, None),
+        };
+        let auto = match self.effects {
+            Some(mode) => mode == EffectsMode::Auto,
+            None => scene != EffectsSetting::Manual,
+        };
+        if !auto {
+            if self.budget_x.is_some() || self.budget_ms.is_some() {
+                bail!("--budget-x and --budget-ms need --effects auto");
+            }
+            return Ok(None);
+        }
+        let spec = match (self.budget_ms, self.budget_x, scene_ms, scene_x) {
+            (Some(ms), ..) => BudgetSpec::Ms(ms),
+            (None, Some(x), ..) => BudgetSpec::SeedFrames(x),
+            (None, None, Some(ms), _) => BudgetSpec::Ms(ms),
+            (None, None, None, x) => BudgetSpec::SeedFrames(x.unwrap_or(1.5)),
         };
         let value = match spec {
             BudgetSpec::Ms(v) | BudgetSpec::SeedFrames(v) => v,
@@ -50,18 +70,7 @@ impl EffectsArgs {
         if !(value.is_finite() && value > 0.0) {
             bail!("the budget must be a positive number, not {value}");
         }
-        Ok(spec)
-    }
-
-    /// Refuses the budget options without `--effects auto` (they would do nothing).
-    pub fn check(&self) -> Result<()> {
-        if !self.auto() && (self.budget_x.is_some() || self.budget_ms.is_some()) {
-            bail!("--budget-x and --budget-ms need --effects auto");
-        }
-        if self.auto() {
-            self.budget()?;
-        }
-        Ok(())
+        Ok(Some(spec))
     }
 
     /// The choice for `session`'s pipeline and scene at `size` with the user's `sets`.
@@ -70,17 +79,11 @@ impl EffectsArgs {
         session: &Session,
         size: (u32, u32),
         sets: &[String],
+        budget: BudgetSpec,
     ) -> Result<AutoChoice> {
         let seed_path = crate::load::existing(Path::new("pipelines/rsm.ron"));
         let seed = Session::with_gpu(session.gpu.clone(), &seed_path, session.scene.clone())?;
-        choose_effects(
-            session,
-            &seed,
-            size,
-            sets,
-            self.budget()?,
-            self.calibration_frames,
-        )
+        choose_effects(session, &seed, size, sets, budget, self.calibration_frames)
     }
 }
 

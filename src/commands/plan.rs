@@ -2,10 +2,11 @@
 
 use crate::load::{CheckedPipeline, compile_options, load_pipeline, parse_lights, parse_size};
 use anyhow::{Context, Result, bail};
+use bounce::effects::BudgetSpec;
 use bounce::session::{Session, scene_lights};
 use bounce_gpu::GpuOptions;
 use bounce_graph::{LightKind, Plan, SceneLight};
-use bounce_scene::Scene;
+use bounce_scene::{EffectsSetting, Scene};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -97,35 +98,41 @@ impl PlanArgs {
 }
 
 pub fn run(mut args: PlanArgs) -> Result<ExitCode> {
-    args.effects.check()?;
-    if (args.explain || args.report.is_some()) && !args.effects.auto() {
+    let scene = match &args.scene {
+        Some(path) => Some(
+            Scene::load(&crate::load::existing(path))
+                .with_context(|| format!("loading the scene {}", path.display()))?,
+        ),
+        None => None,
+    };
+    let setting = scene.as_ref().map_or(EffectsSetting::Manual, |s| s.effects);
+    let budget = args.effects.resolve(setting)?;
+    if (args.explain || args.report.is_some()) && budget.is_none() {
         bail!("--explain and --report need --effects auto");
     }
-    if args.effects.auto() {
-        let auto = choose_effects(&args)?;
+    if let Some(budget) = budget {
+        let Some(scene) = scene else {
+            bail!("--effects auto estimates on a scene: give --scene");
+        };
+        let sets = choose_effects(&args, scene, budget)?;
         if args.explain {
             return Ok(ExitCode::SUCCESS);
         }
-        args.sets = auto;
+        args.sets = sets;
     }
     let (checked, plan) = args.compile()?;
     print!("{}", plan.dump(&checked.graph));
     Ok(ExitCode::SUCCESS)
 }
 
-/// `--effects auto`: the choice for the scene on this device, explained or reported as asked;
-/// returns the `--set` values the plan is compiled with (the user's last, so they win).
-fn choose_effects(args: &PlanArgs) -> Result<Vec<String>> {
-    let Some(scene_path) = &args.scene else {
-        bail!("--effects auto estimates on a scene: give --scene");
-    };
-    let scene = Scene::load(&crate::load::existing(scene_path))
-        .with_context(|| format!("loading the scene {}", scene_path.display()))?;
+/// The choice for the scene on this device, explained or reported as asked; returns the `--set`
+/// values the plan is compiled with (the user's last, so they win).
+fn choose_effects(args: &PlanArgs, scene: Scene, budget: BudgetSpec) -> Result<Vec<String>> {
     let pipeline = crate::load::existing(&args.pipeline);
     let session = Session::new(&pipeline, scene, &GpuOptions::default())?;
     let device = session.gpu.description();
     let size = parse_size(&args.size)?;
-    let auto = args.effects.choose(&session, size, &args.sets)?;
+    let auto = args.effects.choose(&session, size, &args.sets, budget)?;
     let lines = super::effects::explain(&auto, &device);
     if args.explain {
         println!("{}", lines.join("\n"));

@@ -109,7 +109,6 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let size = crate::load::parse_size(&args.size)?;
     let kind = output_kind(&args.out)?;
     check_numbers(&args)?;
-    args.effects.check()?;
     let scene = load_scene(&args)?;
     let pipeline = crate::load::existing(&args.pipeline);
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
@@ -129,9 +128,9 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         },
     )?;
     eprintln!("device: {}", session.gpu.description());
-    let auto = match args.effects.auto() {
-        true => Some(args.effects.choose(&session, size, &args.sets)?),
-        false => None,
+    let auto = match args.effects.resolve(session.scene.effects)? {
+        Some(budget) => Some(args.effects.choose(&session, size, &args.sets, budget)?),
+        None => None,
     };
     let description = session.gpu.description();
     let sets = match &auto {

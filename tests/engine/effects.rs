@@ -205,7 +205,61 @@ fn plan_explains_the_choice() {
     assert!(text.contains("set by --set"), "{text}");
 }
 
+/// A scene file's `effects: Auto(budget_ms: ..)` turns the choice on without the flag (its
+/// budget in the explanation); `--effects manual` turns it off again, and then `--explain` has
+/// nothing to explain.
+fn a_scene_file_asks_for_automatic_effects() {
+    let dir = crate::common::scratch("effects_scene");
+    let text = std::fs::read_to_string(repo("assets/scenes/cornell_box_point_closed.ron"))
+        .expect("the shipped scene");
+    let mesh = repo("assets/cornell_box.obj");
+    assert!(mesh.exists(), "the closed box's mesh");
+    let text = text
+        .replace("../cornell_box.obj", mesh.to_str().expect("path"))
+        .replacen(
+            "Scene(",
+            "Scene(\n    effects: Auto(budget_ms: 100000.0),",
+            1,
+        );
+    let scene = dir.join("auto.ron");
+    std::fs::write(&scene, text).expect("write the scene");
+    let args = |effects: &[&str]| {
+        let mut a = vec![
+            "plan",
+            "pipelines/rsm.ron",
+            "--scene",
+            scene.to_str().expect("path"),
+            "--size",
+            "160x90",
+            "--set",
+            "rsm.bounces=1",
+            "--calibration-frames",
+            "1",
+            "--explain",
+        ];
+        a.extend_from_slice(effects);
+        crate::common::run::bounce(&a)
+    };
+    let out = args(&[]);
+    let text = crate::common::stdout(&out);
+    assert!(
+        out.status.success(),
+        "{text}\n{}",
+        crate::common::stderr(&out)
+    );
+    assert!(text.contains("budget 100000 ms"), "{text}");
+    assert!(text.contains("rsm.occlusion = true"), "{text}");
+    let manual = args(&["--effects", "manual"]);
+    assert!(!manual.status.success());
+    assert!(
+        crate::common::stderr(&manual).contains("--explain and --report need --effects auto"),
+        "{}",
+        crate::common::stderr(&manual)
+    );
+}
+
 tests!(Gpu: [
+    a_scene_file_asks_for_automatic_effects,
     the_sun_lit_box_estimates_match_the_exact_references,
     the_point_lit_closed_box_estimates_match_the_exact_references,
     the_spot_lit_box_estimates_match_the_exact_references,

@@ -13,6 +13,7 @@
 mod basis;
 mod bounds;
 mod camera;
+mod effects;
 mod error;
 mod gltf;
 mod light;
@@ -29,6 +30,7 @@ mod texture;
 
 pub use bounds::Bounds;
 pub use camera::Camera;
+pub use effects::EffectsSetting;
 pub use error::SceneError;
 pub use gltf::{LUMENS_PER_WATT, SAMPLES_PER_SECOND, STEP_SECONDS};
 pub use light::{

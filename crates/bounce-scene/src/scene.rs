@@ -8,6 +8,7 @@ use glam::Mat4;
 
 use crate::bounds::Bounds;
 use crate::camera::Camera;
+use crate::effects::EffectsSetting;
 use crate::error::SceneError;
 use crate::gltf::{Names, is_gltf, load_gltf};
 use crate::light::{
@@ -70,6 +71,8 @@ pub struct Scene {
     pub animated_lights: Vec<AnimatedLight>,
     /// The file the scene was loaded from (the .ron, or the .obj for a bare mesh).
     pub source: PathBuf,
+    /// A scene file's `effects:` (Manual for a bare mesh or a glTF file).
+    pub effects: EffectsSetting,
 }
 
 impl Scene {
@@ -236,6 +239,7 @@ impl Scene {
             lights,
             animated_lights: Vec::new(),
             source: source.to_path_buf(),
+            effects: EffectsSetting::Manual,
         };
         scene.place_at(0.0)?;
         if framed {
@@ -375,8 +379,15 @@ impl Scene {
         // Names are checked against each other, so after every light is known to be valid.
         assign_light_names(&mut lights).map_err(invalid)?;
 
+        file.effects
+            .validate()
+            .map_err(|reason| SceneError::InvalidScene {
+                path: path.to_path_buf(),
+                reason,
+            })?;
         let objects = load_objects(path, &text, file.mesh.as_deref(), &file.objects)?;
         let mut scene = Self::assemble(path, objects, file.camera, lights)?;
+        scene.effects = file.effects;
         scene.animate_lights(animations)?;
         Ok(scene)
     }

@@ -28,6 +28,7 @@ use ron::extensions::Extensions;
 use serde::{Deserialize, Serialize};
 
 use crate::camera::Camera;
+use crate::effects::EffectsSetting;
 use crate::error::SceneError;
 use crate::light::LightFile;
 use crate::object::file::ObjectFile;
@@ -49,6 +50,13 @@ pub struct SceneFile {
     /// objects take; `light/motion.rs` says how each moves a light).
     #[serde(default)]
     pub lights: Vec<LightFile>,
+    /// How the optional effects are chosen: `Auto(budget_x: 2.5)` (crate::EffectsSetting).
+    #[serde(default, skip_serializing_if = "is_manual")]
+    pub effects: EffectsSetting,
+}
+
+fn is_manual(e: &EffectsSetting) -> bool {
+    *e == EffectsSetting::Manual
 }
 
 /// `camera: (..)` as well as `camera: Some((..))`: the form a person would write.
@@ -110,6 +118,33 @@ mod tests {
     "#;
 
     #[test]
+    fn reads_an_effects_setting_and_refuses_a_bad_one() {
+        let file = SceneFile::parse(TEXT, Path::new("s.ron")).unwrap();
+        assert_eq!(file.effects, EffectsSetting::Manual, "the default");
+        let auto = TEXT.replace("lights:", "effects: Auto(budget_x: 2.5), lights:");
+        let file = SceneFile::parse(&auto, Path::new("s.ron")).unwrap();
+        let expected = EffectsSetting::Auto {
+            budget_x: Some(2.5),
+            budget_ms: None,
+        };
+        assert_eq!(file.effects, expected);
+        assert_eq!(file.effects.validate(), Ok(()));
+        let both = TEXT.replace(
+            "lights:",
+            "effects: Auto(budget_x: 2.5, budget_ms: 9), lights:",
+        );
+        let file = SceneFile::parse(&both, Path::new("s.ron")).unwrap();
+        assert!(file.effects.validate().is_err());
+        let typo = TEXT.replace("lights:", "effects: Auto(budget: 2.5), lights:");
+        assert!(SceneFile::parse(&typo, Path::new("s.ron")).is_err());
+        let negative = EffectsSetting::Auto {
+            budget_x: None,
+            budget_ms: Some(-1.0),
+        };
+        assert!(negative.validate().is_err());
+    }
+
+    #[test]
     fn reads_the_documented_shape() {
         let file = SceneFile::parse(TEXT, Path::new("s.ron")).unwrap();
         assert_eq!(file.mesh, Some(PathBuf::from("box.obj")));
@@ -138,6 +173,10 @@ mod tests {
             objects: Vec::new(),
             camera: None,
             lights: vec![still(Light::Directional(DirectionalLight::default_light()))],
+            effects: EffectsSetting::Auto {
+                budget_x: None,
+                budget_ms: Some(400.0),
+            },
         };
         let text = file.to_ron().unwrap();
         assert!(text.contains("Directional("), "{text}");
@@ -185,6 +224,7 @@ mod tests {
                     }),
                 },
             ],
+            effects: EffectsSetting::Manual,
         };
         let text = file.to_ron().unwrap();
         assert!(text.contains("Spot(") && text.contains("Point("), "{text}");
@@ -263,6 +303,7 @@ mod tests {
             ],
             camera: None,
             lights: Vec::new(),
+            effects: EffectsSetting::Manual,
         };
         let text = file.to_ron().unwrap();
         assert!(

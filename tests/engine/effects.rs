@@ -258,7 +258,35 @@ fn a_scene_file_asks_for_automatic_effects() {
     );
 }
 
-tests!(Gpu: [
+/// The options that would do nothing are refused with the reason, before any device is opened.
+fn flags_that_would_do_nothing_are_refused() {
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["plan", "pipelines/rsm.ron", "--budget-x", "2"],
+            "need --effects auto",
+        ),
+        (
+            &["plan", "pipelines/rsm.ron", "--explain"],
+            "--explain and --report need --effects auto",
+        ),
+        (
+            &["plan", "pipelines/rsm.ron", "--effects", "auto"],
+            "give --scene",
+        ),
+        (
+            &["graph", "pipelines/rsm.ron", "--dot", "--effects", "auto"],
+            "are for bounce plan",
+        ),
+    ];
+    for (args, reason) in cases {
+        let out = crate::common::run::bounce(args);
+        let err = crate::common::stderr(&out);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(reason), "{args:?}: {err}");
+    }
+}
+
+tests!(Cpu: [flags_that_would_do_nothing_are_refused], Gpu: [
     a_scene_file_asks_for_automatic_effects,
     the_sun_lit_box_estimates_match_the_exact_references,
     the_point_lit_closed_box_estimates_match_the_exact_references,

@@ -258,6 +258,49 @@ fn a_scene_file_asks_for_automatic_effects() {
     );
 }
 
+/// `bounce render --effects auto` renders with the choice: visibility on (the budget fits
+/// everything), so the frame runs the `occlusion` pass, and `--report` records the choice.
+fn render_applies_and_records_the_choice() {
+    let dir = crate::common::scratch("effects_render");
+    let (out_png, report) = (dir.join("auto.png"), dir.join("auto.json"));
+    let out = crate::common::run::bounce(&[
+        "render",
+        "--pipeline",
+        "pipelines/rsm.ron",
+        "--scene",
+        "assets/scenes/cornell_box_point_closed.ron",
+        "--size",
+        "64x48",
+        "--effects",
+        "auto",
+        "--budget-ms",
+        "100000",
+        "--set",
+        "rsm.bounces=1",
+        "--calibration-frames",
+        "1",
+        "--out",
+        out_png.to_str().expect("path"),
+        "--report",
+        report.to_str().expect("path"),
+    ]);
+    let err = crate::common::stderr(&out);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("rsm.occlusion = true"), "{err}");
+    let text = std::fs::read_to_string(&report).expect("the report");
+    let json: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    let chosen = &json["effects"]["chosen"];
+    assert_eq!(chosen["rsm.occlusion"], true, "{text}");
+    assert_eq!(chosen["rsm.bounces"], 1, "{text}");
+    let ran: Vec<&str> = json["frames"][0]["ran"]
+        .as_array()
+        .expect("steps")
+        .iter()
+        .filter_map(|s| s["step"].as_str())
+        .collect();
+    assert!(ran.contains(&"occlusion"), "{ran:?}");
+}
+
 /// The options that would do nothing are refused with the reason, before any device is opened.
 fn flags_that_would_do_nothing_are_refused() {
     let cases: [(&[&str], &str); 4] = [
@@ -287,6 +330,7 @@ fn flags_that_would_do_nothing_are_refused() {
 }
 
 tests!(Cpu: [flags_that_would_do_nothing_are_refused], Gpu: [
+    render_applies_and_records_the_choice,
     a_scene_file_asks_for_automatic_effects,
     the_sun_lit_box_estimates_match_the_exact_references,
     the_point_lit_closed_box_estimates_match_the_exact_references,

@@ -53,6 +53,7 @@ fn oracle(errors: &[(Config, f64)], times: &[Candidate], budget_ms: f64) -> (Con
 /// bounce), besides within 10% of the oracle at every budget.
 #[derive(PartialEq)]
 enum AgainstDefault {
+    /// Whenever the oracle is closer than the default at 2.5x.
     Closer,
     NoFarther,
     /// Docs/effects.md says why not.
@@ -102,6 +103,11 @@ fn auto_is_near_the_oracle(scene: &str, against: AgainstDefault) {
         )
         .expect("a choice");
         let auto_error = error(choice.config);
+        let auto_ms = choice.frame_ms(choice.config).expect("timed");
+        assert!(
+            choice.over_budget || auto_ms <= choice.budget.ms,
+            "{scene} at {x}x: {auto_ms} ms over the budget"
+        );
         eprintln!(
             "{scene} at {x:.1}x: oracle {} ({:.2}%), auto {} ({:.2}%), default {:.2}%",
             name(best),
@@ -116,7 +122,10 @@ fn auto_is_near_the_oracle(scene: &str, against: AgainstDefault) {
             name(choice.config),
             name(best)
         );
-        if x == 2.5 && against == AgainstDefault::Closer {
+        // Whether anything closer fits 2.5x depends on this machine's load (the skylight
+        // interior's frame with visibility measured 1.1x to 3.1x the seed's in four runs): where
+        // the oracle finds something closer than the default, auto must too.
+        if x == 2.5 && against == AgainstDefault::Closer && best_error < error(DEFAULT) {
             assert!(
                 auto_error < error(DEFAULT),
                 "{scene}: no closer than the default"

@@ -12,6 +12,9 @@
 //!   the grid's edges gathered at full resolution on a list);
 //! - converge, no edges: the same with `edge.enabled=false` (what the edges cost);
 //! - converge, no anti-aliasing: `taa.enabled=false` (what jitter and the colour history cost);
+//! - converge, orbiting: the camera turned 0.5 degrees about the box's centre before every
+//!   frame, with and without `taa.enabled`: what they cost in a frame where the view moved
+//!   (the colour history's motion paths, which a still frame's variant leaves out);
 //! - converge, sun turning: the default with the sun turned 1 degree about +y before every
 //!   frame, with the temporal gradients (the default) and with `temporal.gradients=false`: what
 //!   the gradients' passes cost in a frame where a light changed (in other frames they write
@@ -31,9 +34,9 @@ use std::path::Path;
 
 const DEFAULT_SIZE: (u32, u32) = (640, 360);
 const ROUNDS: usize = 21;
-/// The seed's, the default's, the default's without anti-aliasing and the turning suns' places
-/// in CONFIGS.
-const HEADLINE: [usize; 5] = [0, 4, 10, 11, 12];
+/// The seed's, the default's, the default's without anti-aliasing, the turning suns' and the
+/// orbits' places in CONFIGS.
+const HEADLINE: [usize; 7] = [0, 4, 10, 11, 12, 13, 14];
 
 /// `FRAME_COST_SIZE` (WIDTHxHEIGHT), else 640x360.
 fn size() -> (u32, u32) {
@@ -53,88 +56,109 @@ struct Config {
     name: &'static str,
     pipeline: &'static str,
     sets: &'static [&'static str],
-    /// The sun turns 1 degree before every frame.
-    turning: bool,
+    change: Change,
 }
 
-const CONFIGS: [Config; 13] = [
+/// What changes before every frame.
+#[derive(Clone, Copy, PartialEq)]
+enum Change {
+    Nothing,
+    /// The sun turns 1 degree.
+    Sun,
+    /// The camera turns 0.5 degrees about its target.
+    Camera,
+}
+
+const CONFIGS: [Config; 15] = [
     Config {
         name: "seed (rsm.ron)",
         pipeline: "pipelines/rsm.ron",
         sets: &[],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "seed, rsm.sampler=map",
         pipeline: "pipelines/rsm.ron",
         sets: &["rsm.sampler=map"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge, interp.factor=1 rsm.vpl_count=32",
         pipeline: "pipelines/converge.ron",
         sets: &["interp.factor=1", "rsm.vpl_count=32"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge, denoise.enabled=false",
         pipeline: "pipelines/converge.ron",
         sets: &["denoise.enabled=false"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge (the default)",
         pipeline: "pipelines/converge.ron",
         sets: &[],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge, edge.enabled=false",
         pipeline: "pipelines/converge.ron",
         sets: &["edge.enabled=false"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "seed, rsm.occlusion=true",
         pipeline: "pipelines/rsm.ron",
         sets: &["rsm.occlusion=true"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge, rsm.occlusion=true",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.occlusion=true"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge, rsm.bounces=2",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.bounces=2"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge, rsm.bounces=3",
         pipeline: "pipelines/converge.ron",
         sets: &["rsm.bounces=3"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge, taa.enabled=false",
         pipeline: "pipelines/converge.ron",
         sets: &["taa.enabled=false"],
-        turning: false,
+        change: Change::Nothing,
     },
     Config {
         name: "converge, sun turning 1 degree a frame",
         pipeline: "pipelines/converge.ron",
         sets: &[],
-        turning: true,
+        change: Change::Sun,
     },
     Config {
         name: "converge, sun turning, temporal.gradients=false",
         pipeline: "pipelines/converge.ron",
         sets: &["temporal.gradients=false"],
-        turning: true,
+        change: Change::Sun,
+    },
+    Config {
+        name: "converge, camera orbiting 0.5 degrees a frame",
+        pipeline: "pipelines/converge.ron",
+        sets: &[],
+        change: Change::Camera,
+    },
+    Config {
+        name: "converge, camera orbiting, taa.enabled=false",
+        pipeline: "pipelines/converge.ron",
+        sets: &["taa.enabled=false"],
+        change: Change::Camera,
     },
 ];
 
@@ -174,15 +198,21 @@ fn main() {
         };
         let renderer = s.renderer(&request).expect("the renderer builds");
         let inputs = s.frame_inputs(&request).expect("frame inputs");
-        // A turning sun alternates between two directions 1 degree apart: every frame is a
-        // light change.
-        let turned = if c.turning {
-            if let Some(bounce_scene::Light::Directional(sun)) = s.scene.lights.first_mut() {
-                sun.direction = glam::Quat::from_rotation_y(1f32.to_radians()) * sun.direction;
+        // A turning sun alternates between two directions 1 degree apart, an orbiting camera
+        // between two places 0.5 degrees apart: every frame is a light change or a move.
+        let turned = match c.change {
+            Change::Nothing => inputs.clone(),
+            Change::Sun => {
+                if let Some(bounce_scene::Light::Directional(sun)) = s.scene.lights.first_mut() {
+                    sun.direction = glam::Quat::from_rotation_y(1f32.to_radians()) * sun.direction;
+                }
+                s.frame_inputs(&request).expect("frame inputs")
             }
-            s.frame_inputs(&request).expect("frame inputs")
-        } else {
-            inputs.clone()
+            Change::Camera => {
+                let camera = s.scene.camera.orbited(0.5);
+                s.frame_inputs_with_camera(&request, &camera)
+                    .expect("frame inputs")
+            }
         };
         // Warm-up: lavapipe compiles shaders lazily on first use.
         renderer.render_full(&s.gpu, &inputs).expect("renders");

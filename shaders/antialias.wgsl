@@ -58,7 +58,7 @@ fn reprojected_history(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> vec4<f3
     if frame.index == 0u {
         return none;
     }
-    if frame.moved == 0u && frame.objects_moved == 0u {
+    if FRAME_STILL || (frame.moved == 0u && frame.objects_moved == 0u) {
         return textureLoad(history, pixel, 0);
     }
     if !s.geometry {
@@ -192,7 +192,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let usable = h.a >= 0.0 && all(abs(h) < vec4<f32>(3.0e38));
     // A light change moves the direct light's shadows and highlights in place: the history is
     // clipped then as in motion (`steady` is 0 in its frame, so its length is short too).
-    let moving = frame.moved != 0u || frame.objects_moved != 0u || frame.lights_changed != 0u;
+    let moving = !FRAME_STILL
+        && (frame.moved != 0u || frame.objects_moved != 0u || frame.lights_changed != 0u);
     let kept = select(h.rgb, clipped(h.rgb, pixel, size), moving);
     let cap = min(min(frame.index + 1u, u32(max(params.taa_motion_frames, 1)) + frame.steady),
         u32(max(params.temporal_max_history, 1)));

@@ -96,7 +96,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let pixel = vec2<i32>(id.xy);
     let s = surface(pixel);
-    if frame.lights_changed == 0u || frame.index == 0u || !s.geometry {
+    if FRAME_LIGHTS_STEADY || frame.lights_changed == 0u || frame.index == 0u || !s.geometry {
         textureStore(out_gradient, pixel, vec4<f32>(0.0, 0.0, 0.0, 1.0));
         return;
     }

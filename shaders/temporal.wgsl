@@ -72,7 +72,7 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
     if frame.index == 0u {
         return none;
     }
-    if frame.moved == 0u && frame.objects_moved == 0u {
+    if FRAME_STILL || (frame.moved == 0u && frame.objects_moved == 0u) {
         return Previous(textureLoad(history, pixel, 0), textureLoad(prev_moments, pixel, 0).xy, 1.0);
     }
     let r = reprojected(pixel, s.x, g_previous, frame.prev_view_proj, camera.viewport.xy,
@@ -111,7 +111,7 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
 
 // The share of the history a light change leaves (1 in a frame with none).
 fn kept_share(pixel: vec2<i32>) -> f32 {
-    if frame.lights_changed == 0u {
+    if FRAME_LIGHTS_STEADY || frame.lights_changed == 0u {
         return 1.0;
     }
     if params.temporal_gradients == 0u {

@@ -25,3 +25,16 @@ struct Frame {
     // the previous frame's seed: the random numbers the gradients re-evaluate
     prev_seed: u32,
 }
+
+// Frame facts (bounce_shader::contract::FRAME_FACTS): what the engine knows of this frame before
+// it runs, as constants it compiles a variant of each compute pass for (false is always correct).
+// A shader tests a fact together with the Frame fields it stands for,
+// `if FRAME_STILL || frame.moved == 0u ...`, so both variants compute the same; the variant for
+// the fact has the paths the frame cannot take removed (which a software rasteriser, running
+// both sides of every branch, would otherwise pay for).
+//
+// The camera, the objects and the lights are as in the previous frame and the history goes on
+// (index > 0; moved, objects_moved and lights_changed 0).
+override FRAME_STILL: bool = false;
+// No light feeding a history changed since the previous frame (lights_changed 0).
+override FRAME_LIGHTS_STEADY: bool = false;

@@ -24,6 +24,7 @@
 #import "strata.wgsl"
 
 @group(0) @binding(11) var<uniform> frame: Frame;
+
 // The grid's gathers read the light's importance (lib/map_sampler.wgsl's importance strategy).
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -65,7 +66,8 @@ fn main_gradient(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let grid = vec2<i32>(textureDimensions(g_position));
     let texel = stratum_texel(vec2<i32>(id.xy), stratum_block(grid, strata), frame.seed);
-    if frame.lights_changed == 0u || frame.index == 0u || any(texel >= grid) {
+    if FRAME_LIGHTS_STEADY || frame.lights_changed == 0u || frame.index == 0u
+        || any(texel >= grid) {
         textureStore(out_indirect, vec2<i32>(id.xy), vec4<f32>(0.0));
         return;
     }

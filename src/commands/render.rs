@@ -94,6 +94,11 @@ pub struct RenderArgs {
     /// submits each pass alone.
     #[arg(long, value_enum, default_value_t = Timing::Auto)]
     timing: Timing,
+    /// Run every compute pass's unspecialised pipeline rather than the variant each frame's
+    /// facts select (a still frame, steady lights; docs/backends.md#specialised-frames): the
+    /// same image, and the time a frame takes without the variants.
+    #[arg(long)]
+    unspecialised: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -289,6 +294,7 @@ pub(super) fn render_frames(
     request: &FrameRequest,
     tile: Option<((u32, u32), Mat4)>,
 ) -> Result<Vec<bounce_gpu::FrameReport>> {
+    renderer.set_specialised(!args.unspecialised);
     let animated = session.scene.is_animated();
     let frames = match args.frames {
         Some(n) => n,

@@ -121,6 +121,11 @@ const BROKEN: &[(&str, &str, &[&str])] = &[
         &["`Rgba8Snorm`"],
     ),
     (
+        "unknown_frame_fact.ron",
+        "shaders/fill_unknown_fact.wgsl:2:1:",
+        &["`override FRAME_MOVING`", "`FRAME_STILL`"],
+    ),
+    (
         "unknown_parameter.ron",
         "unknown_parameter.ron:",
         &["`blur.on`"],

@@ -35,6 +35,7 @@ mod backends;
 mod bounces;
 mod change_driven;
 mod cli;
+mod frame_facts;
 mod gltf;
 mod golden;
 mod gpu_cache;
@@ -74,6 +75,7 @@ fn main() -> std::process::ExitCode {
         bounces::trials(),
         change_driven::trials(),
         cli::trials(),
+        frame_facts::trials(),
         gltf::trials(),
         golden::trials(),
         gpu_closed_form::trials(),

@@ -38,6 +38,7 @@ pub struct ComputeKey {
     pub module: u64,
     pub layout: u64,
     pub entry: String,
+    pub facts: crate::frame_facts::FrameFacts,
 }
 
 /// What defines a render pipeline (the state bounce varies; the rest is fixed by the executor).

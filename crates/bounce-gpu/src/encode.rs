@@ -2,6 +2,7 @@
 //! a point light's maps) or a compute dispatch, with its timestamp queries.
 
 use crate::allocate::TextureViews;
+use crate::frame_facts::FrameFacts;
 use crate::geometry::SceneBuffers;
 use crate::objects::Objects;
 use crate::partial::FaceRegion;
@@ -17,6 +18,8 @@ pub(crate) struct Encoding<'a> {
     pub views: &'a IdVec<PhysicalId, TextureViews>,
     pub scene: &'a SceneBuffers,
     pub objects: &'a Objects,
+    /// What the frame's clock establishes, which selects each compute pass's variant.
+    pub facts: FrameFacts,
 }
 
 /// What a step drew of the scene: the objects (instances), summed over faces, and the draw
@@ -86,7 +89,7 @@ impl Encoding<'_> {
             (
                 PlannedStep::Pass { .. },
                 Prepared::Compute {
-                    pipeline,
+                    pipelines,
                     bind_groups,
                     workgroups,
                 },
@@ -99,7 +102,7 @@ impl Encoding<'_> {
                         end_of_pass_write_index: Some(i + 1),
                     }),
                 });
-                cp.set_pipeline(pipeline);
+                cp.set_pipeline(pipelines.pick(self.facts));
                 for bind_group in bind_groups {
                     if let Some(bg) = bind_group {
                         cp.set_bind_group(0, bg, &[]);

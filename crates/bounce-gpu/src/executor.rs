@@ -28,6 +28,7 @@ use bounce_graph::{Graph, IdVec, PhysicalId, Plan, StepId};
 use bounce_scene::Transform;
 use bounce_shader::PipelineShaders;
 use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// What one frame did.
@@ -128,6 +129,9 @@ pub struct Renderer {
     pub(crate) change: Mutex<ChangeState>,
     /// Frames submitted, and the step names of those whose timings are not read yet.
     pub(crate) frames: Mutex<FrameLog>,
+    /// Whether frames encode the compute variants their clock selects
+    /// ([`crate::frame_facts`]); off, every frame runs the unspecialised ones.
+    pub(crate) specialised: AtomicBool,
 }
 
 impl Renderer {
@@ -194,7 +198,14 @@ impl Renderer {
             histories,
             change,
             frames: Mutex::new((0, VecDeque::new())),
+            specialised: AtomicBool::new(true),
         })
+    }
+
+    /// Whether frames run the compute pipelines specialised on their frame facts (the default)
+    /// or the unspecialised ones, which must give the same images ([`crate::frame_facts`]).
+    pub fn set_specialised(&self, on: bool) {
+        self.specialised.store(on, Ordering::Relaxed);
     }
 
     /// The change state; a panic while it was held leaves it unknown, so the next frame is full.

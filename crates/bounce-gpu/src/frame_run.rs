@@ -11,6 +11,7 @@ use crate::culling::Rect;
 use crate::encode::{DrawCount, Encoding, step_name};
 use crate::executor::{FrameReport, PassTimes, Renderer, TimeSource};
 use crate::frame::FrameInputs;
+use crate::frame_facts::FrameFacts;
 use crate::history::Clock;
 use crate::objects::Objects;
 use crate::pipelines::Prepared;
@@ -18,6 +19,7 @@ use crate::step_geometry::{FrameGeometry, frame_geometry};
 use crate::uniforms::{fill_block, parameter_value};
 use crate::{Gpu, GpuError};
 use bounce_graph::{Builtin, IdVec, PhysicalId, StepId};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 /// A waited frame's timestamps must account for this share of its wall clock (which adds only
@@ -261,6 +263,11 @@ impl Renderer {
             .and_then(|t| t.free_slot().map(|s| (t, s)));
         let mut encoder = new_encoder(gpu);
         let mut executed = Executed::default();
+        let facts = if self.specialised.load(Ordering::Relaxed) {
+            FrameFacts::of(&decision.clock)
+        } else {
+            FrameFacts::NONE
+        };
         let mut submitted = None;
         for ((i, step), prepared) in self.plan.steps.enumerate().zip(&self.steps) {
             if !decision.run[i] {
@@ -284,6 +291,7 @@ impl Renderer {
                 views: &self.views,
                 scene: &self.scene,
                 objects,
+                facts,
             };
             let draws = &decision.geometry.draws[i];
             executed

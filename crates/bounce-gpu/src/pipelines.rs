@@ -4,6 +4,7 @@
 use crate::allocate::TextureViews;
 use crate::bindings::{Group0, UniformSlot, bind_groups, group0};
 use crate::cache::{ComputeKey, Inner, RenderKey};
+use crate::frame_facts::{FrameFacts, Specialised};
 use crate::render_pipeline::{create_render_pipeline, partial_clear, vertex_slots};
 use crate::scene_bvh::SceneBvh;
 use crate::{Gpu, GpuError, formats};
@@ -56,7 +57,8 @@ pub(crate) enum Prepared {
         material: bool,
     },
     Compute {
-        pipeline: wgpu::ComputePipeline,
+        /// One per combination of the frame facts its shader declares ([`crate::frame_facts`]).
+        pipelines: Specialised,
         /// One per face for a pass that writes a cube's faces (see `prepare_pass`), else one.
         bind_groups: Vec<Option<wgpu::BindGroup>>,
         workgroups: [u32; 3],
@@ -285,13 +287,37 @@ fn prepare_compute(
     fixed: &mut DefaultHasher,
 ) -> Result<Prepared, GpuError> {
     (entry, workgroups).hash(fixed);
+    let mut variants = Vec::new();
+    for facts in FrameFacts::variants(cx.shader, entry) {
+        let pipeline = compute_variant(cx, cache, entry, facts)?;
+        variants.push((facts, pipeline));
+    }
+    Ok(Prepared::Compute {
+        pipelines: Specialised {
+            declared: FrameFacts::declared_by(cx.shader, entry),
+            variants,
+        },
+        bind_groups,
+        workgroups,
+    })
+}
+
+/// The pass's pipeline with the frame facts `facts` compiled in.
+fn compute_variant(
+    cx: &PassContext,
+    cache: &mut Inner,
+    entry: &str,
+    facts: FrameFacts,
+) -> Result<wgpu::ComputePipeline, GpuError> {
     let key = ComputeKey {
         module: cx.module_id,
         layout: cx.layout.0,
-        entry: entry.clone(),
+        entry: entry.to_owned(),
+        facts,
     };
     let name = &cx.node.name;
-    let pipeline = cache.compute_pipeline(key, || {
+    let constants = facts.constants(cx.shader);
+    cache.compute_pipeline(key, || {
         cx.gpu.scoped(&format!("creating pass `{name}`"), || {
             cx.gpu
                 .device
@@ -300,15 +326,13 @@ fn prepare_compute(
                     layout: Some(&cx.layout.1),
                     module: &cx.module,
                     entry_point: Some(entry),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
                     cache: None,
                 })
         })
-    })?;
-    Ok(Prepared::Compute {
-        pipeline,
-        bind_groups,
-        workgroups,
     })
 }
 

@@ -5,8 +5,8 @@
 //! with the location of the shader declaration or of the pipeline's binding.
 
 use crate::contract::{
-    MATERIAL_GROUP, MATERIAL_SAMPLER, MATERIAL_TEXTURE, MATERIAL_UNIFORM, MODEL_ATTRIBUTES,
-    VERTEX_ATTRIBUTES,
+    FRAME_FACTS, MATERIAL_GROUP, MATERIAL_SAMPLER, MATERIAL_TEXTURE, MATERIAL_UNIFORM,
+    MODEL_ATTRIBUTES, VERTEX_ATTRIBUTES,
 };
 use crate::{BindingError, BindingKind, FieldType, Shader, ShaderError, TextureSample};
 use bounce_graph::Format;
@@ -137,7 +137,46 @@ impl Checker<'_> {
             // No shader: the runtime checks its kernel's images.
             PassKind::Host { .. } => return,
         }
+        let raster_entries = match &pass.kind {
+            PassKind::Raster {
+                vertex, fragment, ..
+            }
+            | PassKind::Fullscreen { vertex, fragment } => vec![vertex.clone(), fragment.clone()],
+            PassKind::Compute { .. } | PassKind::Host { .. } => Vec::new(),
+        };
+        self.check_overrides(&raster_entries);
         self.check_bindings();
+    }
+
+    /// Every `override` is a frame fact the engine sets, a `bool`, and none is read by a raster
+    /// pass's entry points (`raster_entries`): the engine specialises compute passes only.
+    fn check_overrides(&mut self, raster_entries: &[String]) {
+        let known = || {
+            FRAME_FACTS
+                .iter()
+                .map(|(name, _)| format!("`{name}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        for o in self.shader.overrides.clone() {
+            let message = if !FRAME_FACTS.iter().any(|(name, _)| *name == o.name) {
+                format!(
+                    "`override {}` is not a frame fact the engine sets (it sets {})",
+                    o.name,
+                    known()
+                )
+            } else if !o.is_bool {
+                format!("`override {}` must be a `bool`", o.name)
+            } else if o.used_by.iter().any(|e| raster_entries.contains(e)) {
+                format!(
+                    "`override {}`: frame facts are set for compute passes only",
+                    o.name
+                )
+            } else {
+                continue;
+            };
+            self.in_shader(o.offset, message);
+        }
     }
 
     fn check_vertex_inputs(&mut self, entry: &str, scene_geometry: bool) {

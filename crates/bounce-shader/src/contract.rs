@@ -94,6 +94,26 @@ pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] 
     }
 }
 
+/// The facts about a frame a compute shader may take as compile-time constants: WGSL `override`
+/// declarations of these names (type `bool`) that the engine sets per frame, compiling one
+/// pipeline per combination that can occur. `true` is a promise, `false` (always correct) says
+/// nothing: a shader tests the fact *and* the Frame block's fields it stands for
+/// (`if FRAME_STILL || frame.moved == 0u ...`), so that both variants compute the same image and
+/// the specialised one has the work it cannot need this frame removed by the driver's compiler.
+/// What that buys is a software rasteriser's: llvmpipe runs both sides of every branch, however
+/// uniform, so a frame pays for each path it does not take (docs/backends.md#specialised-frames).
+pub const FRAME_FACTS: &[(&str, &str)] = &[
+    (
+        "FRAME_STILL",
+        "the camera, the objects and the lights are as in the previous frame, and the history \
+         goes on (Frame: index > 0, moved, objects_moved and lights_changed 0)",
+    ),
+    (
+        "FRAME_LIGHTS_STEADY",
+        "no light feeding a history changed since the previous frame (Frame: lights_changed 0)",
+    ),
+];
+
 /// The WGSL member name of a parameter in a `Uniform(params: [...])` block: dots become
 /// underscores (`rsm.vpl_count` -> `rsm_vpl_count`).
 pub fn member_name(parameter: &str) -> String {

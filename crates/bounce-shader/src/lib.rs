@@ -20,6 +20,6 @@ pub use error::{BindingError, ShaderError};
 pub use import::{Composed, ImportError, ImportErrorKind, Origin, ShaderFile};
 pub use pipeline::{PipelineShaders, load_pipeline_shaders};
 pub use reflect::{
-    BindingKind, FieldType, Member, ReflectedBinding, Shader, TextureDim, TextureSample,
-    baseline_capabilities, capabilities,
+    BindingKind, FieldType, Member, ReflectedBinding, ReflectedOverride, Shader, TextureDim,
+    TextureSample, baseline_capabilities, capabilities,
 };

@@ -19,6 +19,21 @@ pub struct Shader {
     pub module: naga::Module,
     pub info: ModuleInfo,
     pub bindings: Vec<ReflectedBinding>,
+    /// Its pipeline-overridable constants (`override`), which the engine sets from
+    /// [`crate::contract::FRAME_FACTS`].
+    pub overrides: Vec<ReflectedOverride>,
+}
+
+/// A WGSL `override` declaration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReflectedOverride {
+    pub name: String,
+    pub is_bool: bool,
+    /// Byte offset of the declaration in the source (for error locations).
+    pub offset: u32,
+    /// The entry points that use it (a pass compiles variants only for the facts its entry
+    /// point reads: a shared module's declaration does not multiply its importers' pipelines).
+    pub used_by: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -210,6 +225,7 @@ impl Shader {
                 }
             })?;
         let bindings = reflect_bindings(&module, &info);
+        let overrides = reflect_overrides(&module);
         Ok(Shader {
             path: path.to_owned(),
             source,
@@ -217,6 +233,7 @@ impl Shader {
             module,
             info,
             bindings,
+            overrides,
         })
     }
 
@@ -224,6 +241,14 @@ impl Shader {
     /// (what hot reload watches).
     pub fn files(&self) -> impl Iterator<Item = &Path> {
         self.composed.files.iter().map(|f| f.path.as_path())
+    }
+
+    /// The frame facts ([`crate::contract::FRAME_FACTS`]) entry point `entry` reads.
+    pub fn frame_facts<'a>(&'a self, entry: &'a str) -> impl Iterator<Item = &'a str> {
+        self.overrides
+            .iter()
+            .filter(move |o| o.used_by.iter().any(|e| e == entry))
+            .map(|o| o.name.as_str())
     }
 
     pub fn binding(&self, name: &str) -> Option<&ReflectedBinding> {
@@ -315,6 +340,45 @@ pub(crate) fn field_type(module: &naga::Module, ty: naga::Handle<naga::Type>) ->
 }
 
 // Whole: one match from naga's variable types to binding kinds, a case per kind.
+fn reflect_overrides(module: &naga::Module) -> Vec<ReflectedOverride> {
+    if module.overrides.is_empty() {
+        return Vec::new();
+    }
+    // What each entry point keeps of them once the module is compacted down to it.
+    let kept: Vec<(String, Vec<String>)> = module
+        .entry_points
+        .iter()
+        .map(|ep| {
+            let mut alone = module.clone();
+            alone.entry_points.retain(|e| e.name == ep.name);
+            naga::compact::compact(&mut alone, naga::compact::KeepUnused::No);
+            let names = alone.overrides.iter().filter_map(|(_, o)| o.name.clone());
+            (ep.name.clone(), names.collect())
+        })
+        .collect();
+    module
+        .overrides
+        .iter()
+        .map(|(handle, o)| ReflectedOverride {
+            name: o.name.clone().unwrap_or_default(),
+            is_bool: matches!(
+                module.types[o.ty].inner,
+                TypeInner::Scalar(naga::Scalar::BOOL)
+            ),
+            offset: module
+                .overrides
+                .get_span(handle)
+                .to_range()
+                .map_or(0, |r| r.start) as u32,
+            used_by: kept
+                .iter()
+                .filter(|(_, names)| o.name.as_ref().is_some_and(|n| names.contains(n)))
+                .map(|(entry, _)| entry.clone())
+                .collect(),
+        })
+        .collect()
+}
+
 fn reflect_bindings(module: &naga::Module, info: &ModuleInfo) -> Vec<ReflectedBinding> {
     let mut out = Vec::new();
     for (handle, var) in module.global_variables.iter() {

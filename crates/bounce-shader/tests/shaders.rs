@@ -205,6 +205,23 @@ fn a_storage_texture_of_another_format() {
 }
 
 #[test]
+fn an_override_that_is_not_a_frame_fact() {
+    let (e, message) = the_error("unknown_frame_fact.ron");
+    assert!(matches!(e, ShaderError::Binding(_)), "{message}");
+    let (path, text) = shader_text("fill_unknown_fact.wgsl");
+    assert_located(
+        &message,
+        &path,
+        position_in(&text, "override FRAME_MOVING", "override"),
+    );
+    assert!(
+        message.contains("`override FRAME_MOVING` is not a frame fact the engine sets")
+            && message.contains("`FRAME_STILL`"),
+        "{message}"
+    );
+}
+
+#[test]
 fn a_storage_texture_written_by_a_pass_that_reads_it() {
     let (e, message) = the_error("storage_write_of_read.ron");
     assert!(matches!(e, ShaderError::Binding(_)), "{message}");

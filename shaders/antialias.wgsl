@@ -74,12 +74,13 @@ fn reprojected_history(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> vec4<f3
 }
 
 // The motion (previous coordinate less this one, in pixels) of the 3x3 neighbourhood's surface
-// nearest the camera, `own` where none is nearer than the pixel's own: at a silhouette the
-// anti-aliased edge of the history moved with the surface in front (Karis's velocity dilation),
-// and reading it by the motion of the surface behind drags the edge a pixel behind.
+// nearest the camera, `own` where that is the pixel's own or did not stand in the previous view:
+// at a silhouette the anti-aliased edge of the history moved with the surface in front (Karis's
+// velocity dilation), and reading it by the motion of the surface behind drags the edge a pixel
+// behind. Only the nearest is reprojected.
 fn nearest_motion(pixel: vec2<i32>, size: vec2<i32>, own: vec2<f32>) -> vec2<f32> {
     var nearest = distance(textureLoad(g_position, pixel, 0).xyz, camera.position.xyz);
-    var motion = own;
+    var at = pixel;
     for (var k = 0; k < 9; k++) {
         let q = pixel + vec2<i32>(k % 3, k / 3) - 1;
         if k == 4 || any(q < vec2<i32>(0)) || any(q >= size) {
@@ -87,33 +88,31 @@ fn nearest_motion(pixel: vec2<i32>, size: vec2<i32>, own: vec2<f32>) -> vec2<f32
         }
         let xq = textureLoad(g_position, q, 0);
         let d = distance(xq.xyz, camera.position.xyz);
-        if xq.w < 0.5 || d >= nearest {
-            continue;
-        }
-        let was = textureLoad(g_previous, q, 0);
-        let at = previous_pixel(select(xq.xyz, was.xyz, was.w > 0.5), frame.prev_view_proj,
-            camera.viewport.xy);
-        if at.z > 0.5 {
+        if xq.w > 0.5 && d < nearest {
             nearest = d;
-            motion = at.xy - vec2<f32>(q);
+            at = q;
         }
     }
-    return motion;
+    let xq = textureLoad(g_position, at, 0).xyz;
+    let was = textureLoad(g_previous, at, 0);
+    let p = previous_pixel(select(xq, was.xyz, was.w > 0.5), frame.prev_view_proj,
+        camera.viewport.xy);
+    return select(own, p.xy - vec2<f32>(at), p.z > 0.5 && any(at != pixel));
 }
 
 // Whether the previous frame's grid saw the surface (x_prev, n) near full-resolution coordinate p:
-// any of the 4x4 grid samples around it. Not only the 2x2 that weigh in there: at a silhouette
-// those may all lie on the other surface, and a pixel that drops its history there shows the
-// frame's own staircase again; a surface that was not there at all (a disocclusion, a cut) has
-// none of the sixteen.
+// any of the 3x3 grid samples around the nearest one. Not only the 2x2 that weigh in there: at a
+// silhouette those may all lie on the other surface, and a pixel that drops its history there
+// shows the frame's own staircase again; a surface that was not there at all (a disocclusion, a
+// cut) has none of the nine.
 fn seen_before(x_prev: vec3<f32>, n: vec3<f32>, p: vec2<f32>) -> bool {
     let grid = grid_coordinate(p, params.interp_factor);
-    let base = vec2<i32>(floor(grid));
+    let base = vec2<i32>(floor(grid + 0.5));
     let grid_size = vec2<i32>(textureDimensions(prev_grid_position));
     let max_distance = params.temporal_max_distance * camera.scene_diagonal;
     let min_cos = cos(radians(params.temporal_max_angle));
-    for (var k = 0; k < 16; k++) {
-        let q = clamp(base + vec2<i32>(k & 3, k >> 2) - 1, vec2<i32>(0), grid_size - 1);
+    for (var k = 0; k < 9; k++) {
+        let q = clamp(base + vec2<i32>(k % 3, k / 3) - 1, vec2<i32>(0), grid_size - 1);
         let xq = textureLoad(prev_grid_position, q, 0);
         let nq = textureLoad(prev_grid_normal, q, 0).xyz;
         if xq.w > 0.5 && same_surface(x_prev, n, xq.xyz, nq, max_distance, min_cos) {
@@ -125,8 +124,9 @@ fn seen_before(x_prev: vec3<f32>, n: vec3<f32>, p: vec2<f32>) -> bool {
 
 // The history at continuous coordinate p (texel centres at integers), read through the 4x4
 // Catmull-Rom kernel (as Karis's does: a bilinear read blurs the history a little every frame it
-// moves, and the blur adds up over the frames it keeps); taps off the image are left out, and a
-// negative alpha says none is on it. The kernel's negative lobes can undershoot at an edge: the
+// moves, and the blur adds up over the frames it keeps) less its four corners, whose weights are
+// products of the two negative lobes (each at most 1/182 of the total); taps off the image are left
+// out, and a negative alpha says none is on it. The kernel's negative lobes can undershoot at an edge: the
 // result is kept non-negative, and the variance clip bounds it anyway.
 fn catmull_rom(p: vec2<f32>, size: vec2<i32>) -> vec4<f32> {
     let base = vec2<i32>(floor(p));
@@ -142,7 +142,8 @@ fn catmull_rom(p: vec2<f32>, size: vec2<i32>) -> vec4<f32> {
     for (var j = 0; j < 4; j++) {
         for (var i = 0; i < 4; i++) {
             let q = base + vec2<i32>(i - 1, j - 1);
-            if any(q < vec2<i32>(0)) || any(q >= size) {
+            let corner = (i == 0 || i == 3) && (j == 0 || j == 3);
+            if corner || any(q < vec2<i32>(0)) || any(q >= size) {
                 continue;
             }
             let wq = w[i].x * w[j].y;

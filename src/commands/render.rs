@@ -96,6 +96,11 @@ pub struct RenderArgs {
     timing: Timing,
     #[command(flatten)]
     effects: super::effects::EffectsArgs,
+    /// Run every compute pass's unspecialised pipeline rather than the variant each frame's
+    /// facts select (a still frame, steady lights; docs/backends.md#specialised-frames): the
+    /// same image, and the time a frame takes without the variants.
+    #[arg(long)]
+    unspecialised: bool,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -306,6 +311,7 @@ pub(super) fn render_frames(
     request: &FrameRequest,
     tile: Option<((u32, u32), Mat4)>,
 ) -> Result<Vec<bounce_gpu::FrameReport>> {
+    renderer.set_specialised(!args.unspecialised);
     let animated = session.scene.is_animated();
     let frames = match args.frames {
         Some(n) => n,

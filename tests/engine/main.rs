@@ -37,6 +37,7 @@ mod change_driven;
 mod cli;
 mod effects;
 mod effects_oracle;
+mod frame_facts;
 mod gltf;
 mod golden;
 mod gpu_cache;
@@ -78,6 +79,7 @@ fn main() -> std::process::ExitCode {
         cli::trials(),
         effects::trials(),
         effects_oracle::trials(),
+        frame_facts::trials(),
         gltf::trials(),
         golden::trials(),
         gpu_closed_form::trials(),

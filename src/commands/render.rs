@@ -7,7 +7,7 @@ use bounce::output::{OutputKind, output_kind, write_exr, write_png};
 use bounce::overrides::SceneOverrides;
 use bounce::session::{FrameRequest, Session};
 use bounce::supersample::{box_filter, box_filter_display};
-use bounce_gpu::{GpuOptions, ImageF32};
+use bounce_gpu::{FrameInputs, GpuOptions, ImageF32};
 use clap::Args;
 use glam::Mat4;
 use std::path::PathBuf;
@@ -327,6 +327,11 @@ pub(super) fn render_frames(
                 inputs.camera.projection = shift * inputs.camera.projection;
                 inputs
             }
+        };
+        // The last frame settles the view: a denoiser waiting for a still view runs in it.
+        let inputs = FrameInputs {
+            last: i + 1 == frames,
+            ..inputs
         };
         if args.full {
             renderer.invalidate();

@@ -6,7 +6,7 @@
 
 use crate::common::run::assert_refused;
 use crate::common::{read, request, scratch, session};
-use bounce_gpu::ImageF32;
+use bounce_gpu::{HOST_WAITING, ImageF32};
 
 const SCENE: &str = "assets/scenes/cornell_box.ron";
 const SIZE: (u32, u32) = (64, 48);
@@ -14,13 +14,24 @@ const SIZE: (u32, u32) = (64, 48);
 /// The frames a still view's history holds in these tests.
 const HISTORY: usize = 4;
 
+/// When a still view's frames run a host pass's kernel.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Runs {
+    /// In every frame of the history (its input changes in each).
+    EachFrame,
+    /// Once, in the frame that fills the history (`once_settled`); the frames before copy its
+    /// input through.
+    OnceSettled,
+}
+
 /// Renders a still view of `pipeline` (history capped at [`HISTORY`] frames, `sets` applied)
-/// and checks that `host` runs in each frame of the history, once, and in no later frame, which
-/// runs nothing. Returns the host pass's input and output after each frame of the history.
+/// and checks that `host` runs its kernel as `runs` says, and that no later frame runs
+/// anything. Returns the host pass's input and output after each frame of the history.
 fn still_view(
     pipeline: &str,
     sets: &[&str],
     (host, input, output): (&str, &str, &str),
+    runs: Runs,
 ) -> Vec<(ImageF32, ImageF32)> {
     let s = session(pipeline, SCENE);
     let history = format!("temporal.max_history={HISTORY}");
@@ -32,11 +43,24 @@ fn still_view(
     let req = request(&s, SIZE, &sets);
     let renderer = s.renderer(&req).expect("renderer");
     let inputs = s.frame_inputs(&req).expect("frame inputs");
+    let waiting = format!("{host}{HOST_WAITING}");
     let mut frames = Vec::new();
     for i in 0..HISTORY {
         let report = renderer.render(&s.gpu, &inputs).expect("the frame renders");
-        let runs = report.steps.iter().filter(|n| *n == host).count();
-        assert_eq!(runs, 1, "frame {i} runs `{host}` once: {:?}", report.steps);
+        let count = |name: &str| report.steps.iter().filter(|n| *n == name).count();
+        let kernel = runs == Runs::EachFrame || i + 1 == HISTORY;
+        let expected = if kernel { (1, 0) } else { (0, 1) };
+        assert_eq!(
+            (count(host), count(&waiting)),
+            expected,
+            "frame {i}: `{host}` runs its kernel {}: {:?}",
+            if kernel {
+                "once"
+            } else {
+                "not (its input passes through)"
+            },
+            report.steps
+        );
         if let Some(times) = &report.times {
             assert_eq!(times.ms.len(), report.steps.len(), "one time per step");
         }
@@ -86,6 +110,7 @@ fn a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing() {
         "tests/fixtures/host/sanitize.ron",
         &[],
         SANITIZE,
+        Runs::EachFrame,
     ));
     assert!(peak(&input) > 0.01, "the indirect light is not black");
     assert_eq!(
@@ -102,10 +127,29 @@ fn a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing() {
         "tests/fixtures/host/sanitize.ron",
         &["taa.enabled=true"],
         SANITIZE,
+        Runs::EachFrame,
     );
     assert_inputs_change(&frames, "jittered");
     for (i, (input, output)) in frames.iter().enumerate() {
         assert_eq!(input.data, output.data, "frame {i}: the copy is the input");
+    }
+}
+
+/// `once_settled` (here `host.once`): the jittered frames of the history copy the input
+/// through, the frame that fills it runs the kernel, and then nothing runs.
+fn a_host_pass_once_settled_runs_its_kernel_once_when_the_history_is_full() {
+    let frames = still_view(
+        "tests/fixtures/host/sanitize.ron",
+        &["taa.enabled=true", "host.once=true"],
+        SANITIZE,
+        Runs::OnceSettled,
+    );
+    assert_inputs_change(&frames, "jittered");
+    for (i, (input, output)) in frames.iter().enumerate() {
+        assert_eq!(
+            input.data, output.data,
+            "frame {i}: the output is the input"
+        );
     }
 }
 
@@ -126,23 +170,100 @@ fn assert_denoised(input: &ImageF32, output: &ImageF32, what: &str) {
     assert_ne!(input.data, output.data, "{what}: OIDN changed the image");
 }
 
+/// `oidn.once=false`: OIDN in every frame of the history (centre-sampled frames).
 #[cfg(feature = "oidn")]
-fn a_still_view_denoises_with_oidn_until_its_history_is_full_then_runs_nothing() {
-    let (input, output) = last(still_view("pipelines/converge_oidn.ron", &[], OIDN));
-    assert_denoised(&input, &output, "centre-sampled");
-}
-
-/// converge_oidn.ron as it ships: jittered frames and the colour history (`taa.enabled`, on by
-/// default). OIDN denoises the grid's accumulated lighting, which changes every frame of the
-/// history, so it runs in each (the colour history averages the denoised frames) and then,
-/// with everything else, never again.
-#[cfg(feature = "oidn")]
-fn with_jittered_frames_oidn_runs_in_each_frame_of_the_history_then_never() {
-    let frames = still_view("pipelines/converge_oidn.ron", &["taa.enabled=true"], OIDN);
-    assert_inputs_change(&frames, "jittered");
+fn with_oidn_once_off_a_still_view_denoises_each_frame_of_its_history_then_nothing() {
+    let frames = still_view(
+        "pipelines/converge_oidn.ron",
+        &["oidn.once=false"],
+        OIDN,
+        Runs::EachFrame,
+    );
     for (i, (input, output)) in frames.iter().enumerate() {
         assert_denoised(input, output, &format!("frame {i}"));
     }
+}
+
+/// converge_oidn.ron as it ships: jittered frames (`taa.enabled`) and `oidn.once`. The frames
+/// of the history show the à-trous image (OIDN's output is its input), the frame that fills
+/// the history runs OIDN once, and its denoised light is the final image's indirect light
+/// whole (the final is the direct light's colour history plus this frame's indirect light),
+/// not one frame among the colour history's; then nothing runs.
+#[cfg(feature = "oidn")]
+fn a_still_jittered_view_runs_oidn_once_when_its_history_is_full_then_nothing() {
+    let frames = still_view(
+        "pipelines/converge_oidn.ron",
+        &["taa.enabled=true"],
+        OIDN,
+        Runs::OnceSettled,
+    );
+    assert_inputs_change(&frames, "jittered");
+    let (settled, waiting) = frames.split_last().expect("a history");
+    for (i, (input, output)) in waiting.iter().enumerate() {
+        assert_eq!(
+            input.data, output.data,
+            "frame {i}: the à-trous image passes through"
+        );
+    }
+    assert_denoised(&settled.0, &settled.1, "the settled frame");
+}
+
+/// What the settled frame shows: its final image less the direct light's colour history is
+/// this frame's upsampled light (from OIDN's output, which the test above checks is denoised).
+#[cfg(feature = "oidn")]
+fn the_settled_frame_shows_the_denoised_light_whole() {
+    let s = session("pipelines/converge_oidn.ron", SCENE);
+    let history = format!("temporal.max_history={HISTORY}");
+    let req = request(
+        &s,
+        SIZE,
+        &[history.as_str(), "rsm.size=64", "taa.enabled=true"],
+    );
+    let renderer = s.renderer(&req).expect("renderer");
+    let inputs = s.frame_inputs(&req).expect("frame inputs");
+    for _ in 0..HISTORY {
+        renderer.render(&s.gpu, &inputs).expect("the frame renders");
+    }
+    let (direct, fin) = (
+        read(&s, &renderer, "taa.direct"),
+        read(&s, &renderer, "oidn.final"),
+    );
+    let last = &read(&s, &renderer, "indirect.denoised");
+    for ((f, d), l) in fin.data.iter().zip(&direct.data).zip(&last.data) {
+        for c in 0..3 {
+            assert!(
+                (f[c] - d[c] - l[c]).abs() <= 1e-5 * (1.0 + f[c].abs()),
+                "final = direct's history + the denoised indirect: {f:?} {d:?} {l:?}"
+            );
+        }
+    }
+    assert!(peak(last) > 0.01, "the indirect light is not black");
+}
+
+/// `bounce render`'s last frame settles the view (`FrameInputs::last`): a render of fewer
+/// frames than the history denoises its last.
+#[cfg(feature = "oidn")]
+fn the_callers_last_frame_runs_oidn_before_the_history_is_full() {
+    let s = session("pipelines/converge_oidn.ron", SCENE);
+    let req = request(&s, SIZE, &["rsm.size=64", "taa.enabled=true"]);
+    let renderer = s.renderer(&req).expect("renderer");
+    let mut inputs = s.frame_inputs(&req).expect("frame inputs");
+    let first = renderer.render(&s.gpu, &inputs).expect("frame 0");
+    assert!(
+        first
+            .steps
+            .iter()
+            .any(|n| n == &format!("oidn{HOST_WAITING}")),
+        "{:?}",
+        first.steps
+    );
+    inputs.last = true;
+    let second = renderer.render(&s.gpu, &inputs).expect("frame 1");
+    assert!(
+        second.steps.iter().any(|n| n == "oidn"),
+        "{:?}",
+        second.steps
+    );
 }
 
 #[cfg(feature = "oidn")]
@@ -206,8 +327,11 @@ tests!(
     Core: [
         a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing,
         a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing,
-        a_still_view_denoises_with_oidn_until_its_history_is_full_then_runs_nothing,
-        with_jittered_frames_oidn_runs_in_each_frame_of_the_history_then_never,
+        a_host_pass_once_settled_runs_its_kernel_once_when_the_history_is_full,
+        with_oidn_once_off_a_still_view_denoises_each_frame_of_its_history_then_nothing,
+        a_still_jittered_view_runs_oidn_once_when_its_history_is_full_then_nothing,
+        the_settled_frame_shows_the_denoised_light_whole,
+        the_callers_last_frame_runs_oidn_before_the_history_is_full,
     ],
     Gpu: [a_missing_oidn_library_is_refused_at_load_saying_how_to_get_it],
 );
@@ -217,6 +341,7 @@ tests!(
     Core: [
         a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing,
         a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing,
+        a_host_pass_once_settled_runs_its_kernel_once_when_the_history_is_full,
     ],
     Gpu: [a_pipeline_naming_oidn_is_refused_without_the_feature_saying_how_to_enable_it],
 );

@@ -227,6 +227,7 @@ mod tests {
             bounds_min: Vec3::ZERO,
             bounds_max: Vec3::ONE,
             params: Default::default(),
+            last: false,
         }
     }
 

@@ -102,6 +102,10 @@ pub struct FrameInputs {
     pub bounds_min: Vec3,
     pub bounds_max: Vec3,
     pub params: ParamValues,
+    /// The caller renders no later frame of this view (`bounce render`'s last): the view counts
+    /// as settled, so a host pass that waits for that (`once_settled`) runs in this frame even
+    /// when the history is shorter than the pipeline's `still_frames`.
+    pub last: bool,
 }
 
 impl FrameInputs {

@@ -26,6 +26,10 @@ const ACCOUNTED: f64 = 0.75;
 /// Shorter frames are not judged: there the submission's own overhead decides the share.
 const MIN_ACCOUNTED_MS: f64 = 4.0;
 
+/// What a frame's report adds to the name of a host pass that copied its input through,
+/// waiting for the view to settle (`once_settled`), instead of running its kernel.
+pub const WAITING: &str = " (waiting to settle)";
+
 /// How a frame is submitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Submission {
@@ -47,6 +51,9 @@ struct Decision {
     run: IdVec<StepId, bool>,
     partial: IdVec<StepId, Option<Vec<Vec<Rect>>>>,
     geometry: FrameGeometry,
+    /// The view settles in this frame or settled before: its history is full (the pipeline's
+    /// `still_frames` frames without a move), or the caller renders no later frame.
+    settled: bool,
 }
 
 /// What a frame encoded, by executed step.
@@ -215,7 +222,9 @@ impl Renderer {
                 &mut geometry.draws,
             )
         };
+        let still = self.histories.still_frames(&frame.params);
         Decision {
+            settled: frame.last || clock.steady.saturating_add(1) >= still,
             clock,
             blocks,
             tags,
@@ -268,12 +277,25 @@ impl Renderer {
                 continue;
             }
             if let Prepared::Host(host) = prepared {
-                let before = std::mem::replace(&mut encoder, new_encoder(gpu));
-                let started = self.host_step(gpu, host, before, params, how, &mut executed)?;
-                submitted.get_or_insert(started);
+                let mut name = step_name(&self.graph, step);
+                if let Some(color) = host.forwards(params, decision.settled) {
+                    // Waiting for the view to settle: the input passes through, as the
+                    // pass's fallback would.
+                    self.forward_host(&mut encoder, color, host.output.0);
+                    name.push_str(WAITING);
+                    if how == Submission::PerStep {
+                        submitted.get_or_insert_with(Instant::now);
+                        let done = std::mem::replace(&mut encoder, new_encoder(gpu));
+                        executed.wall.push(submit_and_wait(gpu, done)?);
+                    }
+                } else {
+                    let before = std::mem::replace(&mut encoder, new_encoder(gpu));
+                    let started = self.host_step(gpu, host, before, params, how, &mut executed)?;
+                    submitted.get_or_insert(started);
+                }
                 executed.drawn.push(DrawCount::default());
                 executed.regions.push(decision.partial[i].take());
-                executed.names.push(step_name(&self.graph, step));
+                executed.names.push(name);
                 executed.stamped.push(false);
                 continue;
             }
@@ -351,6 +373,12 @@ impl Renderer {
             executed.wall.push(started.elapsed().as_secs_f64() * 1e3);
         }
         Ok(started)
+    }
+
+    /// Copies a waiting host pass's `color` input to its output.
+    fn forward_host(&self, encoder: &mut wgpu::CommandEncoder, from: PhysicalId, to: PhysicalId) {
+        let (from, to) = (&self.textures[from].texture, &self.textures[to].texture);
+        encoder.copy_texture_to_texture(from.as_image_copy(), to.as_image_copy(), from.size());
     }
 
     /// Whether this device's timestamps measure a step of this kind.

@@ -43,6 +43,7 @@ pub use encode::DrawCount;
 pub use error::GpuError;
 pub use executor::{FrameReport, LateTimings, PassTimes, Renderer, TimeSource};
 pub use frame::{CameraInput, FrameInputs, LightInput};
+pub use frame_run::WAITING as HOST_WAITING;
 pub use history::Clock;
 pub use objects::{GeometryMesh, Placement, SceneGeometry};
 pub use readback::ImageF32;

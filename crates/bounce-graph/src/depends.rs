@@ -288,8 +288,14 @@ fn direct_dependencies(graph: &Graph, p: PassId) -> Vec<Dependency> {
             }
         }
     }
-    if let PassKind::Host { params: list, .. } = &node.kind {
+    if let PassKind::Host {
+        params: list,
+        once_settled,
+        ..
+    } = &node.kind
+    {
         params.extend(list.iter().map(|(_, p)| p.clone()));
+        params.extend(once_settled.iter().cloned());
     }
     for b in &node.bindings {
         let BindTarget::Resource(r) = b.target else {

@@ -183,6 +183,11 @@ pub enum PassKind {
     Host {
         kernel: String,
         params: Vec<(String, String)>,
+        /// A Bool parameter (`once_settled` in the file): while it is on, the kernel runs only
+        /// in the frame a still view settles (its history full, or the caller's last frame) and
+        /// the frames before copy its `color` input through, so a still view pays the kernel
+        /// once rather than in every frame of its history.
+        once_settled: Option<String>,
     },
 }
 

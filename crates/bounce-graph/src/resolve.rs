@@ -354,7 +354,11 @@ impl Resolver<'_> {
                 });
                 (kind, None)
             }
-            DeclaredKind::Host { kernel, params } => {
+            DeclaredKind::Host {
+                kernel,
+                params,
+                once_settled,
+            } => {
                 let mut resolved = Vec::new();
                 for (setting, param) in params.iter() {
                     if self.param(param).is_none() {
@@ -363,9 +367,13 @@ impl Resolver<'_> {
                     }
                     resolved.push((setting.to_owned(), param.clone()));
                 }
+                if let Some(param) = once_settled {
+                    self.check_once_settled(name, param);
+                }
                 let kind = PassKind::Host {
                     kernel: kernel.clone(),
                     params: resolved,
+                    once_settled: once_settled.clone(),
                 };
                 (Some(kind), None)
             }

@@ -109,6 +109,22 @@ impl Resolver<'_> {
         }
     }
 
+    /// A host pass's `once_settled` names a Bool parameter.
+    pub(crate) fn check_once_settled(&mut self, pass: &str, param: &str) {
+        match self.param(param) {
+            None => {
+                let e = self.unknown_param(param, Owner::Pass(pass), "`once_settled`");
+                self.errors.push(e);
+            }
+            Some(Parameter::Bool { .. }) => {}
+            Some(_) => self.errors.push(GraphError::BadParameter {
+                location: self.at(param, Owner::Pass(pass)),
+                name: param.to_owned(),
+                problem: format!("is `once_settled` of `{pass}`, so it must be a Bool"),
+            }),
+        }
+    }
+
     pub(crate) fn unknown_param(&self, name: &str, owner: Owner<'_>, context: &str) -> GraphError {
         GraphError::UnknownParameter {
             location: self.at(name, owner),

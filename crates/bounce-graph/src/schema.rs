@@ -148,6 +148,9 @@ pub enum DeclaredKind {
     Host {
         kernel: String,
         params: OrderedMap<String>,
+        /// A Bool parameter: while it is on, the kernel runs only in the frame a still view
+        /// settles (see [`crate::graph::PassKind::Host`]).
+        once_settled: Option<String>,
     },
 }
 
@@ -254,6 +257,8 @@ pub enum PassForm {
         #[serde(default)]
         params: OrderedMap<String>,
         #[serde(default)]
+        once_settled: Option<String>,
+        #[serde(default)]
         enabled_if: Option<Condition>,
         #[serde(default)]
         fallback: Option<Fallback>,
@@ -288,11 +293,11 @@ impl From<PassForm> for Pass {
             Fullscreen { vertex, fragment } => DeclaredKind::Fullscreen { vertex, fragment },
             Compute { entry, dispatch } => DeclaredKind::Compute { entry, dispatch };
             PassForm::Host {
-                name, kernel, writes, reads, sets, bind, params, enabled_if, fallback,
-                side_effect, depends_on,
+                name, kernel, writes, reads, sets, bind, params, once_settled, enabled_if,
+                fallback, side_effect, depends_on,
             } => Pass {
                 name, shader: String::new(), writes, reads, sets, bind, enabled_if, fallback,
-                side_effect, depends_on, kind: DeclaredKind::Host { kernel, params },
+                side_effect, depends_on, kind: DeclaredKind::Host { kernel, params, once_settled },
             },
         )
     }

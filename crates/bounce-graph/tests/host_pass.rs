@@ -41,6 +41,7 @@ fn a_host_pass_reads_its_bindings_and_depends_on_its_params() {
         PassKind::Host {
             kernel: "k".to_owned(),
             params: vec![("quality".to_owned(), "k.quality".to_owned())],
+            once_settled: None,
         }
     );
     assert_eq!(p.reads, vec![resource(&g, "a")]);
@@ -122,4 +123,50 @@ fn an_undeclared_param_and_a_foreign_field_are_errors() {
         .map(|e| e.to_string());
     let e = e.unwrap_or_default();
     assert!(e.contains("a host pass has no `entry` to patch"), "{e}");
+}
+
+#[test]
+fn once_settled_names_a_bool_parameter_and_is_a_dependency() {
+    let with = |param: &str| {
+        HOST.replace(
+            "kernel: \"k\",",
+            &format!("kernel: \"k\", once_settled: \"{param}\","),
+        )
+    };
+    let g = graph_from_text("p.ron", &with("k.on"));
+    let p = &g.passes[pass(&g, "denoise")];
+    assert!(
+        matches!(&p.kind, PassKind::Host { once_settled: Some(n), .. } if n == "k.on"),
+        "{:?}",
+        p.kind
+    );
+    let planned = plan(&g, None, &[]);
+    let deps = planned
+        .steps
+        .iter()
+        .zip(planned.dependencies.iter())
+        .find(|(s, _)| {
+            matches!(s, bounce_graph::plan::PlannedStep::Pass { pass, .. }
+                if g.passes[*pass].name == "denoise")
+        })
+        .map(|(_, d)| d)
+        .expect("the host pass is planned");
+    // Its switch is a dependency as its settings are: turning it on or off reruns the pass.
+    let params = vec!["k.quality".to_owned(), "k.on".to_owned()];
+    assert!(
+        deps.direct.contains(&Dependency::Params(params)),
+        "{:?}",
+        deps.direct
+    );
+    for (param, says) in [("k.quality", "must be a Bool"), ("k.of", "k.of")] {
+        let loaded = compose(&[("p.ron", &with(param))], "p.ron").unwrap_or_else(|e| panic!("{e}"));
+        let e = resolve(&loaded, &SceneLight::probe())
+            .err()
+            .map(|e| e.to_string());
+        let e = e.unwrap_or_default();
+        assert!(
+            e.contains(says) && e.contains("once_settled"),
+            "{param}: {e}"
+        );
+    }
 }

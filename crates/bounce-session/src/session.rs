@@ -107,6 +107,7 @@ impl Session {
             bounds_min,
             bounds_max,
             params: request.params.clone(),
+            last: false,
         })
     }
 

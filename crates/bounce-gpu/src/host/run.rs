@@ -22,6 +22,18 @@ pub(crate) struct HostStep {
     pub output: (PhysicalId, Format),
     /// (the kernel's setting, the pipeline parameter).
     pub settings: Vec<(String, String)>,
+    /// The pass's `once_settled` parameter and its `color` input's texture, which frames
+    /// before the still view settles copy to the output instead of running the kernel.
+    pub once_settled: Option<(String, PhysicalId)>,
+}
+
+impl HostStep {
+    /// Whether this frame runs the kernel, or only copies `color` through: the latter while
+    /// `once_settled` is on and the view has not settled (see [`crate::Renderer::render`]).
+    pub fn forwards(&self, params: &ParamValues, settled: bool) -> Option<PhysicalId> {
+        let (param, color) = self.once_settled.as_ref()?;
+        (!settled && params.bool(param).unwrap_or(false)).then_some(*color)
+    }
 }
 
 /// The kernel of a host pass and its images; a missing kernel is the load's error.
@@ -43,6 +55,7 @@ pub(crate) fn prepare_host(
     let PassKind::Host {
         kernel: kernel_name,
         params,
+        once_settled,
     } = &node.kind
     else {
         return Err(GpuError::Input(format!("`{}` is no host pass", node.name)));
@@ -88,6 +101,13 @@ pub(crate) fn prepare_host(
             }
         }
     }
+    let once_settled = match once_settled {
+        None => None,
+        Some(param) => Some((
+            param.clone(),
+            forwarded(&inputs, output_format).map_err(bad)?,
+        )),
+    };
     Ok(HostStep {
         name: node.name.clone(),
         kernel_name: kernel_name.clone(),
@@ -95,21 +115,46 @@ pub(crate) fn prepare_host(
         inputs,
         output: (target.physical, output_format),
         settings: params.clone(),
+        once_settled,
     })
+}
+
+/// The `color` input a `once_settled` pass copies through before the view settles: a copy
+/// needs the output's format (the kernel itself checks the size).
+fn forwarded(
+    inputs: &[(String, PhysicalId, Format, String)],
+    output: Format,
+) -> Result<PhysicalId, String> {
+    let (_, physical, format, name) = inputs
+        .iter()
+        .find(|(binding, ..)| binding == "color")
+        .ok_or("has `once_settled` but binds no `color` image to copy before it settles")?;
+    if *format != output {
+        return Err(format!(
+            "has `once_settled`, so its `color` input `{name}` ({format:?}) is copied to its \
+             output before the view settles and must have the output's format ({output:?})"
+        ));
+    }
+    Ok(*physical)
 }
 
 /// A uniform slot holding the host pass's parameters, so change tracking sees their change
 /// as it sees any pass's uniform bytes (the buffer is written, never bound).
 pub(crate) fn host_slots(gpu: &Gpu, graph: &Graph, step: &HostStep) -> Vec<UniformSlot> {
-    if step.settings.is_empty() {
+    let params: Vec<&String> = step
+        .settings
+        .iter()
+        .map(|(_, p)| p)
+        .chain(step.once_settled.as_ref().map(|(p, _)| p))
+        .collect();
+    if params.is_empty() {
         return Vec::new();
     }
     let decls = &graph.loaded.pipeline.parameters;
-    let members: Vec<Member> = step
-        .settings
+    let members: Vec<Member> = params
         .iter()
         .enumerate()
-        .map(|(i, (_, param))| Member {
+        .map(|(i, param)| Member {
             name: member_name(param),
             ty: match decls.get(param) {
                 Some(Parameter::Int { .. }) => FieldType::I32,
@@ -131,7 +176,7 @@ pub(crate) fn host_slots(gpu: &Gpu, graph: &Graph, step: &HostStep) -> Vec<Unifo
         buffer,
         size,
         members,
-        source: UniformSource::Params(step.settings.iter().map(|(_, p)| p.clone()).collect()),
+        source: UniformSource::Params(params.into_iter().cloned().collect()),
     }]
 }
 

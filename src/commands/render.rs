@@ -61,6 +61,11 @@ pub struct RenderArgs {
     /// changed.
     #[arg(long)]
     full: bool,
+    /// Run a host pass's kernel (OIDN) with the GPU idle, every later step after its upload,
+    /// rather than with the later steps that need nothing it writes running meanwhile: to
+    /// measure what the overlap gains (docs/denoiser.md).
+    #[arg(long)]
+    serial_host: bool,
     /// The scene's time at the first frame, in seconds: where its animated objects stand.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
     pub(super) time: f32,
@@ -302,6 +307,7 @@ pub(super) fn render_frames(
         None => 1,
     };
     let per_pass = times_each_pass_alone(args.timing, renderer);
+    renderer.set_host_overlap(!args.serial_host);
     let mut reports = Vec::with_capacity(frames as usize);
     // A moving scene's objects move on the GPU: one renderer, whose history follows them, and
     // frames that rerun only the passes that see what moved (light maps in part).

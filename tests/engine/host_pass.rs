@@ -153,6 +153,49 @@ fn a_host_pass_once_settled_runs_its_kernel_once_when_the_history_is_full() {
     }
 }
 
+/// The GPU steps after a host pass that need nothing it writes (the grid's edge passes) are
+/// submitted before its kernel runs, so the GPU runs them meanwhile; those that read its output
+/// (`upsample` on) wait for the upload. The frame is the same texel for texel as one that runs
+/// the steps in plan order with the GPU idle during the kernel.
+fn a_host_pass_overlaps_the_gpu_steps_that_need_nothing_it_writes() {
+    let s = session("tests/fixtures/host/sanitize_grid.ron", SCENE);
+    let req = request(&s, SIZE, &["rsm.size=64"]);
+    let inputs = s.frame_inputs(&req).expect("frame inputs");
+    let overlapped = s.renderer(&req).expect("renderer");
+    let serial = s.renderer(&req).expect("renderer");
+    serial.set_host_overlap(false);
+    let a = overlapped
+        .render(&s.gpu, &inputs)
+        .expect("the frame renders");
+    let b = serial.render(&s.gpu, &inputs).expect("the frame renders");
+    assert_eq!(a.steps, b.steps, "the same steps, in the same order");
+    assert!(b.overlapped.is_empty(), "serial: {:?}", b.overlapped);
+    assert!(
+        a.overlapped.iter().any(|n| n == "edge_accumulate"),
+        "the edge passes run during the kernel: {:?}",
+        a.overlapped
+    );
+    for waits in ["upsample", "composite", "display"] {
+        assert!(
+            !a.overlapped.iter().any(|n| n == waits),
+            "{waits} reads the output"
+        );
+    }
+    for name in [
+        "host.output",
+        "indirect.denoised",
+        "taa.final",
+        "edge.lighting",
+    ] {
+        let (x, y) = (read(&s, &overlapped, name), read(&s, &serial, name));
+        assert!(
+            peak(&x) > 0.0 || name == "edge.lighting",
+            "{name} is not black"
+        );
+        assert_eq!(x.data, y.data, "{name}: overlapped = serial");
+    }
+}
+
 #[cfg(feature = "oidn")]
 const OIDN: (&str, &str, &str) = ("oidn", "denoise.3", "oidn.output");
 
@@ -328,6 +371,7 @@ tests!(
         a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing,
         a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing,
         a_host_pass_once_settled_runs_its_kernel_once_when_the_history_is_full,
+        a_host_pass_overlaps_the_gpu_steps_that_need_nothing_it_writes,
         with_oidn_once_off_a_still_view_denoises_each_frame_of_its_history_then_nothing,
         a_still_jittered_view_runs_oidn_once_when_its_history_is_full_then_nothing,
         the_settled_frame_shows_the_denoised_light_whole,
@@ -342,6 +386,7 @@ tests!(
         a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing,
         a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing,
         a_host_pass_once_settled_runs_its_kernel_once_when_the_history_is_full,
+        a_host_pass_overlaps_the_gpu_steps_that_need_nothing_it_writes,
     ],
     Gpu: [a_pipeline_naming_oidn_is_refused_without_the_feature_saying_how_to_enable_it],
 );

@@ -44,6 +44,9 @@ pub struct FrameReport {
     pub partial: Vec<Option<Vec<Vec<Rect>>>>,
     /// The steps of the plan not executed this frame (nothing they depend on changed), in order.
     pub skipped: Vec<String>,
+    /// The executed steps submitted to the GPU while a host step's kernel ran on the CPU (they
+    /// need nothing it writes; [`Renderer::set_host_overlap`]), in order.
+    pub overlapped: Vec<String>,
     /// The frame clock the frame ran with (its history's frame index; see [`crate::history`]).
     pub clock: Clock,
     /// The executed steps' times: `None` for a frame that did not wait
@@ -128,6 +131,9 @@ pub struct Renderer {
     pub(crate) change: Mutex<ChangeState>,
     /// Frames submitted, and the step names of those whose timings are not read yet.
     pub(crate) frames: Mutex<FrameLog>,
+    /// Whether the steps after a host step that need nothing it writes are submitted before its
+    /// kernel runs, so the GPU works while the CPU does (on by default; off to measure it).
+    pub(crate) host_overlap: std::sync::atomic::AtomicBool,
 }
 
 impl Renderer {
@@ -194,6 +200,7 @@ impl Renderer {
             histories,
             change,
             frames: Mutex::new((0, VecDeque::new())),
+            host_overlap: std::sync::atomic::AtomicBool::new(true),
         })
     }
 
@@ -210,6 +217,13 @@ impl Renderer {
     /// the whole frame).
     pub fn invalidate(&self) {
         self.change_state().force_full = true;
+    }
+
+    /// Whether a host step's kernel overlaps the GPU work after it that needs nothing it
+    /// writes (on by default). Off, the steps run in plan order, the GPU idle during the kernel.
+    pub fn set_host_overlap(&self, on: bool) {
+        self.host_overlap
+            .store(on, std::sync::atomic::Ordering::Relaxed);
     }
 
     /// Renders a frame running every step: [`Renderer::invalidate`], then [`Renderer::render`].
@@ -268,7 +282,8 @@ impl Renderer {
     /// Runs the frame's steps whose inputs changed since their outputs were written (every step
     /// on the first frame of textures with no record, after [`Renderer::invalidate`], or for a
     /// plan not compiled for change-driven execution): writes their changed uniforms, encodes
-    /// them in plan order, submits and waits. The others keep their outputs of an earlier frame.
+    /// them in plan order (a host step's kernel runs while the GPU runs the later steps that
+    /// need nothing it writes), submits and waits. The others keep their outputs of an earlier frame.
     pub fn render(&self, gpu: &Gpu, frame: &FrameInputs) -> Result<FrameReport, GpuError> {
         self.run(gpu, frame, Submission::Wait)
     }

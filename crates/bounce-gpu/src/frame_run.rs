@@ -30,6 +30,17 @@ const MIN_ACCOUNTED_MS: f64 = 4.0;
 /// waiting for the view to settle (`once_settled`), instead of running its kernel.
 pub const WAITING: &str = " (waiting to settle)";
 
+/// One thing a frame does, in order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Action {
+    /// Encode a step (a host step that copies or runs alone: run it).
+    Step(StepId),
+    /// Submit what is encoded with the host step's input copies.
+    HostBegin(StepId),
+    /// Submit what was encoded since, then run the host step's kernel and upload its output.
+    HostFinish(StepId),
+}
+
 /// How a frame is submitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Submission {
@@ -63,6 +74,8 @@ struct Executed {
     drawn: Vec<DrawCount>,
     regions: Vec<Option<Vec<Vec<Rect>>>>,
     skipped: Vec<String>,
+    /// The steps encoded while a host step's kernel waited for them to be submitted.
+    overlapped: Vec<String>,
     /// Whether the device's timestamps measure the step's kind of pass.
     stamped: Vec<bool>,
     /// [`Submission::PerStep`]: each step's wall clock, submission to completion.
@@ -114,6 +127,7 @@ impl Renderer {
             drawn: executed.drawn,
             partial: executed.regions,
             skipped: executed.skipped,
+            overlapped: executed.overlapped,
             times,
             wall_ms,
         })
@@ -271,18 +285,45 @@ impl Renderer {
         let mut encoder = new_encoder(gpu);
         let mut executed = Executed::default();
         let mut submitted = None;
-        for ((i, step), prepared) in self.plan.steps.enumerate().zip(&self.steps) {
+        for (i, step) in self.plan.steps.enumerate() {
             if !decision.run[i] {
                 executed.skipped.push(step_name(&self.graph, step));
-                continue;
             }
+        }
+        let mut pending = None;
+        for action in self.order(decision, params, how) {
+            let i = match action {
+                Action::Step(i) => i,
+                Action::HostBegin(i) => {
+                    let Prepared::Host(host) = &self.steps[i] else {
+                        continue;
+                    };
+                    let before = std::mem::replace(&mut encoder, new_encoder(gpu));
+                    submitted.get_or_insert_with(Instant::now);
+                    pending = Some(crate::host::begin_host(gpu, host, &self.textures, before)?);
+                    self.executed_host(&mut executed, decision, i, String::new());
+                    continue;
+                }
+                Action::HostFinish(i) => {
+                    let (Prepared::Host(host), Some(inputs)) = (&self.steps[i], pending.take())
+                    else {
+                        continue;
+                    };
+                    // The steps that need nothing the kernel writes go to the GPU first.
+                    let during = std::mem::replace(&mut encoder, new_encoder(gpu));
+                    gpu.queue.submit([during.finish()]);
+                    crate::host::finish_host(gpu, host, inputs, &self.textures, params)?;
+                    continue;
+                }
+            };
+            let (step, prepared) = (&self.plan.steps[i], &self.steps[i]);
             if let Prepared::Host(host) = prepared {
-                let mut name = step_name(&self.graph, step);
+                let mut suffix = String::new();
                 if let Some(color) = host.forwards(params, decision.settled) {
                     // Waiting for the view to settle: the input passes through, as the
                     // pass's fallback would.
                     self.forward_host(&mut encoder, color, host.output.0);
-                    name.push_str(WAITING);
+                    suffix.push_str(WAITING);
                     if how == Submission::PerStep {
                         submitted.get_or_insert_with(Instant::now);
                         let done = std::mem::replace(&mut encoder, new_encoder(gpu));
@@ -293,10 +334,7 @@ impl Renderer {
                     let started = self.host_step(gpu, host, before, params, how, &mut executed)?;
                     submitted.get_or_insert(started);
                 }
-                executed.drawn.push(DrawCount::default());
-                executed.regions.push(decision.partial[i].take());
-                executed.names.push(name);
-                executed.stamped.push(false);
+                self.executed_host(&mut executed, decision, i, suffix);
                 continue;
             }
             // Queries are numbered by executed step, so the times line up with the names.
@@ -313,6 +351,9 @@ impl Renderer {
                 .push(encoding.step(&mut encoder, step, prepared, draws, ts));
             executed.regions.push(decision.partial[i].take());
             executed.names.push(step_name(&self.graph, step));
+            if pending.is_some() {
+                executed.overlapped.push(step_name(&self.graph, step));
+            }
             executed.stamped.push(self.stamped(prepared));
             if how == Submission::PerStep {
                 submitted.get_or_insert_with(Instant::now);
@@ -353,6 +394,58 @@ impl Renderer {
         Ok((executed, number, wall_ms))
     }
 
+    /// What the frame runs, in the order it runs it: the plan's steps that run, except that a
+    /// host step running its kernel is split in two around the later steps that need nothing
+    /// it writes (see [`crate::host::overlapping`]), unless each step is timed alone.
+    fn order(
+        &self,
+        decision: &Decision,
+        params: &bounce_graph::ParamValues,
+        how: Submission,
+    ) -> Vec<Action> {
+        let overlap = how != Submission::PerStep
+            && self.host_overlap.load(std::sync::atomic::Ordering::Relaxed);
+        let is_host = |i: StepId| matches!(self.steps.get(i), Some(Prepared::Host(_)));
+        let mut moved: IdVec<StepId, bool> = IdVec::filled(false, self.plan.steps.len());
+        let mut order = Vec::new();
+        for i in self.plan.steps.ids() {
+            if !decision.run[i] || moved[i] {
+                continue;
+            }
+            let kernel = match &self.steps[i] {
+                Prepared::Host(host) => host.forwards(params, decision.settled).is_none(),
+                _ => false,
+            };
+            if !(overlap && kernel) {
+                order.push(Action::Step(i));
+                continue;
+            }
+            order.push(Action::HostBegin(i));
+            for m in crate::host::overlapping(&self.plan, &decision.run, i, is_host) {
+                moved[m] = true;
+                order.push(Action::Step(m));
+            }
+            order.push(Action::HostFinish(i));
+        }
+        order
+    }
+
+    /// Records an executed host step (`suffix` after its name).
+    fn executed_host(
+        &self,
+        executed: &mut Executed,
+        decision: &mut Decision,
+        i: StepId,
+        suffix: String,
+    ) {
+        executed.drawn.push(DrawCount::default());
+        executed.regions.push(decision.partial[i].take());
+        executed
+            .names
+            .push(step_name(&self.graph, &self.plan.steps[i]) + &suffix);
+        executed.stamped.push(false);
+    }
+
     /// Runs a host step: submits `before` (what the frame encoded so far, which its inputs
     /// come from), reads the inputs back, runs the kernel and uploads its output; timed alone
     /// when each step is. Returns when `before` was submitted.
@@ -366,8 +459,8 @@ impl Renderer {
         executed: &mut Executed,
     ) -> Result<Instant, GpuError> {
         let started = Instant::now();
-        gpu.queue.submit([before.finish()]);
-        crate::host::run_host(gpu, host, &self.textures, params)?;
+        let inputs = crate::host::begin_host(gpu, host, &self.textures, before)?;
+        crate::host::finish_host(gpu, host, inputs, &self.textures, params)?;
         if how == Submission::PerStep {
             wait(gpu)?;
             executed.wall.push(started.elapsed().as_secs_f64() * 1e3);

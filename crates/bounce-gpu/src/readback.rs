@@ -50,15 +50,20 @@ pub fn read_texture(
     }
     let texel = format.bytes_per_texel() as u32;
     let bytes = read_bytes(&gpu.device, &gpu.queue, texture, texel, name)?;
-    let data = bytes
-        .chunks_exact(texel as usize)
-        .map(|t| decode(format, t))
-        .collect();
-    Ok(ImageF32 {
+    Ok(decode_image(texture, format, &bytes))
+}
+
+/// A texture's texels as read back in bytes (see [`read_bytes`]), decoded.
+pub(crate) fn decode_image(texture: &wgpu::Texture, format: Format, bytes: &[u8]) -> ImageF32 {
+    let texel = format.bytes_per_texel() as usize;
+    ImageF32 {
         width: texture.width(),
         height: texture.height() * texture.depth_or_array_layers().max(1),
-        data,
-    })
+        data: bytes
+            .chunks_exact(texel)
+            .map(|t| decode(format, t))
+            .collect(),
+    }
 }
 
 /// The bytes of every texel of `texture` (of `texel` bytes each), its layers stacked, top row
@@ -71,69 +76,131 @@ pub fn read_bytes(
     texel: u32,
     name: &str,
 ) -> Result<Vec<u8>, GpuError> {
-    let (width, height) = (texture.width(), texture.height());
-    let layers = texture.depth_or_array_layers().max(1);
-    let row = width * texel;
-    let padded =
-        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: u64::from(padded) * u64::from(height) * u64::from(layers),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
         label: Some("readback"),
     });
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
-        },
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: Some(height),
+    let mut pending = PendingRead::encode(device, &mut encoder, texture, texel, name);
+    let submission = queue.submit([encoder.finish()]);
+    pending.map();
+    pending.bytes(device, submission)
+}
+
+type MapResult = Result<(), wgpu::BufferAsyncError>;
+
+/// A texture's copy into a buffer, encoded and not yet read, so that the caller can submit the
+/// copy with other work and read it when the GPU is done with it.
+pub(crate) struct PendingRead {
+    buffer: wgpu::Buffer,
+    /// A buffer row's bytes (padded), an image row's, and the rows (layers stacked).
+    padded: u32,
+    row: u32,
+    rows: u32,
+    name: String,
+    mapped: Option<std::sync::mpsc::Receiver<MapResult>>,
+}
+
+impl PendingRead {
+    /// Encodes the copy of `texture` (texels of `texel` bytes) into a new buffer.
+    pub fn encode(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+        texel: u32,
+        name: &str,
+    ) -> PendingRead {
+        let (width, height) = (texture.width(), texture.height());
+        let layers = texture.depth_or_array_layers().max(1);
+        let row = width * texel;
+        let padded =
+            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: u64::from(padded) * u64::from(height) * u64::from(layers),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
             },
-        },
-        wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: layers,
-        },
-    );
-    queue.submit([encoder.finish()]);
-    let failed = |reason: String| GpuError::Readback {
-        resource: name.to_owned(),
-        reason,
-    };
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| failed(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| failed(e.to_string()))?
-        .map_err(|e| failed(e.to_string()))?;
-    let mapped = slice
-        .get_mapped_range()
-        .map_err(|e| failed(e.to_string()))?;
-    let rows = height * layers;
-    let mut bytes = Vec::with_capacity((row * rows) as usize);
-    for y in 0..rows {
-        let start = (y * padded) as usize;
-        bytes.extend_from_slice(&mapped[start..start + row as usize]);
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: layers,
+            },
+        );
+        PendingRead {
+            buffer,
+            padded,
+            row,
+            rows: height * layers,
+            name: name.to_owned(),
+            mapped: None,
+        }
     }
-    drop(mapped);
-    buffer.unmap();
-    Ok(bytes)
+
+    /// Asks for the buffer to be mapped once the copy is done: call after submitting it.
+    pub fn map(&mut self) {
+        let (tx, rx) = std::sync::mpsc::channel();
+        self.buffer
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+        self.mapped = Some(rx);
+    }
+
+    /// Waits for `submission` (the one holding the copy; later ones may still run) and returns
+    /// the bytes, rows unpadded.
+    pub fn bytes(
+        mut self,
+        device: &wgpu::Device,
+        submission: wgpu::SubmissionIndex,
+    ) -> Result<Vec<u8>, GpuError> {
+        if self.mapped.is_none() {
+            self.map();
+        }
+        let name = self.name.clone();
+        let failed = |reason: String| GpuError::Readback {
+            resource: name.clone(),
+            reason,
+        };
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(submission),
+                timeout: None,
+            })
+            .map_err(|e| failed(e.to_string()))?;
+        self.mapped
+            .take()
+            .ok_or_else(|| failed("never mapped".to_owned()))?
+            .recv()
+            .map_err(|e| failed(e.to_string()))?
+            .map_err(|e| failed(e.to_string()))?;
+        let slice = self.buffer.slice(..);
+        let mapped = slice
+            .get_mapped_range()
+            .map_err(|e| failed(e.to_string()))?;
+        let mut bytes = Vec::with_capacity((self.row * self.rows) as usize);
+        for y in 0..self.rows {
+            let start = (y * self.padded) as usize;
+            bytes.extend_from_slice(&mapped[start..start + self.row as usize]);
+        }
+        drop(mapped);
+        self.buffer.unmap();
+        Ok(bytes)
+    }
 }
 
 fn decode(format: Format, t: &[u8]) -> [f32; 4] {

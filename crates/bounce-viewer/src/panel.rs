@@ -450,6 +450,7 @@ mod tests {
             drawn: vec![Default::default(); 3],
             partial: vec![None; 3],
             skipped: vec!["shadow".into(), "rsm".into()],
+            overlapped: Vec::new(),
             times: None,
             wall_ms: 1.0,
         };

@@ -6,10 +6,12 @@
 mod kernels;
 #[cfg(feature = "oidn")]
 pub mod oidn;
+mod overlap;
 mod run;
 
 pub use kernels::{HostImage, HostKernel, HostSettings, kernel, sanitize};
-pub(crate) use run::{HostStep, host_slots, prepare_host, run_host};
+pub(crate) use overlap::overlapping;
+pub(crate) use run::{HostStep, begin_host, finish_host, host_slots, prepare_host};
 
 /// Why a host kernel cannot be had or failed.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

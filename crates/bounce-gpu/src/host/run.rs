@@ -2,7 +2,7 @@
 
 use super::{HostError, HostImage, HostKernel, kernel};
 use crate::bindings::{UniformSlot, UniformSource};
-use crate::readback::{ImageF32, read_texture};
+use crate::readback::{ImageF32, PendingRead, decode_image, read_texture};
 use crate::texture_pool::Leased;
 use crate::{Gpu, GpuError};
 use bounce_graph::graph::PassKind;
@@ -180,21 +180,73 @@ pub(crate) fn host_slots(gpu: &Gpu, graph: &Graph, step: &HostStep) -> Vec<Unifo
     }]
 }
 
-/// Runs the step: everything submitted before it has finished when its inputs are read.
-pub(crate) fn run_host(
+/// A host step's inputs on their way back: their copies were submitted with the work that
+/// produced them, and the GPU may go on with later work while they are read.
+pub(crate) struct HostInputs {
+    reads: Vec<Input>,
+    submission: wgpu::SubmissionIndex,
+}
+
+enum Input {
+    Pending(PendingRead),
+    /// Read already (a texture that cannot be copied to a buffer, read through a shader).
+    Read(ImageF32),
+}
+
+/// Submits `before` (what the frame encoded up to the step, which its inputs come from) with
+/// the copies of the step's inputs, and asks for them to be mapped, without waiting.
+pub(crate) fn begin_host(
     gpu: &Gpu,
     step: &HostStep,
+    textures: &IdVec<PhysicalId, Leased>,
+    mut before: wgpu::CommandEncoder,
+) -> Result<HostInputs, GpuError> {
+    let mut reads: Vec<Option<Input>> = Vec::with_capacity(step.inputs.len());
+    for (_, physical, format, name) in &step.inputs {
+        let texture = &textures[*physical].texture;
+        reads.push((!crate::shader_copy::needed(gpu, texture)).then(|| {
+            let texel = format.bytes_per_texel() as u32;
+            Input::Pending(PendingRead::encode(
+                &gpu.device,
+                &mut before,
+                texture,
+                texel,
+                name,
+            ))
+        }));
+    }
+    let submission = gpu.queue.submit([before.finish()]);
+    for (read, (_, physical, format, name)) in reads.iter_mut().zip(&step.inputs) {
+        match read {
+            Some(Input::Pending(pending)) => pending.map(),
+            _ => {
+                let texture = &textures[*physical].texture;
+                *read = Some(Input::Read(read_texture(gpu, texture, *format, name)?));
+            }
+        }
+    }
+    let reads = reads.into_iter().flatten().collect();
+    Ok(HostInputs { reads, submission })
+}
+
+/// Waits for the step's inputs (not for what was submitted after them), runs the kernel and
+/// uploads its output, which the queue orders before any later submission.
+pub(crate) fn finish_host(
+    gpu: &Gpu,
+    step: &HostStep,
+    pending: HostInputs,
     textures: &IdVec<PhysicalId, Leased>,
     params: &ParamValues,
 ) -> Result<(), GpuError> {
     let mut images = Vec::with_capacity(step.inputs.len());
-    for (_, physical, format, name) in &step.inputs {
-        images.push(read_texture(
-            gpu,
-            &textures[*physical].texture,
-            *format,
-            name,
-        )?);
+    for ((_, physical, format, _), input) in step.inputs.iter().zip(pending.reads) {
+        images.push(match input {
+            Input::Read(image) => image,
+            Input::Pending(read) => {
+                let bytes = read.bytes(&gpu.device, pending.submission.clone())?;
+                decode_image(&textures[*physical].texture, *format, &bytes)
+            }
+        });
     }
     let inputs: Vec<HostImage> = step
         .inputs

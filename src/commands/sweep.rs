@@ -139,6 +139,12 @@ pub struct SweepArgs {
     /// NAME_scenes.csv, NAME_scenes.png and a section of NAME.md hold the results.
     #[arg(long, value_name = "LIST")]
     scenes: Option<String>,
+    /// The scenes axis once per denoiser, comma-separated: `atrous` (the à-trous passes, the
+    /// default's), `oidn` (Open Image Denoise alone), `both`, `neither`; with
+    /// --frames-pipeline pipelines/converge_oidn.ron (a build with `--features oidn` for the
+    /// last three). Each row's wall clock is of every frame so far (docs/denoiser.md).
+    #[arg(long, value_name = "LIST")]
+    denoisers: Option<String>,
     /// The scenes axis's reference: this pipeline with `rsm.sampler=whole`, view `indirect`.
     #[arg(long, default_value = "pipelines/rsm.ron")]
     reference_pipeline: PathBuf,
@@ -274,10 +280,16 @@ fn parse_frame_counts(args: &SweepArgs) -> Result<Vec<u32>> {
 /// The scenes of `--scenes`, checked against the other flags before the device opens.
 fn parse_scene_list(args: &SweepArgs, frame_counts: &[u32]) -> Result<Option<Vec<PathBuf>>> {
     let Some(list) = &args.scenes else {
+        if args.denoisers.is_some() {
+            bail!("--denoisers needs --scenes LIST");
+        }
         return Ok(None);
     };
     if frame_counts.is_empty() {
         bail!("--scenes needs --frames LIST");
+    }
+    if let Some(list) = &args.denoisers {
+        scenes::parse_denoisers(list)?;
     }
     if args.frames_visibility || args.frames_bounces {
         bail!(

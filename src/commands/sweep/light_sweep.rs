@@ -249,6 +249,7 @@ pub fn plot_rows(rows: &[LightRow]) -> Vec<SceneRow> {
     rows.iter()
         .map(|r| SceneRow {
             scene: format!("{} {}", r.scene, r.mode),
+            denoiser: String::new(),
             size: r.size,
             rsm: 0,
             frames: r.frame,

@@ -20,6 +20,8 @@ use std::path::{Path, PathBuf};
 pub struct SceneRow {
     /// The scene file's stem.
     pub scene: String,
+    /// The denoiser of `--denoisers` (`atrous`, `oidn`, `both`, `neither`), empty without.
+    pub denoiser: String,
     pub size: (u32, u32),
     pub rsm: u32,
     pub frames: u32,
@@ -59,7 +61,62 @@ pub struct ScenesSweep<'a> {
     pub sizes: Vec<(u32, u32)>,
     pub rsm: u32,
     pub frames: Vec<u32>,
+    /// `--denoisers`: each scene's series once per denoiser; empty: once, as the pipeline is.
+    pub denoisers: Vec<Denoiser>,
 }
+
+/// A denoiser of converge_oidn.ron's (`--denoisers`): which of the à-trous passes
+/// (`denoise.enabled`) and Open Image Denoise (`oidn.enabled`) run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Denoiser {
+    Atrous,
+    Oidn,
+    Both,
+    Neither,
+}
+
+impl Denoiser {
+    pub fn name(self) -> &'static str {
+        match self {
+            Denoiser::Atrous => "atrous",
+            Denoiser::Oidn => "oidn",
+            Denoiser::Both => "both",
+            Denoiser::Neither => "neither",
+        }
+    }
+
+    /// (the à-trous passes, OIDN).
+    fn switches(self) -> (bool, bool) {
+        match self {
+            Denoiser::Atrous => (true, false),
+            Denoiser::Oidn => (false, true),
+            Denoiser::Both => (true, true),
+            Denoiser::Neither => (false, false),
+        }
+    }
+}
+
+/// The comma-separated denoisers of `--denoisers`.
+pub fn parse_denoisers(list: &str) -> Result<Vec<Denoiser>> {
+    let all = [
+        Denoiser::Atrous,
+        Denoiser::Oidn,
+        Denoiser::Both,
+        Denoiser::Neither,
+    ];
+    list.split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            all.into_iter().find(|d| d.name() == s).with_context(|| {
+                format!("--denoisers: `{s}` is none of atrous, oidn, both, neither")
+            })
+        })
+        .collect()
+}
+
+/// The parameter that turns Open Image Denoise on (pipelines/converge_oidn.ron).
+const OIDN: &str = "oidn.enabled";
 
 /// The shipped scenes (`shipped`: every assets/scenes/*.ron, sorted) or the comma-separated
 /// files of `list`.
@@ -161,23 +218,32 @@ impl ScenesSweep<'_> {
                     ));
                     continue;
                 }
-                progress(&format!("scenes: {name} at {}x{}, frames", size.0, size.1));
-                let rows = self
-                    .series(&session, &name, size, reference)
-                    .with_context(|| format!("{}", path.display()))?;
-                results.rows.extend(rows);
+                let denoisers: Vec<Option<Denoiser>> = match self.denoisers.is_empty() {
+                    true => vec![None],
+                    false => self.denoisers.iter().copied().map(Some).collect(),
+                };
+                for denoiser in denoisers {
+                    let with = denoiser.map_or(String::new(), |d| format!(", {}", d.name()));
+                    progress(&format!("scenes: {name} at {}x{}{with}", size.0, size.1));
+                    let rows = self
+                        .series(&session, &name, size, reference, denoiser)
+                        .with_context(|| format!("{}", path.display()))?;
+                    results.rows.extend(rows);
+                }
             }
         }
         Ok(results)
     }
 
-    /// One scene's still series at `size`, filter on, measured at the listed frame counts.
+    /// One scene's still series at `size`, filter on (or as `denoiser` says), measured at the
+    /// listed frame counts.
     fn series(
         &self,
         session: &Session,
         name: &str,
         size: (u32, u32),
         reference: &Reference,
+        denoiser: Option<Denoiser>,
     ) -> Result<Vec<SceneRow>> {
         let axis = FramesSweep {
             session,
@@ -189,11 +255,25 @@ impl ScenesSweep<'_> {
             ref_pixels: 0,
             visibility: false,
         };
-        let mut request = axis.request(true, false)?;
+        let (atrous, oidn) = denoiser.map_or((true, false), Denoiser::switches);
+        let mut request = axis.request(atrous, false)?;
+        if let Some(d) = denoiser {
+            let decls = &session.graph.loaded.pipeline.parameters;
+            request
+                .params
+                .set_assignment(decls, &format!("{OIDN}={oidn}"))
+                .with_context(|| {
+                    format!(
+                        "--denoisers {}: the pipeline needs `{OIDN}` (--frames-pipeline \
+                         pipelines/converge_oidn.ron)",
+                        d.name()
+                    )
+                })?;
+        }
         // Only the view is read: the frame pools its textures as `bounce render`'s does.
         request.keep_all = false;
         let renderer = session.renderer(&request)?;
-        let inputs = session.frame_inputs(&request)?;
+        let mut inputs = session.frame_inputs(&request)?;
         let view = session.graph.resources[renderer.plan().view_resource]
             .name
             .clone();
@@ -203,6 +283,9 @@ impl ScenesSweep<'_> {
             // Every step runs and is measured: the frame's whole cost, whatever the history
             // decided.
             renderer.invalidate();
+            // A measured frame is shown as `bounce render --frames N` shows its last: the view
+            // settles there, so a denoiser that waits for that (OIDN's `once_settled`) runs.
+            inputs.last = self.frames.contains(&(i + 1));
             let report = renderer.render_measured(&session.gpu, &inputs)?;
             walls.push(report.wall_ms);
             gpus.push(report.times.and_then(|t| t.total()).unwrap_or(f64::NAN));
@@ -213,6 +296,7 @@ impl ScenesSweep<'_> {
             let c = compare(&image, &reference.image)?;
             rows.push(SceneRow {
                 scene: name.to_owned(),
+                denoiser: denoiser.map_or(String::new(), |d| d.name().to_owned()),
                 size,
                 rsm: self.rsm,
                 frames: i + 1,
@@ -246,12 +330,17 @@ pub(super) fn run_axis(
         sizes: axes.size.clone(),
         rsm: ref_rsm,
         frames: frame_counts,
+        denoisers: match &args.denoisers {
+            Some(list) => parse_denoisers(list)?,
+            None => Vec::new(),
+        },
     };
     let results = axis.run(|what| eprintln!("{what}"))?;
     for r in &results.rows {
         eprintln!(
-            "{:<28} {}x{} {:>3} frames  GPU {:>8.2} ms/frame  total {:>9.1} ms  error vs whole {:>6.2}%  mean ratio {:.3}",
+            "{:<28} {:<7} {}x{} {:>3} frames  GPU {:>8.2} ms/frame  total {:>9.1} ms  error vs whole {:>6.2}%  mean ratio {:.3}",
             r.scene,
+            r.denoiser,
             r.size.0,
             r.size.1,
             r.frames,
@@ -307,5 +396,23 @@ mod tests {
         let expected = 2e5 / (diagonal * diagonal);
         assert!((light_scale(&point) / expected - 1.0).abs() < 1e-6);
         assert_eq!(light_scale(&load("no_light.ron")), 0.0);
+    }
+
+    #[test]
+    fn the_denoisers_are_named_and_a_wrong_name_is_refused() {
+        let all = parse_denoisers("atrous, oidn,both,neither").expect("the four");
+        assert_eq!(
+            all,
+            [
+                Denoiser::Atrous,
+                Denoiser::Oidn,
+                Denoiser::Both,
+                Denoiser::Neither
+            ]
+        );
+        assert_eq!(Denoiser::Oidn.switches(), (false, true));
+        assert_eq!(Denoiser::Neither.switches(), (false, false));
+        let e = parse_denoisers("atrous,svgf").expect_err("no svgf");
+        assert!(e.to_string().contains("`svgf`"), "{e}");
     }
 }

@@ -27,8 +27,16 @@ const PALETTE: [RGBColor; 14] = [
 ];
 
 pub fn plot(path: &Path, device: &str, rows: &[SceneRow]) -> Result<()> {
-    let title = "pipelines/converge.ron per scene";
-    let subtitle = "still camera, filter on, against the whole-map gather";
+    let (title, subtitle) = match rows.iter().any(|r| !r.denoiser.is_empty()) {
+        true => (
+            "pipelines/converge_oidn.ron per scene and denoiser",
+            "still camera, against the whole-map gather",
+        ),
+        false => (
+            "pipelines/converge.ron per scene",
+            "still camera, filter on, against the whole-map gather",
+        ),
+    };
     plot_titled(path, device, rows, (title, subtitle), "frames accumulated")
 }
 
@@ -55,15 +63,10 @@ pub fn plot_titled(
         .into_iter()
         .map(f64::from)
         .collect();
-    let mut series: Vec<(&str, (u32, u32))> = Vec::new();
-    for r in rows {
-        if !series.contains(&(r.scene.as_str(), r.size)) {
-            series.push((r.scene.as_str(), r.size));
-        }
-    }
-    let several_sizes = series.iter().any(|s| s.1 != series[0].1);
+    let series = super::scenes_report::series(rows);
+    let several_sizes = series.iter().any(|s| s.2 != series[0].2);
     let root = BitMapBackend::new(path, (1100, 720)).into_drawing_area();
-    let (w, h) = series[0].1;
+    let (w, h) = series[0].2;
     let body = titled(
         &root,
         &format!(
@@ -99,19 +102,18 @@ pub fn plot_titled(
         y_ticks: Some(&error_ticks),
     };
     let mut chart = log_chart(&body, &axes).map_err(|e| fail(&e))?;
-    for (i, &(scene, size)) in series.iter().enumerate() {
+    for (i, &(scene, denoiser, size)) in series.iter().enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
         let line: Vec<(f64, f64)> = rows
             .iter()
-            .filter(|r| r.scene == scene && r.size == size)
+            .filter(|r| r.scene == scene && r.denoiser == denoiser && r.size == size)
             .filter(usable)
             .map(|r| (f64::from(r.frames), r.err_indirect))
             .collect();
-        let label = if several_sizes {
-            format!("{scene} {}x{}", size.0, size.1)
-        } else {
-            scene.to_owned()
-        };
+        let mut label = format!("{scene} {denoiser}").trim_end().to_owned();
+        if several_sizes {
+            label = format!("{label} {}x{}", size.0, size.1);
+        }
         chart
             .draw_series(LineSeries::new(line.clone(), colour.stroke_width(2)))
             .map_err(|e| fail(&e))?

@@ -9,14 +9,15 @@ use std::fmt::Write as _;
 /// The scenes axis as CSV: one line per scene, size and frame count.
 pub fn csv(device: &str, rows: &[SceneRow]) -> String {
     let mut out = String::from(
-        "device,scene,width,height,rsm,frames,frame_gpu_ms,frame_wall_ms,total_wall_ms,err_indirect,mean_ratio,ref_mean\n",
+        "device,scene,denoiser,width,height,rsm,frames,frame_gpu_ms,frame_wall_ms,total_wall_ms,err_indirect,mean_ratio,ref_mean\n",
     );
     for r in rows {
         let _ = writeln!(
             out,
-            "\"{}\",{},{},{},{},{},{:.3},{:.3},{:.3},{:.5},{:.5},{:.6e}",
+            "\"{}\",{},{},{},{},{},{},{:.3},{:.3},{:.3},{:.5},{:.5},{:.6e}",
             device.replace('"', "'"),
             r.scene,
+            r.denoiser,
             r.size.0,
             r.size.1,
             r.rsm,
@@ -32,12 +33,13 @@ pub fn csv(device: &str, rows: &[SceneRow]) -> String {
     out
 }
 
-/// The (scene, size) pairs of the rows, in their order, each once.
-fn series(rows: &[SceneRow]) -> Vec<(&str, (u32, u32))> {
-    let mut out: Vec<(&str, (u32, u32))> = Vec::new();
+/// The (scene, denoiser, size) series of the rows, in their order, each once.
+pub(super) fn series(rows: &[SceneRow]) -> Vec<(&str, &str, (u32, u32))> {
+    let mut out: Vec<(&str, &str, (u32, u32))> = Vec::new();
     for r in rows {
-        if !out.contains(&(r.scene.as_str(), r.size)) {
-            out.push((r.scene.as_str(), r.size));
+        let key = (r.scene.as_str(), r.denoiser.as_str(), r.size);
+        if !out.contains(&key) {
+            out.push(key);
         }
     }
     out
@@ -56,28 +58,49 @@ pub fn markdown(results: &ScenesResults, reference_pipeline: &str, plot: Option<
          (`rsm.sampler=whole`, rendered on the GPU) of the same scene at the same size and RSM \
          ({rsm}²), over every geometry pixel, as `bounce compare` measures it; the mean ratio \
          (test / reference) after {last} frames; GPU ms: the median over the frames after the \
-         first of the sum of a frame's step times, every step run.\n\n\
-         | scene | size |"
+         first of the sum of a frame's step times, every step run.\n\n"
     );
+    let denoisers = rows.iter().any(|r| !r.denoiser.is_empty());
+    if denoisers {
+        out.push_str(
+            "Per denoiser (`--denoisers`): each cell is the error / the wall clock of all the \
+             frames so far (ms, every step run and measured; OIDN runs in each listed frame, \
+             as in a still view that settles there).\n\n",
+        );
+    }
+    out.push_str(if denoisers {
+        "| scene | denoiser | size |"
+    } else {
+        "| scene | size |"
+    });
     for n in &frames {
         let _ = write!(out, " {n} |");
     }
     let _ = writeln!(out, " mean ratio | GPU ms / frame |");
-    out.push_str("|---|---|");
+    out.push_str(if denoisers {
+        "|---|---|---|"
+    } else {
+        "|---|---|"
+    });
     out.push_str(&"---:|".repeat(frames.len() + 2));
     out.push('\n');
-    for (scene, size) in series(rows) {
+    for (scene, denoiser, size) in series(rows) {
         let mine: Vec<&SceneRow> = rows
             .iter()
-            .filter(|r| r.scene == scene && r.size == size)
+            .filter(|r| r.scene == scene && r.denoiser == denoiser && r.size == size)
             .collect();
-        let _ = write!(out, "| {scene} | {}x{} |", size.0, size.1);
+        match denoisers {
+            true => write!(out, "| {scene} | {denoiser} | {}x{} |", size.0, size.1),
+            false => write!(out, "| {scene} | {}x{} |", size.0, size.1),
+        }
+        .ok();
         for n in &frames {
             let cell = mine
                 .iter()
                 .find(|r| r.frames == *n)
-                .map_or("-".to_owned(), |r| {
-                    format!("{:.1}%", 100.0 * r.err_indirect)
+                .map_or("-".to_owned(), |r| match denoisers {
+                    true => format!("{:.1}% / {:.0}", 100.0 * r.err_indirect, r.total_wall_ms),
+                    false => format!("{:.1}%", 100.0 * r.err_indirect),
                 });
             let _ = write!(out, " {cell} |");
         }
@@ -133,6 +156,7 @@ mod tests {
     fn row(scene: &str, frames: u32, err: f64) -> SceneRow {
         SceneRow {
             scene: scene.to_owned(),
+            denoiser: String::new(),
             size: (320, 180),
             rsm: 256,
             frames,
@@ -174,9 +198,35 @@ mod tests {
         assert_eq!(csv.lines().count(), 4);
         assert!(
             csv.contains(
-                "\"dev\",box,320,180,256,4,50.000,60.000,240.000,0.06000,0.99000,2.000000e-2\n"
+                "\"dev\",box,,320,180,256,4,50.000,60.000,240.000,0.06000,0.99000,2.000000e-2\n"
             ),
             "{csv}"
         );
+    }
+
+    #[test]
+    fn with_denoisers_a_row_per_scene_and_denoiser_with_the_wall_clock() {
+        let mut a = row("box", 1, 0.113);
+        a.denoiser = "atrous".to_owned();
+        let mut o = row("box", 1, 0.107);
+        o.denoiser = "oidn".to_owned();
+        o.total_wall_ms = 323.4;
+        let results = ScenesResults {
+            rows: vec![a, o],
+            skipped: Vec::new(),
+            reference_ms: 0.0,
+        };
+        let md = markdown(&results, "pipelines/rsm.ron", None);
+        assert!(md.contains("| scene | denoiser | size | 1 |"), "{md}");
+        assert!(md.contains("|---|---|---|---:|---:|---:|\n"), "{md}");
+        assert!(
+            md.contains("| box | atrous | 320x180 | 11.3% / 60 |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| box | oidn | 320x180 | 10.7% / 323 |"),
+            "{md}"
+        );
+        assert!(csv("dev", &results.rows).contains("\"dev\",box,oidn,320,180,"));
     }
 }

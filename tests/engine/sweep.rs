@@ -12,7 +12,7 @@ baseline_wall_ms,time_base,frame_wall_ms,frame_wall_ms_min,frame_wall_ms_max,rec
 err_indirect_full,err_final_full,err_indirect_whole,err_final_whole,ref_pixels,ref_rsm,\
 pareto_indirect,pareto_final,steps";
 
-const SCENE_COLUMNS: &str = "device,scene,width,height,rsm,frames,frame_gpu_ms,frame_wall_ms,\
+const SCENE_COLUMNS: &str = "device,scene,denoiser,width,height,rsm,frames,frame_gpu_ms,frame_wall_ms,\
 total_wall_ms,err_indirect,mean_ratio,ref_mean";
 
 /// Splits one CSV line, honouring double quotes.
@@ -271,6 +271,55 @@ fn the_scenes_axis_converges_per_scene_against_the_gpu_whole_map_gather() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `--denoisers` on converge_oidn.ron: a row per scene, denoiser and frame count. `atrous` and
+/// `neither` need no Open Image Denoise (its pass is culled), so every build runs this.
+fn the_denoisers_axis_runs_each_denoiser_per_scene() {
+    let dir = scratch("denoisers");
+    let out = dir.to_str().expect("utf-8 path");
+    let o = bounce(&[
+        "sweep",
+        "--frames",
+        "1,2",
+        "--frames-only",
+        "--scenes",
+        "assets/scenes/cornell_box.ron",
+        "--frames-pipeline",
+        "pipelines/converge_oidn.ron",
+        "--denoisers",
+        "atrous,neither",
+        "--size",
+        "64x36",
+        "--ref-rsm",
+        "32",
+        "--out",
+        out,
+        "--name",
+        "tiny",
+        "--no-progress",
+    ]);
+    assert_ran(&o, "the denoisers axis");
+    let csv = std::fs::read_to_string(dir.join("tiny_scenes.csv")).expect("the CSV");
+    let header: Vec<&str> = SCENE_COLUMNS.split(',').collect();
+    let rows: Vec<Vec<String>> = csv.lines().skip(1).map(fields).collect();
+    let at = |row: &[String], name: &str| {
+        row[header.iter().position(|h| *h == name).expect("a column")].clone()
+    };
+    let error = |denoiser: &str, frames: &str| -> f64 {
+        let row = rows
+            .iter()
+            .find(|r| at(r, "denoiser") == denoiser && at(r, "frames") == frames)
+            .unwrap_or_else(|| panic!("no {denoiser} row at {frames} frames: {csv}"));
+        at(row, "err_indirect").parse().expect("a number")
+    };
+    assert_eq!(rows.len(), 4, "{csv}");
+    // The à-trous passes take the one-frame noise down; without them it stays.
+    assert!(error("atrous", "1") < error("neither", "1"), "{csv}");
+    let md = std::fs::read_to_string(dir.join("tiny.md")).expect("the report");
+    assert!(md.contains("| scene | denoiser | size | 1 | 2 |"), "{md}");
+    assert!(md.contains("| cornell_box | neither | 64x36 | "), "{md}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn device_info_prints_the_adapter_line() {
     let o = bounce(&["sweep", "--device-info"]);
     assert_ran(&o, "--device-info");
@@ -314,6 +363,7 @@ fn bad_grids_fail_with_the_reason() {
 tests!(Gpu: [
     a_tiny_sweep_writes_the_promised_csv_report_and_plot,
     the_scenes_axis_converges_per_scene_against_the_gpu_whole_map_gather,
+    the_denoisers_axis_runs_each_denoiser_per_scene,
     device_info_prints_the_adapter_line,
 ], Cpu: [
     bad_grids_fail_with_the_reason,

@@ -30,6 +30,17 @@ const MIN_ACCOUNTED_MS: f64 = 4.0;
 /// waiting for the view to settle (`once_settled`), instead of running its kernel.
 pub const WAITING: &str = " (waiting to settle)";
 
+/// A frame's commands while they are encoded and submitted in parts.
+struct Submitting {
+    encoder: wgpu::CommandEncoder,
+    executed: Executed,
+    /// When the frame's first commands were submitted.
+    submitted: Option<Instant>,
+    /// A host step's inputs on their way back, while the steps that overlap its kernel are
+    /// encoded.
+    pending: Option<crate::host::HostInputs>,
+}
+
 /// One thing a frame does, in order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Action {
@@ -282,85 +293,12 @@ impl Renderer {
             .as_ref()
             .filter(|_| ran > 0 && how != Submission::PerStep)
             .and_then(|t| t.free_slot().map(|s| (t, s)));
-        let mut encoder = new_encoder(gpu);
-        let mut executed = Executed::default();
-        let mut submitted = None;
-        for (i, step) in self.plan.steps.enumerate() {
-            if !decision.run[i] {
-                executed.skipped.push(step_name(&self.graph, step));
-            }
-        }
-        let mut pending = None;
-        for action in self.order(decision, params, how) {
-            let i = match action {
-                Action::Step(i) => i,
-                Action::HostBegin(i) => {
-                    let Prepared::Host(host) = &self.steps[i] else {
-                        continue;
-                    };
-                    let before = std::mem::replace(&mut encoder, new_encoder(gpu));
-                    submitted.get_or_insert_with(Instant::now);
-                    pending = Some(crate::host::begin_host(gpu, host, &self.textures, before)?);
-                    self.executed_host(&mut executed, decision, i, String::new());
-                    continue;
-                }
-                Action::HostFinish(i) => {
-                    let (Prepared::Host(host), Some(inputs)) = (&self.steps[i], pending.take())
-                    else {
-                        continue;
-                    };
-                    // The steps that need nothing the kernel writes go to the GPU first.
-                    let during = std::mem::replace(&mut encoder, new_encoder(gpu));
-                    gpu.queue.submit([during.finish()]);
-                    crate::host::finish_host(gpu, host, inputs, &self.textures, params)?;
-                    continue;
-                }
-            };
-            let (step, prepared) = (&self.plan.steps[i], &self.steps[i]);
-            if let Prepared::Host(host) = prepared {
-                let mut suffix = String::new();
-                if let Some(color) = host.forwards(params, decision.settled) {
-                    // Waiting for the view to settle: the input passes through, as the
-                    // pass's fallback would.
-                    self.forward_host(&mut encoder, color, host.output.0);
-                    suffix.push_str(WAITING);
-                    if how == Submission::PerStep {
-                        submitted.get_or_insert_with(Instant::now);
-                        let done = std::mem::replace(&mut encoder, new_encoder(gpu));
-                        executed.wall.push(submit_and_wait(gpu, done)?);
-                    }
-                } else {
-                    let before = std::mem::replace(&mut encoder, new_encoder(gpu));
-                    let started = self.host_step(gpu, host, before, params, how, &mut executed)?;
-                    submitted.get_or_insert(started);
-                }
-                self.executed_host(&mut executed, decision, i, suffix);
-                continue;
-            }
-            // Queries are numbered by executed step, so the times line up with the names.
-            let ts = slot.map(|(t, _)| (&t.set, executed.names.len() as u32 * 2));
-            let encoding = Encoding {
-                graph: &self.graph,
-                views: &self.views,
-                scene: &self.scene,
-                objects,
-            };
-            let draws = &decision.geometry.draws[i];
-            executed
-                .drawn
-                .push(encoding.step(&mut encoder, step, prepared, draws, ts));
-            executed.regions.push(decision.partial[i].take());
-            executed.names.push(step_name(&self.graph, step));
-            if pending.is_some() {
-                executed.overlapped.push(step_name(&self.graph, step));
-            }
-            executed.stamped.push(self.stamped(prepared));
-            if how == Submission::PerStep {
-                submitted.get_or_insert_with(Instant::now);
-                let done = std::mem::replace(&mut encoder, new_encoder(gpu));
-                executed.wall.push(submit_and_wait(gpu, done)?);
-            }
-        }
+        let Submitting {
+            mut encoder,
+            executed,
+            mut submitted,
+            ..
+        } = self.encode_frame(gpu, decision, (objects, params), how, slot)?;
         let textures: IdVec<PhysicalId, &wgpu::Texture> =
             self.textures.iter().map(|t| &t.texture).collect();
         self.histories
@@ -392,6 +330,135 @@ impl Renderer {
         }
         gpu.take_uncaptured("rendering the frame")?;
         Ok((executed, number, wall_ms))
+    }
+
+    /// Encodes the steps that run in [`Renderer::order`], submitting where a host step needs
+    /// what came before it (and each step alone with `PerStep`). Returns what is left to submit.
+    fn encode_frame(
+        &self,
+        gpu: &Gpu,
+        decision: &mut Decision,
+        (objects, params): (&Objects, &bounce_graph::ParamValues),
+        how: Submission,
+        slot: Option<(&crate::timing::Timestamps, usize)>,
+    ) -> Result<Submitting, GpuError> {
+        let mut s = Submitting {
+            encoder: new_encoder(gpu),
+            executed: Executed::default(),
+            submitted: None,
+            pending: None,
+        };
+        for (i, step) in self.plan.steps.enumerate() {
+            if !decision.run[i] {
+                s.executed.skipped.push(step_name(&self.graph, step));
+            }
+        }
+        for action in self.order(decision, params, how) {
+            let i = match action {
+                Action::Step(i) => i,
+                Action::HostBegin(i) => {
+                    self.begin_overlapped(gpu, &mut s, decision, i)?;
+                    continue;
+                }
+                Action::HostFinish(i) => {
+                    self.finish_overlapped(gpu, &mut s, params, i)?;
+                    continue;
+                }
+            };
+            let (step, prepared) = (&self.plan.steps[i], &self.steps[i]);
+            if let Prepared::Host(host) = prepared {
+                self.host_in_place(gpu, &mut s, (decision, params, how), (i, host))?;
+                continue;
+            }
+            // Queries are numbered by executed step, so the times line up with the names.
+            let ts = slot.map(|(t, _)| (&t.set, s.executed.names.len() as u32 * 2));
+            let encoding = Encoding {
+                graph: &self.graph,
+                views: &self.views,
+                scene: &self.scene,
+                objects,
+            };
+            let draws = &decision.geometry.draws[i];
+            let drawn = encoding.step(&mut s.encoder, step, prepared, draws, ts);
+            let executed = &mut s.executed;
+            executed.drawn.push(drawn);
+            executed.regions.push(decision.partial[i].take());
+            executed.names.push(step_name(&self.graph, step));
+            if s.pending.is_some() {
+                executed.overlapped.push(step_name(&self.graph, step));
+            }
+            executed.stamped.push(self.stamped(prepared));
+            if how == Submission::PerStep {
+                s.submitted.get_or_insert_with(Instant::now);
+                let done = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+                s.executed.wall.push(submit_and_wait(gpu, done)?);
+            }
+        }
+        Ok(s)
+    }
+
+    /// A host step whose kernel overlaps later steps: submits what is encoded with the copies
+    /// of its inputs.
+    fn begin_overlapped(
+        &self,
+        gpu: &Gpu,
+        s: &mut Submitting,
+        decision: &mut Decision,
+        i: StepId,
+    ) -> Result<(), GpuError> {
+        let Prepared::Host(host) = &self.steps[i] else {
+            return Ok(());
+        };
+        let before = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+        s.submitted.get_or_insert_with(Instant::now);
+        s.pending = Some(crate::host::begin_host(gpu, host, &self.textures, before)?);
+        self.executed_host(&mut s.executed, decision, i, String::new());
+        Ok(())
+    }
+
+    /// Submits the steps that overlap the host step's kernel, then runs it and uploads.
+    fn finish_overlapped(
+        &self,
+        gpu: &Gpu,
+        s: &mut Submitting,
+        params: &bounce_graph::ParamValues,
+        i: StepId,
+    ) -> Result<(), GpuError> {
+        let (Prepared::Host(host), Some(inputs)) = (&self.steps[i], s.pending.take()) else {
+            return Ok(());
+        };
+        let during = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+        gpu.queue.submit([during.finish()]);
+        crate::host::finish_host(gpu, host, inputs, &self.textures, params)
+    }
+
+    /// A host step with nothing overlapping it: a copy while it waits for the view to settle,
+    /// else its kernel run where it stands.
+    fn host_in_place(
+        &self,
+        gpu: &Gpu,
+        s: &mut Submitting,
+        (decision, params, how): (&mut Decision, &bounce_graph::ParamValues, Submission),
+        (i, host): (StepId, &crate::host::HostStep),
+    ) -> Result<(), GpuError> {
+        let mut suffix = String::new();
+        if let Some(color) = host.forwards(params, decision.settled) {
+            // Waiting for the view to settle: the input passes through, as the pass's
+            // fallback would.
+            self.forward_host(&mut s.encoder, color, host.output.0);
+            suffix.push_str(WAITING);
+            if how == Submission::PerStep {
+                s.submitted.get_or_insert_with(Instant::now);
+                let done = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+                s.executed.wall.push(submit_and_wait(gpu, done)?);
+            }
+        } else {
+            let before = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+            let started = self.host_step(gpu, host, before, params, how, &mut s.executed)?;
+            s.submitted.get_or_insert(started);
+        }
+        self.executed_host(&mut s.executed, decision, i, suffix);
+        Ok(())
     }
 
     /// What the frame runs, in the order it runs it: the plan's steps that run, except that a

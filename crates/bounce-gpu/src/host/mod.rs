@@ -11,7 +11,7 @@ mod run;
 
 pub use kernels::{HostImage, HostKernel, HostSettings, kernel, sanitize};
 pub(crate) use overlap::overlapping;
-pub(crate) use run::{HostStep, begin_host, finish_host, host_slots, prepare_host};
+pub(crate) use run::{HostInputs, HostStep, begin_host, finish_host, host_slots, prepare_host};
 
 /// Why a host kernel cannot be had or failed.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]

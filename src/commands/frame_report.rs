@@ -1,7 +1,7 @@
 //! What `bounce render` says of the frames it rendered: the timing summary on stderr and the
 //! `--report FILE.json` record, per frame: wall clock, the steps that ran with their times
 //! (and, for a pass that re-rendered only part of its targets because objects moved, the
-//! rectangle per face), the steps skipped. A step whose kind of pass this device's timestamps
+//! rectangle per face), the steps skipped, those that overlapped a host pass's kernel. A step whose kind of pass this device's timestamps
 //! do not measure has no time: it is marked `unreliable`, never given a number.
 
 use anyhow::{Context, Result};
@@ -32,6 +32,8 @@ struct FrameRecord<'a> {
     pass_ms: Option<f64>,
     ran: Vec<StepRecord<'a>>,
     skipped: &'a [String],
+    /// The steps that ran on the GPU while a host pass's kernel ran on the CPU.
+    overlapped: &'a [String],
 }
 
 #[derive(Serialize)]
@@ -102,6 +104,7 @@ pub fn write_report(
                 })
                 .collect(),
             skipped: &r.skipped,
+            overlapped: &r.overlapped,
         })
         .collect();
     let report = Report {

@@ -153,10 +153,11 @@ fn a_host_pass_once_settled_runs_its_kernel_once_when_the_history_is_full() {
     }
 }
 
-/// The GPU steps after a host pass that need nothing it writes (the grid's edge passes) are
-/// submitted before its kernel runs, so the GPU runs them meanwhile; those that read its output
-/// (`upsample` on) wait for the upload. The frame is the same texel for texel as one that runs
-/// the steps in plan order with the GPU idle during the kernel.
+/// The GPU steps a host pass's inputs do not come from (the direct light) and those after it
+/// that need nothing it writes (the grid's edge passes) run on the GPU while its kernel runs;
+/// those that read its output (`upsample` on) wait for the upload. The frame runs the same
+/// steps as one that runs them in plan order with the GPU idle during the kernel, and is the
+/// same texel for texel.
 fn a_host_pass_overlaps_the_gpu_steps_that_need_nothing_it_writes() {
     let s = session("tests/fixtures/host/sanitize_grid.ron", SCENE);
     let req = request(&s, SIZE, &["rsm.size=64"]);
@@ -168,17 +169,29 @@ fn a_host_pass_overlaps_the_gpu_steps_that_need_nothing_it_writes() {
         .render(&s.gpu, &inputs)
         .expect("the frame renders");
     let b = serial.render(&s.gpu, &inputs).expect("the frame renders");
-    assert_eq!(a.steps, b.steps, "the same steps, in the same order");
+    let sorted = |steps: &[String]| {
+        let mut s = steps.to_vec();
+        s.sort();
+        s
+    };
+    assert_eq!(sorted(&a.steps), sorted(&b.steps), "the same steps");
     assert!(b.overlapped.is_empty(), "serial: {:?}", b.overlapped);
-    assert!(
-        a.overlapped.iter().any(|n| n == "edge_accumulate"),
-        "the edge passes run during the kernel: {:?}",
-        a.overlapped
-    );
-    for waits in ["upsample", "composite", "display"] {
+    let position = |steps: &[String], name: &str| steps.iter().position(|n| n == name);
+    assert!(position(&b.steps, "direct.sun") < position(&b.steps, "sanitize"));
+    for during in ["direct.sun", "edge_accumulate"] {
+        assert!(
+            a.overlapped.iter().any(|n| n == during),
+            "{during} runs during the kernel: {:?}",
+            a.overlapped
+        );
+        assert!(position(&a.steps, during) > position(&a.steps, "sanitize"));
+    }
+    // What the kernel reads comes before it, what reads its output after.
+    for waits in ["atrous.3", "lo_gbuffer", "upsample", "composite", "display"] {
         assert!(
             !a.overlapped.iter().any(|n| n == waits),
-            "{waits} reads the output"
+            "{waits}: {:?}",
+            a.overlapped
         );
     }
     for name in [

@@ -462,8 +462,9 @@ impl Renderer {
     }
 
     /// What the frame runs, in the order it runs it: the plan's steps that run, except that a
-    /// host step running its kernel is split in two around the later steps that need nothing
-    /// it writes (see [`crate::host::overlapping`]), unless each step is timed alone.
+    /// host step running its kernel is split in two around the earlier steps its inputs do not
+    /// come from and the later steps that need nothing it writes ([`crate::host::deferrable`],
+    /// [`crate::host::overlapping`]), unless each step is timed alone.
     fn order(
         &self,
         decision: &Decision,
@@ -473,26 +474,40 @@ impl Renderer {
         let overlap = how != Submission::PerStep
             && self.host_overlap.load(std::sync::atomic::Ordering::Relaxed);
         let is_host = |i: StepId| matches!(self.steps.get(i), Some(Prepared::Host(_)));
-        let mut moved: IdVec<StepId, bool> = IdVec::filled(false, self.plan.steps.len());
+        let kernel = |i: StepId| match &self.steps[i] {
+            Prepared::Host(host) => overlap && host.forwards(params, decision.settled).is_none(),
+            _ => false,
+        };
+        let run = &decision.run;
+        // Per overlapping host step: the earlier steps that wait for its inputs' submission and
+        // the later ones submitted before its kernel, each step in at most one.
+        let mut placed: IdVec<StepId, bool> = IdVec::filled(false, self.plan.steps.len());
+        let mut during: Vec<(StepId, Vec<StepId>)> = Vec::new();
+        let mut since = None;
+        for h in self.plan.steps.ids().filter(|&h| run[h] && is_host(h)) {
+            if kernel(h) && !placed[h] {
+                let earlier = crate::host::deferrable(&self.plan, run, (since, h), is_host);
+                let later = crate::host::overlapping(&self.plan, run, h, is_host);
+                let steps: Vec<StepId> = earlier
+                    .into_iter()
+                    .chain(later)
+                    .filter(|&s| !placed[s])
+                    .collect();
+                steps.iter().for_each(|&s| placed[s] = true);
+                during.push((h, steps));
+            }
+            since = Some(h);
+        }
         let mut order = Vec::new();
-        for i in self.plan.steps.ids() {
-            if !decision.run[i] || moved[i] {
-                continue;
+        for i in self.plan.steps.ids().filter(|&i| run[i] && !placed[i]) {
+            match during.iter().find(|(h, _)| *h == i) {
+                None => order.push(Action::Step(i)),
+                Some((_, steps)) => {
+                    order.push(Action::HostBegin(i));
+                    order.extend(steps.iter().map(|&s| Action::Step(s)));
+                    order.push(Action::HostFinish(i));
+                }
             }
-            let kernel = match &self.steps[i] {
-                Prepared::Host(host) => host.forwards(params, decision.settled).is_none(),
-                _ => false,
-            };
-            if !(overlap && kernel) {
-                order.push(Action::Step(i));
-                continue;
-            }
-            order.push(Action::HostBegin(i));
-            for m in crate::host::overlapping(&self.plan, &decision.run, i, is_host) {
-                moved[m] = true;
-                order.push(Action::Step(m));
-            }
-            order.push(Action::HostFinish(i));
         }
         order
     }

@@ -75,10 +75,18 @@ impl Plan {
     /// One pass of the order: its shader, provenance, targets, bindings, dispatch and dependencies.
     fn dump_pass_step(&self, graph: &Graph, i: StepId, step: &PassStep, out: &mut String) {
         let p = &graph.passes[step.pass];
-        let shader = if p.kind.is_host() {
-            "(on the CPU: reads its inputs back, uploads its output)"
-        } else {
-            &p.shader
+        let shader = match &p.kind {
+            PassKind::Host {
+                once_settled: Some(param),
+                ..
+            } => format!(
+                "(on the CPU: reads its inputs back, uploads its output; while `{param}`, only \
+                 once the view settles)"
+            ),
+            PassKind::Host { .. } => {
+                "(on the CPU: reads its inputs back, uploads its output)".to_owned()
+            }
+            _ => p.shader.clone(),
         };
         let _ = writeln!(out, "  {i}. {} [{}] {shader}", p.name, p.kind.describe());
         let _ = writeln!(out, "       from: {}", graph.pass_provenance(step.pass));

@@ -10,7 +10,7 @@ mod overlap;
 mod run;
 
 pub use kernels::{HostImage, HostKernel, HostSettings, kernel, sanitize};
-pub(crate) use overlap::overlapping;
+pub(crate) use overlap::{deferrable, overlapping};
 pub(crate) use run::{HostInputs, HostStep, begin_host, finish_host, host_slots, prepare_host};
 
 /// Why a host kernel cannot be had or failed.

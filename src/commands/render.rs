@@ -61,9 +61,9 @@ pub struct RenderArgs {
     /// changed.
     #[arg(long)]
     full: bool,
-    /// Run a host pass's kernel (OIDN) with the GPU idle, every later step after its upload,
-    /// rather than with the later steps that need nothing it writes running meanwhile: to
-    /// measure what the overlap gains (docs/denoiser.md).
+    /// Run a host pass's kernel (OIDN) with the GPU idle, the steps in plan order, rather than
+    /// with the steps its inputs do not come from and that need nothing it writes running
+    /// meanwhile: to measure what the overlap gains (docs/denoiser.md).
     #[arg(long)]
     serial_host: bool,
     /// The scene's time at the first frame, in seconds: where its animated objects stand.

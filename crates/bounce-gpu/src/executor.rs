@@ -44,8 +44,9 @@ pub struct FrameReport {
     pub partial: Vec<Option<Vec<Vec<Rect>>>>,
     /// The steps of the plan not executed this frame (nothing they depend on changed), in order.
     pub skipped: Vec<String>,
-    /// The executed steps submitted to the GPU while a host step's kernel ran on the CPU (they
-    /// need nothing it writes; [`Renderer::set_host_overlap`]), in order.
+    /// The executed steps submitted to the GPU while a host step's kernel ran on the CPU (its
+    /// inputs do not come from them and they need nothing it writes;
+    /// [`Renderer::set_host_overlap`]), in order.
     pub overlapped: Vec<String>,
     /// The frame clock the frame ran with (its history's frame index; see [`crate::history`]).
     pub clock: Clock,
@@ -131,8 +132,9 @@ pub struct Renderer {
     pub(crate) change: Mutex<ChangeState>,
     /// Frames submitted, and the step names of those whose timings are not read yet.
     pub(crate) frames: Mutex<FrameLog>,
-    /// Whether the steps after a host step that need nothing it writes are submitted before its
-    /// kernel runs, so the GPU works while the CPU does (on by default; off to measure it).
+    /// Whether the steps a host step's inputs do not come from and that need nothing it writes
+    /// are submitted before its kernel runs, so the GPU works while the CPU does (on by default;
+    /// off to measure it).
     pub(crate) host_overlap: std::sync::atomic::AtomicBool,
 }
 
@@ -219,8 +221,9 @@ impl Renderer {
         self.change_state().force_full = true;
     }
 
-    /// Whether a host step's kernel overlaps the GPU work after it that needs nothing it
-    /// writes (on by default). Off, the steps run in plan order, the GPU idle during the kernel.
+    /// Whether a host step's kernel overlaps the GPU steps its inputs do not come from and that
+    /// need nothing it writes (on by default). Off, the steps run in plan order, the GPU idle
+    /// during the kernel.
     pub fn set_host_overlap(&self, on: bool) {
         self.host_overlap
             .store(on, std::sync::atomic::Ordering::Relaxed);

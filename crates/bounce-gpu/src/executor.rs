@@ -45,6 +45,10 @@ pub struct FrameReport {
     pub partial: Vec<Option<Vec<Vec<Rect>>>>,
     /// The steps of the plan not executed this frame (nothing they depend on changed), in order.
     pub skipped: Vec<String>,
+    /// The executed steps submitted to the GPU while a host step's kernel ran on the CPU (its
+    /// inputs do not come from them and they need nothing it writes;
+    /// [`Renderer::set_host_overlap`]), in order.
+    pub overlapped: Vec<String>,
     /// The frame clock the frame ran with (its history's frame index; see [`crate::history`]).
     pub clock: Clock,
     /// The executed steps' times: `None` for a frame that did not wait
@@ -132,6 +136,10 @@ pub struct Renderer {
     /// Whether frames encode the compute variants their clock selects
     /// ([`crate::frame_facts`]); off, every frame runs the unspecialised ones.
     pub(crate) specialised: AtomicBool,
+    /// Whether the steps a host step's inputs do not come from and that need nothing it writes
+    /// are submitted before its kernel runs, so the GPU works while the CPU does (on by default;
+    /// off to measure it).
+    pub(crate) host_overlap: AtomicBool,
 }
 
 impl Renderer {
@@ -199,6 +207,7 @@ impl Renderer {
             change,
             frames: Mutex::new((0, VecDeque::new())),
             specialised: AtomicBool::new(true),
+            host_overlap: AtomicBool::new(true),
         })
     }
 
@@ -221,6 +230,14 @@ impl Renderer {
     /// the whole frame).
     pub fn invalidate(&self) {
         self.change_state().force_full = true;
+    }
+
+    /// Whether a host step's kernel overlaps the GPU steps its inputs do not come from and that
+    /// need nothing it writes (on by default). Off, the steps run in plan order, the GPU idle
+    /// during the kernel.
+    pub fn set_host_overlap(&self, on: bool) {
+        self.host_overlap
+            .store(on, std::sync::atomic::Ordering::Relaxed);
     }
 
     /// Renders a frame running every step: [`Renderer::invalidate`], then [`Renderer::render`].
@@ -279,7 +296,8 @@ impl Renderer {
     /// Runs the frame's steps whose inputs changed since their outputs were written (every step
     /// on the first frame of textures with no record, after [`Renderer::invalidate`], or for a
     /// plan not compiled for change-driven execution): writes their changed uniforms, encodes
-    /// them in plan order, submits and waits. The others keep their outputs of an earlier frame.
+    /// them in plan order (a host step's kernel runs while the GPU runs the later steps that
+    /// need nothing it writes), submits and waits. The others keep their outputs of an earlier frame.
     pub fn render(&self, gpu: &Gpu, frame: &FrameInputs) -> Result<FrameReport, GpuError> {
         self.run(gpu, frame, Submission::Wait)
     }

@@ -28,6 +28,32 @@ const ACCOUNTED: f64 = 0.75;
 /// Shorter frames are not judged: there the submission's own overhead decides the share.
 const MIN_ACCOUNTED_MS: f64 = 4.0;
 
+/// What a frame's report adds to the name of a host pass that copied its input through,
+/// waiting for the view to settle (`once_settled`), instead of running its kernel.
+pub const WAITING: &str = " (waiting to settle)";
+
+/// A frame's commands while they are encoded and submitted in parts.
+struct Submitting {
+    encoder: wgpu::CommandEncoder,
+    executed: Executed,
+    /// When the frame's first commands were submitted.
+    submitted: Option<Instant>,
+    /// A host step's inputs on their way back, while the steps that overlap its kernel are
+    /// encoded.
+    pending: Option<crate::host::HostInputs>,
+}
+
+/// One thing a frame does, in order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Action {
+    /// Encode a step (a host step that copies or runs alone: run it).
+    Step(StepId),
+    /// Submit what is encoded with the host step's input copies.
+    HostBegin(StepId),
+    /// Submit what was encoded since, then run the host step's kernel and upload its output.
+    HostFinish(StepId),
+}
+
 /// How a frame is submitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Submission {
@@ -49,6 +75,9 @@ struct Decision {
     run: IdVec<StepId, bool>,
     partial: IdVec<StepId, Option<Vec<Vec<Rect>>>>,
     geometry: FrameGeometry,
+    /// The view settles in this frame or settled before: its history is full (the pipeline's
+    /// `still_frames` frames without a move), or the caller renders no later frame.
+    settled: bool,
 }
 
 /// What a frame encoded, by executed step.
@@ -58,6 +87,8 @@ struct Executed {
     drawn: Vec<DrawCount>,
     regions: Vec<Option<Vec<Vec<Rect>>>>,
     skipped: Vec<String>,
+    /// The steps encoded while a host step's kernel waited for them to be submitted.
+    overlapped: Vec<String>,
     /// Whether the device's timestamps measure the step's kind of pass.
     stamped: Vec<bool>,
     /// [`Submission::PerStep`]: each step's wall clock, submission to completion.
@@ -109,6 +140,7 @@ impl Renderer {
             drawn: executed.drawn,
             partial: executed.regions,
             skipped: executed.skipped,
+            overlapped: executed.overlapped,
             times,
             wall_ms,
         })
@@ -217,7 +249,9 @@ impl Renderer {
                 &mut geometry.draws,
             )
         };
+        let still = self.histories.still_frames(&frame.params);
         Decision {
+            settled: frame.last || clock.steady.saturating_add(1) >= still,
             clock,
             blocks,
             tags,
@@ -261,51 +295,12 @@ impl Renderer {
             .as_ref()
             .filter(|_| ran > 0 && how != Submission::PerStep)
             .and_then(|t| t.free_slot().map(|s| (t, s)));
-        let mut encoder = new_encoder(gpu);
-        let mut executed = Executed::default();
-        let facts = if self.specialised.load(Ordering::Relaxed) {
-            FrameFacts::of(&decision.clock)
-        } else {
-            FrameFacts::NONE
-        };
-        let mut submitted = None;
-        for ((i, step), prepared) in self.plan.steps.enumerate().zip(&self.steps) {
-            if !decision.run[i] {
-                executed.skipped.push(step_name(&self.graph, step));
-                continue;
-            }
-            if let Prepared::Host(host) = prepared {
-                let before = std::mem::replace(&mut encoder, new_encoder(gpu));
-                let started = self.host_step(gpu, host, before, params, how, &mut executed)?;
-                submitted.get_or_insert(started);
-                executed.drawn.push(DrawCount::default());
-                executed.regions.push(decision.partial[i].take());
-                executed.names.push(step_name(&self.graph, step));
-                executed.stamped.push(false);
-                continue;
-            }
-            // Queries are numbered by executed step, so the times line up with the names.
-            let ts = slot.map(|(t, _)| (&t.set, executed.names.len() as u32 * 2));
-            let encoding = Encoding {
-                graph: &self.graph,
-                views: &self.views,
-                scene: &self.scene,
-                objects,
-                facts,
-            };
-            let draws = &decision.geometry.draws[i];
-            executed
-                .drawn
-                .push(encoding.step(&mut encoder, step, prepared, draws, ts));
-            executed.regions.push(decision.partial[i].take());
-            executed.names.push(step_name(&self.graph, step));
-            executed.stamped.push(self.stamped(prepared));
-            if how == Submission::PerStep {
-                submitted.get_or_insert_with(Instant::now);
-                let done = std::mem::replace(&mut encoder, new_encoder(gpu));
-                executed.wall.push(submit_and_wait(gpu, done)?);
-            }
-        }
+        let Submitting {
+            mut encoder,
+            executed,
+            mut submitted,
+            ..
+        } = self.encode_frame(gpu, decision, (objects, params), how, slot)?;
         let textures: IdVec<PhysicalId, &wgpu::Texture> =
             self.textures.iter().map(|t| &t.texture).collect();
         self.histories
@@ -339,6 +334,208 @@ impl Renderer {
         Ok((executed, number, wall_ms))
     }
 
+    /// Encodes the steps that run in [`Renderer::order`], submitting where a host step needs
+    /// what came before it (and each step alone with `PerStep`). Returns what is left to submit.
+    fn encode_frame(
+        &self,
+        gpu: &Gpu,
+        decision: &mut Decision,
+        (objects, params): (&Objects, &bounce_graph::ParamValues),
+        how: Submission,
+        slot: Option<(&crate::timing::Timestamps, usize)>,
+    ) -> Result<Submitting, GpuError> {
+        let mut s = Submitting {
+            encoder: new_encoder(gpu),
+            executed: Executed::default(),
+            submitted: None,
+            pending: None,
+        };
+        let facts = if self.specialised.load(Ordering::Relaxed) {
+            FrameFacts::of(&decision.clock)
+        } else {
+            FrameFacts::NONE
+        };
+        for (i, step) in self.plan.steps.enumerate() {
+            if !decision.run[i] {
+                s.executed.skipped.push(step_name(&self.graph, step));
+            }
+        }
+        for action in self.order(decision, params, how) {
+            let i = match action {
+                Action::Step(i) => i,
+                Action::HostBegin(i) => {
+                    self.begin_overlapped(gpu, &mut s, decision, i)?;
+                    continue;
+                }
+                Action::HostFinish(i) => {
+                    self.finish_overlapped(gpu, &mut s, params, i)?;
+                    continue;
+                }
+            };
+            let (step, prepared) = (&self.plan.steps[i], &self.steps[i]);
+            if let Prepared::Host(host) = prepared {
+                self.host_in_place(gpu, &mut s, (decision, params, how), (i, host))?;
+                continue;
+            }
+            // Queries are numbered by executed step, so the times line up with the names.
+            let ts = slot.map(|(t, _)| (&t.set, s.executed.names.len() as u32 * 2));
+            let encoding = Encoding {
+                graph: &self.graph,
+                views: &self.views,
+                scene: &self.scene,
+                objects,
+                facts,
+            };
+            let draws = &decision.geometry.draws[i];
+            let drawn = encoding.step(&mut s.encoder, step, prepared, draws, ts);
+            let executed = &mut s.executed;
+            executed.drawn.push(drawn);
+            executed.regions.push(decision.partial[i].take());
+            executed.names.push(step_name(&self.graph, step));
+            if s.pending.is_some() {
+                executed.overlapped.push(step_name(&self.graph, step));
+            }
+            executed.stamped.push(self.stamped(prepared));
+            if how == Submission::PerStep {
+                s.submitted.get_or_insert_with(Instant::now);
+                let done = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+                s.executed.wall.push(submit_and_wait(gpu, done)?);
+            }
+        }
+        Ok(s)
+    }
+
+    /// A host step whose kernel overlaps later steps: submits what is encoded with the copies
+    /// of its inputs.
+    fn begin_overlapped(
+        &self,
+        gpu: &Gpu,
+        s: &mut Submitting,
+        decision: &mut Decision,
+        i: StepId,
+    ) -> Result<(), GpuError> {
+        let Prepared::Host(host) = &self.steps[i] else {
+            return Ok(());
+        };
+        let before = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+        s.submitted.get_or_insert_with(Instant::now);
+        s.pending = Some(crate::host::begin_host(gpu, host, &self.textures, before)?);
+        self.executed_host(&mut s.executed, decision, i, String::new());
+        Ok(())
+    }
+
+    /// Submits the steps that overlap the host step's kernel, then runs it and uploads.
+    fn finish_overlapped(
+        &self,
+        gpu: &Gpu,
+        s: &mut Submitting,
+        params: &bounce_graph::ParamValues,
+        i: StepId,
+    ) -> Result<(), GpuError> {
+        let (Prepared::Host(host), Some(inputs)) = (&self.steps[i], s.pending.take()) else {
+            return Ok(());
+        };
+        let during = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+        gpu.queue.submit([during.finish()]);
+        crate::host::finish_host(gpu, host, inputs, &self.textures, params)
+    }
+
+    /// A host step with nothing overlapping it: a copy while it waits for the view to settle,
+    /// else its kernel run where it stands.
+    fn host_in_place(
+        &self,
+        gpu: &Gpu,
+        s: &mut Submitting,
+        (decision, params, how): (&mut Decision, &bounce_graph::ParamValues, Submission),
+        (i, host): (StepId, &crate::host::HostStep),
+    ) -> Result<(), GpuError> {
+        let mut suffix = String::new();
+        if let Some(color) = host.forwards(params, decision.settled) {
+            // Waiting for the view to settle: the input passes through, as the pass's
+            // fallback would.
+            self.forward_host(&mut s.encoder, color, host.output.0);
+            suffix.push_str(WAITING);
+            if how == Submission::PerStep {
+                s.submitted.get_or_insert_with(Instant::now);
+                let done = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+                s.executed.wall.push(submit_and_wait(gpu, done)?);
+            }
+        } else {
+            let before = std::mem::replace(&mut s.encoder, new_encoder(gpu));
+            let started = self.host_step(gpu, host, before, params, how, &mut s.executed)?;
+            s.submitted.get_or_insert(started);
+        }
+        self.executed_host(&mut s.executed, decision, i, suffix);
+        Ok(())
+    }
+
+    /// What the frame runs, in the order it runs it: the plan's steps that run, except that a
+    /// host step running its kernel is split in two around the earlier steps its inputs do not
+    /// come from and the later steps that need nothing it writes ([`crate::host::deferrable`],
+    /// [`crate::host::overlapping`]), unless each step is timed alone.
+    fn order(
+        &self,
+        decision: &Decision,
+        params: &bounce_graph::ParamValues,
+        how: Submission,
+    ) -> Vec<Action> {
+        let overlap = how != Submission::PerStep
+            && self.host_overlap.load(std::sync::atomic::Ordering::Relaxed);
+        let is_host = |i: StepId| matches!(self.steps.get(i), Some(Prepared::Host(_)));
+        let kernel = |i: StepId| match &self.steps[i] {
+            Prepared::Host(host) => overlap && host.forwards(params, decision.settled).is_none(),
+            _ => false,
+        };
+        let run = &decision.run;
+        // Per overlapping host step: the earlier steps that wait for its inputs' submission and
+        // the later ones submitted before its kernel, each step in at most one.
+        let mut placed: IdVec<StepId, bool> = IdVec::filled(false, self.plan.steps.len());
+        let mut during: Vec<(StepId, Vec<StepId>)> = Vec::new();
+        let mut since = None;
+        for h in self.plan.steps.ids().filter(|&h| run[h] && is_host(h)) {
+            if kernel(h) && !placed[h] {
+                let earlier = crate::host::deferrable(&self.plan, run, (since, h), is_host);
+                let later = crate::host::overlapping(&self.plan, run, h, is_host);
+                let steps: Vec<StepId> = earlier
+                    .into_iter()
+                    .chain(later)
+                    .filter(|&s| !placed[s])
+                    .collect();
+                steps.iter().for_each(|&s| placed[s] = true);
+                during.push((h, steps));
+            }
+            since = Some(h);
+        }
+        let mut order = Vec::new();
+        for i in self.plan.steps.ids().filter(|&i| run[i] && !placed[i]) {
+            match during.iter().find(|(h, _)| *h == i) {
+                None => order.push(Action::Step(i)),
+                Some((_, steps)) => {
+                    order.push(Action::HostBegin(i));
+                    order.extend(steps.iter().map(|&s| Action::Step(s)));
+                    order.push(Action::HostFinish(i));
+                }
+            }
+        }
+        order
+    }
+
+    /// Records an executed host step (`suffix` after its name).
+    fn executed_host(
+        &self,
+        executed: &mut Executed,
+        decision: &mut Decision,
+        i: StepId,
+        suffix: String,
+    ) {
+        executed.drawn.push(DrawCount::default());
+        executed.regions.push(decision.partial[i].take());
+        executed
+            .names
+            .push(step_name(&self.graph, &self.plan.steps[i]) + &suffix);
+        executed.stamped.push(false);
+    }
+
     /// Runs a host step: submits `before` (what the frame encoded so far, which its inputs
     /// come from), reads the inputs back, runs the kernel and uploads its output; timed alone
     /// when each step is. Returns when `before` was submitted.
@@ -352,13 +549,19 @@ impl Renderer {
         executed: &mut Executed,
     ) -> Result<Instant, GpuError> {
         let started = Instant::now();
-        gpu.queue.submit([before.finish()]);
-        crate::host::run_host(gpu, host, &self.textures, params)?;
+        let inputs = crate::host::begin_host(gpu, host, &self.textures, before)?;
+        crate::host::finish_host(gpu, host, inputs, &self.textures, params)?;
         if how == Submission::PerStep {
             wait(gpu)?;
             executed.wall.push(started.elapsed().as_secs_f64() * 1e3);
         }
         Ok(started)
+    }
+
+    /// Copies a waiting host pass's `color` input to its output.
+    fn forward_host(&self, encoder: &mut wgpu::CommandEncoder, from: PhysicalId, to: PhysicalId) {
+        let (from, to) = (&self.textures[from].texture, &self.textures[to].texture);
+        encoder.copy_texture_to_texture(from.as_image_copy(), to.as_image_copy(), from.size());
     }
 
     /// Whether this device's timestamps measure a step of this kind.

@@ -150,11 +150,7 @@ fn main() {
     let Some(gpu) = common::gpu() else { return };
     let scene = Scene::load(&root.join("assets/scenes/cornell_box_moving_block.ron"))
         .expect("the shipped scene loads");
-    let block = scene
-        .objects
-        .iter()
-        .position(|o| o.name == "block")
-        .expect("the scene has a block");
+    let block = scene.object_index("block").expect("the scene has a block");
     let s = Session::with_gpu(gpu.clone(), &root.join("pipelines/converge.ron"), scene)
         .expect("the shipped pipeline loads");
     let b = Bench { s, block };

@@ -109,12 +109,7 @@ fn main() {
         let renderer = s.renderer(&request).expect("builds");
         let inputs = s.frame_inputs(&request).expect("inputs");
         renderer.render(&s.gpu, &inputs).expect("renders");
-        let block = s
-            .scene
-            .objects
-            .iter()
-            .position(|o| o.name == "block")
-            .expect("the block");
+        let block = s.scene.object_index("block").expect("the block");
         let mut transforms = s.scene.object_transforms();
         let home = transforms[block];
         let (mut partial, mut whole) = (Vec::new(), Vec::new());

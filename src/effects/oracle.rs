@@ -7,24 +7,13 @@ use super::{EstimateInputs, MAX_BOUNCES};
 use anyhow::Result;
 use bounce_effects::Config;
 use bounce_reference::{
-    Bvh, GatherParams, Gatherer, Image4, Rsm, Sampler, geometry_mask, next_bounce, relative_rmse,
+    Bvh, GatherParams, Gatherer, Image4, Rsm, geometry_mask, next_bounce, relative_rmse,
 };
-
-/// Every texel of the map, the inputs' clamp.
-fn whole(clamp_k: f32) -> GatherParams {
-    GatherParams {
-        sampler: Sampler::Whole,
-        vpl_count: 1,
-        radius_texels: 0.0,
-        strength: 1.0,
-        clamp_k,
-    }
-}
 
 /// The indirect light of 1, 2, ... `MAX_BOUNCES` bounces summed (entry `k - 1`: bounces up to
 /// `k`), every light's, with exact visibility against `occluders` or none at all.
 fn converged_images(inputs: &EstimateInputs, occluders: Option<&Bvh>) -> Result<Vec<Image4>> {
-    let params = whole(inputs.clamp_k);
+    let params = GatherParams::whole(inputs.clamp_k);
     let (w, h) = (inputs.gbuffer.width(), inputs.gbuffer.height());
     let mut totals = vec![Image4::filled(w, h, [0.0; 4]); MAX_BOUNCES as usize];
     for m in &inputs.lights {

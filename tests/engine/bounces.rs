@@ -4,11 +4,11 @@
 //! cube; in a closed room of one albedo each bounce reflects at most that albedo times the
 //! previous one's power, and nearly all of it (a geometric series).
 
-use crate::common::maps::{cube_texel_solid_angle, light_space, read_maps, scene_bvh, whole};
+use crate::common::maps::{cube_texel_solid_angle, light_space, read_maps, scene_bvh};
 use crate::common::{image4, read, request, session};
+use bounce::effects::maps::direct_light;
 use bounce_gpu::LightInput;
-use bounce_graph::LightKind;
-use bounce_reference::{DirectLight, Image4, next_bounce, relative_rmse};
+use bounce_reference::{GatherParams, Image4, next_bounce, relative_rmse};
 use glam::Vec3;
 
 const SUN: &str = "assets/scenes/cornell_box.ron";
@@ -16,23 +16,7 @@ const POINT_CLOSED: &str = "assets/scenes/cornell_box_point_closed.ron";
 
 /// The light's irradiance at a texel, as lib/bounce.wgsl computes it.
 fn direct(light: &LightInput) -> impl Fn(Vec3, Vec3) -> Vec3 + Sync + '_ {
-    let direct = match light.kind {
-        LightKind::Directional => DirectLight::Directional {
-            irradiance: light.irradiance(),
-            to_light: light.direction_to_light,
-        },
-        LightKind::Point => DirectLight::Point {
-            intensity: light.intensity(),
-            position: light.position,
-        },
-        LightKind::Spot => DirectLight::Spot {
-            intensity: light.intensity(),
-            position: light.position,
-            axis: -light.direction_to_light,
-            cos_outer: light.cone.x,
-            cos_inner: light.cone.y,
-        },
-    };
+    let direct = direct_light(light);
     move |x, n| direct.at(x, n)
 }
 
@@ -74,7 +58,7 @@ fn bounces_match_the_cpu(scene: &str, rsm_size: u32, clamp_k: f32) {
             &receivers,
             &vpls,
             &space,
-            &whole(clamp_k),
+            &GatherParams::whole(clamp_k),
             None,
             direct(light),
         )
@@ -254,7 +238,7 @@ fn the_second_bounce_with_visibility_converges_to_the_exact_iteration() {
             &receivers,
             &vpls,
             &space,
-            &whole(0.0),
+            &GatherParams::whole(0.0),
             occluders,
             direct(light),
         )

@@ -2,7 +2,7 @@
 //! pipelines/rsm.ron and the Cornell box runs exactly the passes whose dependencies changed, and
 //! every frame's image equals a from-scratch render of the same state by a new renderer.
 
-use crate::common::{SEED_PASSES, SEED_STEPS, read, request, session};
+use crate::common::{SEED_PASSES, SEED_STEPS, max_difference, read, request, session};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameReport, Renderer};
 use bounce_scene::Light;
@@ -69,12 +69,7 @@ fn assert_same_image(s: &Session, renderer: &Renderer, fresh: &Renderer, name: &
         .fold(0.0f32, |m, v| m.max(v.abs()));
     // Not black, so the comparison below compares images.
     assert!(peak > 0.05, "{what}: {name} is black (peak {peak})");
-    let worst = a
-        .data
-        .iter()
-        .zip(&b.data)
-        .flat_map(|(p, q)| p.iter().zip(q).map(|(x, y)| (x - y).abs()))
-        .fold(0.0f32, f32::max);
+    let worst = max_difference(&a, &b);
     assert!(
         worst <= 1e-5 * peak,
         "{what}: {name} differs from a from-scratch render by {worst} (peak {peak})"

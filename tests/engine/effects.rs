@@ -8,18 +8,8 @@
 use crate::common::{repo, session};
 use bounce::effects::{EstimateInputs, EstimateOptions, estimate_inputs, estimate_on};
 use bounce_effects::{LightMaps, luminance};
-use bounce_reference::{Bvh, GatherParams, Gatherer, Rsm, Sampler, next_bounce};
+use bounce_reference::{Bvh, GatherParams, Gatherer, Rsm, next_bounce};
 use glam::DVec3;
-
-fn whole(clamp_k: f32) -> GatherParams {
-    GatherParams {
-        sampler: Sampler::Whole,
-        vpl_count: 1,
-        radius_texels: 0.0,
-        strength: 1.0,
-        clamp_k,
-    }
-}
 
 /// Small enough that the exact references (a ray per pixel-texel pair, and per texel pair of
 /// each bounce) take seconds.
@@ -41,7 +31,8 @@ fn exact_blocked(i: &EstimateInputs) -> f64 {
         i.lights
             .iter()
             .map(|m| {
-                let mut g = Gatherer::new(&m.rsm, &m.space, &whole(i.clamp_k)).expect("gatherer");
+                let mut g = Gatherer::new(&m.rsm, &m.space, &GatherParams::whole(i.clamp_k))
+                    .expect("gatherer");
                 if let Some(b) = occluders {
                     g = g.with_visibility(b);
                 }
@@ -78,7 +69,7 @@ fn exact_powers(i: &EstimateInputs) -> [f64; 2] {
                 &m.rsm,
                 &vpls,
                 &m.space,
-                &whole(i.clamp_k),
+                &GatherParams::whole(i.clamp_k),
                 Some(&i.bvh),
                 direct,
             )

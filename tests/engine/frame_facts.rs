@@ -4,7 +4,7 @@
 //! variants must render what the unspecialised pipelines render, in every kind of frame: still,
 //! the camera orbiting, an object moving, a light turning, and still again after each.
 
-use crate::common::{read, request, session};
+use crate::common::{max_difference, read, request, session};
 use bounce::session::Session;
 use bounce_gpu::{FrameFacts, FrameReport};
 use bounce_scene::Light;
@@ -59,12 +59,7 @@ fn relative_max_difference(a: &bounce_gpu::ImageF32, b: &bounce_gpu::ImageF32) -
         .chain(&b.data)
         .flat_map(|p| p.iter().map(|v| v.abs()))
         .fold(0.0f32, f32::max);
-    let worst = a
-        .data
-        .iter()
-        .zip(&b.data)
-        .flat_map(|(p, q)| p.iter().zip(q).map(|(x, y)| (x - y).abs()))
-        .fold(0.0f32, f32::max);
+    let worst = max_difference(a, b);
     if scale > 0.0 { worst / scale } else { worst }
 }
 
@@ -77,9 +72,7 @@ fn specialised_frames_render_the_unspecialised_images() {
     general.set_specialised(false);
     let block = s
         .scene
-        .objects
-        .iter()
-        .position(|o| o.name == "block")
+        .object_index("block")
         .expect("the scene has a block");
     let base_camera = s.scene.camera;
     let mut kinds = [0u32; 3];

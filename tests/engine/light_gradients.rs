@@ -279,9 +279,7 @@ fn finite_over_200_frames_of_a_moving_light_and_block(sets: &[&str]) {
     let renderer = s.renderer(&req).expect("renderer");
     let block = s
         .scene
-        .objects
-        .iter()
-        .position(|o| o.name == "block")
+        .object_index("block")
         .expect("the scene has a block");
     let histories = [
         "temporal.lighting",

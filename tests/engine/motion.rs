@@ -38,9 +38,7 @@ impl Motion {
         let req = request(&s, size, &sets);
         let block = s
             .scene
-            .objects
-            .iter()
-            .position(|o| o.name == "block")
+            .object_index("block")
             .expect("the scene has a block");
         Motion { s, req, block }
     }

@@ -6,12 +6,14 @@
 //! exact whole-map reference, for the sun-lit box and the point-lit closed box, where the gather
 //! without visibility does not.
 
-use crate::common::maps::{light_space, read_maps, scene_bvh, whole};
+use crate::common::maps::{light_space, read_maps, scene_bvh};
 use crate::common::{gbuffer, image4, read, request, session};
 use crate::hard_common::{self, Frame, cornell, scaled, with_camera, with_light};
 use bounce::session::Session;
 use bounce_gpu::Renderer;
-use bounce_reference::{Gatherer, Image4, LightSpace, Rsm, geometry_mask, mean_rgb, relative_rmse};
+use bounce_reference::{
+    GatherParams, Gatherer, Image4, LightSpace, Rsm, geometry_mask, mean_rgb, relative_rmse,
+};
 use bounce_scene::Camera;
 use glam::Vec3;
 
@@ -200,7 +202,7 @@ fn accumulated_against_exact(scene: &str, extra: &[&str], frames: u32) -> (f64, 
         let lighting = image4(read(&s, &renderer, "temporal.lighting"));
         let (reference, mask) = exact.get_or_insert_with(|| {
             let g = gbuffer(&s, &renderer, "lo");
-            let params = whole(if clamped { 1.0 } else { 0.0 });
+            let params = GatherParams::whole(if clamped { 1.0 } else { 0.0 });
             // The lights' references add up.
             let mut sum: Option<Image4> = None;
             for (rsm, light) in all_light_maps(&s, &renderer, &req) {

@@ -4,22 +4,10 @@
 //! standard errors of the exact value, and those errors are small enough to decide with.
 
 use bounce_effects::{Bvh, DirectLight, LightMaps, blocked_share, bounce_powers, luminance};
-use bounce_reference::{
-    GBuffer, GatherParams, Gatherer, Image4, LightSpace, Rsm, Sampler, next_bounce,
-};
+use bounce_reference::{GBuffer, GatherParams, Gatherer, Image4, LightSpace, Rsm, next_bounce};
 use glam::{DVec3, Mat4, Vec3};
 
 const N: u32 = 8;
-
-fn whole() -> GatherParams {
-    GatherParams {
-        sampler: Sampler::Whole,
-        vpl_count: 1,
-        radius_texels: 0.0,
-        strength: 1.0,
-        clamp_k: 1.0,
-    }
-}
 
 /// Texel `(x, y)` of an `N x N` grid over the unit square at height `z`.
 fn on_plane(x: u32, y: u32, z: f32) -> [f32; 4] {
@@ -71,7 +59,8 @@ fn sun() -> DirectLight {
 /// The exact blocked share: the whole-map gather with and without visibility, summed.
 fn exact_blocked(gbuffer: &GBuffer, maps: &LightMaps, bvh: &Bvh) -> f64 {
     let sum = |occluders: Option<&Bvh>| {
-        let mut g = Gatherer::new(&maps.rsm, &maps.space, &whole()).expect("gatherer");
+        let mut g =
+            Gatherer::new(&maps.rsm, &maps.space, &GatherParams::whole(1.0)).expect("gatherer");
         if let Some(b) = occluders {
             g = g.with_visibility(b);
         }
@@ -141,7 +130,7 @@ fn exact_powers(maps: &LightMaps, occluders: Option<&Bvh>) -> [f64; 2] {
         &maps.rsm,
         &maps.rsm,
         &maps.space,
-        &whole(),
+        &GatherParams::whole(1.0),
         occluders,
         direct,
     )
@@ -150,8 +139,15 @@ fn exact_powers(maps: &LightMaps, occluders: Option<&Bvh>) -> [f64; 2] {
         flux: b2,
         ..maps.rsm.clone()
     };
-    let b3 =
-        next_bounce(&maps.rsm, &vpls2, &maps.space, &whole(), occluders, direct).expect("bounce 3");
+    let b3 = next_bounce(
+        &maps.rsm,
+        &vpls2,
+        &maps.space,
+        &GatherParams::whole(1.0),
+        occluders,
+        direct,
+    )
+    .expect("bounce 3");
     let p2 = power(&vpls2, &maps.space);
     let vpls3 = Rsm {
         flux: b3,

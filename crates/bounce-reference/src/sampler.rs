@@ -146,6 +146,18 @@ pub struct GatherParams {
 }
 
 impl GatherParams {
+    /// Every texel of the map (`Sampler::Whole`), strength 1, clamp `k`: the converged
+    /// gather the references compare with.
+    pub fn whole(clamp_k: f32) -> GatherParams {
+        GatherParams {
+            sampler: Sampler::Whole,
+            vpl_count: 1,
+            radius_texels: 0.0,
+            strength: 1.0,
+            clamp_k,
+        }
+    }
+
     /// Checks the parameters the chosen sampler uses (an unused one may hold anything).
     pub fn validate(&self) -> Result<(), ReferenceError> {
         let invalid = |name, value: f64, reason| ReferenceError::InvalidParameter {

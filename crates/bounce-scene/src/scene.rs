@@ -350,6 +350,12 @@ impl Scene {
         self.objects.iter().find(|o| o.name == name)
     }
 
+    /// Where the object named `name` is in `objects` (and in the transforms of
+    /// [`Scene::object_transforms_at`]).
+    pub fn object_index(&self, name: &str) -> Option<usize> {
+        self.objects.iter().position(|o| o.name == name)
+    }
+
     fn load_scene_file(path: &Path) -> Result<Scene, SceneError> {
         // The text is kept, not only parsed: errors in objects are reported at their line.
         let text = fs::read_to_string(path).map_err(|error| SceneError::Io {

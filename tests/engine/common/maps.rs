@@ -4,7 +4,7 @@
 use super::{image4, read};
 use bounce::session::Session;
 use bounce_gpu::Renderer;
-use bounce_reference::{Bvh, GatherParams, Rsm, Sampler, indexed_triangles};
+use bounce_reference::{Bvh, Rsm, indexed_triangles};
 use glam::Vec3;
 
 /// The scene's triangles in the reference's BVH.
@@ -16,17 +16,6 @@ pub fn scene_bvh(s: &Session) -> Bvh {
         .map(|&p| Vec3::from_array(p))
         .collect();
     Bvh::build(&indexed_triangles(&positions, &mesh.indices).expect("the mesh indexes"))
-}
-
-/// Every texel of the map, strength 1.
-pub fn whole(clamp_k: f32) -> GatherParams {
-    GatherParams {
-        sampler: Sampler::Whole,
-        vpl_count: 1,
-        radius_texels: 0.0,
-        strength: 1.0,
-        clamp_k,
-    }
 }
 
 /// Light `name`'s maps with `rsm.{name}.{flux}` as their flux.

@@ -186,3 +186,12 @@ pub fn image4(image: ImageF32) -> Image4 {
         data: image.data,
     }
 }
+
+/// The largest difference between two images' values, channel by channel.
+pub fn max_difference(a: &ImageF32, b: &ImageF32) -> f32 {
+    a.data
+        .iter()
+        .zip(&b.data)
+        .flat_map(|(p, q)| p.iter().zip(q).map(|(x, y)| (x - y).abs()))
+        .fold(0.0f32, f32::max)
+}

@@ -2,8 +2,10 @@
 //! choice's `--set` values, its explanation and its JSON record.
 
 use anyhow::{Result, bail};
+use bounce::effects::running::Running;
 use bounce::effects::{AutoChoice, BudgetSpec, choose_effects};
 use bounce::session::Session;
+use bounce_effects::Config;
 use bounce_scene::EffectsSetting;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -81,10 +83,48 @@ impl EffectsArgs {
         sets: &[String],
         budget: BudgetSpec,
     ) -> Result<AutoChoice> {
-        let seed_path = crate::load::existing(Path::new("pipelines/rsm.ron"));
-        let seed = Session::with_gpu(session.gpu.clone(), &seed_path, session.scene.clone())?;
+        let seed = seed_session(session)?;
         choose_effects(session, &seed, size, sets, budget, self.calibration_frames)
     }
+}
+
+/// A session on the seed's pipeline (pipelines/rsm.ron), which the estimates render small, on
+/// `session`'s device and scene.
+pub fn seed_session(session: &Session) -> Result<Session> {
+    let seed_path = crate::load::existing(Path::new("pipelines/rsm.ron"));
+    Session::with_gpu(session.gpu.clone(), &seed_path, session.scene.clone())
+}
+
+/// The running choice as JSON, for `--report`: the latest choice's record, the estimates made
+/// again as the scene moved and the switches.
+pub fn record_running(running: &Running, first: &AutoChoice, device: &str) -> Value {
+    let mut value = record(&running.auto, device);
+    let config = |c: Config| json!({"rsm.occlusion": c.occlusion, "rsm.bounces": c.bounces});
+    let worth = &first.choice.worth;
+    value["first"] = json!({
+        "rsm.occlusion": first.choice.config.occlusion,
+        "rsm.bounces": first.choice.config.bounces,
+        "blocked_share": worth.blocked.value,
+        "bounce_relative_to_first": worth.powers.relative.iter().map(|r| r.value).collect::<Vec<_>>(),
+    });
+    value["estimated_again"] = running
+        .estimates
+        .iter()
+        .map(|e| {
+            json!({
+                "time": e.time,
+                "blocked_share": e.worth.blocked.value,
+                "bounce_relative_to_first": e.worth.powers.relative.iter().map(|r| r.value).collect::<Vec<_>>(),
+                "chosen": config(e.config),
+            })
+        })
+        .collect();
+    value["switches"] = running
+        .switches
+        .iter()
+        .map(|s| json!({"time": s.time, "from": config(s.from), "to": config(s.to)}))
+        .collect();
+    value
 }
 
 /// The chosen `--set` values followed by the user's (which win).

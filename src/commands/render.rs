@@ -3,6 +3,7 @@
 
 use super::frame_report::{ReportContext, print_timings, write_report};
 use anyhow::{Result, bail};
+use bounce::effects::running::Running;
 use bounce::output::{OutputKind, output_kind, write_exr, write_png};
 use bounce::overrides::SceneOverrides;
 use bounce::session::{FrameRequest, Session};
@@ -12,6 +13,9 @@ use clap::Args;
 use glam::Mat4;
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+#[path = "render_running.rs"]
+mod running;
 
 #[derive(Args)]
 pub struct RenderArgs {
@@ -157,8 +161,22 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         .unwrap_or(DEFAULT_TILE)
         .min(session.gpu.max_texture_side());
     let tiled = args.supersample > 1 && (request.size.0 > side || request.size.1 > side);
+    // A moving scene re-estimates as it goes (docs/effects.md#while-the-scene-moves).
+    let step = args
+        .time_step
+        .filter(|s| *s != 0.0 && session.scene.is_animated() && !tiled);
+    let mut running = match (&auto, step) {
+        (Some(a), Some(step)) => Some((
+            Running::new(a.clone(), &session.scene),
+            super::effects::seed_session(&session)?,
+            step,
+        )),
+        _ => None,
+    };
     let rendered = if tiled {
         super::render_tiled::render(&args, &mut session, &request, kind, side)?
+    } else if let Some((running, seed, step)) = &mut running {
+        running::render(&args, &mut session, &request, kind, (running, seed, *step))?
     } else {
         render_whole(&args, &mut session, &request, kind)?
     };
@@ -169,9 +187,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             view: &rendered.view,
             size,
         };
-        let effects = auto
-            .as_ref()
-            .map(|a| super::effects::record(a, &description));
+        let effects = match (&running, &auto) {
+            (Some((r, ..)), Some(a)) => Some(super::effects::record_running(r, a, &description)),
+            (None, Some(a)) => Some(super::effects::record(a, &description)),
+            _ => None,
+        };
         write_report(path, &context, &rendered.reports, effects)?;
         eprintln!("wrote {}", path.display());
     }

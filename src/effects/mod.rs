@@ -4,6 +4,7 @@
 
 pub mod maps;
 pub mod oracle;
+pub mod running;
 mod timing;
 
 pub use timing::{Timings, frame_times, seed_frame_ms};

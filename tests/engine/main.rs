@@ -37,6 +37,7 @@ mod change_driven;
 mod cli;
 mod effects;
 mod effects_oracle;
+mod effects_running;
 mod frame_facts;
 mod gltf;
 mod golden;
@@ -79,6 +80,7 @@ fn main() -> std::process::ExitCode {
         cli::trials(),
         effects::trials(),
         effects_oracle::trials(),
+        effects_running::trials(),
         frame_facts::trials(),
         gltf::trials(),
         golden::trials(),

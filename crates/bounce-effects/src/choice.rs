@@ -71,6 +71,21 @@ impl Worth {
             .sum();
         visibility + bounces
     }
+
+    /// Whether `config` pays for an effect whose share has fallen to under half of
+    /// [`Worth::min_share`]: a previous choice that does is not kept (the half keeps a share
+    /// that hovers at the threshold from flipping it).
+    pub fn pays_for_nothing(&self, config: Config) -> bool {
+        let floor = 0.5 * self.min_share;
+        (config.occlusion && self.blocked.value < floor)
+            || (2..=config.bounces).any(|k| self.bounce_share(k) < floor)
+    }
+}
+
+/// How many effects `config` turns on: of equal estimated errors the fewest win, whatever
+/// the timing noise says they cost.
+fn effects_on(config: Config) -> u32 {
+    u32::from(config.occlusion) + config.bounces
 }
 
 /// A configuration and its frame's measured time on this device.
@@ -135,9 +150,11 @@ impl Choice {
     }
 }
 
-/// The allowed candidate with the least estimated error among those within the budget (the
-/// cheaper of equal errors); the allowed one with the fewest effects if none fits. With a previous choice, it
-/// is kept unless the best is better by more than the hysteresis' margin.
+/// The allowed candidate with the least estimated error among those within the budget (of
+/// equal errors the one with the fewest effects, then the cheaper); the allowed one with the
+/// fewest effects if none fits. With a previous choice, it is kept unless the best is better by
+/// more than the hysteresis' margin, or it pays for an effect that no longer carries anything
+/// ([`Worth::pays_for_nothing`]).
 pub fn choose(
     worth: &Worth,
     candidates: &[Candidate],
@@ -151,7 +168,9 @@ pub fn choose(
         .collect();
     let better = |a: &&Candidate, b: &&Candidate| {
         let (ea, eb) = (worth.error(a.config), worth.error(b.config));
-        ea.total_cmp(&eb).then(a.frame_ms.total_cmp(&b.frame_ms))
+        ea.total_cmp(&eb)
+            .then(effects_on(a.config).cmp(&effects_on(b.config)))
+            .then(a.frame_ms.total_cmp(&b.frame_ms))
     };
     let within = allowed
         .iter()
@@ -170,7 +189,8 @@ pub fn choose(
         let prev = allowed.iter().find(|c| c.config == p)?;
         let affordable = prev.frame_ms <= budget.ms * (1.0 + hysteresis.cost_slack);
         let close = worth.error(p) <= worth.error(best.config) + hysteresis.margin;
-        (affordable && close && !over_budget).then_some(prev.config)
+        let useful = !worth.pays_for_nothing(p);
+        (affordable && close && useful && !over_budget).then_some(prev.config)
     });
     Some(Choice {
         config: kept.unwrap_or(best.config),

@@ -34,6 +34,7 @@ mod estimate;
 mod explain;
 mod maps;
 mod random;
+mod running;
 
 pub use blocked::blocked_share;
 pub use bounces::{BouncePowers, bounce_powers};
@@ -41,5 +42,6 @@ pub use choice::{Budget, Candidate, Choice, Config, Fixed, Hysteresis, Worth, ch
 pub use error::EffectsError;
 pub use estimate::Estimate;
 pub use maps::{LightMaps, Vpl, luminance};
+pub use running::Tracker;
 
 pub use bounce_reference::{Bvh, DirectLight};

@@ -176,3 +176,25 @@ fn a_moving_light_switches_once_not_back_and_forth() {
     assert!(switches(0.0) > 1, "without hysteresis the noise flips it");
     assert_eq!(switches(0.05), 1);
 }
+
+#[test]
+fn a_previous_choice_that_pays_for_nothing_is_dropped() {
+    // The light left the room: nothing it lights is seen, every estimate is 0 and every
+    // configuration's error too. The previous choice is as good by the errors, but pays for
+    // effects that carry nothing: the fewest effects win, even where one measured cheaper.
+    let dark = worth(0.0, &[0.0, 0.0]);
+    let mut noisy = candidates(3);
+    noisy[5].frame_ms = 90.0;
+    assert_eq!(noisy[5].config, config(true, 3));
+    let hysteresis = Hysteresis {
+        previous: Some(config(true, 3)),
+        margin: 0.05,
+        cost_slack: 0.05,
+    };
+    let c = choose(&dark, &noisy, budget(10.0), Fixed::default(), hysteresis).expect("a choice");
+    assert_eq!(c.config, config(false, 1));
+    // While they carry something the hysteresis keeps them.
+    let lit = worth(0.09, &[0.3, 0.1]);
+    let c = choose(&lit, &noisy, budget(10.0), Fixed::default(), hysteresis).expect("a choice");
+    assert_eq!(c.config, config(true, 3));
+}

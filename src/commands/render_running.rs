@@ -1,0 +1,63 @@
+//! `bounce render --effects auto` on a moving scene (`--time-step`): the choice follows the
+//! scene, estimated again whenever a light or an object has moved far (bounce::effects::running),
+//! and a frame whose choice changed starts a renderer of the new configuration (its history
+//! starts again: what the old configuration accumulated is of another image).
+
+use super::{RenderArgs, Rendered, filtered, print_timings, read_output};
+use anyhow::Result;
+use bounce::effects::running::Running;
+use bounce::output::OutputKind;
+use bounce::session::{FrameRequest, Session};
+
+/// The frames of `args` with the choice of `running` kept up to date on `seed` (a session on
+/// pipelines/rsm.ron) as the scene moves by `step` seconds a frame.
+pub(super) fn render(
+    args: &RenderArgs,
+    session: &mut Session,
+    request: &FrameRequest,
+    kind: OutputKind,
+    (running, seed, step): (&mut Running, &mut Session, f32),
+) -> Result<Rendered> {
+    let mut renderer = session.renderer(request)?;
+    let frames = args
+        .frames
+        .unwrap_or_else(|| renderer.still_frames(&request.params).max(1));
+    let aspect = f64::from(request.size.0) / f64::from(request.size.1.max(1));
+    let description = session.gpu.description();
+    let mut reports = Vec::with_capacity(frames as usize);
+    let mut current = request.clone();
+    for i in 0..frames {
+        let stepped = args.steps.map_or(i, |k| i.min(k));
+        if i > 0 && stepped == i {
+            session.scene.place_at(args.time + stepped as f32 * step)?;
+            if running.update(&session.scene, seed, aspect)? {
+                let sets = super::super::effects::sets_with(&running.auto, &args.sets);
+                current.params = bounce_session::sets::parse_sets(&session.graph, &sets)?;
+                eprintln!(
+                    "frame {i} (t = {:.3} s): the light or an object moved far; {}",
+                    session.scene.time,
+                    super::super::effects::explain(&running.auto, &description).join("\n")
+                );
+                renderer = session.renderer(&current)?;
+            } else {
+                renderer.set_transforms(&session.scene.object_transforms())?;
+            }
+        }
+        let camera = match args.orbit_step {
+            Some(orbit) => session.scene.camera.orbited(i as f32 * orbit),
+            None => session.scene.camera,
+        };
+        let inputs = session.frame_inputs_with_camera(&current, &camera)?;
+        if args.full {
+            renderer.invalidate();
+        }
+        reports.push(renderer.render(&session.gpu, &inputs)?);
+    }
+    print_timings(&reports, renderer.pass_timers());
+    let image = read_output(session, &renderer, kind)?;
+    Ok(Rendered {
+        image: filtered(kind, &image, args.supersample),
+        reports,
+        view: renderer.plan().view.clone(),
+    })
+}

@@ -10,3 +10,4 @@ mod render_tiled;
 #[allow(clippy::type_complexity, clippy::map_entry)]
 pub mod sweep;
 pub mod view;
+mod view_effects;

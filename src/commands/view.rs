@@ -54,6 +54,10 @@ pub struct ViewArgs {
     /// wgpu backend: vulkan, gl, ... (default: WGPU_BACKEND, else any).
     #[arg(long)]
     backend: Option<String>,
+    /// `--effects auto` starts the panel's Effects section on (its budget in seed frames:
+    /// `--budget-x`; the viewer has no `--budget-ms`).
+    #[command(flatten)]
+    effects: super::effects::EffectsArgs,
 }
 
 pub fn run(args: ViewArgs) -> Result<ExitCode> {
@@ -75,7 +79,15 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
         anyhow::bail!("{}: a pipeline is a .ron file", pipeline.display());
     }
-    bounce_viewer::run(
+    let effects_budget = match args.effects.resolve(scene.effects)? {
+        None => None,
+        Some(bounce::effects::BudgetSpec::SeedFrames(x)) => Some(x),
+        Some(bounce::effects::BudgetSpec::Ms(_)) => {
+            anyhow::bail!("the viewer's budget is in seed frames: give --budget-x, not --budget-ms")
+        }
+    };
+    let hook = super::view_effects::ViewerEffects::new(args.effects.calibration_frames);
+    bounce_viewer::run_with(
         ViewerOptions {
             pipeline,
             window_size,
@@ -87,8 +99,10 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
             render_scale: args.render_scale,
             backend: args.backend,
             hot_reload: !args.no_watch,
+            effects_budget,
         },
         scene,
+        Some(Box::new(hook)),
     )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -117,6 +117,7 @@ fn main() -> std::process::ExitCode {
         temporal::energy::trials(),
         temporal::edges::trials(),
         timing::trials(),
+        viewer::effects::trials(),
         viewer::frames::trials(),
         viewer::objects::trials(),
         viewer::lights::trials(),

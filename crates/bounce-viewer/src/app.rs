@@ -1,6 +1,7 @@
 //! The window's event loop: creates the [`Viewer`] once the window system is ready and hands
 //! it the window's events.
 
+use crate::effects::{AutoEffects, EffectsState};
 use crate::script::{self, Step};
 use crate::viewer::Viewer;
 use anyhow::{Context, Result, bail};
@@ -32,6 +33,9 @@ pub struct ViewerOptions {
     pub backend: Option<String>,
     /// Watch the pipeline's files and reload on change.
     pub hot_reload: bool,
+    /// Start with the Effects section's auto on, at this budget in seed frames (`--effects
+    /// auto --budget-x F`).
+    pub effects_budget: Option<f64>,
 }
 
 pub(crate) enum UserEvent {
@@ -43,6 +47,15 @@ pub(crate) const SCRIPTED_FRAME: Duration = Duration::from_millis(16);
 
 /// Opens the window and runs until it is closed (or, scripted, until the last frame).
 pub fn run(options: ViewerOptions, scene: Scene) -> Result<()> {
+    run_with(options, scene, None)
+}
+
+/// [`run`] with the estimates and choice of `--effects auto` for the Effects section.
+pub fn run_with(
+    options: ViewerOptions,
+    scene: Scene,
+    effects: Option<Box<dyn AutoEffects>>,
+) -> Result<()> {
     if let Some(0) = options.frames {
         bail!("--frames must be at least 1");
     }
@@ -64,6 +77,7 @@ pub fn run(options: ViewerOptions, scene: Scene) -> Result<()> {
         options,
         script,
         scene: Some(scene),
+        effects,
         proxy: event_loop.create_proxy(),
         viewer: None,
         result: Ok(()),
@@ -79,6 +93,8 @@ struct App {
     script: Vec<Step>,
     /// The scene until the window exists, then the session's.
     scene: Option<Scene>,
+    /// `--effects auto`'s hook until the window exists, then the viewer's.
+    effects: Option<Box<dyn AutoEffects>>,
     proxy: EventLoopProxy<UserEvent>,
     viewer: Option<Viewer>,
     result: Result<()>,
@@ -103,6 +119,11 @@ impl ApplicationHandler<UserEvent> for App {
         match Viewer::new(event_loop, &self.options, scene, self.proxy.clone()) {
             Ok(mut viewer) => {
                 viewer.script = std::mem::take(&mut self.script);
+                viewer.effects = EffectsState::new(
+                    self.effects.take(),
+                    &self.options.sets,
+                    self.options.effects_budget,
+                );
                 self.viewer = Some(viewer);
             }
             Err(e) => self.fail(event_loop, e),

@@ -4,6 +4,8 @@
 //! - [`object_controls`]: the scene's objects: pick, move, turn, scale; play or pause animations
 //! - [`pick`]: the ray through a pixel of the scene view and the nearest object it hits (clicks
 //!   select, Ctrl-drags move; `gesture` reads them from egui, `object_drag` acts on them)
+//! - [`effects`]: the Effects section: `--effects auto`'s choice applied and explained (the
+//!   estimates come from the bounce binary through [`effects::AutoEffects`])
 //! - [`panel`]: the control panel, generated from the pipeline's `parameters` and `views`
 //! - [`scene_view`]: renders the scene only when something it depends on changed
 //! - [`app`]: the event loop; `viewer`: the state and one frame; `surface`, `ui`, `paint`: the
@@ -16,6 +18,7 @@
 
 pub mod app;
 pub mod controls;
+pub mod effects;
 pub mod fonts;
 mod gesture;
 pub mod light_controls;
@@ -34,4 +37,4 @@ mod ui;
 mod viewer;
 pub mod watch;
 
-pub use app::{ViewerOptions, run};
+pub use app::{ViewerOptions, run, run_with};

@@ -4,6 +4,7 @@
 //! last GPU frame did.
 
 use crate::controls::Controls;
+use crate::effects::EffectsState;
 use crate::light_controls::{Aim, LightEdit, Strength};
 use bounce_gpu::{FrameReport, TimeSource};
 use bounce_graph::conditions::{Features, evaluate};
@@ -26,6 +27,7 @@ pub struct FrameInfo<'a> {
 pub fn show(
     ui: &mut egui::Ui,
     controls: &mut Controls,
+    effects: &mut EffectsState,
     graph: &Graph,
     features: &Features,
     frame: &FrameInfo,
@@ -43,6 +45,10 @@ pub fn show(
         section(ui, "Camera", |ui| camera_widgets(ui, &mut controls.orbit));
         if controls.objects.worth_showing() {
             section(ui, "Objects", |ui| controls.objects.ui(ui));
+        }
+        let decls = &graph.loaded.pipeline.parameters;
+        if crate::effects::CHOSEN.iter().all(|n| decls.contains_key(n)) {
+            section(ui, "Effects", |ui| effects.ui(ui));
         }
         parameter_sections(ui, controls, graph, features);
         section(ui, "Debug view", |ui| {

@@ -24,7 +24,14 @@ impl Viewer {
             .resizable(true)
             .default_size(250.0)
             .show(ui, |ui| {
-                panel::show(ui, &mut self.controls, &graph, &self.features, &info);
+                panel::show(
+                    ui,
+                    &mut self.controls,
+                    &mut self.effects,
+                    &graph,
+                    &self.features,
+                    &info,
+                );
             });
         let mut rect = egui::Rect::NOTHING;
         egui::CentralPanel::no_frame().show(ui, |ui| {

@@ -3,6 +3,7 @@
 
 use crate::app::{Flow, UserEvent, ViewerOptions};
 use crate::controls::{Controls, render_size};
+use crate::effects::EffectsState;
 use crate::object_drag::Grab;
 use crate::scene_view::SceneView;
 use crate::script::Step;
@@ -31,6 +32,8 @@ pub(crate) struct Viewer {
     pub(crate) egui_ctx: egui::Context,
     pub(crate) watch: Option<Watch>,
     pub(crate) controls: Controls,
+    /// The Effects section: `--effects auto` in the viewer.
+    pub(crate) effects: EffectsState,
     /// The last reload's error: shown until a reload succeeds.
     pub(crate) reload_error: Option<String>,
     pub(crate) features: Features,
@@ -135,6 +138,7 @@ impl Viewer {
             egui_ctx,
             watch,
             controls,
+            effects: EffectsState::new(None, &options.sets, None),
             reload_error: None,
             features,
             scene_area: (1, 1),
@@ -225,6 +229,18 @@ impl Viewer {
         }
         if self.controls.objects.playing && self.controls.objects.any_animated() {
             self.window.request_redraw();
+        }
+        // Auto's choice follows the scene: chosen when asked, estimated again when a light or
+        // an object moved far (docs/effects.md#in-the-viewer).
+        let size = render_size(self.scene_area, self.controls.render_scale);
+        let decls = &self.session.graph.loaded.pipeline.parameters;
+        if self
+            .effects
+            .step(&self.session, size, &mut self.controls.params, decls)
+            && self.options.frames.is_some()
+            && let Some(choice) = &self.effects.last
+        {
+            eprintln!("frame {}: {}", self.frame, choice.lines.join("\n"));
         }
         let request = self.request();
         self.scene_view.time_each_pass = self.controls.time_each_pass;

@@ -1,11 +1,12 @@
 //! The viewer under a virtual X server (Xvfb): scripted frames, screenshots of the panel and the
-//! scene ([`frames`]), objects moved and dragged ([`objects`]), a light turned ([`lights`]), and a hot-reload round trip on a
+//! scene ([`frames`]), objects moved and dragged ([`objects`]), a light turned ([`lights`]), the Effects section's choice ([`effects`]), and a hot-reload round trip on a
 //! copy of the pipeline and its shaders ([`reload`]).
 //!
 //! Each test starts its own Xvfb when `DISPLAY` is unset. They are viewer tests to the harness:
 //! without an adapter, or without both `DISPLAY` and an `Xvfb` on `PATH`, it reports them ignored
 //! with the reason, and fails them under `BOUNCE_REQUIRE_GPU=1` (CI).
 
+pub mod effects;
 pub mod frames;
 pub mod lights;
 pub mod objects;

@@ -19,9 +19,11 @@ pub(super) fn render(
     (running, seed, step): (&mut Running, &mut Session, f32),
 ) -> Result<Rendered> {
     let mut renderer = session.renderer(request)?;
-    let frames = args
-        .frames
-        .unwrap_or_else(|| renderer.still_frames(&request.params).max(1));
+    let frames = match args.frames {
+        Some(n) => n,
+        None if renderer.has_history() => renderer.still_frames(&request.params),
+        None => 1,
+    };
     let aspect = f64::from(request.size.0) / f64::from(request.size.1.max(1));
     let description = session.gpu.description();
     let mut reports = Vec::with_capacity(frames as usize);

@@ -8,7 +8,7 @@ use bounce::output::{OutputKind, output_kind, write_exr, write_png};
 use bounce::overrides::SceneOverrides;
 use bounce::session::{FrameRequest, Session};
 use bounce::supersample::{box_filter, box_filter_display};
-use bounce_gpu::{GpuOptions, ImageF32};
+use bounce_gpu::{FrameInputs, GpuOptions, ImageF32};
 use clap::Args;
 use glam::Mat4;
 use std::path::PathBuf;
@@ -65,6 +65,11 @@ pub struct RenderArgs {
     /// changed.
     #[arg(long)]
     full: bool,
+    /// Run a host pass's kernel (OIDN) with the GPU idle, the steps in plan order, rather than
+    /// with the steps its inputs do not come from and that need nothing it writes running
+    /// meanwhile: to measure what the overlap gains (docs/denoiser.md).
+    #[arg(long)]
+    serial_host: bool,
     /// The scene's time at the first frame, in seconds: where its animated objects stand.
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0)]
     pub(super) time: f32,
@@ -345,6 +350,7 @@ pub(super) fn render_frames(
         None => 1,
     };
     let per_pass = times_each_pass_alone(args.timing, renderer);
+    renderer.set_host_overlap(!args.serial_host);
     let mut reports = Vec::with_capacity(frames as usize);
     // A moving scene's objects move on the GPU: one renderer, whose history follows them, and
     // frames that rerun only the passes that see what moved (light maps in part).
@@ -370,6 +376,11 @@ pub(super) fn render_frames(
                 inputs.camera.projection = shift * inputs.camera.projection;
                 inputs
             }
+        };
+        // The last frame settles the view: a denoiser waiting for a still view runs in it.
+        let inputs = FrameInputs {
+            last: i + 1 == frames,
+            ..inputs
         };
         if args.full {
             renderer.invalidate();

@@ -45,6 +45,7 @@ pub use error::GpuError;
 pub use executor::{FrameReport, LateTimings, PassTimes, Renderer, TimeSource};
 pub use frame::{CameraInput, FrameInputs, LightInput};
 pub use frame_facts::FrameFacts;
+pub use frame_run::WAITING as HOST_WAITING;
 pub use history::Clock;
 pub use objects::{GeometryMesh, Placement, SceneGeometry};
 pub use readback::ImageF32;

@@ -2,7 +2,7 @@
 
 use super::{HostError, HostImage, HostKernel, kernel};
 use crate::bindings::{UniformSlot, UniformSource};
-use crate::readback::{ImageF32, read_texture};
+use crate::readback::{ImageF32, PendingRead, decode_image, read_texture};
 use crate::texture_pool::Leased;
 use crate::{Gpu, GpuError};
 use bounce_graph::graph::PassKind;
@@ -22,6 +22,18 @@ pub(crate) struct HostStep {
     pub output: (PhysicalId, Format),
     /// (the kernel's setting, the pipeline parameter).
     pub settings: Vec<(String, String)>,
+    /// The pass's `once_settled` parameter and its `color` input's texture, which frames
+    /// before the still view settles copy to the output instead of running the kernel.
+    pub once_settled: Option<(String, PhysicalId)>,
+}
+
+impl HostStep {
+    /// Whether this frame runs the kernel, or only copies `color` through: the latter while
+    /// `once_settled` is on and the view has not settled (see [`crate::Renderer::render`]).
+    pub fn forwards(&self, params: &ParamValues, settled: bool) -> Option<PhysicalId> {
+        let (param, color) = self.once_settled.as_ref()?;
+        (!settled && params.bool(param).unwrap_or(false)).then_some(*color)
+    }
 }
 
 /// The kernel of a host pass and its images; a missing kernel is the load's error.
@@ -43,6 +55,7 @@ pub(crate) fn prepare_host(
     let PassKind::Host {
         kernel: kernel_name,
         params,
+        once_settled,
     } = &node.kind
     else {
         return Err(GpuError::Input(format!("`{}` is no host pass", node.name)));
@@ -88,6 +101,13 @@ pub(crate) fn prepare_host(
             }
         }
     }
+    let once_settled = match once_settled {
+        None => None,
+        Some(param) => Some((
+            param.clone(),
+            forwarded(&inputs, output_format).map_err(bad)?,
+        )),
+    };
     Ok(HostStep {
         name: node.name.clone(),
         kernel_name: kernel_name.clone(),
@@ -95,21 +115,46 @@ pub(crate) fn prepare_host(
         inputs,
         output: (target.physical, output_format),
         settings: params.clone(),
+        once_settled,
     })
+}
+
+/// The `color` input a `once_settled` pass copies through before the view settles: a copy
+/// needs the output's format (the kernel itself checks the size).
+fn forwarded(
+    inputs: &[(String, PhysicalId, Format, String)],
+    output: Format,
+) -> Result<PhysicalId, String> {
+    let (_, physical, format, name) = inputs
+        .iter()
+        .find(|(binding, ..)| binding == "color")
+        .ok_or("has `once_settled` but binds no `color` image to copy before it settles")?;
+    if *format != output {
+        return Err(format!(
+            "has `once_settled`, so its `color` input `{name}` ({format:?}) is copied to its \
+             output before the view settles and must have the output's format ({output:?})"
+        ));
+    }
+    Ok(*physical)
 }
 
 /// A uniform slot holding the host pass's parameters, so change tracking sees their change
 /// as it sees any pass's uniform bytes (the buffer is written, never bound).
 pub(crate) fn host_slots(gpu: &Gpu, graph: &Graph, step: &HostStep) -> Vec<UniformSlot> {
-    if step.settings.is_empty() {
+    let params: Vec<&String> = step
+        .settings
+        .iter()
+        .map(|(_, p)| p)
+        .chain(step.once_settled.as_ref().map(|(p, _)| p))
+        .collect();
+    if params.is_empty() {
         return Vec::new();
     }
     let decls = &graph.loaded.pipeline.parameters;
-    let members: Vec<Member> = step
-        .settings
+    let members: Vec<Member> = params
         .iter()
         .enumerate()
-        .map(|(i, (_, param))| Member {
+        .map(|(i, param)| Member {
             name: member_name(param),
             ty: match decls.get(param) {
                 Some(Parameter::Int { .. }) => FieldType::I32,
@@ -131,25 +176,77 @@ pub(crate) fn host_slots(gpu: &Gpu, graph: &Graph, step: &HostStep) -> Vec<Unifo
         buffer,
         size,
         members,
-        source: UniformSource::Params(step.settings.iter().map(|(_, p)| p.clone()).collect()),
+        source: UniformSource::Params(params.into_iter().cloned().collect()),
     }]
 }
 
-/// Runs the step: everything submitted before it has finished when its inputs are read.
-pub(crate) fn run_host(
+/// A host step's inputs on their way back: their copies were submitted with the work that
+/// produced them, and the GPU may go on with later work while they are read.
+pub(crate) struct HostInputs {
+    reads: Vec<Input>,
+    submission: wgpu::SubmissionIndex,
+}
+
+enum Input {
+    Pending(PendingRead),
+    /// Read already (a texture that cannot be copied to a buffer, read through a shader).
+    Read(ImageF32),
+}
+
+/// Submits `before` (what the frame encoded up to the step, which its inputs come from) with
+/// the copies of the step's inputs, and asks for them to be mapped, without waiting.
+pub(crate) fn begin_host(
     gpu: &Gpu,
     step: &HostStep,
+    textures: &IdVec<PhysicalId, Leased>,
+    mut before: wgpu::CommandEncoder,
+) -> Result<HostInputs, GpuError> {
+    let mut reads: Vec<Option<Input>> = Vec::with_capacity(step.inputs.len());
+    for (_, physical, format, name) in &step.inputs {
+        let texture = &textures[*physical].texture;
+        reads.push((!crate::shader_copy::needed(gpu, texture)).then(|| {
+            let texel = format.bytes_per_texel() as u32;
+            Input::Pending(PendingRead::encode(
+                &gpu.device,
+                &mut before,
+                texture,
+                texel,
+                name,
+            ))
+        }));
+    }
+    let submission = gpu.queue.submit([before.finish()]);
+    for (read, (_, physical, format, name)) in reads.iter_mut().zip(&step.inputs) {
+        match read {
+            Some(Input::Pending(pending)) => pending.map(),
+            _ => {
+                let texture = &textures[*physical].texture;
+                *read = Some(Input::Read(read_texture(gpu, texture, *format, name)?));
+            }
+        }
+    }
+    let reads = reads.into_iter().flatten().collect();
+    Ok(HostInputs { reads, submission })
+}
+
+/// Waits for the step's inputs (not for what was submitted after them), runs the kernel and
+/// uploads its output, which the queue orders before any later submission.
+pub(crate) fn finish_host(
+    gpu: &Gpu,
+    step: &HostStep,
+    pending: HostInputs,
     textures: &IdVec<PhysicalId, Leased>,
     params: &ParamValues,
 ) -> Result<(), GpuError> {
     let mut images = Vec::with_capacity(step.inputs.len());
-    for (_, physical, format, name) in &step.inputs {
-        images.push(read_texture(
-            gpu,
-            &textures[*physical].texture,
-            *format,
-            name,
-        )?);
+    for ((_, physical, format, _), input) in step.inputs.iter().zip(pending.reads) {
+        images.push(match input {
+            Input::Read(image) => image,
+            Input::Pending(read) => {
+                let bytes = read.bytes(&gpu.device, pending.submission.clone())?;
+                decode_image(&textures[*physical].texture, *format, &bytes)
+            }
+        });
     }
     let inputs: Vec<HostImage> = step
         .inputs

@@ -3,7 +3,6 @@
 
 use super::frame_report::{ReportContext, print_timings, write_report};
 use anyhow::{Result, bail};
-use bounce::effects::running::Running;
 use bounce::output::{OutputKind, output_kind, write_exr, write_png};
 use bounce::overrides::SceneOverrides;
 use bounce::session::{FrameRequest, Session};
@@ -166,18 +165,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         .unwrap_or(DEFAULT_TILE)
         .min(session.gpu.max_texture_side());
     let tiled = args.supersample > 1 && (request.size.0 > side || request.size.1 > side);
-    // A moving scene re-estimates as it goes (docs/effects.md#while-the-scene-moves).
-    let step = args
-        .time_step
-        .filter(|s| *s != 0.0 && session.scene.is_animated() && !tiled);
-    let mut running = match (&auto, step) {
-        (Some(a), Some(step)) => Some((
-            Running::new(a.clone(), &session.scene),
-            super::effects::seed_session(&session)?,
-            step,
-        )),
-        _ => None,
-    };
+    let mut running = running::start(&args, auto.as_ref(), &session, tiled)?;
     let rendered = if tiled {
         super::render_tiled::render(&args, &mut session, &request, kind, side)?
     } else if let Some((running, seed, step)) = &mut running {

@@ -5,9 +5,31 @@
 
 use super::{RenderArgs, Rendered, filtered, print_timings, read_output};
 use anyhow::Result;
+use bounce::effects::AutoChoice;
 use bounce::effects::running::Running;
 use bounce::output::OutputKind;
 use bounce::session::{FrameRequest, Session};
+
+/// The running choice, the seed's session it estimates on and the time step, where `args` step
+/// an animated scene with `--effects auto` (a tiled render chooses once).
+pub(super) fn start(
+    args: &RenderArgs,
+    auto: Option<&AutoChoice>,
+    session: &Session,
+    tiled: bool,
+) -> Result<Option<(Running, Session, f32)>> {
+    let step = args
+        .time_step
+        .filter(|s| *s != 0.0 && session.scene.is_animated() && !tiled);
+    Ok(match (auto, step) {
+        (Some(a), Some(step)) => Some((
+            Running::new(a.clone(), &session.scene),
+            super::super::effects::seed_session(session)?,
+            step,
+        )),
+        _ => None,
+    })
+}
 
 /// The frames of `args` with the choice of `running` kept up to date on `seed` (a session on
 /// pipelines/rsm.ron) as the scene moves by `step` seconds a frame.
@@ -19,6 +41,7 @@ pub(super) fn render(
     (running, seed, step): (&mut Running, &mut Session, f32),
 ) -> Result<Rendered> {
     let mut renderer = session.renderer(request)?;
+    renderer.set_specialised(!args.unspecialised);
     let frames = match args.frames {
         Some(n) => n,
         None if renderer.has_history() => renderer.still_frames(&request.params),
@@ -41,6 +64,7 @@ pub(super) fn render(
                     super::super::effects::explain(&running.auto, &description).join("\n")
                 );
                 renderer = session.renderer(&current)?;
+                renderer.set_specialised(!args.unspecialised);
             } else {
                 renderer.set_transforms(&session.scene.object_transforms())?;
             }

@@ -59,6 +59,21 @@ fn the_choice_switches_once_as_the_roof_opens_to_the_sun() {
         let blocked = e["blocked_share"].as_f64().expect("blocked");
         assert!(blocked > 0.1, "{e}");
     }
+    // And a second bounce carries more than the 0.01 worth any cost at some of them: without
+    // the hysteresis' margin the choice would switch again, to two bounces.
+    let second = |e: &serde_json::Value| {
+        let r: Vec<f64> = e["bounce_relative_to_first"]
+            .as_array()
+            .expect("ratios")
+            .iter()
+            .filter_map(|v| v.as_f64())
+            .collect();
+        r[0] / (1.0 + r.iter().sum::<f64>())
+    };
+    assert!(
+        again.iter().any(|e| second(e) > 0.01 && second(e) < 0.05),
+        "the hysteresis is what holds it: {text}"
+    );
     let switches = effects["switches"].as_array().expect("switches");
     assert_eq!(switches.len(), 1, "once, not back and forth: {text}");
     let s = &switches[0];

@@ -13,6 +13,9 @@ use glam::Mat4;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+#[path = "render_running.rs"]
+mod running;
+
 #[derive(Args)]
 pub struct RenderArgs {
     /// A scene file (.ron) or a bare mesh (.obj).
@@ -162,8 +165,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         .unwrap_or(DEFAULT_TILE)
         .min(session.gpu.max_texture_side());
     let tiled = args.supersample > 1 && (request.size.0 > side || request.size.1 > side);
+    let mut running = running::start(&args, auto.as_ref(), &session, tiled)?;
     let rendered = if tiled {
         super::render_tiled::render(&args, &mut session, &request, kind, side)?
+    } else if let Some((running, seed, step)) = &mut running {
+        running::render(&args, &mut session, &request, kind, (running, seed, *step))?
     } else {
         render_whole(&args, &mut session, &request, kind)?
     };
@@ -174,9 +180,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             view: &rendered.view,
             size,
         };
-        let effects = auto
-            .as_ref()
-            .map(|a| super::effects::record(a, &description));
+        let effects = match (&running, &auto) {
+            (Some((r, ..)), Some(a)) => Some(super::effects::record_running(r, a, &description)),
+            (None, Some(a)) => Some(super::effects::record(a, &description)),
+            _ => None,
+        };
         write_report(path, &context, &rendered.reports, effects)?;
         eprintln!("wrote {}", path.display());
     }

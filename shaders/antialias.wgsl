@@ -8,16 +8,18 @@
 // frame): the indirect light it averages is itself a running mean that improves frame by frame,
 // and equal weights would give the noisy first frames as much say as the last (variance 2/n of
 // one frame's where the indirect history alone has 1/n; linear weights give 4/(3n), at the cost
-// of 3/4 of the jitter's samples). n = min(index + 1, taa.motion_frames + steady,
-// temporal.max_history): the whole still view, a short history while anything moves, and from
-// there growing again once it stops (`steady`: frames since the last move; a light's change
-// counts as a move, the direct light's shadows moving with it).
+// of 3/4 of the jitter's samples). n = min(index + 1, window + steady, temporal.max_history):
+// the whole still view, a short history while anything moves, and from there growing again once
+// it stops (`steady`: frames since the last move; a light's change counts as a move, the direct
+// light's shadows moving with it). The window is taa.motion_frames, or the shorter
+// taa.light_frames in a frame where a light changed: its shadows and highlights move in place,
+// where the variance clip finds no disocclusion, and a long history trails them.
 //
 // Motion. A still view keeps each pixel's own history. When the camera or an object moves, the
 // pixel's surface point as it stood last frame (gbuffer.previous) is projected through the
 // previous view-projection and the history read there (Catmull-Rom), if the previous frame's grid
-// G-buffer saw the same surface near there (lib/denoise.wgsl same_surface on the 4x4 grid samples
-// around it; none: a disocclusion, which starts again). The history is then clipped towards the
+// G-buffer saw the same surface near there (lib/denoise.wgsl same_surface on the 3x3 grid samples
+// around the nearest; none: a disocclusion, which starts again). The history is then clipped towards the
 // mean of the current 3x3 neighbourhood, into the box of one standard deviation around it
 // (variance clipping, Salvi 2016), rather than clamped to the neighbourhood's min-max: the
 // indirect light's remaining noise makes min-max boxes wide enough to keep a moving block's
@@ -37,6 +39,7 @@
 struct AntialiasParams {
     temporal_max_history: i32,
     taa_motion_frames: i32,
+    taa_light_frames: i32,
     interp_factor: i32,
     temporal_max_distance: f32,
     temporal_max_angle: f32,
@@ -196,7 +199,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let moving = !FRAME_STILL
         && (frame.moved != 0u || frame.objects_moved != 0u || frame.lights_changed != 0u);
     let kept = select(h.rgb, clipped(h.rgb, pixel, size), moving);
-    let cap = min(min(frame.index + 1u, u32(max(params.taa_motion_frames, 1)) + frame.steady),
+    let window = select(params.taa_motion_frames,
+        min(params.taa_motion_frames, params.taa_light_frames),
+        !FRAME_LIGHTS_STEADY && frame.lights_changed != 0u);
+    let cap = min(min(frame.index + 1u, u32(max(window, 1)) + frame.steady),
         u32(max(params.temporal_max_history, 1)));
     let blended = mix(vec4<f32>(kept, h.a), now, 2.0 / (f32(cap) + 1.0));
     textureStore(out_colour, pixel, select(now, blended, usable));

@@ -2,13 +2,15 @@
 //! frames averaged in a colour history. A still view converges to the 4x4-supersampled image of
 //! the same pipeline, in the final and the direct light; an orbit leaves no trail behind the
 //! blocks' edges; a camera cut starts the colour history again; the seed's pipeline does not
-//! jitter. The moving block's ghost is tested with the other motion tests (motion.rs).
+//! jitter; a turning sun leaves no ghost of the shadows it moved. The moving block's ghost is
+//! tested with the other motion tests (motion.rs).
 
-use crate::common::{image4, read, request, session};
+use crate::common::{image4, read, request, session, share_of};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{ImageF32, Renderer};
 use bounce_reference::metrics;
-use bounce_scene::Camera;
+use bounce_scene::{Camera, Light};
+use glam::{Quat, Vec3};
 
 const PIPELINE: &str = "pipelines/converge.ron";
 const SCENE: &str = "assets/scenes/cornell_box.ron";
@@ -174,9 +176,83 @@ fn the_seeds_pipeline_does_not_jitter() {
     assert_eq!(report.clock.jitter, glam::Vec2::ZERO);
 }
 
+/// The sun turned `degrees` about +y from the scene file's direction.
+fn turn_sun(s: &mut Session, base: Vec3, degrees: f32) {
+    if let Some(Light::Directional(sun)) = s.scene.lights.first_mut() {
+        sun.direction = Quat::from_rotation_y(degrees.to_radians()) * base;
+    }
+}
+
+/// Luminance of every pixel of `image`.
+fn luminances(image: &ImageF32) -> Vec<f32> {
+    image
+        .data
+        .iter()
+        .map(|p| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2])
+        .collect()
+}
+
+/// The sun turns 5 degrees a frame for 8 frames after a converged still view, sliding the
+/// blocks' shadows over the floor. Where the sun lit a pixel four frames before the end that lay
+/// in shadow at the start, the colour history (clipped while a light changes) holds no trace of
+/// the shadow: the least-squares share of the start's image in the last frame, against a fresh
+/// still view at the last light, is under 0.02 (the moving block's test in motion.rs likewise).
+fn a_turning_sun_leaves_no_ghost_of_its_shadows() {
+    const STEP: f32 = 5.0;
+    const STEPS: u32 = 8;
+    let mut s = session(PIPELINE, SCENE);
+    let req = with(&s, SIZE, &["rsm.size=64"]);
+    let camera = s.scene.camera;
+    let base = match s.scene.lights.first() {
+        Some(Light::Directional(sun)) => sun.direction,
+        _ => panic!("the box has a sun first"),
+    };
+    let fresh_at = |s: &mut Session, degrees: f32| {
+        turn_sun(s, base, degrees);
+        still(s, &req, &camera, STILL)
+    };
+    let start = fresh_at(&mut s, 0.0);
+    let lit_late = fresh_at(&mut s, STEP * (STEPS - 4) as f32);
+    let end = fresh_at(&mut s, STEP * STEPS as f32);
+    let (shadowed, lit) = (
+        luminances(&read(&s, &start, "direct")),
+        luminances(&read(&s, &lit_late, "direct")),
+    );
+    let peak = lit.iter().fold(0.0f32, |m, v| m.max(*v));
+    let uncovered: Vec<usize> = (0..lit.len())
+        .filter(|&i| shadowed[i] < 0.05 * peak && lit[i] > 0.5 * peak)
+        .collect();
+    assert!(
+        uncovered.len() > 50,
+        "the turning sun lit {} shadowed pixels four frames before the end",
+        uncovered.len()
+    );
+    turn_sun(&mut s, base, 0.0);
+    let renderer = still(&s, &req, &camera, STILL);
+    for k in 1..=STEPS {
+        turn_sun(&mut s, base, STEP * k as f32);
+        let inputs = s.frame_inputs_with_camera(&req, &camera).expect("inputs");
+        let report = renderer.render(&s.gpu, &inputs).expect("renders");
+        assert!(report.clock.lights_changed, "frame {k}: the sun turned");
+    }
+    let moved = read(&s, &renderer, "taa.final");
+    let fresh = read(&s, &end, "taa.final");
+    let shadow = read(&s, &start, "taa.final");
+    let trace = share_of(&moved, &fresh, &shadow, &uncovered);
+    eprintln!(
+        "uncovered by the turning sun ({} pixels): the shadow's share in the colour history {trace:.4}",
+        uncovered.len()
+    );
+    assert!(
+        trace.abs() < 0.02,
+        "the colour history holds {trace:.4} of the shadow the sun moved away"
+    );
+}
+
 tests!(Gpu: [
     a_still_view_converges_to_the_supersampled_image,
     an_orbit_leaves_no_trail_behind_the_edges,
     a_camera_cut_starts_the_colour_history_again,
     the_seeds_pipeline_does_not_jitter,
+    a_turning_sun_leaves_no_ghost_of_its_shadows,
 ]);

@@ -5,7 +5,7 @@
 //! the block; once it stops, the image converges to a fresh renderer's at its new place within
 //! the history's cap; nothing turns NaN or Inf over 200 frames of motion.
 
-use crate::common::{assert_finite_resources, image4, read, request, session};
+use crate::common::{assert_finite_resources, image4, read, request, session, share_of};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameReport, ImageF32, Renderer};
 use bounce_reference::metrics;
@@ -367,7 +367,7 @@ fn the_colour_history_leaves_no_ghost_of_the_block() {
     let fresh = m.read(&at_end, "taa.final");
     let moved = m.read(&renderer, "taa.final");
     let block = m.read(&at_start, "taa.final");
-    let trace = block_weight(&moved, &fresh, &block, &uncovered_early);
+    let trace = share_of(&moved, &fresh, &block, &uncovered_early);
     let ghost = relative_rmse(&moved, &fresh, &uncovered_early);
     let block_there = relative_rmse(&block, &fresh, &uncovered_early);
     eprintln!(
@@ -382,22 +382,6 @@ fn the_colour_history_leaves_no_ghost_of_the_block() {
         trace.abs() < 0.02,
         "the uncovered floor's colour history holds {trace:.4} of the block's colour"
     );
-}
-
-/// The share `w` of `block` in `test` where `test = fresh + w (block - fresh) + noise`, over
-/// `pixels`: the least-squares weight of the difference the block made there. The noise of a
-/// young history does not correlate with that difference; a trail of the block does.
-fn block_weight(test: &ImageF32, fresh: &ImageF32, block: &ImageF32, pixels: &[usize]) -> f64 {
-    let (mut along, mut norm) = (0.0f64, 0.0f64);
-    for &i in pixels {
-        for c in 0..3 {
-            let d = f64::from(block.data[i][c]) - f64::from(fresh.data[i][c]);
-            along += (f64::from(test.data[i][c]) - f64::from(fresh.data[i][c])) * d;
-            norm += d * d;
-        }
-    }
-    assert!(norm > 0.0, "the block changes the floor's image");
-    along / norm
 }
 
 fn after_the_block_stops_the_image_converges_to_a_fresh_renderers_within_the_cap() {

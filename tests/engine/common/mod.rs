@@ -195,3 +195,19 @@ pub fn max_difference(a: &ImageF32, b: &ImageF32) -> f32 {
         .flat_map(|(p, q)| p.iter().zip(q).map(|(x, y)| (x - y).abs()))
         .fold(0.0f32, f32::max)
 }
+
+/// The share `w` of `other` in `test` where `test = fresh + w (other - fresh) + noise`, over
+/// `pixels`: the least-squares weight of the difference `other` made there. The noise of a
+/// young history does not correlate with that difference; a trail of it does.
+pub fn share_of(test: &ImageF32, fresh: &ImageF32, other: &ImageF32, pixels: &[usize]) -> f64 {
+    let (mut along, mut norm) = (0.0f64, 0.0f64);
+    for &i in pixels {
+        for c in 0..3 {
+            let d = f64::from(other.data[i][c]) - f64::from(fresh.data[i][c]);
+            along += (f64::from(test.data[i][c]) - f64::from(fresh.data[i][c])) * d;
+            norm += d * d;
+        }
+    }
+    assert!(norm > 0.0, "`other` differs from `fresh` at the pixels");
+    along / norm
+}

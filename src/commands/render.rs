@@ -229,8 +229,19 @@ fn render_whole(
 ) -> Result<Rendered> {
     let renderer = session.renderer(request)?;
     let reports = render_frames(args, session, &renderer, request, None)?;
+    finished(args, session, &renderer, reports, kind)
+}
+
+/// What a renderer's last frame shows, with the frames' timings printed.
+pub(super) fn finished(
+    args: &RenderArgs,
+    session: &Session,
+    renderer: &bounce_gpu::Renderer,
+    reports: Vec<bounce_gpu::FrameReport>,
+    kind: OutputKind,
+) -> Result<Rendered> {
     print_timings(&reports, renderer.pass_timers());
-    let image = read_output(session, &renderer, kind)?;
+    let image = read_output(session, renderer, kind)?;
     Ok(Rendered {
         image: filtered(kind, &image, args.supersample),
         reports,

@@ -3,7 +3,7 @@
 //! and a frame whose choice changed starts a renderer of the new configuration (its history
 //! starts again: what the old configuration accumulated is of another image).
 
-use super::{RenderArgs, Rendered, filtered, print_timings, read_output};
+use super::{RenderArgs, Rendered};
 use anyhow::Result;
 use bounce::effects::AutoChoice;
 use bounce::effects::running::Running;
@@ -79,11 +79,5 @@ pub(super) fn render(
         }
         reports.push(renderer.render(&session.gpu, &inputs)?);
     }
-    print_timings(&reports, renderer.pass_timers());
-    let image = read_output(session, &renderer, kind)?;
-    Ok(Rendered {
-        image: filtered(kind, &image, args.supersample),
-        reports,
-        view: renderer.plan().view.clone(),
-    })
+    super::finished(args, session, &renderer, reports, kind)
 }

@@ -51,16 +51,19 @@ fn from_grid(s: Surface, taps: Taps) -> vec4<f32> {
     }
     var best = vec4<f32>(0.0);
     var nearest = 3.0e38;
-    for (var dy = -1; dy <= 2; dy++) {
-        for (var dx = -1; dx <= 2; dx++) {
-            let q = clamp(taps.base + vec2<i32>(dx, dy), vec2<i32>(0), size - 1);
-            let xq = textureLoad(lo_position, q, 0);
-            let nq = textureLoad(lo_normal, q, 0).xyz;
-            let d = abs(dot(s.n, xq.xyz - s.x));
-            if xq.w > 0.5 && dot(s.n, nq) > 0.0 && d < nearest {
-                nearest = d;
-                best = vec4<f32>(textureLoad(lighting, q, 0).rgb, 1.0);
-            }
+    // The search's bound is zero for every lane that does not search, those whose invocation
+    // returned included: llvmpipe runs a branch's code in every lane of a SIMD group, but leaves
+    // a loop once no lane goes on (docs/backends.md#specialised-frames), and this search, needed
+    // by a few pixels at the grid's edges, was most of the pass.
+    let searched = select(0, 16, s.geometry && total == 0.0);
+    for (var k = 0; k < searched; k++) {
+        let q = clamp(taps.base + vec2<i32>(k & 3, k >> 2) - 1, vec2<i32>(0), size - 1);
+        let xq = textureLoad(lo_position, q, 0);
+        let nq = textureLoad(lo_normal, q, 0).xyz;
+        let d = abs(dot(s.n, xq.xyz - s.x));
+        if xq.w > 0.5 && dot(s.n, nq) > 0.0 && d < nearest {
+            nearest = d;
+            best = vec4<f32>(textureLoad(lighting, q, 0).rgb, 1.0);
         }
     }
     return best;

@@ -5,12 +5,11 @@
 //! jitter; a turning sun leaves no ghost of the shadows it moved. The moving block's ghost is
 //! tested with the other motion tests (motion.rs).
 
-use crate::common::{image4, read, request, session, share_of};
+use crate::common::{image4, read, request, session, share_of, turn_sun};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{ImageF32, Renderer};
 use bounce_reference::metrics;
 use bounce_scene::{Camera, Light};
-use glam::{Quat, Vec3};
 
 const PIPELINE: &str = "pipelines/converge.ron";
 const SCENE: &str = "assets/scenes/cornell_box.ron";
@@ -174,13 +173,6 @@ fn the_seeds_pipeline_does_not_jitter() {
     let inputs = s.frame_inputs(&req).expect("frame inputs");
     let report = renderer.render(&s.gpu, &inputs).expect("renders");
     assert_eq!(report.clock.jitter, glam::Vec2::ZERO);
-}
-
-/// The sun turned `degrees` about +y from the scene file's direction.
-fn turn_sun(s: &mut Session, base: Vec3, degrees: f32) {
-    if let Some(Light::Directional(sun)) = s.scene.lights.first_mut() {
-        sun.direction = Quat::from_rotation_y(degrees.to_radians()) * base;
-    }
 }
 
 /// Luminance of every pixel of `image`.

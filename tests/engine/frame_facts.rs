@@ -4,11 +4,9 @@
 //! variants must render what the unspecialised pipelines render, in every kind of frame: still,
 //! the camera orbiting, an object moving, a light turning, and still again after each.
 
-use crate::common::{max_difference, read, request, session};
-use bounce::session::Session;
+use crate::common::{max_difference, read, request, session, turn_sun};
 use bounce_gpu::{FrameFacts, FrameReport};
 use bounce_scene::Light;
-use glam::Vec3;
 
 const PIPELINE: &str = "pipelines/converge.ron";
 const SCENE: &str = "assets/scenes/cornell_box_moving_block.ron";
@@ -38,19 +36,6 @@ fn change(i: u32) -> (f32, f32, f32) {
     }
 }
 
-fn set_sun_yaw(s: &mut Session, degrees: f32) {
-    if let Some(Light::Directional(sun)) = s.scene.lights.first_mut() {
-        let base = Vec3::new(0.3, -1.0, 0.2);
-        let (sin, cos) = degrees.to_radians().sin_cos();
-        sun.direction = Vec3::new(
-            base.x * cos + base.z * sin,
-            base.y,
-            -base.x * sin + base.z * cos,
-        )
-        .normalize();
-    }
-}
-
 /// The largest difference between two images, relative to the larger's largest value.
 fn relative_max_difference(a: &bounce_gpu::ImageF32, b: &bounce_gpu::ImageF32) -> f32 {
     let scale = a
@@ -75,10 +60,14 @@ fn specialised_frames_render_the_unspecialised_images() {
         .object_index("block")
         .expect("the scene has a block");
     let base_camera = s.scene.camera;
+    let base_sun = match s.scene.lights.first() {
+        Some(Light::Directional(sun)) => sun.direction,
+        _ => panic!("the scene's first light is a sun"),
+    };
     let mut kinds = [0u32; 3];
     for i in 0..18 {
         let (orbit, offset, yaw) = change(i);
-        set_sun_yaw(&mut s, yaw);
+        turn_sun(&mut s, base_sun, yaw);
         let mut transforms = s.scene.object_transforms_at(0.0);
         transforms[block].translation.x += offset;
         let camera = base_camera.orbited(orbit);

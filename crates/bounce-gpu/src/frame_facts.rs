@@ -18,8 +18,7 @@ pub struct FrameFacts {
     pub lights_steady: bool,
 }
 
-const STILL: &str = "FRAME_STILL";
-const LIGHTS_STEADY: &str = "FRAME_LIGHTS_STEADY";
+use bounce_shader::contract::{FRAME_LIGHTS_STEADY as LIGHTS_STEADY, FRAME_STILL as STILL};
 
 impl FrameFacts {
     /// Nothing promised: the variant that is right in every frame.

@@ -104,15 +104,19 @@ pub fn builtin_fields(builtin: Builtin) -> &'static [(&'static str, FieldType)] 
 /// uniform, so a frame pays for each path it does not take (docs/backends.md#specialised-frames).
 pub const FRAME_FACTS: &[(&str, &str)] = &[
     (
-        "FRAME_STILL",
+        FRAME_STILL,
         "the camera, the objects and the lights are as in the previous frame, and the history \
          goes on (Frame: index > 0, moved, objects_moved and lights_changed 0)",
     ),
     (
-        "FRAME_LIGHTS_STEADY",
+        FRAME_LIGHTS_STEADY,
         "no light feeding a history changed since the previous frame (Frame: lights_changed 0)",
     ),
 ];
+
+/// The frame facts' names, as the shaders' overrides spell them.
+pub const FRAME_STILL: &str = "FRAME_STILL";
+pub const FRAME_LIGHTS_STEADY: &str = "FRAME_LIGHTS_STEADY";
 
 /// The WGSL member name of a parameter in a `Uniform(params: [...])` block: dots become
 /// underscores (`rsm.vpl_count` -> `rsm_vpl_count`).

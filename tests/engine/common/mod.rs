@@ -211,3 +211,10 @@ pub fn share_of(test: &ImageF32, fresh: &ImageF32, other: &ImageF32, pixels: &[u
     assert!(norm > 0.0, "`other` differs from `fresh` at the pixels");
     along / norm
 }
+
+/// The session's first light, a sun, turned `degrees` about +y from direction `base`.
+pub fn turn_sun(s: &mut Session, base: glam::Vec3, degrees: f32) {
+    if let Some(bounce_scene::Light::Directional(sun)) = s.scene.lights.first_mut() {
+        sun.direction = glam::Quat::from_rotation_y(degrees.to_radians()) * base;
+    }
+}

@@ -17,18 +17,23 @@
 //   squared (a relative noise of one).
 // A tap off the image or on the background has w = 0.
 //
-// The output is out_p = c_p + sum_o k(o) w(p, q) (c_q - c_p): what a stop rejects stays with the
-// pixel, instead of the weights being normalised over the accepted taps (which gives the
-// rejected share to the others, and since a dark pixel's narrow luminance stop rejects a bright
-// neighbour more than the bright pixel's wide one rejects it, took light away from short
-// histories). Why it keeps the light: sum_p out_p = sum_p c_p + sum over ordered pairs (p, q),
-// q = p + o * step, of k(o) w(p, q) (c_q - c_p). The pair (q, p) is in that sum too (its offset is
-// -o, a tap of q's kernel), with k(-o) = k(o), w(q, p) = w(p, q) and c_p - c_q = -(c_q - c_p): the
-// two cancel, and a pair with a tap off the image or on the background has w = 0 on both sides.
-// So each channel's sum over the grid's geometry pixels is unchanged, at every history length
-// (tested: tests/engine/temporal/energy.rs). And out_p = (1 - sum_o k w) c_p + sum_o k w c_q has
-// non-negative weights (the centre's at least k(0) = 1/4): no negative light, and a constant image
-// is unchanged.
+// Where the light goes is the screen: upsample.wgsl shows sample p's lighting on a_p pixels'
+// worth (its footprint, footprint.wgsl: interp.factor² inside a surface, more or less at the
+// grid's edges), so the screen's sum is sum_p a_p c_p. The output is
+//   out_p = c_p + (1 / a_p) sum_o k(o) w(p, q) m(p, q) (c_q - c_p),   m(p, q) = min(a_p, a_q):
+// what a stop rejects stays with the pixel, instead of the weights being normalised over the
+// accepted taps (which gives the rejected share to the others, and since a dark pixel's narrow
+// luminance stop rejects a bright neighbour more than the bright pixel's wide one rejects it,
+// took light away from short histories). Why it keeps the light: sum_p a_p out_p = sum_p a_p c_p
+// + sum over ordered pairs (p, q), q = p + o * step, of k(o) w(p, q) m(p, q) (c_q - c_p). The pair
+// (q, p) is in that sum too (its offset is -o, a tap of q's kernel), with k(-o) = k(o),
+// w(q, p) = w(p, q), m(q, p) = m(p, q) and c_p - c_q = -(c_q - c_p): the two cancel, and a pair
+// with a tap off the image or on the background has w = 0 on both sides. So each channel's sum
+// over the screen is unchanged, at every history length (tested: tests/engine/temporal/energy.rs);
+// with equal footprints it is the grid's sum. And out_p = (1 - sum_o k w m / a_p) c_p + sum_o
+// k w (m / a_p) c_q has non-negative weights (m <= a_p; the centre's at least k(0) = 1/4): no
+// negative light, and a constant image is unchanged. A sample no pixel shows (a_p = 0) keeps its
+// own.
 //
 // Entry points step1, step2 and step4 write the filtered lighting with its history length
 // (alpha) kept; it runs on the grid the lighting was gathered on (bindings 0 to 2: that grid's
@@ -51,14 +56,16 @@ struct DenoiseParams {
 @group(0) @binding(5) var<uniform> camera: Camera;
 @group(0) @binding(6) var<uniform> params: DenoiseParams;
 @group(0) @binding(7) var out_filtered: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(8) var footprint: texture_2d<f32>;
 
 // What the edge stops read of one grid pixel: its surface, its lighting c and luminance l, and
-// the variance of its mean lighting's luminance.
+// the variance of its mean lighting's luminance, and its footprint a on the screen.
 struct Tap {
     s: Surface,
     c: vec3<f32>,
     l: f32,
     variance_of_mean: f32,
+    a: f32,
 }
 
 fn tap(pixel: vec2<i32>) -> Tap {
@@ -71,7 +78,8 @@ fn tap(pixel: vec2<i32>) -> Tap {
     if length < 4.0 {
         variance = max(variance, l * l);
     }
-    return Tap(s, lighting.rgb, l, variance / length);
+    let a = textureLoad(footprint, pixel, 0).x;
+    return Tap(s, lighting.rgb, l, variance / length, a);
 }
 
 fn kernel_weight(o: i32) -> f32 {
@@ -107,11 +115,12 @@ fn filtered(pixel: vec2<i32>, step: i32) -> vec4<f32> {
             if !t.s.geometry {
                 continue;
             }
-            let w = kernel_weight(dx) * kernel_weight(dy) * edge_stop(p, t);
+            let w = kernel_weight(dx) * kernel_weight(dy) * edge_stop(p, t) * min(p.a, t.a);
             moved += w * (t.c - p.c);
         }
     }
-    return vec4<f32>(p.c + moved, textureLoad(src, pixel, 0).a);
+    // moved is 0 where a_p is: every m(p, q) is then 0.
+    return vec4<f32>(p.c + moved / max(p.a, 1e-30), textureLoad(src, pixel, 0).a);
 }
 
 // One invocation of iteration `step` (the entry points below, one per pass).

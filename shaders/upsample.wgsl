@@ -31,23 +31,15 @@
 @group(0) @binding(13) var previous_flags: texture_2d<f32>;
 @group(0) @binding(14) var<uniform> frame: Frame;
 
-// The grid's lighting at an edge pixel: its on-surface taps, or the nearest plane's sample; a
-// is 0 where no sample of the 4x4 faces the pixel's way.
+// The grid's lighting at a pixel: its taps with the weights of lib/grid.wgsl grid_weights
+// (bilinear off the edges, the on-surface taps' on them), or on an edge with no tap on its
+// surface the nearest plane's sample; a is 0 where no sample of the 4x4 faces the pixel's way.
 fn from_grid(s: Surface, taps: Taps) -> vec4<f32> {
     let size = vec2<i32>(textureDimensions(lighting));
-    var sum = vec3<f32>(0.0);
-    var total = 0.0;
-    for (var k = 0; k < 4; k++) {
-        if (taps.on_surface & (1u << u32(k))) == 0u {
-            continue;
-        }
-        let o = vec2<i32>(k & 1, k >> 1);
-        let w = bilinear_weight(o, taps.t) + 1e-6;
-        sum += w * textureLoad(lighting, clamp(taps.base + o, vec2<i32>(0), size - 1), 0).rgb;
-        total += w;
-    }
+    let w = grid_weights(taps);
+    let total = w.x + w.y + w.z + w.w;
     if total > 0.0 {
-        return vec4<f32>(sum / total, 1.0);
+        return vec4<f32>(read_grid(lighting, taps, w), 1.0);
     }
     var best = vec4<f32>(0.0);
     var nearest = 3.0e38;
@@ -78,25 +70,18 @@ fn upsample_pixel(pixel: vec2<i32>) {
     }
     var edge = 0.0;
     let taps = grid_taps(pixel, s.x, s.n, lo_normal, lo_position, params, camera.scene_diagonal);
-    var value = vec3<f32>(0.0);
-    if taps.on_surface == taps.weighted {
-        let size = vec2<i32>(textureDimensions(lighting));
-        for (var k = 0; k < 4; k++) {
-            let o = vec2<i32>(k & 1, k >> 1);
-            let q = clamp(taps.base + o, vec2<i32>(0), size - 1);
-            value += bilinear_weight(o, taps.t) * textureLoad(lighting, q, 0).rgb;
-        }
-    } else {
+    let grid = from_grid(s, taps);
+    var value = grid.rgb;
+    if taps.on_surface != taps.weighted {
         edge = 1.0;
         let texel = list_find(edge_list, textureLoad(edge_index, pixel, 0).x, pixel);
         var own = vec4<f32>(0.0);
         if texel.x >= 0 {
             own = textureLoad(edge_lighting, texel, 0);
         }
-        // Its own history once it holds four frames; before, the grid's, unless none of the
-        // grid faces it.
-        let grid = from_grid(s, taps);
-        value = select(grid.rgb, own.rgb, own.a >= 4.0 || (grid.a == 0.0 && own.a > 0.0));
+        // Its own history once it holds EDGE_OWN_FRAMES frames; before, the grid's, unless none
+        // of the grid faces it.
+        value = select(grid.rgb, own.rgb, own.a >= EDGE_OWN_FRAMES || (grid.a == 0.0 && own.a > 0.0));
     }
     textureStore(out_indirect, pixel, vec4<f32>(value * s.rho, 1.0));
     textureStore(out_flags, pixel, vec4<f32>(flag(pixel, edge)));

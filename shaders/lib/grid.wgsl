@@ -21,6 +21,10 @@ struct GridParams {
     temporal_gradients: u32,
 }
 
+// The frames an edge pixel's own history of full-resolution gathers holds before upsample.wgsl
+// shows it instead of the grid's (edge_accumulate.wgsl keeps it).
+const EDGE_OWN_FRAMES: f32 = 4.0;
+
 // The full-resolution pixel grid sample `texel` copies (interp_gbuffer.wgsl copies it; the
 // temporal pass reads the previous positions there), for a full-resolution image of `full`
 // pixels.
@@ -112,4 +116,33 @@ fn grid_taps(
         }
     }
     return taps;
+}
+
+// The weight upsample.wgsl gives each of a pixel's taps when it reads the grid (component k: tap
+// (k & 1, k >> 1)): the bilinear weights where every tap that carries weight lies on the pixel's
+// surface; else the on-surface taps' bilinear weights renormalised (each at least 1e-6, so that
+// an on-surface tap at the far side of the cell still counts), and zero for all four where none
+// lies on it. footprint.wgsl sums them per grid sample, so that the filter (atrous.wgsl) can move
+// light between samples without changing what reaches the screen.
+fn grid_weights(taps: Taps) -> vec4<f32> {
+    let edge = taps.on_surface != taps.weighted;
+    var w = vec4<f32>(0.0);
+    for (var k = 0; k < 4; k++) {
+        let b = bilinear_weight(vec2<i32>(k & 1, k >> 1), taps.t);
+        let on = (taps.on_surface & (1u << u32(k))) != 0u;
+        w[k] = select(b, select(0.0, b + 1e-6, on), edge);
+    }
+    let total = w.x + w.y + w.z + w.w;
+    return select(w, w / total, edge && total > 0.0);
+}
+
+// The grid's lighting at a pixel, read with its tap weights (grid_weights).
+fn read_grid(lighting: texture_2d<f32>, taps: Taps, w: vec4<f32>) -> vec3<f32> {
+    let size = vec2<i32>(textureDimensions(lighting));
+    var value = vec3<f32>(0.0);
+    for (var k = 0; k < 4; k++) {
+        let q = clamp(taps.base + vec2<i32>(k & 1, k >> 1), vec2<i32>(0), size - 1);
+        value += w[k] * textureLoad(lighting, q, 0).rgb;
+    }
+    return value;
 }

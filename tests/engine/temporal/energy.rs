@@ -1,19 +1,19 @@
 //! The edge-aware filter moves light between neighbours but neither adds nor removes any
 //! (shaders/atrous.wgsl's top comment proves it): on a speckled probe image each iteration keeps
-//! the grid's sum, and on every shipped scene with indirect light, after 1, 2, 4 and 32 frames,
-//! the filtered indirect light has the unfiltered one's mean.
+//! the grid's sum weighted by each sample's footprint on the screen (shaders/footprint.wgsl),
+//! and on every shipped scene with indirect light, after 1, 2, 4 and 32 frames, the filtered
+//! indirect light has the unfiltered one's mean.
 
 use super::*;
 use bounce_scene::Scene;
 
-/// Each channel's sum over the grid samples that see geometry.
-fn grid_sum(image: &ImageF32, seen: &[bool]) -> [f64; 3] {
+/// Each channel's sum over the grid samples, each weighted by its footprint (0 on the
+/// background).
+fn screen_sum(image: &ImageF32, footprint: &ImageF32) -> [f64; 3] {
     let mut sum = [0.0f64; 3];
-    for (p, g) in image.data.iter().zip(seen) {
-        if *g {
-            for c in 0..3 {
-                sum[c] += f64::from(p[c]);
-            }
+    for (p, a) in image.data.iter().zip(&footprint.data) {
+        for c in 0..3 {
+            sum[c] += f64::from(p[c]) * f64::from(a[0]);
         }
     }
     sum
@@ -25,10 +25,11 @@ fn the_filter_keeps_the_light_of_a_speckled_image() {
     let req = request(&s, (128, 96), &["probe.mode=2", "rsm.size=32"]);
     let (renderer, _) = s.render(&req).expect("the probe renders");
     let seen = geometry(&s, &renderer);
+    let footprint = read(&s, &renderer, "denoise.footprint");
     let input = read(&s, &renderer, "temporal.lighting");
-    let before = grid_sum(&input, &seen);
+    let before = screen_sum(&input, &footprint);
     for name in ["denoise.1", "denoise.2", "denoise.3"] {
-        let after = grid_sum(&read(&s, &renderer, name), &seen);
+        let after = screen_sum(&read(&s, &renderer, name), &footprint);
         for c in 0..3 {
             let ratio = after[c] / before[c];
             eprintln!("{name} channel {c}: {ratio:.7} of the light");
@@ -38,6 +39,7 @@ fn the_filter_keeps_the_light_of_a_speckled_image() {
             );
         }
     }
+    footprint_is_what_the_screen_shows(&s, &renderer, &footprint, &seen);
     // It did filter: the speckles gave most of their excess to their neighbours.
     let out = read(&s, &renderer, "denoise.3");
     let (mut bright, mut kept) = (0, 0.0f64);
@@ -56,6 +58,53 @@ fn the_filter_keeps_the_light_of_a_speckled_image() {
     assert!(
         kept < 0.5,
         "the filter left the speckles as they were: {kept}"
+    );
+}
+
+/// The footprints are the upsampling's: the screen's sum of the lighting (the indirect light
+/// over the albedo) is the grid's footprint-weighted sum, inside a surface a sample covers
+/// interp.factor² pixels, and at the grid's edges some cover more or fewer. Not to the bit: an
+/// edge pixel with no tap on its surface shows the nearest plane's sample of the 4x4 around,
+/// which the footprint leaves out (shaders/footprint.wgsl); without that search the two agree
+/// to 1e-6 (docs/tests.md).
+fn footprint_is_what_the_screen_shows(
+    s: &Session,
+    renderer: &Renderer,
+    footprint: &ImageF32,
+    seen: &[bool],
+) {
+    let albedo = read(s, renderer, "gbuffer.albedo");
+    let shown = read(s, renderer, "indirect.denoised");
+    let mut screen = [0.0f64; 3];
+    for (p, rho) in shown.data.iter().zip(&albedo.data) {
+        for c in 0..3 {
+            if rho[c] > 0.0 {
+                screen[c] += f64::from(p[c] / rho[c]);
+            }
+        }
+    }
+    let grid = screen_sum(&read(s, renderer, "denoise.3"), footprint);
+    for c in 0..3 {
+        let ratio = screen[c] / grid[c];
+        eprintln!("channel {c}: the screen shows {ratio:.6} of the footprint-weighted grid");
+        assert!(
+            (ratio - 1.0).abs() <= 5e-3,
+            "channel {c}: the screen shows {ratio} of what the footprints say"
+        );
+    }
+    let areas: Vec<f32> = footprint
+        .data
+        .iter()
+        .zip(seen)
+        .filter(|(_, g)| **g)
+        .map(|(a, _)| a[0])
+        .collect();
+    let inside = areas.iter().filter(|a| **a == 4.0).count();
+    let edges = areas.len() - inside;
+    eprintln!("{inside} samples cover 4 pixels, {edges} more or fewer");
+    assert!(
+        inside > areas.len() / 2 && edges > 20,
+        "inside {inside}, edges {edges}"
     );
 }
 
@@ -126,17 +175,6 @@ fn bounce_scale(scene: &Scene) -> Option<f32> {
 fn filtering_keeps_the_mean_of_every_scene_at_every_history_length() {
     let (mut tested, mut failures) = (0, Vec::new());
     for (name, scene) in shipped_scenes() {
-        // KNOWN FAILURE, not a pass: with its lid closed (the scene's time 0) this scene's only
-        // indirect light in view is a sliver at the green wall's top corner, light the RSM gather
-        // passes through the lid without visibility, and the filter loses 8% of it after one
-        // frame and 6% after two (0.9201 and 0.9365 of the unfiltered mean, lavapipe,
-        // 2026-12-25). Left out until the filter keeps a sliver's light; issue #23's note.
-        if name == "cornell_box_lid.ron" {
-            eprintln!(
-                "{name}: skipped, a known failure of the filter on a sliver (see the source)"
-            );
-            continue;
-        }
         let Some(scale) = bounce_scale(&scene) else {
             eprintln!("{name}: no light with indirect light, nothing to filter");
             continue;

@@ -40,9 +40,15 @@ pub struct EffectsArgs {
 
 impl EffectsArgs {
     /// The budget when the effects are chosen automatically (`--effects auto`, or the scene's
-    /// `effects: Auto(..)` unless `--effects manual`), else `None`. The command line's budget
-    /// wins over the scene's; budget flags without automatic effects are refused.
-    pub fn resolve(&self, scene: EffectsSetting) -> Result<Option<BudgetSpec>> {
+    /// or else the pipeline's `effects: Auto(..)`, unless `--effects manual`), else `None`. The
+    /// command line's budget wins over the scene's, the scene's over the pipeline's; budget flags
+    /// without automatic effects are refused.
+    pub fn resolve(
+        &self,
+        scene: EffectsSetting,
+        pipeline: EffectsSetting,
+    ) -> Result<Option<BudgetSpec>> {
+        let scene = scene.over(pipeline);
         let (scene_x, scene_ms) = match scene {
             EffectsSetting::Auto {
                 budget_x,
@@ -86,6 +92,12 @@ impl EffectsArgs {
         let seed = seed_session(session)?;
         choose_effects(session, &seed, size, sets, budget, self.calibration_frames)
     }
+}
+
+/// The `effects:` setting of the pipeline file at `path` (composed with what it extends).
+pub fn pipeline_setting(path: &Path) -> Result<EffectsSetting> {
+    let loaded = bounce_graph::load(path).map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(loaded.pipeline.effects)
 }
 
 /// A session on the seed's pipeline (pipelines/rsm.ron), which the estimates render small, on

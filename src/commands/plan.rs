@@ -105,8 +105,15 @@ pub fn run(mut args: PlanArgs) -> Result<ExitCode> {
         ),
         None => None,
     };
-    let setting = scene.as_ref().map_or(EffectsSetting::Manual, |s| s.effects);
-    let budget = args.effects.resolve(setting)?;
+    // Without a scene there is nothing to estimate on: the pipeline's own setting waits for one.
+    let (setting, pipeline) = match &scene {
+        Some(s) => (
+            s.effects,
+            super::effects::pipeline_setting(&crate::load::existing(&args.pipeline))?,
+        ),
+        None => (EffectsSetting::Manual, EffectsSetting::Manual),
+    };
+    let budget = args.effects.resolve(setting, pipeline)?;
     if (args.explain || args.report.is_some()) && budget.is_none() {
         bail!("--explain and --report need --effects auto");
     }

@@ -141,7 +141,8 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         },
     )?;
     eprintln!("device: {}", session.gpu.description());
-    let auto = match args.effects.resolve(session.scene.effects)? {
+    let setting = session.graph.loaded.pipeline.effects;
+    let auto = match args.effects.resolve(session.scene.effects, setting)? {
         Some(budget) => Some(args.effects.choose(&session, size, &args.sets, budget)?),
         None => None,
     };

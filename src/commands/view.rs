@@ -79,7 +79,8 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     if pipeline.extension().and_then(|e| e.to_str()) != Some("ron") {
         anyhow::bail!("{}: a pipeline is a .ron file", pipeline.display());
     }
-    let effects_budget = match args.effects.resolve(scene.effects)? {
+    let setting = super::effects::pipeline_setting(&pipeline)?;
+    let effects_budget = match args.effects.resolve(scene.effects, setting)? {
         None => None,
         Some(bounce::effects::BudgetSpec::SeedFrames(x)) => Some(x),
         Some(bounce::effects::BudgetSpec::Ms(_)) => {

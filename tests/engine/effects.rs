@@ -158,25 +158,19 @@ fn the_long_spot_lit_room_estimates_match_the_exact_references() {
 /// by `--set`: visibility is on, with its share and cost; bounce 2 carries its ratio; bounce 3
 /// is left off because the user said so.
 fn plan_explains_the_choice() {
-    let out = crate::common::run::bounce(&[
-        "plan",
-        repo("pipelines/rsm.ron").to_str().expect("path"),
-        "--scene",
-        repo("assets/scenes/cornell_box_point_closed.ron")
-            .to_str()
-            .expect("path"),
-        "--size",
-        "160x90",
+    let extra = [
         "--effects",
         "auto",
         "--budget-ms",
         "100000",
         "--set",
         "rsm.bounces=2",
-        "--calibration-frames",
-        "1",
-        "--explain",
-    ]);
+    ];
+    let out = plan_explained(
+        "pipelines/rsm.ron",
+        "assets/scenes/cornell_box_point_closed.ron",
+        &extra,
+    );
     let text = crate::common::stdout(&out);
     assert!(
         out.status.success(),
@@ -214,23 +208,8 @@ fn a_scene_file_asks_for_automatic_effects() {
         );
     let scene = dir.join("auto.ron");
     std::fs::write(&scene, text).expect("write the scene");
-    let args = |effects: &[&str]| {
-        let mut a = vec![
-            "plan",
-            "pipelines/rsm.ron",
-            "--scene",
-            scene.to_str().expect("path"),
-            "--size",
-            "160x90",
-            "--set",
-            "rsm.bounces=1",
-            "--calibration-frames",
-            "1",
-            "--explain",
-        ];
-        a.extend_from_slice(effects);
-        crate::common::run::bounce(&a)
-    };
+    let scene = scene.to_str().expect("path");
+    let args = |effects: &[&str]| plan_explained("pipelines/rsm.ron", scene, effects);
     let out = args(&[]);
     let text = crate::common::stdout(&out);
     assert!(
@@ -247,6 +226,60 @@ fn a_scene_file_asks_for_automatic_effects() {
         "{}",
         crate::common::stderr(&manual)
     );
+}
+
+/// A pipeline file's `effects: Auto(..)` does the same for every scene it renders, and a scene
+/// that asks wins over it; without a scene the plan is the pipeline's, nothing to estimate.
+fn a_pipeline_file_asks_for_automatic_effects() {
+    let dir = crate::common::scratch("effects_pipeline");
+    let seed = repo("pipelines/rsm.ron");
+    let pipeline = dir.join("auto.ron");
+    let text = format!(
+        "Pipeline(extends: {:?}, effects: Auto(budget_ms: 100000.0))",
+        seed.to_str().expect("path")
+    );
+    std::fs::write(&pipeline, text).expect("write the pipeline");
+    let pipeline = pipeline.to_str().expect("path");
+    let closed = "assets/scenes/cornell_box_point_closed.ron";
+    let out = plan_explained(pipeline, closed, &[]);
+    let text = crate::common::stdout(&out);
+    assert!(
+        out.status.success(),
+        "{text}\n{}",
+        crate::common::stderr(&out)
+    );
+    assert!(text.contains("budget 100000 ms"), "{text}");
+    assert!(text.contains("rsm.occlusion = true"), "{text}");
+    let cut = plan_explained(pipeline, closed, &["--budget-ms", "1"]);
+    let text = crate::common::stdout(&cut);
+    assert!(
+        text.contains("budget 1 ms"),
+        "the command line wins: {text}"
+    );
+    let plain = crate::common::run::bounce(&["plan", pipeline]);
+    let text = crate::common::stdout(&plain);
+    assert!(plain.status.success(), "{}", crate::common::stderr(&plain));
+    assert!(text.contains("order:"), "{text}");
+}
+
+/// `bounce plan PIPELINE --scene SCENE --explain` at 160x90 with one bounce and one calibration
+/// frame, plus `extra`.
+fn plan_explained(pipeline: &str, scene: &str, extra: &[&str]) -> std::process::Output {
+    let mut a = vec![
+        "plan",
+        pipeline,
+        "--scene",
+        scene,
+        "--size",
+        "160x90",
+        "--set",
+        "rsm.bounces=1",
+        "--calibration-frames",
+        "1",
+        "--explain",
+    ];
+    a.extend_from_slice(extra);
+    crate::common::run::bounce(&a)
 }
 
 /// `bounce render --effects auto` renders with the choice: visibility on (the budget fits
@@ -323,6 +356,7 @@ fn flags_that_would_do_nothing_are_refused() {
 tests!(Cpu: [flags_that_would_do_nothing_are_refused], Gpu: [
     render_applies_and_records_the_choice,
     a_scene_file_asks_for_automatic_effects,
+    a_pipeline_file_asks_for_automatic_effects,
     the_sun_lit_box_estimates_match_the_exact_references,
     the_point_lit_closed_box_estimates_match_the_exact_references,
     the_spot_lit_box_estimates_match_the_exact_references,

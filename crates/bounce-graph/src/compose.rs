@@ -31,6 +31,7 @@ impl Composed {
                 templates: Vec::new(),
                 still_frames: None,
                 jitter: None,
+                effects: crate::EffectsSetting::Manual,
                 bind_sets: OrderedMap::new(),
             },
             provenance: Provenance::default(),
@@ -60,6 +61,16 @@ pub fn apply(base: &mut Composed, source: SourceFile, mut file: PipelineFile) ->
     }
     if let Some(j) = file.jitter.take() {
         c.p.jitter = Some(j);
+    }
+    if let Some(e) = file.effects.take() {
+        if let Err(problem) = e.validate() {
+            c.errors.push(GraphError::Compose {
+                location: c.here().locate_field("effects"),
+                what: "`effects`:".to_owned(),
+                problem,
+            });
+        }
+        c.p.effects = e;
     }
     c.add_bind_sets(&file.bind_sets);
     c.expand_sets(&mut file);

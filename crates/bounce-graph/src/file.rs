@@ -46,6 +46,10 @@ pub struct PipelineFile {
     /// See [`crate::Pipeline::jitter`].
     #[serde(default)]
     pub jitter: Option<String>,
+    /// See [`crate::Pipeline::effects`]; a file that extends another keeps its setting unless it
+    /// writes its own.
+    #[serde(default)]
+    pub effects: Option<crate::EffectsSetting>,
     /// New defaults for parameters declared here or in the files before this one, by name:
     /// `{"rsm.vpl_count": 64}`, checked against the declaration's type and range.
     #[serde(default)]

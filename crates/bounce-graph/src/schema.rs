@@ -38,6 +38,10 @@ pub struct Pipeline {
     /// accumulates sample the whole of each pixel's footprint, not only its centre.
     #[serde(default)]
     pub jitter: Option<String>,
+    /// How the optional effects are chosen when neither the command line nor the scene says
+    /// (`Auto(budget_x: 2.5)`; [`crate::EffectsSetting`]).
+    #[serde(default)]
+    pub effects: crate::EffectsSetting,
     /// Named sets of bindings (shader variable -> resource) a pass takes whole with `use`.
     #[serde(default)]
     pub bind_sets: OrderedMap<OrderedMap<String>>,

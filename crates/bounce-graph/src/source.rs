@@ -219,6 +219,14 @@ impl SourceFile {
         }
     }
 
+    /// Where the value of the top-level key `field:` (`effects`) starts, else the file alone.
+    pub fn locate_field(&self, field: &str) -> Location {
+        let offset = self
+            .top_level_field(field)
+            .map(|o| o + self.text[o..].len() - self.text[o..].trim_start().len());
+        self.location(offset.map(|o| self.line_col(o)))
+    }
+
     /// Locates the key `"key"` of the top-level map `section` (`parameters`, `resources`,
     /// `views`); falls back to the first occurrence of `key` anywhere.
     pub fn locate_key(&self, section: &str, key: &str) -> Location {

@@ -419,3 +419,48 @@ fn a_chain_of_three_files_composes_in_order() {
         "{errors:#?}"
     );
 }
+
+#[test]
+fn a_file_says_how_its_effects_are_chosen_and_a_child_keeps_or_changes_it() {
+    let auto = |x: f64| bounce_graph::EffectsSetting::Auto {
+        budget_x: Some(x),
+        budget_ms: None,
+    };
+    let base = text(BASE).replacen(
+        "Pipeline(",
+        "Pipeline(\n    effects: Auto(budget_x: 2.5),",
+        1,
+    );
+    let composed = |child: &str| {
+        compose(
+            &[("p/base.ron", &base), ("p/child.ron", child)],
+            "p/child.ron",
+        )
+        .expect("composes")
+        .pipeline
+        .effects
+    };
+    assert_eq!(composed("Pipeline(extends: \"base.ron\")"), auto(2.5));
+    assert_eq!(
+        composed("Pipeline(extends: \"base.ron\", effects: Auto(budget_x: 1.0))"),
+        auto(1.0)
+    );
+    assert_eq!(
+        composed("Pipeline(extends: \"base.ron\", effects: Manual)"),
+        bounce_graph::EffectsSetting::Manual
+    );
+    assert_eq!(
+        common::loaded(BASE).pipeline.effects,
+        bounce_graph::EffectsSetting::Manual
+    );
+    compose_error(
+        "effects: Auto(budget_x: 2.0, budget_ms: 40.0),",
+        &["Auto(budget_x: 2.0"],
+        &["`effects`: give budget_x or budget_ms, not both"],
+    );
+    compose_error(
+        "effects: Auto(budget_ms: -3.0),",
+        &["Auto(budget_ms"],
+        &["`effects`: the budget must be a positive number, not -3"],
+    );
+}

@@ -13,7 +13,6 @@
 mod basis;
 mod bounds;
 mod camera;
-mod effects;
 mod error;
 mod gltf;
 mod light;
@@ -28,9 +27,9 @@ mod scene_file;
 pub mod stage;
 mod texture;
 
+pub use bounce_graph::EffectsSetting;
 pub use bounds::Bounds;
 pub use camera::Camera;
-pub use effects::EffectsSetting;
 pub use error::SceneError;
 pub use gltf::{LUMENS_PER_WATT, SAMPLES_PER_SECOND, STEP_SECONDS};
 pub use light::{

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 
 use glam::Mat4;
 
+use crate::EffectsSetting;
 use crate::bounds::Bounds;
 use crate::camera::Camera;
-use crate::effects::EffectsSetting;
 use crate::error::SceneError;
 use crate::gltf::{Names, is_gltf, load_gltf};
 use crate::light::{
@@ -389,7 +389,7 @@ impl Scene {
             .validate()
             .map_err(|reason| SceneError::InvalidScene {
                 path: path.to_path_buf(),
-                reason,
+                reason: format!("effects: {reason}"),
             })?;
         let objects = load_objects(path, &text, file.mesh.as_deref(), &file.objects)?;
         let mut scene = Self::assemble(path, objects, file.camera, lights)?;

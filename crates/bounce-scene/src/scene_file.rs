@@ -27,8 +27,8 @@ use std::path::{Path, PathBuf};
 use ron::extensions::Extensions;
 use serde::{Deserialize, Serialize};
 
+use crate::EffectsSetting;
 use crate::camera::Camera;
-use crate::effects::EffectsSetting;
 use crate::error::SceneError;
 use crate::light::LightFile;
 use crate::object::file::ObjectFile;

@@ -4,9 +4,13 @@
 //! history fills and then nothing. Open Image Denoise (the `oidn` kernel) with the feature; a
 //! build without it, or a machine without the library, refuses a pipeline naming it at load.
 
+#[cfg(feature = "oidn")]
+use crate::common::image4;
 use crate::common::run::assert_refused;
 use crate::common::{read, request, scratch, session};
 use bounce_gpu::{HOST_WAITING, ImageF32};
+#[cfg(feature = "oidn")]
+use bounce_reference::metrics;
 
 const SCENE: &str = "assets/scenes/cornell_box.ron";
 const SIZE: (u32, u32) = (64, 48);
@@ -322,6 +326,64 @@ fn the_callers_last_frame_runs_oidn_before_the_history_is_full() {
     );
 }
 
+/// The indirect light (`indirect.denoised`) of `pipeline` in the box after `frames` still
+/// frames, the last the caller's (`FrameInputs::last`: OIDN runs in it where enabled), with the
+/// sweep's 256² maps and `sets`; the steps of its last frame.
+#[cfg(feature = "oidn")]
+fn indirect_after(pipeline: &str, sets: &[&str], frames: usize) -> (ImageF32, Vec<String>) {
+    let s = session(pipeline, SCENE);
+    let req = request(&s, SIZE, &[&["rsm.size=256"], sets].concat());
+    let renderer = s.renderer(&req).expect("renderer");
+    let mut inputs = s.frame_inputs(&req).expect("frame inputs");
+    let mut steps = Vec::new();
+    for i in 0..frames {
+        inputs.last = i + 1 == frames;
+        steps = renderer.render(&s.gpu, &inputs).expect("renders").steps;
+    }
+    (read(&s, &renderer, "indirect.denoised"), steps)
+}
+
+/// Issue 26's target at a small size: converge_oidn_full.ron's one frame (OIDN on every pixel's
+/// own gather of the default's 8 frames of samples) is closer to the whole-map gather
+/// (rsm.ron, `rsm.sampler=whole`) than the à-trous default after 8 frames, and than its own
+/// frame with the à-trous passes in OIDN's place: OIDN, not the samples alone, makes it.
+#[cfg(feature = "oidn")]
+fn the_full_variants_one_frame_is_closer_to_the_whole_map_than_eight_atrous_frames() {
+    let reference = {
+        let s = session("pipelines/rsm.ron", SCENE);
+        let req = request(&s, SIZE, &["rsm.size=256", "rsm.sampler=whole"]);
+        let (renderer, _) = s.render(&req).expect("the reference renders");
+        read(&s, &renderer, "indirect")
+    };
+    let mask: Vec<bool> = reference.data.iter().map(|p| p[3] > 0.5).collect();
+    assert!(
+        mask.iter().filter(|m| **m).count() * 2 > mask.len() && peak(&reference) > 0.01,
+        "the reference sees the lit box"
+    );
+    let error = |image: ImageF32| {
+        metrics::relative_rmse(&image4(image), &image4(reference.clone()), &mask)
+            .expect("images of one size")
+    };
+    let full = "pipelines/converge_oidn_full.ron";
+    let (oidn, steps) = indirect_after(full, &[], 1);
+    assert!(steps.iter().any(|n| n == "oidn"), "OIDN runs: {steps:?}");
+    let oidn = error(oidn);
+    let atrous_own = error(indirect_after(full, &["oidn.enabled=false"], 1).0);
+    let atrous_8 =
+        error(indirect_after("pipelines/converge_oidn.ron", &["oidn.enabled=false"], 8).0);
+    eprintln!(
+        "vs the whole map: OIDN's frame {oidn:.4}, à-trous on it {atrous_own:.4}, à-trous default after 8 {atrous_8:.4}"
+    );
+    assert!(
+        oidn < atrous_8,
+        "OIDN's one frame {oidn:.4} is closer than 8 à-trous frames {atrous_8:.4}"
+    );
+    assert!(
+        oidn < atrous_own,
+        "OIDN's one frame {oidn:.4} is closer than the à-trous passes on it {atrous_own:.4}"
+    );
+}
+
 #[cfg(feature = "oidn")]
 fn a_missing_oidn_library_is_refused_at_load_saying_how_to_get_it() {
     let out = scratch("host_missing_library").join("x.png");
@@ -389,6 +451,7 @@ tests!(
         a_still_jittered_view_runs_oidn_once_when_its_history_is_full_then_nothing,
         the_settled_frame_shows_the_denoised_light_whole,
         the_callers_last_frame_runs_oidn_before_the_history_is_full,
+        the_full_variants_one_frame_is_closer_to_the_whole_map_than_eight_atrous_frames,
     ],
     Gpu: [a_missing_oidn_library_is_refused_at_load_saying_how_to_get_it],
 );

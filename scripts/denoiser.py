@@ -3,8 +3,9 @@
 wall clock of the four denoisers after 1 to 32 frames, per scene): the seed's one-frame image
 with and without OIDN against its own noise-free estimate (`rsm.sampler=full`) and the
 whole-map gather; the default pipeline's one frame with OIDN, given different images and
-settings, against the à-trous default after 8 frames (the issue's target), in the box; and the
-frame-to-frame change of a still view (flicker). Needs a build with the feature:
+settings, against the à-trous default after 8 frames (the issue's target), in the box, and the
+rows that decide it in the two other scenes; and the frame-to-frame change of a still view
+(flicker). Needs a build with the feature:
 
     OIDN_DIR="$(bash scripts/fetch_oidn.sh)" cargo build --release --bin bounce --features oidn
     python3 scripts/denoiser.py [--size 320x180] [--out docs/denoiser]
@@ -28,6 +29,20 @@ CONFIGS = {
     "OIDN": CENTRED + ["denoise.enabled=false"],
     "both": CENTRED,
 }
+# converge_oidn_full.ron (those settings as a pipeline, OIDN on the unfiltered accumulation) and
+# the rows it is measured against in every scene: (name, frames, sets, pipeline).
+FULL = [
+    ("converge_oidn_full.ron (OIDN)", 1, [], "pipelines/converge_oidn_full.ron"),
+    ("converge_oidn_full.ron, à-trous (oidn.enabled=false)", 1, ["oidn.enabled=false"],
+     "pipelines/converge_oidn_full.ron"),
+    ("converge_oidn_full.ron (OIDN), 8 frames", 8, [], "pipelines/converge_oidn_full.ron"),
+]
+SCENE_TARGET = [
+    ("à-trous, 8 frames", 8, ["oidn.enabled=false"]),
+    ("à-trous", 1, ["oidn.enabled=false"]),
+    ("OIDN (on the grid, albedo and normal)", 1, ["denoise.enabled=false"]),
+    ("OIDN, interp.factor=1 (full resolution)", 1, ["denoise.enabled=false", "interp.factor=1"]),
+] + FULL
 # The target: OIDN's one frame against the à-trous default's eight. Each variant: (its
 # name, frames, sets beyond CENTRED and the map size of `bounce sweep --scenes`).
 TARGET = [
@@ -55,7 +70,15 @@ TARGET = [
     ("à-trous, 512 VPLs", 1, ["oidn.enabled=false", "rsm.vpl_count=512"]),
     ("neither, 32 frames", 32, ["oidn.enabled=false", "denoise.enabled=false"]),
     ("à-trous, 32 frames", 32, ["oidn.enabled=false"]),
-]
+] + [
+    # The default's 8 frames of samples in one, at every pixel: 128 VPLs per pixel on a grid
+    # of every pixel (64 per grid texel of a quarter of the pixels, 8 times).
+    ("OIDN, interp.factor=1, 128 VPLs", 1,
+     ["denoise.enabled=false", "interp.factor=1", "rsm.vpl_count=128"]),
+    ("OIDN, interp.factor=1, 96 VPLs", 1,
+     ["denoise.enabled=false", "interp.factor=1", "rsm.vpl_count=96"]),
+    ("both, interp.factor=1, 128 VPLs", 1, ["interp.factor=1", "rsm.vpl_count=128"]),
+] + FULL
 MAP = ["rsm.size=256"]
 
 
@@ -101,12 +124,13 @@ def main():
                name="warm_up")
         if scene == "box":
             seed(tmp, path, a.size, results["seed"])
-            for label, frames, sets in TARGET:
-                img, wall, oidn = render(tmp, "pipelines/converge_oidn.ron", path, a.size,
-                                         CENTRED + MAP + sets, frames=frames, name="target")
-                results["target"].append(dict(label=label, frames=frames, error=compare(img, ref),
-                                              wall_ms=wall, oidn_ms=oidn))
-                print(f"{label}: {results['target'][-1]['error']:.4f}", flush=True)
+        for label, frames, sets, *pipeline in TARGET if scene == "box" else SCENE_TARGET:
+            pipeline = pipeline[0] if pipeline else "pipelines/converge_oidn.ron"
+            img, wall, oidn = render(tmp, pipeline, path, a.size, CENTRED + MAP + sets,
+                                     frames=frames, name="target")
+            results["target"].append(dict(scene=scene, label=label, frames=frames,
+                                          error=compare(img, ref), wall_ms=wall, oidn_ms=oidn))
+            print(f"{scene} {label}: {results['target'][-1]['error']:.4f}", flush=True)
         # Flicker: how much a still view's indirect light changes from frame n to n + 1.
         for config in ["à-trous", "OIDN", "both", "neither"]:
             for n in [4, 8]:
@@ -149,14 +173,14 @@ def write_tables(r, path):
         lines.append(f"| {label} | {100 * x['vs_full']:.1f}% | {100 * x['vs_whole']:.1f}% | "
                      f"{x['wall_ms']:.0f} |")
     lines.append(f"| `rsm.sampler=full` itself | 0 | {100 * s['full vs whole']:.1f}% | |")
-    lines += ["", f"The target, box, {r['size']}, `rsm.size=256` (relative RMSE against the "
+    lines += ["", f"The target, {r['size']}, `rsm.size=256` (relative RMSE against the "
               "whole-map gather; wall clock of all the frames; OIDN's step in `--report`):", "",
-              "| variant | frames | vs the whole map | wall clock (ms) | OIDN (ms) |",
-              "|---|---:|---:|---:|---:|"]
+              "| scene | variant | frames | vs the whole map | wall clock (ms) | OIDN (ms) |",
+              "|---|---|---:|---:|---:|---:|"]
     for x in r["target"]:
         oidn = f"{max(x['oidn_ms']):.0f}" if x["oidn_ms"] else "-"
-        lines.append(f"| {x['label']} | {x['frames']} | {100 * x['error']:.2f}% | "
-                     f"{x['wall_ms']:.0f} | {oidn} |")
+        lines.append(f"| {x['scene']} | {x['label']} | {x['frames']} | "
+                     f"{100 * x['error']:.2f}% | {x['wall_ms']:.0f} | {oidn} |")
     lines += ["", "Flicker: a still view's indirect light, frame n+1 against frame n "
               "(relative RMSE):", "", "| scene | denoiser | 4 -> 5 | 8 -> 9 |",
               "|---|---|---:|---:|"]

@@ -29,13 +29,14 @@ CONFIGS = {
     "OIDN": CENTRED + ["denoise.enabled=false"],
     "both": CENTRED,
 }
-# converge_oidn_full.ron (those settings as a pipeline, OIDN on the unfiltered accumulation) and
-# the rows it is measured against in every scene: (name, frames, sets, pipeline).
+# converge_oidn_frame.ron (those settings with a one-frame history, OIDN in place of the
+# à-trous passes) and the same frame with the à-trous passes instead, in every scene:
+# (name, frames, sets, pipeline).
+FRAME = "pipelines/converge_oidn_frame.ron"
 FULL = [
-    ("converge_oidn_full.ron (OIDN)", 1, [], "pipelines/converge_oidn_full.ron"),
-    ("converge_oidn_full.ron, à-trous (oidn.enabled=false)", 1, ["oidn.enabled=false"],
-     "pipelines/converge_oidn_full.ron"),
-    ("converge_oidn_full.ron (OIDN), 8 frames", 8, [], "pipelines/converge_oidn_full.ron"),
+    ("converge_oidn_frame.ron (OIDN)", 1, [], FRAME),
+    ("converge_oidn_frame.ron, à-trous instead", 1, ["oidn.enabled=false", "denoise.enabled=true"],
+     FRAME),
 ]
 SCENE_TARGET = [
     ("à-trous, 8 frames", 8, ["oidn.enabled=false"]),

@@ -343,12 +343,12 @@ fn indirect_after(pipeline: &str, sets: &[&str], frames: usize) -> (ImageF32, Ve
     (read(&s, &renderer, "indirect.denoised"), steps)
 }
 
-/// Issue 26's target at a small size: converge_oidn_full.ron's one frame (OIDN on every pixel's
-/// own gather of the default's 8 frames of samples) is closer to the whole-map gather
-/// (rsm.ron, `rsm.sampler=whole`) than the à-trous default after 8 frames, and than its own
+/// Issue 26's target at a small size: converge_oidn_frame.ron's one frame (OIDN on every
+/// pixel's own gather of the default's 8 frames of samples) is closer to the whole-map gather
+/// (rsm.ron, `rsm.sampler=whole`) than the à-trous default after 8 frames, and than the same
 /// frame with the à-trous passes in OIDN's place: OIDN, not the samples alone, makes it.
 #[cfg(feature = "oidn")]
-fn the_full_variants_one_frame_is_closer_to_the_whole_map_than_eight_atrous_frames() {
+fn the_one_frame_variant_is_closer_to_the_whole_map_than_eight_atrous_frames() {
     let reference = {
         let s = session("pipelines/rsm.ron", SCENE);
         let req = request(&s, SIZE, &["rsm.size=256", "rsm.sampler=whole"]);
@@ -364,15 +364,17 @@ fn the_full_variants_one_frame_is_closer_to_the_whole_map_than_eight_atrous_fram
         metrics::relative_rmse(&image4(image), &image4(reference.clone()), &mask)
             .expect("images of one size")
     };
-    let full = "pipelines/converge_oidn_full.ron";
-    let (oidn, steps) = indirect_after(full, &[], 1);
+    let frame = "pipelines/converge_oidn_frame.ron";
+    let (oidn, steps) = indirect_after(frame, &[], 1);
     assert!(steps.iter().any(|n| n == "oidn"), "OIDN runs: {steps:?}");
     let oidn = error(oidn);
-    let atrous_own = error(indirect_after(full, &["oidn.enabled=false"], 1).0);
+    let atrous_own =
+        error(indirect_after(frame, &["oidn.enabled=false", "denoise.enabled=true"], 1).0);
     let atrous_8 =
         error(indirect_after("pipelines/converge_oidn.ron", &["oidn.enabled=false"], 8).0);
     eprintln!(
-        "vs the whole map: OIDN's frame {oidn:.4}, à-trous on it {atrous_own:.4}, à-trous default after 8 {atrous_8:.4}"
+        "vs the whole map: OIDN's frame {oidn:.4}, à-trous on it {atrous_own:.4}, \
+         the à-trous default after 8 frames {atrous_8:.4}"
     );
     assert!(
         oidn < atrous_8,
@@ -382,6 +384,20 @@ fn the_full_variants_one_frame_is_closer_to_the_whole_map_than_eight_atrous_fram
         oidn < atrous_own,
         "OIDN's one frame {oidn:.4} is closer than the à-trous passes on it {atrous_own:.4}"
     );
+}
+
+/// converge_oidn_frame.ron's history is one frame: a still view's first frame settles it, so
+/// OIDN runs there without the caller's last frame, and the next frame runs nothing.
+#[cfg(feature = "oidn")]
+fn the_one_frame_variants_still_view_denoises_its_first_frame_then_nothing() {
+    let s = session("pipelines/converge_oidn_frame.ron", SCENE);
+    let req = request(&s, SIZE, &["rsm.size=64"]);
+    let renderer = s.renderer(&req).expect("renderer");
+    let inputs = s.frame_inputs(&req).expect("frame inputs");
+    let first = renderer.render(&s.gpu, &inputs).expect("frame 0").steps;
+    assert!(first.iter().any(|n| n == "oidn"), "{first:?}");
+    let second = renderer.render(&s.gpu, &inputs).expect("frame 1").steps;
+    assert!(second.is_empty(), "a settled view runs nothing: {second:?}");
 }
 
 #[cfg(feature = "oidn")]
@@ -451,7 +467,8 @@ tests!(
         a_still_jittered_view_runs_oidn_once_when_its_history_is_full_then_nothing,
         the_settled_frame_shows_the_denoised_light_whole,
         the_callers_last_frame_runs_oidn_before_the_history_is_full,
-        the_full_variants_one_frame_is_closer_to_the_whole_map_than_eight_atrous_frames,
+        the_one_frame_variant_is_closer_to_the_whole_map_than_eight_atrous_frames,
+        the_one_frame_variants_still_view_denoises_its_first_frame_then_nothing,
     ],
     Gpu: [a_missing_oidn_library_is_refused_at_load_saying_how_to_get_it],
 );

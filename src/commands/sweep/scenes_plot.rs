@@ -26,18 +26,19 @@ const PALETTE: [RGBColor; 14] = [
     RGBColor(152, 223, 138),
 ];
 
-pub fn plot(path: &Path, device: &str, rows: &[SceneRow]) -> Result<()> {
+/// `pipeline`: the frames axis's pipeline (`--frames-pipeline`), which the title names.
+pub fn plot(path: &Path, device: &str, pipeline: &str, rows: &[SceneRow]) -> Result<()> {
     let (title, subtitle) = match rows.iter().any(|r| !r.denoiser.is_empty()) {
         true => (
-            "pipelines/converge_oidn.ron per scene and denoiser",
+            format!("{pipeline} per scene and denoiser"),
             "still camera, against the whole-map gather",
         ),
         false => (
-            "pipelines/converge.ron per scene",
+            format!("{pipeline} per scene"),
             "still camera, filter on, against the whole-map gather",
         ),
     };
-    plot_titled(path, device, rows, (title, subtitle), "frames accumulated")
+    plot_titled(path, device, rows, (&title, subtitle), "frames accumulated")
 }
 
 /// The same plot with its own title, subtitle and frames axis (the light sweep's).

@@ -140,7 +140,8 @@ pub(super) fn write(
     let png = format!("{}_scenes.png", args.name);
     let plotted = !results.rows.is_empty();
     if plotted {
-        super::scenes_plot::plot(&args.out.join(&png), device, &results.rows)?;
+        let pipeline = args.frames_pipeline.display().to_string();
+        super::scenes_plot::plot(&args.out.join(&png), device, &pipeline, &results.rows)?;
     }
     Ok(markdown(
         results,

@@ -4,8 +4,14 @@
 // sum with `rsm.sampler = map`). The entry points are lib/frame_entries.wgsl's.
 
 #import "lib/rsm_map.wgsl"
+#import "lib/reshade.wgsl"
 #import "lib/frame_entries.wgsl"
 
 fn frame_gather(pixel: vec2<u32>, shift: vec2<u32>, draw: bool) -> Gathered {
     return gather_map(pixel, shift, draw);
+}
+
+// The temporal gradients' re-evaluation: last frame's VPLs under this frame's light.
+fn frame_gradient(pixel: vec2<u32>, shift: vec2<u32>) -> Gathered {
+    return reshade_map(pixel, shift);
 }

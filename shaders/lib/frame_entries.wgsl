@@ -15,8 +15,10 @@
 //   stratum (lib/strata.wgsl) of the grid, at its texel, in a frame where a light changed: the
 //   previous frame's gather there (its seed, its surface sample and its importance: the pass
 //   binds the grid's G-buffer and the light's importance of the previous frame) under this
-//   frame's maps and light, so where the light did not change it is the previous frame's value
-//   to the bit, stored at the stratum. Zero in other frames.
+//   frame's light, so where the light did not change it is the previous frame's value to the
+//   bit, stored at the stratum. Zero in other frames. The importer defines
+//   `frame_gradient(pixel, shift) -> Gathered`: a 2D map's re-shades the previous frame's VPLs
+//   (lib/reshade.wgsl), a cube's gathers this frame's maps with the previous random numbers.
 
 #import "frame.wgsl"
 #import "image.wgsl"
@@ -72,5 +74,5 @@ fn main_gradient(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     load_importance();
-    store_sum(id, frame_gather(vec2<u32>(texel), frame_shift(frame.prev_seed), false));
+    store_sum(id, frame_gradient(vec2<u32>(texel), frame_shift(frame.prev_seed)));
 }

@@ -3,7 +3,8 @@
 // gathers at full resolution this frame (`edge_indirect`) averaged over the frames since the
 // camera and the objects last moved (`edge_history`: rgb the mean lighting, a the frames; no
 // reprojection for these few pixels), shortened in a frame where a light changed as the grid's
-// history is (gradient.wgsl's lambda at the pixel's grid texel), restarted by a reset, a camera
+// history is (gradient.wgsl's lambda at the pixel's grid texel, and relit by its change:
+// lib/relight.wgsl), restarted by a reset, a camera
 // move, a frame in which an
 // object moved (its surfaces and its light moved with it: the grid's value shows there while
 // anything moves, as while the camera moves), or a pixel the previous frame's list did not hold.
@@ -18,6 +19,7 @@
 #import "lib/pixel_list.wgsl"
 
 #import "lib/grid.wgsl"
+#import "lib/relight.wgsl"
 
 
 @group(0) @binding(7) var<uniform> frame: Frame;
@@ -29,8 +31,15 @@
 @group(0) @binding(11) var previous_index: texture_2d<f32>;
 @group(0) @binding(12) var gradient: texture_2d<f32>;
 
-// The share of the history a light change leaves (temporal.wgsl's kept_share at the grid texel
-// nearest the pixel).
+// The gradient at the grid texel nearest the pixel.
+fn gradient_at(pixel: vec2<i32>) -> vec4<f32> {
+    let size = vec2<i32>(textureDimensions(gradient));
+    let p = grid_coordinate(vec2<f32>(pixel), params.interp_factor);
+    let texel = clamp(vec2<i32>(round(p)), vec2<i32>(0), size - 1);
+    return textureLoad(gradient, texel, 0);
+}
+
+// The share of the history a light change leaves (temporal.wgsl's kept_share there).
 fn kept_share(pixel: vec2<i32>) -> f32 {
     if frame.lights_changed == 0u {
         return 1.0;
@@ -38,10 +47,15 @@ fn kept_share(pixel: vec2<i32>) -> f32 {
     if params.temporal_gradients == 0u {
         return 0.0;
     }
-    let size = vec2<i32>(textureDimensions(gradient));
-    let p = grid_coordinate(vec2<f32>(pixel), params.interp_factor);
-    let texel = clamp(vec2<i32>(round(p)), vec2<i32>(0), size - 1);
-    return 1.0 - clamp(textureLoad(gradient, texel, 0).r, 0.0, 1.0);
+    return 1.0 - clamp(gradient_at(pixel).r, 0.0, 1.0);
+}
+
+// The factor the light change puts on the history (temporal.wgsl's relit there).
+fn relit(pixel: vec2<i32>) -> f32 {
+    if frame.lights_changed == 0u || params.temporal_gradients == 0u {
+        return 1.0;
+    }
+    return relit_factor(gradient_at(pixel));
 }
 
 fn accumulate(e: ListEntry) {
@@ -54,7 +68,7 @@ fn accumulate(e: ListEntry) {
         && all(abs(prev) < vec4<f32>(3.0e38));
     let length = select(0.0, prev.a, keep) * kept_share(e.pixel);
     let n = min(length + 1.0, f32(max(params.temporal_max_history, 1)));
-    let mean = select(now, mix(prev.rgb, now, 1.0 / n), keep);
+    let mean = select(now, mix(relit(e.pixel) * prev.rgb, now, 1.0 / n), keep);
     textureStore(out_edge, e.texel, vec4<f32>(mean, n));
 }
 

@@ -1,22 +1,29 @@
 // Temporal gradients (A-SVGF: Schied, Peters and Dachsbacher, HPG 2018), on the grid of
-// pipelines/converge.ron: how much of each pixel's history a light change leaves usable.
+// pipelines/converge.ron: how much of each pixel's history a light change leaves usable, and
+// how much the change relit it.
 //
 // In a frame where a light changed (`frame.lights_changed`), each light's gradient.L pass
 // (lib/frame_entries.wgsl main_gradient) has re-evaluated, at one texel per stratum
-// (lib/strata.wgsl), the previous frame's gather there, with the previous frame's random numbers,
-// under this frame's light, summed over the lights into `shade` (one texel per stratum); `old`
-// is what the previous frame gathered there (indirect.lowres@last_frame). A light that did not change gives its
-// previous value to the bit, so the relative change
-//     g = |l_new - l_old| / max(l_new, l_old)            (luminance, 0 where both are 0)
-// is the change of the light alone, with none of the sampling's noise. Each grid texel takes
-// the change over the 3x3 strata around its own (a box of about 9x9 grid texels at the default
-// 3x3 grid texels a stratum) as a ratio of sums, sum |l_new - l_old| / sum max(l_new, l_old),
+// (lib/strata.wgsl), the previous frame's gather there under this frame's light, summed over
+// the lights into `shade` (one texel per stratum); `old` is what the previous frame gathered
+// there (indirect.lowres@last_frame). A 2D map's pass re-shades the previous frame's own VPLs
+// (lib/reshade.wgsl: its map, importance and light of the previous frame, the VPLs' flux under
+// the new light, plus the surface the new light newly reaches); a cube's re-evaluates the
+// previous random numbers on this frame's maps. A light that did not change gives its previous
+// value to the bit. Each grid texel takes the signed change over the 3x3 strata around its own
+// (a box of about 9x9 grid texels at the default 3x3 grid texels a stratum) as a ratio of sums,
+//     s = sum (l_new - l_old) / sum max(l_new, l_old)      (luminance, 0 where both are 0)
 // over the samples on a surface facing its way (the samples of any facing where none does), not
-// as the mean of the strata's g: a moving light's map moves its VPLs under the same random
-// numbers, and a dark sample's small absolute change is a large ratio that would drop the
-// history of a texel whose light barely changed. Then the history's share a light change takes:
+// as the mean of the strata's ratios: a dark sample's small absolute change is a large ratio
+// that would drop the history of a texel whose light barely changed. While a light keeps
+// changing and the view stands still, s is averaged over GRADIENT_FRAMES frames (a moving
+// average through this texture's previous frame): the re-shaded change of a 64-VPL gather is
+// heavy-tailed (a VPL the new light no longer reaches, near the receiver, is a large part of
+// it), and the light's own change keeps its sign from frame to frame where the noise does not.
+// Then g = min(|s|, 1) and the history's share a light change takes:
 //     lambda = clamp(g * temporal.gradient_scale, 0, 1)
-// temporal.wgsl and edge_accumulate.wgsl shorten the pixel's history length by (1 - lambda).
+// temporal.wgsl and edge_accumulate.wgsl shorten the pixel's history length by (1 - lambda)
+// and relight what is left by s (lib/relight.wgsl).
 //
 // The re-evaluation is at the previous frame's grid sample (the gradient.L passes bind the grid's
 // G-buffer of the previous frame), not this frame's: with jittered frames (taa.enabled) the grid
@@ -31,10 +38,12 @@
 // rsm.occlusion the gradient is the unoccluded gather's (indirect.lowres, before the shadow
 // rays): a light's change moves its VPLs and their visibility with them, and the unoccluded
 // light's relative change stands for both. With rsm.bounces > 1 the further bounces draw new
-// samples every frame, which the re-evaluation does not repeat: their noise shows as a small
-// gradient in the frames a light changes, and only in those.
+// samples every frame: a 2D map's re-shading scales the previous frame's bounce flux by the
+// first bounce's change at its texel (an approximation), and a cube's re-evaluation sees the new
+// samples' noise as a small gradient in the frames a light changes, and only in those.
 //
-// Outputs: `out_gradient` r lambda, g the blurred relative change, b the samples it had.
+// Outputs: `out_gradient` r lambda, g the blurred relative change |s|, b the samples it had,
+// a the signed change s.
 
 #import "lib/gbuffer.wgsl"
 #import "lib/grid.wgsl"
@@ -51,6 +60,11 @@
 @group(0) @binding(8) var<uniform> camera: Camera;
 @group(0) @binding(9) var out_gradient: texture_storage_2d<rgba32float, write>;
 @group(0) @binding(10) var prev_normal: texture_2d<f32>;
+// This texture of the previous frame: its a channel, the signed change averaged over frames.
+@group(0) @binding(11) var previous_gradient: texture_2d<f32>;
+
+// Frames the signed change is averaged over while a light keeps changing.
+const GRADIENT_FRAMES: f32 = 8.0;
 
 // Whether grid texel t shows the surface it showed in the previous frame (see the top).
 fn same_sample(t: vec2<i32>) -> bool {
@@ -69,7 +83,7 @@ fn same_sample(t: vec2<i32>) -> bool {
         && dot(n, n_was) >= cos(radians(params.temporal_max_angle));
 }
 
-// Stratum s's absolute change |l_new - l_old|, max(l_new, l_old), and whether it has them.
+// Stratum s's change l_new - l_old, max(l_new, l_old), and whether it has them.
 fn stratum_gradient(s: vec2<i32>, block: vec2<i32>, size: vec2<i32>) -> vec3<f32> {
     let t = stratum_texel(s, block, frame.seed);
     if any(s < vec2<i32>(0)) || any(s >= vec2<i32>(textureDimensions(shade))) || any(t >= size) {
@@ -85,7 +99,7 @@ fn stratum_gradient(s: vec2<i32>, block: vec2<i32>, size: vec2<i32>) -> vec3<f32
     if !(m < 3.0e38) {
         return vec3<f32>(1.0, 1.0, 1.0);
     }
-    return vec3<f32>(abs(l_new - l_old), m, 1.0);
+    return vec3<f32>(l_new - l_old, m, 1.0);
 }
 
 @compute @workgroup_size(8, 8, 1)
@@ -115,8 +129,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let used = select(any_way, facing, facing.z > 0.0);
     // No light before or after (both 0): no change; no sample at all: a total one.
-    let ratio = select(0.0, used.x / used.y, used.y > 0.0);
-    let g = select(1.0, min(ratio, 1.0), used.z > 0.0);
+    var signed = select(0.0, used.x / used.y, used.y > 0.0);
+    // While the light keeps changing and the view stands still, the mean over a few frames.
+    let before = textureLoad(previous_gradient, pixel, 0);
+    if before.b > 0.0 && used.z > 0.0 && frame.moved == 0u && frame.objects_moved == 0u {
+        signed = mix(before.a, signed, 1.0 / GRADIENT_FRAMES);
+    }
+    let g = select(1.0, min(abs(signed), 1.0), used.z > 0.0);
     let lambda = clamp(g * params.temporal_gradient_scale, 0.0, 1.0);
-    textureStore(out_gradient, pixel, vec4<f32>(lambda, g, used.z, 1.0));
+    textureStore(out_gradient, pixel, vec4<f32>(lambda, g, used.z, signed));
 }

@@ -7,7 +7,8 @@
 // pixel again. A light change does not: in its frame the history length is shortened by the
 // pixel's temporal gradient, to (1 - lambda) of itself (gradient.wgsl: lambda 0 where the
 // light did not change what the pixel sees, 1 where it changed it by 1 / temporal.gradient_scale
-// or more), so history survives where the lighting stayed and drops where it moved; with
+// or more), so history survives where the lighting stayed and drops where it moved, and what
+// survives is relit by the change the gradient measured (lib/relight.wgsl); with
 // temporal.gradients off the light change drops every pixel's history, as a reset did. A still camera over still objects reads the same pixel, whose surface is
 // unchanged. Otherwise (the camera or an object moved) the pixel's surface point as it stood in
 // the previous frame (`g_previous`, the G-buffer's fourth target: its world position under last
@@ -44,6 +45,7 @@
 #import "lib/frame.wgsl"
 #import "lib/image.wgsl"
 #import "lib/camera.wgsl"
+#import "lib/relight.wgsl"
 
 @group(0) @binding(3) var indirect: texture_2d<f32>;
 @group(0) @binding(4) var prev_normal: texture_2d<f32>;
@@ -109,6 +111,14 @@ fn reproject(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> Previous {
     return Previous(acc.lighting / acc.weight, acc.moments / acc.weight, 1.0);
 }
 
+// The factor a light change puts on the history (lib/relight.wgsl; 1 in a frame with none).
+fn relit(pixel: vec2<i32>) -> f32 {
+    if FRAME_LIGHTS_STEADY || frame.lights_changed == 0u || params.temporal_gradients == 0u {
+        return 1.0;
+    }
+    return relit_factor(textureLoad(gradient, pixel, 0));
+}
+
 // The share of the history a light change leaves (1 in a frame with none).
 fn kept_share(pixel: vec2<i32>) -> f32 {
     if FRAME_LIGHTS_STEADY || frame.lights_changed == 0u {
@@ -151,8 +161,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         min(params.temporal_motion_frames, params.temporal_max_history), frame.objects_moved != 0u);
     let n = min(length + 1.0, f32(max(cap, 1)));
     let alpha = 1.0 / n;
-    let lighting = select(now, mix(previous.lighting.rgb, now, alpha), usable);
-    let moments = select(vec2<f32>(l, l * l), mix(previous.moments, vec2<f32>(l, l * l), alpha), usable);
+    let r = relit(pixel);
+    let lighting = select(now, mix(r * previous.lighting.rgb, now, alpha), usable);
+    let moments = select(vec2<f32>(l, l * l), mix(previous.moments * vec2<f32>(r, r * r), vec2<f32>(l, l * l), alpha), usable);
     textureStore(out_lighting, pixel, vec4<f32>(lighting, n));
     textureStore(out_moments, pixel, vec4<f32>(moments, 0.0, 1.0));
 }

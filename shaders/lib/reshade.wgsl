@@ -7,26 +7,30 @@
 // Re-evaluating the previous random numbers on this frame's map (as the gradients did first)
 // measures the resampling as well as the light: a turning sun re-renders its map, so the same
 // random numbers draw texels a few texels away, other points with other flux, and the relative
-// change of a 64-VPL estimate measured that way was 11 times the converged light's in a frame of
-// a sun turning 1 degree (docs/converging.md, "Light changes"). Here the pass binds the map of
-// the previous frame (`rsm.L.*@last_frame`), its importance and the light as it was
-// (`light.L.record@last_frame`, lib/light_record.wgsl), so it draws exactly the previous frame's
-// texels, and each texel's VPL keeps its point, normal and patch of surface; only its flux
-// follows the light. A texel's flux is rho E dA (E the irradiance the light gave its patch dA),
-// so under the new light it is the old flux times E_new / E_old at that point:
+// change of a 64-VPL estimate measured that way is mostly that noise (docs/converging.md, "Light
+// changes", measures it). Here the pass binds the map of the previous frame
+// (`rsm.L.*@last_frame`), its importance and the light as it was (`light.L.record@last_frame`,
+// lib/light_record.wgsl), so it draws exactly the previous frame's texels, and each texel's VPL
+// keeps its point, normal and patch of surface; only its flux follows the light. A texel's flux
+// is rho E dA (E the irradiance the light gave its patch dA), so under the new light it is the
+// old flux times E_new / E_old at that point:
 // - directional: E = E_L cos, the stored rho times A_t E_L,new cos_new / cos_old;
 // - spot: E = I f cos / d^2, the stored rho f_old Omega_t / Omega_0 times
 //   Omega_0 I_new (f_new cos_new / d_new^2) / (f_old cos_old / d_old^2);
 // times the point's visibility from the new light: whether this frame's map, where the point
-// projects, sees a surface no nearer the light than the point (within a texel's slope). A light
-// that did not change (its record equal to its block to the bit) gathers as last frame did, so
-// its value repeats last frame's to the bit. The re-shading follows lib/map_sampler.wgsl's `map`
-// sampler (converge.ron's default); with another the previous map is gathered under this
-// frame's Light block, and a map's further bounces (rsm.bounces > 1, whose flux does not scale
-// with the first bounce's E alone) are re-shaded by the first bounce's ratio: approximations. What the re-shading misses: surface the old map did not see (newly lit
-// points have no old VPL), so a light that uncovers a surface shows less change than there is.
+// projects, sees a surface no nearer the light than the point (within a texel's slope). The
+// previous VPLs cannot hold the light of surface the new light reaches and the old one did not
+// (a sun turning lights new floor as it shadows other floor): that part is drawn from this
+// frame's map, its texels the previous map did not see, by the same test the other way round.
+// A light that did not change (its record equal to its block to the bit) gathers as last frame
+// did, so its value repeats last frame's to the bit. The re-shading follows
+// lib/map_sampler.wgsl's `map` sampler (converge.ron's default); with another the previous map
+// is gathered under this frame's Light block, and a map's further bounces (rsm.bounces > 1,
+// whose flux does not scale with the first bounce's E alone) are re-shaded by the first
+// bounce's ratio: approximations.
 //
-// Bindings besides the gather's: 27 this frame's map's positions, 28 the light's record.
+// Bindings besides the gather's: 27, 29 and 30 this frame's map (positions, flux, normals), 28
+// the light's record.
 
 #import "rsm_map.wgsl"
 #import "light_record.wgsl"

@@ -210,15 +210,7 @@ fn a_scene_file_asks_for_automatic_effects() {
     std::fs::write(&scene, text).expect("write the scene");
     let scene = scene.to_str().expect("path");
     let args = |effects: &[&str]| plan_explained("pipelines/rsm.ron", scene, effects);
-    let out = args(&[]);
-    let text = crate::common::stdout(&out);
-    assert!(
-        out.status.success(),
-        "{text}\n{}",
-        crate::common::stderr(&out)
-    );
-    assert!(text.contains("budget 100000 ms"), "{text}");
-    assert!(text.contains("rsm.occlusion = true"), "{text}");
+    chose_visibility(&args(&[]), "budget 100000 ms");
     let manual = args(&["--effects", "manual"]);
     assert!(!manual.status.success());
     assert!(
@@ -228,8 +220,9 @@ fn a_scene_file_asks_for_automatic_effects() {
     );
 }
 
-/// A pipeline file's `effects: Auto(..)` does the same for every scene it renders, and a scene
-/// that asks wins over it; without a scene the plan is the pipeline's, nothing to estimate.
+/// A pipeline file's `effects: Auto(..)` does the same for every scene it renders, and the
+/// command line's budget wins over it (a scene's setting too: bounce-graph's unit test of
+/// `EffectsSetting::over`); without a scene the plan is the pipeline's, nothing to estimate.
 fn a_pipeline_file_asks_for_automatic_effects() {
     let dir = crate::common::scratch("effects_pipeline");
     let seed = repo("pipelines/rsm.ron");
@@ -241,15 +234,7 @@ fn a_pipeline_file_asks_for_automatic_effects() {
     std::fs::write(&pipeline, text).expect("write the pipeline");
     let pipeline = pipeline.to_str().expect("path");
     let closed = "assets/scenes/cornell_box_point_closed.ron";
-    let out = plan_explained(pipeline, closed, &[]);
-    let text = crate::common::stdout(&out);
-    assert!(
-        out.status.success(),
-        "{text}\n{}",
-        crate::common::stderr(&out)
-    );
-    assert!(text.contains("budget 100000 ms"), "{text}");
-    assert!(text.contains("rsm.occlusion = true"), "{text}");
+    chose_visibility(&plan_explained(pipeline, closed, &[]), "budget 100000 ms");
     let cut = plan_explained(pipeline, closed, &["--budget-ms", "1"]);
     let text = crate::common::stdout(&cut);
     assert!(
@@ -260,6 +245,18 @@ fn a_pipeline_file_asks_for_automatic_effects() {
     let text = crate::common::stdout(&plain);
     assert!(plain.status.success(), "{}", crate::common::stderr(&plain));
     assert!(text.contains("order:"), "{text}");
+}
+
+/// The explanation of a plan that succeeded with `budget` and turned visibility on.
+fn chose_visibility(out: &std::process::Output, budget: &str) {
+    let text = crate::common::stdout(out);
+    assert!(
+        out.status.success(),
+        "{text}\n{}",
+        crate::common::stderr(out)
+    );
+    assert!(text.contains(budget), "{text}");
+    assert!(text.contains("rsm.occlusion = true"), "{text}");
 }
 
 /// `bounce plan PIPELINE --scene SCENE --explain` at 160x90 with one bounce and one calibration

@@ -29,7 +29,7 @@
 // whose flux does not scale with the first bounce's E alone) are re-shaded by the first
 // bounce's ratio: approximations.
 //
-// Bindings besides the gather's: 27, 29 and 30 this frame's map (positions, flux, normals), 28
+// Bindings besides the gather's: 27, 29 and 36 this frame's map (positions, flux, normals), 28
 // the light's record.
 
 #import "rsm_map.wgsl"
@@ -39,7 +39,7 @@
 @group(0) @binding(27) var rsm_position_now: texture_2d<f32>;
 @group(0) @binding(28) var light_record: texture_2d<f32>;
 @group(0) @binding(29) var rsm_flux_now: texture_2d<f32>;
-@group(0) @binding(30) var rsm_normal_now: texture_2d<f32>;
+@group(0) @binding(36) var rsm_normal_now: texture_2d<f32>;
 
 // A light as the visibility test needs it: its view-projection, kind, direction (towards the
 // light), lamp and texel size (lib/light.wgsl's members of the same names).

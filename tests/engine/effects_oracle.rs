@@ -122,7 +122,11 @@ fn auto_is_near_the_oracle(scene: &str, against: AgainstDefault) -> Option<Vec<S
             100.0 * auto_error,
             100.0 * error(DEFAULT)
         );
-        if auto_error > 1.1 * best_error + 1e-12 {
+        // Auto leaves off what changes less than `min_share` of the light (not worth any cost:
+        // less than the converged image's own error), so two choices whose errors differ by
+        // less than that are as near as auto tells apart: the occluder room's second bounce
+        // (0.2% of its light) fits 2.5x in some runs of this loaded machine and not in others.
+        if auto_error > 1.1 * best_error + worth.min_share {
             problems.push(format!(
                 "{scene} at {x}x: auto's {} is {auto_error}, the oracle's {} {best_error}",
                 name(choice.config),

@@ -27,14 +27,16 @@
 // channel would shift it. The background (no surface) keeps its history while nothing moves
 // and starts again otherwise.
 //
-// Outputs: `out_colour` (rgb the accumulated radiance, a the accumulated coverage: the share of
-// the pixel's samples that hit geometry, as a supersampled image's alpha).
+// Outputs: `out_colour` (`main`, half floats) or `out_colour_full` (`main_full`, 32-bit): rgb the
+// accumulated radiance, a the accumulated coverage (the share of the pixel's samples that hit
+// geometry, as a supersampled image's alpha).
 
 #import "lib/gbuffer.wgsl"
 #import "lib/grid.wgsl"
 #import "lib/frame.wgsl"
 #import "lib/image.wgsl"
 #import "lib/camera.wgsl"
+#import "lib/math.wgsl"
 
 struct AntialiasParams {
     temporal_max_history: i32,
@@ -53,7 +55,8 @@ struct AntialiasParams {
 @group(0) @binding(8) var<uniform> camera: Camera;
 @group(0) @binding(9) var<uniform> frame: Frame;
 @group(0) @binding(10) var<uniform> params: AntialiasParams;
-@group(0) @binding(11) var out_colour: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(11) var out_colour: texture_storage_2d<rgba16float, write>;
+@group(0) @binding(12) var out_colour_full: texture_storage_2d<rgba32float, write>;
 
 // The history at `pixel`'s surface point, or a negative alpha where there is none to keep.
 fn reprojected_history(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
@@ -68,7 +71,7 @@ fn reprojected_history(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> vec4<f3
         return none;
     }
     let was = textureLoad(g_previous, pixel, 0);
-    let x_prev = select(s.x, was.xyz, was.w > 0.5);
+    let x_prev = previous_position(s.x, was);
     let full = previous_pixel(x_prev, frame.prev_view_proj, camera.viewport.xy);
     if full.z < 0.5 || !seen_before(x_prev, s.n, full.xy) {
         return none;
@@ -98,7 +101,7 @@ fn nearest_motion(pixel: vec2<i32>, size: vec2<i32>, own: vec2<f32>) -> vec2<f32
     }
     let xq = textureLoad(g_position, at, 0).xyz;
     let was = textureLoad(g_previous, at, 0);
-    let p = previous_pixel(select(xq, was.xyz, was.w > 0.5), frame.prev_view_proj,
+    let p = previous_pixel(previous_position(xq, was), frame.prev_view_proj,
         camera.viewport.xy);
     return select(own, p.xy - vec2<f32>(at), p.z > 0.5 && any(at != pixel));
 }
@@ -182,13 +185,9 @@ fn clipped(h: vec3<f32>, pixel: vec2<i32>, size: vec2<i32>) -> vec3<f32> {
     return select(h, mean + d / t, t > 1.0);
 }
 
-@compute @workgroup_size(8, 8, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = vec2<i32>(textureDimensions(out_colour));
-    if !inside(id, vec2<u32>(size)) {
-        return;
-    }
-    let pixel = vec2<i32>(id.xy);
+// The colour history at `pixel` of an image of `size`: this frame's sample blended into the
+// reprojected, clipped history.
+fn accumulated_colour(pixel: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
     // A sample that is not finite (it never is, but a bad frame must not live on) counts as none.
     let raw = textureLoad(current, pixel, 0);
     let now = select(vec4<f32>(0.0), raw, all(abs(raw) < vec4<f32>(3.0e38)));
@@ -205,5 +204,27 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let cap = min(min(frame.index + 1u, u32(max(window, 1)) + frame.steady),
         u32(max(params.temporal_max_history, 1)));
     let blended = mix(vec4<f32>(kept, h.a), now, 2.0 / (f32(cap) + 1.0));
-    textureStore(out_colour, pixel, select(now, blended, usable));
+    return select(now, blended, usable);
+}
+
+// The final image's and the indirect light's histories, in half floats rounded to nearest.
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<i32>(textureDimensions(out_colour));
+    if inside(id, vec2<u32>(size)) {
+        let pixel = vec2<i32>(id.xy);
+        textureStore(out_colour, pixel, half_nearest(accumulated_colour(pixel, size)));
+    }
+}
+
+// The direct light's history, in 32-bit floats as the direct light itself (parts/lights.ron's
+// `direct`, which the seed's tests hold to closed forms at 1e-4), which it forwards with
+// taa.enabled off.
+@compute @workgroup_size(8, 8, 1)
+fn main_full(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<i32>(textureDimensions(out_colour_full));
+    if inside(id, vec2<u32>(size)) {
+        let pixel = vec2<i32>(id.xy);
+        textureStore(out_colour_full, pixel, accumulated_colour(pixel, size));
+    }
 }

@@ -6,6 +6,7 @@
 
 #import "lib/raster.wgsl"
 #import "lib/camera.wgsl"
+#import "lib/math.wgsl"
 
 @group(0) @binding(0) var<uniform> camera: Camera;
 
@@ -49,8 +50,9 @@ struct MotionOut {
     @location(3) previous: vec3<f32>,
 }
 
-// `Targets` and, at location 3, the previous frame's world position (w = 1 on geometry; the
-// clear value 0 marks background, as in the position target).
+// `Targets` and, at location 3, where the surface point stood in the previous frame, as its
+// displacement since (lib/grid.wgsl's `previous_position`; w = 1 on geometry, the clear value 0
+// marks background, as in the position target).
 struct MotionTargets {
     @location(0) colour: vec4<f32>,
     @location(1) normal: vec4<f32>,
@@ -67,5 +69,6 @@ fn vs_motion(v: VertexIn, i: Instance) -> MotionOut {
 @fragment
 fn fs_motion(in: MotionOut, @builtin(front_facing) front: bool) -> MotionTargets {
     let t = shade(VertexOut(in.clip, in.world, in.normal, in.uv), front);
-    return MotionTargets(t.colour, t.normal, t.position, vec4<f32>(in.previous, 1.0));
+    let motion = half_nearest(vec4<f32>(in.previous - in.world, 1.0));
+    return MotionTargets(t.colour, t.normal, t.position, motion);
 }

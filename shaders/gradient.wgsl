@@ -51,6 +51,7 @@
 #import "lib/image.wgsl"
 #import "lib/camera.wgsl"
 #import "lib/strata.wgsl"
+#import "lib/math.wgsl"
 
 @group(0) @binding(3) var shade: texture_2d<f32>;
 @group(0) @binding(4) var old: texture_2d<f32>;
@@ -58,7 +59,7 @@
 @group(0) @binding(6) var<uniform> frame: Frame;
 @group(0) @binding(7) var<uniform> params: GridParams;
 @group(0) @binding(8) var<uniform> camera: Camera;
-@group(0) @binding(9) var out_gradient: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(9) var out_gradient: texture_storage_2d<rgba16float, write>;
 @group(0) @binding(10) var prev_normal: texture_2d<f32>;
 // This texture of the previous frame: its a channel, the signed change averaged over frames.
 @group(0) @binding(11) var previous_gradient: texture_2d<f32>;
@@ -137,5 +138,5 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let g = select(1.0, min(abs(signed), 1.0), used.z > 0.0);
     let lambda = clamp(g * params.temporal_gradient_scale, 0.0, 1.0);
-    textureStore(out_gradient, pixel, vec4<f32>(lambda, g, used.z, signed));
+    textureStore(out_gradient, pixel, half_nearest(vec4<f32>(lambda, g, used.z, signed)));
 }

@@ -1,5 +1,6 @@
-// The sum of two radiance images, texel by texel (the kernel is lib/image.wgsl's `added`). Two
-// passes run it: rsm.ron's composite, direct plus one-bounce indirect light, the outgoing
+// The sum of two radiance images, texel by texel (the kernel is lib/image.wgsl's `added`), in
+// 32-bit floats (converge.ron's frame stores its sum in half floats: composite.wgsl). Two passes
+// run it: rsm.ron's composite, direct plus one-bounce indirect light, the outgoing
 // radiance; and rsm_interpolated.ron's interp_merge, the interpolated plus the recomputed indirect
 // light, where each pixel is non-zero in exactly one of the two (interpolate.wgsl), so their sum
 // is the indirect image and the alpha of the sum (the larger) is that of the one that is not zero.

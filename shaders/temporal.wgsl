@@ -11,8 +11,8 @@
 // survives is relit by the change the gradient measured (lib/relight.wgsl); with
 // temporal.gradients off the light change drops every pixel's history, as a reset did. A still camera over still objects reads the same pixel, whose surface is
 // unchanged. Otherwise (the camera or an object moved) the pixel's surface point as it stood in
-// the previous frame (`g_previous`, the G-buffer's fourth target: its world position under last
-// frame's model matrix; x itself for a still object) is projected through the previous
+// the previous frame (its world position under last frame's model matrix, x plus `g_previous`,
+// the G-buffer's fourth target: zero for a still object) is projected through the previous
 // view-projection, and the 2x2 texels around it are read, keeping those whose previous G-buffer
 // sample lies on that point's surface (lib/denoise.wgsl same_surface) with their bilinear
 // weights; off screen, or none kept (a disocclusion: the floor a moving block uncovers saw the

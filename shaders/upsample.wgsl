@@ -13,13 +13,14 @@
 #import "lib/camera.wgsl"
 #import "lib/pixel_list.wgsl"
 #import "lib/frame.wgsl"
+#import "lib/math.wgsl"
 
 @group(0) @binding(6) var<uniform> camera: Camera;
 @group(0) @binding(7) var<uniform> params: GridParams;
 @group(0) @binding(3) var lighting: texture_2d<f32>;
 @group(0) @binding(4) var lo_normal: texture_2d<f32>;
 @group(0) @binding(5) var lo_position: texture_2d<f32>;
-@group(0) @binding(8) var out_indirect: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(8) var out_indirect: texture_storage_2d<rgba16float, write>;
 // Every pixel's flag, 1 on an edge of the grid: next frame's edge list (edge_list.wgsl).
 @group(0) @binding(9) var out_flags: texture_storage_2d<rgba8unorm, write>;
 // The edge pixels with their own gathers (edge.enabled): the list (lib/pixel_list.wgsl), each
@@ -83,7 +84,7 @@ fn upsample_pixel(pixel: vec2<i32>) {
         // of the grid faces it.
         value = select(grid.rgb, own.rgb, own.a >= EDGE_OWN_FRAMES || (grid.a == 0.0 && own.a > 0.0));
     }
-    textureStore(out_indirect, pixel, vec4<f32>(value * s.rho, 1.0));
+    textureStore(out_indirect, pixel, half_nearest(vec4<f32>(value * s.rho, 1.0)));
     textureStore(out_flags, pixel, vec4<f32>(flag(pixel, edge)));
 }
 

@@ -56,10 +56,18 @@ fn reprojected(
     let was = textureLoad(g_previous, grid_source(texel, factor, full_size), 0);
     // A G-buffer that has no previous position here (never: both targets are written by the
     // same fragments) reprojects where the point is now.
-    let x_prev = select(x, was.xyz, was.w > 0.5);
+    let x_prev = previous_position(x, was);
     let full = previous_pixel(x_prev, prev_view_proj, viewport);
     let p = grid_coordinate(full.xy, factor);
     return Reprojected(x_prev, p, full.z > 0.5 && all(abs(p) < vec2<f32>(1.0e9)));
+}
+
+// Where the surface point now at `x` stood in the previous frame, from its texel `motion` of
+// gbuffer.previous: gbuffer.wgsl's fs_motion stores the displacement (that position less this
+// one, w = 1 on geometry), which is zero for whatever did not move and small for what did, so a
+// half float holds it where it would not hold a world position.
+fn previous_position(x: vec3<f32>, motion: vec4<f32>) -> vec3<f32> {
+    return x + select(vec3<f32>(0.0), motion.xyz, motion.w > 0.5);
 }
 
 // Where the point x_prev was drawn in the previous frame: its full-resolution coordinate there

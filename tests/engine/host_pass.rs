@@ -292,7 +292,8 @@ fn the_settled_frame_shows_the_denoised_light_whole() {
     for ((f, d), l) in fin.data.iter().zip(&direct.data).zip(&last.data) {
         for c in 0..3 {
             assert!(
-                (f[c] - d[c] - l[c]).abs() <= 1e-5 * (1.0 + f[c].abs()),
+                // A sum of 32-bit and half floats stored in a half: its rounding, no more.
+                (f[c] - d[c] - l[c]).abs() <= 1e-5 + crate::common::HALF_ROUNDING * f[c].abs(),
                 "final = direct's history + the denoised indirect: {f:?} {d:?} {l:?}"
             );
         }

@@ -199,8 +199,9 @@ fn a_moving_blocks_shadow_and_bounce_follow_it_and_it_leaves_no_trail() {
             longest, 4.0,
             "frame {k}: histories capped at 4 while the block moves"
         );
-        // The G-buffer says where each point was: a step back along x on the block, where it
-        // is on everything else.
+        // The G-buffer says where each point was, as its displacement since (the current less
+        // the previous position is the motion's negative): a step back along x on the block,
+        // none on everything else.
         let position = m.read(&renderer, "gbuffer.position");
         let previous = m.read(&renderer, "gbuffer.previous");
         let (mut on_block, mut still) = (0, 0);
@@ -209,7 +210,7 @@ fn a_moving_blocks_shadow_and_bounce_follow_it_and_it_leaves_no_trail() {
                 continue;
             }
             assert!(q[3] > 0.5, "geometry has a previous position");
-            let d = Vec4::from_array(*p).truncate() - Vec4::from_array(*q).truncate();
+            let d = -Vec4::from_array(*q).truncate();
             // Nothing but the floor (at y = 0) and the block is there (the blocks of the box
             // are at x < 290 and z > 247).
             let block = p[1] > 1e-3 && (340.0..520.0).contains(&p[0]) && p[2] < 170.0;

@@ -124,6 +124,12 @@ pub fn session(pipeline: &str, scene_path: &str) -> Session {
 /// The parameter that jitters the converging pipeline's frames (docs/antialiasing.md).
 pub const JITTER: &str = "taa.enabled";
 
+/// How far storing a value in a half float moves it, relative to itself: half a unit in the last
+/// of its 11 significant bits, as the shaders round to nearest before each store
+/// (lib/math.wgsl's `half_nearest`). What the default frame's images on their way to the screen
+/// (`hdr`, `indirect.denoised`, the colour histories) hold their radiance to.
+pub const HALF_ROUNDING: f32 = 1.0 / 2048.0;
+
 /// The pipeline's defaults with each `name=value` of `sets` applied, and without jitter unless
 /// `sets` turns it on: the tests compare frames with references and fresh renderers sampled at
 /// the pixels' centres (antialias.rs and the motion tests turn it on).

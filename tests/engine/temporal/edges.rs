@@ -64,8 +64,9 @@ fn the_grids_edges_are_gathered_at_full_resolution_with_a_history_of_their_own()
         );
         for c in 0..3 {
             let want = history.data[k][c] * albedo.data[i][c];
+            // indirect.denoised is a half float: its rounding, no more.
             assert!(
-                (indirect.data[i][c] - want).abs() <= 1e-5 * want.abs().max(1e-3),
+                (indirect.data[i][c] - want).abs() <= HALF_ROUNDING * want.abs().max(1e-3),
                 "edge pixel ({x}, {y}): {:?}, its history gives {want}",
                 indirect.data[i]
             );

@@ -13,7 +13,7 @@ pub mod energy;
 pub mod filter;
 pub mod history;
 
-use crate::common::{assert_finite_resources, read, request, session};
+use crate::common::{HALF_ROUNDING, assert_finite_resources, read, request, session};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{FrameReport, ImageF32, Renderer};
 use bounce_scene::{Camera, Light};

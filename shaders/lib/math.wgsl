@@ -10,7 +10,7 @@ const HALF_MAX: f32 = 65504.0;
 // for a 16-bit float texel goes through first, so that the store keeps it exactly whichever way
 // the device converts. Vulkan lets the conversion round towards zero, and lavapipe does: a moving
 // average stored that way loses half a unit in the last place a frame on average, which the
-// colour history compounded into a 0.4% darker image after 32 frames (docs/converging.md#memory).
+// colour history compounds into a darker image (docs/converging.md#memory measures it).
 fn half_nearest(v: vec4<f32>) -> vec4<f32> {
     let c = clamp(v, vec4<f32>(-HALF_MAX), vec4<f32>(HALF_MAX));
     // c = fract 2^exp with |fract| in [0.5, 1): a half keeps 11 significant bits, and below its

@@ -60,7 +60,7 @@ pub fn resolve(loaded: &LoadedPipeline, lights: &[SceneLight]) -> Result<Graph, 
     let writer = r.writers(&passes, &resources);
     r.check_reads_have_producers(&passes, &resources, &writer);
     r.check_history(&passes, &resources, &writer);
-    r.check_fallbacks(&passes, &resources);
+    r.check_fallbacks(&passes, &resources, &writer);
     r.check_cycles(&passes, &writer);
     let output = r.check_views_and_output(&resources, &writer);
     match output {

@@ -274,10 +274,16 @@ impl Resolver<'_> {
         }
     }
 
+    /// A fallback clears what its pass writes, or forwards to what it writes a texture of the
+    /// same kind that the pass reads or another pass produces: a pass whose output, when on,
+    /// replaces an image the frame would otherwise make (converge.ron's `antialias` adds the
+    /// direct and indirect light itself; off, its readers get `composite`'s sum), so that the
+    /// image's pass runs only when the pass is off. The cycle check counts the forward as a read.
     pub(crate) fn check_fallbacks(
         &mut self,
         passes: &IdVec<PassId, PassNode>,
         resources: &IdVec<ResourceId, ResourceNode>,
+        writer: &IdVec<ResourceId, Option<PassId>>,
     ) {
         for pass in passes {
             let mut problems = Vec::new();
@@ -296,9 +302,12 @@ impl Resolver<'_> {
                         "its fallback forwards to `{}`, which it does not write",
                         resources[to].name
                     ));
-                } else if !pass.reads.contains(&from) {
+                } else if !pass.reads.contains(&from)
+                    && writer[from].is_none()
+                    && resources[from].cleared.is_none()
+                {
                     problems.push(format!(
-                        "its fallback forwards `{}`, which it does not read",
+                        "its fallback forwards `{}`, which it does not read and no pass writes",
                         resources[from].name
                     ));
                 } else if resources[from].kind != resources[to].kind {
@@ -340,7 +349,12 @@ impl Resolver<'_> {
         let mut g = DiGraph::<PassId, ()>::new();
         let nodes: IdVec<PassId, _> = passes.ids().map(|i| g.add_node(i)).collect();
         for (id, pass) in passes.enumerate() {
-            for &r in &pass.reads {
+            // A disabled pass's readers read what its fallback forwards: an edge of its own.
+            let forwarded = pass
+                .fallback
+                .iter()
+                .flat_map(|f| f.forwards().iter().map(|p| p.0));
+            for r in pass.reads.iter().copied().chain(forwarded) {
                 if let Some(w) = writer[r] {
                     g.add_edge(nodes[w], nodes[id], ());
                 }

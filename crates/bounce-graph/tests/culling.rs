@@ -335,3 +335,49 @@ fn direct_only_runs_without_any_rsm_pass() {
     let p = plan(&g, Some("albedo"), &[]);
     assert_eq!(p.pass_names(&g), ["gbuffer", "display"]);
 }
+
+#[test]
+fn a_fallback_may_forward_an_image_its_pass_makes_unneeded() {
+    let rel = "tests/fixtures/valid/forward_replaced.ron";
+    let g = graph(rel);
+    let (plain, shown) = (resource(&g, "plain"), resource(&g, "shown"));
+
+    let on = plan(&g, None, &[]);
+    assert_eq!(on.pass_names(&g), ["fill", "fancy", "display"]);
+    assert!(on.texture(plain).is_none(), "nothing reads `plain`");
+    assert_eq!(
+        culled_reason(&g, &on, "plain"),
+        Some("not needed for view `final`: no pass on the way to `output` reads `plain`")
+    );
+
+    let off = plan(&g, None, &["fancy.enabled=false"]);
+    assert_eq!(off.pass_names(&g), ["fill", "plain", "display"]);
+    assert_eq!(off.alias[shown], plain);
+    assert_eq!(off.view_resource, plain);
+
+    // Its own view runs it whatever the switch.
+    assert_eq!(
+        plan(&g, Some("plain"), &[]).pass_names(&g),
+        ["fill", "plain", "display"]
+    );
+}
+
+#[test]
+fn a_forward_that_closes_a_loop_is_a_cycle() {
+    let rel = "tests/fixtures/valid/forward_replaced.ron";
+    // `plain` made from `shown`, which `fancy`'s fallback makes from `plain`.
+    let text = common::text(rel).replace(
+        "bind: { \"src\": \"color\", \"dst\": \"plain\" }",
+        "bind: { \"src\": \"shown\", \"dst\": \"plain\" }",
+    );
+    let loaded = common::parse(bounce_graph::SourceFile::new(rel, text.as_str())).expect("parses");
+    let errors = bounce_graph::resolve(&loaded, &common::sun()).expect_err("a cycle");
+    assert!(
+        errors.0.iter().any(|e| e
+            .to_string()
+            .contains("cycle detected: fancy -> plain -> fancy")
+            || e.to_string()
+                .contains("cycle detected: plain -> fancy -> plain")),
+        "{errors}"
+    );
+}

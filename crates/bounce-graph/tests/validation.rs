@@ -339,3 +339,17 @@ fn shipped_pipelines_resolve() {
         assert!(!g.passes.is_empty(), "{rel}");
     }
 }
+
+#[test]
+fn a_forward_fallback_of_a_texture_nobody_writes() {
+    let rel = "tests/fixtures/forward_unwritten.ron";
+    let e = the_error(rel);
+    assert_message(
+        &e,
+        &pass_at(rel, &text(rel), "fancy"),
+        &[
+            "`fancy`",
+            "forwards `unwritten`, which it does not read and no pass writes",
+        ],
+    );
+}

@@ -27,9 +27,12 @@
 // channel would shift it. The background (no surface) keeps its history while nothing moves
 // and starts again otherwise.
 //
-// Outputs: `out_colour` (`main`, half floats) or `out_colour_full` (`main_full`, 32-bit): rgb the
-// accumulated radiance, a the accumulated coverage (the share of the pixel's samples that hit
-// geometry, as a supersampled image's alpha).
+// Inputs: `current` (`main`, `main_full`), or the sum of `current` and `current_indirect`
+// (`main_sum`: the direct and the indirect light, added texel by texel as composite.wgsl adds
+// them, so that the default frame needs no full-resolution texture of their sum).
+// Outputs: `out_colour` (`main`, `main_sum`, half floats) or `out_colour_full` (`main_full`,
+// 32-bit): rgb the accumulated radiance, a the accumulated coverage (the share of the pixel's
+// samples that hit geometry, as a supersampled image's alpha).
 
 #import "lib/gbuffer.wgsl"
 #import "lib/grid.wgsl"
@@ -57,6 +60,17 @@ struct AntialiasParams {
 @group(0) @binding(10) var<uniform> params: AntialiasParams;
 @group(0) @binding(11) var out_colour: texture_storage_2d<rgba16float, write>;
 @group(0) @binding(12) var out_colour_full: texture_storage_2d<rgba32float, write>;
+@group(0) @binding(13) var current_indirect: texture_2d<f32>;
+
+// This frame's radiance at q: `a`'s texel, plus `b`'s where the entry point sums two images
+// (the textures are arguments so that an entry point binds only those it reads).
+fn current_at(a: texture_2d<f32>, b: texture_2d<f32>, sum: bool, q: vec2<i32>) -> vec4<f32> {
+    let c = textureLoad(a, q, 0);
+    if sum {
+        return add_light(c, textureLoad(b, q, 0));
+    }
+    return c;
+}
 
 // The history at `pixel`'s surface point, or a negative alpha where there is none to keep.
 fn reprojected_history(s: Surface, pixel: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
@@ -165,13 +179,16 @@ fn catmull_rom(p: vec2<f32>, size: vec2<i32>) -> vec4<f32> {
 
 // `h` clipped towards the mean of the current 3x3 neighbourhood of `pixel`, into the box of one
 // standard deviation per channel around it.
-fn clipped(h: vec3<f32>, pixel: vec2<i32>, size: vec2<i32>) -> vec3<f32> {
+fn clipped(
+    h: vec3<f32>, pixel: vec2<i32>, size: vec2<i32>, a: texture_2d<f32>, b: texture_2d<f32>,
+    sum: bool,
+) -> vec3<f32> {
     var m1 = vec3<f32>(0.0);
     var m2 = vec3<f32>(0.0);
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
             let q = clamp(pixel + vec2<i32>(dx, dy), vec2<i32>(0), size - 1);
-            let c = textureLoad(current, q, 0).rgb;
+            let c = current_at(a, b, sum, q).rgb;
             m1 += c;
             m2 += c * c;
         }
@@ -185,11 +202,13 @@ fn clipped(h: vec3<f32>, pixel: vec2<i32>, size: vec2<i32>) -> vec3<f32> {
     return select(h, mean + d / t, t > 1.0);
 }
 
-// The colour history at `pixel` of an image of `size`: this frame's sample blended into the
-// reprojected, clipped history.
-fn accumulated_colour(pixel: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
+// The colour history at `pixel` of an image of `size`: this frame's sample (`a`, plus `b` if
+// `sum`) blended into the reprojected, clipped history.
+fn accumulated_colour(
+    pixel: vec2<i32>, size: vec2<i32>, a: texture_2d<f32>, b: texture_2d<f32>, sum: bool,
+) -> vec4<f32> {
     // A sample that is not finite (it never is, but a bad frame must not live on) counts as none.
-    let raw = textureLoad(current, pixel, 0);
+    let raw = current_at(a, b, sum, pixel);
     let now = select(vec4<f32>(0.0), raw, all(abs(raw) < vec4<f32>(3.0e38)));
     let h = reprojected_history(surface(pixel), pixel, size);
     let usable = h.a >= 0.0 && all(abs(h) < vec4<f32>(3.0e38));
@@ -197,7 +216,7 @@ fn accumulated_colour(pixel: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
     // clipped then as in motion (`steady` is 0 in its frame, so its length is short too).
     let moving = !FRAME_STILL
         && (frame.moved != 0u || frame.objects_moved != 0u || frame.lights_changed != 0u);
-    let kept = select(h.rgb, clipped(h.rgb, pixel, size), moving);
+    let kept = select(h.rgb, clipped(h.rgb, pixel, size, a, b, sum), moving);
     let window = select(params.taa_motion_frames,
         min(params.taa_motion_frames, params.taa_light_frames),
         !FRAME_LIGHTS_STEADY && frame.lights_changed != 0u);
@@ -207,13 +226,26 @@ fn accumulated_colour(pixel: vec2<i32>, size: vec2<i32>) -> vec4<f32> {
     return select(now, blended, usable);
 }
 
-// The final image's and the indirect light's histories, in half floats rounded to nearest.
+// The indirect light's history, in half floats rounded to nearest.
 @compute @workgroup_size(8, 8, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<i32>(textureDimensions(out_colour));
     if inside(id, vec2<u32>(size)) {
         let pixel = vec2<i32>(id.xy);
-        textureStore(out_colour, pixel, half_nearest(accumulated_colour(pixel, size)));
+        let c = accumulated_colour(pixel, size, current, current, false);
+        textureStore(out_colour, pixel, half_nearest(c));
+    }
+}
+
+// The final image's history, of the direct (`current`) and the indirect light
+// (`current_indirect`) summed, in half floats rounded to nearest.
+@compute @workgroup_size(8, 8, 1)
+fn main_sum(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<i32>(textureDimensions(out_colour));
+    if inside(id, vec2<u32>(size)) {
+        let pixel = vec2<i32>(id.xy);
+        let c = accumulated_colour(pixel, size, current, current_indirect, true);
+        textureStore(out_colour, pixel, half_nearest(c));
     }
 }
 
@@ -225,6 +257,6 @@ fn main_full(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<i32>(textureDimensions(out_colour_full));
     if inside(id, vec2<u32>(size)) {
         let pixel = vec2<i32>(id.xy);
-        textureStore(out_colour_full, pixel, accumulated_colour(pixel, size));
+        textureStore(out_colour_full, pixel, accumulated_colour(pixel, size, current, current, false));
     }
 }

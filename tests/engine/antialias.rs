@@ -5,7 +5,7 @@
 //! jitter; a turning sun leaves no ghost of the shadows it moved. The moving block's ghost is
 //! tested with the other motion tests (motion.rs).
 
-use crate::common::{image4, read, request, session, share_of, turn_sun};
+use crate::common::{HALF_ROUNDING, image4, read, request, session, share_of, turn_sun};
 use bounce::session::{FrameRequest, Session};
 use bounce_gpu::{ImageF32, Renderer};
 use bounce_reference::metrics;
@@ -147,14 +147,25 @@ fn a_camera_cut_starts_the_colour_history_again() {
         report.clock.moved && report.clock.index > 0,
         "a camera move, not a reset"
     );
-    let (resolved, frame) = (read(&s, &renderer, "taa.final"), read(&s, &renderer, "hdr"));
-    let geometry: Vec<usize> = (0..frame.data.len())
-        .filter(|&i| frame.data[i][3] > 0.5)
+    // The frame's own radiance: the direct and the indirect light, which the colour history
+    // adds itself (no pass writes their sum while it runs), then stores as half floats.
+    let resolved = read(&s, &renderer, "taa.final");
+    let (direct, indirect) = (
+        read(&s, &renderer, "direct"),
+        read(&s, &renderer, "indirect.denoised"),
+    );
+    let geometry: Vec<usize> = (0..direct.data.len())
+        .filter(|&i| direct.data[i][3] > 0.5)
         .collect();
     assert!(geometry.len() > 1000, "the box seen from behind");
     let kept = geometry
         .iter()
-        .filter(|&&i| resolved.data[i] != frame.data[i])
+        .filter(|&&i| {
+            (0..3).any(|c| {
+                let frame = direct.data[i][c] + indirect.data[i][c];
+                (resolved.data[i][c] - frame).abs() > HALF_ROUNDING * frame.abs()
+            })
+        })
         .count();
     assert_eq!(
         kept,

@@ -12,14 +12,15 @@ const PIPELINE: &str = "pipelines/converge.ron";
 const SCENE: &str = "assets/scenes/cornell_box_moving_block.ron";
 
 /// The histories the specialised shaders write (antialias, temporal, gradient.L, gradient) and
-/// what the frame shows.
-const COMPARED: [&str; 6] = [
+/// the frame's light before the colour history adds it up (no pass writes their sum then).
+const COMPARED: [&str; 7] = [
     "taa.final",
     "temporal.lighting",
     "temporal.moments",
     "gradient.shade",
     "gradient.lambda",
-    "hdr",
+    "direct",
+    "indirect.denoised",
 ];
 
 /// What changes before frame `i` of the sequence: (camera orbit in degrees, block offset in

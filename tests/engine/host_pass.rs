@@ -123,7 +123,7 @@ fn a_still_view_runs_a_host_pass_until_its_history_is_full_then_nothing() {
     );
 }
 
-/// The default's jittered frames (`taa.enabled`, its colour history after `composite`): the
+/// The default's jittered frames (`taa.enabled`, whose colour history adds the indirect light): the
 /// host pass still runs once a frame while the history fills and then never, and every
 /// frame's own image goes through it, which the colour history then averages.
 fn a_host_pass_in_jittered_frames_runs_while_the_history_fills_then_nothing() {
@@ -191,7 +191,7 @@ fn a_host_pass_overlaps_the_gpu_steps_that_need_nothing_it_writes() {
         assert!(position(&a.steps, during) > position(&a.steps, "sanitize"));
     }
     // What the kernel reads comes before it, what reads its output after.
-    for waits in ["atrous.3", "lo_gbuffer", "upsample", "composite", "display"] {
+    for waits in ["atrous.3", "lo_gbuffer", "upsample", "antialias", "display"] {
         assert!(
             !a.overlapped.iter().any(|n| n == waits),
             "{waits}: {:?}",

@@ -74,6 +74,9 @@ fn the_default_pipeline_runs_its_passes_in_the_order_it_declares_them() {
         // The views with anti-aliased images of their own.
         (Some("direct"), &[]),
         (Some("indirect"), &[]),
+        // The frame's sum, which the colour history adds up itself: without it, and its view.
+        (None, &["taa.enabled=false"]),
+        (Some("final-frame"), &[]),
     ] {
         let planned: Vec<String> = plan(&g, view, sets)
             .pass_names(&g)

@@ -4,7 +4,9 @@
 # at each size (default 320x180), and prints one Markdown table row per scene and size:
 #   | scene | size | 1 frame: relative RMSE, mean ratio | 32 frames: relative RMSE, mean ratio |
 # The reference is `--pipeline pipelines/rsm.ron --set rsm.sampler=whole` (slow: the whole map
-# per pixel). Usage: scripts/converge_scenes.sh [-s WxH]... [SCENE.ron]...
+# per pixel), sampled at each pixel's centre; so the frames are too (`taa.enabled=false`): the
+# default's jittered frames average each pixel's footprint, which differs from the centre's value
+# along every silhouette (docs/antialiasing.md), and would count as error. Usage: scripts/converge_scenes.sh [-s WxH]... [SCENE.ron]...
 # Needs a built `bounce` (BOUNCE=path, default target/release/bounce); keeps its EXRs in
 # $CONVERGE_DIR (default a temporary folder).
 set -euo pipefail
@@ -45,7 +47,7 @@ for size in "${sizes[@]}"; do
         row="| $name | $size |"
         for n in 1 32; do
             "$bounce" render --scene "$scene" --size "$size" --frames "$n" --view indirect \
-                --out "$base-$n.exr" >/dev/null 2>>"$dir/log"
+                --set taa.enabled=false --out "$base-$n.exr" >/dev/null 2>>"$dir/log"
             row="$row $(measure "$base-$n.exr" "$base-ref.exr") |"
         done
         echo "$row"

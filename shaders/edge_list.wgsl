@@ -31,8 +31,9 @@ fn raster_pixel(p: u32, width: u32) -> vec2<u32> {
     return vec2<u32>(yx.y, yx.x);
 }
 
-fn flagged(p: u32, width: u32) -> bool {
-    return textureLoad(edge_flags, raster_pixel(p, width), 0).x > 0.0;
+// The pixel after `at` in raster order.
+fn next_pixel(at: vec2<u32>, width: u32) -> vec2<u32> {
+    return select(vec2<u32>(at.x + 1u, at.y), vec2<u32>(0u, at.y + 1u), at.x + 1u == width);
 }
 
 @compute @workgroup_size(256, 1, 1)
@@ -46,11 +47,16 @@ fn main(@builtin(local_invocation_index) lane: u32) {
     let start = min(lane * run, pixels);
     let end = min(start + run, pixels);
     var count = 0u;
+    // The run walks the rows from its first pixel: one division per run, not per pixel (on
+    // llvmpipe a division is several loads' worth, and this one workgroup runs on one thread).
+    let first = raster_pixel(start, size.x);
+    var at = first;
     // A history's first frame trusts no flags: they are another history's (a new renderer may
     // hold an earlier one's textures), and every renderer must list the same pixels from the
     // same frames.
     for (var p = start; p < end && frame.index > 0u; p++) {
-        count += u32(flagged(p, size.x));
+        count += u32(textureLoad(edge_flags, at, 0).x > 0.0);
+        at = next_pixel(at, size.x);
     }
     first_entry[lane] = count;
     workgroupBarrier();
@@ -66,10 +72,14 @@ fn main(@builtin(local_invocation_index) lane: u32) {
     }
     workgroupBarrier();
     var k = first_entry[lane];
+    at = first;
+    var texel = list_texel(k + 1u, list.x);
     for (var p = start; p < end && k < room && frame.index > 0u; p++) {
-        if flagged(p, size.x) {
-            textureStore(out_list, list_texel(k + 1u, list.x), vec4<f32>(vec2<f32>(raster_pixel(p, size.x)), 0.0, 1.0));
+        if textureLoad(edge_flags, at, 0).x > 0.0 {
+            textureStore(out_list, texel, vec4<f32>(vec2<f32>(at), 0.0, 1.0));
             k++;
+            texel = vec2<i32>(next_pixel(vec2<u32>(texel), list.x));
         }
+        at = next_pixel(at, size.x);
     }
 }

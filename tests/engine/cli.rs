@@ -66,6 +66,11 @@ const BROKEN: &[(&str, &str, &[&str])] = &[
         &["`blur`", "`color`", "`blurred`"],
     ),
     (
+        "forward_unwritten.ron",
+        "forward_unwritten.ron:",
+        &["`fancy`", "`unwritten`", "no pass writes"],
+    ),
+    (
         "malformed_ron.ron",
         "malformed_ron.ron:9:13:",
         &["malformed pipeline", "comma"],

@@ -15,7 +15,10 @@
 //   removes the noise of a short history and leaves the converged mean nearly untouched. Below
 //   four frames the moments say little, so a pixel's variance is at least its own luminance
 //   squared (a relative noise of one).
-// A tap off the image or on the background has w = 0.
+// A tap off the image or on the background has w = 0. Step 4 takes only pairs of pixels whose
+// histories are both shorter than denoise.wide_frames (8): it is for the noise of the first
+// frames; beyond them the narrower steps take as much out (docs/converging.md measures it) and a
+// still view's frames skip its taps.
 //
 // Where the light goes is the screen: upsample.wgsl shows sample p's lighting on a_p pixels'
 // worth (its footprint, footprint.wgsl: interp.factor² inside a surface, more or less at the
@@ -49,6 +52,8 @@ struct DenoiseParams {
     // a fraction of the scene's diagonal
     denoise_phi_plane: f32,
     denoise_phi_luminance: f32,
+    // step 4 filters only pixels whose history is shorter (frames)
+    denoise_wide_frames: i32,
 }
 
 @group(0) @binding(3) var src: texture_2d<f32>;
@@ -66,6 +71,8 @@ struct Tap {
     l: f32,
     variance_of_mean: f32,
     a: f32,
+    // the history's length, in frames
+    length: f32,
 }
 
 fn tap(pixel: vec2<i32>) -> Tap {
@@ -79,7 +86,7 @@ fn tap(pixel: vec2<i32>) -> Tap {
         variance = max(variance, l * l);
     }
     let a = textureLoad(footprint, pixel, 0).x;
-    return Tap(s, lighting.rgb, l, variance / length, a);
+    return Tap(s, lighting.rgb, l, variance / length, a, lighting.a);
 }
 
 fn kernel_weight(o: i32) -> f32 {
@@ -98,6 +105,13 @@ fn edge_stop(p: Tap, q: Tap) -> f32 {
     return w_normal * exp(-(off_plane + abs(p.l - q.l) / sigma));
 }
 
+// The history length from which a step leaves a pixel as it is: step 4's is
+// denoise.wide_frames, the others' none. A pair of pixels is filtered only if both are below it,
+// so the pair's two terms still cancel (the light is kept) where long and short histories meet.
+fn step_limit(step: i32) -> f32 {
+    return select(3.0e38, f32(params.denoise_wide_frames), step == 4);
+}
+
 fn filtered(pixel: vec2<i32>, step: i32) -> vec4<f32> {
     let p = tap(pixel);
     if !p.s.geometry {
@@ -105,14 +119,18 @@ fn filtered(pixel: vec2<i32>, step: i32) -> vec4<f32> {
     }
     let size = vec2<i32>(textureDimensions(src));
     var moved = vec3<f32>(0.0);
-    for (var dy = -1; dy <= 1; dy++) {
+    let limit = step_limit(step);
+    // No rows at all past the limit: llvmpipe leaves a loop once no lane goes on, so a still
+    // view's long histories do not pay for the taps.
+    let last_row = select(1, -2, p.length >= limit);
+    for (var dy = -1; dy <= last_row; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
             let q = pixel + vec2<i32>(dx, dy) * step;
             if (dx == 0 && dy == 0) || any(q < vec2<i32>(0)) || any(q >= size) {
                 continue;
             }
             let t = tap(q);
-            if !t.s.geometry {
+            if !t.s.geometry || t.length >= limit {
                 continue;
             }
             let w = kernel_weight(dx) * kernel_weight(dy) * edge_stop(p, t) * min(p.a, t.a);

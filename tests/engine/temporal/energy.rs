@@ -216,7 +216,56 @@ fn filtering_keeps_the_mean_of_every_scene_at_every_history_length() {
     );
 }
 
+/// The widest step (atrous.3) filters only pixels whose history is shorter than
+/// `denoise.wide_frames`, and only pairs of them: on speckles whose left half has a 32-frame
+/// history it leaves that half exactly as the step before left it, filters the right half, and
+/// keeps the light where the two meet.
+fn the_widest_step_leaves_long_histories_and_keeps_the_light() {
+    let s = session("tests/fixtures/valid/filter_probe.ron", SCENE);
+    let req = request(&s, (128, 96), &["probe.mode=3", "rsm.size=32"]);
+    let (renderer, _) = s.render(&req).expect("the probe renders");
+    let seen = geometry(&s, &renderer);
+    let footprint = read(&s, &renderer, "denoise.footprint");
+    let (before, after) = (
+        read(&s, &renderer, "denoise.2"),
+        read(&s, &renderer, "denoise.3"),
+    );
+    let width = before.width as usize;
+    let (mut long, mut filtered) = (0, 0);
+    for (i, (b, a)) in before.data.iter().zip(&after.data).enumerate() {
+        if !seen[i] {
+            continue;
+        }
+        if i % width < width / 2 {
+            assert_eq!(
+                b, a,
+                "texel {i}: a 32-frame history is past the widest step"
+            );
+            long += 1;
+        } else if b != a {
+            filtered += 1;
+        }
+    }
+    assert!(long > 500, "the long half has geometry: {long}");
+    assert!(
+        filtered > 500,
+        "the short half was filtered: {filtered} texels changed"
+    );
+    let (sum_before, sum_after) = (
+        screen_sum(&before, &footprint),
+        screen_sum(&after, &footprint),
+    );
+    for c in 0..3 {
+        let ratio = sum_after[c] / sum_before[c];
+        assert!(
+            (ratio - 1.0).abs() <= 1e-5,
+            "channel {c}: the widest step left {ratio} of the light"
+        );
+    }
+}
+
 tests!(Core: [
     the_filter_keeps_the_light_of_a_speckled_image,
+    the_widest_step_leaves_long_histories_and_keeps_the_light,
     filtering_keeps_the_mean_of_every_scene_at_every_history_length,
 ]);

@@ -68,8 +68,8 @@ pub fn instantiate(
         x.errors.extend(check_template(loaded, template));
         x.template(t, template);
     }
-    let renames = x.chains();
-    let (passes, pass_light) = x.passes(&renames);
+    let (renames, reads) = x.chains();
+    let (passes, pass_light) = x.passes(&renames, &reads);
     let views = instance_views(pipeline, lights);
 
     if !x.errors.is_empty() {
@@ -184,8 +184,10 @@ impl Expansion<'_> {
     }
 
     /// Links each accumulated texture's instances into a chain of partial sums: for each
-    /// instance, what its names of the sum (`NAME`, `NAME@previous`) stand for.
-    fn chains(&mut self) -> Vec<BTreeMap<String, String>> {
+    /// instance, what its names of the sum (`NAME`, `NAME@previous`) stand for, and what its
+    /// bindings and reads (not its fallback) read instead (the first instance of a chain that may
+    /// forward its start reads the one-texel `NAME@zero`).
+    fn chains(&mut self) -> (Vec<Renames>, Vec<Renames>) {
         let pipeline = &self.loaded.pipeline;
         // The passes of each chain in instance order; the last writes the pipeline's own texture.
         let mut chains: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
@@ -202,8 +204,8 @@ impl Expansion<'_> {
                 );
             }
         }
-        let mut renames: Vec<BTreeMap<String, String>> =
-            vec![BTreeMap::new(); self.instances.len()];
+        let mut renames: Vec<Renames> = vec![BTreeMap::new(); self.instances.len()];
+        let mut reads: Vec<Renames> = vec![BTreeMap::new(); self.instances.len()];
         for (acc, chain) in &chains {
             let Some(decl) = pipeline.resources.get(acc) else {
                 continue;
@@ -224,6 +226,19 @@ impl Expansion<'_> {
                 start.clone(),
                 format!("`{acc}` before its first light: the accumulation starts from zero"),
             );
+            // Forwarded, the start is full size for the sum's readers when no instance runs;
+            // the first instance itself reads its zero from one texel (lib/image.wgsl's
+            // `load_sum` clamps the load), so that a frame whose first instance runs neither
+            // clears nor holds a full-size zero.
+            if forwarded && let Some(&first) = chain.first() {
+                let zero = format!("{acc}@zero");
+                self.resources.insert(zero.clone(), start_of(decl));
+                self.cleared.insert(
+                    zero.clone(),
+                    format!("`{acc}` before its first light, as its first light reads it"),
+                );
+                reads[first].insert(start.clone(), zero);
+            }
             let mut previous = start;
             for (k, &i) in chain.iter().enumerate() {
                 let version = if k + 1 == chain.len() {
@@ -239,12 +254,16 @@ impl Expansion<'_> {
                 previous = version;
             }
         }
-        renames
+        (renames, reads)
     }
 
     /// The pipeline's own passes, then every instance's with its sums renamed, and the light of
     /// each.
-    fn passes(&mut self, renames: &[BTreeMap<String, String>]) -> (Vec<Pass>, Vec<Option<usize>>) {
+    fn passes(
+        &mut self,
+        renames: &[Renames],
+        reads: &[Renames],
+    ) -> (Vec<Pass>, Vec<Option<usize>>) {
         let pipeline = &self.loaded.pipeline;
         // Instances go after the pipeline's own passes; the order phase sorts by dependencies and
         // only breaks ties by this order.
@@ -288,6 +307,7 @@ impl Expansion<'_> {
                     .collect();
                 pass.fallback = Some(Fallback::Forwards(forwards));
             }
+            read_instead(&mut pass, &reads[i]);
             passes.push(pass);
             pass_light.push(Some(inst.light));
         }
@@ -366,6 +386,24 @@ fn check_lights(loaded: &LoadedPipeline, lights: &[SceneLight]) -> Vec<GraphErro
         }
     }
     errors
+}
+
+/// What names of a pass stand for (`NAME@previous` -> `NAME@start`).
+type Renames = BTreeMap<String, String>;
+
+/// `pass` reading `map`'s resources instead in its bindings and reads; its fallback and writes
+/// keep their names.
+fn read_instead(pass: &mut Pass, map: &Renames) {
+    if map.is_empty() {
+        return;
+    }
+    let instead = |s: &String| map.get(s).cloned().unwrap_or_else(|| s.clone());
+    let mut bind = OrderedMap::new();
+    for (k, v) in pass.bind.iter() {
+        bind.insert(k.to_owned(), instead(v));
+    }
+    pass.bind = bind;
+    pass.reads = pass.reads.iter().map(instead).collect();
 }
 
 /// A copy of `pass` with every resource name (and its own name) passed through `f`.

@@ -201,15 +201,16 @@ fn the_rsm_pipeline_pools_the_gbuffer_position_into_hdr() {
         ("rsm.sun.normal", 6),
         ("rsm.sun.position", 7),
         ("rsm.sun.depth", 8),
-        // The zeros the two sums start from: the direct light's one texel (no direct pass is
-        // ever disabled to forward it), the indirect light's a whole image (a disabled gather
-        // forwards it to the composite).
+        // The zeros the two sums start from, one texel each: no direct pass is ever disabled to
+        // forward its start; the gather may be, and would forward a whole image of zeros to the
+        // composite (`indirect@start`), but it runs, and reads its own one texel.
         ("direct@start", 9),
         ("direct", 10),
-        ("indirect@start", 11),
-        ("indirect", 12),
+        // Its lifetime ends before the gather's start: the same texel.
+        ("indirect@zero", 9),
+        ("indirect", 11),
         ("hdr", 2),
-        ("output", 13),
+        ("output", 12),
     ];
     for (name, index) in expected {
         assert_eq!(
@@ -218,12 +219,13 @@ fn the_rsm_pipeline_pools_the_gbuffer_position_into_hdr() {
             "physical texture of {name}"
         );
     }
-    assert_eq!(p.physical.len(), 14);
+    assert_eq!(p.physical.len(), 13);
     let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
-    assert_eq!(p.bytes_unpooled() - p.bytes_pooled(), 1280 * 720 * 16);
-    // 79.84 MiB with a 256² shadow map; the directional one is 2048² (`shadow.size_directional`).
+    assert_eq!(p.bytes_unpooled() - p.bytes_pooled(), 1280 * 720 * 16 + 16);
+    // With the directional light's 2048² shadow map (`shadow.size_directional`); 95.59 MiB
+    // while the gather read a whole image of zeros.
     assert!(
-        (mib(p.bytes_pooled()) - 95.59).abs() < 0.01,
+        (mib(p.bytes_pooled()) - 81.53).abs() < 0.01,
         "{}",
         mib(p.bytes_pooled())
     );

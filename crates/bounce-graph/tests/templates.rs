@@ -120,7 +120,7 @@ fn each_light_gets_its_own_passes_and_textures() {
             "gbuffer",
             "shadow.lamp",
             "rsm.lamp",
-            "clear lit@start",
+            "clear lit@zero",
             "shade.lamp",
             "bounce.lamp",
             "display"
@@ -166,7 +166,7 @@ fn the_accumulation_chains_through_every_instance_in_order() {
             .map(|&r| g.resources[r].name.clone())
             .collect()
     };
-    assert_eq!(reads("shade.a"), ["lit@start"]);
+    assert_eq!(reads("shade.a"), ["lit@zero"]);
     assert_eq!(writes("shade.a"), ["lit@shade.a"]);
     assert_eq!(reads("bounce.a"), ["lit@shade.a"]);
     assert_eq!(reads("shade.p"), ["lit@bounce.b"]);
@@ -210,7 +210,7 @@ fn partial_sums_share_textures_when_pooled() {
     let sums = |p: &bounce_graph::Plan| -> std::collections::BTreeSet<PhysicalId> {
         g.resources
             .enumerate()
-            .filter(|(_, r)| r.name.starts_with("lit"))
+            .filter(|(_, r)| r.name.starts_with("lit") && r.name != "lit@zero")
             .filter_map(|(i, _)| p.physical_of(i))
             .collect()
     };
@@ -229,8 +229,11 @@ fn partial_sums_share_textures_when_pooled() {
             .filter_map(|n| p.physical_of(g.resource_id(n).expect("the partial sum")))
             .collect();
     assert_eq!(shade.len(), 1, "{}", p.dump(&g));
-    // The others persist, each alone: the start, bounce.a's, bounce.b's and the final sum.
-    assert_eq!(sums(&p).len(), 5, "{}", p.dump(&g));
+    // The others persist, each alone: bounce.a's, bounce.b's and the final sum. (The first
+    // light reads its zero from one texel of its own, `lit@zero`.)
+    assert_eq!(sums(&p).len(), 4, "{}", p.dump(&g));
+    let zero = p.texture(g.resource_id("lit@zero").expect("the zero"));
+    assert_eq!(zero.map(|t| (t.desc.width, t.desc.height)), Some((1, 1)));
 }
 
 fn errors(text: &str) -> Vec<String> {

@@ -30,14 +30,15 @@ pub const SEED_PASSES: &[&str] = &[
 ];
 
 /// The steps of that pipeline's first (or a forced full) frame there: every pass, and the clears
-/// of the zero the sums over the lights start from.
+/// of the zero the sums over the lights start from (the gather's one texel of its own: with RSM
+/// off its readers read the whole image of zeros `indirect@start` instead).
 pub const SEED_STEPS: &[&str] = &[
     "gbuffer",
     "shadow.sun",
     "rsm.sun",
     "clear direct@start",
     "direct.sun",
-    "clear indirect@start",
+    "clear indirect@zero",
     "indirect.sun",
     "composite",
     "display",

@@ -226,27 +226,27 @@ fn accumulated_colour(
     return select(now, blended, usable);
 }
 
-// The indirect light's history, in half floats rounded to nearest.
-@compute @workgroup_size(8, 8, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+// The history of `current` (plus `b` if `sum`) into `out_colour`, in half floats rounded to
+// nearest.
+fn store_half(id: vec3<u32>, b: texture_2d<f32>, sum: bool) {
     let size = vec2<i32>(textureDimensions(out_colour));
     if inside(id, vec2<u32>(size)) {
         let pixel = vec2<i32>(id.xy);
-        let c = accumulated_colour(pixel, size, current, current, false);
-        textureStore(out_colour, pixel, half_nearest(c));
+        textureStore(out_colour, pixel, half_nearest(accumulated_colour(pixel, size, current, b, sum)));
     }
 }
 
+// The indirect light's history.
+@compute @workgroup_size(8, 8, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    store_half(id, current, false);
+}
+
 // The final image's history, of the direct (`current`) and the indirect light
-// (`current_indirect`) summed, in half floats rounded to nearest.
+// (`current_indirect`) summed.
 @compute @workgroup_size(8, 8, 1)
 fn main_sum(@builtin(global_invocation_id) id: vec3<u32>) {
-    let size = vec2<i32>(textureDimensions(out_colour));
-    if inside(id, vec2<u32>(size)) {
-        let pixel = vec2<i32>(id.xy);
-        let c = accumulated_colour(pixel, size, current, current_indirect, true);
-        textureStore(out_colour, pixel, half_nearest(c));
-    }
+    store_half(id, current_indirect, true);
 }
 
 // The direct light's history, in 32-bit floats as the direct light itself (parts/lights.ron's

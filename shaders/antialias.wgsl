@@ -28,7 +28,7 @@
 // and starts again otherwise.
 //
 // Inputs: `current` (`main`, `main_full`), or the sum of `current` and `current_indirect`
-// (`main_sum`: the direct and the indirect light, added texel by texel as composite.wgsl adds
+// (`main_sum`: the direct and the indirect light, added texel by texel as sum.wgsl adds
 // them, so that the default frame needs no full-resolution texture of their sum).
 // Outputs: `out_colour` (`main`, `main_sum`, half floats) or `out_colour_full` (`main_full`,
 // 32-bit): rgb the accumulated radiance, a the accumulated coverage (the share of the pixel's

@@ -19,13 +19,21 @@ fn screen_sum(image: &ImageF32, footprint: &ImageF32) -> [f64; 3] {
     sum
 }
 
-fn the_filter_keeps_the_light_of_a_speckled_image() {
+/// One frame of the filter probe (tests/fixtures/valid/filter_probe.ron) with `probe.mode` `mode`
+/// at 128x96: its session and renderer, which grid samples have geometry, and their footprints.
+fn probe(mode: u32) -> (Session, Renderer, Vec<bool>, ImageF32) {
     let s = session("tests/fixtures/valid/filter_probe.ron", SCENE);
-    // probe.mode 2: one grid sample in 16 ten times brighter, history 1 (the filter's strongest).
-    let req = request(&s, (128, 96), &["probe.mode=2", "rsm.size=32"]);
+    let mode = format!("probe.mode={mode}");
+    let req = request(&s, (128, 96), &[mode.as_str(), "rsm.size=32"]);
     let (renderer, _) = s.render(&req).expect("the probe renders");
     let seen = geometry(&s, &renderer);
     let footprint = read(&s, &renderer, "denoise.footprint");
+    (s, renderer, seen, footprint)
+}
+
+fn the_filter_keeps_the_light_of_a_speckled_image() {
+    // probe.mode 2: one grid sample in 16 ten times brighter, history 1 (the filter's strongest).
+    let (s, renderer, seen, footprint) = probe(2);
     let input = read(&s, &renderer, "temporal.lighting");
     let before = screen_sum(&input, &footprint);
     for name in ["denoise.1", "denoise.2", "denoise.3"] {
@@ -221,11 +229,7 @@ fn filtering_keeps_the_mean_of_every_scene_at_every_history_length() {
 /// history it leaves that half exactly as the step before left it, filters the right half, and
 /// keeps the light where the two meet.
 fn the_widest_step_leaves_long_histories_and_keeps_the_light() {
-    let s = session("tests/fixtures/valid/filter_probe.ron", SCENE);
-    let req = request(&s, (128, 96), &["probe.mode=3", "rsm.size=32"]);
-    let (renderer, _) = s.render(&req).expect("the probe renders");
-    let seen = geometry(&s, &renderer);
-    let footprint = read(&s, &renderer, "denoise.footprint");
+    let (s, renderer, seen, footprint) = probe(3);
     let (before, after) = (
         read(&s, &renderer, "denoise.2"),
         read(&s, &renderer, "denoise.3"),
